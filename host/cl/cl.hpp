@@ -1,0 +1,32 @@
+// cl.hpp (internal): the one place that configures the OpenCL C++ bindings, plus the
+// device and program helpers. OpenCL failures become clshade::DeviceError naming the
+// call and the error; build failures become KernelBuildError with the build log.
+#pragma once
+
+#define CL_HPP_ENABLE_EXCEPTIONS
+#define CL_HPP_TARGET_OPENCL_VERSION 120
+#define CL_HPP_MINIMUM_OPENCL_VERSION 120
+#include <CL/opencl.hpp>
+
+#include <string>
+
+#include "clshade/errors.hpp"
+#include "clshade/renderer.hpp"
+
+namespace clshade {
+
+// "CL_OUT_OF_RESOURCES" for -5, etc.
+const char* cl_error_name(cl_int err);
+// A DeviceError for a failed OpenCL call.
+DeviceError cl_failure(const std::string& call, cl_int err);
+
+// The device a spec ("cpu", "gpu", "P:D", "" for the default) names. Throws InputError
+// for a malformed spec and DeviceError when there is no such device.
+cl::Device select_device(const std::string& spec);
+DeviceInfo describe_device(const cl::Device& device, int platform, int index);
+
+// Build clshade's program for `device` with CLS_LANES = lanes. The source is the copy
+// embedded at build time, or kernels/clshade.cl under $CLSHADE_KERNEL_DIR if set.
+cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes);
+
+}  // namespace clshade

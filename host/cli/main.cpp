@@ -1,0 +1,122 @@
+// main.cpp: the clshade command line, a thin client of include/clshade. The only
+// place that prints errors and chooses exit codes: 0 success, 2 bad usage or bad
+// input, 3 an OpenCL or device failure, 1 anything else.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "clshade/clshade.hpp"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitDevice = 3;
+
+void print_stats(const clshade::RenderStats& s) {
+    std::printf("device: %s\n", s.device.c_str());
+    for (const auto& [stage, ms] : s.stage_ms) std::printf("stage %-8s %10.3f ms\n", stage.c_str(), ms);
+    std::printf("triangles in:        %llu\n", (unsigned long long)s.triangles_in);
+    std::printf("  drawn:             %llu (%llu cut by clipping; %llu pieces after clipping)\n",
+                (unsigned long long)s.drawn, (unsigned long long)s.clipped_split, (unsigned long long)s.setup_triangles);
+    std::printf("  clipped away:      %llu\n", (unsigned long long)s.clipped_out);
+    std::printf("  culled (facing):   %llu\n", (unsigned long long)s.culled_facing);
+    std::printf("  culled (degenerate or no pixel centre): %llu\n", (unsigned long long)s.culled_degenerate);
+    std::printf("  culled (NaN/Inf):  %llu\n", (unsigned long long)s.culled_nonfinite);
+    std::printf("fragments:           %llu\n", (unsigned long long)s.fragments);
+    std::printf("pixels covered:      %llu\n", (unsigned long long)s.pixels_covered);
+}
+
+int cmd_devices() {
+    auto devices = clshade::list_devices();
+    if (devices.empty()) {
+        std::printf("no OpenCL devices (install an OpenCL driver, e.g. pocl-opencl-icd); --device reference still works\n");
+        return 0;
+    }
+    for (const auto& d : devices) {
+        std::printf("%d:%d  %s [%s]\n", d.platform, d.device, d.name.c_str(), d.type.c_str());
+        std::printf("     platform: %s; %s; %s; driver %s\n", d.platform_name.c_str(), d.version.c_str(),
+                    d.opencl_c_version.c_str(), d.driver.c_str());
+        std::printf("     compute units: %u; global memory: %llu MiB; local memory: %llu KiB; max work-group: %zu; "
+                    "64-bit atomics: %s\n",
+                    d.compute_units, (unsigned long long)(d.global_memory >> 20), (unsigned long long)(d.local_memory >> 10),
+                    d.max_work_group_size, d.int64_atomics ? "yes" : "no");
+    }
+    return 0;
+}
+
+struct RenderArgs {
+    std::string scene, output, depth, device, shading;
+    int width = 0, height = 0;
+    bool stats = false;
+};
+
+int cmd_render(const RenderArgs& a) {
+    // Check the output names before any work, so a typo costs nothing.
+    auto check_ext = [](const std::string& path, const char* what) {
+        std::string ext = std::filesystem::path(path).extension().string();
+        for (const char* ok : {".png", ".exr", ".tif", ".tiff", ".jpg", ".jpeg", ".bmp", ".tga", ".ppm"})
+            if (ext == ok) return;
+        throw clshade::InputError(std::string(what) + " \"" + path + "\": unknown image extension \"" + ext +
+                                  "\"; use .png, .exr, .tif, .jpg, .bmp, .tga or .ppm");
+    };
+    check_ext(a.output, "-o");
+    if (!a.depth.empty() && std::filesystem::path(a.depth).extension() != ".exr") {
+        throw clshade::InputError("--depth \"" + a.depth + "\": depth is written as a one-channel float EXR; use .exr");
+    }
+    clshade::Scene scene = clshade::load_scene(a.scene);
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "clshade: warning: %s\n", w.c_str());
+    if (!a.shading.empty()) scene.shading = clshade::parse_shading(a.shading);
+    if (a.width) scene.image.width = a.width;
+    if (a.height) scene.image.height = a.height;
+
+    auto renderer = clshade::open_renderer(a.device);
+    renderer->upload(scene);
+    clshade::Frame frame = renderer->render();
+    clshade::write_image(a.output, frame.colour);
+    if (!a.depth.empty()) clshade::write_image(a.depth, frame.depth);
+    if (a.stats) print_stats(frame.stats);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"clshade: OpenGL-style Blinn-Phong shading on OpenCL devices"};
+    app.require_subcommand(1);
+    RenderArgs ra;
+    CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
+    render->add_option("scene", ra.scene, "scene file (JSON, see docs/scene-format.md)")->required();
+    render->add_option("-o,--output", ra.output, "output image: .png .jpg .tif (8-bit) or .exr (float)")->required();
+    render->add_option("--depth", ra.depth, "also write window depth as a one-channel float .exr");
+    render->add_option("--device", ra.device, "cpu, gpu, P:D (see `clshade devices`) or reference; default: "
+                                              "$CLSHADE_DEVICE, else a GPU, else the CPU device");
+    render->add_option("--shading", ra.shading, "override the scene's shading")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
+    render->add_option("--width", ra.width, "override image.width")->check(CLI::Range(1, 16384));
+    render->add_option("--height", ra.height, "override image.height")->check(CLI::Range(1, 16384));
+    render->add_flag("--stats", ra.stats, "print per-stage device times and triangle/fragment counts");
+    CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return kExitBadInput;
+    }
+    try {
+        if (devices->parsed()) return cmd_devices();
+        return cmd_render(ra);
+    } catch (const clshade::InputError& e) {
+        std::fprintf(stderr, "clshade: error: %s\n", e.what());
+        return kExitBadInput;
+    } catch (const clshade::DeviceError& e) {
+        std::fprintf(stderr, "clshade: OpenCL error: %s\n", e.what());
+        return kExitDevice;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "clshade: error: %s\n", e.what());
+        return 1;
+    }
+}

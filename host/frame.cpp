@@ -1,0 +1,94 @@
+// frame.cpp: Scene -> SceneBuffers and Camera -> FrameSetup. Matrices are built in
+// double (gluLookAt, gluPerspective) and rounded to float once.
+#include "frame.hpp"
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace clshade {
+namespace {
+
+cls_float4 f4(const glm::dvec4& v) { return cls_make_float4(float(v.x), float(v.y), float(v.z), float(v.w)); }
+cls_float4 f4(const glm::vec4& v) { return cls_make_float4(v.x, v.y, v.z, v.w); }
+
+void store(cls_float4 (&dst)[4], const glm::dmat4& m) {
+    for (int c = 0; c < 4; ++c) dst[c] = f4(m[c]);
+}
+
+}  // namespace
+
+SceneBuffers flatten_scene(const Scene& scene) {
+    SceneBuffers b;
+    for (size_t o = 0; o < scene.objects.size(); ++o) {
+        const Mesh& mesh = *scene.objects[o].mesh;
+        uint32_t base = uint32_t(b.vertices.size());
+        for (size_t i = 0; i < mesh.positions.size(); ++i) {
+            const glm::vec3 &p = mesh.positions[i], &n = mesh.normals[i];
+            b.vertices.push_back(ClsVertexIn{p.x, p.y, p.z, uint32_t(o), n.x, n.y, n.z, 0.0f});
+        }
+        for (const glm::uvec3& t : mesh.triangles) {
+            b.triangles.push_back(ClsTriangleIn{base + t.x, base + t.y, base + t.z, uint32_t(o)});
+        }
+        const Material& m = scene.objects[o].material;
+        b.materials.push_back(ClsMaterial{f4(m.emission), f4(m.ambient), f4(m.diffuse), f4(m.specular), m.shininess, {0, 0, 0}});
+    }
+    return b;
+}
+
+FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffers& buffers) {
+    FrameSetup fs;
+    const int w = scene.image.width, h = scene.image.height;
+    glm::dmat4 eye_from_world = glm::lookAt(glm::dvec3(cam.eye), glm::dvec3(cam.target), glm::dvec3(cam.up));
+    fs.clip_from_eye = glm::perspective(glm::radians(double(cam.fovy)), double(w) / double(h), double(cam.near), double(cam.far));
+
+    for (size_t o = 0; o < scene.objects.size(); ++o) {
+        ClsObject obj{};
+        glm::dmat4 eye_from_object = eye_from_world * glm::dmat4(scene.objects[o].world_from_object);
+        store(obj.clip_from_object, fs.clip_from_eye * eye_from_object);
+        store(obj.eye_from_object, eye_from_object);
+        store(obj.normal_from_object, glm::dmat4(glm::transpose(glm::inverse(glm::dmat3(eye_from_object)))));
+        obj.material = uint32_t(o);
+        fs.objects.push_back(obj);
+    }
+    for (const Light& l : scene.lights) {
+        ClsLight cl{};
+        cl.position = f4(eye_from_world * glm::dvec4(l.position));
+        cl.ambient = f4(l.ambient);
+        cl.diffuse = f4(l.diffuse);
+        cl.specular = f4(l.specular);
+        glm::dvec3 sd = glm::dmat3(eye_from_world) * glm::dvec3(l.spot_direction);
+        double len = glm::length(sd);
+        cl.spot_direction = f4(glm::dvec4(len > 0.0 ? sd / len : sd, 0.0));
+        cl.k0 = l.attenuation.x;
+        cl.k1 = l.attenuation.y;
+        cl.k2 = l.attenuation.z;
+        cl.spot_cos_cutoff = float(std::cos(glm::radians(double(l.spot_cutoff))));
+        cl.spot_exponent = l.spot_exponent;
+        cl.is_spot = l.spot_cutoff != 180.0f;
+        fs.lights.push_back(cl);
+    }
+
+    ClsFrame& f = fs.frame;
+    f.width = uint32_t(w);
+    f.height = uint32_t(h);
+    f.tiles_x = uint32_t((w + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
+    f.tiles_y = uint32_t((h + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
+    f.num_vertices = uint32_t(buffers.vertices.size());
+    f.num_triangles = uint32_t(buffers.triangles.size());
+    f.num_lights = uint32_t(fs.lights.size());
+    f.shading = scene.shading == Shading::Flat ? CLS_SHADE_FLAT : scene.shading == Shading::Gouraud ? CLS_SHADE_GOURAUD : CLS_SHADE_PHONG;
+    f.cull = scene.cull == Cull::Back ? CLS_CULL_BACK : scene.cull == Cull::Front ? CLS_CULL_FRONT : CLS_CULL_NONE;
+    f.two_side = scene.light_model.two_side;
+    f.local_viewer = scene.light_model.local_viewer;
+    f.half_w = 0.5f * float(w);
+    f.half_h = 0.5f * float(h);
+    // Guard band: |screen coordinate| stays within 2^CLS_GUARD_LOG2 pixels.
+    f.guard_x = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / w - 1.0);
+    f.guard_y = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / h - 1.0);
+    f.global_ambient = f4(scene.light_model.ambient);
+    f.background = f4(scene.image.background);
+    return fs;
+}
+
+}  // namespace clshade

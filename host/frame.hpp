@@ -1,0 +1,31 @@
+// frame.hpp (internal): a Scene turned into the buffers the kernels and the reference
+// read. SceneBuffers is uploaded once per scene; FrameSetup is made per camera (the
+// per-object matrices, the lights in eye space and the ClsFrame parameters).
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "clshade/scene.hpp"
+#include "shared/types.h"
+
+namespace clshade {
+
+struct SceneBuffers {
+    std::vector<ClsVertexIn> vertices;
+    std::vector<ClsTriangleIn> triangles;  // scene order: object order, then mesh order
+    std::vector<ClsMaterial> materials;    // one per object
+};
+
+struct FrameSetup {
+    ClsFrame frame{};
+    std::vector<ClsObject> objects;
+    std::vector<ClsLight> lights;
+    glm::dmat4 clip_from_eye{1.0};  // the projection, for the reference's own math
+};
+
+SceneBuffers flatten_scene(const Scene& scene);
+FrameSetup prepare_frame(const Scene& scene, const Camera& camera, const SceneBuffers& buffers);
+
+}  // namespace clshade

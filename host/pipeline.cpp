@@ -1,0 +1,261 @@
+// pipeline.cpp: the OpenCL renderer. render() reads as the table of stages, in launch
+// order: vertex, setup (count, scan, emit), bin (count, scan, scatter), raster, shade.
+// Scene buffers stay on the device between renders; per-frame buffers grow as needed.
+// Two small reads per frame (the piece and bin totals) size the variable buffers.
+#include <algorithm>
+#include <map>
+
+#include "cl/cl.hpp"
+#include "frame.hpp"
+#include "reference/reference.hpp"
+
+namespace clshade {
+namespace {
+
+// A device buffer that grows to the largest size asked of it.
+struct GrowBuffer {
+    cl::Buffer buffer;
+    size_t bytes = 0;
+    cl::Buffer& ensure(const cl::Context& ctx, size_t need) {
+        need = std::max<size_t>(need, 16);  // zero-sized buffers are invalid in OpenCL
+        if (need > bytes) {
+            buffer = cl::Buffer(ctx, CL_MEM_READ_WRITE, need);
+            bytes = need;
+        }
+        return buffer;
+    }
+};
+
+size_t round_up(size_t n, size_t m) { return (n + m - 1) / m * m; }
+
+class ClRenderer final : public Renderer {
+  public:
+    ClRenderer(cl::Context ctx, cl::Device dev, cl::CommandQueue queue, const RenderOptions& opt)
+        : ctx_(std::move(ctx)), dev_(std::move(dev)), queue_(std::move(queue)) {
+        bool cpu = (dev_.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) != 0;
+        lanes_ = opt.lanes ? opt.lanes : (cpu ? 16 : 1);
+        if (lanes_ != 1 && lanes_ != 4 && lanes_ != 8 && lanes_ != 16) {
+            throw InputError("lanes: " + std::to_string(lanes_) + " is not one of 1, 4, 8, 16");
+        }
+        local_ = opt.local_size ? opt.local_size : 64;
+        profiling_ = (queue_.getInfo<CL_QUEUE_PROPERTIES>() & CL_QUEUE_PROFILING_ENABLE) != 0;
+        name_ = dev_.getInfo<CL_DEVICE_NAME>() + " (" + cl::Platform(dev_.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>() + ")";
+        cl::Program program = build_program(ctx_, dev_, lanes_);
+        for (const char* k : {"vertex_transform", "setup_triangles", "setup_emit", "scan_blocks", "scan_block_sums",
+                              "scan_apply", "bin_count", "bin_scatter", "raster_tiles", "shade_pixels"}) {
+            kernels_[k] = cl::Kernel(program, k);
+        }
+        size_t raster_local = CLS_TILE_PIXELS / size_t(lanes_);
+        size_t raster_max = kernels_["raster_tiles"].getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev_);
+        if (raster_local > raster_max) {
+            throw DeviceError("raster_tiles needs work-groups of " + std::to_string(raster_local) + " but the device allows " +
+                              std::to_string(raster_max) + "; use more lanes");
+        }
+    }
+
+    std::string device_name() const override { return name_; }
+
+    void upload(const Scene& scene) override {
+        validate_scene(scene);
+        scene_ = scene;
+        buffers_ = flatten_scene(scene_);
+        guard([&] {
+            write(vin_, buffers_.vertices);
+            write(tris_, buffers_.triangles);
+            write(materials_, buffers_.materials);
+        });
+    }
+
+    Frame render() override { return render(scene_.camera); }
+
+    Frame render(const Camera& camera) override {
+        Frame out;
+        guard([&] { out = draw(prepare_frame(scene_, camera, buffers_)); });
+        return out;
+    }
+
+  private:
+    // Turn OpenCL C++ exceptions into DeviceError naming the call.
+    template <typename F>
+    void guard(F&& f) {
+        try {
+            f();
+        } catch (const cl::Error& e) {
+            throw cl_failure(e.what(), e.err());
+        }
+    }
+
+    template <typename T>
+    void write(GrowBuffer& b, const std::vector<T>& data) {
+        b.ensure(ctx_, data.size() * sizeof(T));
+        if (!data.empty()) queue_.enqueueWriteBuffer(b.buffer, CL_TRUE, 0, data.size() * sizeof(T), data.data());
+    }
+
+    void fill_zero(GrowBuffer& b, size_t bytes) {
+        b.ensure(ctx_, bytes);
+        queue_.enqueueFillBuffer(b.buffer, cl_uint(0), 0, round_up(bytes, 4));
+    }
+
+    // Set every argument in order and launch `n` work-items (rounded up to the local
+    // size); the event is kept under `stage` for the per-stage times.
+    template <typename... Args>
+    void launch(const char* stage, const char* kernel, size_t n, size_t local, const Args&... args) {
+        if (n == 0) return;
+        cl::Kernel& k = kernels_.at(kernel);
+        cl_uint i = 0;
+        (k.setArg(i++, args), ...);
+        cl::Event ev;
+        queue_.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, local)), cl::NDRange(local), nullptr, &ev);
+        events_.emplace_back(stage, ev);
+    }
+
+    // The local size for a 1-D kernel over items: the option, clamped to the kernel.
+    size_t local_for(const char* kernel) {
+        size_t max = kernels_.at(kernel).getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev_);
+        return std::max<size_t>(1, std::min(local_, max));
+    }
+
+    // Exclusive scan of n uints from `in` into `out`; the total lands in total_.
+    void scan(const char* stage, cl::Buffer& in, cl::Buffer& out, uint32_t n) {
+        uint32_t blocks = (n + CLS_SCAN_BLOCK - 1) / CLS_SCAN_BLOCK;
+        cl::Buffer& sums = block_sums_.ensure(ctx_, std::max<size_t>(blocks, 1) * 4);
+        total_.ensure(ctx_, 4);
+        launch(stage, "scan_blocks", blocks, local_for("scan_blocks"), n, in, sums);
+        launch(stage, "scan_block_sums", 1, 1, blocks, sums, total_.buffer);
+        launch(stage, "scan_apply", blocks, local_for("scan_apply"), n, in, sums, out);
+    }
+
+    uint32_t read_total() {
+        uint32_t v = 0;
+        queue_.enqueueReadBuffer(total_.buffer, CL_TRUE, 0, 4, &v);
+        return v;
+    }
+
+    Frame draw(const FrameSetup& fs) {
+        const ClsFrame& f = fs.frame;
+        const size_t pixels = size_t(f.width) * f.height, tiles = size_t(f.tiles_x) * f.tiles_y;
+        events_.clear();
+        write(objects_, fs.objects);
+        write(lights_, fs.lights);
+        cl::Buffer& vout = vout_.ensure(ctx_, f.num_vertices * sizeof(ClsVertexOut));
+        cl::Buffer& counts = counts_.ensure(ctx_, f.num_triangles * 4ull);
+        cl::Buffer& offsets = offsets_.ensure(ctx_, f.num_triangles * 4ull);
+        cl::Buffer& tri_shade = tri_shade_.ensure(ctx_, f.num_triangles * sizeof(ClsTriShade));
+        fill_zero(stats_, sizeof(ClsStats));
+
+        // 1. vertex
+        launch("vertex", "vertex_transform", f.num_vertices, local_for("vertex_transform"), f, vin_.buffer,
+               objects_.buffer, materials_.buffer, lights_.buffer, vout);
+        // 2. setup: count the pieces per triangle, scan, emit them in scene order.
+        launch("setup", "setup_triangles", f.num_triangles, local_for("setup_triangles"), f, tris_.buffer, vout,
+               objects_.buffer, materials_.buffer, lights_.buffer, counts, tri_shade, stats_.buffer);
+        scan("setup", counts, offsets, f.num_triangles);
+        uint32_t num_setup = f.num_triangles ? read_total() : 0;
+        cl::Buffer& setup = setup_.ensure(ctx_, num_setup * sizeof(ClsSetupTri));
+        launch("setup", "setup_emit", f.num_triangles, local_for("setup_emit"), f, tris_.buffer, vout, counts, offsets, setup);
+        // 3. bin: count per tile, scan, scatter piece indices into each tile's segment.
+        fill_zero(tile_counts_, tiles * 4);
+        launch("bin", "bin_count", num_setup, local_for("bin_count"), f, num_setup, setup, tile_counts_.buffer);
+        cl::Buffer& tile_start = tile_start_.ensure(ctx_, tiles * 4);
+        scan("bin", tile_counts_.buffer, tile_start, uint32_t(tiles));
+        uint32_t num_pairs = read_total();
+        fill_zero(tile_fill_, tiles * 4);
+        cl::Buffer& tile_tris = tile_tris_.ensure(ctx_, num_pairs * 4ull);
+        launch("bin", "bin_scatter", num_setup, local_for("bin_scatter"), f, num_setup, setup, tile_start,
+               tile_fill_.buffer, tile_tris);
+        // 4. raster: one work-group per tile.
+        cl::Buffer& vis_depth = vis_depth_.ensure(ctx_, pixels * 4);
+        cl::Buffer& vis_tri = vis_tri_.ensure(ctx_, pixels * 4);
+        cl::Buffer& tile_frags = tile_frags_.ensure(ctx_, tiles * 4);
+        size_t raster_local = CLS_TILE_PIXELS / size_t(lanes_);
+        launch("raster", "raster_tiles", tiles * raster_local, raster_local, f, setup, tile_tris, tile_start, tile_counts_.buffer, vis_depth, vis_tri, tile_frags);
+        // 5. shade
+        cl::Buffer& colour = colour_.ensure(ctx_, pixels * 16);
+        launch("shade", "shade_pixels", pixels, local_for("shade_pixels"), f, vis_tri, tris_.buffer, vout,
+               objects_.buffer, materials_.buffer, lights_.buffer, tri_shade, colour);
+
+        // Read back the images and counters.
+        Frame out;
+        out.colour = Image(int(f.width), int(f.height), 4);
+        out.depth = Image(int(f.width), int(f.height), 1);
+        out.triangle.resize(pixels);
+        ClsStats st{};
+        std::vector<uint32_t> frags(tiles);
+        queue_.enqueueReadBuffer(colour, CL_FALSE, 0, pixels * 16, out.colour.pixels.data());
+        queue_.enqueueReadBuffer(vis_depth, CL_FALSE, 0, pixels * 4, out.depth.pixels.data());
+        queue_.enqueueReadBuffer(vis_tri, CL_FALSE, 0, pixels * 4, out.triangle.data());
+        queue_.enqueueReadBuffer(stats_.buffer, CL_FALSE, 0, sizeof st, &st);
+        queue_.enqueueReadBuffer(tile_frags, CL_FALSE, 0, tiles * 4, frags.data());
+        queue_.finish();
+
+        RenderStats& s = out.stats;
+        s.device = name_;
+        s.triangles_in = st.triangles_in;
+        s.culled_nonfinite = st.culled_nonfinite;
+        s.culled_degenerate = st.culled_degenerate;
+        s.culled_facing = st.culled_facing;
+        s.clipped_out = st.clipped_out;
+        s.clipped_split = st.clipped_split;
+        s.drawn = st.drawn;
+        s.setup_triangles = st.setup_tris;
+        for (uint32_t v : frags) s.fragments += v;
+        for (uint32_t id : out.triangle) s.pixels_covered += id != CLS_NO_TRIANGLE;
+        if (profiling_) {
+            std::map<std::string, double> ms;
+            std::vector<std::string> order;
+            for (auto& [stage, ev] : events_) {
+                double t = (ev.getProfilingInfo<CL_PROFILING_COMMAND_END>() - ev.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-6;
+                if (!ms.count(stage)) order.push_back(stage);
+                ms[stage] += t;
+            }
+            for (const std::string& stage : order) s.stage_ms.emplace_back(stage, ms[stage]);
+        }
+        return out;
+    }
+
+    cl::Context ctx_;
+    cl::Device dev_;
+    cl::CommandQueue queue_;
+    std::string name_;
+    int lanes_ = 1;
+    size_t local_ = 64;
+    bool profiling_ = false;
+    std::map<std::string, cl::Kernel> kernels_;
+    std::vector<std::pair<std::string, cl::Event>> events_;
+    Scene scene_;
+    SceneBuffers buffers_;
+    GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, counts_, offsets_, tri_shade_, stats_, setup_,
+        tile_counts_, tile_start_, tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_frags_, colour_, block_sums_, total_;
+};
+
+}  // namespace
+
+std::unique_ptr<Renderer> open_renderer(const std::string& device, const RenderOptions& options) {
+    std::string spec = device;
+    if (spec.empty()) {
+        const char* env = std::getenv("CLSHADE_DEVICE");
+        spec = env ? env : "";
+    }
+    if (spec == "reference") return make_reference_renderer();
+    cl::Device dev = select_device(spec);
+    try {
+        cl::Context ctx(dev);
+        cl::CommandQueue queue(ctx, dev, CL_QUEUE_PROFILING_ENABLE);
+        return std::make_unique<ClRenderer>(ctx, dev, queue, options);
+    } catch (const cl::Error& e) {
+        throw cl_failure(e.what(), e.err());
+    }
+}
+
+std::unique_ptr<Renderer> open_renderer(cl_context context, cl_device_id device, cl_command_queue queue,
+                                        const RenderOptions& options) {
+    try {
+        // retainObject = true: the caller keeps its own references.
+        return std::make_unique<ClRenderer>(cl::Context(context, true), cl::Device(device, true),
+                                            cl::CommandQueue(queue, true), options);
+    } catch (const cl::Error& e) {
+        throw cl_failure(e.what(), e.err());
+    }
+}
+
+}  // namespace clshade

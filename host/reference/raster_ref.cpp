@@ -1,0 +1,31 @@
+// raster_ref.cpp: stage 4 of the reference. No tiles and no bins: every piece in scene
+// order, every pixel of its box, the shared coverage rule and depth plane, and a plain
+// z-buffer with OpenGL's LESS test. (The kernel resolves by the smallest (depth,
+// triangle) instead; this loop is what that must equal.)
+#include "reference/reference.hpp"
+
+namespace clshade {
+
+RefVisibility raster_ref(const ClsFrame& f, const std::vector<ClsSetupTri>& pieces) {
+    RefVisibility vis;
+    vis.depth.assign(size_t(f.width) * f.height, 1.0f);
+    vis.tri.assign(size_t(f.width) * f.height, CLS_NO_TRIANGLE);
+    for (const ClsSetupTri& t : pieces) {
+        for (int y = t.min_y; y <= t.max_y; ++y) {
+            for (int x = t.min_x; x <= t.max_x; ++x) {
+                if (!cls_covers(&t, x, y)) continue;
+                ++vis.fragments;
+                float z = cls_depth_at(&t, x, y);
+                size_t p = size_t(y) * f.width + x;
+                // kernel: min over (depth, triangle); reference: in-order LESS.
+                if (z < vis.depth[p]) {
+                    vis.depth[p] = z;
+                    vis.tri[p] = t.tri;
+                }
+            }
+        }
+    }
+    return vis;
+}
+
+}  // namespace clshade

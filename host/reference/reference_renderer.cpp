@@ -1,0 +1,69 @@
+// reference_renderer.cpp: the reference as a Renderer ("--device reference"): the five
+// reference stages in pipeline order, timed on the host.
+#include <chrono>
+
+#include "reference/reference.hpp"
+
+namespace clshade {
+namespace {
+
+class ReferenceRenderer final : public Renderer {
+  public:
+    std::string device_name() const override { return "reference (C++)"; }
+
+    void upload(const Scene& scene) override {
+        validate_scene(scene);
+        scene_ = scene;
+        buffers_ = flatten_scene(scene_);
+    }
+
+    Frame render() override { return render(scene_.camera); }
+
+    Frame render(const Camera& camera) override {
+        Frame out;
+        RenderStats& st = out.stats;
+        st.device = device_name();
+        auto clock = std::chrono::steady_clock::now();
+        auto lap = [&](const char* stage) {
+            auto now = std::chrono::steady_clock::now();
+            st.stage_ms.emplace_back(stage, std::chrono::duration<double, std::milli>(now - clock).count());
+            clock = now;
+        };
+        FrameSetup fs = prepare_frame(scene_, camera, buffers_);
+        std::vector<RefVertex> verts = vertex_ref(fs, buffers_);
+        lap("vertex");
+        RefSetup setup = setup_ref(fs, buffers_, verts);
+        lap("setup");
+        RefVisibility vis = raster_ref(fs.frame, setup.pieces);
+        lap("raster");
+        out.colour = shade_ref(fs, buffers_, verts, setup, vis);
+        lap("shade");
+
+        st.triangles_in = setup.triangles.size();
+        for (const RefTriangle& t : setup.triangles) {
+            st.drawn += t.category == CLS_SETUP_DRAWN;
+            st.culled_nonfinite += t.category == CLS_SETUP_NONFINITE;
+            st.culled_degenerate += t.category == CLS_SETUP_DEGENERATE;
+            st.culled_facing += t.category == CLS_SETUP_FACING;
+            st.clipped_out += t.category == CLS_SETUP_OUTSIDE;
+            st.clipped_split += t.category == CLS_SETUP_DRAWN && t.split;
+        }
+        st.setup_triangles = setup.pieces.size();
+        st.fragments = vis.fragments;
+        out.depth = Image(int(fs.frame.width), int(fs.frame.height), 1);
+        out.depth.pixels = vis.depth;
+        for (uint32_t id : vis.tri) st.pixels_covered += id != CLS_NO_TRIANGLE;
+        out.triangle = std::move(vis.tri);
+        return out;
+    }
+
+  private:
+    Scene scene_;
+    SceneBuffers buffers_;
+};
+
+}  // namespace
+
+std::unique_ptr<Renderer> make_reference_renderer() { return std::make_unique<ReferenceRenderer>(); }
+
+}  // namespace clshade

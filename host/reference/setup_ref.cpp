@@ -1,0 +1,31 @@
+// setup_ref.cpp: stage 2 of the reference: the shared setup rule per triangle, pieces
+// appended in scene order, and the flat colour lit at the eye-space centroid.
+#include "reference/reference.hpp"
+
+namespace clshade {
+
+RefSetup setup_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v) {
+    RefSetup s;
+    s.triangles.resize(b.triangles.size());
+    for (size_t t = 0; t < b.triangles.size(); ++t) {
+        const ClsTriangleIn& tri = b.triangles[t];
+        ClsClipVert c[3] = {v[tri.v0].clip, v[tri.v1].clip, v[tri.v2].clip};
+        ClsSetupTri pieces[CLS_MAX_SUBTRIS];
+        int count, split, back;
+        RefTriangle& r = s.triangles[t];
+        r.category = cls_setup_triangle(c, uint32_t(t), &fs.frame, pieces, &count, &split, &back);
+        r.back = back;
+        r.split = split;
+        s.pieces.insert(s.pieces.end(), pieces, pieces + count);
+        if (r.category != CLS_SETUP_DRAWN || fs.frame.shading != CLS_SHADE_FLAT) continue;
+        // Flat: the geometric normal of the counter-clockwise winding at the centroid.
+        const glm::vec3 &p0 = v[tri.v0].eye_pos, &p1 = v[tri.v1].eye_pos, &p2 = v[tri.v2].eye_pos;
+        glm::vec3 n = glm::cross(p1 - p0, p2 - p0);
+        if (glm::length(n) > 0.0f) n = glm::normalize(n);
+        if (r.back && fs.frame.two_side) n = -n;
+        r.flat_colour = light_ref((p0 + p1 + p2) / 3.0f, n, b.materials[fs.objects[tri.object].material], fs.lights, fs.frame);
+    }
+    return s;
+}
+
+}  // namespace clshade

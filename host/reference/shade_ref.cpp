@@ -1,0 +1,64 @@
+// shade_ref.cpp: stage 5 of the reference. Perspective-correct interpolation done the
+// plain way: the eye ray through the pixel centre meets the triangle's plane in eye
+// space, and the barycentrics of that point weight the vertex attributes.
+#include "reference/reference.hpp"
+
+namespace clshade {
+namespace {
+
+// Barycentrics of the point where the eye ray through pixel centre (sx, sy) meets
+// triangle (a, b, c), all in eye space.
+glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsFrame& f, double sx, double sy,
+                            const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+    double ndc_x = sx / f.half_w - 1.0, ndc_y = 1.0 - sy / f.half_h;
+    glm::dvec4 q = eye_from_clip * glm::dvec4(ndc_x, ndc_y, -1.0, 1.0);
+    glm::dvec3 dir = glm::dvec3(q) / q.w;  // a point on the near plane; the ray starts at the eye
+    glm::dvec3 n = glm::cross(b - a, c - a);
+    double t = glm::dot(n, a) / glm::dot(n, dir);
+    glm::dvec3 p = t * dir;
+    double nn = glm::dot(n, n);
+    double wa = glm::dot(n, glm::cross(b - p, c - p)) / nn;
+    double wb = glm::dot(n, glm::cross(c - p, a - p)) / nn;
+    return glm::dvec3(wa, wb, 1.0 - wa - wb);
+}
+
+}  // namespace
+
+Image shade_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+                const RefVisibility& vis) {
+    const ClsFrame& f = fs.frame;
+    Image out(int(f.width), int(f.height), 4);
+    glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
+    for (uint32_t y = 0; y < f.height; ++y) {
+        for (uint32_t x = 0; x < f.width; ++x) {
+            uint32_t id = vis.tri[size_t(y) * f.width + x];
+            glm::vec4 c(f.background.x, f.background.y, f.background.z, f.background.w);
+            if (id != CLS_NO_TRIANGLE) {
+                const ClsTriangleIn& t = b.triangles[id];
+                const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
+                bool flip = f.two_side && s.triangles[id].back;
+                if (f.shading == CLS_SHADE_FLAT) {
+                    c = s.triangles[id].flat_colour;
+                } else {
+                    glm::dvec3 w = ray_barycentrics(eye_from_clip, f, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
+                    if (f.shading == CLS_SHADE_GOURAUD) {
+                        glm::dvec4 ca = flip ? va->colour_back : va->colour_front;
+                        glm::dvec4 cb = flip ? vb->colour_back : vb->colour_front;
+                        glm::dvec4 cc = flip ? vc->colour_back : vc->colour_front;
+                        c = glm::vec4(w.x * ca + w.y * cb + w.z * cc);
+                    } else {
+                        glm::dvec3 p = w.x * glm::dvec3(va->eye_pos) + w.y * glm::dvec3(vb->eye_pos) + w.z * glm::dvec3(vc->eye_pos);
+                        glm::dvec3 n = w.x * glm::dvec3(va->eye_normal) + w.y * glm::dvec3(vb->eye_normal) + w.z * glm::dvec3(vc->eye_normal);
+                        if (glm::length(n) > 0.0) n = glm::normalize(n);
+                        if (flip) n = -n;
+                        c = light_ref(glm::vec3(p), glm::vec3(n), b.materials[fs.objects[t.object].material], fs.lights, f);
+                    }
+                }
+            }
+            for (int k = 0; k < 4; ++k) out.at(int(x), int(y), k) = c[k];
+        }
+    }
+    return out;
+}
+
+}  // namespace clshade

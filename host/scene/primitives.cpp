@@ -1,0 +1,133 @@
+// primitives.cpp: the built-in meshes, tessellated exactly as docs/scene-format.md
+// states (vertex order, seams, winding), plus area-weighted smooth normals.
+#include <cmath>
+
+#include "clshade/scene.hpp"
+
+namespace clshade {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A (rows+1) x (cols+1) vertex grid, vertex (i, j) at index i * (cols + 1) + j.
+uint32_t grid_index(int i, int j, int cols) { return uint32_t(i * (cols + 1) + j); }
+
+}  // namespace
+
+Mesh make_sphere(float radius, int segments, int rings) {
+    Mesh m;
+    m.source = "sphere(segments=" + std::to_string(segments) + ", rings=" + std::to_string(rings) + ")";
+    // Ring i at polar angle pi*i/rings from +Y; segment j at azimuth 2*pi*j/segments
+    // from +Z towards +X. The seam column j = segments repeats j = 0.
+    for (int i = 0; i <= rings; ++i) {
+        double theta = kPi * i / rings;
+        for (int j = 0; j <= segments; ++j) {
+            double phi = 2.0 * kPi * j / segments;
+            glm::vec3 n(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)), float(std::sin(theta) * std::cos(phi)));
+            m.positions.push_back(radius * n);
+            m.normals.push_back(n);
+        }
+    }
+    // Each band of quads (a, b, c, d) = (i,j), (i+1,j), (i+1,j+1), (i,j+1) gives
+    // triangles (a,b,c) and (a,c,d); at the poles only the one with area.
+    for (int i = 0; i < rings; ++i) {
+        for (int j = 0; j < segments; ++j) {
+            uint32_t a = grid_index(i, j, segments), b = grid_index(i + 1, j, segments);
+            uint32_t c = grid_index(i + 1, j + 1, segments), d = grid_index(i, j + 1, segments);
+            if (i != rings - 1) m.triangles.emplace_back(a, b, c);
+            if (i != 0) m.triangles.emplace_back(a, c, d);
+        }
+    }
+    return m;
+}
+
+Mesh make_torus(float major_radius, float minor_radius, int segments, int rings) {
+    Mesh m;
+    m.source = "torus(segments=" + std::to_string(segments) + ", rings=" + std::to_string(rings) + ")";
+    // Vertex (i, j): u = 2*pi*i/segments around +Y (from +Z towards +X), v = 2*pi*j/rings
+    // around the tube (from the outer equator upwards).
+    for (int i = 0; i <= segments; ++i) {
+        double u = 2.0 * kPi * i / segments;
+        for (int j = 0; j <= rings; ++j) {
+            double v = 2.0 * kPi * j / rings;
+            double r = major_radius + minor_radius * std::cos(v);
+            m.positions.emplace_back(float(r * std::sin(u)), float(minor_radius * std::sin(v)), float(r * std::cos(u)));
+            m.normals.emplace_back(float(std::cos(v) * std::sin(u)), float(std::sin(v)), float(std::cos(v) * std::cos(u)));
+        }
+    }
+    for (int i = 0; i < segments; ++i) {
+        for (int j = 0; j < rings; ++j) {
+            uint32_t a = grid_index(i, j, rings), b = grid_index(i + 1, j, rings);
+            uint32_t c = grid_index(i + 1, j + 1, rings), d = grid_index(i, j + 1, rings);
+            m.triangles.emplace_back(a, b, c);
+            m.triangles.emplace_back(a, c, d);
+        }
+    }
+    return m;
+}
+
+Mesh make_plane(float size_x, float size_z, int divisions_x, int divisions_z) {
+    Mesh m;
+    m.source = "plane(divisions=" + std::to_string(divisions_x) + "x" + std::to_string(divisions_z) + ")";
+    // In y = 0 facing +Y; vertex (j, i) at x = -size_x/2 + size_x*i/divisions_x,
+    // z = -size_z/2 + size_z*j/divisions_z, index j * (divisions_x + 1) + i.
+    for (int j = 0; j <= divisions_z; ++j) {
+        for (int i = 0; i <= divisions_x; ++i) {
+            m.positions.emplace_back(float(-0.5 * size_x + double(size_x) * i / divisions_x), 0.0f,
+                                     float(-0.5 * size_z + double(size_z) * j / divisions_z));
+            m.normals.emplace_back(0.0f, 1.0f, 0.0f);
+        }
+    }
+    for (int j = 0; j < divisions_z; ++j) {
+        for (int i = 0; i < divisions_x; ++i) {
+            uint32_t a = grid_index(j, i, divisions_x), b = grid_index(j, i + 1, divisions_x);
+            uint32_t c = grid_index(j + 1, i + 1, divisions_x), d = grid_index(j + 1, i, divisions_x);
+            m.triangles.emplace_back(a, d, c);
+            m.triangles.emplace_back(a, c, b);
+        }
+    }
+    return m;
+}
+
+Mesh make_cube(float size) {
+    Mesh m;
+    m.source = "cube";
+    // Faces in the order +X, -X, +Y, -Y, +Z, -Z; each has 4 vertices centre - u - v,
+    // centre + u - v, centre + u + v, centre - u + v (u x v = normal) and triangles
+    // (0,1,2), (0,2,3).
+    const glm::vec3 normals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    const glm::vec3 us[6] = {{0, 1, 0}, {0, 0, 1}, {0, 0, 1}, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    float h = 0.5f * size;
+    for (int f = 0; f < 6; ++f) {
+        glm::vec3 n = normals[f], u = us[f], v = glm::cross(n, u);
+        uint32_t base = uint32_t(m.positions.size());
+        const float su[4] = {-1, 1, 1, -1}, sv[4] = {-1, -1, 1, 1};
+        for (int k = 0; k < 4; ++k) {
+            m.positions.push_back(h * (n + su[k] * u + sv[k] * v));
+            m.normals.push_back(n);
+        }
+        m.triangles.emplace_back(base, base + 1, base + 2);
+        m.triangles.emplace_back(base, base + 2, base + 3);
+    }
+    return m;
+}
+
+void compute_smooth_normals(Mesh& m) {
+    std::vector<glm::dvec3> sum(m.positions.size(), glm::dvec3(0.0));
+    for (const glm::uvec3& t : m.triangles) {
+        if (t.x >= m.positions.size() || t.y >= m.positions.size() || t.z >= m.positions.size()) continue;
+        glm::dvec3 a(m.positions[t.x]), b(m.positions[t.y]), c(m.positions[t.z]);
+        // The cross product's length is twice the area: area weighting for free.
+        glm::dvec3 n = glm::cross(b - a, c - a);
+        // NaN/Inf or zero-area triangles are culled at render time; keep them out.
+        if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z)) continue;
+        for (int k = 0; k < 3; ++k) sum[t[k]] += n;
+    }
+    m.normals.resize(m.positions.size());
+    for (size_t i = 0; i < sum.size(); ++i) {
+        double len = glm::length(sum[i]);
+        m.normals[i] = len > 0.0 ? glm::vec3(sum[i] / len) : glm::vec3(0.0f, 0.0f, 1.0f);
+    }
+}
+
+}  // namespace clshade

@@ -1,0 +1,307 @@
+// scene_json.cpp: the JSON scene format (docs/scene-format.md) -> Scene. Every key has
+// a default, an unknown key is an error, and every error names the file and the JSON
+// path. Range checks live in validate_scene(), whose paths are the JSON paths.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+#include "clshade/errors.hpp"
+#include "clshade/scene.hpp"
+#include "scene/scene_internal.hpp"
+
+namespace clshade {
+namespace {
+
+using nlohmann::json;
+
+std::string type_name(const json& j) {
+    return j.is_number() ? "a number" : j.is_string() ? "a string" : j.is_boolean() ? "a boolean"
+         : j.is_array() ? "an array" : j.is_object() ? "an object" : "null";
+}
+
+// A JSON value with its path, for messages.
+class Node {
+  public:
+    Node(const json& j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {}
+
+    [[noreturn]] void fail(const std::string& what) const {
+        throw InputError(file_ + ": " + (path_.empty() ? std::string("(top level)") : path_) + ": " + what);
+    }
+    // Require an object whose keys are all in `allowed`.
+    void expect_object(std::initializer_list<const char*> allowed) const {
+        if (!j_.is_object()) fail("expected an object, got " + type_name(j_));
+        for (auto it = j_.begin(); it != j_.end(); ++it) {
+            bool ok = false;
+            for (const char* k : allowed) ok |= it.key() == k;
+            if (!ok) {
+                std::string list;
+                for (const char* k : allowed) list += std::string(list.empty() ? "" : ", ") + k;
+                Node(it.value(), child_path(it.key()), file_).fail("unknown key; allowed keys here: " + list);
+            }
+        }
+    }
+    bool has(const char* key) const { return j_.contains(key); }
+    Node operator[](const char* key) const { return Node(j_.at(key), child_path(key), file_); }
+    Node operator[](size_t i) const { return Node(j_.at(i), path_ + "[" + std::to_string(i) + "]", file_); }
+    size_t array_size() const {
+        if (!j_.is_array()) fail("expected an array, got " + type_name(j_));
+        return j_.size();
+    }
+    double number() const {
+        if (!j_.is_number()) fail("expected a number, got " + type_name(j_));
+        double v = j_.get<double>();
+        if (!std::isfinite(v)) fail("expected a finite number");
+        return v;
+    }
+    int integer() const {
+        double v = number();
+        if (v != std::floor(v) || std::fabs(v) > 1e9) fail("expected a whole number, got " + j_.dump());
+        return int(v);
+    }
+    bool boolean() const {
+        if (!j_.is_boolean()) fail("expected true or false, got " + type_name(j_));
+        return j_.get<bool>();
+    }
+    std::string string() const {
+        if (!j_.is_string()) fail("expected a string, got " + type_name(j_));
+        return j_.get<std::string>();
+    }
+    // A vector of `lo`..`hi` numbers; missing trailing components keep `v`'s values.
+    template <int N>
+    glm::vec<N, float> vec(glm::vec<N, float> v, size_t lo) const {
+        size_t n = array_size();
+        if (n < lo || n > N) {
+            fail("expected " + (lo == N ? std::to_string(N) : std::to_string(lo) + " or " + std::to_string(N)) +
+                 " numbers, got " + std::to_string(n));
+        }
+        for (size_t i = 0; i < n; ++i) v[int(i)] = float((*this)[i].number());
+        return v;
+    }
+    const json& raw() const { return j_; }
+    const std::string& path() const { return path_; }
+
+  private:
+    std::string child_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+    const json& j_;
+    std::string path_;
+    const std::string& file_;
+};
+
+template <typename T, typename F>
+void optional(const Node& n, const char* key, T& out, F get) {
+    if (n.has(key)) out = get(n[key]);
+}
+
+glm::vec4 colour(const Node& n, glm::vec4 def) { return n.vec<4>(def, 3); }
+
+void parse_image(const Node& n, ImageSettings& im) {
+    n.expect_object({"width", "height", "background", "samples"});
+    optional(n, "width", im.width, [](const Node& v) { return v.integer(); });
+    optional(n, "height", im.height, [](const Node& v) { return v.integer(); });
+    optional(n, "background", im.background, [&](const Node& v) { return colour(v, im.background); });
+    optional(n, "samples", im.samples, [](const Node& v) { return v.integer(); });
+}
+
+void parse_camera(const Node& n, Camera& c) {
+    n.expect_object({"eye", "target", "up", "fovy", "near", "far"});
+    optional(n, "eye", c.eye, [&](const Node& v) { return v.vec<3>(c.eye, 3); });
+    optional(n, "target", c.target, [&](const Node& v) { return v.vec<3>(c.target, 3); });
+    optional(n, "up", c.up, [&](const Node& v) { return v.vec<3>(c.up, 3); });
+    optional(n, "fovy", c.fovy, [](const Node& v) { return float(v.number()); });
+    optional(n, "near", c.near, [](const Node& v) { return float(v.number()); });
+    optional(n, "far", c.far, [](const Node& v) { return float(v.number()); });
+}
+
+void parse_light(const Node& n, Light& l) {
+    n.expect_object({"position", "ambient", "diffuse", "specular", "attenuation", "spot_direction",
+                     "spot_cutoff", "spot_exponent"});
+    optional(n, "position", l.position, [&](const Node& v) { return v.vec<4>(l.position, 4); });
+    optional(n, "ambient", l.ambient, [&](const Node& v) { return colour(v, l.ambient); });
+    optional(n, "diffuse", l.diffuse, [&](const Node& v) { return colour(v, l.diffuse); });
+    optional(n, "specular", l.specular, [&](const Node& v) { return colour(v, l.specular); });
+    optional(n, "attenuation", l.attenuation, [&](const Node& v) { return v.vec<3>(l.attenuation, 3); });
+    optional(n, "spot_direction", l.spot_direction, [&](const Node& v) { return v.vec<3>(l.spot_direction, 3); });
+    optional(n, "spot_cutoff", l.spot_cutoff, [](const Node& v) { return float(v.number()); });
+    optional(n, "spot_exponent", l.spot_exponent, [](const Node& v) { return float(v.number()); });
+}
+
+void parse_material(const Node& n, Material& m) {
+    n.expect_object({"emission", "ambient", "diffuse", "specular", "shininess"});
+    optional(n, "emission", m.emission, [&](const Node& v) { return colour(v, m.emission); });
+    optional(n, "ambient", m.ambient, [&](const Node& v) { return colour(v, m.ambient); });
+    optional(n, "diffuse", m.diffuse, [&](const Node& v) { return colour(v, m.diffuse); });
+    optional(n, "specular", m.specular, [&](const Node& v) { return colour(v, m.specular); });
+    optional(n, "shininess", m.shininess, [](const Node& v) { return float(v.number()); });
+}
+
+glm::mat4 parse_transform(const Node& n) {
+    n.expect_object({"translate", "rotate", "scale", "matrix"});
+    if (n.has("matrix")) {
+        if (n.has("translate") || n.has("rotate") || n.has("scale")) {
+            n.fail("give either \"matrix\" or translate/rotate/scale, not both");
+        }
+        Node m = n["matrix"];
+        if (m.array_size() != 16) m.fail("expected 16 numbers (column-major), got " + std::to_string(m.array_size()));
+        float v[16];
+        for (size_t i = 0; i < 16; ++i) v[i] = float(m[i].number());
+        return glm::make_mat4(v);
+    }
+    glm::vec3 t(0.0f), s(1.0f);
+    glm::vec4 r(0, 0, 1, 0);
+    optional(n, "translate", t, [&](const Node& v) { return v.vec<3>(t, 3); });
+    optional(n, "rotate", r, [&](const Node& v) { return v.vec<4>(r, 4); });
+    optional(n, "scale", s, [&](const Node& v) { return v.vec<3>(s, 3); });
+    glm::vec3 axis(r.y, r.z, r.w);
+    if (r.x != 0.0f && glm::length(axis) == 0.0f) n["rotate"].fail("rotation axis is zero");
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), t);
+    if (r.x != 0.0f) m = glm::rotate(m, glm::radians(r.x), glm::normalize(axis));
+    return glm::scale(m, s);
+}
+
+int count_param(const Node& n, const char* key, int def, int lo, int hi) {
+    if (!n.has(key)) return def;
+    int v = n[key].integer();
+    if (v < lo || v > hi) {
+        n[key].fail(std::to_string(v) + " is out of range; allowed: " + std::to_string(lo) + ".." + std::to_string(hi));
+    }
+    return v;
+}
+
+float size_param(const Node& n, const char* key, float def) {
+    if (!n.has(key)) return def;
+    double v = n[key].number();
+    if (!(v > 0.0)) n[key].fail(n[key].raw().dump() + " is out of range; allowed: > 0");
+    return float(v);
+}
+
+std::shared_ptr<const Mesh> parse_primitive(const Node& n) {
+    if (!n.has("primitive")) n.fail("a mesh object needs \"primitive\" (sphere, torus, plane, cube)");
+    std::string kind = n["primitive"].string();
+    if (kind == "sphere") {
+        n.expect_object({"primitive", "radius", "segments", "rings"});
+        return std::make_shared<Mesh>(make_sphere(size_param(n, "radius", 1.0f), count_param(n, "segments", 32, 3, 65536),
+                                                  count_param(n, "rings", 16, 2, 65536)));
+    }
+    if (kind == "torus") {
+        n.expect_object({"primitive", "major_radius", "minor_radius", "segments", "rings"});
+        return std::make_shared<Mesh>(make_torus(size_param(n, "major_radius", 1.0f), size_param(n, "minor_radius", 0.25f),
+                                                 count_param(n, "segments", 48, 3, 65536), count_param(n, "rings", 24, 3, 65536)));
+    }
+    if (kind == "plane") {
+        n.expect_object({"primitive", "size", "divisions"});
+        glm::vec2 size(2.0f), div(1.0f);
+        optional(n, "size", size, [&](const Node& v) { return v.vec<2>(size, 2); });
+        if (!(size.x > 0 && size.y > 0)) n["size"].fail("both sizes must be > 0");
+        optional(n, "divisions", div, [&](const Node& v) { return v.vec<2>(div, 2); });
+        for (int i = 0; i < 2; ++i) {
+            if (div[i] != std::floor(div[i]) || div[i] < 1 || div[i] > 65536) {
+                n["divisions"].fail("each must be a whole number in 1..65536");
+            }
+        }
+        return std::make_shared<Mesh>(make_plane(size.x, size.y, int(div.x), int(div.y)));
+    }
+    if (kind == "cube") {
+        n.expect_object({"primitive", "size"});
+        return std::make_shared<Mesh>(make_cube(size_param(n, "size", 2.0f)));
+    }
+    n["primitive"].fail("unknown primitive \"" + kind + "\"; allowed: sphere, torus, plane, cube");
+}
+
+std::shared_ptr<const Mesh> parse_mesh(const Node& n, const std::string& base_dir, std::vector<std::string>& warnings,
+                                       const std::string& file) {
+    if (n.raw().is_object()) return parse_primitive(n);
+    std::string rel = n.string();
+    std::filesystem::path p(rel);
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    Mesh mesh;
+    try {
+        mesh = load_mesh(p.string());
+    } catch (const InputError& e) {
+        throw InputError(file + ": " + n.path() + ": " + e.what());
+    }
+    std::string warning = mesh_warning(mesh);
+    if (!warning.empty()) warnings.push_back(p.string() + ": " + warning);
+    return std::make_shared<Mesh>(std::move(mesh));
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& name, const std::string& base_dir) {
+    json doc;
+    try {
+        doc = json::parse(text);
+    } catch (const json::parse_error& e) {
+        // nlohmann's message carries the line and column.
+        std::string msg = e.what();
+        auto pos = msg.find("parse error");
+        throw InputError(name + ": invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+    }
+    Scene s;
+    Node root(doc, "", name);
+    root.expect_object({"image", "camera", "shading", "cull", "light_model", "lights", "objects"});
+    if (root.has("image")) parse_image(root["image"], s.image);
+    if (root.has("camera")) parse_camera(root["camera"], s.camera);
+    if (root.has("shading")) {
+        try {
+            s.shading = parse_shading(root["shading"].string());
+        } catch (const InputError& e) {
+            root["shading"].fail(e.what());
+        }
+    }
+    if (root.has("cull")) {
+        std::string v = root["cull"].string();
+        if (v == "none") s.cull = Cull::None;
+        else if (v == "back") s.cull = Cull::Back;
+        else if (v == "front") s.cull = Cull::Front;
+        else root["cull"].fail("\"" + v + "\" is not a cull mode; allowed: none, back, front");
+    }
+    if (root.has("light_model")) {
+        Node lm = root["light_model"];
+        lm.expect_object({"ambient", "local_viewer", "two_side"});
+        optional(lm, "ambient", s.light_model.ambient, [&](const Node& v) { return colour(v, s.light_model.ambient); });
+        optional(lm, "local_viewer", s.light_model.local_viewer, [](const Node& v) { return v.boolean(); });
+        optional(lm, "two_side", s.light_model.two_side, [](const Node& v) { return v.boolean(); });
+    }
+    if (root.has("lights")) {
+        Node ls = root["lights"];
+        for (size_t i = 0; i < ls.array_size(); ++i) {
+            s.lights.emplace_back();
+            parse_light(ls[i], s.lights.back());
+        }
+    }
+    if (root.has("objects")) {
+        Node os = root["objects"];
+        for (size_t i = 0; i < os.array_size(); ++i) {
+            Node o = os[i];
+            o.expect_object({"mesh", "transform", "material"});
+            if (!o.has("mesh")) o.fail("an object needs \"mesh\" (a file name or a primitive)");
+            Object obj;
+            if (o.has("transform")) obj.world_from_object = parse_transform(o["transform"]);
+            if (o.has("material")) parse_material(o["material"], obj.material);
+            obj.mesh = parse_mesh(o["mesh"], base_dir, s.warnings, name);
+            s.objects.push_back(std::move(obj));
+        }
+    }
+    try {
+        validate_scene(s);
+    } catch (const InputError& e) {
+        throw InputError(name + ": " + e.what());
+    }
+    return s;
+}
+
+Scene load_scene(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot open scene file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string base = std::filesystem::path(path).parent_path().string();
+    return parse_scene(ss.str(), path, base.empty() ? "." : base);
+}
+
+}  // namespace clshade

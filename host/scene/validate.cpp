@@ -1,0 +1,134 @@
+// validate.cpp: the scene format's allowed values, checked before anything is
+// uploaded. Messages use the JSON paths of docs/scene-format.md.
+#include <cmath>
+#include <sstream>
+
+#include "clshade/errors.hpp"
+#include "clshade/scene.hpp"
+#include "scene/scene_internal.hpp"
+
+namespace clshade {
+namespace {
+
+[[noreturn]] void bad(const std::string& path, const std::string& what) { throw InputError(path + ": " + what); }
+
+std::string num(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+template <int N>
+void finite(const glm::vec<N, float>& v, const std::string& path) {
+    for (int i = 0; i < N; ++i) {
+        if (!std::isfinite(v[i])) bad(path, "component " + std::to_string(i) + " is not a finite number");
+    }
+}
+
+void range(double v, double lo, double hi, const std::string& path) {
+    if (!(v >= lo && v <= hi)) bad(path, num(v) + " is out of range; allowed: [" + num(lo) + ", " + num(hi) + "]");
+}
+
+void check_mesh(const Mesh& m, const std::string& path) {
+    if (m.triangles.empty()) bad(path, m.source + " has no triangles (it is empty or holds only points or lines)");
+    if (m.normals.size() != m.positions.size()) {
+        bad(path, m.source + ": " + std::to_string(m.normals.size()) + " normals for " +
+                      std::to_string(m.positions.size()) + " positions");
+    }
+    for (size_t t = 0; t < m.triangles.size(); ++t) {
+        for (int k = 0; k < 3; ++k) {
+            if (m.triangles[t][k] >= m.positions.size()) {
+                bad(path, m.source + ": triangle " + std::to_string(t) + " uses vertex " +
+                              std::to_string(m.triangles[t][k]) + " but there are only " +
+                              std::to_string(m.positions.size()) + " vertices");
+            }
+        }
+    }
+}
+
+}  // namespace
+
+std::string mesh_warning(const Mesh& m) {
+    size_t nonfinite = 0, zero = 0;
+    for (const glm::uvec3& t : m.triangles) {
+        if (t.x >= m.positions.size() || t.y >= m.positions.size() || t.z >= m.positions.size()) continue;
+        glm::vec3 a = m.positions[t.x], b = m.positions[t.y], c = m.positions[t.z];
+        bool ok = true;
+        for (int i = 0; i < 3; ++i) ok &= std::isfinite(a[i]) && std::isfinite(b[i]) && std::isfinite(c[i]);
+        if (!ok) ++nonfinite;
+        else if (glm::cross(b - a, c - a) == glm::vec3(0.0f)) ++zero;
+    }
+    if (nonfinite + zero == 0) return "";
+    return std::to_string(nonfinite) + " triangle(s) with NaN/Inf vertices and " + std::to_string(zero) +
+           " of zero area will be culled";
+}
+
+void validate_scene(const Scene& s) {
+    range(s.image.width, 1, 16384, "image.width");
+    range(s.image.height, 1, 16384, "image.height");
+    finite(s.image.background, "image.background");
+    if (s.image.samples != 1) {
+        bad("image.samples", std::to_string(s.image.samples) + " is not supported; only 1 (anti-aliasing is not implemented yet)");
+    }
+    const Camera& c = s.camera;
+    finite(c.eye, "camera.eye");
+    finite(c.target, "camera.target");
+    finite(c.up, "camera.up");
+    if (!(c.fovy > 0.0f && c.fovy < 180.0f)) bad("camera.fovy", num(c.fovy) + " is out of range; allowed: (0, 180) degrees");
+    if (!(c.near > 0.0f)) bad("camera.near", num(c.near) + " is out of range; allowed: > 0");
+    if (!(c.far > c.near) || !std::isfinite(c.far)) bad("camera.far", num(c.far) + " must be finite and greater than near (" + num(c.near) + ")");
+    glm::vec3 dir = c.target - c.eye;
+    if (glm::length(dir) == 0.0f) bad("camera.target", "equals camera.eye; the view direction is undefined");
+    if (glm::length(glm::cross(dir, c.up)) == 0.0f) bad("camera.up", "is zero or parallel to the view direction");
+    finite(s.light_model.ambient, "light_model.ambient");
+    for (size_t i = 0; i < s.lights.size(); ++i) {
+        const Light& l = s.lights[i];
+        std::string p = "lights[" + std::to_string(i) + "].";
+        finite(l.position, p + "position");
+        if (l.position == glm::vec4(0.0f)) bad(p + "position", "is all zero; a direction or a point is needed");
+        finite(l.ambient, p + "ambient");
+        finite(l.diffuse, p + "diffuse");
+        finite(l.specular, p + "specular");
+        finite(l.attenuation, p + "attenuation");
+        for (int k = 0; k < 3; ++k) {
+            if (!(l.attenuation[k] >= 0.0f)) bad(p + "attenuation", "component " + std::to_string(k) + " is " + num(l.attenuation[k]) + "; allowed: >= 0");
+        }
+        if (l.attenuation == glm::vec3(0.0f)) bad(p + "attenuation", "all three are 0; at least one must be > 0");
+        finite(l.spot_direction, p + "spot_direction");
+        if (!((l.spot_cutoff >= 0.0f && l.spot_cutoff <= 90.0f) || l.spot_cutoff == 180.0f)) {
+            bad(p + "spot_cutoff", num(l.spot_cutoff) + " is out of range; allowed: [0, 90] or exactly 180");
+        }
+        if (l.spot_cutoff != 180.0f && glm::length(l.spot_direction) == 0.0f) bad(p + "spot_direction", "is zero for a spotlight");
+        range(l.spot_exponent, 0, 128, p + "spot_exponent");
+    }
+    for (size_t i = 0; i < s.objects.size(); ++i) {
+        const Object& o = s.objects[i];
+        std::string p = "objects[" + std::to_string(i) + "].";
+        for (int k = 0; k < 4; ++k) finite(o.world_from_object[k], p + "transform");
+        const Material& m = o.material;
+        finite(m.emission, p + "material.emission");
+        finite(m.ambient, p + "material.ambient");
+        finite(m.diffuse, p + "material.diffuse");
+        finite(m.specular, p + "material.specular");
+        range(m.shininess, 0, 128, p + "material.shininess");
+        if (!o.mesh) bad(p + "mesh", "no mesh");
+        check_mesh(*o.mesh, p + "mesh");
+    }
+}
+
+Shading parse_shading(const std::string& s) {
+    if (s == "flat") return Shading::Flat;
+    if (s == "gouraud") return Shading::Gouraud;
+    if (s == "phong") return Shading::Phong;
+    throw InputError("\"" + s + "\" is not a shading mode; allowed: flat, gouraud, phong");
+}
+
+const char* to_string(Shading s) {
+    switch (s) {
+        case Shading::Flat: return "flat";
+        case Shading::Gouraud: return "gouraud";
+        default: return "phong";
+    }
+}
+
+}  // namespace clshade

@@ -1,0 +1,7 @@
+// clshade.hpp: the whole public API.
+#pragma once
+
+#include "clshade/errors.hpp"
+#include "clshade/image.hpp"
+#include "clshade/renderer.hpp"
+#include "clshade/scene.hpp"

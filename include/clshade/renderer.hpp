@@ -1,0 +1,84 @@
+// renderer.hpp: rendering a scene. A Renderer owns (or borrows) an OpenCL device and
+// queue, or is the plain C++ reference; upload() sends the scene's geometry, materials
+// and lights once, render() draws it from a camera and returns host images.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CL/cl.h>
+
+#include "clshade/image.hpp"
+#include "clshade/scene.hpp"
+
+namespace clshade {
+
+// One OpenCL device, as `clshade devices` lists it.
+struct DeviceInfo {
+    int platform = 0, device = 0;  // the indices that "P:D" takes
+    std::string platform_name, name, type, version, opencl_c_version, driver;
+    unsigned compute_units = 0;
+    uint64_t global_memory = 0, local_memory = 0;
+    size_t max_work_group_size = 0;
+    bool int64_atomics = false;
+};
+
+// Every device of every platform. Throws DeviceError when OpenCL itself fails.
+std::vector<DeviceInfo> list_devices();
+
+struct RenderOptions {
+    // Work-group size of the per-vertex, per-triangle and per-pixel kernels; 0 = 64,
+    // clamped to what the device and kernel allow. Results do not depend on it.
+    size_t local_size = 0;
+    // Pixels per work-item in the raster kernel (1, 4, 8 or 16); 0 = 16 on CPU devices,
+    // 1 otherwise. Results do not depend on it.
+    int lanes = 0;
+};
+
+// What one render did.
+struct RenderStats {
+    std::string device;
+    uint64_t triangles_in = 0;
+    uint64_t culled_nonfinite = 0, culled_degenerate = 0, culled_facing = 0;
+    uint64_t clipped_out = 0;    // wholly outside the view volume
+    uint64_t clipped_split = 0;  // cut by the near/far plane or the guard band (and drawn)
+    uint64_t drawn = 0;          // triangles_in = drawn + culled_* + clipped_out
+    uint64_t setup_triangles = 0;
+    uint64_t fragments = 0;       // covered pixel centres, before the depth test
+    uint64_t pixels_covered = 0;  // pixels with a triangle after the depth test
+    std::vector<std::pair<std::string, double>> stage_ms;  // device time per stage
+};
+
+struct Frame {
+    Image colour;  // RGBA float, clamped to [0,1]
+    Image depth;   // one channel, window depth in [0,1], 1 where uncovered
+    std::vector<uint32_t> triangle;  // per pixel: scene-order triangle index, or 0xFFFFFFFF
+    RenderStats stats;
+};
+
+class Renderer {
+  public:
+    virtual ~Renderer() = default;
+    // A short description of the device ("reference" for the C++ renderer).
+    virtual std::string device_name() const = 0;
+    // Validate the scene and upload it; replaces any previous scene.
+    virtual void upload(const Scene& scene) = 0;
+    // Render the uploaded scene from its own camera, or from `camera`.
+    virtual Frame render() = 0;
+    virtual Frame render(const Camera& camera) = 0;
+};
+
+// Open a renderer: "cpu" (first OpenCL CPU device), "gpu" (first GPU), "P:D" (platform
+// and device index), "reference" (the C++ reference, no OpenCL), or "" for the default
+// (CLSHADE_DEVICE if set, else a GPU if there is one, else the CPU device).
+// Throws InputError for a malformed spec, DeviceError when no such device exists.
+std::unique_ptr<Renderer> open_renderer(const std::string& device = "", const RenderOptions& options = {});
+// Bring your own OpenCL: render on `queue` of `context` and `device`. clshade retains
+// them and leaves the queue as it found it (it only enqueues and finishes its work).
+std::unique_ptr<Renderer> open_renderer(cl_context context, cl_device_id device, cl_command_queue queue,
+                                        const RenderOptions& options = {});
+
+}  // namespace clshade

@@ -1,0 +1,103 @@
+// scene.hpp: a scene in OpenGL's fixed-function vocabulary (camera, lights, materials,
+// objects with transforms), loaded from the JSON scene format (docs/scene-format.md)
+// or built in code. Every field starts at the scene format's default.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace clshade {
+
+enum class Shading { Flat, Gouraud, Phong };
+enum class Cull { None, Back, Front };
+
+struct ImageSettings {
+    int width = 640, height = 480;      // 1..16384
+    glm::vec4 background{0, 0, 0, 1};   // colour of uncovered pixels
+    int samples = 1;                    // only 1 is supported
+};
+
+// gluLookAt(eye, target, up) then gluPerspective(fovy, width / height, near, far).
+struct Camera {
+    glm::vec3 eye{0, 0, 5}, target{0, 0, 0}, up{0, 1, 0};
+    float fovy = 45.0f;  // degrees, (0, 180)
+    float near = 0.1f;   // > 0
+    float far = 100.0f;  // > near
+};
+
+struct LightModel {
+    glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1.0f};  // global ambient
+    bool local_viewer = false;
+    bool two_side = false;
+};
+
+// An OpenGL light in world space.
+struct Light {
+    glm::vec4 position{1, 1, 1, 0};         // w == 0: directional (towards the light)
+    glm::vec4 ambient{0, 0, 0, 1}, diffuse{1, 1, 1, 1}, specular{1, 1, 1, 1};
+    glm::vec3 attenuation{1, 0, 0};         // constant, linear, quadratic; >= 0, not all 0
+    glm::vec3 spot_direction{0, 0, -1};     // world space
+    float spot_cutoff = 180.0f;             // degrees, [0, 90] or 180
+    float spot_exponent = 0.0f;             // [0, 128]
+};
+
+struct Material {
+    glm::vec4 emission{0, 0, 0, 1}, ambient{0.2f, 0.2f, 0.2f, 1.0f};
+    glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1.0f}, specular{0, 0, 0, 1};
+    float shininess = 0.0f;  // [0, 128]
+};
+
+// A triangle mesh in object space. Triangles wind counter-clockwise for the front.
+struct Mesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  // one per position (unit length)
+    std::vector<glm::uvec3> triangles;
+    std::string source;              // file name or primitive description, for messages
+};
+
+struct Object {
+    std::shared_ptr<const Mesh> mesh;
+    glm::mat4 world_from_object{1.0f};  // T * R * S, or the scene's "matrix"
+    Material material;
+};
+
+struct Scene {
+    ImageSettings image;
+    Camera camera;
+    Shading shading = Shading::Phong;
+    Cull cull = Cull::None;
+    LightModel light_model;
+    std::vector<Light> lights;
+    std::vector<Object> objects;
+    std::vector<std::string> warnings;  // non-fatal findings while loading (bad triangles)
+};
+
+// Load a scene file; mesh paths are relative to the file. Throws InputError naming the
+// file and the JSON path of anything wrong.
+Scene load_scene(const std::string& path);
+// Parse scene JSON text; `name` is used in messages, `base_dir` resolves mesh paths.
+Scene parse_scene(const std::string& text, const std::string& name, const std::string& base_dir);
+// Check every value against the scene format's ranges (throws InputError). Renderers
+// call it before uploading, so scenes built in code are held to the same rules.
+void validate_scene(const Scene& scene);
+
+// Mesh import through assimp (OBJ, PLY, STL, glTF/GLB, ...): triangulated, node
+// transforms flattened, points and lines dropped, materials ignored. Meshes without
+// normals get area-weighted smooth normals. Throws InputError.
+Mesh load_mesh(const std::string& path);
+// Built-in primitives, tessellated as docs/scene-format.md describes.
+Mesh make_sphere(float radius, int segments, int rings);
+Mesh make_torus(float major_radius, float minor_radius, int segments, int rings);
+Mesh make_plane(float size_x, float size_z, int divisions_x, int divisions_z);
+Mesh make_cube(float size);
+// Replace a mesh's normals with area-weighted smooth vertex normals.
+void compute_smooth_normals(Mesh& mesh);
+
+// Shading modes by name: "flat", "gouraud", "phong".
+Shading parse_shading(const std::string& s);  // throws InputError
+const char* to_string(Shading s);
+
+}  // namespace clshade

@@ -1,0 +1,60 @@
+/* lanes.h (kernels only): the lane width of the hot kernels, chosen per device at build
+ * time with -DCLS_LANES=N (16 on CPU devices, where one work-item runs 16 pixels as
+ * explicit vectors; 1 on GPUs, one pixel per work-item). The kernels are written once on
+ * these typedefs. Comparisons yield masks usable by select() and & for every width. */
+#ifndef CLSHADE_LANES_H
+#define CLSHADE_LANES_H
+
+#ifndef CLS_LANES
+#define CLS_LANES 1
+#endif
+
+#if CLS_LANES == 1
+typedef int intN;
+typedef uint uintN;
+typedef long longN;
+typedef float floatN;
+#define CLS_LANE_IDS 0
+#define convert_intN convert_int
+#define convert_floatN convert_float
+#define convert_longN convert_long
+#define vloadN(i, p) ((p)[i])
+#define vstoreN(v, i, p) ((p)[i] = (v))
+#elif CLS_LANES == 4
+typedef int4 intN;
+typedef uint4 uintN;
+typedef long4 longN;
+typedef float4 floatN;
+#define CLS_LANE_IDS ((int4)(0, 1, 2, 3))
+#define convert_intN convert_int4
+#define convert_floatN convert_float4
+#define convert_longN convert_long4
+#define vloadN vload4
+#define vstoreN vstore4
+#elif CLS_LANES == 8
+typedef int8 intN;
+typedef uint8 uintN;
+typedef long8 longN;
+typedef float8 floatN;
+#define CLS_LANE_IDS ((int8)(0, 1, 2, 3, 4, 5, 6, 7))
+#define convert_intN convert_int8
+#define convert_floatN convert_float8
+#define convert_longN convert_long8
+#define vloadN vload8
+#define vstoreN vstore8
+#elif CLS_LANES == 16
+typedef int16 intN;
+typedef uint16 uintN;
+typedef long16 longN;
+typedef float16 floatN;
+#define CLS_LANE_IDS ((int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
+#define convert_intN convert_int16
+#define convert_floatN convert_float16
+#define convert_longN convert_long16
+#define vloadN vload16
+#define vstoreN vstore16
+#else
+#error "CLS_LANES must be 1, 4, 8 or 16"
+#endif
+
+#endif /* CLSHADE_LANES_H */

@@ -1,0 +1,278 @@
+/* coverage.h: the position path and the coverage rule, written once and compiled into
+ * the kernels and the C++ reference alike, so that both agree bit for bit on which
+ * triangle owns every pixel. It covers: object -> clip transform, clipping against the
+ * near and far planes (and the guard band), perspective divide and viewport, snapping
+ * to a 1/CLS_SUBPIXEL grid, integer edge functions with the top-left fill rule, and the
+ * window-depth plane used by the depth test. Shading math is NOT here: the reference
+ * writes its own, so that comparing the two catches a kernel's mistake.
+ * Every float expression below is written in a fixed order, and both compilers are
+ * told not to contract a*b+c into fma, so host and device round identically. */
+#ifndef CLSHADE_COVERAGE_H
+#define CLSHADE_COVERAGE_H
+
+#include "types.h"
+
+/* A clip-space vertex of a (possibly clipped) triangle. */
+typedef struct ClsClipVert {
+    float x, y, z, w;
+} ClsClipVert;
+
+/* Result of setting up one triangle. */
+#define CLS_SETUP_DRAWN 0
+#define CLS_SETUP_NONFINITE 1
+#define CLS_SETUP_DEGENERATE 2
+#define CLS_SETUP_FACING 3
+#define CLS_SETUP_OUTSIDE 4
+
+/* clip = clip_from_object * (x, y, z, 1), column by column. */
+CLS_FUNC ClsClipVert cls_clip_position(CLS_GLOBAL const ClsObject* o, float x, float y, float z) {
+    ClsClipVert c;
+    c.x = ((o->clip_from_object[0].x * x + o->clip_from_object[1].x * y) + o->clip_from_object[2].x * z) + o->clip_from_object[3].x;
+    c.y = ((o->clip_from_object[0].y * x + o->clip_from_object[1].y * y) + o->clip_from_object[2].y * z) + o->clip_from_object[3].y;
+    c.z = ((o->clip_from_object[0].z * x + o->clip_from_object[1].z * y) + o->clip_from_object[2].z * z) + o->clip_from_object[3].z;
+    c.w = ((o->clip_from_object[0].w * x + o->clip_from_object[1].w * y) + o->clip_from_object[2].w * z) + o->clip_from_object[3].w;
+    return c;
+}
+
+/* Signed distance of v to clip plane p (inside when >= 0): 0 near, 1 far, 2..5 guard. */
+CLS_FUNC float cls_plane_distance(ClsClipVert v, int p, float gx, float gy) {
+    switch (p) {
+        case 0: return v.z + v.w;
+        case 1: return v.w - v.z;
+        case 2: return gx * v.w - v.x;
+        case 3: return gx * v.w + v.x;
+        case 4: return gy * v.w - v.y;
+        default: return gy * v.w + v.y;
+    }
+}
+
+/* The point where edge (in -> out) crosses a plane. It is always computed from the
+ * inside vertex, so two triangles sharing an edge get the same point (no cracks). */
+CLS_FUNC ClsClipVert cls_clip_lerp(ClsClipVert a, float da, ClsClipVert b, float db) {
+    float t = da / (da - db);
+    ClsClipVert r;
+    r.x = a.x + t * (b.x - a.x);
+    r.y = a.y + t * (b.y - a.y);
+    r.z = a.z + t * (b.z - a.z);
+    r.w = a.w + t * (b.w - a.w);
+    return r;
+}
+
+/* Sutherland-Hodgman clip of the polygon poly[0..n) against plane p, into out[].
+ * Returns the new vertex count (0 when wholly outside). */
+CLS_FUNC int cls_clip_plane(const ClsClipVert* poly, int n, ClsClipVert* out, int p, float gx, float gy) {
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+        ClsClipVert a = poly[i];
+        ClsClipVert b = poly[(i + 1) % n];
+        float da = cls_plane_distance(a, p, gx, gy);
+        float db = cls_plane_distance(b, p, gx, gy);
+        if (da >= 0.0f) out[m++] = a;
+        if ((da >= 0.0f) != (db >= 0.0f)) {
+            out[m++] = da >= 0.0f ? cls_clip_lerp(a, da, b, db) : cls_clip_lerp(b, db, a, da);
+        }
+    }
+    return m;
+}
+
+/* Clip a triangle against near, far and (only where needed) the guard band. The
+ * result is a convex polygon of up to CLS_CLIP_MAX_VERTS vertices in poly[]; scratch
+ * must hold as many. Returns the vertex count; *split is set when any plane cut. */
+CLS_FUNC int cls_clip_triangle(ClsClipVert* poly, ClsClipVert* scratch, float gx, float gy, int* split) {
+    int n = 3;
+    *split = 0;
+    for (int p = 0; p < 6 && n >= 3; ++p) {
+        /* Skip planes that every vertex is inside of. */
+        int outside = 0;
+        for (int i = 0; i < n; ++i) outside |= cls_plane_distance(poly[i], p, gx, gy) < 0.0f;
+        if (!outside) continue;
+        *split = 1;
+        int m = cls_clip_plane(poly, n, scratch, p, gx, gy);
+        for (int i = 0; i < m; ++i) poly[i] = scratch[i];
+        n = m;
+    }
+    return n >= 3 ? n : 0;
+}
+
+/* Orientation of the original triangle in window space (y up), independent of
+ * clipping: the sign of det[x y w] of its three clip-space vertices. > 0: CCW = front. */
+CLS_FUNC float cls_clip_orientation(ClsClipVert a, ClsClipVert b, ClsClipVert c) {
+    float m0 = b.y * c.w - c.y * b.w;
+    float m1 = c.y * a.w - a.y * c.w;
+    float m2 = a.y * b.w - b.y * a.w;
+    return (a.x * m0 + b.x * m1) + c.x * m2;
+}
+
+/* Perspective divide and viewport: screen x right, y down, z = window depth in [0,1]. */
+CLS_FUNC void cls_project(ClsClipVert v, float half_w, float half_h, float* sx, float* sy, float* sz) {
+    *sx = (v.x / v.w) * half_w + half_w;
+    *sy = half_h - (v.y / v.w) * half_h;
+    *sz = (v.z / v.w) * 0.5f + 0.5f;
+}
+
+/* Snap a screen coordinate to the fixed-point grid (round half to even). */
+CLS_FUNC int32_t cls_snap(float s) {
+    return (int32_t)cls_rint(s * (float)CLS_SUBPIXEL);
+}
+
+/* Edge function of edge a->b at point p, in fixed-point units squared; with the
+ * triangle counter-clockwise on screen (positive area) the inside is positive. */
+CLS_FUNC int64_t cls_edge(int32_t ax, int32_t ay, int32_t bx, int32_t by, int64_t px, int64_t py) {
+    return (int64_t)(bx - ax) * (py - ay) - (int64_t)(by - ay) * (px - ax);
+}
+
+/* Top-left fill rule: a pixel centre exactly on an edge belongs to the triangle only
+ * if the edge is a top edge (horizontal, interior below) or a left edge. With the
+ * orientation above, those are the edges running up (dy < 0) or exactly right. A
+ * centre is covered when edge + bias >= 0 for all three edges. */
+CLS_FUNC int32_t cls_fill_bias(int32_t ax, int32_t ay, int32_t bx, int32_t by) {
+    int32_t dx = bx - ax, dy = by - ay;
+    return (dy < 0 || (dy == 0 && dx > 0)) ? 0 : -1;
+}
+
+/* Fixed-point position of the centre of pixel (px, py). */
+CLS_FUNC int64_t cls_pixel_centre(int32_t p) {
+    return (int64_t)p * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
+}
+
+/* Does the setup triangle cover the centre of pixel (px, py)? */
+CLS_FUNC int cls_covers(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py) {
+    int64_t cx = cls_pixel_centre(px), cy = cls_pixel_centre(py);
+    for (int k = 0; k < 3; ++k) {
+        int j = k == 2 ? 0 : k + 1;
+        if (cls_edge(t->x[k], t->y[k], t->x[j], t->y[j], cx, cy) + t->bias[k] < 0) return 0;
+    }
+    return 1;
+}
+
+/* Window depth of the setup triangle at the centre of pixel (px, py), clamped to [0,1].
+ * The raster kernel evaluates the same expression on vectors, in the same order. */
+CLS_FUNC float cls_depth_at(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py) {
+    float dx = (float)((int32_t)cls_pixel_centre(px) - t->x[0]);
+    float dy = (float)((int32_t)cls_pixel_centre(py) - t->y[0]);
+    float z = (t->z0 + t->dzdx * dx) + t->dzdy * dy;
+    return z < 0.0f ? 0.0f : (z > 1.0f ? 1.0f : z);
+}
+
+/* Pixel range [lo, hi] whose centres lie in the fixed-point interval [a, b]. */
+CLS_FUNC void cls_pixel_span(int32_t a, int32_t b, int32_t size, int32_t* lo, int32_t* hi) {
+    const int32_t centre = CLS_SUBPIXEL / 2;
+    /* ceil((a - centre) / SUBPIXEL) and floor((b - centre) / SUBPIXEL), kept non-negative
+     * before shifting so that no right shift of a negative number is needed. */
+    *lo = a <= centre ? 0 : ((a - centre + CLS_SUBPIXEL - 1) >> CLS_SUBPIXEL_LOG2);
+    *hi = b < centre ? -1 : ((b - centre) >> CLS_SUBPIXEL_LOG2);
+    if (*hi > size - 1) *hi = size - 1;
+}
+
+/* Build the screen triangle from three projected vertices. Returns 0 when it is
+ * degenerate after snapping, or covers no pixel centre of the viewport. */
+CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* sz, uint32_t tri,
+                                int32_t width, int32_t height, ClsSetupTri* out) {
+    int32_t X[3], Y[3];
+    for (int k = 0; k < 3; ++k) {
+        X[k] = cls_snap(sx[k]);
+        Y[k] = cls_snap(sy[k]);
+    }
+    int64_t area = cls_edge(X[0], Y[0], X[1], Y[1], X[2], Y[2]);
+    /* Zero area after snapping => nothing to cover. */
+    if (area == 0) return 0;
+    /* Make it counter-clockwise on screen (positive area) by swapping vertices 1, 2. */
+    int i1 = area > 0 ? 1 : 2, i2 = area > 0 ? 2 : 1;
+    int idx[3] = {0, i1, i2};
+    for (int k = 0; k < 3; ++k) {
+        out->x[k] = X[idx[k]];
+        out->y[k] = Y[idx[k]];
+    }
+    if (area < 0) area = -area;
+    for (int k = 0; k < 3; ++k) {
+        int j = k == 2 ? 0 : k + 1;
+        out->bias[k] = cls_fill_bias(out->x[k], out->y[k], out->x[j], out->y[j]);
+    }
+    /* Pixel bounding box, clipped to the viewport. */
+    int32_t minx = out->x[0], maxx = out->x[0], miny = out->y[0], maxy = out->y[0];
+    for (int k = 1; k < 3; ++k) {
+        minx = out->x[k] < minx ? out->x[k] : minx;
+        maxx = out->x[k] > maxx ? out->x[k] : maxx;
+        miny = out->y[k] < miny ? out->y[k] : miny;
+        maxy = out->y[k] > maxy ? out->y[k] : maxy;
+    }
+    cls_pixel_span(minx, maxx, width, &out->min_x, &out->max_x);
+    cls_pixel_span(miny, maxy, height, &out->min_y, &out->max_y);
+    if (out->min_x > out->max_x || out->min_y > out->max_y) return 0;
+    /* Depth plane through the snapped vertices: z = z0 + dzdx * dx + dzdy * dy. */
+    float z0 = sz[idx[0]], z1 = sz[idx[1]], z2 = sz[idx[2]];
+    float dx1 = (float)(out->x[1] - out->x[0]), dy1 = (float)(out->y[1] - out->y[0]);
+    float dx2 = (float)(out->x[2] - out->x[0]), dy2 = (float)(out->y[2] - out->y[0]);
+    float a = (float)area;
+    out->z0 = z0;
+    out->dzdx = ((z1 - z0) * dy2 - (z2 - z0) * dy1) / a;
+    out->dzdy = ((z2 - z0) * dx1 - (z1 - z0) * dx2) / a;
+    out->tri = tri;
+    out->pad = 0;
+    return 1;
+}
+
+CLS_FUNC int cls_finite(ClsClipVert v) {
+    return cls_isfinite(v.x) && cls_isfinite(v.y) && cls_isfinite(v.z) && cls_isfinite(v.w);
+}
+
+/* Set up original triangle `tri` with clip-space vertices c[0..3): classify it and
+ * write its screen pieces (at most CLS_MAX_SUBTRIS) to out[]. Returns the category
+ * (CLS_SETUP_*); *count gets the number of pieces, *split whether clipping cut it,
+ * *back whether it is clockwise in window space. */
+CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsFrame* f,
+                                ClsSetupTri* out, int* count, int* split, int* back) {
+    *count = 0;
+    *split = 0;
+    *back = 0;
+    /* NaN or Inf anywhere => cull. */
+    if (!cls_finite(c[0]) || !cls_finite(c[1]) || !cls_finite(c[2])) return CLS_SETUP_NONFINITE;
+    /* Wholly outside one plane of the view volume => trivially rejected. */
+    int out_l = 1, out_r = 1, out_b = 1, out_t = 1, out_n = 1, out_f = 1;
+    for (int k = 0; k < 3; ++k) {
+        out_l &= c[k].x < -c[k].w;
+        out_r &= c[k].x > c[k].w;
+        out_b &= c[k].y < -c[k].w;
+        out_t &= c[k].y > c[k].w;
+        out_n &= c[k].z < -c[k].w;
+        out_f &= c[k].z > c[k].w;
+    }
+    if (out_l | out_r | out_b | out_t | out_n | out_f) return CLS_SETUP_OUTSIDE;
+    /* Facing, from the unclipped triangle; zero => edge-on or degenerate. */
+    float orient = cls_clip_orientation(c[0], c[1], c[2]);
+    if (orient == 0.0f) return CLS_SETUP_DEGENERATE;
+    *back = orient < 0.0f;
+    if ((f->cull == CLS_CULL_BACK && *back) || (f->cull == CLS_CULL_FRONT && !*back)) return CLS_SETUP_FACING;
+    /* Clip, then split the convex polygon into a fan. */
+    ClsClipVert poly[CLS_CLIP_MAX_VERTS], scratch[CLS_CLIP_MAX_VERTS];
+    poly[0] = c[0];
+    poly[1] = c[1];
+    poly[2] = c[2];
+    int n = cls_clip_triangle(poly, scratch, f->guard_x, f->guard_y, split);
+    if (n == 0) return CLS_SETUP_OUTSIDE;
+    float sx[CLS_CLIP_MAX_VERTS], sy[CLS_CLIP_MAX_VERTS], sz[CLS_CLIP_MAX_VERTS];
+    for (int i = 0; i < n; ++i) cls_project(poly[i], f->half_w, f->half_h, &sx[i], &sy[i], &sz[i]);
+    int onscreen = 0;
+    for (int i = 1; i + 1 < n; ++i) {
+        float px[3] = {sx[0], sx[i], sx[i + 1]};
+        float py[3] = {sy[0], sy[i], sy[i + 1]};
+        float pz[3] = {sz[0], sz[i], sz[i + 1]};
+        if (cls_make_setup_tri(px, py, pz, tri, (int32_t)f->width, (int32_t)f->height, &out[*count])) ++*count;
+    }
+    if (*count > 0) return CLS_SETUP_DRAWN;
+    /* No piece covers a pixel centre: off to the side of the viewport, or too small. */
+    for (int i = 0; i < n; ++i) {
+        onscreen |= sx[i] >= 0.0f && sx[i] <= (float)f->width && sy[i] >= 0.0f && sy[i] <= (float)f->height;
+    }
+    return onscreen ? CLS_SETUP_DEGENERATE : CLS_SETUP_OUTSIDE;
+}
+
+/* Tile range [tx0,tx1] x [ty0,ty1] a setup triangle's bounding box touches. */
+CLS_FUNC void cls_tile_range(CLS_GLOBAL const ClsSetupTri* t, int32_t* tx0, int32_t* ty0, int32_t* tx1, int32_t* ty1) {
+    *tx0 = t->min_x >> CLS_TILE_LOG2;
+    *ty0 = t->min_y >> CLS_TILE_LOG2;
+    *tx1 = t->max_x >> CLS_TILE_LOG2;
+    *ty1 = t->max_y >> CLS_TILE_LOG2;
+}
+
+#endif /* CLSHADE_COVERAGE_H */

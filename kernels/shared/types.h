@@ -1,0 +1,140 @@
+/* types.h: every struct that crosses the host/device boundary, written once for both
+ * sides. Buffer structs hold only 32-bit scalars and float4 (OpenCL's float3 is 16
+ * bytes, glm::vec3 is 12), and the host static_asserts every size and offset below.
+ * Spaces: "object" is the mesh's own space, "eye" is OpenGL eye space (camera at the
+ * origin looking down -z), "clip" is after the projection, "screen" is pixels with
+ * y running down from the top row, "fixed" is screen * CLS_SUBPIXEL. */
+#ifndef CLSHADE_TYPES_H
+#define CLSHADE_TYPES_H
+
+#include "compat.h"
+#include "limits.h"
+
+/* Shading modes, cull modes (ClsFrame.shading / ClsFrame.cull). */
+#define CLS_SHADE_FLAT 0u
+#define CLS_SHADE_GOURAUD 1u
+#define CLS_SHADE_PHONG 2u
+#define CLS_CULL_NONE 0u
+#define CLS_CULL_BACK 1u
+#define CLS_CULL_FRONT 2u
+
+/* One mesh vertex in object space, as uploaded. */
+typedef struct ClsVertexIn {
+    float px, py, pz;  /* position, object space */
+    uint32_t object;   /* index into the object table */
+    float nx, ny, nz;  /* normal, object space, unit length */
+    float pad;
+} ClsVertexIn;
+
+/* One triangle: three vertex indices (counter-clockwise = front) and its object. The
+ * triangle's index in the buffer is its scene order (object order, then mesh order). */
+typedef struct ClsTriangleIn {
+    uint32_t v0, v1, v2;
+    uint32_t object;
+} ClsTriangleIn;
+
+/* Per-object transforms, column-major (column i = matrix[i]). */
+typedef struct ClsObject {
+    cls_float4 clip_from_object[4];   /* projection * view * model */
+    cls_float4 eye_from_object[4];    /* view * model */
+    cls_float4 normal_from_object[4]; /* inverse transpose of eye_from_object's 3x3 (w unused) */
+    uint32_t material;                /* index into the material table */
+    uint32_t pad[3];
+} ClsObject;
+
+/* An OpenGL material (front and back use the same one). */
+typedef struct ClsMaterial {
+    cls_float4 emission, ambient, diffuse, specular; /* RGBA; diffuse.w is the output alpha */
+    float shininess;                                 /* [0,128] */
+    float pad[3];
+} ClsMaterial;
+
+/* An OpenGL light, already in eye space. */
+typedef struct ClsLight {
+    cls_float4 position;       /* eye space, homogeneous: w == 0 is directional */
+    cls_float4 ambient, diffuse, specular;
+    cls_float4 spot_direction; /* eye space, unit length (w unused) */
+    float k0, k1, k2;          /* constant, linear, quadratic attenuation, >= 0 */
+    float spot_cos_cutoff;     /* cos(spot_cutoff), rounded from double */
+    float spot_exponent;       /* [0,128] */
+    uint32_t is_spot;          /* spot_cutoff != 180 */
+    uint32_t pad[2];
+} ClsLight;
+
+/* The one parameter struct, passed by value to every stage. */
+typedef struct ClsFrame {
+    uint32_t width, height;     /* pixels, 1..CLS_MAX_IMAGE_SIZE */
+    uint32_t tiles_x, tiles_y;  /* ceil(size / CLS_TILE_SIZE) */
+    uint32_t num_vertices, num_triangles, num_lights;
+    uint32_t shading;           /* CLS_SHADE_* */
+    uint32_t cull;              /* CLS_CULL_* */
+    uint32_t two_side;          /* 0/1: back faces lit with the negated normal */
+    uint32_t local_viewer;      /* 0/1: V = normalize(-p) instead of (0,0,1) */
+    uint32_t pad0;
+    float half_w, half_h;       /* width / 2, height / 2 */
+    float guard_x, guard_y;     /* guard-band half-extent in NDC units (>= 1) */
+    cls_float4 global_ambient;  /* light_model.ambient */
+    cls_float4 background;      /* colour of uncovered pixels */
+} ClsFrame;
+
+/* A vertex after the vertex stage. */
+typedef struct ClsVertexOut {
+    cls_float4 clip;         /* clip-space position */
+    cls_float4 eye_pos;      /* eye-space position (w = 1) */
+    cls_float4 eye_normal;   /* eye-space unit normal (w = 0) */
+    cls_float4 colour_front; /* gouraud: lit with the normal, clamped */
+    cls_float4 colour_back;  /* gouraud and two_side: lit with the negated normal */
+} ClsVertexOut;
+
+/* Per original triangle, written by setup, read by shade. */
+typedef struct ClsTriShade {
+    /* Perspective-correct barycentrics: lambda_i is proportional to
+     * bary[i].x * sx + bary[i].y * sy + bary[i].z at screen point (sx, sy). */
+    cls_float4 bary[3];
+    cls_float4 flat_colour; /* flat: the lit colour of the whole triangle */
+    uint32_t back_facing;   /* clockwise in window space */
+    uint32_t pad[3];
+} ClsTriShade;
+
+/* A screen-space triangle ready to rasterize: one piece of a clipped triangle. */
+typedef struct ClsSetupTri {
+    int32_t x[3], y[3];        /* fixed-point screen position, counter-clockwise on screen */
+    int32_t bias[3];           /* fill rule: 0 for top-left edges, -1 otherwise; edge k = k->k+1 */
+    int32_t min_x, min_y, max_x, max_y; /* pixels whose centre may be covered, inside the viewport */
+    float z0, dzdx, dzdy;      /* window depth at vertex 0 and its slope per fixed unit */
+    uint32_t tri;              /* original triangle index: scene order, the depth tie-break */
+    uint32_t pad;
+} ClsSetupTri;
+
+/* Counters written by the kernels with 32-bit atomics (all start at 0). */
+typedef struct ClsStats {
+    uint32_t triangles_in;
+    uint32_t culled_nonfinite;  /* a vertex had NaN/Inf */
+    uint32_t culled_degenerate; /* zero area after snapping, or covers no pixel centre */
+    uint32_t culled_facing;     /* removed by the cull mode */
+    uint32_t clipped_out;       /* wholly outside the view volume */
+    uint32_t clipped_split;     /* crossed the near or far plane (or the guard band) */
+    uint32_t drawn;             /* produced at least one setup triangle */
+    uint32_t setup_tris;        /* pieces produced */
+} ClsStats;
+
+CLS_STATIC_ASSERT(sizeof(ClsVertexIn) == 32, "ClsVertexIn layout");
+CLS_STATIC_ASSERT(sizeof(ClsTriangleIn) == 16, "ClsTriangleIn layout");
+CLS_STATIC_ASSERT(sizeof(ClsObject) == 208, "ClsObject layout");
+CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
+CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
+CLS_STATIC_ASSERT(sizeof(ClsFrame) == 96, "ClsFrame layout");
+CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 80, "ClsVertexOut layout");
+CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 80, "ClsTriShade layout");
+CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
+CLS_STATIC_ASSERT(sizeof(ClsStats) == 32, "ClsStats layout");
+#ifndef __OPENCL_VERSION__
+static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");
+static_assert(offsetof(ClsLight, k0) == 80, "ClsLight layout");
+static_assert(offsetof(ClsFrame, half_w) == 48, "ClsFrame layout");
+static_assert(offsetof(ClsFrame, global_ambient) == 64, "ClsFrame layout");
+static_assert(offsetof(ClsTriShade, back_facing) == 64, "ClsTriShade layout");
+static_assert(offsetof(ClsSetupTri, z0) == 52, "ClsSetupTri layout");
+#endif
+
+#endif /* CLSHADE_TYPES_H */
