@@ -1,1 +1,23 @@
+find_package(Catch2 REQUIRED)
+include(Catch)
 
+add_executable(clshade_tests
+  main.cpp
+  test_lighting_ref.cpp
+  test_coverage.cpp
+  test_scene.cpp
+  test_kernel_vs_ref.cpp
+  test_determinism.cpp
+  test_bad_input.cpp)
+target_include_directories(clshade_tests PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+target_link_libraries(clshade_tests PRIVATE clshade Catch2::Catch2)
+target_compile_options(clshade_tests PRIVATE -ffp-contract=off)
+target_compile_definitions(clshade_tests PRIVATE
+  CLSHADE_CLI="$<TARGET_FILE:clshade_cli>"
+  CLSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  CLSHADE_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+add_dependencies(clshade_tests clshade_cli)
+
+# PoCL: its CPU device only, and its kernel cache inside the build tree.
+set(CLSHADE_TEST_ENV "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;CLSHADE_DEVICE=")
+catch_discover_tests(clshade_tests PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}")

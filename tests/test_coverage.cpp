@@ -1,0 +1,269 @@
+// test_coverage.cpp [ref]: the shared coverage rule on its own: the top-left fill rule
+// case by case, tilings that must cover every pixel exactly once (also after near-plane
+// clipping), sub-pixel triangles, and huge triangles far outside the screen.
+#include <cstdlib>
+
+#include "frame.hpp"
+#include "helpers.hpp"
+#include "reference/reference.hpp"
+
+using namespace clshade;
+
+namespace {
+
+ClsFrame frame(int w, int h) {
+    ClsFrame f{};
+    f.width = uint32_t(w);
+    f.height = uint32_t(h);
+    f.half_w = 0.5f * w;
+    f.half_h = 0.5f * h;
+    f.guard_x = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / w - 1.0);
+    f.guard_y = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / h - 1.0);
+    return f;
+}
+
+// A clip-space vertex (w = 1) at screen position (sx, sy) of frame f.
+ClsClipVert at_screen(const ClsFrame& f, double sx, double sy, double z = 0.0) {
+    return ClsClipVert{float(sx / f.half_w - 1.0), float(1.0 - sy / f.half_h), float(z), 1.0f};
+}
+
+struct Coverage {
+    std::vector<int> count;  // pieces covering each pixel centre
+    int w = 0, h = 0;
+    int at(int x, int y) const { return count[size_t(y) * w + x]; }
+};
+
+Coverage cover(const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
+    Coverage c;
+    c.w = int(f.width);
+    c.h = int(f.height);
+    c.count.assign(size_t(c.w) * c.h, 0);
+    if (drawn) *drawn = 0;
+    for (size_t t = 0; t < tris.size(); ++t) {
+        ClsSetupTri pieces[CLS_MAX_SUBTRIS];
+        int n, split, back;
+        int cat = cls_setup_triangle(tris[t].data(), uint32_t(t), &f, pieces, &n, &split, &back);
+        if (drawn) *drawn += cat == CLS_SETUP_DRAWN;
+        for (int k = 0; k < n; ++k) {
+            const ClsSetupTri& p = pieces[k];
+            CHECK(p.min_x >= 0);
+            CHECK(p.max_x < c.w);
+            for (int y = p.min_y; y <= p.max_y; ++y)
+                for (int x = p.min_x; x <= p.max_x; ++x) c.count[size_t(y) * c.w + x] += cls_covers(&p, x, y);
+        }
+    }
+    return c;
+}
+
+std::array<ClsClipVert, 3> screen_tri(const ClsFrame& f, double ax, double ay, double bx, double by, double cx, double cy) {
+    return {at_screen(f, ax, ay), at_screen(f, bx, by), at_screen(f, cx, cy)};
+}
+
+}  // namespace
+
+TEST_CASE("fill rule: centres on top, left, bottom, right edges and on vertices", "[ref][coverage]") {
+    ClsFrame f = frame(8, 8);
+    // A: top edge y = 0.5, left edge x = 0.5, hypotenuse x + y = 5 (its bottom-right).
+    Coverage a = cover(f, {screen_tri(f, 0.5, 0.5, 4.5, 0.5, 0.5, 4.5)});
+    CHECK(a.at(0, 0) == 1);  // vertex on the top and left edges
+    CHECK(a.at(2, 0) == 1);  // on the top edge
+    CHECK(a.at(0, 2) == 1);  // on the left edge
+    CHECK(a.at(2, 2) == 0);  // on the hypotenuse (a right edge)
+    CHECK(a.at(4, 0) == 0);  // vertex where top edge meets the hypotenuse
+    CHECK(a.at(0, 4) == 0);  // vertex where left edge meets the hypotenuse
+    CHECK(a.at(1, 1) == 1);  // strictly inside
+    // B: the other half of the square: bottom edge y = 4.5, right edge x = 4.5.
+    Coverage b = cover(f, {screen_tri(f, 4.5, 4.5, 0.5, 4.5, 4.5, 0.5)});
+    CHECK(b.at(2, 2) == 1);  // the hypotenuse is B's top-left edge
+    CHECK(b.at(2, 4) == 0);  // on the bottom edge
+    CHECK(b.at(4, 2) == 0);  // on the right edge
+    CHECK(b.at(4, 4) == 0);  // bottom-right vertex
+    // Winding does not matter for coverage: B reversed covers the same pixels.
+    Coverage b2 = cover(f, {screen_tri(f, 4.5, 4.5, 4.5, 0.5, 0.5, 4.5)});
+    CHECK(b2.count == b.count);
+    // Together: each of the 4x4 centres inside the square exactly once.
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) CHECK(a.at(x, y) + b.at(x, y) == (x < 4 && y < 4 ? 1 : 0));
+    // A horizontal bottom edge and a vertical right edge exclude their centres.
+    Coverage c = cover(f, {screen_tri(f, 6.5, 1.5, 6.5, 6.5, 1.5, 6.5)});
+    CHECK(c.at(6, 3) == 0);
+    CHECK(c.at(3, 6) == 0);
+    CHECK(c.at(5, 5) == 1);
+}
+
+TEST_CASE("a fan around a point covers every pixel of its polygon once", "[ref][coverage]") {
+    ClsFrame f = frame(64, 64);
+    // Square [2.5, 60.5]^2 with points along its edges, fanned around an off-grid centre
+    // and, separately, around a centre that sits on a pixel centre.
+    std::vector<glm::dvec2> ring;
+    for (int i = 0; i < 8; ++i) ring.emplace_back(2.5 + 58.0 * i / 8, 2.5);
+    for (int i = 0; i < 8; ++i) ring.emplace_back(60.5, 2.5 + 58.0 * i / 8);
+    for (int i = 0; i < 8; ++i) ring.emplace_back(60.5 - 58.0 * i / 8, 60.5);
+    for (int i = 0; i < 8; ++i) ring.emplace_back(2.5, 60.5 - 58.0 * i / 8);
+    Coverage whole = cover(f, {screen_tri(f, 2.5, 2.5, 60.5, 2.5, 60.5, 60.5), screen_tri(f, 2.5, 2.5, 60.5, 60.5, 2.5, 60.5)});
+    for (glm::dvec2 centre : {glm::dvec2(31.37, 29.81), glm::dvec2(30.5, 30.5)}) {
+        std::vector<std::array<ClsClipVert, 3>> fan;
+        for (size_t i = 0; i < ring.size(); ++i) {
+            glm::dvec2 a = ring[i], b = ring[(i + 1) % ring.size()];
+            fan.push_back(screen_tri(f, centre.x, centre.y, a.x, a.y, b.x, b.y));
+        }
+        Coverage c = cover(f, fan);
+        size_t twice = 0, holes = 0, inside = 0;
+        for (size_t p = 0; p < c.count.size(); ++p) {
+            twice += c.count[p] > 1;
+            holes += whole.count[p] == 1 && c.count[p] == 0;
+            inside += whole.count[p];
+        }
+        INFO("centre (" << centre.x << ", " << centre.y << "): " << twice << " pixels hit twice, " << holes << " holes");
+        CHECK(inside == 58 * 58);
+        CHECK(twice == 0);
+        CHECK(holes == 0);
+        CHECK(c.count == whole.count);
+    }
+}
+
+TEST_CASE("a jittered grid of triangles covers every pixel once", "[ref][coverage]") {
+    ClsFrame f = frame(80, 60);
+    const int n = 12;
+    std::srand(7);
+    // Grid vertices over [3.25, 75.75] x [2.5, 57.5]; interior ones jittered.
+    std::vector<glm::dvec2> v((n + 1) * (n + 1));
+    for (int j = 0; j <= n; ++j) {
+        for (int i = 0; i <= n; ++i) {
+            glm::dvec2 p(3.25 + 72.5 * i / n, 2.5 + 55.0 * j / n);
+            if (i > 0 && i < n && j > 0 && j < n) p += glm::dvec2(std::rand() % 100 - 50, std::rand() % 100 - 50) * 0.05;
+            v[j * (n + 1) + i] = p;
+        }
+    }
+    std::vector<std::array<ClsClipVert, 3>> tris;
+    for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+            glm::dvec2 a = v[j * (n + 1) + i], b = v[j * (n + 1) + i + 1], c = v[(j + 1) * (n + 1) + i + 1], d = v[(j + 1) * (n + 1) + i];
+            tris.push_back(screen_tri(f, a.x, a.y, b.x, b.y, c.x, c.y));
+            tris.push_back(screen_tri(f, a.x, a.y, c.x, c.y, d.x, d.y));
+        }
+    }
+    Coverage c = cover(f, tris);
+    Coverage whole = cover(f, {screen_tri(f, 3.25, 2.5, 75.75, 2.5, 75.75, 57.5), screen_tri(f, 3.25, 2.5, 75.75, 57.5, 3.25, 57.5)});
+    size_t twice = 0, holes = 0;
+    for (size_t p = 0; p < c.count.size(); ++p) {
+        twice += c.count[p] > 1;
+        holes += whole.count[p] == 1 && c.count[p] == 0;
+    }
+    INFO(twice << " pixels hit twice, " << holes << " holes");
+    CHECK(c.count == whole.count);
+}
+
+TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[ref][coverage]") {
+    // A floor under a low camera: the floor runs behind the near plane (clipped there)
+    // and past both sides; only its far edge, a horizontal line, is on screen.
+    Scene scene;
+    scene.image.width = 96;
+    scene.image.height = 64;
+    scene.camera.eye = glm::vec3(0.0f, 0.5f, 0.0f);
+    scene.camera.target = glm::vec3(0.0f, 0.3f, -1.0f);
+    scene.camera.near = 0.1f;
+    auto make_floor = [](int n, bool jitter) {
+        Mesh m;
+        std::srand(11);
+        for (int j = 0; j <= n; ++j) {
+            for (int i = 0; i <= n; ++i) {
+                glm::vec3 p(-30.0f + 60.0f * i / n, 0.0f, 5.0f - 45.0f * j / n);
+                if (jitter && i > 0 && i < n && j > 0 && j < n) p += glm::vec3(std::rand() % 100 - 50, 0, std::rand() % 100 - 50) * 0.004f;
+                m.positions.push_back(p);
+                m.normals.emplace_back(0, 1, 0);
+            }
+        }
+        for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+                uint32_t a = j * (n + 1) + i, b = a + 1, d = a + n + 1, c = d + 1;
+                m.triangles.emplace_back(a, c, b);
+                m.triangles.emplace_back(a, d, c);
+            }
+        }
+        return m;
+    };
+    auto coverage = [&](const Mesh& m, uint64_t* split) {
+        scene.objects = {test::object(m)};
+        SceneBuffers b = flatten_scene(scene);
+        FrameSetup fs = prepare_frame(scene, scene.camera, b);
+        RefSetup s = setup_ref(fs, b, vertex_ref(fs, b));
+        *split = 0;
+        for (const RefTriangle& t : s.triangles) *split += t.split;
+        std::vector<int> count(size_t(fs.frame.width) * fs.frame.height, 0);
+        for (const ClsSetupTri& p : s.pieces)
+            for (int y = p.min_y; y <= p.max_y; ++y)
+                for (int x = p.min_x; x <= p.max_x; ++x) count[size_t(y) * fs.frame.width + x] += cls_covers(&p, x, y);
+        return count;
+    };
+    uint64_t split_fine = 0, split_coarse = 0;
+    std::vector<int> fine = coverage(make_floor(40, true), &split_fine);
+    std::vector<int> coarse = coverage(make_floor(1, false), &split_coarse);
+    CHECK(split_fine > 0);
+    CHECK(split_coarse > 0);
+    size_t covered = 0;
+    for (int v : coarse) covered += v;
+    CHECK(covered > 96 * 20);  // the floor fills the lower part of the picture
+    CHECK(fine == coarse);
+}
+
+TEST_CASE("sub-pixel triangles cover the centres they contain and nothing else", "[ref][coverage]") {
+    ClsFrame f = frame(16, 16);
+    int drawn = 0;
+    // Between pixel centres: nothing to cover, so it is culled.
+    Coverage none = cover(f, {screen_tri(f, 3.6, 3.6, 3.9, 3.6, 3.6, 3.9)}, &drawn);
+    CHECK(drawn == 0);
+    for (int v : none.count) CHECK(v == 0);
+    // Around one centre: exactly that pixel.
+    Coverage one = cover(f, {screen_tri(f, 5.4, 7.4, 5.7, 7.45, 5.45, 7.7)}, &drawn);
+    CHECK(drawn == 1);
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) CHECK(one.at(x, y) == (x == 5 && y == 7 ? 1 : 0));
+    // Collapses to zero area on the 1/256 grid: culled.
+    Coverage flat = cover(f, {screen_tri(f, 2.0, 2.0, 9.0, 2.0, 5.0, 2.0005)}, &drawn);
+    CHECK(drawn == 0);
+}
+
+TEST_CASE("huge triangles far off screen are clipped to the guard band, never dropped", "[ref][coverage]") {
+    ClsFrame f = frame(64, 48);
+    int drawn = 0;
+    // Vertices a million viewports away; the triangle still covers the whole screen.
+    std::array<ClsClipVert, 3> huge = {ClsClipVert{-1e6f, -1e6f, 0, 1}, ClsClipVert{3e6f, -1e6f, 0, 1}, ClsClipVert{-1e6f, 3e6f, 0, 1}};
+    Coverage c = cover(f, {huge}, &drawn);
+    CHECK(drawn == 1);
+    for (int v : c.count) CHECK(v == 1);
+    ClsSetupTri pieces[CLS_MAX_SUBTRIS];
+    int n, split, back;
+    cls_setup_triangle(huge.data(), 0, &f, pieces, &n, &split, &back);
+    CHECK(split == 1);
+    for (int k = 0; k < n; ++k)
+        for (int v = 0; v < 3; ++v) {
+            CHECK(std::abs(pieces[k].x[v]) <= (1 << (CLS_GUARD_LOG2 + CLS_SUBPIXEL_LOG2)) + CLS_SUBPIXEL);
+            CHECK(std::abs(pieces[k].y[v]) <= (1 << (CLS_GUARD_LOG2 + CLS_SUBPIXEL_LOG2)) + CLS_SUBPIXEL);
+        }
+    // Two huge triangles sharing a diagonal: every pixel exactly once.
+    std::array<ClsClipVert, 3> h1 = {ClsClipVert{-5e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, 4e5f, 0, 1}};
+    std::array<ClsClipVert, 3> h2 = {ClsClipVert{-5e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, 4e5f, 0, 1}, ClsClipVert{-5e5f, 4e5f, 0, 1}};
+    Coverage pair = cover(f, {h1, h2});
+    for (int v : pair.count) CHECK(v == 1);
+    // Wholly to the right of the view volume: rejected.
+    std::array<ClsClipVert, 3> off = {ClsClipVert{2e6f, 0, 0, 1}, ClsClipVert{3e6f, 1, 0, 1}, ClsClipVert{2e6f, 1e6f, 0, 1}};
+    CHECK(cls_setup_triangle(off.data(), 0, &f, pieces, &n, &split, &back) == CLS_SETUP_OUTSIDE);
+    CHECK(n == 0);
+    // Partly behind the eye (w < 0): clipped at the near plane, not dropped.
+    std::array<ClsClipVert, 3> behind = {ClsClipVert{0, -0.5f, 0, 1}, ClsClipVert{0.5f, 0.5f, 0, 1}, ClsClipVert{-3, 3, 2, -2}};
+    CHECK(cls_setup_triangle(behind.data(), 0, &f, pieces, &n, &split, &back) == CLS_SETUP_DRAWN);
+    CHECK(split == 1);
+    CHECK(n >= 1);
+}
+
+TEST_CASE("NaN and Inf vertices are culled", "[ref][coverage]") {
+    ClsFrame f = frame(16, 16);
+    ClsSetupTri pieces[CLS_MAX_SUBTRIS];
+    int n, split, back;
+    std::array<ClsClipVert, 3> t = {ClsClipVert{0, 0, 0, 1}, ClsClipVert{NAN, 0, 0, 1}, ClsClipVert{0, 1, 0, 1}};
+    CHECK(cls_setup_triangle(t.data(), 0, &f, pieces, &n, &split, &back) == CLS_SETUP_NONFINITE);
+    t[1] = ClsClipVert{INFINITY, 0, 0, 1};
+    CHECK(cls_setup_triangle(t.data(), 0, &f, pieces, &n, &split, &back) == CLS_SETUP_NONFINITE);
+    CHECK(n == 0);
+}

@@ -1,0 +1,59 @@
+// test_determinism.cpp [cl]: the same scene gives bit-identical output on every run,
+// for every work-group size and every lane width.
+#include "helpers.hpp"
+
+using namespace clshade;
+
+namespace {
+
+// Overlapping, coplanar and intersecting geometry, so that depth ties and the bin
+// order matter: two identical spheres (a tie on every pixel) and a plane through them.
+Scene tricky_scene() {
+    Scene s;
+    s.image.width = 150;
+    s.image.height = 110;
+    s.camera.eye = glm::vec3(0.3f, 1.0f, 4.0f);
+    Light l;
+    l.position = glm::vec4(1, 2, 3, 0);
+    s.lights = {l};
+    s.objects = {test::object(make_sphere(1.0f, 40, 20), test::shiny({1, 0, 0})),
+                 test::object(make_sphere(1.0f, 40, 20), test::shiny({0, 1, 0})),
+                 test::object(make_plane(4, 4, 16, 16), Material{}, glm::mat4(1.0f))};
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("the same scene twice is bit-identical", "[cl][determinism]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    cl->upload(tricky_scene());
+    Frame a = cl->render(), b = cl->render();
+    CHECK(test::identical(a, b));
+    // Equal depth: the earlier object (the red sphere) keeps the pixel.
+    size_t green = 0;
+    for (size_t p = 0; p < a.triangle.size(); ++p) {
+        uint32_t per_sphere = 40 * (2 * 20 - 2);
+        green += a.triangle[p] != 0xFFFFFFFFu && a.triangle[p] >= per_sphere && a.triangle[p] < 2 * per_sphere;
+    }
+    CHECK(green == 0);
+}
+
+TEST_CASE("work-group size and lane width do not change a bit", "[cl][determinism]") {
+    auto base = test::cl_renderer();
+    REQUIRE_CL(base);
+    Scene s = tricky_scene();
+    base->upload(s);
+    Frame expect = base->render();
+    for (size_t local : {1, 16, 64, 256}) {
+        for (int lanes : {1, 4, 16}) {
+            RenderOptions o;
+            o.local_size = local;
+            o.lanes = lanes;
+            auto r = test::cl_renderer(o);
+            r->upload(s);
+            INFO("local size " << local << ", lanes " << lanes);
+            CHECK(test::identical(r->render(), expect));
+        }
+    }
+}

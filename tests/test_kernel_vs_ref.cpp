@@ -1,0 +1,241 @@
+// test_kernel_vs_ref.cpp [cl]: the OpenCL pipeline on PoCL against the C++ reference
+// on many scenes: every light type, every shading mode, two-sided lighting, the local
+// viewer, culling, clipping and real meshes. The same triangle must own every pixel,
+// colours may differ by at most 2/255 per channel, depth by at most 1e-6.
+#include <CL/cl.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "helpers.hpp"
+
+using namespace clshade;
+
+namespace {
+
+constexpr float kColourTolerance = 2.0f / 255.0f;
+constexpr float kDepthTolerance = 1e-6f;
+
+Light directional(glm::vec3 towards, glm::vec3 colour) {
+    Light l;
+    l.position = glm::vec4(towards, 0.0f);
+    l.diffuse = glm::vec4(colour, 1.0f);
+    l.specular = glm::vec4(colour, 1.0f);
+    return l;
+}
+
+Light point(glm::vec3 at, glm::vec3 colour, glm::vec3 attenuation) {
+    Light l;
+    l.position = glm::vec4(at, 1.0f);
+    l.diffuse = glm::vec4(colour, 1.0f);
+    l.specular = glm::vec4(colour, 1.0f);
+    l.ambient = glm::vec4(0.05f, 0.05f, 0.05f, 1.0f);
+    l.attenuation = attenuation;
+    return l;
+}
+
+Light spot(glm::vec3 at, glm::vec3 dir, float cutoff, float exponent) {
+    Light l = point(at, glm::vec3(1.0f, 0.95f, 0.8f), glm::vec3(1.0f, 0.05f, 0.01f));
+    l.spot_direction = dir;
+    l.spot_cutoff = cutoff;
+    l.spot_exponent = exponent;
+    return l;
+}
+
+Scene base_scene(int w = 160, int h = 120) {
+    Scene s;
+    s.image.width = w;
+    s.image.height = h;
+    s.image.background = glm::vec4(0.1f, 0.2f, 0.3f, 1.0f);
+    s.camera.eye = glm::vec3(0.5f, 1.5f, 5.0f);
+    s.camera.target = glm::vec3(0.0f, 0.0f, 0.0f);
+    return s;
+}
+
+glm::mat4 trs(glm::vec3 t, float angle = 0.0f, glm::vec3 axis = glm::vec3(0, 1, 0), glm::vec3 s = glm::vec3(1.0f)) {
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), t);
+    if (angle != 0.0f) m = glm::rotate(m, glm::radians(angle), axis);
+    return glm::scale(m, s);
+}
+
+struct NamedScene {
+    std::string name;
+    Scene scene;
+};
+
+std::vector<NamedScene> scenes() {
+    std::vector<NamedScene> out;
+    {
+        Scene s = base_scene();
+        s.lights = {directional({1, 1, 1}, {1, 0.9f, 0.8f}), directional({-1, 0.2f, 0.5f}, {0.2f, 0.3f, 0.6f})};
+        s.objects = {test::object(make_sphere(1.0f, 12, 6), test::shiny({0.8f, 0.3f, 0.2f}, 20.0f)),
+                     test::object(make_plane(6, 6, 3, 3), Material{}, trs({0, -1, 0}))};
+        out.push_back({"directional lights, coarse sphere", s});
+    }
+    {
+        Scene s = base_scene();
+        s.light_model.local_viewer = true;
+        s.lights = {point({1.5f, 1.0f, 1.5f}, {1, 1, 1}, {0.5f, 0.2f, 0.05f}), point({-2, 0.5f, 0.5f}, {0.3f, 0.6f, 1}, {1, 0, 0.2f})};
+        s.objects = {test::object(make_torus(1.0f, 0.35f, 24, 12), test::shiny({0.3f, 0.7f, 0.3f}, 64.0f), trs({0, 0, 0}, 60, {1, 0, 0})),
+                     test::object(make_plane(8, 8, 8, 8), Material{}, trs({0, -1.2f, 0}))};
+        out.push_back({"attenuated point lights, local viewer", s});
+    }
+    {
+        Scene s = base_scene();
+        s.camera.eye = glm::vec3(0, 4, 4);
+        s.lights = {spot({0, 3, 0}, {0, -1, 0}, 30.0f, 8.0f), spot({2, 2, 2}, {-1, -1, -1}, 20.0f, 0.0f)};
+        s.objects = {test::object(make_plane(6, 6, 24, 24), test::shiny({0.9f, 0.9f, 0.9f}, 10.0f))};
+        out.push_back({"spotlights on a tessellated plane", s});
+    }
+    {
+        // An open, tilted plane seen from behind, two-sided: lit with the negated normal.
+        Scene s = base_scene();
+        s.light_model.two_side = true;
+        s.lights = {directional({0.3f, 0.5f, 1}, {1, 1, 1})};
+        Material m = test::shiny({0.2f, 0.5f, 0.9f}, 16.0f);
+        s.objects = {test::object(make_plane(3, 3, 4, 4), m, trs({0, 0, 0}, 110, {1, 0, 0})),
+                     test::object(make_sphere(0.6f, 10, 6), m, trs({1.2f, 0.5f, 0.5f}))};
+        out.push_back({"two-sided lighting", s});
+    }
+    {
+        Scene s = base_scene();
+        s.cull = Cull::Back;
+        s.lights = {directional({1, 2, 3}, {1, 1, 1})};
+        s.objects = {test::object(make_cube(1.5f), test::shiny({0.7f, 0.7f, 0.2f}), trs({0, 0, 0}, 35, {1, 1, 0})),
+                     test::object(make_plane(3, 3, 2, 2), Material{}, trs({0, -1.5f, 0}, 180, {1, 0, 0}))};
+        out.push_back({"back-face culling", s});
+        s.cull = Cull::Front;
+        out.push_back({"front-face culling", s});
+    }
+    {
+        // The camera inside a big sphere and just above a floor: near-plane clipping.
+        Scene s = base_scene();
+        s.camera.eye = glm::vec3(0, 0.3f, 0);
+        s.camera.target = glm::vec3(0, 0, -1);
+        s.camera.near = 0.5f;
+        s.camera.far = 20.0f;
+        s.light_model.two_side = true;
+        s.lights = {point({0, 2, -2}, {1, 1, 1}, {1, 0.1f, 0.02f})};
+        s.objects = {test::object(make_plane(40, 40, 10, 10), test::shiny({0.6f, 0.6f, 0.6f}, 4.0f)),
+                     test::object(make_sphere(8.0f, 16, 8), Material{}, trs({0, 0, 0})),
+                     test::object(make_cube(1.0f), test::shiny({1, 0, 0}), trs({0.4f, 0.2f, -1.0f}, 30))};
+        out.push_back({"near and far clipping", s});
+    }
+    {
+        Scene s = base_scene();
+        s.camera.eye = glm::vec3(0, 0.5f, 3.2f);
+        s.lights = {directional({1, 1, 1}, {1, 1, 1}), point({-1, 1, 2}, {0.5f, 0.3f, 0.2f}, {1, 0, 0})};
+        Material m = test::shiny({0.7f, 0.6f, 0.5f}, 50.0f);
+        m.emission = glm::vec4(0.05f, 0.0f, 0.1f, 1.0f);
+        m.diffuse.a = 0.6f;
+        s.objects = {test::object(load_mesh("/usr/share/assimp/models/PLY/Wuson.ply"), m, trs({0, -1, 0}, -30))};
+        out.push_back({"real mesh (Wuson.ply)", s});
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("kernels match the reference on every scene and shading mode", "[cl][end-to-end]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    auto ref = open_renderer("reference");
+    for (NamedScene& ns : scenes()) {
+        for (Shading mode : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+            ns.scene.shading = mode;
+            cl->upload(ns.scene);
+            ref->upload(ns.scene);
+            Frame a = cl->render(), b = ref->render();
+            test::Diff d = test::compare(a, b, kColourTolerance);
+            INFO(ns.name << ", " << to_string(mode) << ": " << d.describe());
+            CHECK(d.owner_mismatch == 0);
+            CHECK(d.colour_over == 0);
+            CHECK(d.max_depth <= kDepthTolerance);
+            CHECK(a.stats.pixels_covered > 0);
+            // The counters agree too, and account for every triangle.
+            CHECK(a.stats.triangles_in == b.stats.triangles_in);
+            CHECK(a.stats.drawn == b.stats.drawn);
+            CHECK(a.stats.culled_facing == b.stats.culled_facing);
+            CHECK(a.stats.clipped_split == b.stats.clipped_split);
+            CHECK(a.stats.fragments == b.stats.fragments);
+            CHECK(a.stats.triangles_in == a.stats.drawn + a.stats.culled_nonfinite + a.stats.culled_degenerate +
+                                              a.stats.culled_facing + a.stats.clipped_out);
+        }
+    }
+}
+
+TEST_CASE("culling and clipping do what they say", "[cl][end-to-end]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    std::vector<NamedScene> all = scenes();
+    auto find = [&](const std::string& name) {
+        for (auto& ns : all)
+            if (ns.name == name) return ns.scene;
+        FAIL("no scene " << name);
+        return Scene{};
+    };
+    cl->upload(find("back-face culling"));
+    RenderStats back = cl->render().stats;
+    CHECK(back.culled_facing >= 6);  // half the cube, the plane turned away
+    cl->upload(find("front-face culling"));
+    RenderStats front = cl->render().stats;
+    CHECK(front.culled_facing >= 6);
+    cl->upload(find("near and far clipping"));
+    RenderStats clip = cl->render().stats;
+    CHECK(clip.clipped_split > 0);
+    CHECK(clip.setup_triangles > clip.drawn);
+}
+
+TEST_CASE("triangles with NaN/Inf vertices or zero area are culled and counted; the rest renders", "[cl][end-to-end]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    Mesh m = make_plane(2, 2, 2, 2);
+    size_t good = m.triangles.size();
+    m.positions.push_back(glm::vec3(NAN, 0, 0));
+    m.normals.emplace_back(0, 1, 0);
+    m.triangles.emplace_back(0, 1, uint32_t(m.positions.size() - 1));
+    m.positions.push_back(glm::vec3(INFINITY, 0, 0));
+    m.normals.emplace_back(0, 1, 0);
+    m.triangles.emplace_back(uint32_t(m.positions.size() - 1), 1, 2);
+    m.triangles.emplace_back(0, 1, 1);  // zero area
+    Scene s = base_scene();
+    s.lights = {directional({0, 1, 0}, {1, 1, 1})};
+    s.objects = {test::object(m)};
+    cl->upload(s);
+    auto ref = open_renderer("reference");
+    ref->upload(s);
+    Frame a = cl->render(), b = ref->render();
+    CHECK(a.stats.culled_nonfinite == 2);
+    CHECK(a.stats.culled_degenerate == 1);
+    CHECK(a.stats.drawn == good);
+    test::Diff d = test::compare(a, b, kColourTolerance);
+    INFO(d.describe());
+    CHECK(d.owner_mismatch == 0);
+    CHECK(d.colour_over == 0);
+}
+
+TEST_CASE("a renderer on the caller's own context and queue gives the same image", "[cl][end-to-end]") {
+    auto own = test::cl_renderer();
+    REQUIRE_CL(own);
+    cl_platform_id platform;
+    cl_device_id device;
+    REQUIRE(clGetPlatformIDs(1, &platform, nullptr) == CL_SUCCESS);
+    REQUIRE(clGetDeviceIDs(platform, CL_DEVICE_TYPE_CPU, 1, &device, nullptr) == CL_SUCCESS);
+    cl_int err;
+    cl_context ctx = clCreateContext(nullptr, 1, &device, nullptr, nullptr, &err);
+    REQUIRE(err == CL_SUCCESS);
+    cl_command_queue q = clCreateCommandQueue(ctx, device, 0, &err);  // no profiling
+    REQUIRE(err == CL_SUCCESS);
+    Scene s = scenes().front().scene;
+    {
+        auto byo = open_renderer(ctx, device, q);
+        byo->upload(s);
+        own->upload(s);
+        Frame a = byo->render(), b = own->render();
+        CHECK(test::identical(a, b));
+        CHECK(a.stats.stage_ms.empty());  // the caller's queue has no profiling
+    }
+    // The caller's objects are still usable after the renderer is gone.
+    CHECK(clFinish(q) == CL_SUCCESS);
+    CHECK(clReleaseCommandQueue(q) == CL_SUCCESS);
+    CHECK(clReleaseContext(ctx) == CL_SUCCESS);
+}

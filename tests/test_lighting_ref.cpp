@@ -1,0 +1,182 @@
+// test_lighting_ref.cpp [ref]: the reference's lighting equation against values
+// worked out by hand, one term at a time.
+#include <cmath>
+
+#include "helpers.hpp"
+#include "reference/reference.hpp"
+
+using namespace clshade;
+
+namespace {
+
+cls_float4 c4(float r, float g, float b, float a = 1.0f) { return cls_make_float4(r, g, b, a); }
+
+ClsMaterial material(cls_float4 e, cls_float4 a, cls_float4 d, cls_float4 s, float shininess) {
+    ClsMaterial m{};
+    m.emission = e;
+    m.ambient = a;
+    m.diffuse = d;
+    m.specular = s;
+    m.shininess = shininess;
+    return m;
+}
+
+// A white light with no ambient, unattenuated, no spot.
+ClsLight light(cls_float4 position) {
+    ClsLight l{};
+    l.position = position;
+    l.ambient = c4(0, 0, 0);
+    l.diffuse = c4(1, 1, 1);
+    l.specular = c4(1, 1, 1);
+    l.spot_direction = c4(0, 0, -1, 0);
+    l.k0 = 1.0f;
+    l.spot_cos_cutoff = -1.0f;
+    return l;
+}
+
+ClsFrame frame(float global_ambient = 0.0f, bool local_viewer = false) {
+    ClsFrame f{};
+    f.global_ambient = c4(global_ambient, global_ambient, global_ambient);
+    f.local_viewer = local_viewer;
+    return f;
+}
+
+const cls_float4 kBlack = c4(0, 0, 0);
+const cls_float4 kWhite = c4(1, 1, 1);
+const glm::vec3 kUp(0, 0, 1);  // the normal used throughout
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+glm::vec4 lit(const ClsMaterial& m, const std::vector<ClsLight>& lights, const ClsFrame& f,
+              glm::vec3 p = glm::vec3(0.0f), glm::vec3 n = kUp) {
+    return light_ref(p, n, m, lights, f);
+}
+
+void check_rgb(const glm::vec4& c, double r, double g, double b) {
+    INFO("got (" << c.r << ", " << c.g << ", " << c.b << ")");
+    CHECK(c.r == Approx(r).margin(1e-5));
+    CHECK(c.g == Approx(g).margin(1e-5));
+    CHECK(c.b == Approx(b).margin(1e-5));
+}
+
+}  // namespace
+
+TEST_CASE("emission only", "[ref][lighting]") {
+    ClsMaterial m = material(c4(0.1f, 0.2f, 0.3f), c4(0.5f, 0.5f, 0.5f), c4(0.8f, 0.8f, 0.8f, 0.5f), kBlack, 0);
+    glm::vec4 c = lit(m, {}, frame(0.0f));
+    check_rgb(c, 0.1, 0.2, 0.3);
+    CHECK(c.a == Approx(0.5));
+}
+
+TEST_CASE("global and per-light ambient", "[ref][lighting]") {
+    ClsMaterial m = material(kBlack, c4(0.5f, 0.25f, 1.0f), kBlack, kBlack, 0);
+    check_rgb(lit(m, {}, frame(0.2f)), 0.1, 0.05, 0.2);
+    ClsLight l = light(c4(0, 0, 1, 0));
+    l.ambient = c4(0.4f, 0.4f, 0.4f);
+    l.diffuse = kBlack;
+    // Per-light ambient applies even when the light is behind the surface.
+    check_rgb(lit(m, {l}, frame(0.2f), glm::vec3(0), -kUp), 0.1 + 0.2, 0.05 + 0.1, 0.2 + 0.4);
+}
+
+TEST_CASE("diffuse at known angles", "[ref][lighting]") {
+    ClsMaterial m = material(kBlack, kBlack, c4(0.8f, 0.4f, 0.2f), kBlack, 0);
+    for (double angle : {0.0, 30.0, 60.0, 89.0, 90.0, 120.0, 180.0}) {
+        INFO("angle " << angle);
+        ClsLight l = light(c4(float(std::sin(angle * kDeg)), 0, float(std::cos(angle * kDeg)), 0));
+        double k = std::max(0.0, std::cos(angle * kDeg));
+        check_rgb(lit(m, {l}, frame()), 0.8 * k, 0.4 * k, 0.2 * k);
+    }
+}
+
+TEST_CASE("specular with an infinite viewer uses h = normalize(L + (0,0,1))", "[ref][lighting]") {
+    ClsMaterial m = material(kBlack, kBlack, kBlack, c4(1, 0.5f, 0.25f), 10.0f);
+    // Light straight on: h = n, full highlight.
+    check_rgb(lit(m, {light(c4(0, 0, 1, 0))}, frame()), 1.0, 0.5, 0.25);
+    // Light at 60 degrees: h is at 30 degrees from n.
+    double s = std::pow(std::cos(30 * kDeg), 10.0);
+    ClsLight l = light(c4(float(std::sin(60 * kDeg)), 0, float(std::cos(60 * kDeg)), 0));
+    check_rgb(lit(m, {l}, frame()), s, 0.5 * s, 0.25 * s);
+    // The infinite viewer ignores where the point is.
+    check_rgb(lit(m, {l}, frame(), glm::vec3(5, 3, -7)), s, 0.5 * s, 0.25 * s);
+}
+
+TEST_CASE("specular with a local viewer uses V = normalize(-p)", "[ref][lighting]") {
+    ClsMaterial m = material(kBlack, kBlack, kBlack, kWhite, 8.0f);
+    // p = (2, 0, -2): V is 45 degrees off n, the light is along n, so h is 22.5 degrees off.
+    double s = std::pow(std::cos(22.5 * kDeg), 8.0);
+    check_rgb(lit(m, {light(c4(0, 0, 1, 0))}, frame(0.0f, true), glm::vec3(2, 0, -2)), s, s, s);
+    // Straight in front of the eye, V = (0,0,1) again.
+    check_rgb(lit(m, {light(c4(0, 0, 1, 0))}, frame(0.0f, true), glm::vec3(0, 0, -3)), 1, 1, 1);
+}
+
+TEST_CASE("the f_i gate: no specular when n.L <= 0", "[ref][lighting]") {
+    ClsMaterial m = material(kBlack, kBlack, kBlack, kWhite, 1.0f);
+    // L slightly below the surface; h = normalize(L + V) is still above it.
+    glm::vec3 L = glm::normalize(glm::vec3(1.0f, 0.0f, -0.1f));
+    REQUIRE(glm::dot(kUp, glm::normalize(L + kUp)) > 0.0f);
+    check_rgb(lit(m, {light(c4(L.x, L.y, L.z, 0))}, frame()), 0, 0, 0);
+    // Exactly grazing (n.L == 0) is gated too.
+    check_rgb(lit(m, {light(c4(1, 0, 0, 0))}, frame()), 0, 0, 0);
+}
+
+TEST_CASE("attenuation: each term, distance from the point to the light", "[ref][lighting]") {
+    ClsMaterial m = material(kBlack, kWhite, kWhite, kBlack, 0);
+    // Point light 2 units above the point: d = 2, n.L = 1.
+    struct Case {
+        float k0, k1, k2;
+        double att;
+    } cases[] = {{2, 0, 0, 0.5}, {0, 1, 0, 0.5}, {0, 0, 1, 0.25}, {1, 1, 1, 1.0 / 7.0}, {1, 0, 0, 1.0}};
+    for (const Case& c : cases) {
+        INFO("k = " << c.k0 << ", " << c.k1 << ", " << c.k2);
+        ClsLight l = light(c4(0, 0, 2, 1));
+        l.k0 = c.k0;
+        l.k1 = c.k1;
+        l.k2 = c.k2;
+        l.ambient = c4(0.5f, 0.5f, 0.5f);
+        // Attenuation scales the light's ambient term too.
+        check_rgb(lit(m, {l}, frame()), c.att * 1.5, c.att * 1.5, c.att * 1.5);
+    }
+    // Homogeneous position: (0, 0, 4, 2) is the point (0, 0, 2).
+    ClsLight l = light(c4(0, 0, 4, 2));
+    l.k2 = 1.0f;
+    l.k0 = 0.0f;
+    check_rgb(lit(m, {l}, frame()), 0.25, 0.25, 0.25);
+    // Directional lights are never attenuated.
+    ClsLight d = light(c4(0, 0, 1, 0));
+    d.k0 = 4.0f;
+    check_rgb(lit(m, {d}, frame()), 1, 1, 1);
+}
+
+TEST_CASE("spotlight: inside, outside, on the cutoff, exponent", "[ref][lighting]") {
+    ClsMaterial m = material(kBlack, kBlack, kWhite, kBlack, 0);
+    ClsLight l = light(c4(0, 0, 0, 1));  // at the eye, pointing down -z
+    l.is_spot = 1;
+    l.spot_cos_cutoff = float(std::cos(45 * kDeg));
+    auto at = [&](glm::vec3 p, const ClsLight& light) {
+        glm::vec3 n = glm::normalize(-p);  // facing the light, so n.L = 1
+        return light_ref(p, n, m, {light}, frame()).r;
+    };
+    CHECK(at(glm::vec3(0, 0, -1), l) == Approx(1.0));        // on the axis
+    CHECK(at(glm::vec3(0.5f, 0, -1), l) == Approx(1.0));     // inside, exponent 0
+    CHECK(at(glm::vec3(1.0f, 0, -1), l) == Approx(1.0));     // exactly on the cutoff: inside
+    CHECK(at(glm::vec3(1.01f, 0, -1), l) == 0.0f);          // just outside
+    CHECK(at(glm::vec3(0, 0, 1), l) == 0.0f);               // behind the light
+    l.spot_exponent = 2.0f;
+    CHECK(at(glm::vec3(0.5f, 0, -1), l) == Approx(0.8).margin(1e-5));  // cos^2 = 1 / 1.25
+    CHECK(at(glm::vec3(1.0f, 0, -1), l) == Approx(0.5).margin(1e-5));  // cos^2(45)
+    // Cutoff 90 is a hemisphere.
+    l.spot_cos_cutoff = float(std::cos(90 * kDeg));
+    l.spot_exponent = 0.0f;
+    CHECK(at(glm::vec3(10, 0, -0.01f), l) == Approx(1.0));
+    CHECK(at(glm::vec3(10, 0, 0.01f), l) == 0.0f);
+}
+
+TEST_CASE("the sum is clamped to [0,1] and alpha is the diffuse alpha", "[ref][lighting]") {
+    ClsMaterial m = material(c4(0.7f, 0.2f, 0.0f), kBlack, c4(0.9f, 0.9f, 0.9f, 0.25f), kBlack, 0);
+    ClsLight l = light(c4(0, 0, 1, 0));
+    glm::vec4 c = lit(m, {l, l}, frame());
+    check_rgb(c, 1.0, 1.0, 1.0);
+    CHECK(c.a == Approx(0.25));
+    // Several lights add up.
+    ClsMaterial dim = material(kBlack, kBlack, c4(0.1f, 0.1f, 0.1f), kBlack, 0);
+    check_rgb(lit(dim, {l, l, l}, frame()), 0.3, 0.3, 0.3);
+}
