@@ -98,7 +98,7 @@ TEST_CASE("broken scenes: message, exit code 2, no output", "[cli][bad-input]") 
         {"spot exponent", with_light(R"("spot_exponent": 129)"), "lights[1].spot_exponent: 129 is out of range"},
         {"negative attenuation", with_light(R"("attenuation": [1, -0.5, 0])"), "lights[1].attenuation"},
         {"zero attenuation", with_light(R"("attenuation": [0, 0, 0])"), "lights[1].attenuation: all three are 0"},
-        {"infinite colour", with_light(R"("diffuse": [1e999, 0, 0])"), "lights[1].diffuse"},
+        {"infinite colour", with_light(R"("diffuse": [1e999, 0, 0])"), "number overflow parsing '1e999'"},
         {"shininess", with_object(std::string(kCube) + R"(, "material": {"shininess": 200})"), "objects[0].material.shininess: 200"},
         {"negative shininess", with_object(std::string(kCube) + R"(, "material": {"shininess": -1})"), "objects[0].material.shininess"},
         {"object without mesh", with_object(R"("material": {})"), "objects[0]: an object needs \"mesh\""},
@@ -154,7 +154,7 @@ TEST_CASE("bad arguments: exit code 2, no output", "[cli][bad-input]") {
 }
 
 TEST_CASE("bad triangles inside a good mesh: one warning, the rest renders", "[cli][bad-input]") {
-    write("some_bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 0 0\nv 2 2 0\n"
+    write("some_bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 0 0\nv 3 0 0\n"
                           "f 1 2 3\nf 2 4 3\nf 1 2 5\nf 1 5 6\n");  // the last two are collinear
     std::string scene = write("some_bad.json", R"({"image": {"width": 64, "height": 48},
         "camera": {"eye": [0.5, 0.5, 3], "target": [0.5, 0.5, 0]}, "lights": [{}],

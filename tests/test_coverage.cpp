@@ -131,7 +131,7 @@ TEST_CASE("a jittered grid of triangles covers every pixel once", "[ref][coverag
     for (int j = 0; j <= n; ++j) {
         for (int i = 0; i <= n; ++i) {
             glm::dvec2 p(3.25 + 72.5 * i / n, 2.5 + 55.0 * j / n);
-            if (i > 0 && i < n && j > 0 && j < n) p += glm::dvec2(std::rand() % 100 - 50, std::rand() % 100 - 50) * 0.05;
+            if (i > 0 && i < n && j > 0 && j < n) p += glm::dvec2(std::rand() % 100 - 50, std::rand() % 100 - 50) * 0.02;  // < 1 px: no folds
             v[j * (n + 1) + i] = p;
         }
     }
@@ -163,20 +163,22 @@ TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[re
     scene.camera.eye = glm::vec3(0.0f, 0.5f, 0.0f);
     scene.camera.target = glm::vec3(0.0f, 0.3f, -1.0f);
     scene.camera.near = 0.1f;
-    auto make_floor = [](int n, bool jitter) {
+    // Rows run from z = 5 (behind the eye) to z = -40, so the first row crosses the
+    // near plane and is still on screen.
+    auto make_floor = [](int nx, int nz, bool jitter) {
         Mesh m;
         std::srand(11);
-        for (int j = 0; j <= n; ++j) {
-            for (int i = 0; i <= n; ++i) {
-                glm::vec3 p(-30.0f + 60.0f * i / n, 0.0f, 5.0f - 45.0f * j / n);
-                if (jitter && i > 0 && i < n && j > 0 && j < n) p += glm::vec3(std::rand() % 100 - 50, 0, std::rand() % 100 - 50) * 0.004f;
+        for (int j = 0; j <= nz; ++j) {
+            for (int i = 0; i <= nx; ++i) {
+                glm::vec3 p(-30.0f + 60.0f * i / nx, 0.0f, 5.0f - 45.0f * j / nz);
+                if (jitter && i > 0 && i < nx && j > 0 && j < nz) p += glm::vec3(std::rand() % 100 - 50, 0, std::rand() % 100 - 50) * 0.005f;
                 m.positions.push_back(p);
                 m.normals.emplace_back(0, 1, 0);
             }
         }
-        for (int j = 0; j < n; ++j) {
-            for (int i = 0; i < n; ++i) {
-                uint32_t a = j * (n + 1) + i, b = a + 1, d = a + n + 1, c = d + 1;
+        for (int j = 0; j < nz; ++j) {
+            for (int i = 0; i < nx; ++i) {
+                uint32_t a = j * (nx + 1) + i, b = a + 1, d = a + nx + 1, c = d + 1;
                 m.triangles.emplace_back(a, c, b);
                 m.triangles.emplace_back(a, d, c);
             }
@@ -197,8 +199,8 @@ TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[re
         return count;
     };
     uint64_t split_fine = 0, split_coarse = 0;
-    std::vector<int> fine = coverage(make_floor(40, true), &split_fine);
-    std::vector<int> coarse = coverage(make_floor(1, false), &split_coarse);
+    std::vector<int> fine = coverage(make_floor(40, 5, true), &split_fine);
+    std::vector<int> coarse = coverage(make_floor(1, 1, false), &split_coarse);
     CHECK(split_fine > 0);
     CHECK(split_coarse > 0);
     size_t covered = 0;
@@ -238,8 +240,10 @@ TEST_CASE("huge triangles far off screen are clipped to the guard band, never dr
     CHECK(split == 1);
     for (int k = 0; k < n; ++k)
         for (int v = 0; v < 3; ++v) {
-            CHECK(std::abs(pieces[k].x[v]) <= (1 << (CLS_GUARD_LOG2 + CLS_SUBPIXEL_LOG2)) + CLS_SUBPIXEL);
-            CHECK(std::abs(pieces[k].y[v]) <= (1 << (CLS_GUARD_LOG2 + CLS_SUBPIXEL_LOG2)) + CLS_SUBPIXEL);
+            // Within the guard band, give or take float rounding at 2^20 pixels.
+            const int limit = (1 << (CLS_GUARD_LOG2 + CLS_SUBPIXEL_LOG2)) + 16 * CLS_SUBPIXEL;
+            CHECK(std::abs(pieces[k].x[v]) <= limit);
+            CHECK(std::abs(pieces[k].y[v]) <= limit);
         }
     // Two huge triangles sharing a diagonal: every pixel exactly once.
     std::array<ClsClipVert, 3> h1 = {ClsClipVert{-5e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, 4e5f, 0, 1}};

@@ -133,7 +133,8 @@ TEST_CASE("attenuation: each term, distance from the point to the light", "[ref]
         l.k2 = c.k2;
         l.ambient = c4(0.5f, 0.5f, 0.5f);
         // Attenuation scales the light's ambient term too.
-        check_rgb(lit(m, {l}, frame()), c.att * 1.5, c.att * 1.5, c.att * 1.5);
+        double e = std::min(1.0, c.att * 1.5);  // clamped
+        check_rgb(lit(m, {l}, frame()), e, e, e);
     }
     // Homogeneous position: (0, 0, 4, 2) is the point (0, 0, 2).
     ClsLight l = light(c4(0, 0, 4, 2));

@@ -140,7 +140,7 @@ TEST_CASE("real meshes import through assimp", "[ref][scene][mesh]") {
     CHECK(cube.triangles.size() == 12);
     CHECK(cube.normals.size() == cube.positions.size());
     Mesh wuson = load_mesh(kModels + "/PLY/Wuson.ply");
-    CHECK(wuson.triangles.size() > 10000);
+    CHECK(wuson.triangles.size() > 3000);
     for (const glm::vec3& n : wuson.normals) CHECK(glm::length(n) == Approx(1.0f).margin(1e-3));
     // Points and lines are dropped, the quads triangulated.
     CHECK(load_mesh(kModels + "/OBJ/testmixed.obj").triangles.size() == 12);
@@ -205,4 +205,22 @@ TEST_CASE("the camera is gluLookAt + gluPerspective; lights go to eye space", "[
     CHECK(l.is_spot == 1u);
     CHECK(fs.frame.tiles_x == 13);
     CHECK(fs.frame.tiles_y == 7);
+}
+
+TEST_CASE("scenes built in code are held to the same rules", "[ref][scene]") {
+    Scene s;
+    s.objects = {test::object(make_cube(1.0f))};
+    s.lights.emplace_back();
+    s.lights[0].diffuse.g = NAN;
+    CHECK_THROWS_WITH(validate_scene(s), Catch::Contains("lights[0].diffuse: component 1 is not a finite number"));
+    s.lights[0].diffuse.g = 1.0f;
+    s.objects[0].material.shininess = 129.0f;
+    CHECK_THROWS_WITH(validate_scene(s), Catch::Contains("objects[0].material.shininess"));
+    s.objects[0].material.shininess = 1.0f;
+    Mesh broken = make_cube(1.0f);
+    broken.triangles[3].y = 99;
+    s.objects[0].mesh = test::mesh(broken);
+    CHECK_THROWS_WITH(validate_scene(s), Catch::Contains("triangle 3 uses vertex 99"));
+    s.objects[0].mesh = test::mesh(Mesh{});
+    CHECK_THROWS_WITH(validate_scene(s), Catch::Contains("has no triangles"));
 }

@@ -98,6 +98,10 @@ int main(int argc, char** argv) {
     render->add_flag("--stats", ra.stats, "print per-stage device times and triangle/fragment counts");
     CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
 
+    if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "render" && std::string(argv[1]) != "devices") {
+        std::fprintf(stderr, "clshade: error: unknown command \"%s\"; use render or devices (see --help)\n", argv[1]);
+        return kExitBadInput;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -235,11 +235,11 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     json doc;
     try {
         doc = json::parse(text);
-    } catch (const json::parse_error& e) {
-        // nlohmann's message carries the line and column.
+    } catch (const json::exception& e) {
+        // nlohmann's message carries the line and column; drop its "[json.exception...]" tag.
         std::string msg = e.what();
-        auto pos = msg.find("parse error");
-        throw InputError(name + ": invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+        auto pos = msg.find("] ");
+        throw InputError(name + ": invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos + 2)));
     }
     Scene s;
     Node root(doc, "", name);
