@@ -2,6 +2,8 @@
 // lane width, and correctly rounded division where the device offers it (the shared
 // position path divides, and must round like the host).
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <regex>
 
 #include "cl/cl.hpp"
@@ -56,9 +58,15 @@ cl::Program build_program(const cl::Context& context, const cl::Device& device, 
     }
     std::string source = kEmbeddedKernelSource, origin = "embedded kernels/clshade.cl";
     if (const char* dir = std::getenv("CLSHADE_KERNEL_DIR")) {
-        source = "#include \"clshade.cl\"\n";
-        options += " -I \"" + std::string(dir) + "\"";
+        // For debugging kernels without rebuilding: the stage files are read from disk
+        // (the path may not contain spaces: build options are split on them).
         origin = std::string(dir) + "/clshade.cl";
+        std::ifstream in(origin);
+        if (!in) throw DeviceError("CLSHADE_KERNEL_DIR: cannot read " + origin);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        source = ss.str();
+        options += " -I " + std::string(dir);
     }
     cl::Program program(context, source);
     try {
