@@ -49,6 +49,8 @@ FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffe
         store(obj.eye_from_object, eye_from_object);
         store(obj.normal_from_object, glm::dmat4(glm::transpose(glm::inverse(glm::dmat3(eye_from_object)))));
         obj.material = uint32_t(o);
+        Shading mode = scene.objects[o].shading.value_or(scene.shading);
+        obj.shading = mode == Shading::Flat ? CLS_SHADE_FLAT : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD : CLS_SHADE_PHONG;
         fs.objects.push_back(obj);
     }
     for (const Light& l : scene.lights) {
@@ -77,7 +79,6 @@ FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffe
     f.num_vertices = uint32_t(buffers.vertices.size());
     f.num_triangles = uint32_t(buffers.triangles.size());
     f.num_lights = uint32_t(fs.lights.size());
-    f.shading = scene.shading == Shading::Flat ? CLS_SHADE_FLAT : scene.shading == Shading::Gouraud ? CLS_SHADE_GOURAUD : CLS_SHADE_PHONG;
     f.cull = scene.cull == Cull::Back ? CLS_CULL_BACK : scene.cull == Cull::Front ? CLS_CULL_FRONT : CLS_CULL_NONE;
     f.two_side = scene.light_model.two_side;
     f.local_viewer = scene.light_model.local_viewer;

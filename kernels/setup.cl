@@ -65,8 +65,9 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
     }
     s.back_facing = (uint)back;
     s.flat_colour = (float4)(0.0f);
-    if (f.shading == CLS_SHADE_FLAT) {
-        __global const ClsMaterial* m = &materials[objects[tri.object].material];
+    __global const ClsObject* o = &objects[tri.object];
+    if (o->shading == CLS_SHADE_FLAT) {
+        __global const ClsMaterial* m = &materials[o->material];
         s.flat_colour = flat_colour(f, verts[tri.v0].eye_pos.xyz, verts[tri.v1].eye_pos.xyz,
                                     verts[tri.v2].eye_pos.xyz, back, m, lights);
     }

@@ -19,7 +19,9 @@ __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global co
         return;
     }
     __global const ClsTriShade* s = &tri_shade[id];
-    if (f.shading == CLS_SHADE_FLAT) {
+    ClsTriangleIn t = tris[id];
+    __global const ClsObject* o = &objects[t.object];
+    if (o->shading == CLS_SHADE_FLAT) {
         colour[p] = s->flat_colour;
         return;
     }
@@ -30,12 +32,11 @@ __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global co
     l0 *= inv;
     l1 *= inv;
     l2 *= inv;
-    ClsTriangleIn t = tris[id];
     __global const ClsVertexOut* a = &verts[t.v0];
     __global const ClsVertexOut* b = &verts[t.v1];
     __global const ClsVertexOut* c = &verts[t.v2];
     int flip = f.two_side && s->back_facing;
-    if (f.shading == CLS_SHADE_GOURAUD) {
+    if (o->shading == CLS_SHADE_GOURAUD) {
         colour[p] = flip ? l0 * a->colour_back + l1 * b->colour_back + l2 * c->colour_back
                          : l0 * a->colour_front + l1 * b->colour_front + l2 * c->colour_front;
         return;
@@ -45,5 +46,5 @@ __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global co
     float len = length(n);
     n = len > 0.0f ? n / len : n;
     if (flip) n = -n;
-    colour[p] = cls_light(pe, n, &materials[objects[t.object].material], lights, f);
+    colour[p] = cls_light(pe, n, &materials[o->material], lights, f);
 }

@@ -29,7 +29,7 @@ __kernel void vertex_transform(ClsFrame f, __global const ClsVertexIn* vin, __gl
     r.colour_front = (float4)(0.0f);
     r.colour_back = (float4)(0.0f);
     /* Gouraud lights every vertex; two-sided lighting needs the back colour too. */
-    if (f.shading == CLS_SHADE_GOURAUD) {
+    if (o->shading == CLS_SHADE_GOURAUD) {
         __global const ClsMaterial* m = &materials[o->material];
         r.colour_front = cls_light(p, n, m, lights, f);
         if (f.two_side) r.colour_back = cls_light(p, -n, m, lights, f);

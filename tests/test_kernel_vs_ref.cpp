@@ -4,6 +4,8 @@
 // colours may differ by at most 2/255 per channel, depth by at most 1e-6.
 #include <CL/cl.h>
 
+#include <filesystem>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "helpers.hpp"
@@ -238,4 +240,25 @@ TEST_CASE("a renderer on the caller's own context and queue gives the same image
     CHECK(clFinish(q) == CL_SUCCESS);
     CHECK(clReleaseCommandQueue(q) == CL_SUCCESS);
     CHECK(clReleaseContext(ctx) == CL_SUCCESS);
+}
+
+TEST_CASE("every example scene renders the same on the kernels and the reference", "[cl][end-to-end][examples]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    auto ref = open_renderer("reference");
+    size_t n = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(CLSHADE_SOURCE_DIR) + "/examples")) {
+        if (entry.path().extension() != ".json") continue;
+        ++n;
+        Scene s = load_scene(entry.path().string());
+        cl->upload(s);
+        ref->upload(s);
+        Frame a = cl->render(), b = ref->render();
+        test::Diff d = test::compare(a, b, kColourTolerance);
+        INFO(entry.path().filename().string() << ": " << d.describe());
+        CHECK(d.owner_mismatch == 0);
+        CHECK(d.colour_over == 0);
+        CHECK(d.max_depth <= kDepthTolerance);
+    }
+    CHECK(n >= 5);
 }

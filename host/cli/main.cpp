@@ -67,7 +67,11 @@ int cmd_render(const RenderArgs& a) {
     }
     clshade::Scene scene = clshade::load_scene(a.scene);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "clshade: warning: %s\n", w.c_str());
-    if (!a.shading.empty()) scene.shading = clshade::parse_shading(a.shading);
+    if (!a.shading.empty()) {
+        // --shading wins over the scene's and every object's own choice.
+        scene.shading = clshade::parse_shading(a.shading);
+        for (clshade::Object& o : scene.objects) o.shading.reset();
+    }
     if (a.width) scene.image.width = a.width;
     if (a.height) scene.image.height = a.height;
 
@@ -92,7 +96,7 @@ int main(int argc, char** argv) {
     render->add_option("--depth", ra.depth, "also write window depth as a one-channel float .exr");
     render->add_option("--device", ra.device, "cpu, gpu, P:D (see `clshade devices`) or reference; default: "
                                               "$CLSHADE_DEVICE, else a GPU, else the CPU device");
-    render->add_option("--shading", ra.shading, "override the scene's shading")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
+    render->add_option("--shading", ra.shading, "override the shading of the scene and of every object")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     render->add_option("--width", ra.width, "override image.width")->check(CLI::Range(1, 16384));
     render->add_option("--height", ra.height, "override image.height")->check(CLI::Range(1, 16384));
     render->add_flag("--stats", ra.stats, "print per-stage device times and triangle/fragment counts");

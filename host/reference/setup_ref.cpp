@@ -17,7 +17,7 @@ RefSetup setup_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vecto
         r.back = back;
         r.split = split;
         s.pieces.insert(s.pieces.end(), pieces, pieces + count);
-        if (r.category != CLS_SETUP_DRAWN || fs.frame.shading != CLS_SHADE_FLAT) continue;
+        if (r.category != CLS_SETUP_DRAWN || fs.objects[tri.object].shading != CLS_SHADE_FLAT) continue;
         // Flat: the geometric normal of the counter-clockwise winding at the centroid.
         const glm::vec3 &p0 = v[tri.v0].eye_pos, &p1 = v[tri.v1].eye_pos, &p2 = v[tri.v2].eye_pos;
         glm::vec3 n = glm::cross(p1 - p0, p2 - p0);

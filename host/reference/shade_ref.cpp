@@ -37,11 +37,12 @@ Image shade_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<R
                 const ClsTriangleIn& t = b.triangles[id];
                 const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
                 bool flip = f.two_side && s.triangles[id].back;
-                if (f.shading == CLS_SHADE_FLAT) {
+                uint32_t shading = fs.objects[t.object].shading;
+                if (shading == CLS_SHADE_FLAT) {
                     c = s.triangles[id].flat_colour;
                 } else {
                     glm::dvec3 w = ray_barycentrics(eye_from_clip, f, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
-                    if (f.shading == CLS_SHADE_GOURAUD) {
+                    if (shading == CLS_SHADE_GOURAUD) {
                         glm::dvec4 ca = flip ? va->colour_back : va->colour_front;
                         glm::dvec4 cb = flip ? vb->colour_back : vb->colour_front;
                         glm::dvec4 cc = flip ? vc->colour_back : vc->colour_front;

@@ -25,7 +25,7 @@ std::vector<RefVertex> vertex_ref(const FrameSetup& fs, const SceneBuffers& b) {
         glm::vec3 n = glm::mat3(mat(o.normal_from_object)) * glm::vec3(v.nx, v.ny, v.nz);
         r.eye_normal = glm::length(n) > 0.0f ? glm::normalize(n) : n;
         // Gouraud: light the vertex (and its back side for two-sided lighting).
-        if (fs.frame.shading == CLS_SHADE_GOURAUD) {
+        if (o.shading == CLS_SHADE_GOURAUD) {
             const ClsMaterial& m = b.materials[o.material];
             r.colour_front = light_ref(r.eye_pos, r.eye_normal, m, fs.lights, fs.frame);
             if (fs.frame.two_side) r.colour_back = light_ref(r.eye_pos, -r.eye_normal, m, fs.lights, fs.frame);

@@ -99,6 +99,14 @@ void optional(const Node& n, const char* key, T& out, F get) {
 
 glm::vec4 colour(const Node& n, glm::vec4 def) { return n.vec<4>(def, 3); }
 
+Shading shading_value(const Node& n) {
+    try {
+        return parse_shading(n.string());
+    } catch (const InputError& e) {
+        n.fail(e.what());
+    }
+}
+
 void parse_image(const Node& n, ImageSettings& im) {
     n.expect_object({"width", "height", "background", "samples"});
     optional(n, "width", im.width, [](const Node& v) { return v.integer(); });
@@ -246,13 +254,7 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     root.expect_object({"image", "camera", "shading", "cull", "light_model", "lights", "objects"});
     if (root.has("image")) parse_image(root["image"], s.image);
     if (root.has("camera")) parse_camera(root["camera"], s.camera);
-    if (root.has("shading")) {
-        try {
-            s.shading = parse_shading(root["shading"].string());
-        } catch (const InputError& e) {
-            root["shading"].fail(e.what());
-        }
-    }
+    if (root.has("shading")) s.shading = shading_value(root["shading"]);
     if (root.has("cull")) {
         std::string v = root["cull"].string();
         if (v == "none") s.cull = Cull::None;
@@ -278,11 +280,12 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
         Node os = root["objects"];
         for (size_t i = 0; i < os.array_size(); ++i) {
             Node o = os[i];
-            o.expect_object({"mesh", "transform", "material"});
+            o.expect_object({"mesh", "transform", "material", "shading"});
             if (!o.has("mesh")) o.fail("an object needs \"mesh\" (a file name or a primitive)");
             Object obj;
             if (o.has("transform")) obj.world_from_object = parse_transform(o["transform"]);
             if (o.has("material")) parse_material(o["material"], obj.material);
+            if (o.has("shading")) obj.shading = shading_value(o["shading"]);
             obj.mesh = parse_mesh(o["mesh"], base_dir, s.warnings, name);
             s.objects.push_back(std::move(obj));
         }

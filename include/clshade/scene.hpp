@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,7 @@ struct Object {
     std::shared_ptr<const Mesh> mesh;
     glm::mat4 world_from_object{1.0f};  // T * R * S, or the scene's "matrix"
     Material material;
+    std::optional<Shading> shading;  // overrides Scene::shading for this object
 };
 
 struct Scene {

@@ -10,7 +10,7 @@
 #include "compat.h"
 #include "limits.h"
 
-/* Shading modes, cull modes (ClsFrame.shading / ClsFrame.cull). */
+/* Shading modes (ClsObject.shading), cull modes (ClsFrame.cull). */
 #define CLS_SHADE_FLAT 0u
 #define CLS_SHADE_GOURAUD 1u
 #define CLS_SHADE_PHONG 2u
@@ -39,7 +39,8 @@ typedef struct ClsObject {
     cls_float4 eye_from_object[4];    /* view * model */
     cls_float4 normal_from_object[4]; /* inverse transpose of eye_from_object's 3x3 (w unused) */
     uint32_t material;                /* index into the material table */
-    uint32_t pad[3];
+    uint32_t shading;                 /* CLS_SHADE_*: the object's own, else the scene's */
+    uint32_t pad[2];
 } ClsObject;
 
 /* An OpenGL material (front and back use the same one). */
@@ -66,7 +67,7 @@ typedef struct ClsFrame {
     uint32_t width, height;     /* pixels, 1..CLS_MAX_IMAGE_SIZE */
     uint32_t tiles_x, tiles_y;  /* ceil(size / CLS_TILE_SIZE) */
     uint32_t num_vertices, num_triangles, num_lights;
-    uint32_t shading;           /* CLS_SHADE_* */
+    uint32_t pad1;
     uint32_t cull;              /* CLS_CULL_* */
     uint32_t two_side;          /* 0/1: back faces lit with the negated normal */
     uint32_t local_viewer;      /* 0/1: V = normalize(-p) instead of (0,0,1) */
