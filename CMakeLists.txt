@@ -61,3 +61,6 @@ if(CLSHADE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+add_executable(clshade_minimal_example examples/minimal.cpp)
+target_link_libraries(clshade_minimal_example PRIVATE clshade)
