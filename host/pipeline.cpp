@@ -171,7 +171,7 @@ class ClRenderer final : public Renderer {
         launch("raster", "raster_tiles", tiles * raster_local, raster_local, f, setup, tile_tris, tile_start, tile_counts_.buffer, vis_depth, vis_tri, tile_frags);
         // 5. shade
         cl::Buffer& colour = colour_.ensure(ctx_, pixels * 16);
-        launch("shade", "shade_pixels", pixels, local_for("shade_pixels"), f, vis_tri, tris_.buffer, vout,
+        launch("shade", "shade_pixels", (pixels + lanes_ - 1) / lanes_, local_for("shade_pixels"), f, vis_tri, tris_.buffer, vout,
                objects_.buffer, materials_.buffer, lights_.buffer, tri_shade, colour);
 
         // Read back the images and counters.

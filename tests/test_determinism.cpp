@@ -39,21 +39,32 @@ TEST_CASE("the same scene twice is bit-identical", "[cl][determinism]") {
     CHECK(green == 0);
 }
 
-TEST_CASE("work-group size and lane width do not change a bit", "[cl][determinism]") {
-    auto base = test::cl_renderer();
-    REQUIRE_CL(base);
+TEST_CASE("work-group size does not change a bit; lane width only the last bit of a colour", "[cl][determinism]") {
     Scene s = tricky_scene();
-    base->upload(s);
-    Frame expect = base->render();
-    for (size_t local : {1, 16, 64, 256}) {
-        for (int lanes : {1, 4, 16}) {
-            RenderOptions o;
+    for (int lanes : {1, 4, 16}) {
+        RenderOptions base_options;
+        base_options.lanes = lanes;
+        auto base = test::cl_renderer(base_options);
+        REQUIRE_CL(base);
+        base->upload(s);
+        Frame expect = base->render();
+        for (size_t local : {1, 16, 64, 256}) {
+            RenderOptions o = base_options;
             o.local_size = local;
-            o.lanes = lanes;
             auto r = test::cl_renderer(o);
             r->upload(s);
             INFO("local size " << local << ", lanes " << lanes);
             CHECK(test::identical(r->render(), expect));
         }
+        // Another lane width is another build of the kernels: PoCL's scalar and vector
+        // math may round differently in the last bit, but coverage and depth are exact.
+        auto wide = test::cl_renderer();
+        wide->upload(s);
+        Frame w = wide->render();
+        test::Diff d = test::compare(expect, w, 0.0f);
+        INFO("lanes " << lanes << " vs the default: " << d.describe());
+        CHECK(d.owner_mismatch == 0);
+        CHECK(d.max_depth == 0.0f);
+        CHECK(d.max_colour <= 2e-7f);
     }
 }

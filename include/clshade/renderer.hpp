@@ -9,6 +9,9 @@
 #include <utility>
 #include <vector>
 
+#ifndef CL_TARGET_OPENCL_VERSION
+#define CL_TARGET_OPENCL_VERSION 120
+#endif
 #include <CL/cl.h>
 
 #include "clshade/image.hpp"
