@@ -1,7 +1,10 @@
 // main.cpp: the clshade command line, a thin client of include/clshade. The only
 // place that prints errors and chooses exit codes: 0 success, 2 bad usage or bad
 // input, 3 an OpenCL or device failure, 1 anything else.
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <vector>
 #include <filesystem>
 #include <iostream>
 
@@ -48,7 +51,7 @@ int cmd_devices() {
 
 struct RenderArgs {
     std::string scene, output, depth, device, shading;
-    int width = 0, height = 0;
+    int width = 0, height = 0, frames = 0;
     bool stats = false;
 };
 
@@ -78,6 +81,20 @@ int cmd_render(const RenderArgs& a) {
     auto renderer = clshade::open_renderer(a.device);
     renderer->upload(scene);
     clshade::Frame frame = renderer->render();
+    if (a.frames > 0) {
+        // The first render above was the warm-up; time N more with everything uploaded.
+        std::vector<double> ms;
+        for (int i = 0; i < a.frames; ++i) {
+            auto t0 = std::chrono::steady_clock::now();
+            frame = renderer->render();
+            ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+        std::vector<double> sorted = ms;
+        std::sort(sorted.begin(), sorted.end());
+        size_t n = sorted.size();
+        double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+        std::printf("ms_per_frame=%.3f min_ms=%.3f max_ms=%.3f frames=%d\n", median, sorted.front(), sorted.back(), a.frames);
+    }
     clshade::write_image(a.output, frame.colour);
     if (!a.depth.empty()) clshade::write_image(a.depth, frame.depth);
     if (a.stats) print_stats(frame.stats);
@@ -99,6 +116,8 @@ int main(int argc, char** argv) {
     render->add_option("--shading", ra.shading, "override the shading of the scene and of every object")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     render->add_option("--width", ra.width, "override image.width")->check(CLI::Range(1, 16384));
     render->add_option("--height", ra.height, "override image.height")->check(CLI::Range(1, 16384));
+    render->add_option("--frames", ra.frames, "after the first (warm-up) frame, time N more and print "
+                                              "ms_per_frame=<median> min_ms= max_ms= frames=")->check(CLI::Range(1, 1000000));
     render->add_flag("--stats", ra.stats, "print per-stage device times and triangle/fragment counts");
     CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
 
