@@ -64,3 +64,13 @@ endif()
 
 add_executable(clshade_minimal_example examples/minimal.cpp)
 target_link_libraries(clshade_minimal_example PRIVATE clshade)
+
+# The bench (built always, run by hand): clshade vs the reference vs Mesa llvmpipe.
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+if(OSMESA_FOUND)
+  add_executable(clshade_bench bench/bench_render.cpp bench/bench_scenes.cpp bench/gl_harness.cpp)
+  target_include_directories(clshade_bench PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+  target_link_libraries(clshade_bench PRIVATE clshade PkgConfig::OSMESA)
+else()
+  message(STATUS "osmesa not found (apt-get install libosmesa6-dev): clshade_bench is not built")
+endif()

@@ -1,0 +1,215 @@
+// bench_render: clshade on an OpenCL device, the C++ reference and Mesa llvmpipe (OSMesa)
+// rendering the same scenes side by side, rounds alternating so that machine noise
+// hits all of them. Prints a table and the clshade/llvmpipe ratio per row; writes CSV
+// and JSON. Usage: clshade_bench [--quick] [--device SPEC] [--csv F] [--json F]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include <CL/cl.h>
+#include <clshade/clshade.hpp>
+
+#include "bench_scenes.hpp"
+#include "gl_harness.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Peak resident memory since the last reset, in MiB (Linux: VmHWM, reset by clear_refs).
+void reset_peak_memory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+double peak_memory_mib() {
+    std::ifstream in("/proc/self/status");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+    return NAN;
+}
+
+struct Row {
+    std::string name;
+    std::function<clshade::Scene()> make;
+    clshade::Shading shading;
+    bool llvmpipe = true, reference = true;
+};
+
+struct Result {
+    std::string name, shading;
+    size_t triangles = 0, pixels = 0;
+    double cl_ms = NAN, ref_ms = NAN, gl_ms = NAN, peak_mib = NAN, agree = NAN;
+    uint64_t covered = 0;
+    std::vector<std::pair<std::string, double>> stages;
+};
+
+// Share of pixels whose RGB differs by at most 8/255 between clshade and llvmpipe.
+double agreement(const clshade::Image& colour, const std::vector<unsigned char>& gl) {
+    size_t ok = 0, n = size_t(colour.width) * colour.height;
+    for (size_t p = 0; p < n; ++p) {
+        int worst = 0;
+        for (int c = 0; c < 3; ++c) {
+            int a = int(std::lround(std::clamp(colour.pixels[p * 4 + c], 0.0f, 1.0f) * 255.0f));
+            worst = std::max(worst, std::abs(a - int(gl[p * 4 + c])));
+        }
+        ok += worst <= 8;
+    }
+    return double(ok) / double(n);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string device = "cpu", csv = "bench/results.csv", json = "bench/results.json";
+    bool quick = false;
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        if (a == "--quick") quick = true;
+        else if (a == "--device" && i + 1 < argc) device = argv[++i];
+        else if (a == "--csv" && i + 1 < argc) csv = argv[++i];
+        else if (a == "--json" && i + 1 < argc) json = argv[++i];
+        else {
+            std::fprintf(stderr, "usage: clshade_bench [--quick] [--device SPEC] [--csv FILE] [--json FILE]\n");
+            return 2;
+        }
+    }
+    const int frames = quick ? 4 : 10, rounds = quick ? 2 : 5, ref_frames = quick ? 1 : 3;
+    const int W = 1920, H = 1080;
+    using clshade::Shading;
+    std::vector<Row> rows;
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        rows.push_back({"engine 1080p", [&] { return bench::engine_scene(W, H); }, s});
+        rows.push_back({"sphere 1M 1080p", [&] { return bench::sphere_scene(W, H, 1000000); }, s});
+        rows.push_back({"8 lights 1080p", [&] { return bench::lights_scene(W, H, 8); }, s});
+    }
+    if (!quick) {
+        rows.push_back({"sphere 10M 1080p", [&] { return bench::sphere_scene(W, H, 10000000); }, Shading::Phong, true, false});
+        rows.push_back({"engine 3840x2160", [&] { return bench::engine_scene(3840, 2160); }, Shading::Phong, true, false});
+        rows.push_back({"engine 16384x16384", [&] { return bench::engine_scene(16384, 16384); }, Shading::Phong, false, false});
+        for (int n : {1, 8, 64, 256})
+            rows.push_back({std::to_string(n) + " lights 1080p", [n] { return bench::lights_scene(1920, 1080, n); }, Shading::Phong, n <= 8, false});
+    }
+
+    auto cl = clshade::open_renderer(device);
+    auto ref = clshade::open_renderer("reference");
+    bench::GlHarness gl;
+    std::string gl_name;
+    const char* lp_threads = std::getenv("LP_NUM_THREADS");
+    const char* pocl_threads = std::getenv("POCL_MAX_PTHREAD_COUNT");
+    std::printf("clshade device: %s\nLP_NUM_THREADS=%s POCL_MAX_PTHREAD_COUNT=%s\n", cl->device_name().c_str(),
+                lp_threads ? lp_threads : "(unset: all cores)", pocl_threads ? pocl_threads : "(unset: all cores)");
+
+    std::vector<Result> results;
+    std::map<std::string, clshade::Scene> cache;
+    for (const Row& row : rows) {
+        if (!cache.count(row.name)) {
+            cache.clear();
+            cache[row.name] = row.make();
+        }
+        clshade::Scene scene = cache[row.name];
+        scene.shading = row.shading;
+        Result r;
+        r.name = row.name;
+        r.shading = clshade::to_string(row.shading);
+        r.pixels = size_t(scene.image.width) * scene.image.height;
+        reset_peak_memory();
+        cl->upload(scene);
+        clshade::Frame frame = cl->render();  // warm-up
+        r.triangles = frame.stats.triangles_in;
+        r.covered = frame.stats.pixels_covered;
+        bool use_gl = row.llvmpipe;
+        if (use_gl) {
+            try {
+                gl.upload(scene);
+                gl.render(row.shading);  // warm-up (compiles the shaders)
+                if (gl_name.empty()) gl_name = gl.renderer();
+                r.agree = agreement(frame.colour, gl.pixels());
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "llvmpipe skipped for %s: %s\n", row.name.c_str(), e.what());
+                use_gl = false;
+            }
+        }
+        std::vector<double> cl_ms, gl_ms, ref_ms;
+        std::map<std::string, std::vector<double>> stages;
+        for (int round = 0; round < rounds; ++round) {
+            for (int i = 0; i < frames / rounds; ++i) {
+                auto t0 = Clock::now();
+                frame = cl->render();
+                cl_ms.push_back(ms_since(t0));
+                for (auto& [stage, ms] : frame.stats.stage_ms) stages[stage].push_back(ms);
+            }
+            if (use_gl) {
+                for (int i = 0; i < frames / rounds; ++i) {
+                    auto t0 = Clock::now();
+                    gl.render(row.shading);
+                    gl_ms.push_back(ms_since(t0));
+                }
+            }
+        }
+        r.peak_mib = peak_memory_mib();
+        if (row.reference) {
+            ref->upload(scene);
+            for (int i = 0; i < ref_frames; ++i) {
+                auto t0 = Clock::now();
+                ref->render();
+                ref_ms.push_back(ms_since(t0));
+            }
+        }
+        r.cl_ms = median(cl_ms);
+        r.gl_ms = median(gl_ms);
+        r.ref_ms = median(ref_ms);
+        for (auto& [stage, v] : stages) r.stages.emplace_back(stage, median(v));
+        std::sort(r.stages.begin(), r.stages.end(), [&](auto& a, auto& b) {
+            const char* order[] = {"vertex", "setup", "bin", "raster", "shade"};
+            auto idx = [&](const std::string& s) { return std::find(std::begin(order), std::end(order), s) - std::begin(order); };
+            return idx(a.first) < idx(b.first);
+        });
+        std::printf("%-20s %-8s clshade %8.2f ms  llvmpipe %8.2f ms  ratio %5.2fx  reference %8.1f ms  | ", r.name.c_str(),
+                    r.shading.c_str(), r.cl_ms, r.gl_ms, r.gl_ms / r.cl_ms, r.ref_ms);
+        for (auto& [stage, ms] : r.stages) std::printf("%s %.2f ", stage.c_str(), ms);
+        std::printf("| %.1f Mtri/s %.1f Mpix/s peak %.0f MiB agree %.3f\n", r.triangles / r.cl_ms / 1e3,
+                    r.covered / r.cl_ms / 1e3, r.peak_mib, r.agree);
+        std::fflush(stdout);
+        results.push_back(r);
+    }
+
+    // Machine-readable copies.
+    std::ofstream c(csv);
+    c << "scene,shading,triangles,pixels,covered,clshade_ms,llvmpipe_ms,reference_ms,speedup_vs_llvmpipe,"
+         "vertex_ms,setup_ms,bin_ms,raster_ms,shade_ms,mtri_per_s,mpix_per_s,peak_mib,agree_8_255\n";
+    std::ostringstream j;
+    j << "{\n  \"clshade_device\": \"" << cl->device_name() << "\",\n  \"llvmpipe\": \"" << gl_name << "\",\n  \"rows\": [\n";
+    for (size_t i = 0; i < results.size(); ++i) {
+        const Result& r = results[i];
+        std::map<std::string, double> st(r.stages.begin(), r.stages.end());
+        c << r.name << "," << r.shading << "," << r.triangles << "," << r.pixels << "," << r.covered << "," << r.cl_ms << ","
+          << r.gl_ms << "," << r.ref_ms << "," << r.gl_ms / r.cl_ms << "," << st["vertex"] << "," << st["setup"] << ","
+          << st["bin"] << "," << st["raster"] << "," << st["shade"] << "," << r.triangles / r.cl_ms / 1e3 << ","
+          << r.covered / r.cl_ms / 1e3 << "," << r.peak_mib << "," << r.agree << "\n";
+        j << "    {\"scene\": \"" << r.name << "\", \"shading\": \"" << r.shading << "\", \"triangles\": " << r.triangles
+          << ", \"pixels\": " << r.pixels << ", \"clshade_ms\": " << r.cl_ms << ", \"llvmpipe_ms\": "
+          << (std::isnan(r.gl_ms) ? std::string("null") : std::to_string(r.gl_ms)) << ", \"reference_ms\": "
+          << (std::isnan(r.ref_ms) ? std::string("null") : std::to_string(r.ref_ms)) << ", \"stages_ms\": {";
+        for (size_t k = 0; k < r.stages.size(); ++k) j << (k ? ", " : "") << "\"" << r.stages[k].first << "\": " << r.stages[k].second;
+        j << "}, \"peak_mib\": " << r.peak_mib << "}" << (i + 1 < results.size() ? "," : "") << "\n";
+    }
+    j << "  ]\n}\n";
+    std::ofstream(json) << j.str();
+    std::printf("llvmpipe: %s\nwrote %s and %s\n", gl_name.c_str(), csv.c_str(), json.c_str());
+    return 0;
+}

@@ -1,0 +1,104 @@
+// bench_scenes.cpp: see bench_scenes.hpp.
+#include "bench_scenes.hpp"
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace bench {
+namespace {
+
+clshade::Light directional(glm::vec3 towards, glm::vec3 colour) {
+    clshade::Light l;
+    l.position = glm::vec4(towards, 0.0f);
+    l.diffuse = glm::vec4(colour, 1.0f);
+    l.specular = glm::vec4(colour, 1.0f);
+    return l;
+}
+
+clshade::Material material(glm::vec3 diffuse, glm::vec3 specular, float shininess) {
+    clshade::Material m;
+    m.ambient = glm::vec4(0.3f * diffuse, 1.0f);
+    m.diffuse = glm::vec4(diffuse, 1.0f);
+    m.specular = glm::vec4(specular, 1.0f);
+    m.shininess = shininess;
+    return m;
+}
+
+clshade::Object object(clshade::Mesh mesh, const clshade::Material& m, const glm::mat4& xf = glm::mat4(1.0f)) {
+    clshade::Object o;
+    o.mesh = std::make_shared<clshade::Mesh>(std::move(mesh));
+    o.material = m;
+    o.world_from_object = xf;
+    return o;
+}
+
+}  // namespace
+
+clshade::Scene engine_scene(int width, int height) {
+    clshade::Scene s;
+    s.image.width = width;
+    s.image.height = height;
+    s.image.background = glm::vec4(0.9f, 0.9f, 0.92f, 1.0f);
+    s.camera.eye = glm::vec3(560, 400, 800);
+    s.camera.target = glm::vec3(40, 20, 0);
+    s.camera.fovy = 40.0f;
+    s.camera.near = 10.0f;
+    s.camera.far = 3000.0f;
+    s.lights = {directional({1, 2, 1.5f}, {0.9f, 0.85f, 0.8f}), directional({-1, 0.5f, -1}, {0.3f, 0.35f, 0.5f}),
+                directional({0, -1, 0.3f}, {0.2f, 0.2f, 0.2f})};
+    s.objects = {object(clshade::load_mesh("/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"),
+                        material({0.55f, 0.57f, 0.6f}, {0.6f, 0.6f, 0.6f}, 40.0f))};
+    return s;
+}
+
+clshade::Scene sphere_scene(int width, int height, int approx_triangles) {
+    // segments * (2 * rings - 2) triangles with segments = 2 * rings.
+    int rings = int(std::lround(std::sqrt(approx_triangles / 4.0)));
+    clshade::Scene s;
+    s.image.width = width;
+    s.image.height = height;
+    s.camera.eye = glm::vec3(0, 0.5f, 3.2f);
+    s.lights = {directional({1, 1, 1}, {1, 0.95f, 0.9f}), directional({-1, -0.3f, 0.5f}, {0.2f, 0.3f, 0.6f})};
+    s.objects = {object(clshade::make_sphere(1.0f, 2 * rings, rings), material({0.8f, 0.3f, 0.2f}, {0.7f, 0.7f, 0.7f}, 32.0f))};
+    return s;
+}
+
+clshade::Scene lights_scene(int width, int height, int num_lights) {
+    clshade::Scene s;
+    s.image.width = width;
+    s.image.height = height;
+    s.camera.eye = glm::vec3(0, 4, 9);
+    s.camera.target = glm::vec3(0, 0.5f, 0);
+    s.light_model.local_viewer = true;
+    s.light_model.ambient = glm::vec4(0.05f, 0.05f, 0.05f, 1.0f);
+    // Cycle directional / attenuated point / spot lights around the scene.
+    for (int i = 0; i < num_lights; ++i) {
+        float a = 6.2831853f * float(i) / float(num_lights);
+        glm::vec3 colour(0.5f + 0.5f * std::cos(a), 0.5f + 0.5f * std::cos(a + 2.1f), 0.5f + 0.5f * std::cos(a + 4.2f));
+        colour *= 2.0f / float(std::max(num_lights, 2));
+        clshade::Light l = directional({std::cos(a), 1.5f, std::sin(a)}, colour);
+        if (i % 3 == 1) {
+            l.position = glm::vec4(3.0f * std::cos(a), 1.5f, 3.0f * std::sin(a), 1.0f);
+            l.attenuation = glm::vec3(0.5f, 0.1f, 0.02f);
+        } else if (i % 3 == 2) {
+            l.position = glm::vec4(2.0f * std::cos(a), 4.0f, 2.0f * std::sin(a), 1.0f);
+            l.spot_direction = glm::vec3(-std::cos(a), -2.0f, -std::sin(a));
+            l.spot_cutoff = 30.0f;
+            l.spot_exponent = 8.0f;
+            l.attenuation = glm::vec3(1.0f, 0.02f, 0.0f);
+        }
+        s.lights.push_back(l);
+    }
+    s.objects = {
+        object(clshade::make_plane(12, 12, 256, 256), material({0.7f, 0.7f, 0.7f}, {0.3f, 0.3f, 0.3f}, 16.0f)),
+        object(clshade::make_torus(1.0f, 0.35f, 128, 64), material({0.75f, 0.61f, 0.23f}, {0.63f, 0.56f, 0.37f}, 51.2f),
+               glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(-2.2f, 1.0f, 0.0f)), 1.2f, glm::vec3(1, 0, 0))),
+        object(clshade::make_sphere(1.0f, 128, 64), material({0.15f, 0.25f, 0.8f}, {0.8f, 0.8f, 0.8f}, 96.0f),
+               glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 1.0f, 0.0f))),
+        object(clshade::load_mesh("/usr/share/assimp/models/PLY/Wuson.ply"), material({0.7f, 0.7f, 0.6f}, {0.0f, 0.0f, 0.0f}, 0.0f),
+               glm::translate(glm::mat4(1.0f), glm::vec3(2.3f, 0.9f, 0.0f)))};
+    return s;
+}
+
+}  // namespace bench

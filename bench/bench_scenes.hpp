@@ -1,0 +1,17 @@
+// bench_scenes.hpp: the bench's fixed scenes, generated at bench time (nothing large is
+// committed): the real 2CylinderEngine from assimp-testmodels, a UV sphere of about
+// 1M (or 10M) triangles, and a few meshes over a tessellated plane under 8 (or N)
+// lights of mixed types.
+#pragma once
+
+#include <string>
+
+#include <clshade/scene.hpp>
+
+namespace bench {
+
+clshade::Scene engine_scene(int width, int height);                      // 3 lights
+clshade::Scene sphere_scene(int width, int height, int approx_triangles); // 2 lights
+clshade::Scene lights_scene(int width, int height, int num_lights);      // directional, point, spot
+
+}  // namespace bench
