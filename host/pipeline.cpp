@@ -40,16 +40,18 @@ class ClRenderer final : public Renderer {
         local_ = opt.local_size ? opt.local_size : 64;
         profiling_ = (queue_.getInfo<CL_QUEUE_PROPERTIES>() & CL_QUEUE_PROFILING_ENABLE) != 0;
         name_ = dev_.getInfo<CL_DEVICE_NAME>() + " (" + cl::Platform(dev_.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>() + ")";
-        cl::Program program = build_program(ctx_, dev_, lanes_);
-        for (const char* k : {"vertex_transform", "setup_triangles", "setup_emit", "scan_blocks", "scan_block_sums",
+        // With a full tile row of lanes, one work-item rasterizes the whole tile.
+        int raster_rows = lanes_ == CLS_TILE_SIZE ? CLS_TILE_SIZE : 1;
+        raster_local_ = CLS_TILE_PIXELS / size_t(lanes_ * raster_rows);
+        cl::Program program = build_program(ctx_, dev_, lanes_, raster_rows);
+        for (const char* k : {"vertex_transform", "setup_triangles", "flat_lighting", "scan_blocks", "scan_block_sums",
                               "scan_apply", "bin_count", "bin_scatter", "raster_tiles", "shade_pixels"}) {
             kernels_[k] = cl::Kernel(program, k);
         }
-        size_t raster_local = CLS_TILE_PIXELS / size_t(lanes_);
         size_t raster_max = kernels_["raster_tiles"].getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev_);
-        if (raster_local > raster_max) {
-            throw DeviceError("raster_tiles needs work-groups of " + std::to_string(raster_local) + " but the device allows " +
-                              std::to_string(raster_max) + "; use more lanes");
+        if (raster_local_ > raster_max) {
+            throw DeviceError("raster_tiles needs work-groups of " + std::to_string(raster_local_) +
+                              " but the device allows " + std::to_string(raster_max) + "; use more lanes");
         }
     }
 
@@ -132,60 +134,76 @@ class ClRenderer final : public Renderer {
     }
 
     Frame draw(const FrameSetup& fs) {
+        // A clipped triangle's extra pieces go to a region whose size is learnt: if a
+        // frame needs more, it is drawn again with room for them all.
+        for (;;) {
+            Frame out;
+            if (draw_once(fs, out)) return out;
+        }
+    }
+
+    bool draw_once(const FrameSetup& fs, Frame& out) {
         const ClsFrame& f = fs.frame;
         const size_t pixels = size_t(f.width) * f.height, tiles = size_t(f.tiles_x) * f.tiles_y;
+        const size_t lanes = size_t(lanes_);
         events_.clear();
         write(objects_, fs.objects);
         write(lights_, fs.lights);
         cl::Buffer& vout = vout_.ensure(ctx_, f.num_vertices * sizeof(ClsVertexOut));
-        cl::Buffer& counts = counts_.ensure(ctx_, f.num_triangles * 4ull);
-        cl::Buffer& offsets = offsets_.ensure(ctx_, f.num_triangles * 4ull);
         cl::Buffer& tri_shade = tri_shade_.ensure(ctx_, f.num_triangles * sizeof(ClsTriShade));
+        const uint32_t extra = extra_capacity_;
+        cl::Buffer& setup = setup_.ensure(ctx_, (size_t(f.num_triangles) + extra) * sizeof(ClsSetupTri));
         fill_zero(stats_, sizeof(ClsStats));
+        bool any_flat = false;
+        for (const ClsObject& o : fs.objects) any_flat |= o.shading == CLS_SHADE_FLAT;
 
-        // 1. vertex
-        launch("vertex", "vertex_transform", f.num_vertices, local_for("vertex_transform"), f, vin_.buffer,
-               objects_.buffer, materials_.buffer, lights_.buffer, vout);
-        // 2. setup: count the pieces per triangle, scan, emit them in scene order.
-        launch("setup", "setup_triangles", f.num_triangles, local_for("setup_triangles"), f, tris_.buffer, vout,
-               objects_.buffer, materials_.buffer, lights_.buffer, counts, tri_shade, stats_.buffer);
-        scan("setup", counts, offsets, f.num_triangles);
-        uint32_t num_setup = f.num_triangles ? read_total() : 0;
-        cl::Buffer& setup = setup_.ensure(ctx_, num_setup * sizeof(ClsSetupTri));
-        launch("setup", "setup_emit", f.num_triangles, local_for("setup_emit"), f, tris_.buffer, vout, counts, offsets, setup);
+        // 1. vertex: CLS_LANES vertices per work-item.
+        launch("vertex", "vertex_transform", (f.num_vertices + lanes - 1) / lanes, local_for("vertex_transform"), f,
+               vin_.buffer, objects_.buffer, materials_.buffer, lights_.buffer, vout);
+        // 2. setup: cull, clip, project, snap; pieces in slot t (+ the extra region).
+        launch("setup", "setup_triangles", f.num_triangles, local_for("setup_triangles"), f, tris_.buffer, vout, extra,
+               setup, tri_shade, stats_.buffer);
+        if (any_flat) {
+            launch("setup", "flat_lighting", (f.num_triangles + lanes - 1) / lanes, local_for("flat_lighting"), f,
+                   tris_.buffer, vout, objects_.buffer, materials_.buffer, lights_.buffer, tri_shade);
+        }
         // 3. bin: count per tile, scan, scatter piece indices into each tile's segment.
+        const size_t max_pieces = size_t(f.num_triangles) + extra;
         fill_zero(tile_counts_, tiles * 4);
-        launch("bin", "bin_count", num_setup, local_for("bin_count"), f, num_setup, setup, tile_counts_.buffer);
+        launch("bin", "bin_count", max_pieces, local_for("bin_count"), f, extra, stats_.buffer, setup, tile_counts_.buffer);
         cl::Buffer& tile_start = tile_start_.ensure(ctx_, tiles * 4);
         scan("bin", tile_counts_.buffer, tile_start, uint32_t(tiles));
+        ClsStats st{};
+        queue_.enqueueReadBuffer(stats_.buffer, CL_FALSE, 0, sizeof st, &st);
         uint32_t num_pairs = read_total();
+        if (st.extra_pieces > extra) {
+            extra_capacity_ = st.extra_pieces + st.extra_pieces / 4;
+            return false;
+        }
         fill_zero(tile_fill_, tiles * 4);
         cl::Buffer& tile_tris = tile_tris_.ensure(ctx_, num_pairs * 4ull);
-        launch("bin", "bin_scatter", num_setup, local_for("bin_scatter"), f, num_setup, setup, tile_start,
+        launch("bin", "bin_scatter", max_pieces, local_for("bin_scatter"), f, extra, stats_.buffer, setup, tile_start,
                tile_fill_.buffer, tile_tris);
         // 4. raster: one work-group per tile.
         cl::Buffer& vis_depth = vis_depth_.ensure(ctx_, pixels * 4);
         cl::Buffer& vis_tri = vis_tri_.ensure(ctx_, pixels * 4);
-        cl::Buffer& tile_frags = tile_frags_.ensure(ctx_, tiles * 4);
-        size_t raster_local = CLS_TILE_PIXELS / size_t(lanes_);
-        launch("raster", "raster_tiles", tiles * raster_local, raster_local, f, setup, tile_tris, tile_start, tile_counts_.buffer, vis_depth, vis_tri, tile_frags);
-        // 5. shade
+        cl::Buffer& tile_stats = tile_stats_.ensure(ctx_, tiles * 8);
+        launch("raster", "raster_tiles", tiles * raster_local_, raster_local_, f, setup, tile_tris, tile_start,
+               tile_counts_.buffer, vis_depth, vis_tri, tile_stats);
+        // 5. shade: CLS_LANES pixels per work-item.
         cl::Buffer& colour = colour_.ensure(ctx_, pixels * 16);
-        launch("shade", "shade_pixels", (pixels + lanes_ - 1) / lanes_, local_for("shade_pixels"), f, vis_tri, tris_.buffer, vout,
-               objects_.buffer, materials_.buffer, lights_.buffer, tri_shade, colour);
+        launch("shade", "shade_pixels", (pixels + lanes - 1) / lanes, local_for("shade_pixels"), f, vis_tri,
+               tris_.buffer, vout, objects_.buffer, materials_.buffer, lights_.buffer, tri_shade, colour);
 
         // Read back the images and counters.
-        Frame out;
         out.colour = Image(int(f.width), int(f.height), 4);
         out.depth = Image(int(f.width), int(f.height), 1);
         out.triangle.resize(pixels);
-        ClsStats st{};
-        std::vector<uint32_t> frags(tiles);
+        std::vector<uint32_t> per_tile(tiles * 2);
         queue_.enqueueReadBuffer(colour, CL_FALSE, 0, pixels * 16, out.colour.pixels.data());
         queue_.enqueueReadBuffer(vis_depth, CL_FALSE, 0, pixels * 4, out.depth.pixels.data());
         queue_.enqueueReadBuffer(vis_tri, CL_FALSE, 0, pixels * 4, out.triangle.data());
-        queue_.enqueueReadBuffer(stats_.buffer, CL_FALSE, 0, sizeof st, &st);
-        queue_.enqueueReadBuffer(tile_frags, CL_FALSE, 0, tiles * 4, frags.data());
+        queue_.enqueueReadBuffer(tile_stats, CL_FALSE, 0, tiles * 8, per_tile.data());
         queue_.finish();
 
         RenderStats& s = out.stats;
@@ -198,8 +216,10 @@ class ClRenderer final : public Renderer {
         s.clipped_split = st.clipped_split;
         s.drawn = st.drawn;
         s.setup_triangles = st.setup_tris;
-        for (uint32_t v : frags) s.fragments += v;
-        for (uint32_t id : out.triangle) s.pixels_covered += id != CLS_NO_TRIANGLE;
+        for (size_t t = 0; t < tiles; ++t) {
+            s.fragments += per_tile[2 * t];
+            s.pixels_covered += per_tile[2 * t + 1];
+        }
         if (profiling_) {
             std::map<std::string, double> ms;
             std::vector<std::string> order;
@@ -210,7 +230,7 @@ class ClRenderer final : public Renderer {
             }
             for (const std::string& stage : order) s.stage_ms.emplace_back(stage, ms[stage]);
         }
-        return out;
+        return true;
     }
 
     cl::Context ctx_;
@@ -224,8 +244,10 @@ class ClRenderer final : public Renderer {
     std::vector<std::pair<std::string, cl::Event>> events_;
     Scene scene_;
     SceneBuffers buffers_;
-    GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, counts_, offsets_, tri_shade_, stats_, setup_,
-        tile_counts_, tile_start_, tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_frags_, colour_, block_sums_, total_;
+    size_t raster_local_ = 1;
+    uint32_t extra_capacity_ = 1024;  // room for clipped triangles' extra pieces; grows
+    GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, tri_shade_, stats_, setup_, tile_counts_, tile_start_,
+        tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_stats_, colour_, block_sums_, total_;
 };
 
 }  // namespace

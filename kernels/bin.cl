@@ -9,6 +9,7 @@
  *   raster resolves each pixel by the smallest (depth, triangle index), which is the
  *   same answer as OpenGL's in-order LESS test for any order, so output is exact. */
 #include "shared/coverage.h"
+#include "lighting.h"
 
 __kernel void scan_blocks(uint n, __global const uint* in, __global uint* block_sums) {
     uint b = get_global_id(0);
@@ -42,19 +43,26 @@ __kernel void scan_apply(uint n, __global const uint* in, __global const uint* b
     }
 }
 
-__kernel void bin_count(ClsFrame f, uint num_setup, __global const ClsSetupTri* setup, __global uint* tile_counts) {
+/* Setup pieces to bin: one slot per triangle, plus the extra pieces of clipped ones. */
+CLS_ALWAYS_INLINE uint num_pieces(ClsFrame f, __global const ClsStats* stats, uint extra_capacity) {
+    return f.num_triangles + min(stats->extra_pieces, extra_capacity);
+}
+
+__kernel void bin_count(ClsFrame f, uint extra_capacity, __global const ClsStats* stats,
+                        __global const ClsSetupTri* setup, __global uint* tile_counts) {
     uint i = get_global_id(0);
-    if (i >= num_setup) return;
+    if (i >= num_pieces(f, stats, extra_capacity)) return;
     int tx0, ty0, tx1, ty1;
     cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
     for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx) atomic_inc(&tile_counts[ty * f.tiles_x + tx]);
 }
 
-__kernel void bin_scatter(ClsFrame f, uint num_setup, __global const ClsSetupTri* setup,
-                          __global const uint* tile_start, __global uint* tile_fill, __global uint* tile_tris) {
+__kernel void bin_scatter(ClsFrame f, uint extra_capacity, __global const ClsStats* stats,
+                          __global const ClsSetupTri* setup, __global const uint* tile_start,
+                          __global uint* tile_fill, __global uint* tile_tris) {
     uint i = get_global_id(0);
-    if (i >= num_setup) return;
+    if (i >= num_pieces(f, stats, extra_capacity)) return;
     int tx0, ty0, tx1, ty1;
     cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
     for (int ty = ty0; ty <= ty1; ++ty) {

@@ -1,81 +1,103 @@
-/* raster.cl: stage 4. One work-group per 16x16 screen tile, CLS_TILE_PIXELS / CLS_LANES
- * work-items, each owning CLS_LANES consecutive pixels of one row and keeping their
- * best depth and triangle in registers (no atomics on pixels, one write per pixel).
- * For every setup triangle binned to the tile: coverage by the shared integer edge
- * functions and fill rule, window depth by the shared plane, and the depth test LESS
- * with ties going to the smaller triangle index (= earlier in the scene), which equals
- * OpenGL's in-order LESS test whatever order the tile's list is in.
- * Out: vis_depth (cleared to 1), vis_tri (CLS_NO_TRIANGLE where uncovered), and the
- * number of covered samples per tile (before the depth test). */
+/* raster.cl: stage 4. One work-group per 16x16 screen tile. Each work-item owns a block
+ * of CLS_RASTER_ROWS rows x CLS_LANES pixels (the whole tile on CPU devices, one pixel
+ * on GPUs) and keeps its best depth and triangle in registers: no atomics on pixels,
+ * one write per pixel. For every setup triangle binned to the tile: coverage by the
+ * shared integer edge functions and fill rule, window depth by the shared plane, and
+ * the depth test LESS with ties going to the smaller triangle index (= earlier in the
+ * scene), which equals OpenGL's in-order LESS test whatever order the tile's list is in.
+ * Out: vis_depth (cleared to 1), vis_tri (CLS_NO_TRIANGLE where uncovered), and per
+ * tile the covered samples (before the depth test) and the covered pixels (after). */
 #include "shared/coverage.h"
 #include "lanes.h"
 
+#ifndef CLS_RASTER_ROWS
+#define CLS_RASTER_ROWS 1
+#endif
+
 __kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __global const uint* tile_tris,
-                           __global const uint* tile_start, __global const uint* tile_counts, __global float* vis_depth, __global uint* vis_tri,
-                           __global uint* tile_fragments) {
-    __local uint fragments;
+                           __global const uint* tile_start, __global const uint* tile_counts, __global float* vis_depth,
+                           __global uint* vis_tri, __global uint* tile_stats) {
+    __local uint fragments, covered_pixels;
     uint tile = get_group_id(0);
     uint lid = get_local_id(0);
-    if (lid == 0) fragments = 0;
+    if (lid == 0) fragments = covered_pixels = 0;
     barrier(CLK_LOCAL_MEM_FENCE);
 
-    int tile_x = (int)(tile % f.tiles_x) * CLS_TILE_SIZE;
-    int tile_y = (int)(tile / f.tiles_x) * CLS_TILE_SIZE;
-    int first = (int)lid * CLS_LANES;
-    int py = tile_y + first / CLS_TILE_SIZE;
-    intN px = (intN)(tile_x + first % CLS_TILE_SIZE) + CLS_LANE_IDS;
-    /* Fixed-point pixel centres of this work-item's pixels. */
-    longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
-    long cy = (long)py * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
-
-    floatN best_z = (floatN)(1.0f);
-    uintN best_tri = (uintN)(CLS_NO_TRIANGLE);
+    /* This work-item's block: rows y0 .. y0 + CLS_RASTER_ROWS - 1, columns x0 + lane. */
+    int first = (int)lid * CLS_LANES * CLS_RASTER_ROWS;
+    int x0 = (int)(tile % f.tiles_x) * CLS_TILE_SIZE + first % CLS_TILE_SIZE;
+    int y0 = (int)(tile / f.tiles_x) * CLS_TILE_SIZE + first / CLS_TILE_SIZE;
+    intN px = (intN)(x0) + CLS_LANE_IDS;
+    longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;  /* fixed-point pixel centres */
+    floatN best_z[CLS_RASTER_ROWS];
+    uintN best_tri[CLS_RASTER_ROWS];
+    for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
+        best_z[r] = (floatN)(1.0f);
+        best_tri[r] = (uintN)(CLS_NO_TRIANGLE);
+    }
     intN covered = (intN)(0);
+
     uint begin = tile_start[tile], end = begin + tile_counts[tile];
     for (uint k = begin; k < end; ++k) {
         __global const ClsSetupTri* t = &setup[tile_tris[k]];
-        /* Rows outside the triangle's box cannot be covered. */
-        if (py < t->min_y || py > t->max_y) continue;
-        /* Coverage: the shared cls_edge() + fill bias >= 0, on vectors. */
-        intN cov = (intN)(-1);
+        /* Only the rows and columns of the block inside the triangle's box. */
+        int r0 = max(t->min_y - y0, 0), r1 = min(t->max_y - y0, CLS_RASTER_ROWS - 1);
+        if (r0 > r1 || t->max_x < x0 || t->min_x > x0 + CLS_LANES - 1) continue;
+        /* Edge functions (the shared cls_edge() + fill bias) at row r0, and their step
+         * from one row to the next. */
+        long cy0 = (long)(y0 + r0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
+        longN edge[3];
+        long step[3];
         for (int e = 0; e < 3; ++e) {
             int j = e == 2 ? 0 : e + 1;
             long ex = (long)(t->x[j] - t->x[e]), ey = (long)(t->y[j] - t->y[e]);
-            longN edge = ex * (cy - (long)t->y[e]) - ey * (cx - (long)t->x[e]) + (long)t->bias[e];
-            cov &= convert_intN(edge >= 0);
+            edge[e] = ex * (cy0 - (long)t->y[e]) - ey * (cx - (long)t->x[e]) + (long)t->bias[e];
+            step[e] = ex * CLS_SUBPIXEL;
         }
-        covered += cov & 1;
         /* Window depth: the shared cls_depth_at(), same order of operations. */
-        floatN dx = convert_floatN(convert_intN(cx) - t->x[0]);
-        float dy = (float)((int)cy - t->y[0]);
-        floatN z = (t->z0 + t->dzdx * dx) + t->dzdy * dy;
-        z = select(z, (floatN)(0.0f), z < 0.0f);
-        z = select(z, (floatN)(1.0f), z > 1.0f);
-        /* Depth test LESS; equal depth goes to the earlier triangle. */
+        floatN zx = t->z0 + t->dzdx * convert_floatN(convert_intN(cx) - t->x[0]);
         uint tri = t->tri;
-        intN pass = cov & ((z < best_z) | ((z == best_z) & (best_tri > tri) & (best_tri != CLS_NO_TRIANGLE)));
-        best_z = select(best_z, z, pass);
-        best_tri = select(best_tri, (uintN)(tri), pass);
+        for (int r = r0; r <= r1; ++r) {
+            intN cov = convert_intN((edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0));
+            edge[0] += step[0];
+            edge[1] += step[1];
+            edge[2] += step[2];
+            covered += cov & 1;
+            float dy = (float)((y0 + r) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - t->y[0]);
+            floatN z = zx + t->dzdy * dy;
+            z = select(z, (floatN)(0.0f), z < 0.0f);
+            z = select(z, (floatN)(1.0f), z > 1.0f);
+            /* Depth test LESS; equal depth goes to the earlier triangle. */
+            intN pass = cov & ((z < best_z[r]) | ((z == best_z[r]) & (best_tri[r] > tri) & (best_tri[r] != CLS_NO_TRIANGLE)));
+            best_z[r] = select(best_z[r], z, pass);
+            best_tri[r] = select(best_tri[r], (uintN)(tri), pass);
+        }
     }
 
-    /* Write the pixels that lie inside the image, and add up the tile's fragments. */
-    float zs[CLS_LANES];
-    uint ids[CLS_LANES];
+    /* Write the pixels that lie inside the image; count fragments and covered pixels. */
     int counts[CLS_LANES];
-    vstoreN(best_z, 0, zs);
-    vstoreN(best_tri, 0, ids);
     vstoreN(covered, 0, counts);
-    uint sum = 0;
-    int x0 = tile_x + first % CLS_TILE_SIZE;
-    for (int l = 0; l < CLS_LANES; ++l) {
-        sum += (uint)counts[l];
-        if (x0 + l < (int)f.width && py < (int)f.height) {
-            uint p = (uint)py * f.width + (uint)(x0 + l);
+    uint frags = 0, pixels = 0;
+    for (int l = 0; l < CLS_LANES; ++l) frags += (uint)counts[l];
+    for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
+        int y = y0 + r;
+        if (y >= (int)f.height) break;
+        float zs[CLS_LANES];
+        uint ids[CLS_LANES];
+        vstoreN(best_z[r], 0, zs);
+        vstoreN(best_tri[r], 0, ids);
+        for (int l = 0; l < CLS_LANES && x0 + l < (int)f.width; ++l) {
+            uint p = (uint)y * f.width + (uint)(x0 + l);
             vis_depth[p] = zs[l];
             vis_tri[p] = ids[l];
+            pixels += ids[l] != CLS_NO_TRIANGLE;
         }
     }
-    atomic_add(&fragments, sum);
+    atomic_add(&fragments, frags);
+    atomic_add(&covered_pixels, pixels);
     barrier(CLK_LOCAL_MEM_FENCE);
-    if (lid == 0) tile_fragments[tile] = fragments;
+    if (lid == 0) {
+        tile_stats[2 * tile] = fragments;
+        tile_stats[2 * tile + 1] = covered_pixels;
+    }
 }

@@ -1,15 +1,19 @@
 /* setup.cl: stage 2. One work-item per original triangle.
  * setup_triangles: cull (NaN/Inf, degenerate, facing), clip against near/far and the
- *   guard band, count the screen pieces (counts[t], scanned afterwards into offsets),
- *   and write what shading needs per triangle (ClsTriShade: perspective-correct
- *   barycentric planes, facing, the flat colour).
- * setup_emit: redo the same deterministic setup and write the pieces at offsets[t], so
- *   the piece list is in scene order with no capacity to overflow.
- * Counters go to ClsStats with 32-bit atomics. */
+ *   guard band where needed, and write the screen pieces: the first at slot t of the
+ *   setup buffer (an empty box when there is none), the rest of a clipped triangle's
+ *   appended after the num_triangles slots with an atomic counter (the raster's result
+ *   does not depend on the pieces' order). If more are needed than there is room for,
+ *   the counter says how many, and the host grows the buffer and runs the frame again.
+ *   Also writes what shading needs per drawn triangle (ClsTriShade: perspective-correct
+ *   barycentric planes and facing), and counts every triangle in ClsStats.
+ * flat_lighting: one work-item per CLS_LANES triangles of flat objects: the lit colour
+ *   at the eye-space centroid with the geometric normal of the counter-clockwise
+ *   winding (negated for back faces under two-sided lighting). */
 #include "shared/coverage.h"
 #include "lighting.h"
 
-static inline __attribute__((always_inline)) void load_clip(__global const ClsVertexOut* v, ClsTriangleIn t, ClsClipVert* c) {
+CLS_ALWAYS_INLINE void load_clip(__global const ClsVertexOut* v, ClsTriangleIn t, ClsClipVert* c) {
     float4 p[3] = {v[t.v0].clip, v[t.v1].clip, v[t.v2].clip};
     for (int k = 0; k < 3; ++k) {
         c[k].x = p[k].x;
@@ -19,31 +23,47 @@ static inline __attribute__((always_inline)) void load_clip(__global const ClsVe
     }
 }
 
-/* The flat colour: lit once at the eye-space centroid with the geometric normal of the
- * counter-clockwise winding (negated for back faces under two-sided lighting). */
-static inline __attribute__((always_inline)) float4 flat_colour(ClsFrame f, float3 p0, float3 p1, float3 p2, int back,
-                                                                __global const ClsMaterial* m, __global const ClsLight* lights) {
-    float3 n = cross(p1 - p0, p2 - p0);
-    float len = length(n);
-    n = len > 0.0f ? n / len : n;
-    if (back && f.two_side) n = -n;
-    return cls_light((p0 + p1 + p2) / 3.0f, n, m, lights, f);
+/* Slot t holds no piece: an empty pixel box. */
+CLS_ALWAYS_INLINE void write_empty(__global ClsSetupTri* s) {
+    s->min_x = 1;
+    s->max_x = 0;
+    s->min_y = 1;
+    s->max_y = 0;
 }
 
 __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                              __global const ClsObject* objects, __global const ClsMaterial* materials,
-                              __global const ClsLight* lights, __global uint* counts,
-                              __global ClsTriShade* shade, __global ClsStats* stats) {
+                              uint extra_capacity, __global ClsSetupTri* setup, __global ClsTriShade* shade,
+                              __global ClsStats* stats) {
     uint t = get_global_id(0);
     if (t >= f.num_triangles) return;
     ClsTriangleIn tri = tris[t];
     ClsClipVert c[3];
     load_clip(verts, tri, c);
 
-    ClsSetupTri pieces[CLS_MAX_SUBTRIS];
-    int count, split, back;
-    int category = cls_setup_triangle(c, t, &f, pieces, &count, &split, &back);
-    counts[t] = (uint)count;
+    int back, split, count = 0;
+    int category = cls_setup_classify(c, &f, &back, &split);
+    if (category == CLS_SETUP_DRAWN && !split) {
+        /* The common case: nothing to clip, at most one piece, straight to its slot. */
+        ClsSetupTri piece;
+        count = cls_setup_fan(c, 3, t, &f, &piece);
+        if (count) setup[t] = piece;
+        else category = cls_empty_category(c, 3, &f);
+    } else if (category == CLS_SETUP_DRAWN) {
+        ClsClipVert poly[CLS_CLIP_MAX_VERTS];
+        ClsSetupTri pieces[CLS_MAX_SUBTRIS];
+        int n;
+        count = cls_setup_clipped(c, t, &f, poly, &n, pieces);
+        if (count) {
+            setup[t] = pieces[0];
+            uint at = count > 1 ? atomic_add(&stats->extra_pieces, (uint)(count - 1)) : 0;
+            for (int k = 1; k < count; ++k)
+                if (at + k - 1 < extra_capacity) setup[f.num_triangles + at + k - 1] = pieces[k];
+        } else {
+            category = n ? cls_empty_category(poly, n, &f) : CLS_SETUP_OUTSIDE;
+        }
+    }
+    if (count == 0) write_empty(&setup[t]);
+
     atomic_inc(&stats->triangles_in);
     switch (category) {
         case CLS_SETUP_DRAWN: atomic_inc(&stats->drawn); atomic_add(&stats->setup_tris, (uint)count); break;
@@ -52,37 +72,55 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
         case CLS_SETUP_FACING: atomic_inc(&stats->culled_facing); break;
         default: atomic_inc(&stats->clipped_out); break;
     }
-    if (split && category == CLS_SETUP_DRAWN) atomic_inc(&stats->clipped_split);
     if (category != CLS_SETUP_DRAWN) return;
+    if (split) atomic_inc(&stats->clipped_split);
 
     /* Barycentric planes: lambda_i ~ (c_j x c_k) . (X, Y, 1) over (x, y, w), with
      * X = sx / half_w - 1 and Y = 1 - sy / half_h folded in. */
-    ClsTriShade s;
+    __global ClsTriShade* s = &shade[t];
     float3 h[3] = {(float3)(c[0].x, c[0].y, c[0].w), (float3)(c[1].x, c[1].y, c[1].w), (float3)(c[2].x, c[2].y, c[2].w)};
     for (int i = 0; i < 3; ++i) {
         float3 r = cross(h[(i + 1) % 3], h[(i + 2) % 3]);
-        s.bary[i] = (float4)(r.x / f.half_w, -r.y / f.half_h, r.z - r.x + r.y, 0.0f);
+        s->bary[i] = (float4)(r.x / f.half_w, -r.y / f.half_h, r.z - r.x + r.y, 0.0f);
     }
-    s.back_facing = (uint)back;
-    s.flat_colour = (float4)(0.0f);
-    __global const ClsObject* o = &objects[tri.object];
-    if (o->shading == CLS_SHADE_FLAT) {
-        __global const ClsMaterial* m = &materials[o->material];
-        s.flat_colour = flat_colour(f, verts[tri.v0].eye_pos.xyz, verts[tri.v1].eye_pos.xyz,
-                                    verts[tri.v2].eye_pos.xyz, back, m, lights);
-    }
-    s.pad[0] = s.pad[1] = s.pad[2] = 0;
-    shade[t] = s;
+    s->back_facing = (uint)back;
 }
 
-__kernel void setup_emit(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                         __global const uint* counts, __global const uint* offsets, __global ClsSetupTri* out) {
-    uint t = get_global_id(0);
-    if (t >= f.num_triangles || counts[t] == 0) return;
-    ClsClipVert c[3];
-    load_clip(verts, tris[t], c);
-    ClsSetupTri pieces[CLS_MAX_SUBTRIS];
-    int count, split, back;
-    cls_setup_triangle(c, t, &f, pieces, &count, &split, &back);
-    for (int k = 0; k < count; ++k) out[offsets[t] + k] = pieces[k];
+__kernel void flat_lighting(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+                            __global const ClsObject* objects, __global const ClsMaterial* materials,
+                            __global const ClsLight* lights, __global ClsTriShade* shade) {
+    uint base = get_global_id(0) * CLS_LANES;
+    if (base >= f.num_triangles) return;
+    ClsLitLanes lit;
+    int flat[CLS_LANES];
+    int any = 0;
+    for (int l = 0; l < CLS_LANES; ++l) {
+        uint t = base + (uint)l;
+        cls_lit_clear(&lit, l);
+        flat[l] = 0;
+        if (t >= f.num_triangles) continue;
+        ClsTriangleIn tri = tris[t];
+        __global const ClsObject* o = &objects[tri.object];
+        if (o->shading != CLS_SHADE_FLAT) continue;
+        float3 p0 = verts[tri.v0].eye_pos.xyz, p1 = verts[tri.v1].eye_pos.xyz, p2 = verts[tri.v2].eye_pos.xyz;
+        float3 n = cross(p1 - p0, p2 - p0);
+        float len = length(n);
+        n = len > 0.0f ? n / len : n;
+        /* Facing from the clip-space vertices, as setup decides it. */
+        ClsClipVert c[3];
+        load_clip(verts, tri, c);
+        if (f.two_side && cls_clip_orientation(c[0], c[1], c[2]) < 0.0f) n = -n;
+        cls_lit_set(&lit, l, (p0 + p1 + p2) / 3.0f, n, &materials[o->material]);
+        flat[l] = 1;
+        any = 1;
+    }
+    if (!any) return;
+    float R[CLS_LANES], G[CLS_LANES], B[CLS_LANES];
+    cls_light_n(&lit, 0, lights, f, R, G, B);
+    for (int l = 0; l < CLS_LANES; ++l) {
+        if (!flat[l]) continue;
+        uint t = base + (uint)l;
+        float alpha = materials[objects[tris[t].object].material].diffuse.w;
+        shade[t].flat_colour = (float4)(R[l], G[l], B[l], clamp(alpha, 0.0f, 1.0f));
+    }
 }

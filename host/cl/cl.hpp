@@ -25,8 +25,8 @@ DeviceError cl_failure(const std::string& call, cl_int err);
 cl::Device select_device(const std::string& spec);
 DeviceInfo describe_device(const cl::Device& device, int platform, int index);
 
-// Build clshade's program for `device` with CLS_LANES = lanes. The source is the copy
+// Build clshade's program for `device` with CLS_LANES = lanes, CLS_RASTER_ROWS = raster_rows. The source is the copy
 // embedded at build time, or kernels/clshade.cl under $CLSHADE_KERNEL_DIR if set.
-cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes);
+cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows);
 
 }  // namespace clshade

@@ -45,14 +45,14 @@ DeviceError cl_failure(const std::string& call, cl_int err) {
     return DeviceError(call + " failed: " + cl_error_name(err) + " (" + std::to_string(err) + ")");
 }
 
-cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes) {
+cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows) {
     std::string cver = device.getInfo<CL_DEVICE_OPENCL_C_VERSION>();
     std::smatch m;
     if (!std::regex_search(cver, m, std::regex(R"(OpenCL C (\d+)\.(\d+))")) ||
         std::stoi(m[1]) * 10 + std::stoi(m[2]) < 12) {
         throw DeviceError("device \"" + device.getInfo<CL_DEVICE_NAME>() + "\" offers \"" + cver + "\"; clshade needs OpenCL C 1.2");
     }
-    std::string options = "-cl-std=CL1.2 -DCLS_LANES=" + std::to_string(lanes);
+    std::string options = "-cl-std=CL1.2 -DCLS_LANES=" + std::to_string(lanes) + " -DCLS_RASTER_ROWS=" + std::to_string(raster_rows);
     if (device.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) {
         options += " -cl-fp32-correctly-rounded-divide-sqrt";
     }

@@ -216,15 +216,12 @@ CLS_FUNC int cls_finite(ClsClipVert v) {
     return cls_isfinite(v.x) && cls_isfinite(v.y) && cls_isfinite(v.z) && cls_isfinite(v.w);
 }
 
-/* Set up original triangle `tri` with clip-space vertices c[0..3): classify it and
- * write its screen pieces (at most CLS_MAX_SUBTRIS) to out[]. Returns the category
- * (CLS_SETUP_*); *count gets the number of pieces, *split whether clipping cut it,
- * *back whether it is clockwise in window space. */
-CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsFrame* f,
-                                ClsSetupTri* out, int* count, int* split, int* back) {
-    *count = 0;
-    *split = 0;
+/* First step of setup: classify triangle c[0..3). Returns CLS_SETUP_DRAWN when it goes
+ * on to be clipped and projected, else why it is dropped. *back: clockwise in window
+ * space; *needs_clip: some vertex is outside the near, far or a guard-band plane. */
+CLS_FUNC int cls_setup_classify(const ClsClipVert* c, const ClsFrame* f, int* back, int* needs_clip) {
     *back = 0;
+    *needs_clip = 0;
     /* NaN or Inf anywhere => cull. */
     if (!cls_finite(c[0]) || !cls_finite(c[1]) || !cls_finite(c[2])) return CLS_SETUP_NONFINITE;
     /* Wholly outside one plane of the view volume => trivially rejected. */
@@ -243,36 +240,82 @@ CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsFra
     if (orient == 0.0f) return CLS_SETUP_DEGENERATE;
     *back = orient < 0.0f;
     if ((f->cull == CLS_CULL_BACK && *back) || (f->cull == CLS_CULL_FRONT && !*back)) return CLS_SETUP_FACING;
-    /* Clip, then split the convex polygon into a fan. */
-    ClsClipVert poly[CLS_CLIP_MAX_VERTS], scratch[CLS_CLIP_MAX_VERTS];
-    poly[0] = c[0];
-    poly[1] = c[1];
-    poly[2] = c[2];
-    int n = cls_clip_triangle(poly, scratch, f->guard_x, f->guard_y, split);
-    if (n == 0) return CLS_SETUP_OUTSIDE;
+    for (int p = 0; p < 6; ++p)
+        for (int k = 0; k < 3; ++k) *needs_clip |= cls_plane_distance(c[k], p, f->guard_x, f->guard_y) < 0.0f;
+    return CLS_SETUP_DRAWN;
+}
+
+/* Project the convex polygon poly[0..n) and write its fan (0, i, i+1) of screen
+ * triangles to out[] (at most n - 2). Returns how many cover a pixel centre. */
+CLS_FUNC int cls_setup_fan(const ClsClipVert* poly, int n, uint32_t tri, const ClsFrame* f, ClsSetupTri* out) {
     float sx[CLS_CLIP_MAX_VERTS], sy[CLS_CLIP_MAX_VERTS], sz[CLS_CLIP_MAX_VERTS];
     for (int i = 0; i < n; ++i) cls_project(poly[i], f->half_w, f->half_h, &sx[i], &sy[i], &sz[i]);
-    int onscreen = 0;
+    int count = 0;
     for (int i = 1; i + 1 < n; ++i) {
         float px[3] = {sx[0], sx[i], sx[i + 1]};
         float py[3] = {sy[0], sy[i], sy[i + 1]};
         float pz[3] = {sz[0], sz[i], sz[i + 1]};
-        if (cls_make_setup_tri(px, py, pz, tri, (int32_t)f->width, (int32_t)f->height, &out[*count])) ++*count;
+        count += cls_make_setup_tri(px, py, pz, tri, (int32_t)f->width, (int32_t)f->height, &out[count]);
     }
-    if (*count > 0) return CLS_SETUP_DRAWN;
-    /* No piece covers a pixel centre: off to the side of the viewport, or too small. */
+    return count;
+}
+
+/* Why a classified triangle produced no pieces: off to the side of the viewport
+ * (outside) or too small to cover a pixel centre (degenerate). */
+CLS_FUNC int cls_empty_category(const ClsClipVert* poly, int n, const ClsFrame* f) {
+    int onscreen = 0;
     for (int i = 0; i < n; ++i) {
-        onscreen |= sx[i] >= 0.0f && sx[i] <= (float)f->width && sy[i] >= 0.0f && sy[i] <= (float)f->height;
+        float sx, sy, sz;
+        cls_project(poly[i], f->half_w, f->half_h, &sx, &sy, &sz);
+        onscreen |= sx >= 0.0f && sx <= (float)f->width && sy >= 0.0f && sy <= (float)f->height;
     }
     return onscreen ? CLS_SETUP_DEGENERATE : CLS_SETUP_OUTSIDE;
 }
 
-/* Tile range [tx0,tx1] x [ty0,ty1] a setup triangle's bounding box touches. */
+/* Clip the classified triangle c[0..3) into poly[] (CLS_CLIP_MAX_VERTS) and write its
+ * pieces to out[] (CLS_MAX_SUBTRIS). Returns the piece count; *n gets the polygon's. */
+CLS_FUNC int cls_setup_clipped(const ClsClipVert* c, uint32_t tri, const ClsFrame* f, ClsClipVert* poly, int* n,
+                               ClsSetupTri* out) {
+    ClsClipVert scratch[CLS_CLIP_MAX_VERTS];
+    int split;
+    poly[0] = c[0];
+    poly[1] = c[1];
+    poly[2] = c[2];
+    *n = cls_clip_triangle(poly, scratch, f->guard_x, f->guard_y, &split);
+    return *n ? cls_setup_fan(poly, *n, tri, f, out) : 0;
+}
+
+/* The whole setup of original triangle `tri` with clip-space vertices c[0..3):
+ * classify it and write its screen pieces (at most CLS_MAX_SUBTRIS) to out[]. Returns
+ * the category (CLS_SETUP_*); *count gets the number of pieces, *split whether
+ * clipping was needed, *back whether it is clockwise in window space. The kernels run
+ * the same steps, with a direct path for triangles that need no clipping. */
+CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsFrame* f,
+                                ClsSetupTri* out, int* count, int* split, int* back) {
+    *count = 0;
+    int category = cls_setup_classify(c, f, back, split);
+    if (category != CLS_SETUP_DRAWN) {
+        *split = 0;
+        return category;
+    }
+    ClsClipVert poly[CLS_CLIP_MAX_VERTS];
+    int n = 3;
+    if (*split) {
+        *count = cls_setup_clipped(c, tri, f, poly, &n, out);
+        if (n == 0) return CLS_SETUP_OUTSIDE;
+    } else {
+        *count = cls_setup_fan(c, 3, tri, f, out);
+    }
+    return *count > 0 ? CLS_SETUP_DRAWN : cls_empty_category(*split ? poly : c, n, f);
+}
+
+/* Tile range [tx0,tx1] x [ty0,ty1] a setup triangle's bounding box touches (none for
+ * an empty box: min > max). Box coordinates are never negative. */
 CLS_FUNC void cls_tile_range(CLS_GLOBAL const ClsSetupTri* t, int32_t* tx0, int32_t* ty0, int32_t* tx1, int32_t* ty1) {
     *tx0 = t->min_x >> CLS_TILE_LOG2;
     *ty0 = t->min_y >> CLS_TILE_LOG2;
-    *tx1 = t->max_x >> CLS_TILE_LOG2;
-    *ty1 = t->max_y >> CLS_TILE_LOG2;
+    *tx1 = t->max_x < t->min_x ? *tx0 - 1 : t->max_x >> CLS_TILE_LOG2;
+    *ty1 = t->max_y < t->min_y ? *ty0 - 1 : t->max_y >> CLS_TILE_LOG2;
 }
 
 #endif /* CLSHADE_COVERAGE_H */

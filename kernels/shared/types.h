@@ -117,6 +117,8 @@ typedef struct ClsStats {
     uint32_t clipped_split;     /* crossed the near or far plane (or the guard band) */
     uint32_t drawn;             /* produced at least one setup triangle */
     uint32_t setup_tris;        /* pieces produced */
+    uint32_t extra_pieces;      /* pieces beyond the first of clipped triangles */
+    uint32_t pad[3];
 } ClsStats;
 
 CLS_STATIC_ASSERT(sizeof(ClsVertexIn) == 32, "ClsVertexIn layout");
@@ -128,7 +130,7 @@ CLS_STATIC_ASSERT(sizeof(ClsFrame) == 96, "ClsFrame layout");
 CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 80, "ClsVertexOut layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 80, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
-CLS_STATIC_ASSERT(sizeof(ClsStats) == 32, "ClsStats layout");
+CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
 #ifndef __OPENCL_VERSION__
 static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");
 static_assert(offsetof(ClsLight, k0) == 80, "ClsLight layout");
