@@ -44,7 +44,7 @@ class ClRenderer final : public Renderer {
         int raster_rows = lanes_ == CLS_TILE_SIZE ? CLS_TILE_SIZE : 1;
         raster_local_ = CLS_TILE_PIXELS / size_t(lanes_ * raster_rows);
         cl::Program program = build_program(ctx_, dev_, lanes_, raster_rows);
-        for (const char* k : {"vertex_transform", "setup_triangles", "flat_lighting", "scan_blocks", "scan_block_sums",
+        for (const char* k : {"vertex_transform", "setup_triangles", "setup_stats", "flat_lighting", "scan_blocks", "scan_block_sums",
                               "scan_apply", "bin_count", "bin_scatter", "raster_tiles", "shade_pixels"}) {
             kernels_[k] = cl::Kernel(program, k);
         }
@@ -161,8 +161,11 @@ class ClRenderer final : public Renderer {
         launch("vertex", "vertex_transform", (f.num_vertices + lanes - 1) / lanes, local_for("vertex_transform"), f,
                vin_.buffer, objects_.buffer, materials_.buffer, lights_.buffer, vout);
         // 2. setup: cull, clip, project, snap; pieces in slot t (+ the extra region).
+        cl::Buffer& outcome = outcome_.ensure(ctx_, f.num_triangles);
         launch("setup", "setup_triangles", f.num_triangles, local_for("setup_triangles"), f, tris_.buffer, vout, extra,
-               setup, tri_shade, stats_.buffer);
+               setup, tri_shade, outcome, stats_.buffer);
+        launch("setup", "setup_stats", (f.num_triangles + CLS_SCAN_BLOCK - 1) / CLS_SCAN_BLOCK, local_for("setup_stats"), f,
+               outcome, stats_.buffer);
         if (any_flat) {
             launch("setup", "flat_lighting", (f.num_triangles + lanes - 1) / lanes, local_for("flat_lighting"), f,
                    tris_.buffer, vout, objects_.buffer, materials_.buffer, lights_.buffer, tri_shade);
@@ -246,7 +249,7 @@ class ClRenderer final : public Renderer {
     SceneBuffers buffers_;
     size_t raster_local_ = 1;
     uint32_t extra_capacity_ = 1024;  // room for clipped triangles' extra pieces; grows
-    GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, tri_shade_, stats_, setup_, tile_counts_, tile_start_,
+    GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, tri_shade_, outcome_, stats_, setup_, tile_counts_, tile_start_,
         tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_stats_, colour_, block_sums_, total_;
 };
 

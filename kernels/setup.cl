@@ -6,7 +6,9 @@
  *   does not depend on the pieces' order). If more are needed than there is room for,
  *   the counter says how many, and the host grows the buffer and runs the frame again.
  *   Also writes what shading needs per drawn triangle (ClsTriShade: perspective-correct
- *   barycentric planes and facing), and counts every triangle in ClsStats.
+ *   barycentric planes and facing) and one outcome byte per triangle.
+ * setup_stats: adds the outcome bytes up into ClsStats (a global atomic per triangle
+ *   would serialize both cores on one cache line).
  * flat_lighting: one work-item per CLS_LANES triangles of flat objects: the lit colour
  *   at the eye-space centroid with the geometric normal of the counter-clockwise
  *   winding (negated for back faces under two-sided lighting). */
@@ -33,15 +35,13 @@ CLS_ALWAYS_INLINE void write_empty(__global ClsSetupTri* s) {
 
 __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
                               uint extra_capacity, __global ClsSetupTri* setup, __global ClsTriShade* shade,
-                              __global ClsStats* stats) {
+                              __global uchar* outcome, __global ClsStats* stats) {
     uint t = get_global_id(0);
-    if (t >= f.num_triangles) return;
-    ClsTriangleIn tri = tris[t];
     ClsClipVert c[3];
-    load_clip(verts, tri, c);
-
-    int back, split, count = 0;
-    int category = cls_setup_classify(c, &f, &back, &split);
+    int back, split, count = 0, category;
+    if (t >= f.num_triangles) return;
+    load_clip(verts, tris[t], c);
+    category = cls_setup_classify(c, &f, &back, &split);
     if (category == CLS_SETUP_DRAWN && !split) {
         /* The common case: nothing to clip, at most one piece, straight to its slot. */
         ClsSetupTri piece;
@@ -64,16 +64,9 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
     }
     if (count == 0) write_empty(&setup[t]);
 
-    atomic_inc(&stats->triangles_in);
-    switch (category) {
-        case CLS_SETUP_DRAWN: atomic_inc(&stats->drawn); atomic_add(&stats->setup_tris, (uint)count); break;
-        case CLS_SETUP_NONFINITE: atomic_inc(&stats->culled_nonfinite); break;
-        case CLS_SETUP_DEGENERATE: atomic_inc(&stats->culled_degenerate); break;
-        case CLS_SETUP_FACING: atomic_inc(&stats->culled_facing); break;
-        default: atomic_inc(&stats->clipped_out); break;
-    }
+    /* One byte per triangle for the counters: category | pieces << 3 | split << 6. */
+    outcome[t] = (uchar)(category | (count << 3) | ((category == CLS_SETUP_DRAWN && split) << 6));
     if (category != CLS_SETUP_DRAWN) return;
-    if (split) atomic_inc(&stats->clipped_split);
 
     /* Barycentric planes: lambda_i ~ (c_j x c_k) . (X, Y, 1) over (x, y, w), with
      * X = sx / half_w - 1 and Y = 1 - sy / half_h folded in. */
@@ -84,6 +77,30 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
         s->bary[i] = (float4)(r.x / f.half_w, -r.y / f.half_h, r.z - r.x + r.y, 0.0f);
     }
     s->back_facing = (uint)back;
+}
+
+/* Add up setup_triangles' outcomes into ClsStats: one work-item per CLS_SCAN_BLOCK
+ * triangles, a private histogram, one atomic per counter per block. */
+__kernel void setup_stats(ClsFrame f, __global const uchar* outcome, __global ClsStats* stats) {
+    uint begin = get_global_id(0) * CLS_SCAN_BLOCK;
+    if (begin >= f.num_triangles) return;
+    uint end = min(begin + CLS_SCAN_BLOCK, f.num_triangles);
+    uint by_category[CLS_SETUP_CATEGORIES] = {0, 0, 0, 0, 0};
+    uint pieces = 0, split = 0;
+    for (uint t = begin; t < end; ++t) {
+        uint o = outcome[t];
+        by_category[o & 7u]++;
+        pieces += (o >> 3) & 7u;
+        split += o >> 6;
+    }
+    atomic_add(&stats->triangles_in, end - begin);
+    atomic_add(&stats->drawn, by_category[CLS_SETUP_DRAWN]);
+    atomic_add(&stats->culled_nonfinite, by_category[CLS_SETUP_NONFINITE]);
+    atomic_add(&stats->culled_degenerate, by_category[CLS_SETUP_DEGENERATE]);
+    atomic_add(&stats->culled_facing, by_category[CLS_SETUP_FACING]);
+    atomic_add(&stats->clipped_out, by_category[CLS_SETUP_OUTSIDE]);
+    atomic_add(&stats->setup_tris, pieces);
+    atomic_add(&stats->clipped_split, split);
 }
 
 __kernel void flat_lighting(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,

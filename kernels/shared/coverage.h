@@ -23,6 +23,7 @@ typedef struct ClsClipVert {
 #define CLS_SETUP_DEGENERATE 2
 #define CLS_SETUP_FACING 3
 #define CLS_SETUP_OUTSIDE 4
+#define CLS_SETUP_CATEGORIES 5
 
 /* clip = clip_from_object * (x, y, z, 1), column by column. */
 CLS_FUNC ClsClipVert cls_clip_position(CLS_GLOBAL const ClsObject* o, float x, float y, float z) {
@@ -103,11 +104,13 @@ CLS_FUNC float cls_clip_orientation(ClsClipVert a, ClsClipVert b, ClsClipVert c)
     return (a.x * m0 + b.x * m1) + c.x * m2;
 }
 
-/* Perspective divide and viewport: screen x right, y down, z = window depth in [0,1]. */
+/* Perspective divide and viewport: screen x right, y down, z = window depth in [0,1].
+ * One division per vertex: the coordinates are scaled by 1/w. */
 CLS_FUNC void cls_project(ClsClipVert v, float half_w, float half_h, float* sx, float* sy, float* sz) {
-    *sx = (v.x / v.w) * half_w + half_w;
-    *sy = half_h - (v.y / v.w) * half_h;
-    *sz = (v.z / v.w) * 0.5f + 0.5f;
+    float inv_w = 1.0f / v.w;
+    *sx = (v.x * inv_w) * half_w + half_w;
+    *sy = half_h - (v.y * inv_w) * half_h;
+    *sz = (v.z * inv_w) * 0.5f + 0.5f;
 }
 
 /* Snap a screen coordinate to the fixed-point grid (round half to even). */
@@ -168,45 +171,51 @@ CLS_FUNC void cls_pixel_span(int32_t a, int32_t b, int32_t size, int32_t* lo, in
  * degenerate after snapping, or covers no pixel centre of the viewport. */
 CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* sz, uint32_t tri,
                                 int32_t width, int32_t height, ClsSetupTri* out) {
-    int32_t X[3], Y[3];
-    for (int k = 0; k < 3; ++k) {
-        X[k] = cls_snap(sx[k]);
-        Y[k] = cls_snap(sy[k]);
-    }
-    int64_t area = cls_edge(X[0], Y[0], X[1], Y[1], X[2], Y[2]);
+    int32_t x0 = cls_snap(sx[0]), y0 = cls_snap(sy[0]);
+    int32_t x1 = cls_snap(sx[1]), y1 = cls_snap(sy[1]);
+    int32_t x2 = cls_snap(sx[2]), y2 = cls_snap(sy[2]);
+    float z0 = sz[0], z1 = sz[1], z2 = sz[2];
+    int64_t area = cls_edge(x0, y0, x1, y1, x2, y2);
     /* Zero area after snapping => nothing to cover. */
     if (area == 0) return 0;
     /* Make it counter-clockwise on screen (positive area) by swapping vertices 1, 2. */
-    int i1 = area > 0 ? 1 : 2, i2 = area > 0 ? 2 : 1;
-    int idx[3] = {0, i1, i2};
-    for (int k = 0; k < 3; ++k) {
-        out->x[k] = X[idx[k]];
-        out->y[k] = Y[idx[k]];
+    if (area < 0) {
+        int32_t tx = x1, ty = y1;
+        float tz = z1;
+        x1 = x2;
+        y1 = y2;
+        z1 = z2;
+        x2 = tx;
+        y2 = ty;
+        z2 = tz;
+        area = -area;
     }
-    if (area < 0) area = -area;
-    for (int k = 0; k < 3; ++k) {
-        int j = k == 2 ? 0 : k + 1;
-        out->bias[k] = cls_fill_bias(out->x[k], out->y[k], out->x[j], out->y[j]);
-    }
+    out->x[0] = x0;
+    out->x[1] = x1;
+    out->x[2] = x2;
+    out->y[0] = y0;
+    out->y[1] = y1;
+    out->y[2] = y2;
+    out->bias[0] = cls_fill_bias(x0, y0, x1, y1);
+    out->bias[1] = cls_fill_bias(x1, y1, x2, y2);
+    out->bias[2] = cls_fill_bias(x2, y2, x0, y0);
     /* Pixel bounding box, clipped to the viewport. */
-    int32_t minx = out->x[0], maxx = out->x[0], miny = out->y[0], maxy = out->y[0];
-    for (int k = 1; k < 3; ++k) {
-        minx = out->x[k] < minx ? out->x[k] : minx;
-        maxx = out->x[k] > maxx ? out->x[k] : maxx;
-        miny = out->y[k] < miny ? out->y[k] : miny;
-        maxy = out->y[k] > maxy ? out->y[k] : maxy;
-    }
+    int32_t minx = x0 < x1 ? x0 : x1, maxx = x0 > x1 ? x0 : x1;
+    int32_t miny = y0 < y1 ? y0 : y1, maxy = y0 > y1 ? y0 : y1;
+    minx = x2 < minx ? x2 : minx;
+    maxx = x2 > maxx ? x2 : maxx;
+    miny = y2 < miny ? y2 : miny;
+    maxy = y2 > maxy ? y2 : maxy;
     cls_pixel_span(minx, maxx, width, &out->min_x, &out->max_x);
     cls_pixel_span(miny, maxy, height, &out->min_y, &out->max_y);
     if (out->min_x > out->max_x || out->min_y > out->max_y) return 0;
     /* Depth plane through the snapped vertices: z = z0 + dzdx * dx + dzdy * dy. */
-    float z0 = sz[idx[0]], z1 = sz[idx[1]], z2 = sz[idx[2]];
-    float dx1 = (float)(out->x[1] - out->x[0]), dy1 = (float)(out->y[1] - out->y[0]);
-    float dx2 = (float)(out->x[2] - out->x[0]), dy2 = (float)(out->y[2] - out->y[0]);
-    float a = (float)area;
+    float dx1 = (float)(x1 - x0), dy1 = (float)(y1 - y0);
+    float dx2 = (float)(x2 - x0), dy2 = (float)(y2 - y0);
+    float inv_area = 1.0f / (float)area;
     out->z0 = z0;
-    out->dzdx = ((z1 - z0) * dy2 - (z2 - z0) * dy1) / a;
-    out->dzdy = ((z2 - z0) * dx1 - (z1 - z0) * dx2) / a;
+    out->dzdx = ((z1 - z0) * dy2 - (z2 - z0) * dy1) * inv_area;
+    out->dzdy = ((z2 - z0) * dx1 - (z1 - z0) * dx2) * inv_area;
     out->tri = tri;
     out->pad = 0;
     return 1;
@@ -240,14 +249,23 @@ CLS_FUNC int cls_setup_classify(const ClsClipVert* c, const ClsFrame* f, int* ba
     if (orient == 0.0f) return CLS_SETUP_DEGENERATE;
     *back = orient < 0.0f;
     if ((f->cull == CLS_CULL_BACK && *back) || (f->cull == CLS_CULL_FRONT && !*back)) return CLS_SETUP_FACING;
-    for (int p = 0; p < 6; ++p)
-        for (int k = 0; k < 3; ++k) *needs_clip |= cls_plane_distance(c[k], p, f->guard_x, f->guard_y) < 0.0f;
+    /* Outside near, far or a guard-band plane (cls_plane_distance() < 0), unrolled. */
+    for (int k = 0; k < 3; ++k) {
+        float gxw = f->guard_x * c[k].w, gyw = f->guard_y * c[k].w;
+        *needs_clip |= (c[k].z + c[k].w < 0.0f) | (c[k].w - c[k].z < 0.0f) | (gxw - c[k].x < 0.0f) |
+                       (gxw + c[k].x < 0.0f) | (gyw - c[k].y < 0.0f) | (gyw + c[k].y < 0.0f);
+    }
     return CLS_SETUP_DRAWN;
 }
 
 /* Project the convex polygon poly[0..n) and write its fan (0, i, i+1) of screen
  * triangles to out[] (at most n - 2). Returns how many cover a pixel centre. */
 CLS_FUNC int cls_setup_fan(const ClsClipVert* poly, int n, uint32_t tri, const ClsFrame* f, ClsSetupTri* out) {
+    if (n == 3) {
+        float sx[3], sy[3], sz[3];
+        for (int i = 0; i < 3; ++i) cls_project(poly[i], f->half_w, f->half_h, &sx[i], &sy[i], &sz[i]);
+        return cls_make_setup_tri(sx, sy, sz, tri, (int32_t)f->width, (int32_t)f->height, out);
+    }
     float sx[CLS_CLIP_MAX_VERTS], sy[CLS_CLIP_MAX_VERTS], sz[CLS_CLIP_MAX_VERTS];
     for (int i = 0; i < n; ++i) cls_project(poly[i], f->half_w, f->half_h, &sx[i], &sy[i], &sz[i]);
     int count = 0;
