@@ -38,6 +38,7 @@ class ClRenderer final : public Renderer {
             throw InputError("lanes: " + std::to_string(lanes_) + " is not one of 1, 4, 8, 16");
         }
         local_ = opt.local_size ? opt.local_size : 64;
+        outputs_ = opt.outputs;
         profiling_ = (queue_.getInfo<CL_QUEUE_PROPERTIES>() & CL_QUEUE_PROFILING_ENABLE) != 0;
         name_ = dev_.getInfo<CL_DEVICE_NAME>() + " (" + cl::Platform(dev_.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>() + ")";
         // With a full tile row of lanes, one work-item rasterizes the whole tile.
@@ -194,18 +195,32 @@ class ClRenderer final : public Renderer {
         launch("raster", "raster_tiles", tiles * raster_local_, raster_local_, f, setup, tile_tris, tile_start,
                tile_counts_.buffer, vis_depth, vis_tri, tile_stats);
         // 5. shade: CLS_LANES pixels per work-item.
-        cl::Buffer& colour = colour_.ensure(ctx_, pixels * 16);
+        const Outputs& want = outputs_;
+        cl::Buffer& colour = colour_.ensure(ctx_, want.colour ? pixels * 16 : 0);
+        cl::Buffer& colour8 = colour8_.ensure(ctx_, want.colour8 ? pixels * 4 : 0);
         launch("shade", "shade_pixels", (pixels + lanes - 1) / lanes, local_for("shade_pixels"), f, vis_tri,
-               tris_.buffer, vout, objects_.buffer, materials_.buffer, lights_.buffer, tri_shade, colour);
+               tris_.buffer, vout, objects_.buffer, materials_.buffer, lights_.buffer, tri_shade, cl_uint(want.colour),
+               colour, cl_uint(want.colour8), colour8);
 
-        // Read back the images and counters.
-        out.colour = Image(int(f.width), int(f.height), 4);
-        out.depth = Image(int(f.width), int(f.height), 1);
-        out.triangle.resize(pixels);
+        // Read back what was asked for, and the counters.
+        const int w = int(f.width), h = int(f.height);
         std::vector<uint32_t> per_tile(tiles * 2);
-        queue_.enqueueReadBuffer(colour, CL_FALSE, 0, pixels * 16, out.colour.pixels.data());
-        queue_.enqueueReadBuffer(vis_depth, CL_FALSE, 0, pixels * 4, out.depth.pixels.data());
-        queue_.enqueueReadBuffer(vis_tri, CL_FALSE, 0, pixels * 4, out.triangle.data());
+        if (want.colour) {
+            out.colour = Image(w, h, 4);
+            queue_.enqueueReadBuffer(colour, CL_FALSE, 0, pixels * 16, out.colour.pixels.data());
+        }
+        if (want.colour8) {
+            out.colour8 = Image8{w, h, 4, std::vector<unsigned char>(pixels * 4)};
+            queue_.enqueueReadBuffer(colour8, CL_FALSE, 0, pixels * 4, out.colour8.pixels.data());
+        }
+        if (want.depth) {
+            out.depth = Image(w, h, 1);
+            queue_.enqueueReadBuffer(vis_depth, CL_FALSE, 0, pixels * 4, out.depth.pixels.data());
+        }
+        if (want.triangle) {
+            out.triangle.resize(pixels);
+            queue_.enqueueReadBuffer(vis_tri, CL_FALSE, 0, pixels * 4, out.triangle.data());
+        }
         queue_.enqueueReadBuffer(tile_stats, CL_FALSE, 0, tiles * 8, per_tile.data());
         queue_.finish();
 
@@ -248,9 +263,10 @@ class ClRenderer final : public Renderer {
     Scene scene_;
     SceneBuffers buffers_;
     size_t raster_local_ = 1;
+    Outputs outputs_;
     uint32_t extra_capacity_ = 1024;  // room for clipped triangles' extra pieces; grows
     GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, tri_shade_, outcome_, stats_, setup_, tile_counts_, tile_start_,
-        tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_stats_, colour_, block_sums_, total_;
+        tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_stats_, colour_, colour8_, block_sums_, total_;
 };
 
 }  // namespace
@@ -261,7 +277,7 @@ std::unique_ptr<Renderer> open_renderer(const std::string& device, const RenderO
         const char* env = std::getenv("CLSHADE_DEVICE");
         spec = env ? env : "";
     }
-    if (spec == "reference") return make_reference_renderer();
+    if (spec == "reference") return open_reference_renderer(options.outputs);
     cl::Device dev = select_device(spec);
     try {
         cl::Context ctx(dev);

@@ -3,14 +3,16 @@
  * centre in its triangle, and write the colour: the triangle's flat colour, the
  * interpolated vertex colours (gouraud), or the lighting equation at the interpolated
  * eye-space position with the interpolated, renormalised normal (phong), the phong
- * lanes lit together on vectors. Uncovered pixels get the background. */
+ * lanes lit together on vectors. Uncovered pixels get the background. The colour is
+ * written as float RGBA and/or as 8-bit RGBA, as the host asks. */
 #include "shared/coverage.h"
 #include "lighting.h"
 
 __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
                            __global const ClsVertexOut* verts, __global const ClsObject* objects,
                            __global const ClsMaterial* materials, __global const ClsLight* lights,
-                           __global const ClsTriShade* tri_shade, __global float4* colour) {
+                           __global const ClsTriShade* tri_shade, uint write_float, __global float4* colour,
+                           uint write_8bit, __global uchar4* colour8) {
     uint pixels = f.width * f.height;
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= pixels) return;
@@ -68,5 +70,9 @@ __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global co
         for (int l = 0; l < CLS_LANES; ++l)
             if (phong[l]) out[l].xyz = (float3)(R[l], G[l], B[l]);
     }
-    for (int l = 0; l < CLS_LANES && base + (uint)l < pixels; ++l) colour[base + (uint)l] = out[l];
+    /* Float colour and/or 8-bit colour: round(clamp(c, 0, 1) * 255), halves up. */
+    for (int l = 0; l < CLS_LANES && base + (uint)l < pixels; ++l) {
+        if (write_float) colour[base + (uint)l] = out[l];
+        if (write_8bit) colour8[base + (uint)l] = convert_uchar4(floor(clamp(out[l], 0.0f, 1.0f) * 255.0f + 0.5f));
+    }
 }

@@ -262,3 +262,32 @@ TEST_CASE("every example scene renders the same on the kernels and the reference
     }
     CHECK(n >= 5);
 }
+
+TEST_CASE("8-bit colour is round(clamp(c, 0, 1) * 255) of the float colour; outputs are optional", "[cl][end-to-end]") {
+    RenderOptions o;
+    o.outputs.colour8 = true;
+    auto cl = test::cl_renderer(o);
+    REQUIRE_CL(cl);
+    Scene s = scenes().front().scene;
+    cl->upload(s);
+    Frame f = cl->render();
+    CHECK(f.colour8.pixels == to_8bit(f.colour).pixels);
+    CHECK(to_8bit(0.5f / 255.0f) == 1);  // halves round up
+    CHECK(to_8bit(-1.0f) == 0);
+    CHECK(to_8bit(2.0f) == 255);
+    // Only what is asked for comes back; the counters always do.
+    o.outputs = Outputs{false, true, false, false};
+    auto lean = test::cl_renderer(o);
+    lean->upload(s);
+    Frame g = lean->render();
+    CHECK(g.colour.pixels.empty());
+    CHECK(g.depth.pixels.empty());
+    CHECK(g.triangle.empty());
+    CHECK(g.colour8.pixels == f.colour8.pixels);
+    CHECK(g.stats.pixels_covered == f.stats.pixels_covered);
+    auto ref = open_reference_renderer(o.outputs);
+    ref->upload(s);
+    Frame r = ref->render();
+    CHECK(r.colour.pixels.empty());
+    CHECK(r.colour8.pixels.size() == f.colour8.pixels.size());
+}

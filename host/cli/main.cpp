@@ -78,7 +78,15 @@ int cmd_render(const RenderArgs& a) {
     if (a.width) scene.image.width = a.width;
     if (a.height) scene.image.height = a.height;
 
-    auto renderer = clshade::open_renderer(a.device);
+    // Read back only what will be written: 8-bit colour for 8-bit files.
+    clshade::RenderOptions options;
+    std::string ext = std::filesystem::path(a.output).extension().string();
+    bool float_colour = ext == ".exr";
+    options.outputs.colour = float_colour;
+    options.outputs.colour8 = !float_colour;
+    options.outputs.depth = !a.depth.empty();
+    options.outputs.triangle = false;
+    auto renderer = clshade::open_renderer(a.device, options);
     renderer->upload(scene);
     clshade::Frame frame = renderer->render();
     if (a.frames > 0) {
@@ -95,7 +103,8 @@ int cmd_render(const RenderArgs& a) {
         double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
         std::printf("ms_per_frame=%.3f min_ms=%.3f max_ms=%.3f frames=%d\n", median, sorted.front(), sorted.back(), a.frames);
     }
-    clshade::write_image(a.output, frame.colour);
+    if (float_colour) clshade::write_image(a.output, frame.colour);
+    else clshade::write_image(a.output, frame.colour8);
     if (!a.depth.empty()) clshade::write_image(a.depth, frame.depth);
     if (a.stats) print_stats(frame.stats);
     return 0;

@@ -48,6 +48,4 @@ RefVisibility raster_ref(const ClsFrame& f, const std::vector<ClsSetupTri>& piec
 Image shade_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis);
 
-std::unique_ptr<Renderer> make_reference_renderer();
-
 }  // namespace clshade

@@ -9,6 +9,8 @@ namespace {
 
 class ReferenceRenderer final : public Renderer {
   public:
+    explicit ReferenceRenderer(const Outputs& outputs) : outputs_(outputs) {}
+
     std::string device_name() const override { return "reference (C++)"; }
 
     void upload(const Scene& scene) override {
@@ -50,20 +52,28 @@ class ReferenceRenderer final : public Renderer {
         }
         st.setup_triangles = setup.pieces.size();
         st.fragments = vis.fragments;
-        out.depth = Image(int(fs.frame.width), int(fs.frame.height), 1);
-        out.depth.pixels = vis.depth;
         for (uint32_t id : vis.tri) st.pixels_covered += id != CLS_NO_TRIANGLE;
-        out.triangle = std::move(vis.tri);
+        // The same outputs as the OpenCL renderer returns.
+        if (outputs_.colour8) out.colour8 = to_8bit(out.colour);
+        if (!outputs_.colour) out.colour = Image();
+        if (outputs_.depth) {
+            out.depth = Image(int(fs.frame.width), int(fs.frame.height), 1);
+            out.depth.pixels = std::move(vis.depth);
+        }
+        if (outputs_.triangle) out.triangle = std::move(vis.tri);
         return out;
     }
 
   private:
+    Outputs outputs_;
     Scene scene_;
     SceneBuffers buffers_;
 };
 
 }  // namespace
 
-std::unique_ptr<Renderer> make_reference_renderer() { return std::make_unique<ReferenceRenderer>(); }
+std::unique_ptr<Renderer> open_reference_renderer(const Outputs& outputs) {
+    return std::make_unique<ReferenceRenderer>(outputs);
+}
 
 }  // namespace clshade

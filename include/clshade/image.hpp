@@ -20,9 +20,21 @@ struct Image {
     float at(int x, int y, int c) const { return pixels[(size_t(y) * width + x) * channels + c]; }
 };
 
+// Row-major 8-bit image, row 0 at the top.
+struct Image8 {
+    int width = 0, height = 0, channels = 0;
+    std::vector<unsigned char> pixels;
+};
+
+// The 8-bit value of a colour channel: round(clamp(c, 0, 1) * 255), halves rounding up,
+// computed in float exactly as the shade kernel does.
+unsigned char to_8bit(float c);
+Image8 to_8bit(const Image& image);
+
 // Write an image (png, jpg, tif, exr, ... by extension). Throws InputError for an
 // unknown extension, Error when the file cannot be written.
 void write_image(const std::string& path, const Image& image);
+void write_image(const std::string& path, const Image8& image);
 // Read an image file as float channels.
 Image read_image(const std::string& path);
 

@@ -32,6 +32,14 @@ struct DeviceInfo {
 // Every device of every platform. Throws DeviceError when OpenCL itself fails.
 std::vector<DeviceInfo> list_devices();
 
+// What render() returns; each output costs a copy from the device.
+struct Outputs {
+    bool colour = true;     // Frame::colour, RGBA float
+    bool colour8 = false;   // Frame::colour8, RGBA 8-bit (a quarter of the bytes)
+    bool depth = true;      // Frame::depth
+    bool triangle = true;   // Frame::triangle
+};
+
 struct RenderOptions {
     // Work-group size of the per-vertex, per-triangle and per-pixel kernels; 0 = 64,
     // clamped to what the device and kernel allow. Results do not depend on it.
@@ -39,6 +47,7 @@ struct RenderOptions {
     // Pixels per work-item in the raster kernel (1, 4, 8 or 16); 0 = 16 on CPU devices,
     // 1 otherwise. Results do not depend on it.
     int lanes = 0;
+    Outputs outputs;
 };
 
 // What one render did.
@@ -56,7 +65,8 @@ struct RenderStats {
 };
 
 struct Frame {
-    Image colour;  // RGBA float, clamped to [0,1]
+    Image colour;    // RGBA float, clamped to [0,1]
+    Image8 colour8;  // RGBA 8-bit: to_8bit(colour)
     Image depth;   // one channel, window depth in [0,1], 1 where uncovered
     std::vector<uint32_t> triangle;  // per pixel: scene-order triangle index, or 0xFFFFFFFF
     RenderStats stats;
@@ -79,6 +89,8 @@ class Renderer {
 // (CLSHADE_DEVICE if set, else a GPU if there is one, else the CPU device).
 // Throws InputError for a malformed spec, DeviceError when no such device exists.
 std::unique_ptr<Renderer> open_renderer(const std::string& device = "", const RenderOptions& options = {});
+// The C++ reference renderer (what "reference" opens).
+std::unique_ptr<Renderer> open_reference_renderer(const Outputs& outputs = {});
 // Bring your own OpenCL: render on `queue` of `context` and `device`. clshade retains
 // them and leaves the queue as it found it (it only enqueues and finishes its work).
 std::unique_ptr<Renderer> open_renderer(cl_context context, cl_device_id device, cl_command_queue queue,
