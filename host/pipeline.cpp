@@ -163,8 +163,8 @@ class ClRenderer final : public Renderer {
                vin_.buffer, objects_.buffer, materials_.buffer, lights_.buffer, vout);
         // 2. setup: cull, clip, project, snap; pieces in slot t (+ the extra region).
         cl::Buffer& outcome = outcome_.ensure(ctx_, f.num_triangles);
-        launch("setup", "setup_triangles", f.num_triangles, local_for("setup_triangles"), f, tris_.buffer, vout, extra,
-               setup, tri_shade, outcome, stats_.buffer);
+        launch("setup", "setup_triangles", f.num_triangles, local_for("setup_triangles"), f, tris_.buffer, vout,
+               objects_.buffer, extra, setup, tri_shade, outcome, stats_.buffer);
         launch("setup", "setup_stats", (f.num_triangles + CLS_SCAN_BLOCK - 1) / CLS_SCAN_BLOCK, local_for("setup_stats"), f,
                outcome, stats_.buffer);
         if (any_flat) {
@@ -199,8 +199,7 @@ class ClRenderer final : public Renderer {
         cl::Buffer& colour = colour_.ensure(ctx_, want.colour ? pixels * 16 : 0);
         cl::Buffer& colour8 = colour8_.ensure(ctx_, want.colour8 ? pixels * 4 : 0);
         launch("shade", "shade_pixels", (pixels + lanes - 1) / lanes, local_for("shade_pixels"), f, vis_tri,
-               tris_.buffer, vout, objects_.buffer, materials_.buffer, lights_.buffer, tri_shade, cl_uint(want.colour),
-               colour, cl_uint(want.colour8), colour8);
+               materials_.buffer, lights_.buffer, tri_shade, cl_uint(want.colour), colour, cl_uint(want.colour8), colour8);
 
         // Read back what was asked for, and the counters.
         const int w = int(f.width), h = int(f.height);

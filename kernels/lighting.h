@@ -3,8 +3,8 @@
  *   c = e + a_m*a_global + sum_i att_i*spot_i*[a_m*a_li + max(n.L,0)*d_m*d_li
  *                                             + f_i*max(n.h,0)^s*s_m*s_li]
  * on floatN vectors, one point per lane (per vertex for gouraud, per triangle for
- * flat, per pixel for phong). Callers gather each lane's inputs into ClsLitLanes; the
- * C++ reference has its own plain version, and the tests hold the two together. */
+ * flat, per pixel for phong). Callers gather each lane's inputs into vectors; the C++
+ * reference has its own plain version, and the tests hold the two together. */
 #ifndef CLSHADE_LIGHTING_H
 #define CLSHADE_LIGHTING_H
 
@@ -13,36 +13,55 @@
 
 #define CLS_ALWAYS_INLINE static inline __attribute__((always_inline))
 
-/* Per-lane inputs of the lighting equation, gathered lane by lane. */
-typedef struct ClsLitLanes {
-    float p[3][CLS_LANES];  /* eye-space position */
-    float n[3][CLS_LANES];  /* eye-space unit normal */
-    float m[13][CLS_LANES]; /* material: emission rgb, ambient rgb, diffuse rgb, specular rgb, shininess */
-} ClsLitLanes;
+/* A material on every lane: usually the same one (broadcast), else gathered. */
+typedef struct ClsMaterialN {
+    floatN er, eg, eb, ar, ag, ab, dr, dg, db, sr, sg, sb, shininess;
+} ClsMaterialN;
 
-/* Give lane l harmless inputs (its result is not used). */
-CLS_ALWAYS_INLINE void cls_lit_clear(ClsLitLanes* in, int l) {
-    in->p[0][l] = in->p[1][l] = 0.0f;
-    in->p[2][l] = -1.0f;
-    in->n[0][l] = in->n[1][l] = 0.0f;
-    in->n[2][l] = 1.0f;
-    for (int k = 0; k < 13; ++k) in->m[k][l] = 0.0f;
+/* Lane l uses material index[l] (an index < 0: lane unused, gets lane 0's). */
+CLS_ALWAYS_INLINE ClsMaterialN cls_material_n(__global const ClsMaterial* materials, const int* index) {
+    int first = -1, same = 1;
+    for (int l = 0; l < CLS_LANES; ++l) {
+        if (index[l] < 0) continue;
+        if (first < 0) first = index[l];
+        same &= index[l] == first;
+    }
+    ClsMaterialN r;
+    if (same) {
+        __global const ClsMaterial* m = &materials[first < 0 ? 0 : first];
+        r.er = (floatN)(m->emission.x), r.eg = (floatN)(m->emission.y), r.eb = (floatN)(m->emission.z);
+        r.ar = (floatN)(m->ambient.x), r.ag = (floatN)(m->ambient.y), r.ab = (floatN)(m->ambient.z);
+        r.dr = (floatN)(m->diffuse.x), r.dg = (floatN)(m->diffuse.y), r.db = (floatN)(m->diffuse.z);
+        r.sr = (floatN)(m->specular.x), r.sg = (floatN)(m->specular.y), r.sb = (floatN)(m->specular.z);
+        r.shininess = (floatN)(m->shininess);
+        return r;
+    }
+    float v[13][CLS_LANES];
+    for (int l = 0; l < CLS_LANES; ++l) {
+        __global const ClsMaterial* m = &materials[index[l] < 0 ? first : index[l]];
+        float4 c[4] = {m->emission, m->ambient, m->diffuse, m->specular};
+        for (int k = 0; k < 4; ++k) {
+            v[3 * k + 0][l] = c[k].x;
+            v[3 * k + 1][l] = c[k].y;
+            v[3 * k + 2][l] = c[k].z;
+        }
+        v[12][l] = m->shininess;
+    }
+    r.er = vloadN(0, v[0]), r.eg = vloadN(0, v[1]), r.eb = vloadN(0, v[2]);
+    r.ar = vloadN(0, v[3]), r.ag = vloadN(0, v[4]), r.ab = vloadN(0, v[5]);
+    r.dr = vloadN(0, v[6]), r.dg = vloadN(0, v[7]), r.db = vloadN(0, v[8]);
+    r.sr = vloadN(0, v[9]), r.sg = vloadN(0, v[10]), r.sb = vloadN(0, v[11]);
+    r.shininess = vloadN(0, v[12]);
+    return r;
 }
 
-CLS_ALWAYS_INLINE void cls_lit_set(ClsLitLanes* in, int l, float3 p, float3 n, __global const ClsMaterial* m) {
-    in->p[0][l] = p.x;
-    in->p[1][l] = p.y;
-    in->p[2][l] = p.z;
-    in->n[0][l] = n.x;
-    in->n[1][l] = n.y;
-    in->n[2][l] = n.z;
-    float4 c[4] = {m->emission, m->ambient, m->diffuse, m->specular};
-    for (int k = 0; k < 4; ++k) {
-        in->m[3 * k + 0][l] = c[k].x;
-        in->m[3 * k + 1][l] = c[k].y;
-        in->m[3 * k + 2][l] = c[k].z;
-    }
-    in->m[12][l] = m->shininess;
+/* Normalise (x, y, z) on every lane; zero stays zero. */
+CLS_ALWAYS_INLINE void cls_normalize_n(floatN* x, floatN* y, floatN* z) {
+    floatN len2 = *x * *x + *y * *y + *z * *z;
+    floatN inv = select(rsqrt(len2), (floatN)(0.0f), len2 == 0.0f);
+    *x *= inv;
+    *y *= inv;
+    *z *= inv;
 }
 
 /* x^y for x >= 0, with 0^0 = 1 (as pow); exp2(y*log2(x)) is much faster than pow on
@@ -53,24 +72,16 @@ CLS_ALWAYS_INLINE floatN cls_powr_n(floatN x, floatN y) {
     return select(r, (floatN)(1.0f), y == 0.0f);
 }
 
-/* The lit colour of every lane, clamped to [0,1]; `flip` negates the normals. */
-CLS_ALWAYS_INLINE void cls_light_n(const ClsLitLanes* in, int flip, __global const ClsLight* lights, ClsFrame f,
-                                   float* out_r, float* out_g, float* out_b) {
-    floatN px = vloadN(0, in->p[0]), py = vloadN(0, in->p[1]), pz = vloadN(0, in->p[2]);
-    floatN nx = vloadN(0, in->n[0]), ny = vloadN(0, in->n[1]), nz = vloadN(0, in->n[2]);
-    if (flip) {
-        nx = -nx;
-        ny = -ny;
-        nz = -nz;
-    }
-    floatN ar = vloadN(0, in->m[3]), ag = vloadN(0, in->m[4]), ab = vloadN(0, in->m[5]);
-    floatN dr = vloadN(0, in->m[6]), dg = vloadN(0, in->m[7]), db = vloadN(0, in->m[8]);
-    floatN sr = vloadN(0, in->m[9]), sg = vloadN(0, in->m[10]), sb = vloadN(0, in->m[11]);
-    floatN shin = vloadN(0, in->m[12]);
+/* The lit colour at eye-space points p with unit normals n, every lane, clamped. */
+CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, floatN ny, floatN nz, const ClsMaterialN* m,
+                                   __global const ClsLight* lights, ClsFrame f, floatN* out_r, floatN* out_g,
+                                   floatN* out_b) {
+    floatN ar = m->ar, ag = m->ag, ab = m->ab, dr = m->dr, dg = m->dg, db = m->db;
+    floatN sr = m->sr, sg = m->sg, sb = m->sb, shin = m->shininess;
     /* Emission and the global ambient. */
-    floatN cr = vloadN(0, in->m[0]) + ar * f.global_ambient.x;
-    floatN cg = vloadN(0, in->m[1]) + ag * f.global_ambient.y;
-    floatN cb = vloadN(0, in->m[2]) + ab * f.global_ambient.z;
+    floatN cr = m->er + ar * f.global_ambient.x;
+    floatN cg = m->eg + ag * f.global_ambient.y;
+    floatN cb = m->eb + ab * f.global_ambient.z;
     /* V: towards the eye, or (0,0,1) for an infinite viewer. */
     floatN vx = (floatN)(0.0f), vy = (floatN)(0.0f), vz = (floatN)(1.0f);
     if (f.local_viewer) {
@@ -118,9 +129,9 @@ CLS_ALWAYS_INLINE void cls_light_n(const ClsLitLanes* in, int flip, __global con
         cg += att * (ag * l->ambient.y + diff * dg * l->diffuse.y + spec * sg * l->specular.y);
         cb += att * (ab * l->ambient.z + diff * db * l->diffuse.z + spec * sb * l->specular.z);
     }
-    vstoreN(clamp(cr, 0.0f, 1.0f), 0, out_r);
-    vstoreN(clamp(cg, 0.0f, 1.0f), 0, out_g);
-    vstoreN(clamp(cb, 0.0f, 1.0f), 0, out_b);
+    *out_r = clamp(cr, 0.0f, 1.0f);
+    *out_g = clamp(cg, 0.0f, 1.0f);
+    *out_b = clamp(cb, 0.0f, 1.0f);
 }
 
 #endif /* CLSHADE_LIGHTING_H */

@@ -14,6 +14,21 @@
 #define CLS_RASTER_ROWS 1
 #endif
 
+/* Count row r's covered samples, then the depth test LESS (equal depth goes to the
+ * earlier triangle) for them. */
+#define CLS_DEPTH_TEST(r, cov)                                                                             \
+    do {                                                                                                   \
+        covered += (cov) & 1;                                                                              \
+        float dy = (float)((y0 + (r)) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - t->y[0]);                        \
+        floatN z = zx + t->dzdy * dy;                                                                      \
+        z = select(z, (floatN)(0.0f), z < 0.0f);                                                           \
+        z = select(z, (floatN)(1.0f), z > 1.0f);                                                           \
+        intN pass = (cov) & ((z < best_z[r]) |                                                             \
+                             ((z == best_z[r]) & (best_tri[r] > tri) & (best_tri[r] != CLS_NO_TRIANGLE))); \
+        best_z[r] = select(best_z[r], z, pass);                                                            \
+        best_tri[r] = select(best_tri[r], (uintN)(tri), pass);                                             \
+    } while (0)
+
 __kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __global const uint* tile_tris,
                            __global const uint* tile_start, __global const uint* tile_counts, __global float* vis_depth,
                            __global uint* vis_tri, __global uint* tile_stats) {
@@ -43,34 +58,52 @@ __kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __glob
         /* Only the rows and columns of the block inside the triangle's box. */
         int r0 = max(t->min_y - y0, 0), r1 = min(t->max_y - y0, CLS_RASTER_ROWS - 1);
         if (r0 > r1 || t->max_x < x0 || t->min_x > x0 + CLS_LANES - 1) continue;
-        /* Edge functions (the shared cls_edge() + fill bias) at row r0, and their step
-         * from one row to the next. */
-        long cy0 = (long)(y0 + r0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
-        longN edge[3];
-        long step[3];
-        for (int e = 0; e < 3; ++e) {
-            int j = e == 2 ? 0 : e + 1;
-            long ex = (long)(t->x[j] - t->x[e]), ey = (long)(t->y[j] - t->y[e]);
-            edge[e] = ex * (cy0 - (long)t->y[e]) - ey * (cx - (long)t->x[e]) + (long)t->bias[e];
-            step[e] = ex * CLS_SUBPIXEL;
-        }
         /* Window depth: the shared cls_depth_at(), same order of operations. */
         floatN zx = t->z0 + t->dzdx * convert_floatN(convert_intN(cx) - t->x[0]);
         uint tri = t->tri;
-        for (int r = r0; r <= r1; ++r) {
-            intN cov = convert_intN((edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0));
-            edge[0] += step[0];
-            edge[1] += step[1];
-            edge[2] += step[2];
-            covered += cov & 1;
-            float dy = (float)((y0 + r) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - t->y[0]);
-            floatN z = zx + t->dzdy * dy;
-            z = select(z, (floatN)(0.0f), z < 0.0f);
-            z = select(z, (floatN)(1.0f), z > 1.0f);
-            /* Depth test LESS; equal depth goes to the earlier triangle. */
-            intN pass = cov & ((z < best_z[r]) | ((z == best_z[r]) & (best_tri[r] > tri) & (best_tri[r] != CLS_NO_TRIANGLE)));
-            best_z[r] = select(best_z[r], z, pass);
-            best_tri[r] = select(best_tri[r], (uintN)(tri), pass);
+        long cy0 = (long)(y0 + r0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
+        long ex[3], ey[3];
+        long extent = 0;
+        for (int e = 0; e < 3; ++e) {
+            int j = e == 2 ? 0 : e + 1;
+            ex[e] = (long)(t->x[j] - t->x[e]);
+            ey[e] = (long)(t->y[j] - t->y[e]);
+            long ax = ex[e] < 0 ? -ex[e] : ex[e], ay = ey[e] < 0 ? -ey[e] : ey[e];
+            extent = max(extent, max(ax, ay));
+        }
+        /* Edge functions (the shared cls_edge() + fill bias) at row r0, stepped row by
+         * row. A triangle under 64 pixels across keeps every value of the block within
+         * 32 bits (|E| < 2 * 2^14 * (2^14 + 2^12)), so half-width vectors do. */
+        if (extent < (1L << 14)) {
+            intN edge[3];
+            int step[3];
+            for (int e = 0; e < 3; ++e) {
+                long at_x0 = ex[e] * (cy0 - (long)t->y[e]) - ey[e] * ((long)x0 * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - (long)t->x[e]) +
+                             (long)t->bias[e];
+                edge[e] = (int)at_x0 - (int)ey[e] * CLS_SUBPIXEL * CLS_LANE_IDS;
+                step[e] = (int)ex[e] * CLS_SUBPIXEL;
+            }
+            for (int r = r0; r <= r1; ++r) {
+                intN cov = (edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0);
+                edge[0] += step[0];
+                edge[1] += step[1];
+                edge[2] += step[2];
+                CLS_DEPTH_TEST(r, cov);
+            }
+        } else {
+            longN edge[3];
+            long step[3];
+            for (int e = 0; e < 3; ++e) {
+                edge[e] = ex[e] * (cy0 - (long)t->y[e]) - ey[e] * (cx - (long)t->x[e]) + (long)t->bias[e];
+                step[e] = ex[e] * CLS_SUBPIXEL;
+            }
+            for (int r = r0; r <= r1; ++r) {
+                intN cov = convert_intN((edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0));
+                edge[0] += step[0];
+                edge[1] += step[1];
+                edge[2] += step[2];
+                CLS_DEPTH_TEST(r, cov);
+            }
         }
     }
 

@@ -11,11 +11,13 @@ __kernel void vertex_transform(ClsFrame f, __global const ClsVertexIn* vin, __gl
                                __global ClsVertexOut* vout) {
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_vertices) return;
-    ClsLitLanes lit;
+    float P[6][CLS_LANES];  /* eye position and normal per lane */
+    int material[CLS_LANES];
     int any_gouraud = 0;
     for (int l = 0; l < CLS_LANES; ++l) {
         uint i = base + (uint)l;
-        cls_lit_clear(&lit, l);
+        material[l] = -1;
+        for (int k = 0; k < 6; ++k) P[k][l] = 0.0f;
         if (i >= f.num_vertices) continue;
         ClsVertexIn v = vin[i];
         __global const ClsObject* o = &objects[v.object];
@@ -32,21 +34,27 @@ __kernel void vertex_transform(ClsFrame f, __global const ClsVertexIn* vin, __gl
         r->eye_pos = (float4)(p, 1.0f);
         r->eye_normal = (float4)(n, 0.0f);
         if (o->shading == CLS_SHADE_GOURAUD) {
-            cls_lit_set(&lit, l, p, n, &materials[o->material]);
+            P[0][l] = p.x, P[1][l] = p.y, P[2][l] = p.z, P[3][l] = n.x, P[4][l] = n.y, P[5][l] = n.z;
+            material[l] = (int)o->material;
             any_gouraud = 1;
         }
     }
     /* Gouraud lights every vertex; two-sided lighting needs the back colour too. */
     if (!any_gouraud) return;
-    float R[CLS_LANES], G[CLS_LANES], B[CLS_LANES];
+    ClsMaterialN m = cls_material_n(materials, material);
+    floatN px = vloadN(0, P[0]), py = vloadN(0, P[1]), pz = vloadN(0, P[2]);
+    floatN nx = vloadN(0, P[3]), ny = vloadN(0, P[4]), nz = vloadN(0, P[5]);
     for (int side = 0; side <= (int)f.two_side; ++side) {
-        cls_light_n(&lit, side, lights, f, R, G, B);
+        floatN r, g, b;
+        float R[CLS_LANES], G[CLS_LANES], B[CLS_LANES];
+        cls_light_n(px, py, pz, side ? -nx : nx, side ? -ny : ny, side ? -nz : nz, &m, lights, f, &r, &g, &b);
+        vstoreN(r, 0, R);
+        vstoreN(g, 0, G);
+        vstoreN(b, 0, B);
         for (int l = 0; l < CLS_LANES; ++l) {
+            if (material[l] < 0) continue;
             uint i = base + (uint)l;
-            if (i >= f.num_vertices) break;
-            __global const ClsObject* o = &objects[vin[i].object];
-            if (o->shading != CLS_SHADE_GOURAUD) continue;
-            float4 c = (float4)(R[l], G[l], B[l], clamp(materials[o->material].diffuse.w, 0.0f, 1.0f));
+            float4 c = (float4)(R[l], G[l], B[l], clamp(materials[material[l]].diffuse.w, 0.0f, 1.0f));
             if (side) vout[i].colour_back = c;
             else vout[i].colour_front = c;
         }

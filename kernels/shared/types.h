@@ -87,14 +87,19 @@ typedef struct ClsVertexOut {
     cls_float4 colour_back;  /* gouraud and two_side: lit with the negated normal */
 } ClsVertexOut;
 
-/* Per original triangle, written by setup, read by shade. */
+/* Per drawn triangle, written by setup, read by shade: attribute planes, so that a
+ * pixel needs this one record (and its material) and no vertex. At screen point
+ * q = (sx - a[0].w, sy - a[1].w, 1) (relative to an origin on the triangle, for
+ * precision), with w = dot(w_plane.xyz, q) (proportional to 1/clip w):
+ *   flat:    colour = a[0]
+ *   gouraud: rgba_k = dot(a[k].xyz, q) / w             (k = 0..3)
+ *   phong:   eye position_k = dot(a[k].xyz, q) / w     (k = 0..2)
+ *            normal_k ~ dot(a[3 + k].xyz, q) / w        (k = 0..2, renormalised)
+ * which is perspective-correct interpolation of the vertex values (the colours and
+ * normals already those of the side that faces the viewer). */
 typedef struct ClsTriShade {
-    /* Perspective-correct barycentrics: lambda_i is proportional to
-     * bary[i].x * sx + bary[i].y * sy + bary[i].z at screen point (sx, sy). */
-    cls_float4 bary[3];
-    cls_float4 flat_colour; /* flat: the lit colour of the whole triangle */
-    uint32_t back_facing;   /* clockwise in window space */
-    uint32_t pad[3];
+    cls_float4 w_plane;  /* xyz: the plane of w; w: material index * 4 + shading mode, as bits */
+    cls_float4 a[6];
 } ClsTriShade;
 
 /* A screen-space triangle ready to rasterize: one piece of a clipped triangle. */
@@ -128,7 +133,7 @@ CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
 CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
 CLS_STATIC_ASSERT(sizeof(ClsFrame) == 96, "ClsFrame layout");
 CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 80, "ClsVertexOut layout");
-CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 80, "ClsTriShade layout");
+CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 112, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
 CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
 #ifndef __OPENCL_VERSION__
@@ -136,7 +141,7 @@ static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");
 static_assert(offsetof(ClsLight, k0) == 80, "ClsLight layout");
 static_assert(offsetof(ClsFrame, half_w) == 48, "ClsFrame layout");
 static_assert(offsetof(ClsFrame, global_ambient) == 64, "ClsFrame layout");
-static_assert(offsetof(ClsTriShade, back_facing) == 64, "ClsTriShade layout");
+static_assert(offsetof(ClsTriShade, a) == 16, "ClsTriShade layout");
 static_assert(offsetof(ClsSetupTri, z0) == 52, "ClsSetupTri layout");
 #endif
 
