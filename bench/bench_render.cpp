@@ -1,7 +1,9 @@
 // bench_render: clshade on an OpenCL device, the C++ reference and Mesa llvmpipe (OSMesa)
 // rendering the same scenes side by side, rounds alternating so that machine noise
 // hits all of them. Prints a table and the clshade/llvmpipe ratio per row; writes CSV
-// and JSON. Usage: clshade_bench [--quick] [--device SPEC] [--csv F] [--json F]
+// and JSON. Usage: clshade_bench [--quick] [--device SPEC] [--csv F] [--json F] [--only TEXT]
+// (--only: rows whose "scene shading" name contains TEXT). clshade returns 8-bit colour
+// only, as llvmpipe does into its OSMesa buffer.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -59,14 +61,11 @@ struct Result {
 };
 
 // Share of pixels whose RGB differs by at most 8/255 between clshade and llvmpipe.
-double agreement(const clshade::Image& colour, const std::vector<unsigned char>& gl) {
+double agreement(const clshade::Image8& colour, const std::vector<unsigned char>& gl) {
     size_t ok = 0, n = size_t(colour.width) * colour.height;
     for (size_t p = 0; p < n; ++p) {
         int worst = 0;
-        for (int c = 0; c < 3; ++c) {
-            int a = int(std::lround(std::clamp(colour.pixels[p * 4 + c], 0.0f, 1.0f) * 255.0f));
-            worst = std::max(worst, std::abs(a - int(gl[p * 4 + c])));
-        }
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(colour.pixels[p * 4 + c]) - int(gl[p * 4 + c])));
         ok += worst <= 8;
     }
     return double(ok) / double(n);
@@ -75,7 +74,7 @@ double agreement(const clshade::Image& colour, const std::vector<unsigned char>&
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string device = "cpu", csv = "bench/results.csv", json = "bench/results.json";
+    std::string device = "cpu", csv = "bench/results.csv", json = "bench/results.json", only;
     bool quick = false;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
@@ -83,8 +82,9 @@ int main(int argc, char** argv) {
         else if (a == "--device" && i + 1 < argc) device = argv[++i];
         else if (a == "--csv" && i + 1 < argc) csv = argv[++i];
         else if (a == "--json" && i + 1 < argc) json = argv[++i];
+        else if (a == "--only" && i + 1 < argc) only = argv[++i];
         else {
-            std::fprintf(stderr, "usage: clshade_bench [--quick] [--device SPEC] [--csv FILE] [--json FILE]\n");
+            std::fprintf(stderr, "usage: clshade_bench [--quick] [--device SPEC] [--csv FILE] [--json FILE] [--only TEXT]\n");
             return 2;
         }
     }
@@ -105,7 +105,15 @@ int main(int argc, char** argv) {
             rows.push_back({std::to_string(n) + " lights 1080p", [n] { return bench::lights_scene(1920, 1080, n); }, Shading::Phong, n <= 8, false});
     }
 
-    auto cl = clshade::open_renderer(device);
+    if (!only.empty()) {
+        std::vector<Row> keep;
+        for (const Row& r : rows)
+            if ((r.name + " " + clshade::to_string(r.shading)).find(only) != std::string::npos) keep.push_back(r);
+        rows = keep;
+    }
+    clshade::RenderOptions options;
+    options.outputs = clshade::Outputs{false, true, false, false};
+    auto cl = clshade::open_renderer(device, options);
     auto ref = clshade::open_renderer("reference");
     bench::GlHarness gl;
     std::string gl_name;
@@ -138,7 +146,7 @@ int main(int argc, char** argv) {
                 gl.upload(scene);
                 gl.render(row.shading);  // warm-up (compiles the shaders)
                 if (gl_name.empty()) gl_name = gl.renderer();
-                r.agree = agreement(frame.colour, gl.pixels());
+                r.agree = agreement(frame.colour8, gl.pixels());
             } catch (const std::exception& e) {
                 std::fprintf(stderr, "llvmpipe skipped for %s: %s\n", row.name.c_str(), e.what());
                 use_gl = false;

@@ -39,12 +39,9 @@ CLS_ALWAYS_INLINE ClsMaterialN cls_material_n(__global const ClsMaterial* materi
     float v[13][CLS_LANES];
     for (int l = 0; l < CLS_LANES; ++l) {
         __global const ClsMaterial* m = &materials[index[l] < 0 ? first : index[l]];
-        float4 c[4] = {m->emission, m->ambient, m->diffuse, m->specular};
-        for (int k = 0; k < 4; ++k) {
-            v[3 * k + 0][l] = c[k].x;
-            v[3 * k + 1][l] = c[k].y;
-            v[3 * k + 2][l] = c[k].z;
-        }
+        float4 e = m->emission, a = m->ambient, d = m->diffuse, s = m->specular;
+        v[0][l] = e.x, v[1][l] = e.y, v[2][l] = e.z, v[3][l] = a.x, v[4][l] = a.y, v[5][l] = a.z;
+        v[6][l] = d.x, v[7][l] = d.y, v[8][l] = d.z, v[9][l] = s.x, v[10][l] = s.y, v[11][l] = s.z;
         v[12][l] = m->shininess;
     }
     r.er = vloadN(0, v[0]), r.eg = vloadN(0, v[1]), r.eb = vloadN(0, v[2]);

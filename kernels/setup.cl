@@ -141,10 +141,10 @@ __kernel void flat_lighting(ClsFrame f, __global const ClsTriangleIn* tris, __gl
     float P[6][CLS_LANES];  /* centroid and face normal per lane */
     int material[CLS_LANES];
     int any = 0;
+    CLS_FILL_ROWS(P, 6, 0.0f);
     for (int l = 0; l < CLS_LANES; ++l) {
         uint t = base + (uint)l;
         material[l] = -1;
-        for (int k = 0; k < 6; ++k) P[k][l] = 0.0f;
         if (t >= f.num_triangles) continue;
         ClsTriangleIn tri = tris[t];
         __global const ClsObject* o = &objects[tri.object];

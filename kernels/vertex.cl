@@ -14,10 +14,10 @@ __kernel void vertex_transform(ClsFrame f, __global const ClsVertexIn* vin, __gl
     float P[6][CLS_LANES];  /* eye position and normal per lane */
     int material[CLS_LANES];
     int any_gouraud = 0;
+    CLS_FILL_ROWS(P, 6, 0.0f);
     for (int l = 0; l < CLS_LANES; ++l) {
         uint i = base + (uint)l;
         material[l] = -1;
-        for (int k = 0; k < 6; ++k) P[k][l] = 0.0f;
         if (i >= f.num_vertices) continue;
         ClsVertexIn v = vin[i];
         __global const ClsObject* o = &objects[v.object];
