@@ -20,6 +20,8 @@ typedef float floatN;
 #define convert_longN convert_long
 #define vloadN(i, p) ((p)[i])
 #define vstoreN(v, i, p) ((p)[i] = (v))
+#define as_intN as_int
+#define as_floatN as_float
 #elif CLS_LANES == 4
 typedef int4 intN;
 typedef uint4 uintN;
@@ -31,6 +33,8 @@ typedef float4 floatN;
 #define convert_longN convert_long4
 #define vloadN vload4
 #define vstoreN vstore4
+#define as_intN as_int4
+#define as_floatN as_float4
 #elif CLS_LANES == 8
 typedef int8 intN;
 typedef uint8 uintN;
@@ -42,6 +46,8 @@ typedef float8 floatN;
 #define convert_longN convert_long8
 #define vloadN vload8
 #define vstoreN vstore8
+#define as_intN as_int8
+#define as_floatN as_float8
 #elif CLS_LANES == 16
 typedef int16 intN;
 typedef uint16 uintN;
@@ -53,6 +59,8 @@ typedef float16 floatN;
 #define convert_longN convert_long16
 #define vloadN vload16
 #define vstoreN vstore16
+#define as_intN as_int16
+#define as_floatN as_float16
 #else
 #error "CLS_LANES must be 1, 4, 8 or 16"
 #endif

@@ -61,10 +61,25 @@ CLS_ALWAYS_INLINE void cls_normalize_n(floatN* x, floatN* y, floatN* z) {
     *z *= inv;
 }
 
+/* log2(x) for normal x > 0 on vectors: x = 2^e * m with m in [sqrt(1/2), sqrt(2)),
+ * log2(m) = 2/ln(2) * atanh((m - 1) / (m + 1)) by its series to t^9 (error < 1e-9).
+ * PoCL's own log2 is a scalar call per lane. */
+CLS_ALWAYS_INLINE floatN cls_log2_n(floatN x) {
+    intN bits = as_intN(x);
+    intN e = ((bits >> 23) & 0xff) - 127;
+    floatN m = as_floatN((bits & 0x007fffff) | 0x3f800000);
+    intN big = m > 1.41421356f;
+    m = select(m, m * 0.5f, big);
+    e = select(e, e + 1, big);
+    floatN t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
+    floatN s = t * (1.0f + t2 * (1.0f / 3.0f + t2 * (1.0f / 5.0f + t2 * (1.0f / 7.0f + t2 * (1.0f / 9.0f)))));
+    return convert_floatN(e) + s * 2.88539008f;
+}
+
 /* x^y for x >= 0, with 0^0 = 1 (as pow); exp2(y*log2(x)) is much faster than pow on
  * PoCL and well inside the colour tolerance. */
 CLS_ALWAYS_INLINE floatN cls_powr_n(floatN x, floatN y) {
-    floatN r = exp2(y * log2(fmax(x, (floatN)(1e-30f))));
+    floatN r = exp2(y * cls_log2_n(fmax(x, (floatN)(1e-30f))));
     r = select(r, (floatN)(0.0f), x <= 0.0f);
     return select(r, (floatN)(1.0f), y == 0.0f);
 }
