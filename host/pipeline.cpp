@@ -174,7 +174,8 @@ class ClRenderer final : public Renderer {
         // 3. bin: count per tile, scan, scatter piece indices into each tile's segment.
         const size_t max_pieces = size_t(f.num_triangles) + extra;
         fill_zero(tile_counts_, tiles * 4);
-        launch("bin", "bin_count", max_pieces, local_for("bin_count"), f, extra, stats_.buffer, setup, tile_counts_.buffer);
+        const size_t bin_items = (max_pieces + CLS_BIN_RUN - 1) / CLS_BIN_RUN;
+        launch("bin", "bin_count", bin_items, local_for("bin_count"), f, extra, stats_.buffer, setup, tile_counts_.buffer);
         cl::Buffer& tile_start = tile_start_.ensure(ctx_, tiles * 4);
         scan("bin", tile_counts_.buffer, tile_start, uint32_t(tiles));
         ClsStats st{};
@@ -186,7 +187,7 @@ class ClRenderer final : public Renderer {
         }
         fill_zero(tile_fill_, tiles * 4);
         cl::Buffer& tile_tris = tile_tris_.ensure(ctx_, num_pairs * 4ull);
-        launch("bin", "bin_scatter", max_pieces, local_for("bin_scatter"), f, extra, stats_.buffer, setup, tile_start,
+        launch("bin", "bin_scatter", bin_items, local_for("bin_scatter"), f, extra, stats_.buffer, setup, tile_start,
                tile_fill_.buffer, tile_tris);
         // 4. raster: one work-group per tile.
         cl::Buffer& vis_depth = vis_depth_.ensure(ctx_, pixels * 4);

@@ -48,27 +48,60 @@ CLS_ALWAYS_INLINE uint num_pieces(ClsFrame f, __global const ClsStats* stats, ui
     return f.num_triangles + min(stats->extra_pieces, extra_capacity);
 }
 
+/* Each work-item bins CLS_BIN_RUN consecutive pieces. Consecutive small pieces
+ * usually fall in the same tile, so runs of single-tile pieces take one atomic per run
+ * instead of one per piece. */
 __kernel void bin_count(ClsFrame f, uint extra_capacity, __global const ClsStats* stats,
                         __global const ClsSetupTri* setup, __global uint* tile_counts) {
-    uint i = get_global_id(0);
-    if (i >= num_pieces(f, stats, extra_capacity)) return;
-    int tx0, ty0, tx1, ty1;
-    cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
-    for (int ty = ty0; ty <= ty1; ++ty)
-        for (int tx = tx0; tx <= tx1; ++tx) atomic_inc(&tile_counts[ty * f.tiles_x + tx]);
+    uint n = num_pieces(f, stats, extra_capacity);
+    uint begin = get_global_id(0) * CLS_BIN_RUN;
+    uint end = min(begin + CLS_BIN_RUN, n);
+    uint run_tile = 0, run = 0;
+    for (uint i = begin; i < end; ++i) {
+        int tx0, ty0, tx1, ty1;
+        cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
+        if (tx0 == tx1 && ty0 == ty1) {
+            uint tile = (uint)ty0 * f.tiles_x + (uint)tx0;
+            if (run && tile != run_tile) atomic_add(&tile_counts[run_tile], run), run = 0;
+            run_tile = tile;
+            ++run;
+            continue;
+        }
+        for (int ty = ty0; ty <= ty1; ++ty)
+            for (int tx = tx0; tx <= tx1; ++tx) atomic_inc(&tile_counts[ty * f.tiles_x + tx]);
+    }
+    if (run) atomic_add(&tile_counts[run_tile], run);
 }
 
 __kernel void bin_scatter(ClsFrame f, uint extra_capacity, __global const ClsStats* stats,
                           __global const ClsSetupTri* setup, __global const uint* tile_start,
                           __global uint* tile_fill, __global uint* tile_tris) {
-    uint i = get_global_id(0);
-    if (i >= num_pieces(f, stats, extra_capacity)) return;
-    int tx0, ty0, tx1, ty1;
-    cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
-    for (int ty = ty0; ty <= ty1; ++ty) {
-        for (int tx = tx0; tx <= tx1; ++tx) {
-            uint tile = ty * f.tiles_x + tx;
-            tile_tris[tile_start[tile] + atomic_inc(&tile_fill[tile])] = i;
+    uint n = num_pieces(f, stats, extra_capacity);
+    uint begin = get_global_id(0) * CLS_BIN_RUN;
+    uint end = min(begin + CLS_BIN_RUN, n);
+    uint run_tile = 0, run = 0, run_first = 0;
+    for (uint i = begin; i <= end; ++i) {
+        int tx0 = 0, ty0 = 0, tx1 = -1, ty1 = -1;
+        if (i < end) cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
+        int single = i < end && tx0 == tx1 && ty0 == ty1;
+        uint tile = single ? (uint)ty0 * f.tiles_x + (uint)tx0 : 0;
+        /* Flush the run when it ends: one atomic reserves its places. */
+        if (run && (!single || tile != run_tile)) {
+            uint at = tile_start[run_tile] + atomic_add(&tile_fill[run_tile], run);
+            for (uint k = 0; k < run; ++k) tile_tris[at + k] = run_first + k;
+            run = 0;
+        }
+        if (single) {
+            if (!run) run_first = i;
+            run_tile = tile;
+            ++run;
+            continue;
+        }
+        for (int ty = ty0; ty <= ty1; ++ty) {
+            for (int tx = tx0; tx <= tx1; ++tx) {
+                uint t = ty * f.tiles_x + tx;
+                tile_tris[tile_start[t] + atomic_inc(&tile_fill[t])] = i;
+            }
         }
     }
 }

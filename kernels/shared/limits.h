@@ -25,6 +25,10 @@
 #define CLS_SCAN_BLOCK_LOG2 10
 #define CLS_SCAN_BLOCK (1 << CLS_SCAN_BLOCK_LOG2)
 
+/* Binning: each work-item takes 2^5 consecutive pieces. */
+#define CLS_BIN_RUN_LOG2 5
+#define CLS_BIN_RUN (1 << CLS_BIN_RUN_LOG2)
+
 /* Visibility-buffer value of a pixel no triangle covers. */
 #define CLS_NO_TRIANGLE 0xFFFFFFFFu
 
