@@ -163,7 +163,7 @@ class ClRenderer final : public Renderer {
                vin_.buffer, objects_.buffer, materials_.buffer, lights_.buffer, vout);
         // 2. setup: cull, clip, project, snap; pieces in slot t (+ the extra region).
         cl::Buffer& outcome = outcome_.ensure(ctx_, f.num_triangles);
-        launch("setup", "setup_triangles", f.num_triangles, local_for("setup_triangles"), f, tris_.buffer, vout,
+        launch("setup", "setup_triangles", (f.num_triangles + lanes - 1) / lanes, local_for("setup_triangles"), f, tris_.buffer, vout,
                objects_.buffer, extra, setup, tri_shade, outcome, stats_.buffer);
         launch("setup", "setup_stats", (f.num_triangles + CLS_SCAN_BLOCK - 1) / CLS_SCAN_BLOCK, local_for("setup_stats"), f,
                outcome, stats_.buffer);

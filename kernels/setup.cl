@@ -1,6 +1,7 @@
-/* setup.cl: stage 2. One work-item per original triangle.
- * setup_triangles: cull (NaN/Inf, degenerate, facing), clip against near/far and the
- *   guard band where needed, and write the screen pieces: the first at slot t of the
+/* setup.cl: stage 2.
+ * setup_triangles: one work-item per CLS_LANES original triangles: cull (NaN/Inf, degenerate, facing), clip against near/far and the
+ *   guard band where needed (the common unclipped case on vectors, the rest through
+ *   the shared scalar code), and write the screen pieces: the first at slot t of the
  *   setup buffer (an empty box when there is none), the rest of a clipped triangle's
  *   appended after the num_triangles slots with an atomic counter (the raster's result
  *   does not depend on the pieces' order). If more are needed than there is room for,
@@ -33,15 +34,13 @@ CLS_ALWAYS_INLINE void write_empty(__global ClsSetupTri* s) {
     s->max_y = 0;
 }
 
-__kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                              __global const ClsObject* objects, uint extra_capacity, __global ClsSetupTri* setup, __global ClsTriShade* shade,
-                              __global uchar* outcome, __global ClsStats* stats) {
-    uint t = get_global_id(0);
-    ClsClipVert c[3];
-    int back, split, count = 0, category;
-    if (t >= f.num_triangles) return;
-    load_clip(verts, tris[t], c);
-    category = cls_setup_classify(c, &f, &back, &split);
+/* The scalar setup of triangle t (classified already): its pieces go to slot t and,
+ * past the first, to the extra region. Returns the category; *count the pieces. */
+CLS_ALWAYS_INLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int split, const ClsFrame* fp,
+                                   uint extra_capacity, __global ClsSetupTri* setup, __global ClsStats* stats,
+                                   int* count_out) {
+    ClsFrame f = *fp;
+    int count = 0;
     if (category == CLS_SETUP_DRAWN && !split) {
         /* The common case: nothing to clip, at most one piece, straight to its slot. */
         ClsSetupTri piece;
@@ -64,10 +63,16 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
     }
     if (count == 0) write_empty(&setup[t]);
 
-    /* One byte per triangle for the counters: category | pieces << 3 | split << 6. */
-    outcome[t] = (uchar)(category | (count << 3) | ((category == CLS_SETUP_DRAWN && split) << 6));
-    if (category != CLS_SETUP_DRAWN) return;
+    *count_out = count;
+    return category;
+}
 
+/* What shading needs of drawn triangle t: ClsTriShade's attribute planes (types.h). */
+CLS_ALWAYS_INLINE void setup_shading(uint t, const ClsClipVert* c, int back, const ClsFrame* fp,
+                                     __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+                                     __global const ClsObject* objects, __global const ClsSetupTri* setup,
+                                     __global ClsTriShade* shade) {
+    ClsFrame f = *fp;
     /* Perspective-correct barycentrics: lambda_i ~ b_i . q with b_i = (c_j x c_k) over
      * (x, y, w), X = sx / half_w - 1 and Y = 1 - sy / half_h folded in. Each attribute
      * plane is sum_i value_i * b_i; their sum over i is w's. */
@@ -106,6 +111,167 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
         s->a[3] = (float4)(n[0].x * b[0] + n[1].x * b[1] + n[2].x * b[2], 0.0f);
         s->a[4] = (float4)(n[0].y * b[0] + n[1].y * b[1] + n[2].y * b[2], 0.0f);
         s->a[5] = (float4)(n[0].z * b[0] + n[1].z * b[1] + n[2].z * b[2], 0.0f);
+    }
+}
+
+
+/* The direct path of cls_setup_classify() + cls_setup_fan() for triangles that need
+ * no clipping, on CLS_LANES triangles at once: the same operations in the same order
+ * as the shared scalar code (kernel: vectors; reference: the scalar functions; the
+ * kernel-vs-reference tests check that the pieces agree bit for bit). Lanes it does
+ * not take (clipping, NaN/Inf, culled, degenerate) go through the scalar code. */
+typedef struct SetupLanes {
+    int direct[CLS_LANES], drawn[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
+    int X[3][CLS_LANES], Y[3][CLS_LANES], bias[3][CLS_LANES], box[4][CLS_LANES];
+    float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES];
+} SetupLanes;
+
+CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupLanes* out) {
+    floatN x[3], y[3], z[3], w[3];
+    for (int k = 0; k < 3; ++k) {
+        x[k] = vloadN(0, V[4 * k]);
+        y[k] = vloadN(0, V[4 * k + 1]);
+        z[k] = vloadN(0, V[4 * k + 2]);
+        w[k] = vloadN(0, V[4 * k + 3]);
+    }
+    /* cls_setup_classify: finite, not trivially outside, facing, needs no clipping. */
+    intN ok = (intN)(-1);
+    intN out_l = ok, out_r = ok, out_b = ok, out_t = ok, out_n = ok, out_f = ok, clip = (intN)(0);
+    for (int k = 0; k < 3; ++k) {
+        ok &= isfinite(x[k]) & isfinite(y[k]) & isfinite(z[k]) & isfinite(w[k]);
+        out_l &= x[k] < -w[k];
+        out_r &= x[k] > w[k];
+        out_b &= y[k] < -w[k];
+        out_t &= y[k] > w[k];
+        out_n &= z[k] < -w[k];
+        out_f &= z[k] > w[k];
+        floatN gxw = f.guard_x * w[k], gyw = f.guard_y * w[k];
+        clip |= (z[k] + w[k] < 0.0f) | (w[k] - z[k] < 0.0f) | (gxw - x[k] < 0.0f) | (gxw + x[k] < 0.0f) |
+                (gyw - y[k] < 0.0f) | (gyw + y[k] < 0.0f);
+    }
+    floatN m0 = y[1] * w[2] - y[2] * w[1];
+    floatN m1 = y[2] * w[0] - y[0] * w[2];
+    floatN m2 = y[0] * w[1] - y[1] * w[0];
+    floatN orient = (x[0] * m0 + x[1] * m1) + x[2] * m2;
+    intN back = orient < 0.0f;
+    intN culled = f.cull == CLS_CULL_BACK ? back : (f.cull == CLS_CULL_FRONT ? (back == 0) : (intN)(0));
+    intN direct = ok & ((out_l | out_r | out_b | out_t | out_n | out_f) == 0) & (orient != 0.0f) & (culled == 0) & (clip == 0);
+    /* cls_project and cls_snap. */
+    intN X[3], Y[3];
+    floatN sz[3];
+    intN onscreen = (intN)(0);
+    for (int k = 0; k < 3; ++k) {
+        floatN inv_w = 1.0f / w[k];
+        floatN sx = (x[k] * inv_w) * f.half_w + f.half_w;
+        floatN sy = f.half_h - (y[k] * inv_w) * f.half_h;
+        sz[k] = (z[k] * inv_w) * 0.5f + 0.5f;
+        X[k] = convert_intN_sat(rint(sx * (float)CLS_SUBPIXEL));
+        Y[k] = convert_intN_sat(rint(sy * (float)CLS_SUBPIXEL));
+        onscreen |= (sx >= 0.0f) & (sx <= (float)f.width) & (sy >= 0.0f) & (sy <= (float)f.height);
+    }
+    /* cls_make_setup_tri: area, orientation, fill bias, box, depth plane. */
+    longN area = convert_longN(X[1] - X[0]) * convert_longN(Y[2] - Y[0]) - convert_longN(Y[1] - Y[0]) * convert_longN(X[2] - X[0]);
+    intN flip = convert_intN(area < 0);
+    area = select(area, -area, area < 0);
+    intN X1 = select(X[1], X[2], flip), X2 = select(X[2], X[1], flip);
+    intN Y1 = select(Y[1], Y[2], flip), Y2 = select(Y[2], Y[1], flip);
+    floatN z1 = select(sz[1], sz[2], flip), z2 = select(sz[2], sz[1], flip);
+    X[1] = X1, X[2] = X2, Y[1] = Y1, Y[2] = Y2;
+    for (int k = 0; k < 3; ++k) {
+        int j = k == 2 ? 0 : k + 1;
+        intN dx = X[j] - X[k], dy = Y[j] - Y[k];
+        vstoreN(select((intN)(-1), (intN)(0), (dy < 0) | ((dy == 0) & (dx > 0))), 0, out->bias[k]);
+        vstoreN(X[k], 0, out->X[k]);
+        vstoreN(Y[k], 0, out->Y[k]);
+    }
+    intN minx = min(min(X[0], X[1]), X[2]), maxx = max(max(X[0], X[1]), X[2]);
+    intN miny = min(min(Y[0], Y[1]), Y[2]), maxy = max(max(Y[0], Y[1]), Y[2]);
+    const int centre = CLS_SUBPIXEL / 2;
+    intN lo_x = select((minx - centre + CLS_SUBPIXEL - 1) >> CLS_SUBPIXEL_LOG2, (intN)(0), minx <= centre);
+    intN lo_y = select((miny - centre + CLS_SUBPIXEL - 1) >> CLS_SUBPIXEL_LOG2, (intN)(0), miny <= centre);
+    intN hi_x = min(select((maxx - centre) >> CLS_SUBPIXEL_LOG2, (intN)(-1), maxx < centre), (intN)((int)f.width - 1));
+    intN hi_y = min(select((maxy - centre) >> CLS_SUBPIXEL_LOG2, (intN)(-1), maxy < centre), (intN)((int)f.height - 1));
+    intN drawn = direct & convert_intN(area != 0) & (lo_x <= hi_x) & (lo_y <= hi_y);
+    vstoreN(lo_x, 0, out->box[0]);
+    vstoreN(lo_y, 0, out->box[1]);
+    vstoreN(hi_x, 0, out->box[2]);
+    vstoreN(hi_y, 0, out->box[3]);
+    floatN dx1 = convert_floatN(X[1] - X[0]), dy1 = convert_floatN(Y[1] - Y[0]);
+    floatN dx2 = convert_floatN(X[2] - X[0]), dy2 = convert_floatN(Y[2] - Y[0]);
+    floatN inv_area = 1.0f / convert_floatN(area);
+    vstoreN(sz[0], 0, out->z0);
+    vstoreN(((z1 - sz[0]) * dy2 - (z2 - sz[0]) * dy1) * inv_area, 0, out->dzdx);
+    vstoreN(((z2 - sz[0]) * dx1 - (z1 - sz[0]) * dx2) * inv_area, 0, out->dzdy);
+    vstoreN(direct, 0, out->direct);
+    vstoreN(drawn, 0, out->drawn);
+    vstoreN(back, 0, out->back);
+    vstoreN(select((intN)(CLS_SETUP_OUTSIDE), (intN)(CLS_SETUP_DEGENERATE), onscreen), 0, out->empty_category);
+}
+
+__kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+                              __global const ClsObject* objects, uint extra_capacity, __global ClsSetupTri* setup,
+                              __global ClsTriShade* shade, __global uchar* outcome, __global ClsStats* stats) {
+    uint base = get_global_id(0) * CLS_LANES;
+    if (base >= f.num_triangles) return;
+    /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate). */
+    float V[12][CLS_LANES];
+    CLS_FILL_ROWS(V, 12, 1.0f);
+    for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
+        ClsClipVert c[3];
+        load_clip(verts, tris[base + (uint)l], c);
+        for (int k = 0; k < 3; ++k) {
+            V[4 * k][l] = c[k].x;
+            V[4 * k + 1][l] = c[k].y;
+            V[4 * k + 2][l] = c[k].z;
+            V[4 * k + 3][l] = c[k].w;
+        }
+    }
+    SetupLanes d;
+    setup_direct_n(V, f, &d);
+
+    for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
+        uint t = base + (uint)l;
+        ClsClipVert c[3];
+        for (int k = 0; k < 3; ++k) {
+            c[k].x = V[4 * k][l];
+            c[k].y = V[4 * k + 1][l];
+            c[k].z = V[4 * k + 2][l];
+            c[k].w = V[4 * k + 3][l];
+        }
+        int back, split = 0, count = 0, category;
+        if (d.direct[l]) {
+            /* The common case: nothing to clip, at most one piece, straight to its slot. */
+            back = d.back[l] != 0;
+            if (d.drawn[l]) {
+                ClsSetupTri piece;
+                for (int k = 0; k < 3; ++k) {
+                    piece.x[k] = d.X[k][l];
+                    piece.y[k] = d.Y[k][l];
+                    piece.bias[k] = d.bias[k][l];
+                }
+                piece.min_x = d.box[0][l];
+                piece.min_y = d.box[1][l];
+                piece.max_x = d.box[2][l];
+                piece.max_y = d.box[3][l];
+                piece.z0 = d.z0[l];
+                piece.dzdx = d.dzdx[l];
+                piece.dzdy = d.dzdy[l];
+                piece.tri = t;
+                piece.pad = 0;
+                setup[t] = piece;
+                count = 1;
+                category = CLS_SETUP_DRAWN;
+            } else {
+                write_empty(&setup[t]);
+                category = d.empty_category[l];
+            }
+        } else {
+            category = cls_setup_classify(c, &f, &back, &split);
+            category = setup_pieces(t, c, category, split, &f, extra_capacity, setup, stats, &count);
+        }
+        /* One byte per triangle for the counters: category | pieces << 3 | split << 6. */
+        outcome[t] = (uchar)(category | (count << 3) | ((category == CLS_SETUP_DRAWN && split) << 6));
+        if (category == CLS_SETUP_DRAWN) setup_shading(t, c, back, &f, tris, verts, objects, setup, shade);
     }
 }
 
