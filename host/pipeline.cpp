@@ -45,7 +45,7 @@ class ClRenderer final : public Renderer {
         int raster_rows = lanes_ == CLS_TILE_SIZE ? CLS_TILE_SIZE : 1;
         raster_local_ = CLS_TILE_PIXELS / size_t(lanes_ * raster_rows);
         cl::Program program = build_program(ctx_, dev_, lanes_, raster_rows);
-        for (const char* k : {"vertex_transform", "setup_triangles", "setup_stats", "flat_lighting", "scan_blocks", "scan_block_sums",
+        for (const char* k : {"vertex_transform", "setup_triangles", "setup_stats", "shade_setup", "scan_blocks", "scan_block_sums",
                               "scan_apply", "bin_count", "bin_scatter", "raster_tiles", "shade_pixels"}) {
             kernels_[k] = cl::Kernel(program, k);
         }
@@ -163,14 +163,10 @@ class ClRenderer final : public Renderer {
                vin_.buffer, objects_.buffer, materials_.buffer, lights_.buffer, vout);
         // 2. setup: cull, clip, project, snap; pieces in slot t (+ the extra region).
         cl::Buffer& outcome = outcome_.ensure(ctx_, f.num_triangles);
-        launch("setup", "setup_triangles", (f.num_triangles + lanes - 1) / lanes, local_for("setup_triangles"), f, tris_.buffer, vout,
-               objects_.buffer, extra, setup, tri_shade, outcome, stats_.buffer);
+        launch("setup", "setup_triangles", (f.num_triangles + lanes - 1) / lanes, local_for("setup_triangles"), f,
+               tris_.buffer, vout, extra, setup, outcome, stats_.buffer);
         launch("setup", "setup_stats", (f.num_triangles + CLS_SCAN_BLOCK - 1) / CLS_SCAN_BLOCK, local_for("setup_stats"), f,
                outcome, stats_.buffer);
-        if (any_flat) {
-            launch("setup", "flat_lighting", (f.num_triangles + lanes - 1) / lanes, local_for("flat_lighting"), f,
-                   tris_.buffer, vout, objects_.buffer, materials_.buffer, lights_.buffer, tri_shade);
-        }
         // 3. bin: count per tile, scan, scatter piece indices into each tile's segment.
         const size_t max_pieces = size_t(f.num_triangles) + extra;
         fill_zero(tile_counts_, tiles * 4);
@@ -193,9 +189,12 @@ class ClRenderer final : public Renderer {
         cl::Buffer& vis_depth = vis_depth_.ensure(ctx_, pixels * 4);
         cl::Buffer& vis_tri = vis_tri_.ensure(ctx_, pixels * 4);
         cl::Buffer& tile_stats = tile_stats_.ensure(ctx_, tiles * 8);
+        fill_zero(visible_, f.num_triangles * 4ull);
         launch("raster", "raster_tiles", tiles * raster_local_, raster_local_, f, setup, tile_tris, tile_start,
-               tile_counts_.buffer, vis_depth, vis_tri, tile_stats);
-        // 5. shade: CLS_LANES pixels per work-item.
+               tile_counts_.buffer, vis_depth, vis_tri, tile_stats, visible_.buffer);
+        // 5. shade: the visible triangles' planes or flat colours, then CLS_LANES pixels per work-item.
+        launch("shade", "shade_setup", (f.num_triangles + lanes - 1) / lanes, local_for("shade_setup"), f, tris_.buffer,
+               vout, objects_.buffer, materials_.buffer, lights_.buffer, setup, visible_.buffer, tri_shade);
         const Outputs& want = outputs_;
         cl::Buffer& colour = colour_.ensure(ctx_, want.colour ? pixels * 16 : 0);
         cl::Buffer& colour8 = colour8_.ensure(ctx_, want.colour8 ? pixels * 4 : 0);
@@ -265,7 +264,7 @@ class ClRenderer final : public Renderer {
     size_t raster_local_ = 1;
     Outputs outputs_;
     uint32_t extra_capacity_ = 1024;  // room for clipped triangles' extra pieces; grows
-    GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, tri_shade_, outcome_, stats_, setup_, tile_counts_, tile_start_,
+    GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, tri_shade_, outcome_, visible_, stats_, setup_, tile_counts_, tile_start_,
         tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_stats_, colour_, colour8_, block_sums_, total_;
 };
 

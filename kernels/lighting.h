@@ -8,10 +8,8 @@
 #ifndef CLSHADE_LIGHTING_H
 #define CLSHADE_LIGHTING_H
 
+#include "common.h"
 #include "lanes.h"
-#include "shared/types.h"
-
-#define CLS_ALWAYS_INLINE static inline __attribute__((always_inline))
 
 /* A material on every lane: usually the same one (broadcast), else gathered. */
 typedef struct ClsMaterialN {

@@ -5,8 +5,9 @@
  * shared integer edge functions and fill rule, window depth by the shared plane, and
  * the depth test LESS with ties going to the smaller triangle index (= earlier in the
  * scene), which equals OpenGL's in-order LESS test whatever order the tile's list is in.
- * Out: vis_depth (cleared to 1), vis_tri (CLS_NO_TRIANGLE where uncovered), and per
- * tile the covered samples (before the depth test) and the covered pixels (after). */
+ * Out: vis_depth (cleared to 1), vis_tri (CLS_NO_TRIANGLE where uncovered), per tile
+ * the covered samples (before the depth test) and the covered pixels (after), and a
+ * visible flag per triangle that owns a pixel (for shade_setup). */
 #include "shared/coverage.h"
 #include "lanes.h"
 
@@ -31,7 +32,7 @@
 
 __kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __global const uint* tile_tris,
                            __global const uint* tile_start, __global const uint* tile_counts, __global float* vis_depth,
-                           __global uint* vis_tri, __global uint* tile_stats) {
+                           __global uint* vis_tri, __global uint* tile_stats, __global uint* visible) {
     __local uint fragments, covered_pixels;
     uint tile = get_group_id(0);
     uint lid = get_local_id(0);
@@ -124,6 +125,8 @@ __kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __glob
             vis_depth[p] = zs[l];
             vis_tri[p] = ids[l];
             pixels += ids[l] != CLS_NO_TRIANGLE;
+            /* Mark the triangle visible (once per run of equal ids; every writer stores 1). */
+            if (ids[l] != CLS_NO_TRIANGLE && (l == 0 || ids[l] != ids[l - 1])) visible[ids[l]] = 1u;
         }
     }
     atomic_add(&fragments, frags);

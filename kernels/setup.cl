@@ -6,25 +6,10 @@
  *   appended after the num_triangles slots with an atomic counter (the raster's result
  *   does not depend on the pieces' order). If more are needed than there is room for,
  *   the counter says how many, and the host grows the buffer and runs the frame again.
- *   Also writes what shading needs per drawn triangle (ClsTriShade: perspective-correct
- *   attribute planes, see types.h) and one outcome byte per triangle.
+ *   Also writes one outcome byte per triangle.
  * setup_stats: adds the outcome bytes up into ClsStats (a global atomic per triangle
- *   would serialize both cores on one cache line).
- * flat_lighting: one work-item per CLS_LANES triangles of flat objects: the lit colour
- *   at the eye-space centroid with the geometric normal of the counter-clockwise
- *   winding (negated for back faces under two-sided lighting). */
-#include "shared/coverage.h"
-#include "lighting.h"
-
-CLS_ALWAYS_INLINE void load_clip(__global const ClsVertexOut* v, ClsTriangleIn t, ClsClipVert* c) {
-    float4 p[3] = {v[t.v0].clip, v[t.v1].clip, v[t.v2].clip};
-    for (int k = 0; k < 3; ++k) {
-        c[k].x = p[k].x;
-        c[k].y = p[k].y;
-        c[k].z = p[k].z;
-        c[k].w = p[k].w;
-    }
-}
+ *   would serialize both cores on one cache line). */
+#include "common.h"
 
 /* Slot t holds no piece: an empty pixel box. */
 CLS_ALWAYS_INLINE void write_empty(__global ClsSetupTri* s) {
@@ -66,54 +51,6 @@ CLS_ALWAYS_INLINE int setup_pieces(uint t, const ClsClipVert* c, int category, i
     *count_out = count;
     return category;
 }
-
-/* What shading needs of drawn triangle t: ClsTriShade's attribute planes (types.h). */
-CLS_ALWAYS_INLINE void setup_shading(uint t, const ClsClipVert* c, int back, const ClsFrame* fp,
-                                     __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                                     __global const ClsObject* objects, __global const ClsSetupTri* setup,
-                                     __global ClsTriShade* shade) {
-    ClsFrame f = *fp;
-    /* Perspective-correct barycentrics: lambda_i ~ b_i . q with b_i = (c_j x c_k) over
-     * (x, y, w), X = sx / half_w - 1 and Y = 1 - sy / half_h folded in. Each attribute
-     * plane is sum_i value_i * b_i; their sum over i is w's. */
-    ClsTriangleIn tri = tris[t];
-    __global const ClsObject* o = &objects[tri.object];
-    /* Screen coordinates are taken relative to the first piece's first vertex, so the
-     * planes' constant terms stay small near the triangle (precision). */
-    float ox = (float)setup[t].x[0] * (1.0f / CLS_SUBPIXEL), oy = (float)setup[t].y[0] * (1.0f / CLS_SUBPIXEL);
-    float X0 = ox / f.half_w - 1.0f, Y0 = 1.0f - oy / f.half_h;
-    float3 h[3] = {(float3)(c[0].x, c[0].y, c[0].w), (float3)(c[1].x, c[1].y, c[1].w), (float3)(c[2].x, c[2].y, c[2].w)};
-    float3 b[3];
-    for (int i = 0; i < 3; ++i) {
-        float3 r = cross(h[(i + 1) % 3], h[(i + 2) % 3]);
-        b[i] = (float3)(r.x / f.half_w, -r.y / f.half_h, r.x * X0 + r.y * Y0 + r.z);
-    }
-    __global ClsTriShade* s = &shade[t];
-    s->w_plane = (float4)(b[0] + b[1] + b[2], as_float(o->material * 4u + o->shading));
-    __global const ClsVertexOut* v[3] = {&verts[tri.v0], &verts[tri.v1], &verts[tri.v2]};
-    int flip = f.two_side && back;
-    if (o->shading == CLS_SHADE_GOURAUD) {
-        /* The colours lit for the side that faces the viewer. */
-        float4 col[3];
-        for (int i = 0; i < 3; ++i) col[i] = flip ? v[i]->colour_back : v[i]->colour_front;
-        s->a[0] = (float4)(col[0].x * b[0] + col[1].x * b[1] + col[2].x * b[2], ox);
-        s->a[1] = (float4)(col[0].y * b[0] + col[1].y * b[1] + col[2].y * b[2], oy);
-        s->a[2] = (float4)(col[0].z * b[0] + col[1].z * b[1] + col[2].z * b[2], 0.0f);
-        s->a[3] = (float4)(col[0].w * b[0] + col[1].w * b[1] + col[2].w * b[2], 0.0f);
-    } else if (o->shading == CLS_SHADE_PHONG) {
-        /* Back faces under two-sided lighting are lit with the negated normal. */
-        float sign = flip ? -1.0f : 1.0f;
-        float4 p[3] = {v[0]->eye_pos, v[1]->eye_pos, v[2]->eye_pos};
-        float4 n[3] = {sign * v[0]->eye_normal, sign * v[1]->eye_normal, sign * v[2]->eye_normal};
-        s->a[0] = (float4)(p[0].x * b[0] + p[1].x * b[1] + p[2].x * b[2], ox);
-        s->a[1] = (float4)(p[0].y * b[0] + p[1].y * b[1] + p[2].y * b[2], oy);
-        s->a[2] = (float4)(p[0].z * b[0] + p[1].z * b[1] + p[2].z * b[2], 0.0f);
-        s->a[3] = (float4)(n[0].x * b[0] + n[1].x * b[1] + n[2].x * b[2], 0.0f);
-        s->a[4] = (float4)(n[0].y * b[0] + n[1].y * b[1] + n[2].y * b[2], 0.0f);
-        s->a[5] = (float4)(n[0].z * b[0] + n[1].z * b[1] + n[2].z * b[2], 0.0f);
-    }
-}
-
 
 /* The direct path of cls_setup_classify() + cls_setup_fan() for triangles that need
  * no clipping, on CLS_LANES triangles at once: the same operations in the same order
@@ -209,8 +146,8 @@ CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupL
 }
 
 __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                              __global const ClsObject* objects, uint extra_capacity, __global ClsSetupTri* setup,
-                              __global ClsTriShade* shade, __global uchar* outcome, __global ClsStats* stats) {
+                              uint extra_capacity, __global ClsSetupTri* setup, __global uchar* outcome,
+                              __global ClsStats* stats) {
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_triangles) return;
     /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate). */
@@ -218,7 +155,7 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
     CLS_FILL_ROWS(V, 12, 1.0f);
     for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
         ClsClipVert c[3];
-        load_clip(verts, tris[base + (uint)l], c);
+        cls_load_clip(verts, tris[base + (uint)l], c);
         for (int k = 0; k < 3; ++k) {
             V[4 * k][l] = c[k].x;
             V[4 * k + 1][l] = c[k].y;
@@ -241,7 +178,6 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
         int back, split = 0, count = 0, category;
         if (d.direct[l]) {
             /* The common case: nothing to clip, at most one piece, straight to its slot. */
-            back = d.back[l] != 0;
             if (d.drawn[l]) {
                 ClsSetupTri piece;
                 for (int k = 0; k < 3; ++k) {
@@ -271,7 +207,6 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
         }
         /* One byte per triangle for the counters: category | pieces << 3 | split << 6. */
         outcome[t] = (uchar)(category | (count << 3) | ((category == CLS_SETUP_DRAWN && split) << 6));
-        if (category == CLS_SETUP_DRAWN) setup_shading(t, c, back, &f, tris, verts, objects, setup, shade);
     }
 }
 
@@ -297,49 +232,4 @@ __kernel void setup_stats(ClsFrame f, __global const uchar* outcome, __global Cl
     atomic_add(&stats->clipped_out, by_category[CLS_SETUP_OUTSIDE]);
     atomic_add(&stats->setup_tris, pieces);
     atomic_add(&stats->clipped_split, split);
-}
-
-__kernel void flat_lighting(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                            __global const ClsObject* objects, __global const ClsMaterial* materials,
-                            __global const ClsLight* lights, __global ClsTriShade* shade) {
-    uint base = get_global_id(0) * CLS_LANES;
-    if (base >= f.num_triangles) return;
-    float P[6][CLS_LANES];  /* centroid and face normal per lane */
-    int material[CLS_LANES];
-    int any = 0;
-    CLS_FILL_ROWS(P, 6, 0.0f);
-    for (int l = 0; l < CLS_LANES; ++l) {
-        uint t = base + (uint)l;
-        material[l] = -1;
-        if (t >= f.num_triangles) continue;
-        ClsTriangleIn tri = tris[t];
-        __global const ClsObject* o = &objects[tri.object];
-        if (o->shading != CLS_SHADE_FLAT) continue;
-        float3 p0 = verts[tri.v0].eye_pos.xyz, p1 = verts[tri.v1].eye_pos.xyz, p2 = verts[tri.v2].eye_pos.xyz;
-        float3 n = cross(p1 - p0, p2 - p0);
-        float len = length(n);
-        n = len > 0.0f ? n / len : n;
-        /* Facing from the clip-space vertices, as setup decides it. */
-        ClsClipVert c[3];
-        load_clip(verts, tri, c);
-        if (f.two_side && cls_clip_orientation(c[0], c[1], c[2]) < 0.0f) n = -n;
-        float3 centroid = (p0 + p1 + p2) / 3.0f;
-        P[0][l] = centroid.x, P[1][l] = centroid.y, P[2][l] = centroid.z, P[3][l] = n.x, P[4][l] = n.y, P[5][l] = n.z;
-        material[l] = (int)o->material;
-        any = 1;
-    }
-    if (!any) return;
-    ClsMaterialN m = cls_material_n(materials, material);
-    floatN r, g, b;
-    cls_light_n(vloadN(0, P[0]), vloadN(0, P[1]), vloadN(0, P[2]), vloadN(0, P[3]), vloadN(0, P[4]), vloadN(0, P[5]), &m,
-                lights, f, &r, &g, &b);
-    float R[CLS_LANES], G[CLS_LANES], B[CLS_LANES];
-    vstoreN(r, 0, R);
-    vstoreN(g, 0, G);
-    vstoreN(b, 0, B);
-    for (int l = 0; l < CLS_LANES; ++l) {
-        if (material[l] < 0) continue;
-        float alpha = materials[material[l]].diffuse.w;
-        shade[base + (uint)l].a[0] = (float4)(R[l], G[l], B[l], clamp(alpha, 0.0f, 1.0f));
-    }
 }

@@ -1,4 +1,6 @@
-/* shade.cl: stage 5. One work-item per CLS_LANES consecutive pixels (row-major): read
+/* shade.cl: stage 5.
+ * shade_setup: per visible triangle, what shading needs (ClsTriShade, types.h).
+ * shade_pixels: one work-item per CLS_LANES consecutive pixels (row-major): read
  * the visibility buffer and each covered pixel's ClsTriShade record (attribute planes,
  * see types.h), and write the colour: the triangle's flat colour, the interpolated
  * vertex colours (gouraud), or the lighting equation at the interpolated eye-space
@@ -8,6 +10,152 @@
  * RGBA and/or as 8-bit RGBA (round(clamp(c, 0, 1) * 255), halves up). */
 #include "shared/coverage.h"
 #include "lighting.h"
+
+/* What shading needs of the drawn triangles among CLS_LANES: ClsTriShade's attribute
+ * planes (types.h), on vectors. Perspective-correct barycentrics are lambda_i ~ b_i . q
+ * with b_i = (c_j x c_k) over clip (x, y, w), the viewport folded in and screen
+ * coordinates taken relative to an origin on the triangle (the first piece's first
+ * vertex) so that the constant terms stay small; an attribute's plane is
+ * sum_i value_i * b_i, and w's is sum_i b_i. */
+CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const int* drawn, const int* back,
+                                       float O[2][CLS_LANES], ClsFrame f, __global const ClsTriangleIn* tris,
+                                       __global const ClsVertexOut* verts, __global const ClsObject* objects,
+                                       __global ClsTriShade* shade) {
+    /* Gather the drawn lanes' vertex values: eye position and normal (phong, normals of
+     * the side facing the viewer) or the facing side's colours (gouraud). */
+    float A[18][CLS_LANES];
+    uint tag[CLS_LANES];
+    CLS_FILL_ROWS(A, 18, 0.0f);
+    for (int l = 0; l < CLS_LANES; ++l) {
+        tag[l] = 0;
+        if (!drawn[l]) continue;
+        ClsTriangleIn tri = tris[base + (uint)l];
+        __global const ClsObject* o = &objects[tri.object];
+        tag[l] = o->material * 4u + o->shading;
+        __global const ClsVertexOut* v[3] = {&verts[tri.v0], &verts[tri.v1], &verts[tri.v2]};
+        int flip = f.two_side && back[l];
+        for (int i = 0; i < 3; ++i) {
+            float4 p = v[i]->eye_pos, n = v[i]->eye_normal;
+            if (o->shading == CLS_SHADE_GOURAUD) {
+                p = flip ? v[i]->colour_back : v[i]->colour_front;
+                n = (float4)(p.w, 0.0f, 0.0f, 0.0f);
+            } else if (flip) {
+                n = -n;
+            }
+            A[3 * 0 + i][l] = p.x, A[3 * 1 + i][l] = p.y, A[3 * 2 + i][l] = p.z;
+            A[3 * 3 + i][l] = n.x, A[3 * 4 + i][l] = n.y, A[3 * 5 + i][l] = n.z;
+        }
+    }
+    floatN cx[3], cy[3], cw[3];
+    for (int k = 0; k < 3; ++k) {
+        cx[k] = vloadN(0, V[4 * k]);
+        cy[k] = vloadN(0, V[4 * k + 1]);
+        cw[k] = vloadN(0, V[4 * k + 3]);
+    }
+    floatN ox = vloadN(0, O[0]), oy = vloadN(0, O[1]);
+    floatN X0 = ox / f.half_w - 1.0f, Y0 = 1.0f - oy / f.half_h;
+    floatN bx[3], by[3], bz[3];
+    for (int i = 0; i < 3; ++i) {
+        int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
+        /* r = c_j x c_k over (x, y, w). */
+        floatN rx = cy[j] * cw[k] - cw[j] * cy[k];
+        floatN ry = cw[j] * cx[k] - cx[j] * cw[k];
+        floatN rz = cx[j] * cy[k] - cy[j] * cx[k];
+        bx[i] = rx / f.half_w;
+        by[i] = -ry / f.half_h;
+        bz[i] = rx * X0 + ry * Y0 + rz;
+    }
+    float P[21][CLS_LANES];
+    vstoreN(bx[0] + bx[1] + bx[2], 0, P[0]);
+    vstoreN(by[0] + by[1] + by[2], 0, P[1]);
+    vstoreN(bz[0] + bz[1] + bz[2], 0, P[2]);
+    for (int a = 0; a < 6; ++a) {
+        floatN v0 = vloadN(0, A[3 * a]), v1 = vloadN(0, A[3 * a + 1]), v2 = vloadN(0, A[3 * a + 2]);
+        vstoreN(v0 * bx[0] + v1 * bx[1] + v2 * bx[2], 0, P[3 + 3 * a]);
+        vstoreN(v0 * by[0] + v1 * by[1] + v2 * by[2], 0, P[4 + 3 * a]);
+        vstoreN(v0 * bz[0] + v1 * bz[1] + v2 * bz[2], 0, P[5 + 3 * a]);
+    }
+    for (int l = 0; l < CLS_LANES; ++l) {
+        if (!drawn[l]) continue;
+        __global ClsTriShade* s = &shade[base + (uint)l];
+        s->w_plane = (float4)(P[0][l], P[1][l], P[2][l], as_float(tag[l]));
+        if ((tag[l] & 3u) == CLS_SHADE_FLAT) continue;  /* flat_lighting writes a[0] */
+        s->a[0] = (float4)(P[3][l], P[4][l], P[5][l], O[0][l]);
+        s->a[1] = (float4)(P[6][l], P[7][l], P[8][l], O[1][l]);
+        s->a[2] = (float4)(P[9][l], P[10][l], P[11][l], 0.0f);
+        s->a[3] = (float4)(P[12][l], P[13][l], P[14][l], 0.0f);
+        if ((tag[l] & 3u) == CLS_SHADE_GOURAUD) continue;
+        s->a[4] = (float4)(P[15][l], P[16][l], P[17][l], 0.0f);
+        s->a[5] = (float4)(P[18][l], P[19][l], P[20][l], 0.0f);
+    }
+}
+
+/* The visible triangles' shading data, CLS_LANES triangles per work-item: flat ones
+ * lit once at the eye-space centroid with the geometric normal of the counter-clockwise
+ * winding (negated for back faces under two-sided lighting), the others' attribute
+ * planes. Triangles the raster left without a pixel are skipped. */
+__kernel void shade_setup(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+                          __global const ClsObject* objects, __global const ClsMaterial* materials,
+                          __global const ClsLight* lights, __global const ClsSetupTri* setup,
+                          __global const uint* visible, __global ClsTriShade* shade) {
+    uint base = get_global_id(0) * CLS_LANES;
+    if (base >= f.num_triangles) return;
+    float V[12][CLS_LANES], O[2][CLS_LANES], P[6][CLS_LANES];
+    int drawn[CLS_LANES], back[CLS_LANES], material[CLS_LANES];
+    int any = 0, any_flat = 0;
+    CLS_FILL_ROWS(V, 12, 1.0f);
+    CLS_FILL_ROWS(O, 2, 0.0f);
+    CLS_FILL_ROWS(P, 6, 0.0f);
+    for (int l = 0; l < CLS_LANES; ++l) {
+        uint t = base + (uint)l;
+        drawn[l] = back[l] = 0;
+        material[l] = -1;
+        if (t >= f.num_triangles || !visible[t]) continue;
+        ClsTriangleIn tri = tris[t];
+        ClsClipVert c[3];
+        cls_load_clip(verts, tri, c);
+        for (int k = 0; k < 3; ++k) {
+            V[4 * k][l] = c[k].x;
+            V[4 * k + 1][l] = c[k].y;
+            V[4 * k + 2][l] = c[k].z;
+            V[4 * k + 3][l] = c[k].w;
+        }
+        /* Facing as setup decided it; the planes' origin: the first piece's first vertex. */
+        back[l] = cls_clip_orientation(c[0], c[1], c[2]) < 0.0f;
+        O[0][l] = (float)setup[t].x[0] * (1.0f / CLS_SUBPIXEL);
+        O[1][l] = (float)setup[t].y[0] * (1.0f / CLS_SUBPIXEL);
+        drawn[l] = 1;
+        any = 1;
+        __global const ClsObject* o = &objects[tri.object];
+        if (o->shading != CLS_SHADE_FLAT) continue;
+        /* Flat: the centroid and the face normal. */
+        float3 p0 = verts[tri.v0].eye_pos.xyz, p1 = verts[tri.v1].eye_pos.xyz, p2 = verts[tri.v2].eye_pos.xyz;
+        float3 n = cross(p1 - p0, p2 - p0);
+        float len = length(n);
+        n = len > 0.0f ? n / len : n;
+        if (f.two_side && back[l]) n = -n;
+        float3 centroid = (p0 + p1 + p2) / 3.0f;
+        P[0][l] = centroid.x, P[1][l] = centroid.y, P[2][l] = centroid.z, P[3][l] = n.x, P[4][l] = n.y, P[5][l] = n.z;
+        material[l] = (int)o->material;
+        any_flat = 1;
+    }
+    if (!any) return;
+    setup_shading_n(base, V, drawn, back, O, f, tris, verts, objects, shade);
+    if (!any_flat) return;
+    ClsMaterialN m = cls_material_n(materials, material);
+    floatN r, g, b;
+    cls_light_n(vloadN(0, P[0]), vloadN(0, P[1]), vloadN(0, P[2]), vloadN(0, P[3]), vloadN(0, P[4]), vloadN(0, P[5]), &m,
+                lights, f, &r, &g, &b);
+    float R[CLS_LANES], G[CLS_LANES], B[CLS_LANES];
+    vstoreN(r, 0, R);
+    vstoreN(g, 0, G);
+    vstoreN(b, 0, B);
+    for (int l = 0; l < CLS_LANES; ++l) {
+        if (material[l] < 0) continue;
+        float alpha = materials[material[l]].diffuse.w;
+        shade[base + (uint)l].a[0] = (float4)(R[l], G[l], B[l], clamp(alpha, 0.0f, 1.0f));
+    }
+}
 
 #define CLS_LANE_UNUSED 3u /* a lane's mode when it is background or flat */
 
