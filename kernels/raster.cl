@@ -6,7 +6,7 @@
  * the depth test LESS with ties going to the smaller triangle index (= earlier in the
  * scene), which equals OpenGL's in-order LESS test whatever order the tile's list is in.
  * Out: vis_depth (cleared to 1), vis_tri (CLS_NO_TRIANGLE where uncovered), per tile
- * the covered samples (before the depth test) and the covered pixels (after), and a
+ * the covered samples that were depth-tested and the covered pixels, and a
  * visible flag per triangle that owns a pixel (for shade_setup). */
 #include "shared/coverage.h"
 #include "lanes.h"
@@ -47,15 +47,31 @@ __kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __glob
     longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;  /* fixed-point pixel centres */
     floatN best_z[CLS_RASTER_ROWS];
     uintN best_tri[CLS_RASTER_ROWS];
+    /* Pixels outside the image start at depth 0: nothing passes LESS there, so they
+     * never hold the block's farthest depth up. */
+    intN inside_x = px < (int)f.width;
     for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
-        best_z[r] = (floatN)(1.0f);
+        best_z[r] = select((floatN)(0.0f), (floatN)(1.0f), inside_x & (intN)(y0 + r < (int)f.height ? -1 : 0));
         best_tri[r] = (uintN)(CLS_NO_TRIANGLE);
     }
     intN covered = (intN)(0);
 
+    /* The farthest depth the block holds, refreshed every few triangles: a triangle
+     * whose nearest vertex (less a margin for rounding) lies beyond it cannot win any
+     * pixel of the block, and is skipped (hierarchical depth rejection). */
+    float block_zmax = 1.0f;
     uint begin = tile_start[tile], end = begin + tile_counts[tile];
     for (uint k = begin; k < end; ++k) {
+        if (((k - begin) & 7u) == 7u) {
+            floatN m = best_z[0];
+            for (int r = 1; r < CLS_RASTER_ROWS; ++r) m = fmax(m, best_z[r]);
+            float zs[CLS_LANES];
+            vstoreN(m, 0, zs);
+            block_zmax = zs[0];
+            for (int l = 1; l < CLS_LANES; ++l) block_zmax = fmax(block_zmax, zs[l]);
+        }
         __global const ClsSetupTri* t = &setup[tile_tris[k]];
+        if (t->zmin - CLS_ZMIN_MARGIN > block_zmax) continue;
         /* Only the rows and columns of the block inside the triangle's box. */
         int r0 = max(t->min_y - y0, 0), r1 = min(t->max_y - y0, CLS_RASTER_ROWS - 1);
         if (r0 > r1 || t->max_x < x0 || t->min_x > x0 + CLS_LANES - 1) continue;

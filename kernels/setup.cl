@@ -60,7 +60,7 @@ CLS_ALWAYS_INLINE int setup_pieces(uint t, const ClsClipVert* c, int category, i
 typedef struct SetupLanes {
     int direct[CLS_LANES], drawn[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
     int X[3][CLS_LANES], Y[3][CLS_LANES], bias[3][CLS_LANES], box[4][CLS_LANES];
-    float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES];
+    float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES], zmin[CLS_LANES];
 } SetupLanes;
 
 CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupLanes* out) {
@@ -137,6 +137,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupL
     floatN dx2 = convert_floatN(X[2] - X[0]), dy2 = convert_floatN(Y[2] - Y[0]);
     floatN inv_area = 1.0f / convert_floatN(area);
     vstoreN(sz[0], 0, out->z0);
+    vstoreN(select(select(z2, z1, z1 < z2), select(z2, sz[0], sz[0] < z2), sz[0] < z1), 0, out->zmin);
     vstoreN(((z1 - sz[0]) * dy2 - (z2 - sz[0]) * dy1) * inv_area, 0, out->dzdx);
     vstoreN(((z2 - sz[0]) * dx1 - (z1 - sz[0]) * dx2) * inv_area, 0, out->dzdy);
     vstoreN(direct, 0, out->direct);
@@ -193,7 +194,7 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
                 piece.dzdx = d.dzdx[l];
                 piece.dzdy = d.dzdy[l];
                 piece.tri = t;
-                piece.pad = 0;
+                piece.zmin = d.zmin[l];
                 setup[t] = piece;
                 count = 1;
                 category = CLS_SETUP_DRAWN;

@@ -158,7 +158,11 @@ TEST_CASE("kernels match the reference on every scene and shading mode", "[cl][e
             CHECK(a.stats.drawn == b.stats.drawn);
             CHECK(a.stats.culled_facing == b.stats.culled_facing);
             CHECK(a.stats.clipped_split == b.stats.clipped_split);
-            CHECK(a.stats.fragments == b.stats.fragments);
+            // The kernels skip triangles hidden behind a tile's farthest depth before
+            // counting their samples; the reference counts every covered sample.
+            CHECK(a.stats.fragments <= b.stats.fragments);
+            CHECK(a.stats.fragments >= a.stats.pixels_covered);
+            CHECK(a.stats.pixels_covered == b.stats.pixels_covered);
             CHECK(a.stats.triangles_in == a.stats.drawn + a.stats.culled_nonfinite + a.stats.culled_degenerate +
                                               a.stats.culled_facing + a.stats.clipped_out);
         }

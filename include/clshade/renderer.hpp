@@ -59,7 +59,8 @@ struct RenderStats {
     uint64_t clipped_split = 0;  // cut by the near/far plane or the guard band (and drawn)
     uint64_t drawn = 0;          // triangles_in = drawn + culled_* + clipped_out
     uint64_t setup_triangles = 0;
-    uint64_t fragments = 0;       // covered pixel centres, before the depth test
+    uint64_t fragments = 0;       // covered pixel centres tested for depth (the OpenCL renderer
+                                  // skips triangles wholly behind a tile first; the reference not)
     uint64_t pixels_covered = 0;  // pixels with a triangle after the depth test
     std::vector<std::pair<std::string, double>> stage_ms;  // device time per stage
 };

@@ -217,7 +217,7 @@ CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* s
     out->dzdx = ((z1 - z0) * dy2 - (z2 - z0) * dy1) * inv_area;
     out->dzdy = ((z2 - z0) * dx1 - (z1 - z0) * dx2) * inv_area;
     out->tri = tri;
-    out->pad = 0;
+    out->zmin = z0 < z1 ? (z0 < z2 ? z0 : z2) : (z1 < z2 ? z1 : z2);
     return 1;
 }
 

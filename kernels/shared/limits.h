@@ -29,6 +29,10 @@
 #define CLS_BIN_RUN_LOG2 5
 #define CLS_BIN_RUN (1 << CLS_BIN_RUN_LOG2)
 
+/* Margin under a piece's least vertex depth within which its interpolated depths may
+ * fall by rounding (they are convex combinations of the vertex depths up to ~1e-7). */
+#define CLS_ZMIN_MARGIN 1e-6f
+
 /* Visibility-buffer value of a pixel no triangle covers. */
 #define CLS_NO_TRIANGLE 0xFFFFFFFFu
 

@@ -109,7 +109,8 @@ typedef struct ClsSetupTri {
     int32_t min_x, min_y, max_x, max_y; /* pixels whose centre may be covered, inside the viewport */
     float z0, dzdx, dzdy;      /* window depth at vertex 0 and its slope per fixed unit */
     uint32_t tri;              /* original triangle index: scene order, the depth tie-break */
-    uint32_t pad;
+    float zmin;                /* least vertex depth: no pixel of the piece is nearer (by far
+                                  more than rounding) than zmin - CLS_ZMIN_MARGIN */
 } ClsSetupTri;
 
 /* Counters written by the kernels with 32-bit atomics (all start at 0). */
