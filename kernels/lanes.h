@@ -17,6 +17,7 @@ typedef float floatN;
 #define CLS_LANE_IDS 0
 #define convert_intN convert_int
 #define convert_intN_sat convert_int_sat
+#define convert_uintN convert_uint
 #define convert_floatN convert_float
 #define convert_longN convert_long
 #define vloadN(i, p) ((p)[i])
@@ -31,6 +32,7 @@ typedef float4 floatN;
 #define CLS_LANE_IDS ((int4)(0, 1, 2, 3))
 #define convert_intN convert_int4
 #define convert_intN_sat convert_int4_sat
+#define convert_uintN convert_uint4
 #define convert_floatN convert_float4
 #define convert_longN convert_long4
 #define vloadN vload4
@@ -45,6 +47,7 @@ typedef float8 floatN;
 #define CLS_LANE_IDS ((int8)(0, 1, 2, 3, 4, 5, 6, 7))
 #define convert_intN convert_int8
 #define convert_intN_sat convert_int8_sat
+#define convert_uintN convert_uint8
 #define convert_floatN convert_float8
 #define convert_longN convert_long8
 #define vloadN vload8
@@ -59,6 +62,7 @@ typedef float16 floatN;
 #define CLS_LANE_IDS ((int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
 #define convert_intN convert_int16
 #define convert_intN_sat convert_int16_sat
+#define convert_uintN convert_uint16
 #define convert_floatN convert_float16
 #define convert_longN convert_long16
 #define vloadN vload16

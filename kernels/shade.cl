@@ -25,6 +25,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const 
      * the side facing the viewer) or the facing side's colours (gouraud). */
     float A[18][CLS_LANES];
     uint tag[CLS_LANES];
+    int any_planes = 0;
     CLS_FILL_ROWS(A, 18, 0.0f);
     for (int l = 0; l < CLS_LANES; ++l) {
         tag[l] = 0;
@@ -32,6 +33,12 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const 
         ClsTriangleIn tri = tris[base + (uint)l];
         __global const ClsObject* o = &objects[tri.object];
         tag[l] = o->material * 4u + o->shading;
+        /* Flat triangles need only their tag (and the colour flat lighting writes). */
+        if (o->shading == CLS_SHADE_FLAT) {
+            shade[base + (uint)l].w_plane = (float4)(0.0f, 0.0f, 1.0f, as_float(tag[l]));
+            continue;
+        }
+        any_planes = 1;
         __global const ClsVertexOut* v[3] = {&verts[tri.v0], &verts[tri.v1], &verts[tri.v2]};
         int flip = f.two_side && back[l];
         for (int i = 0; i < 3; ++i) {
@@ -46,6 +53,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const 
             A[3 * 3 + i][l] = n.x, A[3 * 4 + i][l] = n.y, A[3 * 5 + i][l] = n.z;
         }
     }
+    if (!any_planes) return;
     floatN cx[3], cy[3], cw[3];
     for (int k = 0; k < 3; ++k) {
         cx[k] = vloadN(0, V[4 * k]);
@@ -76,10 +84,9 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const 
         vstoreN(v0 * bz[0] + v1 * bz[1] + v2 * bz[2], 0, P[5 + 3 * a]);
     }
     for (int l = 0; l < CLS_LANES; ++l) {
-        if (!drawn[l]) continue;
+        if (!drawn[l] || (tag[l] & 3u) == CLS_SHADE_FLAT) continue;
         __global ClsTriShade* s = &shade[base + (uint)l];
         s->w_plane = (float4)(P[0][l], P[1][l], P[2][l], as_float(tag[l]));
-        if ((tag[l] & 3u) == CLS_SHADE_FLAT) continue;  /* flat_lighting writes a[0] */
         s->a[0] = (float4)(P[3][l], P[4][l], P[5][l], O[0][l]);
         s->a[1] = (float4)(P[6][l], P[7][l], P[8][l], O[1][l]);
         s->a[2] = (float4)(P[9][l], P[10][l], P[11][l], 0.0f);
@@ -159,7 +166,7 @@ __kernel void shade_setup(ClsFrame f, __global const ClsTriangleIn* tris, __glob
 
 #define CLS_LANE_UNUSED 3u /* a lane's mode when it is background or flat */
 
-CLS_ALWAYS_INLINE floatN cls_to_8bit_n(floatN c) { return floor(clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f); }
+CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f)); }
 
 __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global const ClsMaterial* materials,
                            __global const ClsLight* lights, __global const ClsTriShade* tri_shade, uint write_float,
@@ -252,20 +259,25 @@ __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global co
 #undef CLS_PLANE
     }
 
-    /* Write float and/or 8-bit colour. */
-    vstoreN(r, 0, C[0]);
-    vstoreN(g, 0, C[1]);
-    vstoreN(b, 0, C[2]);
-    vstoreN(a, 0, C[3]);
-    float E[4][CLS_LANES];
+    /* Write float and/or 8-bit colour (packed RGBA, one vector store when the block is
+     * whole). */
     if (write_8bit) {
-        vstoreN(cls_to_8bit_n(r), 0, E[0]);
-        vstoreN(cls_to_8bit_n(g), 0, E[1]);
-        vstoreN(cls_to_8bit_n(b), 0, E[2]);
-        vstoreN(cls_to_8bit_n(a), 0, E[3]);
+        uintN packed = cls_to_8bit_n(r) | (cls_to_8bit_n(g) << 8) | (cls_to_8bit_n(b) << 16) | (cls_to_8bit_n(a) << 24);
+        __global uint* out8 = (__global uint*)colour8;
+        if (base + CLS_LANES <= pixels) {
+            vstoreN(packed, 0, out8 + base);
+        } else {
+            uint words[CLS_LANES];
+            vstoreN(packed, 0, words);
+            for (int l = 0; base + (uint)l < pixels; ++l) out8[base + (uint)l] = words[l];
+        }
     }
-    for (int l = 0; l < CLS_LANES && base + (uint)l < pixels; ++l) {
-        if (write_float) colour[base + (uint)l] = (float4)(C[0][l], C[1][l], C[2][l], C[3][l]);
-        if (write_8bit) colour8[base + (uint)l] = (uchar4)((uchar)E[0][l], (uchar)E[1][l], (uchar)E[2][l], (uchar)E[3][l]);
+    if (write_float) {
+        vstoreN(r, 0, C[0]);
+        vstoreN(g, 0, C[1]);
+        vstoreN(b, 0, C[2]);
+        vstoreN(a, 0, C[3]);
+        for (int l = 0; l < CLS_LANES && base + (uint)l < pixels; ++l)
+            colour[base + (uint)l] = (float4)(C[0][l], C[1][l], C[2][l], C[3][l]);
     }
 }
