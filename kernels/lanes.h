@@ -73,6 +73,24 @@ typedef float16 floatN;
 #error "CLS_LANES must be 1, 4, 8 or 16"
 #endif
 
+/* The largest lane of v (no NaNs), by halving. */
+static inline __attribute__((always_inline)) float cls_hmax_n(floatN v) {
+#if CLS_LANES == 16
+    float8 v8 = max(v.lo, v.hi);
+    float4 v4 = max(v8.lo, v8.hi);
+#elif CLS_LANES == 8
+    float4 v4 = max(v.lo, v.hi);
+#elif CLS_LANES == 4
+    float4 v4 = v;
+#endif
+#if CLS_LANES == 1
+    return v;
+#else
+    float2 v2 = max(v4.lo, v4.hi);
+    return max(v2.x, v2.y);
+#endif
+}
+
 /* Per-lane values live in arrays a[k][CLS_LANES], one row per quantity: fill a row
  * with one vector store. (Filling them lane by lane in a loop over k lets LLVM emit a
  * scatter, which is microcoded and very slow on AMD CPUs.) */

@@ -62,13 +62,10 @@ __kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __glob
     float block_zmax = 1.0f;
     uint begin = tile_start[tile], end = begin + tile_counts[tile];
     for (uint k = begin; k < end; ++k) {
-        if (((k - begin) & 7u) == 7u) {
+        if (((k - begin) & 15u) == 15u) {
             floatN m = best_z[0];
-            for (int r = 1; r < CLS_RASTER_ROWS; ++r) m = fmax(m, best_z[r]);
-            float zs[CLS_LANES];
-            vstoreN(m, 0, zs);
-            block_zmax = zs[0];
-            for (int l = 1; l < CLS_LANES; ++l) block_zmax = fmax(block_zmax, zs[l]);
+            for (int r = 1; r < CLS_RASTER_ROWS; ++r) m = max(m, best_z[r]);
+            block_zmax = cls_hmax_n(m);
         }
         __global const ClsSetupTri* t = &setup[tile_tris[k]];
         if (t->zmin - CLS_ZMIN_MARGIN > block_zmax) continue;
@@ -132,14 +129,21 @@ __kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __glob
     for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
         int y = y0 + r;
         if (y >= (int)f.height) break;
-        float zs[CLS_LANES];
+        uint row = (uint)y * f.width + (uint)x0;
         uint ids[CLS_LANES];
-        vstoreN(best_z[r], 0, zs);
         vstoreN(best_tri[r], 0, ids);
+        if (x0 + CLS_LANES <= (int)f.width) {
+            vstoreN(best_z[r], 0, vis_depth + row);
+            vstoreN(best_tri[r], 0, vis_tri + row);
+        } else {
+            float zs[CLS_LANES];
+            vstoreN(best_z[r], 0, zs);
+            for (int l = 0; x0 + l < (int)f.width; ++l) {
+                vis_depth[row + (uint)l] = zs[l];
+                vis_tri[row + (uint)l] = ids[l];
+            }
+        }
         for (int l = 0; l < CLS_LANES && x0 + l < (int)f.width; ++l) {
-            uint p = (uint)y * f.width + (uint)(x0 + l);
-            vis_depth[p] = zs[l];
-            vis_tri[p] = ids[l];
             pixels += ids[l] != CLS_NO_TRIANGLE;
             /* Mark the triangle visible (once per run of equal ids; every writer stores 1). */
             if (ids[l] != CLS_NO_TRIANGLE && (l == 0 || ids[l] != ids[l - 1])) visible[ids[l]] = 1u;
