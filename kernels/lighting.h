@@ -74,10 +74,20 @@ CLS_ALWAYS_INLINE floatN cls_log2_n(floatN x) {
     return convert_floatN(e) + s * 2.88539008f;
 }
 
-/* x^y for x >= 0, with 0^0 = 1 (as pow); exp2(y*log2(x)) is much faster than pow on
+/* 2^x on vectors, x clamped to [-126, 126]: 2^floor(x) from the exponent bits times a
+ * degree-6 polynomial for 2^frac (relative error about 2e-7). */
+CLS_ALWAYS_INLINE floatN cls_exp2_n(floatN x) {
+    x = clamp(x, -126.0f, 126.0f);
+    floatN i = floor(x), t = x - i;
+    floatN p = 1.0f + t * (0.693147182f + t * (0.240226507f + t * (0.0555041087f + t * (0.00961812911f +
+                     t * (0.00133335581f + t * 0.000154035304f)))));
+    return p * as_floatN((convert_intN(i) + 127) << 23);
+}
+
+/* x^y for x >= 0, with 0^0 = 1 (as pow); 2^(y*log2(x)) is much faster than pow on
  * PoCL and well inside the colour tolerance. */
 CLS_ALWAYS_INLINE floatN cls_powr_n(floatN x, floatN y) {
-    floatN r = exp2(y * cls_log2_n(fmax(x, (floatN)(1e-30f))));
+    floatN r = cls_exp2_n(y * cls_log2_n(fmax(x, (floatN)(1e-30f))));
     r = select(r, (floatN)(0.0f), x <= 0.0f);
     return select(r, (floatN)(1.0f), y == 0.0f);
 }
