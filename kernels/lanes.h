@@ -73,6 +73,13 @@ typedef float16 floatN;
 #error "CLS_LANES must be 1, 4, 8 or 16"
 #endif
 
+/* Whether any lane of a comparison mask is set. */
+#if CLS_LANES == 1
+#define CLS_ANY(mask) (mask)
+#else
+#define CLS_ANY(mask) any(mask)
+#endif
+
 /* The largest lane of v (no NaNs), by halving. */
 static inline __attribute__((always_inline)) float cls_hmax_n(floatN v) {
 #if CLS_LANES == 16

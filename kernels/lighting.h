@@ -136,15 +136,22 @@ CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, f
         /* Spotlight cone and exponent. */
         if (l->is_spot) {
             floatN c = -(lx * l->spot_direction.x + ly * l->spot_direction.y + lz * l->spot_direction.z);
+            intN inside = c >= l->spot_cos_cutoff;
+            /* Every lane outside the cone: this light adds nothing. */
+            if (!CLS_ANY(inside)) continue;
             floatN spot = cls_powr_n(fmax(c, 0.0f), (floatN)(l->spot_exponent));
-            att *= select((floatN)(0.0f), spot, c >= l->spot_cos_cutoff);
+            att *= select((floatN)(0.0f), spot, inside);
         }
         /* Diffuse, and the Blinn-Phong highlight only for light from the front (f_i). */
         floatN ndotl = nx * lx + ny * ly + nz * lz;
         floatN diff = fmax(ndotl, 0.0f);
-        floatN hx = lx + vx, hy = ly + vy, hz = lz + vz;
-        floatN ndoth = fmax((nx * hx + ny * hy + nz * hz) * rsqrt(hx * hx + hy * hy + hz * hz), 0.0f);
-        floatN spec = select((floatN)(0.0f), cls_powr_n(ndoth, shin), ndotl > 0.0f);
+        intN front = ndotl > 0.0f;
+        floatN spec = (floatN)(0.0f);
+        if (CLS_ANY(front)) {
+            floatN hx = lx + vx, hy = ly + vy, hz = lz + vz;
+            floatN ndoth = fmax((nx * hx + ny * hy + nz * hz) * rsqrt(hx * hx + hy * hy + hz * hz), 0.0f);
+            spec = select((floatN)(0.0f), cls_powr_n(ndoth, shin), front);
+        }
         cr += att * (ar * l->ambient.x + diff * dr * l->diffuse.x + spec * sr * l->specular.x);
         cg += att * (ag * l->ambient.y + diff * dg * l->diffuse.y + spec * sg * l->specular.y);
         cb += att * (ab * l->ambient.z + diff * db * l->diffuse.z + spec * sb * l->specular.z);
