@@ -55,6 +55,7 @@ struct Row {
 struct Result {
     std::string name, shading;
     size_t triangles = 0, pixels = 0;
+    bool accounted = false;  // triangles in = drawn + culled + clipped away
     double cl_ms = NAN, ref_ms = NAN, gl_ms = NAN, peak_mib = NAN, agree = NAN;
     uint64_t covered = 0;
     std::vector<std::pair<std::string, double>> stages;
@@ -138,8 +139,10 @@ int main(int argc, char** argv) {
         reset_peak_memory();
         cl->upload(scene);
         clshade::Frame frame = cl->render();  // warm-up
-        r.triangles = frame.stats.triangles_in;
-        r.covered = frame.stats.pixels_covered;
+        const clshade::RenderStats& st = frame.stats;
+        r.triangles = st.triangles_in;
+        r.covered = st.pixels_covered;
+        r.accounted = st.triangles_in == st.drawn + st.culled_nonfinite + st.culled_degenerate + st.culled_facing + st.clipped_out;
         bool use_gl = row.llvmpipe;
         if (use_gl) {
             try {
@@ -190,8 +193,8 @@ int main(int argc, char** argv) {
         std::printf("%-20s %-8s clshade %8.2f ms  llvmpipe %8.2f ms  ratio %5.2fx  reference %8.1f ms  | ", r.name.c_str(),
                     r.shading.c_str(), r.cl_ms, r.gl_ms, r.gl_ms / r.cl_ms, r.ref_ms);
         for (auto& [stage, ms] : r.stages) std::printf("%s %.2f ", stage.c_str(), ms);
-        std::printf("| %.1f Mtri/s %.1f Mpix/s peak %.0f MiB agree %.3f\n", r.triangles / r.cl_ms / 1e3,
-                    r.covered / r.cl_ms / 1e3, r.peak_mib, r.agree);
+        std::printf("| %.1f Mtri/s %.1f Mpix/s peak %.0f MiB agree %.3f%s\n", r.triangles / r.cl_ms / 1e3,
+                    r.covered / r.cl_ms / 1e3, r.peak_mib, r.agree, r.accounted ? "" : " TRIANGLES NOT ACCOUNTED FOR");
         std::fflush(stdout);
         results.push_back(r);
     }
@@ -199,7 +202,7 @@ int main(int argc, char** argv) {
     // Machine-readable copies.
     std::ofstream c(csv);
     c << "scene,shading,triangles,pixels,covered,clshade_ms,llvmpipe_ms,reference_ms,speedup_vs_llvmpipe,"
-         "vertex_ms,setup_ms,bin_ms,raster_ms,shade_ms,mtri_per_s,mpix_per_s,peak_mib,agree_8_255\n";
+         "vertex_ms,setup_ms,bin_ms,raster_ms,shade_ms,mtri_per_s,mpix_per_s,peak_mib,agree_8_255,triangles_accounted\n";
     std::ostringstream j;
     j << "{\n  \"clshade_device\": \"" << cl->device_name() << "\",\n  \"llvmpipe\": \"" << gl_name << "\",\n  \"rows\": [\n";
     for (size_t i = 0; i < results.size(); ++i) {
@@ -208,7 +211,7 @@ int main(int argc, char** argv) {
         c << r.name << "," << r.shading << "," << r.triangles << "," << r.pixels << "," << r.covered << "," << r.cl_ms << ","
           << r.gl_ms << "," << r.ref_ms << "," << r.gl_ms / r.cl_ms << "," << st["vertex"] << "," << st["setup"] << ","
           << st["bin"] << "," << st["raster"] << "," << st["shade"] << "," << r.triangles / r.cl_ms / 1e3 << ","
-          << r.covered / r.cl_ms / 1e3 << "," << r.peak_mib << "," << r.agree << "\n";
+          << r.covered / r.cl_ms / 1e3 << "," << r.peak_mib << "," << r.agree << "," << r.accounted << "\n";
         j << "    {\"scene\": \"" << r.name << "\", \"shading\": \"" << r.shading << "\", \"triangles\": " << r.triangles
           << ", \"pixels\": " << r.pixels << ", \"clshade_ms\": " << r.cl_ms << ", \"llvmpipe_ms\": "
           << (std::isnan(r.gl_ms) ? std::string("null") : std::to_string(r.gl_ms)) << ", \"reference_ms\": "
