@@ -155,8 +155,6 @@ class ClRenderer final : public Renderer {
         const uint32_t extra = extra_capacity_;
         cl::Buffer& setup = setup_.ensure(ctx_, (size_t(f.num_triangles) + extra) * sizeof(ClsSetupTri));
         fill_zero(stats_, sizeof(ClsStats));
-        bool any_flat = false;
-        for (const ClsObject& o : fs.objects) any_flat |= o.shading == CLS_SHADE_FLAT;
 
         // 1. vertex: CLS_LANES vertices per work-item.
         launch("vertex", "vertex_transform", (f.num_vertices + lanes - 1) / lanes, local_for("vertex_transform"), f,

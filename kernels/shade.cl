@@ -6,8 +6,9 @@
  * vertex colours (gouraud), or the lighting equation at the interpolated eye-space
  * position with the interpolated, renormalised normal (phong). Each run of equal ids
  * in the block reads its record once and evaluates its planes on all lanes; lighting
- * and the 8-bit conversion then run on all lanes at once. Uncovered pixels get the background. The colour is written as float
- * RGBA and/or as 8-bit RGBA (round(clamp(c, 0, 1) * 255), halves up). */
+ * and the 8-bit conversion then run on all lanes at once. Uncovered pixels get the
+ * background. The colour is written as float RGBA and/or as 8-bit RGBA
+ * (round(clamp(c, 0, 1) * 255), halves up). */
 #include "shared/coverage.h"
 #include "lighting.h"
 
