@@ -109,7 +109,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupL
     /* cls_make_setup_tri: area, orientation, fill bias, box, depth plane. */
     longN area = convert_longN(X[1] - X[0]) * convert_longN(Y[2] - Y[0]) - convert_longN(Y[1] - Y[0]) * convert_longN(X[2] - X[0]);
     intN flip = convert_intN(area < 0);
-    area = select(area, -area, area < 0);
+    area = convert_longN(abs(area));
     intN X1 = select(X[1], X[2], flip), X2 = select(X[2], X[1], flip);
     intN Y1 = select(Y[1], Y[2], flip), Y2 = select(Y[2], Y[1], flip);
     floatN z1 = select(sz[1], sz[2], flip), z2 = select(sz[2], sz[1], flip);

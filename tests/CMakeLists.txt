@@ -20,4 +20,6 @@ add_dependencies(clshade_tests clshade_cli)
 
 # PoCL: its CPU device only, and its kernel cache inside the build tree.
 set(CLSHADE_TEST_ENV "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;CLSHADE_DEVICE=")
-catch_discover_tests(clshade_tests PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}")
+# --warn NoTests: a test name CTest cannot pass through to Catch (a ';' splits it) fails
+# instead of passing with nothing run.
+catch_discover_tests(clshade_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}")

@@ -39,7 +39,7 @@ TEST_CASE("the same scene twice is bit-identical", "[cl][determinism]") {
     CHECK(green == 0);
 }
 
-TEST_CASE("work-group size does not change a bit; lane width only the last bit of a colour", "[cl][determinism]") {
+TEST_CASE("work-group size does not change a bit, lane width only the last bit of a colour", "[cl][determinism]") {
     Scene s = tricky_scene();
     for (int lanes : {1, 4, 16}) {
         RenderOptions base_options;

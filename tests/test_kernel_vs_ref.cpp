@@ -137,16 +137,16 @@ std::vector<NamedScene> scenes() {
 
 }  // namespace
 
-TEST_CASE("kernels match the reference on every scene and shading mode", "[cl][end-to-end]") {
-    auto cl = test::cl_renderer();
-    REQUIRE_CL(cl);
+namespace {
+
+void check_against_reference(Renderer& cl) {
     auto ref = open_renderer("reference");
     for (NamedScene& ns : scenes()) {
         for (Shading mode : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
             ns.scene.shading = mode;
-            cl->upload(ns.scene);
+            cl.upload(ns.scene);
             ref->upload(ns.scene);
-            Frame a = cl->render(), b = ref->render();
+            Frame a = cl.render(), b = ref->render();
             test::Diff d = test::compare(a, b, kColourTolerance);
             INFO(ns.name << ", " << to_string(mode) << ": " << d.describe());
             CHECK(d.owner_mismatch == 0);
@@ -167,6 +167,23 @@ TEST_CASE("kernels match the reference on every scene and shading mode", "[cl][e
                                               a.stats.culled_facing + a.stats.clipped_out);
         }
     }
+}
+
+}  // namespace
+
+TEST_CASE("kernels match the reference on every scene and shading mode", "[cl][end-to-end]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    check_against_reference(*cl);
+}
+
+TEST_CASE("kernels built as for a GPU (one pixel per work-item) match the reference", "[cl][end-to-end]") {
+    RenderOptions gpu_like;
+    gpu_like.lanes = 1;
+    gpu_like.local_size = 256;
+    auto cl = test::cl_renderer(gpu_like);
+    REQUIRE_CL(cl);
+    check_against_reference(*cl);
 }
 
 TEST_CASE("culling and clipping do what they say", "[cl][end-to-end]") {
@@ -191,7 +208,7 @@ TEST_CASE("culling and clipping do what they say", "[cl][end-to-end]") {
     CHECK(clip.setup_triangles > clip.drawn);
 }
 
-TEST_CASE("triangles with NaN/Inf vertices or zero area are culled and counted; the rest renders", "[cl][end-to-end]") {
+TEST_CASE("triangles with NaN/Inf vertices or zero area are culled and counted, the rest renders", "[cl][end-to-end]") {
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
     Mesh m = make_plane(2, 2, 2, 2);
@@ -267,7 +284,7 @@ TEST_CASE("every example scene renders the same on the kernels and the reference
     CHECK(n >= 5);
 }
 
-TEST_CASE("8-bit colour is round(clamp(c, 0, 1) * 255) of the float colour; outputs are optional", "[cl][end-to-end]") {
+TEST_CASE("8-bit colour is round(clamp(c, 0, 1) * 255) of the float colour, outputs are optional", "[cl][end-to-end]") {
     RenderOptions o;
     o.outputs.colour8 = true;
     auto cl = test::cl_renderer(o);

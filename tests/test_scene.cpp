@@ -149,7 +149,7 @@ TEST_CASE("real meshes import through assimp", "[ref][scene][mesh]") {
     CHECK(engine.triangles.size() > 100000);
 }
 
-TEST_CASE("node transforms are flattened; normals go by the inverse transpose", "[ref][scene][mesh]") {
+TEST_CASE("node transforms are flattened, normals go by the inverse transpose", "[ref][scene][mesh]") {
     // One triangle under a child node scaled (2,1,1), under a parent rotated 90 degrees
     // about +y and moved to x = 10.
     float data[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.70710678f, 0, 0.70710678f, 0.70710678f, 0, 0.70710678f, 0.70710678f, 0, 0.70710678f};
@@ -181,7 +181,7 @@ TEST_CASE("node transforms are flattened; normals go by the inverse transpose", 
     CHECK(near(m.normals[0], glm::vec3(n.z, 0.0f, -n.x), 1e-4f));
 }
 
-TEST_CASE("the camera is gluLookAt + gluPerspective; lights go to eye space", "[ref][scene]") {
+TEST_CASE("the camera is gluLookAt + gluPerspective, lights go to eye space", "[ref][scene]") {
     Scene s = parse(R"({"image": {"width": 200, "height": 100},
         "camera": {"eye": [0, 0, 10], "target": [0, 0, 0], "fovy": 90, "near": 1, "far": 21},
         "lights": [{"position": [0, 10, 0, 1], "spot_direction": [0, 0, -2], "spot_cutoff": 60}],
