@@ -27,7 +27,8 @@ add_custom_command(
   DEPENDS embed_kernels ${CLSHADE_KERNEL_FILES}
   COMMENT "Embedding OpenCL kernels")
 
-add_library(clshade STATIC
+# The library, compiled once (position-independent) into a static and a shared copy.
+add_library(clshade_objects OBJECT
   host/frame.cpp
   host/pipeline.cpp
   host/cl/device.cpp
@@ -44,14 +45,30 @@ add_library(clshade STATIC
   host/reference/shade_ref.cpp
   host/reference/reference_renderer.cpp
   ${CMAKE_BINARY_DIR}/kernels_embedded.cpp)
-target_include_directories(clshade
-  PUBLIC ${CMAKE_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
-target_link_libraries(clshade PUBLIC OpenCL::OpenCL glm::glm
-  PRIVATE PkgConfig::OIIO assimp::assimp nlohmann_json::nlohmann_json)
+set_target_properties(clshade_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(clshade_objects PRIVATE
+  ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+target_link_libraries(clshade_objects PRIVATE OpenCL::OpenCL glm::glm PkgConfig::OIIO assimp::assimp nlohmann_json::nlohmann_json)
 # The shared position path must round the same on host and device: no fma contraction.
-target_compile_options(clshade PRIVATE -Wall -Wextra -ffp-contract=off)
-target_compile_definitions(clshade PUBLIC CL_TARGET_OPENCL_VERSION=120)
+target_compile_options(clshade_objects PRIVATE -Wall -Wextra -ffp-contract=off)
+target_compile_definitions(clshade_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
+
+include(GNUInstallDirs)
+add_library(clshade STATIC $<TARGET_OBJECTS:clshade_objects>)
+add_library(clshade_shared SHARED $<TARGET_OBJECTS:clshade_objects>)
+set_target_properties(clshade PROPERTIES EXPORT_NAME clshade_static)
+set_target_properties(clshade_shared PROPERTIES OUTPUT_NAME clshade EXPORT_NAME clshade
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+foreach(lib clshade clshade_shared)
+  target_include_directories(${lib} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_definitions(${lib} PUBLIC CL_TARGET_OPENCL_VERSION=120)
+  target_link_libraries(${lib} PUBLIC OpenCL::OpenCL glm::glm)
+endforeach()
+target_link_libraries(clshade PRIVATE PkgConfig::OIIO assimp::assimp)
+target_link_libraries(clshade_shared PRIVATE PkgConfig::OIIO assimp::assimp)
+# Internal users (tests, bench) also reach host/ and kernels/.
+target_include_directories(clshade INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/host> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/kernels>)
 
 add_executable(clshade_cli host/cli/main.cpp)
 set_target_properties(clshade_cli PROPERTIES OUTPUT_NAME clshade)
@@ -64,6 +81,21 @@ endif()
 
 add_executable(clshade_minimal_example examples/minimal.cpp)
 target_link_libraries(clshade_minimal_example PRIVATE clshade)
+
+# Installation: headers, both libraries, the CLI, a CMake package and a pkg-config file.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/clshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS clshade clshade_shared EXPORT clshadeTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS clshade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT clshadeTargets NAMESPACE clshade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
+configure_package_config_file(cmake/clshadeConfig.cmake.in ${CMAKE_BINARY_DIR}/clshadeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/clshadeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/clshadeConfig.cmake ${CMAKE_BINARY_DIR}/clshadeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
+configure_file(cmake/clshade.pc.in ${CMAKE_BINARY_DIR}/clshade.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/clshade.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # The bench (built always, run by hand): clshade vs the reference vs Mesa llvmpipe.
 pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)

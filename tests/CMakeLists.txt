@@ -23,3 +23,9 @@ set(CLSHADE_TEST_ENV "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/po
 # --warn NoTests: a test name CTest cannot pass through to Catch (a ';' splits it) fails
 # instead of passing with nothing run.
 catch_discover_tests(clshade_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}")
+
+# The installed package works for a consumer (CMake package, static and shared, and
+# pkg-config). Installs into the build tree only.
+add_test(NAME installed_package_consumer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/consumer-test)
+set_tests_properties(installed_package_consumer PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" TIMEOUT 600)
