@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "clshade/errors.hpp"
+
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace clshade {
@@ -90,6 +92,24 @@ FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffe
     f.global_ambient = f4(scene.light_model.ambient);
     f.background = f4(scene.image.background);
     return fs;
+}
+
+FrameSetup prepare_view(const Scene& scene, const SceneBuffers& buffers, const View& view) {
+    if (view.world_from_object.empty()) return prepare_frame(scene, view.camera, buffers);
+    if (view.world_from_object.size() != scene.objects.size()) {
+        throw InputError("view: " + std::to_string(view.world_from_object.size()) + " transforms for " +
+                         std::to_string(scene.objects.size()) + " objects");
+    }
+    Scene posed = scene;
+    for (size_t o = 0; o < posed.objects.size(); ++o) {
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r)
+                if (!std::isfinite(view.world_from_object[o][c][r])) {
+                    throw InputError("view: transform of object " + std::to_string(o) + " is not finite");
+                }
+        posed.objects[o].world_from_object = view.world_from_object[o];
+    }
+    return prepare_frame(posed, view.camera, buffers);
 }
 
 }  // namespace clshade

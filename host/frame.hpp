@@ -7,6 +7,7 @@
 
 #include <glm/glm.hpp>
 
+#include "clshade/renderer.hpp"
 #include "clshade/scene.hpp"
 #include "shared/types.h"
 
@@ -27,5 +28,7 @@ struct FrameSetup {
 
 SceneBuffers flatten_scene(const Scene& scene);
 FrameSetup prepare_frame(const Scene& scene, const Camera& camera, const SceneBuffers& buffers);
+// prepare_frame for a batch view, with its own object transforms if it has them.
+FrameSetup prepare_view(const Scene& scene, const SceneBuffers& buffers, const View& view);
 
 }  // namespace clshade

@@ -62,6 +62,7 @@ class ClRenderer final : public Renderer {
         validate_scene(scene);
         scene_ = scene;
         buffers_ = flatten_scene(scene_);
+        pair_capacity_ = 0;
         guard([&] {
             write(vin_, buffers_.vertices);
             write(tris_, buffers_.triangles);
@@ -71,10 +72,14 @@ class ClRenderer final : public Renderer {
 
     Frame render() override { return render(scene_.camera); }
 
-    Frame render(const Camera& camera) override {
-        Frame out;
-        guard([&] { out = draw(prepare_frame(scene_, camera, buffers_)); });
-        return out;
+    Frame render(const Camera& camera) override { return render_batch({View{camera, {}}}).front(); }
+
+    std::vector<Frame> render_batch(const std::vector<View>& views) override {
+        std::vector<FrameSetup> setups;
+        for (const View& v : views) setups.push_back(prepare_view(scene_, buffers_, v));
+        std::vector<Frame> frames;
+        guard([&] { frames = draw(std::move(setups)); });
+        return frames;
     }
 
   private:
@@ -94,6 +99,13 @@ class ClRenderer final : public Renderer {
         if (!data.empty()) queue_.enqueueWriteBuffer(b.buffer, CL_TRUE, 0, data.size() * sizeof(T), data.data());
     }
 
+    // Without waiting: `data` must stay alive until the queue has finished.
+    template <typename T>
+    void write_async(GrowBuffer& b, const std::vector<T>& data) {
+        b.ensure(ctx_, data.size() * sizeof(T));
+        if (!data.empty()) queue_.enqueueWriteBuffer(b.buffer, CL_FALSE, 0, data.size() * sizeof(T), data.data());
+    }
+
     void fill_zero(GrowBuffer& b, size_t bytes) {
         b.ensure(ctx_, bytes);
         queue_.enqueueFillBuffer(b.buffer, cl_uint(0), 0, round_up(bytes, 4));
@@ -109,7 +121,7 @@ class ClRenderer final : public Renderer {
         (k.setArg(i++, args), ...);
         cl::Event ev;
         queue_.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, local)), cl::NDRange(local), nullptr, &ev);
-        events_.emplace_back(stage, ev);
+        if (events_) events_->emplace_back(stage, ev);
     }
 
     // The local size for a 1-D kernel over items: the option, clamped to the kernel.
@@ -128,31 +140,68 @@ class ClRenderer final : public Renderer {
         launch(stage, "scan_apply", blocks, local_for("scan_apply"), n, in, sums, out);
     }
 
-    uint32_t read_total() {
-        uint32_t v = 0;
-        queue_.enqueueReadBuffer(total_.buffer, CL_TRUE, 0, 4, &v);
-        return v;
-    }
+    // One view in flight: its inputs, the capacities it was enqueued with, and the host
+    // memory its results are read into.
+    struct Pending {
+        FrameSetup fs;
+        Frame out;
+        ClsStats st{};
+        uint32_t pairs = 0;  // (tile, piece) pairs the view needed
+        uint32_t extra_capacity = 0, pair_capacity = 0;
+        std::vector<uint32_t> per_tile;
+        std::vector<std::pair<std::string, cl::Event>> events;
+    };
 
-    Frame draw(const FrameSetup& fs) {
-        // A clipped triangle's extra pieces go to a region whose size is learnt: if a
-        // frame needs more, it is drawn again with room for them all.
-        for (;;) {
-            Frame out;
-            if (draw_once(fs, out)) return out;
+    std::vector<Frame> draw(std::vector<FrameSetup> setups) {
+        // Enqueue every view back to back: the queue is in order, so the views reuse the
+        // same device buffers, and the host waits once.
+        std::vector<Pending> pending(setups.size());
+        for (size_t i = 0; i < setups.size(); ++i) {
+            pending[i].fs = std::move(setups[i]);
+            enqueue(pending[i]);
         }
+        queue_.finish();
+        std::vector<Frame> frames;
+        for (Pending& p : pending) {
+            // A view whose pieces or bins outgrew the buffers is drawn again with room.
+            while (!fits(p)) {
+                enqueue(p);
+                queue_.finish();
+            }
+            frames.push_back(finish(p));
+        }
+        return frames;
     }
 
-    bool draw_once(const FrameSetup& fs, Frame& out) {
-        const ClsFrame& f = fs.frame;
+    // Did the view fit the capacities it was enqueued with? If not, grow them.
+    bool fits(const Pending& p) {
+        bool ok = true;
+        if (p.st.extra_pieces > p.extra_capacity) {
+            extra_capacity_ = std::max(extra_capacity_, p.st.extra_pieces + p.st.extra_pieces / 4);
+            ok = false;
+        }
+        if (p.pairs > p.pair_capacity) {
+            pair_capacity_ = std::max(pair_capacity_, p.pairs + p.pairs / 4);
+            ok = false;
+        }
+        return ok;
+    }
+
+    void enqueue(Pending& p) {
+        const ClsFrame& f = p.fs.frame;
         const size_t pixels = size_t(f.width) * f.height, tiles = size_t(f.tiles_x) * f.tiles_y;
         const size_t lanes = size_t(lanes_);
-        events_.clear();
-        write(objects_, fs.objects);
-        write(lights_, fs.lights);
+        p.events.clear();
+        events_ = &p.events;
+        p.extra_capacity = extra_capacity_;
+        if (pair_capacity_ == 0) pair_capacity_ = uint32_t(std::max<size_t>(size_t(4) * f.num_triangles + tiles, 1024));
+        p.pair_capacity = pair_capacity_;
+        // Per-view inputs, from memory that lives until the view is finished.
+        write_async(objects_, p.fs.objects);
+        write_async(lights_, p.fs.lights);
         cl::Buffer& vout = vout_.ensure(ctx_, f.num_vertices * sizeof(ClsVertexOut));
         cl::Buffer& tri_shade = tri_shade_.ensure(ctx_, f.num_triangles * sizeof(ClsTriShade));
-        const uint32_t extra = extra_capacity_;
+        const uint32_t extra = p.extra_capacity;
         cl::Buffer& setup = setup_.ensure(ctx_, (size_t(f.num_triangles) + extra) * sizeof(ClsSetupTri));
         fill_zero(stats_, sizeof(ClsStats));
 
@@ -165,31 +214,25 @@ class ClRenderer final : public Renderer {
                tris_.buffer, vout, extra, setup, outcome, stats_.buffer);
         launch("setup", "setup_stats", (f.num_triangles + CLS_SCAN_BLOCK - 1) / CLS_SCAN_BLOCK, local_for("setup_stats"), f,
                outcome, stats_.buffer);
-        // 3. bin: count per tile, scan, scatter piece indices into each tile's segment.
+        // 3. bin: count per tile, scan, scatter piece indices into each tile's segment
+        //    (whatever lies past the pair capacity is dropped, and the view drawn again).
         const size_t max_pieces = size_t(f.num_triangles) + extra;
         fill_zero(tile_counts_, tiles * 4);
         const size_t bin_items = (max_pieces + CLS_BIN_RUN - 1) / CLS_BIN_RUN;
         launch("bin", "bin_count", bin_items, local_for("bin_count"), f, extra, stats_.buffer, setup, tile_counts_.buffer);
         cl::Buffer& tile_start = tile_start_.ensure(ctx_, tiles * 4);
         scan("bin", tile_counts_.buffer, tile_start, uint32_t(tiles));
-        ClsStats st{};
-        queue_.enqueueReadBuffer(stats_.buffer, CL_FALSE, 0, sizeof st, &st);
-        uint32_t num_pairs = read_total();
-        if (st.extra_pieces > extra) {
-            extra_capacity_ = st.extra_pieces + st.extra_pieces / 4;
-            return false;
-        }
         fill_zero(tile_fill_, tiles * 4);
-        cl::Buffer& tile_tris = tile_tris_.ensure(ctx_, num_pairs * 4ull);
+        cl::Buffer& tile_tris = tile_tris_.ensure(ctx_, size_t(p.pair_capacity) * 4);
         launch("bin", "bin_scatter", bin_items, local_for("bin_scatter"), f, extra, stats_.buffer, setup, tile_start,
-               tile_fill_.buffer, tile_tris);
+               tile_fill_.buffer, p.pair_capacity, tile_tris);
         // 4. raster: one work-group per tile.
         cl::Buffer& vis_depth = vis_depth_.ensure(ctx_, pixels * 4);
         cl::Buffer& vis_tri = vis_tri_.ensure(ctx_, pixels * 4);
         cl::Buffer& tile_stats = tile_stats_.ensure(ctx_, tiles * 8);
         fill_zero(visible_, f.num_triangles * 4ull);
-        launch("raster", "raster_tiles", tiles * raster_local_, raster_local_, f, setup, tile_tris, tile_start,
-               tile_counts_.buffer, vis_depth, vis_tri, tile_stats, visible_.buffer);
+        launch("raster", "raster_tiles", tiles * raster_local_, raster_local_, f, setup, p.pair_capacity, tile_tris,
+               tile_start, tile_counts_.buffer, vis_depth, vis_tri, tile_stats, visible_.buffer);
         // 5. shade: the visible triangles' planes or flat colours, then CLS_LANES pixels per work-item.
         launch("shade", "shade_setup", (f.num_triangles + lanes - 1) / lanes, local_for("shade_setup"), f, tris_.buffer,
                vout, objects_.buffer, materials_.buffer, lights_.buffer, setup, visible_.buffer, tri_shade);
@@ -199,9 +242,13 @@ class ClRenderer final : public Renderer {
         launch("shade", "shade_pixels", (pixels + lanes - 1) / lanes, local_for("shade_pixels"), f, vis_tri,
                materials_.buffer, lights_.buffer, tri_shade, cl_uint(want.colour), colour, cl_uint(want.colour8), colour8);
 
-        // Read back what was asked for, and the counters.
+        // Read back what was asked for, and the counters (no wait here).
         const int w = int(f.width), h = int(f.height);
-        std::vector<uint32_t> per_tile(tiles * 2);
+        Frame& out = p.out;
+        p.per_tile.resize(tiles * 2);
+        queue_.enqueueReadBuffer(stats_.buffer, CL_FALSE, 0, sizeof p.st, &p.st);
+        queue_.enqueueReadBuffer(total_.buffer, CL_FALSE, 0, 4, &p.pairs);
+        queue_.enqueueReadBuffer(tile_stats, CL_FALSE, 0, tiles * 8, p.per_tile.data());
         if (want.colour) {
             out.colour = Image(w, h, 4);
             queue_.enqueueReadBuffer(colour, CL_FALSE, 0, pixels * 16, out.colour.pixels.data());
@@ -218,9 +265,13 @@ class ClRenderer final : public Renderer {
             out.triangle.resize(pixels);
             queue_.enqueueReadBuffer(vis_tri, CL_FALSE, 0, pixels * 4, out.triangle.data());
         }
-        queue_.enqueueReadBuffer(tile_stats, CL_FALSE, 0, tiles * 8, per_tile.data());
-        queue_.finish();
+        events_ = nullptr;
+    }
 
+    // The finished view's frame, with its counters and stage times.
+    Frame finish(Pending& p) {
+        Frame out = std::move(p.out);
+        const ClsStats& st = p.st;
         RenderStats& s = out.stats;
         s.device = name_;
         s.triangles_in = st.triangles_in;
@@ -231,21 +282,21 @@ class ClRenderer final : public Renderer {
         s.clipped_split = st.clipped_split;
         s.drawn = st.drawn;
         s.setup_triangles = st.setup_tris;
-        for (size_t t = 0; t < tiles; ++t) {
-            s.fragments += per_tile[2 * t];
-            s.pixels_covered += per_tile[2 * t + 1];
+        for (size_t t = 0; t * 2 < p.per_tile.size(); ++t) {
+            s.fragments += p.per_tile[2 * t];
+            s.pixels_covered += p.per_tile[2 * t + 1];
         }
         if (profiling_) {
             std::map<std::string, double> ms;
             std::vector<std::string> order;
-            for (auto& [stage, ev] : events_) {
+            for (auto& [stage, ev] : p.events) {
                 double t = (ev.getProfilingInfo<CL_PROFILING_COMMAND_END>() - ev.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-6;
                 if (!ms.count(stage)) order.push_back(stage);
                 ms[stage] += t;
             }
             for (const std::string& stage : order) s.stage_ms.emplace_back(stage, ms[stage]);
         }
-        return true;
+        return out;
     }
 
     cl::Context ctx_;
@@ -256,12 +307,13 @@ class ClRenderer final : public Renderer {
     size_t local_ = 64;
     bool profiling_ = false;
     std::map<std::string, cl::Kernel> kernels_;
-    std::vector<std::pair<std::string, cl::Event>> events_;
+    std::vector<std::pair<std::string, cl::Event>>* events_ = nullptr;  // the view being enqueued
     Scene scene_;
     SceneBuffers buffers_;
     size_t raster_local_ = 1;
     Outputs outputs_;
     uint32_t extra_capacity_ = 1024;  // room for clipped triangles' extra pieces; grows
+    uint32_t pair_capacity_ = 0;      // room for (tile, piece) pairs; 0 = guess from the scene
     GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, tri_shade_, outcome_, visible_, stats_, setup_, tile_counts_, tile_start_,
         tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_stats_, colour_, colour8_, block_sums_, total_;
 };

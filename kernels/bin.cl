@@ -4,8 +4,9 @@
  *   lands in total[0]. No atomics, so the result is the same on every run.
  * bin_count: each setup triangle adds 1 to the count of every tile it may touch.
  * bin_scatter: each setup triangle writes its index into every such tile's segment
- *   [tile_start, tile_start + count). Exact sizes come from the counts, so no tile has
- *   a capacity to overflow. The order inside a segment is not fixed (atomics); the
+ *   [tile_start, tile_start + count). The segments are sized by the counts; the list
+ *   as a whole has pair_capacity places, and a frame that needs more (the scan's total
+ *   says so) is drawn again with a longer list, so no pair is ever lost. The order inside a segment is not fixed (atomics); the
  *   raster resolves each pixel by the smallest (depth, triangle index), which is the
  *   same answer as OpenGL's in-order LESS test for any order, so output is exact. */
 #include "shared/coverage.h"
@@ -75,7 +76,7 @@ __kernel void bin_count(ClsFrame f, uint extra_capacity, __global const ClsStats
 
 __kernel void bin_scatter(ClsFrame f, uint extra_capacity, __global const ClsStats* stats,
                           __global const ClsSetupTri* setup, __global const uint* tile_start,
-                          __global uint* tile_fill, __global uint* tile_tris) {
+                          __global uint* tile_fill, uint pair_capacity, __global uint* tile_tris) {
     uint n = num_pieces(f, stats, extra_capacity);
     uint begin = get_global_id(0) * CLS_BIN_RUN;
     uint end = min(begin + CLS_BIN_RUN, n);
@@ -88,7 +89,7 @@ __kernel void bin_scatter(ClsFrame f, uint extra_capacity, __global const ClsSta
         /* Flush the run when it ends: one atomic reserves its places. */
         if (run && (!single || tile != run_tile)) {
             uint at = tile_start[run_tile] + atomic_add(&tile_fill[run_tile], run);
-            for (uint k = 0; k < run; ++k) tile_tris[at + k] = run_first + k;
+            for (uint k = 0; k < run && at + k < pair_capacity; ++k) tile_tris[at + k] = run_first + k;
             run = 0;
         }
         if (single) {
@@ -100,7 +101,8 @@ __kernel void bin_scatter(ClsFrame f, uint extra_capacity, __global const ClsSta
         for (int ty = ty0; ty <= ty1; ++ty) {
             for (int tx = tx0; tx <= tx1; ++tx) {
                 uint t = ty * f.tiles_x + tx;
-                tile_tris[tile_start[t] + atomic_inc(&tile_fill[t])] = i;
+                uint at = tile_start[t] + atomic_inc(&tile_fill[t]);
+                if (at < pair_capacity) tile_tris[at] = i;
             }
         }
     }

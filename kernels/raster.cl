@@ -30,7 +30,7 @@
         best_tri[r] = select(best_tri[r], (uintN)(tri), pass);                                             \
     } while (0)
 
-__kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __global const uint* tile_tris,
+__kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, uint pair_capacity, __global const uint* tile_tris,
                            __global const uint* tile_start, __global const uint* tile_counts, __global float* vis_depth,
                            __global uint* vis_tri, __global uint* tile_stats, __global uint* visible) {
     __local uint fragments, covered_pixels;
@@ -60,7 +60,8 @@ __kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, __glob
      * whose nearest vertex (less a margin for rounding) lies beyond it cannot win any
      * pixel of the block, and is skipped (hierarchical depth rejection). */
     float block_zmax = 1.0f;
-    uint begin = tile_start[tile], end = begin + tile_counts[tile];
+    /* (A list cut short by pair_capacity only happens in a frame that is drawn again.) */
+    uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
     for (uint k = begin; k < end; ++k) {
         if (((k - begin) & 15u) == 15u) {
             floatN m = best_z[0];

@@ -21,7 +21,16 @@ class ReferenceRenderer final : public Renderer {
 
     Frame render() override { return render(scene_.camera); }
 
-    Frame render(const Camera& camera) override {
+    Frame render(const Camera& camera) override { return render_view(View{camera, {}}); }
+
+    std::vector<Frame> render_batch(const std::vector<View>& views) override {
+        std::vector<Frame> frames;
+        for (const View& v : views) frames.push_back(render_view(v));
+        return frames;
+    }
+
+  private:
+    Frame render_view(const View& view) {
         Frame out;
         RenderStats& st = out.stats;
         st.device = device_name();
@@ -31,7 +40,7 @@ class ReferenceRenderer final : public Renderer {
             st.stage_ms.emplace_back(stage, std::chrono::duration<double, std::milli>(now - clock).count());
             clock = now;
         };
-        FrameSetup fs = prepare_frame(scene_, camera, buffers_);
+        FrameSetup fs = prepare_view(scene_, buffers_, view);
         std::vector<RefVertex> verts = vertex_ref(fs, buffers_);
         lap("vertex");
         RefSetup setup = setup_ref(fs, buffers_, verts);
@@ -64,7 +73,6 @@ class ReferenceRenderer final : public Renderer {
         return out;
     }
 
-  private:
     Outputs outputs_;
     Scene scene_;
     SceneBuffers buffers_;

@@ -73,6 +73,13 @@ struct Frame {
     RenderStats stats;
 };
 
+// One view of a batch: a camera, and optionally a transform per object (the same
+// meshes in other poses, e.g. per-frame animation); empty = the scene's transforms.
+struct View {
+    Camera camera;
+    std::vector<glm::mat4> world_from_object;
+};
+
 class Renderer {
   public:
     virtual ~Renderer() = default;
@@ -83,6 +90,11 @@ class Renderer {
     // Render the uploaded scene from its own camera, or from `camera`.
     virtual Frame render() = 0;
     virtual Frame render(const Camera& camera) = 0;
+    // Render many views of the uploaded scene in order. The OpenCL renderer queues them
+    // back to back with one wait at the end (a view whose bins outgrow the buffers is
+    // drawn again); the frames equal one-at-a-time renders. Throws InputError for a
+    // transform list of the wrong length or with non-finite values.
+    virtual std::vector<Frame> render_batch(const std::vector<View>& views) = 0;
 };
 
 // Open a renderer: "cpu" (first OpenCL CPU device), "gpu" (first GPU), "P:D" (platform

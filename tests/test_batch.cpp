@@ -1,0 +1,119 @@
+// test_batch.cpp [cl]: many views of one upload: a batch equals one-at-a-time renders,
+// per-view object transforms, bad transform lists, and views whose bins outgrow the
+// first guess of the buffers (drawn again, nothing lost).
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "helpers.hpp"
+
+using namespace clshade;
+
+namespace {
+
+Scene two_objects() {
+    Scene s;
+    s.image.width = 96;
+    s.image.height = 72;
+    Light l;
+    l.position = glm::vec4(1, 2, 3, 0);
+    s.lights = {l};
+    s.objects = {test::object(make_torus(1.0f, 0.3f, 24, 12), test::shiny({0.9f, 0.5f, 0.1f})),
+                 test::object(make_cube(0.8f), test::shiny({0.2f, 0.4f, 0.9f}), glm::translate(glm::mat4(1.0f), glm::vec3(1.5f, 0, 0)))};
+    return s;
+}
+
+std::vector<View> orbit(const Scene& s, int n, bool move_objects) {
+    std::vector<View> views;
+    for (int i = 0; i < n; ++i) {
+        View v;
+        float a = 6.2831853f * float(i) / float(n);
+        v.camera = s.camera;
+        v.camera.eye = glm::vec3(5.0f * std::sin(a), 1.5f, 5.0f * std::cos(a));
+        if (move_objects) {
+            v.world_from_object = {glm::rotate(glm::mat4(1.0f), a, glm::vec3(1, 0, 0)),
+                                   glm::translate(glm::mat4(1.0f), glm::vec3(1.5f, 0.3f * float(i), 0))};
+        }
+        views.push_back(v);
+    }
+    return views;
+}
+
+}  // namespace
+
+TEST_CASE("a batch of views equals rendering them one at a time", "[cl][batch]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    Scene s = two_objects();
+    cl->upload(s);
+    for (bool move : {false, true}) {
+        std::vector<View> views = orbit(s, 6, move);
+        std::vector<Frame> batch = cl->render_batch(views);
+        REQUIRE(batch.size() == views.size());
+        for (size_t i = 0; i < views.size(); ++i) {
+            INFO("view " << i << (move ? " with its own transforms" : ""));
+            Frame one;
+            if (move) {
+                one = cl->render_batch({views[i]}).front();
+            } else {
+                one = cl->render(views[i].camera);
+            }
+            CHECK(test::identical(batch[i], one));
+            CHECK(batch[i].stats.pixels_covered > 0);
+        }
+        // The views differ from each other (the camera or the objects really moved).
+        CHECK_FALSE(test::identical(batch[0], batch[1]));
+    }
+}
+
+TEST_CASE("per-view transforms pose the objects as the scene's transforms would", "[cl][batch]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    Scene s = two_objects();
+    View v;
+    v.camera = s.camera;
+    v.world_from_object = {glm::rotate(glm::mat4(1.0f), 0.7f, glm::vec3(0, 1, 0)), glm::mat4(1.0f)};
+    Scene posed = s;
+    posed.objects[0].world_from_object = v.world_from_object[0];
+    posed.objects[1].world_from_object = v.world_from_object[1];
+    cl->upload(posed);
+    Frame expect = cl->render();
+    cl->upload(s);
+    CHECK(test::identical(cl->render_batch({v}).front(), expect));
+    auto ref = open_renderer("reference");
+    ref->upload(s);
+    test::Diff d = test::compare(ref->render_batch({v}).front(), expect, 2.0f / 255.0f);
+    INFO(d.describe());
+    CHECK(d.owner_mismatch == 0);
+    CHECK(d.colour_over == 0);
+    // A list of the wrong length, or with NaN, is bad input.
+    v.world_from_object.pop_back();
+    CHECK_THROWS_AS(cl->render_batch({v}), InputError);
+    v.world_from_object = {glm::mat4(NAN), glm::mat4(1.0f)};
+    CHECK_THROWS_AS(cl->render_batch({v}), InputError);
+}
+
+TEST_CASE("views whose bins outgrow the first guess are drawn again, nothing lost", "[cl][batch]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    // Two triangles over the whole 640x480 picture: 2 x 1200 tile entries, more than
+    // the first guess of 4 per triangle plus one per tile.
+    Scene s;
+    s.image.width = 640;
+    s.image.height = 480;
+    s.camera.eye = glm::vec3(0, 3, 0.001f);
+    s.camera.target = glm::vec3(0, 0, 0);
+    Light l;
+    l.position = glm::vec4(0, 1, 0, 0);
+    s.lights = {l};
+    s.objects = {test::object(make_plane(40, 40, 1, 1))};
+    cl->upload(s);
+    auto ref = open_renderer("reference");
+    ref->upload(s);
+    std::vector<Frame> frames = cl->render_batch({View{s.camera, {}}, View{s.camera, {}}});
+    Frame expect = ref->render();
+    for (const Frame& f : frames) {
+        test::Diff d = test::compare(f, expect, 2.0f / 255.0f);
+        INFO(d.describe());
+        CHECK(d.owner_mismatch == 0);
+        CHECK(f.stats.pixels_covered == size_t(640) * 480);
+    }
+}
