@@ -44,6 +44,7 @@ add_library(clshade_objects OBJECT
   host/reference/raster_ref.cpp
   host/reference/shade_ref.cpp
   host/reference/reference_renderer.cpp
+  host/batch/batch.cpp
   ${CMAKE_BINARY_DIR}/kernels_embedded.cpp)
 set_target_properties(clshade_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(clshade_objects PRIVATE
@@ -65,8 +66,9 @@ foreach(lib clshade clshade_shared)
   target_compile_definitions(${lib} PUBLIC CL_TARGET_OPENCL_VERSION=120)
   target_link_libraries(${lib} PUBLIC OpenCL::OpenCL glm::glm)
 endforeach()
-target_link_libraries(clshade PRIVATE PkgConfig::OIIO assimp::assimp)
-target_link_libraries(clshade_shared PRIVATE PkgConfig::OIIO assimp::assimp)
+find_package(Threads REQUIRED)
+target_link_libraries(clshade PRIVATE PkgConfig::OIIO assimp::assimp Threads::Threads)
+target_link_libraries(clshade_shared PRIVATE PkgConfig::OIIO assimp::assimp Threads::Threads)
 # Internal users (tests, bench) also reach host/ and kernels/.
 target_include_directories(clshade INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/host> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/kernels>)
 

@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <regex>
+#include <sstream>
+
+#include <unistd.h>
 #include <vector>
 #include <filesystem>
 #include <iostream>
@@ -51,9 +55,74 @@ int cmd_devices() {
 
 struct RenderArgs {
     std::string scene, output, depth, device, shading;
-    int width = 0, height = 0, frames = 0;
+    int width = 0, height = 0, frames = 0, orbit = 0;
     bool stats = false;
 };
+
+struct BatchArgs {
+    std::string jobs, outdir, device, shard;
+    bool force = false;
+    int views = 8;
+};
+
+// "cpu", "0:1,0:2", "all" -> one device spec per renderer.
+std::vector<std::string> device_list(const std::string& spec) {
+    std::vector<std::string> out;
+    if (spec == "all") {
+        for (const auto& d : clshade::list_devices()) out.push_back(std::to_string(d.platform) + ":" + std::to_string(d.device));
+        if (out.empty()) throw clshade::DeviceError("--device all: no OpenCL devices");
+        return out;
+    }
+    std::stringstream ss(spec);
+    std::string item;
+    while (std::getline(ss, item, ',')) out.push_back(item);
+    if (out.empty()) out.push_back("");
+    return out;
+}
+
+// Progress: a bar redrawn in place on a terminal, a plain line now and then otherwise.
+void show_progress(const clshade::BatchProgress& p) {
+    static double last = -1.0;
+    bool tty = isatty(fileno(stderr));
+    double rate = p.seconds > 0 ? p.done / p.seconds : 0.0;
+    double eta = rate > 0 ? (p.todo - p.done) / rate : 0.0;
+    if (tty) {
+        int width = 30, filled = p.todo ? int(width * p.done / p.todo) : width;
+        std::fprintf(stderr, "\r[%s%s] %zu/%zu frames, %.1f frames/s, ETA %.0f s ", std::string(filled, '#').c_str(),
+                     std::string(width - filled, '-').c_str(), p.done, p.todo, rate, eta);
+        if (p.done == p.todo) std::fprintf(stderr, "\n");
+    } else if (p.done == p.todo || p.seconds - last >= 2.0) {
+        std::fprintf(stderr, "batch: %zu/%zu frames, %.1f frames/s, ETA %.0f s\n", p.done, p.todo, rate, eta);
+        last = p.seconds;
+    }
+}
+
+int run_plan(const clshade::BatchPlan& plan, const std::string& device, bool force, const std::string& shard, int views) {
+    clshade::BatchOptions o;
+    o.devices = device_list(device);
+    o.force = force;
+    o.views_per_call = size_t(views);
+    if (!shard.empty()) {
+        std::smatch m;
+        if (!std::regex_match(shard, m, std::regex(R"((\d+)/(\d+))")) || std::stoul(m[2]) == 0 || std::stoul(m[1]) >= std::stoul(m[2])) {
+            throw clshade::InputError("--shard \"" + shard + "\": expected K/N with 0 <= K < N");
+        }
+        o.shard = std::stoul(m[1]);
+        o.shards = std::stoul(m[2]);
+    }
+    o.progress = show_progress;
+    clshade::BatchSummary s = clshade::run_batch(plan, o);
+    double per_frame = s.rendered ? 1000.0 * s.seconds / s.rendered : 0.0;
+    std::printf("batch: %zu frames in all, %zu in this shard, %zu already there (skipped), %zu rendered in %.2f s "
+                "(%.1f ms per frame, %.2f Mtriangles/s, %.2f Mpixels/s)\n",
+                s.total, s.in_shard, s.skipped, s.rendered, s.seconds, per_frame,
+                s.seconds > 0 ? s.triangles / s.seconds * 1e-6 : 0.0, s.seconds > 0 ? s.pixels / s.seconds * 1e-6 : 0.0);
+    return 0;
+}
+
+int cmd_batch(const BatchArgs& a) {
+    return run_plan(clshade::load_batch(a.jobs, a.outdir), a.device, a.force, a.shard, a.views);
+}
 
 int cmd_render(const RenderArgs& a) {
     // Check the output names before any work, so a typo costs nothing.
@@ -65,6 +134,7 @@ int cmd_render(const RenderArgs& a) {
                                   "\"; use .png, .exr, .tif, .jpg, .bmp, .tga or .ppm");
     };
     check_ext(a.output, "-o");
+    if (a.orbit > 0 && (a.frames > 0 || a.stats)) throw clshade::InputError("--orbit does not go with --frames or --stats");
     if (!a.depth.empty() && std::filesystem::path(a.depth).extension() != ".exr") {
         throw clshade::InputError("--depth \"" + a.depth + "\": depth is written as a one-channel float EXR; use .exr");
     }
@@ -77,6 +147,11 @@ int cmd_render(const RenderArgs& a) {
     }
     if (a.width) scene.image.width = a.width;
     if (a.height) scene.image.height = a.height;
+    // --orbit N: N frames around the target, -o (and --depth) being frame-number patterns.
+    if (a.orbit > 0) {
+        clshade::validate_scene(scene);
+        return run_plan(clshade::orbit_batch(a.scene, scene, size_t(a.orbit), a.output, a.depth), a.device, true, "", 8);
+    }
 
     // Read back only what will be written: 8-bit colour for 8-bit files.
     clshade::RenderOptions options;
@@ -127,11 +202,24 @@ int main(int argc, char** argv) {
     render->add_option("--height", ra.height, "override image.height")->check(CLI::Range(1, 16384));
     render->add_option("--frames", ra.frames, "after the first (warm-up) frame, time N more and print "
                                               "ms_per_frame=<median> min_ms= max_ms= frames=")->check(CLI::Range(1, 1000000));
+    render->add_option("--orbit", ra.orbit, "render N frames turning the camera once around its target; -o and "
+                                            "--depth are then patterns such as frames/%04d.png")->check(CLI::Range(1, 10000000));
     render->add_flag("--stats", ra.stats, "print per-stage device times and triangle/fragment counts");
     CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
+    BatchArgs ba;
+    CLI::App* batch = app.add_subcommand("batch", "render the frames of a jobs file (docs/batch-format.md)");
+    batch->add_option("jobs", ba.jobs, "jobs file (JSON)")->required();
+    batch->add_option("-o,--output", ba.outdir, "folder the output patterns are relative to")->required();
+    batch->add_option("--device", ba.device, "cpu, gpu, P:D, a comma-separated list of them, or all (frames are "
+                                             "split among the devices)");
+    batch->add_flag("--force", ba.force, "render frames whose outputs exist too (default: skip them, so an "
+                                         "interrupted batch resumes)");
+    batch->add_option("--shard", ba.shard, "K/N: render only the frames with index % N == K (0 <= K < N)");
+    batch->add_option("--views", ba.views, "views per render call (default 8)")->check(CLI::Range(1, 4096));
 
-    if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "render" && std::string(argv[1]) != "devices") {
-        std::fprintf(stderr, "clshade: error: unknown command \"%s\"; use render or devices (see --help)\n", argv[1]);
+    if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "render" && std::string(argv[1]) != "devices" &&
+        std::string(argv[1]) != "batch") {
+        std::fprintf(stderr, "clshade: error: unknown command \"%s\"; use render, batch or devices (see --help)\n", argv[1]);
         return kExitBadInput;
     }
     try {
@@ -144,6 +232,7 @@ int main(int argc, char** argv) {
     }
     try {
         if (devices->parsed()) return cmd_devices();
+        if (batch->parsed()) return cmd_batch(ba);
         return cmd_render(ra);
     } catch (const clshade::InputError& e) {
         std::fprintf(stderr, "clshade: error: %s\n", e.what());

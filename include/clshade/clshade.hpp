@@ -3,5 +3,6 @@
 
 #include "clshade/errors.hpp"
 #include "clshade/image.hpp"
+#include "clshade/batch.hpp"
 #include "clshade/renderer.hpp"
 #include "clshade/scene.hpp"
