@@ -42,6 +42,7 @@ FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffe
     FrameSetup fs;
     const int w = scene.image.width, h = scene.image.height;
     glm::dmat4 eye_from_world = glm::lookAt(glm::dvec3(cam.eye), glm::dvec3(cam.target), glm::dvec3(cam.up));
+    fs.world_from_eye = glm::inverse(glm::dmat3(eye_from_world));
     fs.clip_from_eye = glm::perspective(glm::radians(double(cam.fovy)), double(w) / double(h), double(cam.near), double(cam.far));
 
     for (size_t o = 0; o < scene.objects.size(); ++o) {

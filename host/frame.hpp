@@ -24,6 +24,7 @@ struct FrameSetup {
     std::vector<ClsObject> objects;
     std::vector<ClsLight> lights;
     glm::dmat4 clip_from_eye{1.0};  // the projection, for the reference's own math
+    glm::dmat3 world_from_eye{1.0}; // the view's rotation, inverted (world-space normals)
 };
 
 SceneBuffers flatten_scene(const Scene& scene);

@@ -45,7 +45,7 @@ class ClRenderer final : public Renderer {
         int raster_rows = lanes_ == CLS_TILE_SIZE ? CLS_TILE_SIZE : 1;
         raster_local_ = CLS_TILE_PIXELS / size_t(lanes_ * raster_rows);
         cl::Program program = build_program(ctx_, dev_, lanes_, raster_rows);
-        for (const char* k : {"vertex_transform", "setup_triangles", "setup_stats", "shade_setup", "scan_blocks", "scan_block_sums",
+        for (const char* k : {"vertex_transform", "setup_triangles", "setup_stats", "shade_setup", "shade_extras", "scan_blocks", "scan_block_sums",
                               "scan_apply", "bin_count", "bin_scatter", "raster_tiles", "shade_pixels"}) {
             kernels_[k] = cl::Kernel(program, k);
         }
@@ -149,6 +149,7 @@ class ClRenderer final : public Renderer {
         uint32_t pairs = 0;  // (tile, piece) pairs the view needed
         uint32_t extra_capacity = 0, pair_capacity = 0;
         std::vector<uint32_t> per_tile;
+        std::vector<std::vector<float>> staging;  // float4 extras before they become 3-channel images
         std::vector<std::pair<std::string, cl::Event>> events;
     };
 
@@ -242,6 +243,22 @@ class ClRenderer final : public Renderer {
         launch("shade", "shade_pixels", (pixels + lanes - 1) / lanes, local_for("shade_pixels"), f, vis_tri,
                materials_.buffer, lights_.buffer, tri_shade, cl_uint(want.colour), colour, cl_uint(want.colour8), colour8);
 
+        // The optional per-pixel extras.
+        const cl_uint extras = cl_uint(want.object) | cl_uint(want.eye_distance) << 1 | cl_uint(want.normal_eye) << 2 |
+                               cl_uint(want.normal_world) << 3 | cl_uint(want.barycentric) << 4;
+        cl::Buffer& object = object_.ensure(ctx_, want.object ? pixels * 4 : 0);
+        cl::Buffer& distance = distance_.ensure(ctx_, want.eye_distance ? pixels * 4 : 0);
+        cl::Buffer& normal_eye = normal_eye_.ensure(ctx_, want.normal_eye ? pixels * 16 : 0);
+        cl::Buffer& normal_world = normal_world_.ensure(ctx_, want.normal_world ? pixels * 16 : 0);
+        cl::Buffer& bary = bary_.ensure(ctx_, want.barycentric ? pixels * 16 : 0);
+        if (extras) {
+            const glm::dmat3& r = p.fs.world_from_eye;
+            cls_float4 col[3];
+            for (int c = 0; c < 3; ++c) col[c] = cls_make_float4(float(r[c].x), float(r[c].y), float(r[c].z), 0.0f);
+            launch("shade", "shade_extras", pixels, local_for("shade_extras"), f, vis_tri, tris_.buffer, vout, extras, col[0],
+                   col[1], col[2], object, distance, normal_eye, normal_world, bary);
+        }
+
         // Read back what was asked for, and the counters (no wait here).
         const int w = int(f.width), h = int(f.height);
         Frame& out = p.out;
@@ -265,12 +282,37 @@ class ClRenderer final : public Renderer {
             out.triangle.resize(pixels);
             queue_.enqueueReadBuffer(vis_tri, CL_FALSE, 0, pixels * 4, out.triangle.data());
         }
+        if (want.object) {
+            out.object.resize(pixels);
+            queue_.enqueueReadBuffer(object, CL_FALSE, 0, pixels * 4, out.object.data());
+        }
+        if (want.eye_distance) {
+            out.eye_distance = Image(w, h, 1);
+            queue_.enqueueReadBuffer(distance, CL_FALSE, 0, pixels * 4, out.eye_distance.pixels.data());
+        }
+        // Three-channel images from float4 buffers: read into the frame's staging space.
+        auto read3 = [&](bool wanted, cl::Buffer& b, Image& img, std::vector<float>& staging) {
+            if (!wanted) return;
+            img = Image(w, h, 3);
+            staging.resize(pixels * 4);
+            queue_.enqueueReadBuffer(b, CL_FALSE, 0, pixels * 16, staging.data());
+        };
+        p.staging.resize(3);
+        read3(want.normal_eye, normal_eye, out.normal_eye, p.staging[0]);
+        read3(want.normal_world, normal_world, out.normal_world, p.staging[1]);
+        read3(want.barycentric, bary, out.barycentric, p.staging[2]);
         events_ = nullptr;
     }
 
     // The finished view's frame, with its counters and stage times.
     Frame finish(Pending& p) {
         Frame out = std::move(p.out);
+        Image* three[3] = {&out.normal_eye, &out.normal_world, &out.barycentric};
+        for (int k = 0; k < 3; ++k) {
+            if (p.staging.size() <= size_t(k) || p.staging[k].empty()) continue;
+            for (size_t i = 0; i < three[k]->pixels.size() / 3; ++i)
+                for (int c = 0; c < 3; ++c) three[k]->pixels[i * 3 + c] = p.staging[k][i * 4 + c];
+        }
         const ClsStats& st = p.st;
         RenderStats& s = out.stats;
         s.device = name_;
@@ -315,7 +357,7 @@ class ClRenderer final : public Renderer {
     uint32_t extra_capacity_ = 1024;  // room for clipped triangles' extra pieces; grows
     uint32_t pair_capacity_ = 0;      // room for (tile, piece) pairs; 0 = guess from the scene
     GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, tri_shade_, outcome_, visible_, stats_, setup_, tile_counts_, tile_start_,
-        tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_stats_, colour_, colour8_, block_sums_, total_;
+        tile_fill_, tile_tris_, vis_depth_, vis_tri_, tile_stats_, colour_, colour8_, object_, distance_, normal_eye_, normal_world_, bary_, block_sums_, total_;
 };
 
 }  // namespace

@@ -278,3 +278,49 @@ __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global co
             colour[base + (uint)l] = (float4)(C[0][l], C[1][l], C[2][l], C[3][l]);
     }
 }
+
+/* The optional per-pixel outputs besides colour: object index, eye distance, normal in
+ * eye and world space, perspective-correct barycentrics (one work-item per pixel;
+ * `wanted` has bit 0 object, 1 distance, 2 eye normal, 3 world normal, 4 barycentrics).
+ * Barycentrics come from the clip-space vertices (lambda_i ~ (c_j x c_k) . (X, Y, 1)
+ * over (x, y, w)), so they hold for clipped triangles too. */
+__kernel void shade_extras(ClsFrame f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
+                           __global const ClsVertexOut* verts, uint wanted, float4 world_x, float4 world_y,
+                           float4 world_z, __global uint* object, __global float* distance,
+                           __global float4* normal_eye, __global float4* normal_world, __global float4* bary) {
+    uint p = get_global_id(0);
+    if (p >= f.width * f.height) return;
+    uint id = vis_tri[p];
+    uint obj = CLS_NO_TRIANGLE;
+    float dist = 0.0f;
+    float4 ne = (float4)(0.0f), nw = (float4)(0.0f), b = (float4)(0.0f);
+    if (id != CLS_NO_TRIANGLE) {
+        ClsTriangleIn t = tris[id];
+        obj = t.object;
+        __global const ClsVertexOut* v[3] = {&verts[t.v0], &verts[t.v1], &verts[t.v2]};
+        float3 c[3] = {(float3)(v[0]->clip.x, v[0]->clip.y, v[0]->clip.w), (float3)(v[1]->clip.x, v[1]->clip.y, v[1]->clip.w),
+                       (float3)(v[2]->clip.x, v[2]->clip.y, v[2]->clip.w)};
+        float3 q = (float3)(((float)(p % f.width) + 0.5f) / f.half_w - 1.0f, 1.0f - ((float)(p / f.width) + 0.5f) / f.half_h, 1.0f);
+        float l0 = dot(cross(c[1], c[2]), q), l1 = dot(cross(c[2], c[0]), q), l2 = dot(cross(c[0], c[1]), q);
+        float inv = 1.0f / (l0 + l1 + l2);
+        l0 *= inv;
+        l1 *= inv;
+        l2 *= inv;
+        b = (float4)(l0, l1, l2, 0.0f);
+        float3 pe = l0 * v[0]->eye_pos.xyz + l1 * v[1]->eye_pos.xyz + l2 * v[2]->eye_pos.xyz;
+        dist = length(pe);
+        float3 n = l0 * v[0]->eye_normal.xyz + l1 * v[1]->eye_normal.xyz + l2 * v[2]->eye_normal.xyz;
+        float len = length(n);
+        n = len > 0.0f ? n / len : n;
+        ClsClipVert cv[3];
+        cls_load_clip(verts, t, cv);
+        if (f.two_side && cls_clip_orientation(cv[0], cv[1], cv[2]) < 0.0f) n = -n;
+        ne = (float4)(n, 0.0f);
+        nw = (float4)(world_x.xyz * n.x + world_y.xyz * n.y + world_z.xyz * n.z, 0.0f);
+    }
+    if (wanted & 1u) object[p] = obj;
+    if (wanted & 2u) distance[p] = dist;
+    if (wanted & 4u) normal_eye[p] = ne;
+    if (wanted & 8u) normal_world[p] = nw;
+    if (wanted & 16u) bary[p] = b;
+}

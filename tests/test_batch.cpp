@@ -1,6 +1,8 @@
 // test_batch.cpp [cl]: many views of one upload: a batch equals one-at-a-time renders,
 // per-view object transforms, bad transform lists, and views whose bins outgrow the
 // first guess of the buffers (drawn again, nothing lost).
+#include <thread>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "helpers.hpp"
@@ -116,4 +118,29 @@ TEST_CASE("views whose bins outgrow the first guess are drawn again, nothing los
         CHECK(d.owner_mismatch == 0);
         CHECK(f.stats.pixels_covered == size_t(640) * 480);
     }
+}
+
+TEST_CASE("distinct renderers render concurrently on distinct threads", "[cl][batch]") {
+    auto probe = test::cl_renderer();
+    REQUIRE_CL(probe);
+    Scene a = two_objects(), b = two_objects();
+    b.shading = Shading::Flat;
+    b.camera.eye = glm::vec3(2, 3, 4);
+    // Expected: one after the other on one renderer. The scenes share their meshes.
+    b.objects = a.objects;
+    probe->upload(a);
+    Frame expect_a = probe->render();
+    probe->upload(b);
+    Frame expect_b = probe->render();
+    std::vector<Frame> got_a, got_b;
+    auto work = [](const Scene& s, std::vector<Frame>& out) {
+        auto r = open_renderer("cpu");
+        r->upload(s);
+        for (int i = 0; i < 5; ++i) out.push_back(r->render());
+    };
+    std::thread ta(work, std::cref(a), std::ref(got_a)), tb(work, std::cref(b), std::ref(got_b));
+    ta.join();
+    tb.join();
+    for (const Frame& f : got_a) CHECK(test::identical(f, expect_a));
+    for (const Frame& f : got_b) CHECK(test::identical(f, expect_b));
 }

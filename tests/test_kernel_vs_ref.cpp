@@ -312,3 +312,40 @@ TEST_CASE("8-bit colour is round(clamp(c, 0, 1) * 255) of the float colour, outp
     CHECK(r.colour.pixels.empty());
     CHECK(r.colour8.pixels.size() == f.colour8.pixels.size());
 }
+
+TEST_CASE("object ids, eye distance, normals and barycentrics match the reference", "[cl][end-to-end]") {
+    RenderOptions o;
+    o.outputs = Outputs{true, false, true, true, true, true, true, true, true};
+    auto cl = test::cl_renderer(o);
+    REQUIRE_CL(cl);
+    auto ref = open_reference_renderer(o.outputs);
+    for (NamedScene& ns : scenes()) {
+        cl->upload(ns.scene);
+        ref->upload(ns.scene);
+        Frame a = cl->render(), b = ref->render();
+        INFO(ns.name);
+        REQUIRE(a.triangle == b.triangle);
+        CHECK(a.object == b.object);
+        auto worst = [](const Image& x, const Image& y, bool relative) {
+            REQUIRE(x.pixels.size() == y.pixels.size());
+            double m = 0.0;
+            for (size_t i = 0; i < x.pixels.size(); ++i) {
+                double d = std::fabs(double(x.pixels[i]) - double(y.pixels[i]));
+                if (relative) d /= std::max(1.0, std::fabs(double(y.pixels[i])));
+                m = std::max(m, d);
+            }
+            return m;
+        };
+        CHECK(worst(a.eye_distance, b.eye_distance, true) < 1e-4);
+        CHECK(worst(a.normal_eye, b.normal_eye, false) < 2e-3);
+        CHECK(worst(a.normal_world, b.normal_world, false) < 2e-3);
+        CHECK(worst(a.barycentric, b.barycentric, false) < 2e-3);
+        // Object ids are exact and say which object owns the pixel.
+        size_t covered = 0;
+        for (size_t p = 0; p < a.object.size(); ++p) {
+            covered += a.object[p] != 0xFFFFFFFFu;
+            if (a.triangle[p] == 0xFFFFFFFFu) CHECK(a.object[p] == 0xFFFFFFFFu);
+        }
+        CHECK(covered == a.stats.pixels_covered);
+    }
+}

@@ -47,5 +47,8 @@ RefSetup setup_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vecto
 RefVisibility raster_ref(const ClsFrame& f, const std::vector<ClsSetupTri>& pieces);
 Image shade_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis);
+// The optional extras (object, eye distance, normals, barycentrics) that `want` asks for.
+void extras_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+                const RefVisibility& vis, const Outputs& want, Frame& out);
 
 }  // namespace clshade

@@ -62,6 +62,7 @@ class ReferenceRenderer final : public Renderer {
         st.setup_triangles = setup.pieces.size();
         st.fragments = vis.fragments;
         for (uint32_t id : vis.tri) st.pixels_covered += id != CLS_NO_TRIANGLE;
+        extras_ref(fs, buffers_, verts, setup, vis, outputs_, out);
         // The same outputs as the OpenCL renderer returns.
         if (outputs_.colour8) out.colour8 = to_8bit(out.colour);
         if (!outputs_.colour) out.colour = Image();

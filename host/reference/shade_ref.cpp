@@ -62,4 +62,38 @@ Image shade_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<R
     return out;
 }
 
+void extras_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+                const RefVisibility& vis, const Outputs& want, Frame& out) {
+    const ClsFrame& f = fs.frame;
+    const int w = int(f.width), h = int(f.height);
+    glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
+    if (want.object) out.object.assign(size_t(w) * h, CLS_NO_TRIANGLE);
+    if (want.eye_distance) out.eye_distance = Image(w, h, 1);
+    if (want.normal_eye) out.normal_eye = Image(w, h, 3);
+    if (want.normal_world) out.normal_world = Image(w, h, 3);
+    if (want.barycentric) out.barycentric = Image(w, h, 3);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            uint32_t id = vis.tri[size_t(y) * w + x];
+            if (id == CLS_NO_TRIANGLE) continue;
+            const ClsTriangleIn& t = b.triangles[id];
+            const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
+            glm::dvec3 bw = ray_barycentrics(eye_from_clip, f, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
+            glm::dvec3 p = bw.x * glm::dvec3(va->eye_pos) + bw.y * glm::dvec3(vb->eye_pos) + bw.z * glm::dvec3(vc->eye_pos);
+            glm::dvec3 n = bw.x * glm::dvec3(va->eye_normal) + bw.y * glm::dvec3(vb->eye_normal) + bw.z * glm::dvec3(vc->eye_normal);
+            if (glm::length(n) > 0.0) n = glm::normalize(n);
+            if (f.two_side && s.triangles[id].back) n = -n;
+            glm::dvec3 nw = fs.world_from_eye * n;
+            size_t i = size_t(y) * w + x;
+            if (want.object) out.object[i] = t.object;
+            if (want.eye_distance) out.eye_distance.pixels[i] = float(glm::length(p));
+            for (int c = 0; c < 3; ++c) {
+                if (want.normal_eye) out.normal_eye.pixels[i * 3 + c] = float(n[c]);
+                if (want.normal_world) out.normal_world.pixels[i * 3 + c] = float(nw[c]);
+                if (want.barycentric) out.barycentric.pixels[i * 3 + c] = float(bw[c]);
+            }
+        }
+    }
+}
+
 }  // namespace clshade

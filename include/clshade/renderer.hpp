@@ -38,6 +38,11 @@ struct Outputs {
     bool colour8 = false;   // Frame::colour8, RGBA 8-bit (a quarter of the bytes)
     bool depth = true;      // Frame::depth
     bool triangle = true;   // Frame::triangle
+    bool object = false;        // Frame::object
+    bool eye_distance = false;  // Frame::eye_distance
+    bool normal_eye = false;    // Frame::normal_eye
+    bool normal_world = false;  // Frame::normal_world
+    bool barycentric = false;   // Frame::barycentric
 };
 
 struct RenderOptions {
@@ -70,6 +75,13 @@ struct Frame {
     Image8 colour8;  // RGBA 8-bit: to_8bit(colour)
     Image depth;   // one channel, window depth in [0,1], 1 where uncovered
     std::vector<uint32_t> triangle;  // per pixel: scene-order triangle index, or 0xFFFFFFFF
+    std::vector<uint32_t> object;    // per pixel: object index, or 0xFFFFFFFF (exact, 32 bits)
+    // Where a triangle covers the pixel centre (0 elsewhere): the distance from the eye
+    // to the point (1 channel); the unit normal lighting used there, in eye and in world
+    // space (3 channels; negated on back faces under two-sided lighting); the
+    // perspective-correct barycentric weights of the triangle's vertices v0, v1, v2
+    // (3 channels, summing to 1).
+    Image eye_distance, normal_eye, normal_world, barycentric;
     RenderStats stats;
 };
 
@@ -80,6 +92,10 @@ struct View {
     std::vector<glm::mat4> world_from_object;
 };
 
+// Thread safety: a Renderer is used by one thread at a time. Distinct renderers may
+// render concurrently on distinct threads (each owns its queue; renderers opened on the
+// caller's context must be given distinct queues). Scenes and meshes are never changed
+// by rendering: one Scene (and its shared meshes) may be uploaded to several renderers.
 class Renderer {
   public:
     virtual ~Renderer() = default;
