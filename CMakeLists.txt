@@ -76,6 +76,29 @@ add_executable(clshade_cli host/cli/main.cpp)
 set_target_properties(clshade_cli PROPERTIES OUTPUT_NAME clshade)
 target_link_libraries(clshade_cli PRIVATE clshade CLI11::CLI11)
 
+# The Python module (pybind11 from Debian's python3-pybind11), for Debian's python3.
+option(CLSHADE_BUILD_PYTHON "Build the Python module" ON)
+if(CLSHADE_BUILD_PYTHON)
+  if(NOT SKBUILD AND NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development)
+  find_package(pybind11 CONFIG)
+  if(Python3_FOUND AND pybind11_FOUND)
+    pybind11_add_module(_clshade python/clshade_py.cpp)
+    target_link_libraries(_clshade PRIVATE clshade)
+    # build/python/clshade is an importable package: the module beside __init__.py.
+    set_target_properties(_clshade PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/clshade)
+    configure_file(python/clshade/__init__.py ${CMAKE_BINARY_DIR}/python/clshade/__init__.py COPYONLY)
+    if(SKBUILD)
+      install(TARGETS _clshade LIBRARY DESTINATION clshade)
+      install(FILES python/clshade/__init__.py DESTINATION clshade)
+    endif()
+  else()
+    message(STATUS "python3-dev or python3-pybind11 missing: the Python module is not built")
+  endif()
+endif()
+
 if(CLSHADE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -83,8 +106,12 @@ endif()
 
 add_executable(clshade_minimal_example examples/minimal.cpp)
 target_link_libraries(clshade_minimal_example PRIVATE clshade)
+add_executable(clshade_batch_views_example examples/batch_views.cpp)
+target_link_libraries(clshade_batch_views_example PRIVATE clshade)
 
-# Installation: headers, both libraries, the CLI, a CMake package and a pkg-config file.
+# Installation: headers, both libraries, the CLI, a CMake package and a pkg-config file
+# (pip's build of the Python module installs only the module).
+if(NOT SKBUILD)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/clshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS clshade clshade_shared EXPORT clshadeTargets
@@ -98,6 +125,7 @@ install(FILES ${CMAKE_BINARY_DIR}/clshadeConfig.cmake ${CMAKE_BINARY_DIR}/clshad
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
 configure_file(cmake/clshade.pc.in ${CMAKE_BINARY_DIR}/clshade.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/clshade.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()
 
 # The bench (built always, run by hand): clshade vs the reference vs Mesa llvmpipe.
 pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)

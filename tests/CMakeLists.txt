@@ -31,3 +31,9 @@ catch_discover_tests(clshade_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONM
 add_test(NAME installed_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/consumer-test)
 set_tests_properties(installed_package_consumer PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" TIMEOUT 600)
+
+# The Python module, with pytest.
+if(TARGET _clshade)
+  add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV};PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()

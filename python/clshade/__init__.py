@@ -1,0 +1,10 @@
+"""clshade: OpenGL fixed-function (Blinn-Phong) shading on OpenCL devices.
+
+    import clshade
+    scene = clshade.Scene.load("examples/showcase.json")
+    renderer = clshade.Renderer("cpu", outputs=["colour", "depth", "triangle"])
+    renderer.upload(scene)
+    frame = renderer.render()          # dict of numpy arrays: colour (H, W, 4), depth, triangle
+"""
+from ._clshade import (Camera, DeviceError, InputError, Renderer, Scene, orbit_cameras,  # noqa: F401
+                       write_image)

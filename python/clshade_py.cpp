@@ -1,0 +1,201 @@
+// clshade_py.cpp: the Python module (pybind11): clshade.Scene, clshade.Renderer, frames
+// as dicts of numpy arrays, meshes handed in as numpy arrays.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <clshade/clshade.hpp>
+
+namespace py = pybind11;
+using namespace clshade;
+
+namespace {
+
+glm::vec3 vec3(const py::sequence& s) {
+    if (py::len(s) != 3) throw py::value_error("expected 3 numbers");
+    return glm::vec3(s[0].cast<float>(), s[1].cast<float>(), s[2].cast<float>());
+}
+
+glm::vec4 colour(const py::sequence& s) {
+    size_t n = py::len(s);
+    if (n != 3 && n != 4) throw py::value_error("expected 3 or 4 numbers");
+    return glm::vec4(s[0].cast<float>(), s[1].cast<float>(), s[2].cast<float>(), n == 4 ? s[3].cast<float>() : 1.0f);
+}
+
+py::array_t<float> image(const Image& img) {
+    if (img.pixels.empty()) return py::array_t<float>();
+    std::vector<py::ssize_t> shape = {img.height, img.width};
+    if (img.channels > 1) shape.push_back(img.channels);
+    py::array_t<float> a(shape);
+    std::copy(img.pixels.begin(), img.pixels.end(), a.mutable_data());
+    return a;
+}
+
+py::dict frame_dict(const Frame& f) {
+    py::dict d;
+    if (!f.colour.pixels.empty()) d["colour"] = image(f.colour);
+    if (!f.colour8.pixels.empty()) {
+        py::array_t<uint8_t> a({f.colour8.height, f.colour8.width, 4});
+        std::copy(f.colour8.pixels.begin(), f.colour8.pixels.end(), a.mutable_data());
+        d["colour8"] = a;
+    }
+    if (!f.depth.pixels.empty()) d["depth"] = image(f.depth);
+    auto ids = [&](const std::vector<uint32_t>& v, int w, int h) {
+        py::array_t<uint32_t> a({h, w});
+        std::copy(v.begin(), v.end(), a.mutable_data());
+        return a;
+    };
+    int w = 0, h = 0;
+    for (const Image* i : {&f.colour, &f.depth, &f.eye_distance})
+        if (i->width) w = i->width, h = i->height;
+    if (!w && f.colour8.width) w = f.colour8.width, h = f.colour8.height;
+    if (!f.triangle.empty()) d["triangle"] = ids(f.triangle, w, h);
+    if (!f.object.empty()) d["object"] = ids(f.object, w, h);
+    if (!f.eye_distance.pixels.empty()) d["eye_distance"] = image(f.eye_distance);
+    if (!f.normal_eye.pixels.empty()) d["normal_eye"] = image(f.normal_eye);
+    if (!f.normal_world.pixels.empty()) d["normal_world"] = image(f.normal_world);
+    if (!f.barycentric.pixels.empty()) d["barycentric"] = image(f.barycentric);
+    d["pixels_covered"] = f.stats.pixels_covered;
+    d["triangles_in"] = f.stats.triangles_in;
+    return d;
+}
+
+Outputs outputs_from(const std::vector<std::string>& names) {
+    Outputs o{false, false, false, false};
+    for (const std::string& n : names) {
+        if (n == "colour") o.colour = true;
+        else if (n == "colour8") o.colour8 = true;
+        else if (n == "depth") o.depth = true;
+        else if (n == "triangle") o.triangle = true;
+        else if (n == "object") o.object = true;
+        else if (n == "eye_distance") o.eye_distance = true;
+        else if (n == "normal_eye") o.normal_eye = true;
+        else if (n == "normal_world") o.normal_world = true;
+        else if (n == "barycentric") o.barycentric = true;
+        else throw py::value_error("unknown output \"" + n + "\"");
+    }
+    return o;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_clshade, m) {
+    m.doc() = "clshade: OpenGL fixed-function (Blinn-Phong) shading on OpenCL devices";
+    py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+    py::register_exception<DeviceError>(m, "DeviceError", PyExc_RuntimeError);
+
+    py::class_<Camera>(m, "Camera")
+        .def(py::init<>())
+        .def_property("eye", [](const Camera& c) { return py::make_tuple(c.eye.x, c.eye.y, c.eye.z); },
+                      [](Camera& c, const py::sequence& v) { c.eye = vec3(v); })
+        .def_property("target", [](const Camera& c) { return py::make_tuple(c.target.x, c.target.y, c.target.z); },
+                      [](Camera& c, const py::sequence& v) { c.target = vec3(v); })
+        .def_property("up", [](const Camera& c) { return py::make_tuple(c.up.x, c.up.y, c.up.z); },
+                      [](Camera& c, const py::sequence& v) { c.up = vec3(v); })
+        .def_readwrite("fovy", &Camera::fovy)
+        .def_readwrite("near", &Camera::near)
+        .def_readwrite("far", &Camera::far);
+
+    py::class_<Scene>(m, "Scene")
+        .def(py::init<>())
+        .def_static("load", &load_scene, py::arg("path"), "Load a scene file (docs/scene-format.md).")
+        .def_property("width", [](const Scene& s) { return s.image.width; }, [](Scene& s, int v) { s.image.width = v; })
+        .def_property("height", [](const Scene& s) { return s.image.height; }, [](Scene& s, int v) { s.image.height = v; })
+        .def_property("shading", [](const Scene& s) { return std::string(to_string(s.shading)); },
+                      [](Scene& s, const std::string& v) { s.shading = parse_shading(v); })
+        .def_readwrite("camera", &Scene::camera)
+        .def("add_light",
+             [](Scene& s, const py::sequence& position, const py::sequence& diffuse, const py::sequence& specular) {
+                 Light l;
+                 if (py::len(position) != 4) throw py::value_error("position: expected 4 numbers (w = 0: directional)");
+                 l.position = glm::vec4(position[0].cast<float>(), position[1].cast<float>(), position[2].cast<float>(),
+                                        position[3].cast<float>());
+                 l.diffuse = colour(diffuse);
+                 l.specular = colour(specular);
+                 s.lights.push_back(l);
+             },
+             py::arg("position"), py::arg("diffuse") = py::make_tuple(1, 1, 1), py::arg("specular") = py::make_tuple(1, 1, 1))
+        .def("add_mesh",
+             [](Scene& s, py::array_t<float, py::array::c_style | py::array::forcecast> positions,
+                py::array_t<uint32_t, py::array::c_style | py::array::forcecast> triangles, py::object normals,
+                const py::sequence& diffuse, const py::sequence& specular, float shininess, py::object transform) {
+                 if (positions.ndim() != 2 || positions.shape(1) != 3) throw py::value_error("positions: expected an (N, 3) array");
+                 if (triangles.ndim() != 2 || triangles.shape(1) != 3) throw py::value_error("triangles: expected an (M, 3) array");
+                 auto mesh = std::make_shared<Mesh>();
+                 mesh->source = "numpy mesh";
+                 for (py::ssize_t i = 0; i < positions.shape(0); ++i)
+                     mesh->positions.emplace_back(positions.at(i, 0), positions.at(i, 1), positions.at(i, 2));
+                 for (py::ssize_t i = 0; i < triangles.shape(0); ++i)
+                     mesh->triangles.emplace_back(triangles.at(i, 0), triangles.at(i, 1), triangles.at(i, 2));
+                 if (normals.is_none()) {
+                     compute_smooth_normals(*mesh);
+                 } else {
+                     auto n = normals.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>();
+                     if (n.ndim() != 2 || n.shape(0) != positions.shape(0) || n.shape(1) != 3) {
+                         throw py::value_error("normals: expected an (N, 3) array like positions");
+                     }
+                     for (py::ssize_t i = 0; i < n.shape(0); ++i) mesh->normals.emplace_back(n.at(i, 0), n.at(i, 1), n.at(i, 2));
+                 }
+                 Object o;
+                 o.mesh = mesh;
+                 o.material.diffuse = colour(diffuse);
+                 o.material.specular = colour(specular);
+                 o.material.shininess = shininess;
+                 if (!transform.is_none()) {
+                     auto t = transform.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>();
+                     if (t.ndim() != 2 || t.shape(0) != 4 || t.shape(1) != 4) throw py::value_error("transform: expected a 4x4 array");
+                     for (int r = 0; r < 4; ++r)
+                         for (int c = 0; c < 4; ++c) o.world_from_object[c][r] = t.at(r, c);  // numpy is row-major
+                 }
+                 s.objects.push_back(o);
+             },
+             py::arg("positions"), py::arg("triangles"), py::arg("normals") = py::none(),
+             py::arg("diffuse") = py::make_tuple(0.8, 0.8, 0.8, 1.0), py::arg("specular") = py::make_tuple(0, 0, 0),
+             py::arg("shininess") = 0.0f, py::arg("transform") = py::none(),
+             "Add an object from (N, 3) float positions and (M, 3) integer triangles (counter-clockwise = front).");
+
+    py::class_<Renderer, std::unique_ptr<Renderer>>(m, "Renderer")
+        .def(py::init([](const std::string& device, const std::vector<std::string>& outputs) {
+                 RenderOptions o;
+                 o.outputs = outputs_from(outputs);
+                 return open_renderer(device, o);
+             }),
+             py::arg("device") = "", py::arg("outputs") = std::vector<std::string>{"colour", "depth", "triangle"},
+             "device: cpu, gpu, P:D, reference or '' (default). outputs: any of colour, colour8, depth, triangle, "
+             "object, eye_distance, normal_eye, normal_world, barycentric.")
+        .def_property_readonly("device", &Renderer::device_name)
+        .def("upload", &Renderer::upload, py::arg("scene"))
+        .def("render",
+             [](Renderer& r, py::object camera) {
+                 Frame f;
+                 {
+                     py::gil_scoped_release release;
+                     f = camera.is_none() ? r.render() : r.render(camera.cast<Camera>());
+                 }
+                 return frame_dict(f);
+             },
+             py::arg("camera") = py::none(), "Render the uploaded scene; returns a dict of numpy arrays.")
+        .def("render_batch",
+             [](Renderer& r, const std::vector<Camera>& cameras) {
+                 std::vector<View> views;
+                 for (const Camera& c : cameras) views.push_back(View{c, {}});
+                 std::vector<Frame> frames;
+                 {
+                     py::gil_scoped_release release;
+                     frames = r.render_batch(views);
+                 }
+                 py::list out;
+                 for (const Frame& f : frames) out.append(frame_dict(f));
+                 return out;
+             },
+             py::arg("cameras"), "Render many cameras in one call; returns a list of dicts.");
+
+    m.def("orbit_cameras", [](const Camera& c, size_t n, double degrees) { return orbit_cameras(c, n, degrees); },
+          py::arg("camera"), py::arg("n"), py::arg("degrees") = 360.0);
+    m.def("write_image", [](const std::string& path, py::array_t<float, py::array::c_style | py::array::forcecast> a) {
+        if (a.ndim() != 3) throw py::value_error("expected an (H, W, C) float array");
+        Image img(int(a.shape(1)), int(a.shape(0)), int(a.shape(2)));
+        std::copy(a.data(), a.data() + a.size(), img.pixels.begin());
+        write_image(path, img);
+    });
+}

@@ -1,0 +1,73 @@
+"""The Python module against the C++ reference: arrays, meshes from numpy, batches."""
+import os
+
+import numpy as np
+import pytest
+
+import clshade
+
+EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "..", "examples")
+
+
+def test_example_scene_matches_the_reference():
+    scene = clshade.Scene.load(os.path.join(EXAMPLES, "shading_modes.json"))
+    cl = clshade.Renderer("cpu")
+    ref = clshade.Renderer("reference")
+    cl.upload(scene)
+    ref.upload(scene)
+    a, b = cl.render(), ref.render()
+    assert a["colour"].shape == (260, 720, 4) and a["colour"].dtype == np.float32
+    assert a["triangle"].dtype == np.uint32
+    assert np.array_equal(a["triangle"], b["triangle"])
+    assert np.abs(a["colour"] - b["colour"]).max() <= 2 / 255
+    assert np.abs(a["depth"] - b["depth"]).max() <= 1e-6
+    assert a["pixels_covered"] == b["pixels_covered"] > 0
+
+
+def test_mesh_from_numpy_arrays_and_extra_outputs():
+    scene = clshade.Scene()
+    scene.width, scene.height = 64, 48
+    scene.add_light((0, 0, 1, 0))
+    positions = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], dtype=np.float32)
+    triangles = np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32)
+    scene.add_mesh(positions, triangles, diffuse=(1, 0, 0), transform=np.eye(4))
+    outputs = ["colour8", "triangle", "object", "barycentric", "normal_eye"]
+    cl = clshade.Renderer("cpu", outputs=outputs)
+    ref = clshade.Renderer("reference", outputs=outputs)
+    cl.upload(scene)
+    ref.upload(scene)
+    a, b = cl.render(), ref.render()
+    assert a["colour8"].shape == (48, 64, 4) and a["colour8"].dtype == np.uint8
+    covered = a["triangle"] != 0xFFFFFFFF
+    assert covered.sum() == a["pixels_covered"] > 0
+    assert set(np.unique(a["triangle"][covered])) <= {0, 1}
+    assert np.all(a["object"][covered] == 0)
+    assert np.allclose(a["barycentric"][covered].sum(axis=-1), 1.0, atol=1e-4)
+    assert np.abs(a["barycentric"] - b["barycentric"]).max() < 2e-3
+    assert np.allclose(a["normal_eye"][covered], (0, 0, 1), atol=1e-4)
+    # Lit head-on by a white light: red channel = ambient 0.2*0.2 + diffuse 1 -> clamped 1.
+    assert np.all(a["colour8"][covered][:, 0] == 255)
+
+
+def test_batch_equals_single_renders():
+    scene = clshade.Scene.load(os.path.join(EXAMPLES, "materials.json"))
+    scene.width, scene.height = 160, 80
+    cl = clshade.Renderer("cpu")
+    cl.upload(scene)
+    cameras = clshade.orbit_cameras(scene.camera, 4)
+    frames = cl.render_batch(cameras)
+    for cam, f in zip(cameras, frames):
+        single = cl.render(cam)
+        assert np.array_equal(f["colour"], single["colour"])
+        assert np.array_equal(f["triangle"], single["triangle"])
+    assert not np.array_equal(frames[0]["colour"], frames[1]["colour"])
+
+
+def test_bad_input_raises():
+    with pytest.raises(clshade.InputError):
+        clshade.Scene.load("does-not-exist.json")
+    scene = clshade.Scene()
+    with pytest.raises(ValueError):
+        scene.add_mesh(np.zeros((3, 2), np.float32), np.zeros((1, 3), np.uint32))
+    with pytest.raises(ValueError):
+        clshade.Renderer("cpu", outputs=["colour", "nonsense"])
