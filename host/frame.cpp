@@ -32,10 +32,25 @@ SceneBuffers flatten_scene(const Scene& scene) {
         for (const glm::uvec3& t : mesh.triangles) {
             b.triangles.push_back(ClsTriangleIn{base + t.x, base + t.y, base + t.z, uint32_t(o)});
         }
-        const Material& m = scene.objects[o].material;
-        b.materials.push_back(ClsMaterial{f4(m.emission), f4(m.ambient), f4(m.diffuse), f4(m.specular), m.shininess, {0, 0, 0}});
     }
+    b.materials = flatten_materials(scene);
     return b;
+}
+
+std::vector<ClsMaterial> flatten_materials(const Scene& scene) {
+    std::vector<ClsMaterial> out;
+    for (const Object& o : scene.objects) {
+        const Material& m = o.material;
+        out.push_back(ClsMaterial{f4(m.emission), f4(m.ambient), f4(m.diffuse), f4(m.specular), m.shininess, {0, 0, 0}});
+    }
+    return out;
+}
+
+bool same_meshes(const Scene& a, const Scene& b) {
+    if (a.objects.size() != b.objects.size() || a.objects.empty()) return false;
+    for (size_t o = 0; o < a.objects.size(); ++o)
+        if (a.objects[o].mesh != b.objects[o].mesh) return false;
+    return true;
 }
 
 FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffers& buffers) {

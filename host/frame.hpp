@@ -28,6 +28,10 @@ struct FrameSetup {
 };
 
 SceneBuffers flatten_scene(const Scene& scene);
+std::vector<ClsMaterial> flatten_materials(const Scene& scene);
+// The same mesh objects in the same order (then only materials, lights, transforms and
+// the camera can differ, and the geometry on the device can stay).
+bool same_meshes(const Scene& a, const Scene& b);
 FrameSetup prepare_frame(const Scene& scene, const Camera& camera, const SceneBuffers& buffers);
 // prepare_frame for a batch view, with its own object transforms if it has them.
 FrameSetup prepare_view(const Scene& scene, const SceneBuffers& buffers, const View& view);

@@ -60,12 +60,21 @@ class ClRenderer final : public Renderer {
 
     void upload(const Scene& scene) override {
         validate_scene(scene);
+        // The same meshes again: only the materials go to the device (lights, transforms
+        // and the camera go with every render anyway).
+        bool keep_geometry = same_meshes(scene_, scene);
         scene_ = scene;
-        buffers_ = flatten_scene(scene_);
-        pair_capacity_ = 0;
+        if (keep_geometry) {
+            buffers_.materials = flatten_materials(scene_);
+        } else {
+            buffers_ = flatten_scene(scene_);
+            pair_capacity_ = 0;
+        }
         guard([&] {
-            write(vin_, buffers_.vertices);
-            write(tris_, buffers_.triangles);
+            if (!keep_geometry) {
+                write(vin_, buffers_.vertices);
+                write(tris_, buffers_.triangles);
+            }
             write(materials_, buffers_.materials);
         });
     }

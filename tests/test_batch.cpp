@@ -144,3 +144,22 @@ TEST_CASE("distinct renderers render concurrently on distinct threads", "[cl][ba
     for (const Frame& f : got_a) CHECK(test::identical(f, expect_a));
     for (const Frame& f : got_b) CHECK(test::identical(f, expect_b));
 }
+
+TEST_CASE("uploading the same meshes again changes materials and lights without the geometry", "[cl][batch]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    Scene s = two_objects();
+    cl->upload(s);
+    Frame first = cl->render();
+    // New materials and lights on the same meshes: the picture follows them.
+    Scene changed = s;
+    changed.objects[0].material.diffuse = glm::vec4(0.1f, 0.9f, 0.2f, 1.0f);
+    changed.lights[0].diffuse = glm::vec4(0.5f, 0.5f, 1.0f, 1.0f);
+    cl->upload(changed);
+    Frame second = cl->render();
+    auto fresh = test::cl_renderer();
+    fresh->upload(changed);
+    CHECK(test::identical(second, fresh->render()));
+    CHECK_FALSE(test::identical(second, first));
+    CHECK(second.triangle == first.triangle);
+}

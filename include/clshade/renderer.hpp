@@ -101,7 +101,10 @@ class Renderer {
     virtual ~Renderer() = default;
     // A short description of the device ("reference" for the C++ renderer).
     virtual std::string device_name() const = 0;
-    // Validate the scene and upload it; replaces any previous scene.
+    // Validate the scene and upload it; replaces any previous scene. Uploading a scene
+    // whose objects have the same meshes (the same shared_ptrs, in the same order) as
+    // the previous one sends only its materials: change lights, materials, transforms
+    // or the camera that way without sending the geometry again.
     virtual void upload(const Scene& scene) = 0;
     // Render the uploaded scene from its own camera, or from `camera`.
     virtual Frame render() = 0;
