@@ -83,12 +83,20 @@ class ClRenderer final : public Renderer {
 
     Frame render(const Camera& camera) override { return render_batch({View{camera, {}}}).front(); }
 
-    std::vector<Frame> render_batch(const std::vector<View>& views) override {
-        std::vector<FrameSetup> setups;
-        for (const View& v : views) setups.push_back(prepare_view(scene_, buffers_, v));
-        std::vector<Frame> frames;
-        guard([&] { frames = draw(std::move(setups)); });
-        return frames;
+    std::vector<Frame> render_batch(const std::vector<View>& views) override { return render_async(views).get(); }
+
+    std::future<std::vector<Frame>> render_async(const std::vector<View>& views) override {
+        auto pending = std::make_shared<std::vector<Pending>>(views.size());
+        for (size_t i = 0; i < views.size(); ++i) (*pending)[i].fs = prepare_view(scene_, buffers_, views[i]);
+        guard([&] {
+            for (Pending& p : *pending) enqueue(p);
+            queue_.flush();
+        });
+        return std::async(std::launch::deferred, [this, pending] {
+            std::vector<Frame> frames;
+            guard([&] { frames = collect(*pending); });
+            return frames;
+        });
     }
 
   private:
@@ -162,14 +170,9 @@ class ClRenderer final : public Renderer {
         std::vector<std::pair<std::string, cl::Event>> events;
     };
 
-    std::vector<Frame> draw(std::vector<FrameSetup> setups) {
-        // Enqueue every view back to back: the queue is in order, so the views reuse the
-        // same device buffers, and the host waits once.
-        std::vector<Pending> pending(setups.size());
-        for (size_t i = 0; i < setups.size(); ++i) {
-            pending[i].fs = std::move(setups[i]);
-            enqueue(pending[i]);
-        }
+    // Every view was enqueued back to back (the queue is in order, so the views reuse the
+    // same device buffers): wait once, then take the frames.
+    std::vector<Frame> collect(std::vector<Pending>& pending) {
         queue_.finish();
         std::vector<Frame> frames;
         for (Pending& p : pending) {

@@ -163,3 +163,19 @@ TEST_CASE("uploading the same meshes again changes materials and lights without 
     CHECK_FALSE(test::identical(second, first));
     CHECK(second.triangle == first.triangle);
 }
+
+TEST_CASE("render_async returns at once and gives the batch's frames", "[cl][batch]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    Scene s = two_objects();
+    cl->upload(s);
+    std::vector<View> views = orbit(s, 5, true);
+    std::vector<Frame> expect = cl->render_batch(views);
+    auto future = cl->render_async(views);
+    std::vector<Frame> got = future.get();
+    REQUIRE(got.size() == expect.size());
+    for (size_t i = 0; i < got.size(); ++i) CHECK(test::identical(got[i], expect[i]));
+    auto ref = open_renderer("reference");
+    ref->upload(s);
+    CHECK(ref->render_async({views[0]}).get().size() == 1);
+}

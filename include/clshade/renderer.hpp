@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <string>
 #include <utility>
@@ -114,6 +115,13 @@ class Renderer {
     // drawn again); the frames equal one-at-a-time renders. Throws InputError for a
     // transform list of the wrong length or with non-finite values.
     virtual std::vector<Frame> render_batch(const std::vector<View>& views) = 0;
+    // The same, asynchronously: the OpenCL renderer enqueues the whole batch and returns
+    // at once; the device renders while the caller goes on, and get() waits for the
+    // frames (and redraws any view that outgrew the buffers). Until get() has returned,
+    // use the renderer for nothing else. (The reference renders when get() is called.)
+    virtual std::future<std::vector<Frame>> render_async(const std::vector<View>& views) {
+        return std::async(std::launch::deferred, [this, views] { return render_batch(views); });
+    }
 };
 
 // Open a renderer: "cpu" (first OpenCL CPU device), "gpu" (first GPU), "P:D" (platform
