@@ -45,6 +45,7 @@ add_library(clshade_objects OBJECT
   host/reference/shade_ref.cpp
   host/reference/reference_renderer.cpp
   host/batch/batch.cpp
+  host/targets.cpp
   ${CMAKE_BINARY_DIR}/kernels_embedded.cpp)
 set_target_properties(clshade_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(clshade_objects PRIVATE

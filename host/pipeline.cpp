@@ -85,9 +85,58 @@ class ClRenderer final : public Renderer {
 
     std::vector<Frame> render_batch(const std::vector<View>& views) override { return render_async(views).get(); }
 
+    std::vector<RenderStats> render_to_device(const std::vector<View>& views,
+                                              const std::vector<DeviceTargets>& targets) override {
+        if (targets.size() != views.size()) {
+            throw InputError("render_to_device: " + std::to_string(targets.size()) + " targets for " +
+                             std::to_string(views.size()) + " views");
+        }
+        std::vector<Pending> pending(views.size());
+        std::vector<RenderStats> stats;
+        guard([&] {
+            for (size_t i = 0; i < views.size(); ++i) {
+                Pending& p = pending[i];
+                p.fs = prepare_view(scene_, buffers_, views[i]);
+                const size_t pixels = size_t(p.fs.frame.width) * p.fs.frame.height;
+                const DeviceTargets& t = targets[i];
+                // Each target must belong to this context and be large enough.
+                auto check = [&](cl_mem m, size_t bytes, const char* what) {
+                    if (!m) return;
+                    size_t size = 0;
+                    cl_int err = clGetMemObjectInfo(m, CL_MEM_SIZE, sizeof size, &size, nullptr);
+                    if (err != CL_SUCCESS) throw cl_failure(std::string("clGetMemObjectInfo(") + what + ")", err);
+                    if (size < bytes) {
+                        throw InputError(std::string("render_to_device: the ") + what + " buffer of view " + std::to_string(i) +
+                                         " has " + std::to_string(size) + " bytes; it needs " + std::to_string(bytes));
+                    }
+                };
+                check(t.colour8, pixels * 4, "colour8");
+                check(t.colour, pixels * 16, "colour");
+                check(t.depth, pixels * 4, "depth");
+                check(t.triangle, pixels * 4, "triangle");
+                p.want = Outputs{t.colour != nullptr, t.colour8 != nullptr, false, false};
+                p.read_outputs = false;
+                p.targets = &t;
+                enqueue(p);
+            }
+            queue_.finish();
+            for (Pending& p : pending) {
+                while (!fits(p)) {
+                    enqueue(p);
+                    queue_.finish();
+                }
+                stats.push_back(finish(p).stats);
+            }
+        });
+        return stats;
+    }
+
     std::future<std::vector<Frame>> render_async(const std::vector<View>& views) override {
         auto pending = std::make_shared<std::vector<Pending>>(views.size());
-        for (size_t i = 0; i < views.size(); ++i) (*pending)[i].fs = prepare_view(scene_, buffers_, views[i]);
+        for (size_t i = 0; i < views.size(); ++i) {
+            (*pending)[i].fs = prepare_view(scene_, buffers_, views[i]);
+            (*pending)[i].want = outputs_;
+        }
         guard([&] {
             for (Pending& p : *pending) enqueue(p);
             queue_.flush();
@@ -161,6 +210,9 @@ class ClRenderer final : public Renderer {
     // memory its results are read into.
     struct Pending {
         FrameSetup fs;
+        Outputs want;              // what the shade kernels write
+        bool read_outputs = true;  // read them back into `out` (false: they go to device targets)
+        const DeviceTargets* targets = nullptr;
         Frame out;
         ClsStats st{};
         uint32_t pairs = 0;  // (tile, piece) pairs the view needed
@@ -249,7 +301,7 @@ class ClRenderer final : public Renderer {
         // 5. shade: the visible triangles' planes or flat colours, then CLS_LANES pixels per work-item.
         launch("shade", "shade_setup", (f.num_triangles + lanes - 1) / lanes, local_for("shade_setup"), f, tris_.buffer,
                vout, objects_.buffer, materials_.buffer, lights_.buffer, setup, visible_.buffer, tri_shade);
-        const Outputs& want = outputs_;
+        const Outputs& want = p.want;
         cl::Buffer& colour = colour_.ensure(ctx_, want.colour ? pixels * 16 : 0);
         cl::Buffer& colour8 = colour8_.ensure(ctx_, want.colour8 ? pixels * 4 : 0);
         launch("shade", "shade_pixels", (pixels + lanes - 1) / lanes, local_for("shade_pixels"), f, vis_tri,
@@ -278,6 +330,20 @@ class ClRenderer final : public Renderer {
         queue_.enqueueReadBuffer(stats_.buffer, CL_FALSE, 0, sizeof p.st, &p.st);
         queue_.enqueueReadBuffer(total_.buffer, CL_FALSE, 0, 4, &p.pairs);
         queue_.enqueueReadBuffer(tile_stats, CL_FALSE, 0, tiles * 8, p.per_tile.data());
+        if (p.targets) {
+            // Results that stay on the device: copies on the queue into the caller's buffers.
+            auto copy = [&](cl_mem dst, cl::Buffer& src, size_t bytes) {
+                if (dst) queue_.enqueueCopyBuffer(src, cl::Buffer(dst, true), 0, 0, bytes);
+            };
+            copy(p.targets->colour8, colour8, pixels * 4);
+            copy(p.targets->colour, colour, pixels * 16);
+            copy(p.targets->depth, vis_depth, pixels * 4);
+            copy(p.targets->triangle, vis_tri, pixels * 4);
+        }
+        if (!p.read_outputs) {
+            events_ = nullptr;
+            return;
+        }
         if (want.colour) {
             out.colour = Image(w, h, 4);
             queue_.enqueueReadBuffer(colour, CL_FALSE, 0, pixels * 16, out.colour.pixels.data());

@@ -349,3 +349,69 @@ TEST_CASE("object ids, eye distance, normals and barycentrics match the referenc
         CHECK(covered == a.stats.pixels_covered);
     }
 }
+
+TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the caller's context", "[cl][end-to-end]") {
+    auto probe = test::cl_renderer();
+    REQUIRE_CL(probe);
+    Scene s = scenes().front().scene;
+    const size_t pixels = size_t(s.image.width) * s.image.height;
+    RenderOptions o;
+    o.outputs = Outputs{true, true, true, true, true, false, false, false, false};
+    // The caller's host memory.
+    auto r = test::cl_renderer(o);
+    r->upload(s);
+    Frame expect = r->render();
+    std::vector<unsigned char> rgba(pixels * 4);
+    std::vector<float> depth(pixels);
+    std::vector<uint32_t> tri(pixels), obj(pixels);
+    HostTargets t;
+    t.colour8 = rgba.data();
+    t.depth = depth.data();
+    t.triangle = tri.data();
+    t.object = obj.data();
+    std::vector<Frame> frames = r->render_into({View{s.camera, {}}}, {t});
+    CHECK(rgba == expect.colour8.pixels);
+    CHECK(depth == expect.depth.pixels);
+    CHECK(tri == expect.triangle);
+    CHECK(obj == expect.object);
+    CHECK(frames[0].colour8.pixels.empty());                        // it went to the target
+    CHECK(frames[0].colour.pixels == expect.colour.pixels);          // no target: still in the frame
+    CHECK(frames[0].stats.pixels_covered == expect.stats.pixels_covered);
+
+    // cl_mem buffers on the caller's context, filled on the device.
+    cl_platform_id platform;
+    cl_device_id device;
+    REQUIRE(clGetPlatformIDs(1, &platform, nullptr) == CL_SUCCESS);
+    REQUIRE(clGetDeviceIDs(platform, CL_DEVICE_TYPE_CPU, 1, &device, nullptr) == CL_SUCCESS);
+    cl_int err;
+    cl_context ctx = clCreateContext(nullptr, 1, &device, nullptr, nullptr, &err);
+    cl_command_queue q = clCreateCommandQueue(ctx, device, 0, &err);
+    cl_mem colour8 = clCreateBuffer(ctx, CL_MEM_READ_WRITE, pixels * 4, nullptr, &err);
+    cl_mem tris = clCreateBuffer(ctx, CL_MEM_READ_WRITE, pixels * 4, nullptr, &err);
+    cl_mem small = clCreateBuffer(ctx, CL_MEM_READ_WRITE, 16, nullptr, &err);
+    {
+        auto byo = open_renderer(ctx, device, q);
+        byo->upload(s);
+        DeviceTargets dt;
+        dt.colour8 = colour8;
+        dt.triangle = tris;
+        std::vector<RenderStats> st = byo->render_to_device({View{s.camera, {}}}, {dt});
+        CHECK(st.at(0).pixels_covered == expect.stats.pixels_covered);
+        std::vector<unsigned char> back(pixels * 4);
+        std::vector<uint32_t> back_tri(pixels);
+        REQUIRE(clEnqueueReadBuffer(q, colour8, CL_TRUE, 0, pixels * 4, back.data(), 0, nullptr, nullptr) == CL_SUCCESS);
+        REQUIRE(clEnqueueReadBuffer(q, tris, CL_TRUE, 0, pixels * 4, back_tri.data(), 0, nullptr, nullptr) == CL_SUCCESS);
+        CHECK(back == expect.colour8.pixels);
+        CHECK(back_tri == expect.triangle);
+        dt.triangle = small;  // too small: bad input, nothing written
+        CHECK_THROWS_AS(byo->render_to_device({View{s.camera, {}}}, {dt}), InputError);
+    }
+    auto ref = open_renderer("reference");
+    ref->upload(s);
+    CHECK_THROWS_AS(ref->render_to_device({View{s.camera, {}}}, {DeviceTargets{}}), InputError);
+    clReleaseMemObject(small);
+    clReleaseMemObject(tris);
+    clReleaseMemObject(colour8);
+    clReleaseCommandQueue(q);
+    clReleaseContext(ctx);
+}

@@ -97,6 +97,24 @@ struct View {
 // render concurrently on distinct threads (each owns its queue; renderers opened on the
 // caller's context must be given distinct queues). Scenes and meshes are never changed
 // by rendering: one Scene (and its shared meshes) may be uploaded to several renderers.
+// Memory of the caller's where render_into() puts a view's outputs (width * height
+// elements each; RGBA for the colours). A null pointer leaves that output in the Frame.
+struct HostTargets {
+    unsigned char* colour8 = nullptr;
+    float* colour = nullptr;
+    float* depth = nullptr;
+    uint32_t* triangle = nullptr;
+    uint32_t* object = nullptr;
+    float* eye_distance = nullptr;
+};
+
+// Buffers on the renderer's own context (see open_renderer with a cl_context) that
+// render_to_device() fills, so that results stay on the device: RGBA8 colour (4 bytes
+// per pixel), float RGBA colour (16), window depth (4), triangle ids (4). Null: not wanted.
+struct DeviceTargets {
+    cl_mem colour8 = nullptr, colour = nullptr, depth = nullptr, triangle = nullptr;
+};
+
 class Renderer {
   public:
     virtual ~Renderer() = default;
@@ -122,6 +140,13 @@ class Renderer {
     virtual std::future<std::vector<Frame>> render_async(const std::vector<View>& views) {
         return std::async(std::launch::deferred, [this, views] { return render_batch(views); });
     }
+    // render_batch with the outputs put into the caller's memory (targets[i] for view i);
+    // the returned frames hold the outputs that have no target, and the counters.
+    std::vector<Frame> render_into(const std::vector<View>& views, const std::vector<HostTargets>& targets);
+    // Render views[i] into targets[i] on the device, for work that goes on there; returns
+    // each view's counters once the buffers are filled. The OpenCL renderer only.
+    virtual std::vector<RenderStats> render_to_device(const std::vector<View>& views,
+                                                      const std::vector<DeviceTargets>& targets);
 };
 
 // Open a renderer: "cpu" (first OpenCL CPU device), "gpu" (first GPU), "P:D" (platform

@@ -1,0 +1,43 @@
+// targets.cpp: the Renderer methods that put outputs where the caller wants them, for
+// every renderer: render_into() copies the finished frames into the caller's memory;
+// render_to_device() is only possible on an OpenCL renderer (which overrides it).
+#include <cstring>
+
+#include "clshade/errors.hpp"
+#include "clshade/renderer.hpp"
+
+namespace clshade {
+namespace {
+
+template <typename T>
+void move_into(std::vector<T>& from, T* to) {
+    if (!to || from.empty()) return;
+    std::memcpy(to, from.data(), from.size() * sizeof(T));
+    from = {};
+}
+
+}  // namespace
+
+std::vector<Frame> Renderer::render_into(const std::vector<View>& views, const std::vector<HostTargets>& targets) {
+    if (targets.size() != views.size()) {
+        throw InputError("render_into: " + std::to_string(targets.size()) + " targets for " + std::to_string(views.size()) + " views");
+    }
+    std::vector<Frame> frames = render_batch(views);
+    for (size_t i = 0; i < frames.size(); ++i) {
+        Frame& f = frames[i];
+        const HostTargets& t = targets[i];
+        move_into(f.colour8.pixels, t.colour8);
+        move_into(f.colour.pixels, t.colour);
+        move_into(f.depth.pixels, t.depth);
+        move_into(f.triangle, t.triangle);
+        move_into(f.object, t.object);
+        move_into(f.eye_distance.pixels, t.eye_distance);
+    }
+    return frames;
+}
+
+std::vector<RenderStats> Renderer::render_to_device(const std::vector<View>&, const std::vector<DeviceTargets>&) {
+    throw InputError("render_to_device: " + device_name() + " has no OpenCL device");
+}
+
+}  // namespace clshade
