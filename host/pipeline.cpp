@@ -4,6 +4,7 @@
 // Two small reads per frame (the piece and bin totals) size the variable buffers.
 #include <algorithm>
 #include <map>
+#include <mutex>
 
 #include "cl/cl.hpp"
 #include "frame.hpp"
@@ -447,6 +448,9 @@ std::unique_ptr<Renderer> open_renderer(const std::string& device, const RenderO
         spec = env ? env : "";
     }
     if (spec == "reference") return open_reference_renderer(options.outputs);
+    // The ICD loader's first calls are not safe from several threads at once.
+    static std::mutex opening;
+    std::lock_guard<std::mutex> lock(opening);
     cl::Device dev = select_device(spec);
     try {
         cl::Context ctx(dev);

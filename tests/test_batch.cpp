@@ -179,3 +179,17 @@ TEST_CASE("render_async returns at once and gives the batch's frames", "[cl][bat
     ref->upload(s);
     CHECK(ref->render_async({views[0]}).get().size() == 1);
 }
+
+TEST_CASE("several render_async batches may be outstanding at once", "[cl][batch]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    Scene s = two_objects();
+    cl->upload(s);
+    std::vector<View> first = orbit(s, 4, false), second = orbit(s, 3, true);
+    std::vector<Frame> expect_first = cl->render_batch(first), expect_second = cl->render_batch(second);
+    auto a = cl->render_async(first);
+    auto b = cl->render_async(second);  // enqueued behind the first
+    std::vector<Frame> got_b = b.get(), got_a = a.get();
+    for (size_t i = 0; i < first.size(); ++i) CHECK(test::identical(got_a[i], expect_first[i]));
+    for (size_t i = 0; i < second.size(); ++i) CHECK(test::identical(got_b[i], expect_second[i]));
+}

@@ -90,6 +90,20 @@ TEST_CASE("batch: every frame is written, and a second run skips them", "[cli][b
     CHECK(count_rendered(forced.output) == 13);
 }
 
+TEST_CASE("batch: frames split among several devices are the same files", "[cli][batch]") {
+    fs::path d = fresh("batch_devices");
+    std::string j = jobs(d);
+    REQUIRE(run("batch " + j + " -o " + (d / "one").string() + " --device cpu").code == 0);
+    Run two = run("batch " + j + " -o " + (d / "two").string() + " --device cpu,cpu --views 2");
+    INFO(two.output);
+    REQUIRE(two.code == 0);
+    CHECK(count_rendered(two.output) == 13);
+    for (const std::string& f : files(d / "one")) {
+        INFO(f);
+        CHECK(clshade::read_image((d / "one" / f).string()).pixels == clshade::read_image((d / "two" / f).string()).pixels);
+    }
+}
+
 TEST_CASE("batch: a killed run leaves no truncated file and resumes", "[cli][batch]") {
     fs::path d = fresh("batch_killed");
     std::string j = jobs(d, 400);

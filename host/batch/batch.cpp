@@ -271,15 +271,19 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
     std::mutex mutex;
     std::exception_ptr failure;
     std::atomic<bool> stop{false};
-    auto worker = [&](const std::string& device) {
+    // Open the renderers (here, so that a device that fails stops the run before any
+    // work), then run one thread each.
+    RenderOptions ro;
+    ro.outputs = Outputs{false, true, false, false};
+    for (const BatchJob& j : plan.jobs) {
+        ro.outputs.colour |= fs::path(j.output).extension() == ".exr";
+        ro.outputs.depth |= !j.depth.empty();
+    }
+    std::vector<std::unique_ptr<Renderer>> renderers;
+    if (!todo.empty())
+        for (const std::string& d : options.devices) renderers.push_back(open_renderer(d, ro));
+    auto worker = [&](Renderer* renderer) {
         try {
-            RenderOptions ro;
-            ro.outputs = Outputs{false, true, false, false};
-            for (const BatchJob& j : plan.jobs) {
-                ro.outputs.colour |= fs::path(j.output).extension() == ".exr";
-                ro.outputs.depth |= !j.depth.empty();
-            }
-            auto renderer = open_renderer(device, ro);
             auto render_and_write = [&](size_t from, const std::vector<View>& views) {
                 std::vector<Frame> frames = renderer->render_batch(views);
                 for (size_t k = 0; k < frames.size(); ++k) {
@@ -324,7 +328,7 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
         }
     };
     std::vector<std::thread> threads;
-    for (const std::string& d : options.devices) threads.emplace_back(worker, d);
+    for (auto& r : renderers) threads.emplace_back(worker, r.get());
     for (std::thread& t : threads) t.join();
     if (failure) std::rethrow_exception(failure);
     std::sort(summary.rendered_frames.begin(), summary.rendered_frames.end());

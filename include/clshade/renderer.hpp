@@ -111,6 +111,8 @@ struct HostTargets {
 // Buffers on the renderer's own context (see open_renderer with a cl_context) that
 // render_to_device() fills, so that results stay on the device: RGBA8 colour (4 bytes
 // per pixel), float RGBA colour (16), window depth (4), triangle ids (4). Null: not wanted.
+// The fill is a copy on the device; on devices that share host memory (PoCL), targets
+// made with CL_MEM_USE_HOST_PTR are the caller's own memory, and mapping them is free.
 struct DeviceTargets {
     cl_mem colour8 = nullptr, colour = nullptr, depth = nullptr, triangle = nullptr;
 };
@@ -134,9 +136,10 @@ class Renderer {
     // transform list of the wrong length or with non-finite values.
     virtual std::vector<Frame> render_batch(const std::vector<View>& views) = 0;
     // The same, asynchronously: the OpenCL renderer enqueues the whole batch and returns
-    // at once; the device renders while the caller goes on, and get() waits for the
-    // frames (and redraws any view that outgrew the buffers). Until get() has returned,
-    // use the renderer for nothing else. (The reference renders when get() is called.)
+    // at once; the device renders while the caller goes on (and may enqueue the next
+    // batch: the queue is in order), and get() waits for the frames, redrawing any view
+    // that outgrew the buffers. upload() waits for outstanding batches first. (The
+    // reference renders when get() is called.)
     virtual std::future<std::vector<Frame>> render_async(const std::vector<View>& views) {
         return std::async(std::launch::deferred, [this, views] { return render_batch(views); });
     }
