@@ -2,7 +2,10 @@
 // comparisons that report their numbers when they fail.
 #pragma once
 
+#include <sys/wait.h>
+
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -29,6 +32,46 @@ inline std::unique_ptr<clshade::Renderer> cl_renderer(const clshade::RenderOptio
             return;                                                 \
         }                                                           \
     } while (0)
+
+// The real CLI, with stdout and stderr together.
+struct CliRun {
+    int code = -1;
+    std::string output;
+};
+
+inline CliRun run_cli(const std::string& args) {
+    CliRun r;
+    std::string cmd = std::string("POCL_DEVICES=pthread \"") + CLSHADE_CLI + "\" " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    REQUIRE(p);
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+    int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+// A context and queue of the caller's own on the first CPU device (released on scope exit).
+struct CallerOpenCL {
+    cl_device_id device = nullptr;
+    cl_context context = nullptr;
+    cl_command_queue queue = nullptr;
+    CallerOpenCL() {
+        cl_platform_id platform;
+        REQUIRE(clGetPlatformIDs(1, &platform, nullptr) == CL_SUCCESS);
+        REQUIRE(clGetDeviceIDs(platform, CL_DEVICE_TYPE_CPU, 1, &device, nullptr) == CL_SUCCESS);
+        cl_int err;
+        context = clCreateContext(nullptr, 1, &device, nullptr, nullptr, &err);
+        REQUIRE(err == CL_SUCCESS);
+        queue = clCreateCommandQueue(context, device, 0, &err);  // no profiling
+        REQUIRE(err == CL_SUCCESS);
+    }
+    ~CallerOpenCL() {
+        clReleaseCommandQueue(queue);
+        clReleaseContext(context);
+    }
+};
 
 inline std::shared_ptr<clshade::Mesh> mesh(clshade::Mesh m) { return std::make_shared<clshade::Mesh>(std::move(m)); }
 

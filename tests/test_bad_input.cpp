@@ -1,8 +1,6 @@
 // test_bad_input.cpp: broken scenes, meshes and arguments, each through the real CLI:
 // a clear message naming the file, the JSON path or the value, exit code 2, and no
 // output file (not even a temporary one) left behind.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,23 +11,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-    int code = -1;
-    std::string output;  // stdout and stderr together
-};
+using Run = test::CliRun;
 
-Run run(const std::string& args) {
-    Run r;
-    std::string cmd = std::string("POCL_DEVICES=pthread \"") + CLSHADE_CLI + "\" " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p);
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+Run run(const std::string& args) { return test::run_cli(args); }
 
 fs::path dir() {
     fs::path d = fs::path(CLSHADE_TEST_TMP) / "bad_input";

@@ -2,8 +2,6 @@
 // every frame written, resumed runs skip what exists, an interrupted run (killed) leaves
 // no truncated file and resumes, shards cover every frame exactly once, a batch frame
 // equals a single render of the same camera, and bad jobs files are bad input.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,23 +14,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-    int code = -1;
-    std::string output;
-};
+using Run = test::CliRun;
 
-Run run(const std::string& args) {
-    Run r;
-    std::string cmd = std::string("POCL_DEVICES=pthread \"") + CLSHADE_CLI + "\" " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p);
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+Run run(const std::string& args) { return test::run_cli(args); }
 
 fs::path fresh(const std::string& name) {
     fs::path d = fs::path(CLSHADE_TEST_TMP) / name;

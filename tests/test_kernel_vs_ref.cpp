@@ -239,15 +239,10 @@ TEST_CASE("triangles with NaN/Inf vertices or zero area are culled and counted, 
 TEST_CASE("a renderer on the caller's own context and queue gives the same image", "[cl][end-to-end]") {
     auto own = test::cl_renderer();
     REQUIRE_CL(own);
-    cl_platform_id platform;
-    cl_device_id device;
-    REQUIRE(clGetPlatformIDs(1, &platform, nullptr) == CL_SUCCESS);
-    REQUIRE(clGetDeviceIDs(platform, CL_DEVICE_TYPE_CPU, 1, &device, nullptr) == CL_SUCCESS);
-    cl_int err;
-    cl_context ctx = clCreateContext(nullptr, 1, &device, nullptr, nullptr, &err);
-    REQUIRE(err == CL_SUCCESS);
-    cl_command_queue q = clCreateCommandQueue(ctx, device, 0, &err);  // no profiling
-    REQUIRE(err == CL_SUCCESS);
+    test::CallerOpenCL caller;
+    cl_context ctx = caller.context;
+    cl_device_id device = caller.device;
+    cl_command_queue q = caller.queue;
     Scene s = scenes().front().scene;
     {
         auto byo = open_renderer(ctx, device, q);
@@ -259,8 +254,6 @@ TEST_CASE("a renderer on the caller's own context and queue gives the same image
     }
     // The caller's objects are still usable after the renderer is gone.
     CHECK(clFinish(q) == CL_SUCCESS);
-    CHECK(clReleaseCommandQueue(q) == CL_SUCCESS);
-    CHECK(clReleaseContext(ctx) == CL_SUCCESS);
 }
 
 TEST_CASE("every example scene renders the same on the kernels and the reference", "[cl][end-to-end][examples]") {
@@ -379,13 +372,11 @@ TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the calle
     CHECK(frames[0].stats.pixels_covered == expect.stats.pixels_covered);
 
     // cl_mem buffers on the caller's context, filled on the device.
-    cl_platform_id platform;
-    cl_device_id device;
-    REQUIRE(clGetPlatformIDs(1, &platform, nullptr) == CL_SUCCESS);
-    REQUIRE(clGetDeviceIDs(platform, CL_DEVICE_TYPE_CPU, 1, &device, nullptr) == CL_SUCCESS);
+    test::CallerOpenCL caller;
+    cl_context ctx = caller.context;
+    cl_device_id device = caller.device;
+    cl_command_queue q = caller.queue;
     cl_int err;
-    cl_context ctx = clCreateContext(nullptr, 1, &device, nullptr, nullptr, &err);
-    cl_command_queue q = clCreateCommandQueue(ctx, device, 0, &err);
     cl_mem colour8 = clCreateBuffer(ctx, CL_MEM_READ_WRITE, pixels * 4, nullptr, &err);
     cl_mem tris = clCreateBuffer(ctx, CL_MEM_READ_WRITE, pixels * 4, nullptr, &err);
     cl_mem small = clCreateBuffer(ctx, CL_MEM_READ_WRITE, 16, nullptr, &err);
@@ -412,6 +403,4 @@ TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the calle
     clReleaseMemObject(small);
     clReleaseMemObject(tris);
     clReleaseMemObject(colour8);
-    clReleaseCommandQueue(q);
-    clReleaseContext(ctx);
 }
