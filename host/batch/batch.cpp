@@ -22,6 +22,7 @@
 
 #include "clshade/errors.hpp"
 #include "clshade/image.hpp"
+#include "scene/scene_internal.hpp"
 
 namespace clshade {
 namespace fs = std::filesystem;
@@ -167,14 +168,9 @@ void remove_stale_temporaries(const BatchPlan& plan) {
 BatchPlan load_batch(const std::string& jobs_path, const std::string& outdir) {
     std::ifstream in(jobs_path);
     if (!in) throw InputError(jobs_path + ": cannot open jobs file");
-    json doc;
-    try {
-        doc = json::parse(in);
-    } catch (const json::exception& e) {
-        std::string msg = e.what();
-        auto pos = msg.find("] ");
-        throw InputError(jobs_path + ": invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos + 2)));
-    }
+    std::stringstream text;
+    text << in.rdbuf();
+    json doc = parse_json(text.str(), jobs_path);
     if (doc.is_object())
         for (auto it = doc.begin(); it != doc.end(); ++it)
             if (it.key() != "jobs") bad(jobs_path, it.key(), "unknown key; allowed: jobs");

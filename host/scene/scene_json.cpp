@@ -239,16 +239,19 @@ std::shared_ptr<const Mesh> parse_mesh(const Node& n, const std::string& base_di
 
 }  // namespace
 
-Scene parse_scene(const std::string& text, const std::string& name, const std::string& base_dir) {
-    json doc;
+json parse_json(const std::string& text, const std::string& name) {
     try {
-        doc = json::parse(text);
+        return json::parse(text);
     } catch (const json::exception& e) {
         // nlohmann's message carries the line and column; drop its "[json.exception...]" tag.
         std::string msg = e.what();
         auto pos = msg.find("] ");
         throw InputError(name + ": invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos + 2)));
     }
+}
+
+Scene parse_scene(const std::string& text, const std::string& name, const std::string& base_dir) {
+    json doc = parse_json(text, name);
     Scene s;
     Node root(doc, "", name);
     root.expect_object({"image", "camera", "shading", "cull", "light_model", "lights", "objects"});
