@@ -38,6 +38,7 @@ add_library(clshade_objects OBJECT
   host/scene/primitives.cpp
   host/scene/mesh_import.cpp
   host/io/image_io.cpp
+  host/io/atomic_write.cpp
   host/reference/lighting_ref.cpp
   host/reference/vertex_ref.cpp
   host/reference/setup_ref.cpp

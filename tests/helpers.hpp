@@ -39,9 +39,12 @@ struct CliRun {
     std::string output;
 };
 
-inline CliRun run_cli(const std::string& args) {
+// A bash command line (for limits such as `ulimit -f` before running the CLI).
+inline CliRun run_cli_in_shell(const std::string& script) {
     CliRun r;
-    std::string cmd = std::string("POCL_DEVICES=pthread \"") + CLSHADE_CLI + "\" " + args + " 2>&1";
+    std::string quoted;
+    for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    std::string cmd = "POCL_DEVICES=pthread bash -c '" + quoted + "' 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     REQUIRE(p);
     char buf[4096];
@@ -51,6 +54,8 @@ inline CliRun run_cli(const std::string& args) {
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
 }
+
+inline CliRun run_cli(const std::string& args) { return run_cli_in_shell(std::string("\"") + CLSHADE_CLI + "\" " + args); }
 
 // A context and queue of the caller's own on the first CPU device (released on scope exit).
 struct CallerOpenCL {

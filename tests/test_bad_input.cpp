@@ -29,8 +29,10 @@ std::string write(const std::string& name, const std::string& text) {
 
 // Nothing named like the output, finished or temporary, exists in the folder.
 bool no_output(const std::string& stem) {
-    for (const auto& e : fs::directory_iterator(dir()))
-        if (e.path().filename().string().rfind(stem, 0) == 0) return false;
+    for (const auto& e : fs::directory_iterator(dir())) {
+        std::string name = e.path().filename().string();
+        if (name.rfind(stem, 0) == 0 || name.rfind(".clshade-tmp-", 0) == 0) return false;
+    }
     return true;
 }
 

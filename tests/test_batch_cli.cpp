@@ -1,12 +1,19 @@
 // test_batch_cli.cpp: `clshade batch` and `clshade render --orbit` through the real CLI:
-// every frame written, resumed runs skip what exists, an interrupted run (killed) leaves
-// no truncated file and resumes, shards cover every frame exactly once, a batch frame
+// every frame written, resumed runs skip what exists, an interrupted run (killed after
+// it has written frames) leaves no truncated file and resumes, shards cover every frame exactly once, a batch frame
 // equals a single render of the same camera, and bad jobs files are bad input.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
+#include <thread>
 
 #include "helpers.hpp"
 
@@ -91,32 +98,52 @@ TEST_CASE("batch: frames split among several devices are the same files", "[cli]
 TEST_CASE("batch: a killed run leaves no truncated file and resumes", "[cli][batch]") {
     fs::path d = fresh("batch_killed");
     std::string j = jobs(d, 400);
-    // Kill it partway (SIGKILL: no chance to clean up).
-    std::string cmd = "POCL_DEVICES=pthread timeout -s KILL 1.5 \"" + std::string(CLSHADE_CLI) + "\" batch " + j + " -o " +
-                      (d / "out").string() + " --device cpu --views 2 > /dev/null 2>&1";
-    int status = std::system(cmd.c_str());
-    (void)status;
-    size_t before = fs::exists(d / "out") ? files(d / "out").size() : 0;
+    // Start the batch, wait until it has written some frames, then kill it (SIGKILL: no
+    // chance to clean up).
+    pid_t pid = fork();
+    if (pid == 0) {
+        int null = open("/dev/null", O_WRONLY);
+        dup2(null, 1);
+        dup2(null, 2);
+        setenv("POCL_DEVICES", "pthread", 1);
+        std::string out = (d / "out").string();
+        execl(CLSHADE_CLI, CLSHADE_CLI, "batch", j.c_str(), "-o", out.c_str(), "--device", "cpu", "--views", "2", nullptr);
+        _exit(127);
+    }
+    auto finished = [&] {
+        size_t n = 0;
+        std::error_code ec;
+        for (fs::recursive_directory_iterator it(d / "out", ec), end; !ec && it != end; it.increment(ec))
+            n += it->is_regular_file() && it->path().filename().string().rfind(".clshade-tmp-", 0) != 0;
+        return n;
+    };
+    auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (finished() < 5 && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    size_t before = finished();
     INFO(before << " files after the kill");
+    REQUIRE(before >= 5);
     CHECK(before < 406);
     // What is there under a final name is whole.
-    if (fs::exists(d / "out/orbit")) {
-        for (const auto& e : fs::directory_iterator(d / "out/orbit")) {
-            std::string name = e.path().filename().string();
-            if (name.find(".tmp-") != std::string::npos) continue;
-            clshade::Image img = clshade::read_image(e.path().string());
-            CHECK(img.width == 720);
-            CHECK(img.height == 260);
-        }
+    for (const auto& e : fs::directory_iterator(d / "out/orbit")) {
+        std::string name = e.path().filename().string();
+        if (name.rfind(".clshade-tmp-", 0) == 0) continue;
+        clshade::Image img = clshade::read_image(e.path().string());
+        CHECK(img.width == 720);
+        CHECK(img.height == 260);
     }
-    // A leftover temporary of a dead writer is removed by the next run.
-    fs::create_directories(d / "out/orbit");
-    std::ofstream((d / "out/orbit/000.tmp-999999999.png").string()) << "half";
+    // The killed writer's temporaries are removed by the next run; a user's file that
+    // merely looks like a temporary is not.
+    std::ofstream((d / "out/orbit/000.tmp-4242.png").string()) << "mine";
     Run resume = run("batch " + j + " -o " + (d / "out").string() + " --device cpu");
     INFO(resume.output);
     CHECK(resume.code == 0);
-    CHECK(files(d / "out").size() == 406);
-    CHECK_FALSE(fs::exists(d / "out/orbit/000.tmp-999999999.png"));
+    CHECK(count_rendered(resume.output) == 403 - before);  // 403 frames; the kill came within the 400 orbit frames
+    std::set<std::string> all = files(d / "out");
+    CHECK(all.size() == 407);
+    CHECK(all.count("orbit/000.tmp-4242.png") == 1);
 }
 
 TEST_CASE("batch: shards K/N cover every frame exactly once", "[cli][batch]") {

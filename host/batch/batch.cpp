@@ -1,27 +1,23 @@
 // batch.cpp: jobs files, frame plans, shards, resume and the multi-device run loop.
 #include "clshade/batch.hpp"
 
-#include <signal.h>
-
 #include <algorithm>
-#include <cerrno>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
-#include <regex>
 #include <set>
-#include <sstream>
 #include <thread>
+#include <unordered_map>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include "clshade/errors.hpp"
 #include "clshade/image.hpp"
+#include "io/atomic_write.hpp"
 #include "scene/scene_internal.hpp"
 
 namespace clshade {
@@ -82,28 +78,14 @@ namespace {
     throw InputError(file + ": " + path + ": " + what);
 }
 
-glm::vec3 vec3_at(const json& j, const std::string& file, const std::string& path) {
-    if (!j.is_array() || j.size() != 3) bad(file, path, "expected 3 numbers");
-    glm::vec3 v;
-    for (int i = 0; i < 3; ++i) {
-        if (!j[i].is_number()) bad(file, path, "expected 3 numbers");
-        v[i] = j[i].get<float>();
-    }
-    return v;
-}
-
-// A camera of a frames list: keys that are missing keep the scene camera's.
+// A camera of a frames list: keys that are missing keep the scene camera's; held to
+// the scene file's rules, with the jobs file's JSON path in messages.
 Camera camera_at(const json& j, Camera c, const std::string& file, const std::string& path) {
-    if (!j.is_object()) bad(file, path, "expected a camera object");
-    for (auto it = j.begin(); it != j.end(); ++it) {
-        const std::string& k = it.key();
-        std::string p = path + "." + k;
-        if (k == "eye") c.eye = vec3_at(*it, file, p);
-        else if (k == "target") c.target = vec3_at(*it, file, p);
-        else if (k == "up") c.up = vec3_at(*it, file, p);
-        else if ((k == "fovy" || k == "near" || k == "far") && it->is_number()) {
-            (k == "fovy" ? c.fovy : k == "near" ? c.near : c.far) = it->get<float>();
-        } else bad(file, p, "unknown key or wrong type; allowed: eye, target, up (3 numbers), fovy, near, far (numbers)");
+    parse_camera_json(j, file, path, c);
+    try {
+        validate_camera(c, path);
+    } catch (const InputError& e) {
+        throw InputError(file + ": " + e.what());
     }
     return c;
 }
@@ -122,55 +104,45 @@ void add_frames(BatchPlan& plan, size_t job) {
 }
 
 void check_output(const std::string& file, const std::string& path, const std::string& pattern, bool depth) {
-    std::string ext = fs::path(pattern).extension().string();
-    static const std::set<std::string> ok = {".png", ".exr", ".tif", ".tiff", ".jpg", ".jpeg", ".bmp", ".tga", ".ppm"};
-    if (depth ? ext != ".exr" : !ok.count(ext)) {
-        bad(file, path, "\"" + pattern + "\": " + (depth ? "depth is written as .exr" : "unknown image extension \"" + ext + "\""));
+    try {
+        check_image_path(pattern, path, depth);
+        format_frame(pattern, 0);  // validates the frame number
+    } catch (const InputError& e) {
+        throw InputError(file + ": " + e.what());
     }
-    format_frame(pattern, 0);  // validates the frame number
 }
 
+// A frame's outputs exist when each is a non-empty regular file: final names appear
+// only by renaming a complete, flushed temporary, so such a file is whole.
 bool exists_all(const BatchFrame& f) {
-    return fs::exists(f.output) && (f.depth.empty() || fs::exists(f.depth));
-}
-
-// Is process pid still running (a zombie, killed but not yet reaped, is not)?
-bool running(pid_t pid) {
-    if (kill(pid, 0) != 0 && errno == ESRCH) return false;
-    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-    std::string line;
-    if (!std::getline(stat, line)) return true;
-    size_t close = line.rfind(')');
-    return close == std::string::npos || close + 2 >= line.size() || line[close + 2] != 'Z';
-}
-
-// Remove "<stem>.tmp-<pid><ext>" files left by writers that no longer run.
-void remove_stale_temporaries(const BatchPlan& plan) {
-    std::set<fs::path> dirs;
-    for (const BatchFrame& f : plan.frames) {
-        dirs.insert(fs::path(f.output).parent_path());
-        if (!f.depth.empty()) dirs.insert(fs::path(f.depth).parent_path());
-    }
-    static const std::regex tmp(R"(.*\.tmp-([0-9]+)\.[A-Za-z]+)");
-    for (const fs::path& d : dirs) {
+    auto whole = [](const std::string& path) {
         std::error_code ec;
-        for (fs::directory_iterator it(d.empty() ? fs::path(".") : d, ec), end; !ec && it != end; it.increment(ec)) {
-            std::smatch m;
-            std::string name = it->path().filename().string();
-            if (!std::regex_match(name, m, tmp)) continue;
-            if (!running(pid_t(std::stol(m[1])))) fs::remove(it->path(), ec);
-        }
+        return fs::is_regular_file(path, ec) && fs::file_size(path, ec) > 0 && !ec;
+    };
+    return whole(f.output) && (f.depth.empty() || whole(f.depth));
+}
+
+// No two frames may write the same file (they would overwrite each other).
+void check_distinct_outputs(const BatchPlan& plan, const std::string& file) {
+    std::unordered_map<std::string, size_t> writer;  // normalized path -> frame index
+    auto claim = [&](const std::string& path, const BatchFrame& f, const char* what) {
+        auto [it, fresh] = writer.emplace(fs::path(path).lexically_normal().string(), f.index);
+        if (fresh) return;
+        const BatchFrame& other = plan.frames[it->second];
+        throw InputError(file + ": jobs[" + std::to_string(f.job) + "]." + what + ": " + quote(path) +
+                         " is also written by jobs[" + std::to_string(other.job) + "] (frame " +
+                         std::to_string(other.index) + "); every output needs a name of its own");
+    };
+    for (const BatchFrame& f : plan.frames) {
+        claim(f.output, f, "output");
+        if (!f.depth.empty()) claim(f.depth, f, "depth");
     }
 }
 
 }  // namespace
 
 BatchPlan load_batch(const std::string& jobs_path, const std::string& outdir) {
-    std::ifstream in(jobs_path);
-    if (!in) throw InputError(jobs_path + ": cannot open jobs file");
-    std::stringstream text;
-    text << in.rdbuf();
-    json doc = parse_json(text.str(), jobs_path);
+    json doc = parse_json(read_text_file(jobs_path, "jobs file"), jobs_path);
     if (doc.is_object())
         for (auto it = doc.begin(); it != doc.end(); ++it)
             if (it.key() != "jobs") bad(jobs_path, it.key(), "unknown key; allowed: jobs");
@@ -212,12 +184,19 @@ BatchPlan load_batch(const std::string& jobs_path, const std::string& outdir) {
             }
             for (auto it = o.begin(); it != o.end(); ++it)
                 if (it.key() != "frames" && it.key() != "degrees") bad(jobs_path, p + ".orbit." + it.key(), "unknown key; allowed: frames, degrees");
-            double degrees = o.contains("degrees") && o["degrees"].is_number() ? o["degrees"].get<double>() : 360.0;
+            double degrees = 360.0;
+            if (o.contains("degrees")) {
+                if (!o["degrees"].is_number() || !std::isfinite(o["degrees"].get<double>())) {
+                    bad(jobs_path, p + ".orbit.degrees", "expected a number of degrees");
+                }
+                degrees = o["degrees"].get<double>();
+            }
             job.cameras = orbit_cameras(job.scene.camera, size_t(o["frames"].get<long>()), degrees);
         }
         plan.jobs.push_back(std::move(job));
         add_frames(plan, plan.jobs.size() - 1);
     }
+    check_distinct_outputs(plan, jobs_path);
     return plan;
 }
 
@@ -256,7 +235,13 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
         }
         todo.push_back(&f);
     }
-    remove_stale_temporaries(plan);
+    // Leftovers of writers that died (provably: see remove_stale_temporaries).
+    std::set<std::string> dirs;
+    for (const BatchFrame& f : plan.frames) {
+        dirs.insert(fs::path(f.output).parent_path().string());
+        if (!f.depth.empty()) dirs.insert(fs::path(f.depth).parent_path().string());
+    }
+    for (const std::string& d : dirs) remove_stale_temporaries(d);
     for (const BatchFrame* f : todo) {
         fs::create_directories(fs::path(f->output).parent_path().empty() ? "." : fs::path(f->output).parent_path());
         if (!f->depth.empty()) fs::create_directories(fs::path(f->depth).parent_path().empty() ? "." : fs::path(f->depth).parent_path());
@@ -270,9 +255,10 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
     // Open the renderers (here, so that a device that fails stops the run before any
     // work), then run one thread each.
     RenderOptions ro;
-    ro.outputs = Outputs{false, true, false, false};
+    ro.outputs.colour = ro.outputs.depth = ro.outputs.triangle = false;
+    ro.outputs.colour8 = true;
     for (const BatchJob& j : plan.jobs) {
-        ro.outputs.colour |= fs::path(j.output).extension() == ".exr";
+        ro.outputs.colour |= is_float_image_path(j.output);
         ro.outputs.depth |= !j.depth.empty();
     }
     std::vector<std::unique_ptr<Renderer>> renderers;
@@ -284,10 +270,19 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
                 std::vector<Frame> frames = renderer->render_batch(views);
                 for (size_t k = 0; k < frames.size(); ++k) {
                     const BatchFrame& f = *todo[from + k];
-                    if (fs::path(f.output).extension() == ".exr") write_image(f.output, frames[k].colour);
-                    else write_image(f.output, frames[k].colour8);
-                    if (!f.depth.empty()) write_image(f.depth, frames[k].depth);
+                    const bool blank = frames[k].stats.pixels_covered == 0;
+                    if (blank && options.strict) {
+                        throw InputError(f.output + ": the frame covers no pixel (every triangle is culled, clipped or "
+                                         "off screen)");
+                    }
+                    // The frame's outputs all or none.
+                    std::vector<EncodedImage> files;
+                    files.push_back(is_float_image_path(f.output) ? encode_image(f.output, frames[k].colour)
+                                                                  : encode_image(f.output, frames[k].colour8));
+                    if (!f.depth.empty()) files.push_back(encode_image(f.depth, frames[k].depth));
+                    write_images(files);
                     std::lock_guard<std::mutex> lock(mutex);
+                    if (blank) summary.blank_frames.push_back(f.index);
                     ++summary.rendered;
                     summary.rendered_frames.push_back(f.index);
                     summary.triangles += frames[k].stats.triangles_in;
@@ -328,6 +323,7 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
     for (std::thread& t : threads) t.join();
     if (failure) std::rethrow_exception(failure);
     std::sort(summary.rendered_frames.begin(), summary.rendered_frames.end());
+    std::sort(summary.blank_frames.begin(), summary.blank_frames.end());
     summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return summary;
 }

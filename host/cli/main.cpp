@@ -35,6 +35,12 @@ void print_stats(const clshade::RenderStats& s) {
     std::printf("pixels covered:      %llu\n", (unsigned long long)s.pixels_covered);
 }
 
+// A warning on stderr; with --strict, an error (bad input, exit 2).
+void warn(bool strict, const std::string& what) {
+    if (strict) throw clshade::InputError(what + " (--strict makes warnings errors)");
+    std::fprintf(stderr, "clshade: warning: %s\n", what.c_str());
+}
+
 int cmd_devices() {
     auto devices = clshade::list_devices();
     if (devices.empty()) {
@@ -56,12 +62,12 @@ int cmd_devices() {
 struct RenderArgs {
     std::string scene, output, depth, device, shading;
     int width = 0, height = 0, frames = 0, orbit = 0;
-    bool stats = false;
+    bool stats = false, strict = false;
 };
 
 struct BatchArgs {
     std::string jobs, outdir, device, shard;
-    bool force = false;
+    bool force = false, strict = false;
     int views = 8;
 };
 
@@ -97,8 +103,10 @@ void show_progress(const clshade::BatchProgress& p) {
     }
 }
 
-int run_plan(const clshade::BatchPlan& plan, const std::string& device, bool force, const std::string& shard, int views) {
+int run_plan(const clshade::BatchPlan& plan, const std::string& device, bool force, const std::string& shard, int views,
+             bool strict) {
     clshade::BatchOptions o;
+    o.strict = strict;
     o.devices = device_list(device);
     o.force = force;
     o.views_per_call = size_t(views);
@@ -117,29 +125,30 @@ int run_plan(const clshade::BatchPlan& plan, const std::string& device, bool for
                 "(%.1f ms per frame, %.2f Mtriangles/s, %.2f Mpixels/s)\n",
                 s.total, s.in_shard, s.skipped, s.rendered, s.seconds, per_frame,
                 s.seconds > 0 ? s.triangles / s.seconds * 1e-6 : 0.0, s.seconds > 0 ? s.pixels / s.seconds * 1e-6 : 0.0);
+    if (!s.blank_frames.empty()) {
+        std::string list;
+        for (size_t i = 0; i < s.blank_frames.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(s.blank_frames[i]);
+        if (s.blank_frames.size() > 10) list += ", ...";
+        std::fprintf(stderr, "clshade: warning: %zu frame(s) cover no pixel (every triangle culled, clipped or off "
+                             "screen): %s\n", s.blank_frames.size(), list.c_str());
+    }
     return 0;
 }
 
 int cmd_batch(const BatchArgs& a) {
-    return run_plan(clshade::load_batch(a.jobs, a.outdir), a.device, a.force, a.shard, a.views);
+    clshade::BatchPlan plan = clshade::load_batch(a.jobs, a.outdir);
+    for (const clshade::BatchJob& j : plan.jobs)
+        for (const std::string& w : j.scene.warnings) warn(a.strict, w);
+    return run_plan(plan, a.device, a.force, a.shard, a.views, a.strict);
 }
 
 int cmd_render(const RenderArgs& a) {
     // Check the output names before any work, so a typo costs nothing.
-    auto check_ext = [](const std::string& path, const char* what) {
-        std::string ext = std::filesystem::path(path).extension().string();
-        for (const char* ok : {".png", ".exr", ".tif", ".tiff", ".jpg", ".jpeg", ".bmp", ".tga", ".ppm"})
-            if (ext == ok) return;
-        throw clshade::InputError(std::string(what) + " \"" + path + "\": unknown image extension \"" + ext +
-                                  "\"; use .png, .exr, .tif, .jpg, .bmp, .tga or .ppm");
-    };
-    check_ext(a.output, "-o");
+    clshade::check_image_path(a.output, "-o");
     if (a.orbit > 0 && (a.frames > 0 || a.stats)) throw clshade::InputError("--orbit does not go with --frames or --stats");
-    if (!a.depth.empty() && std::filesystem::path(a.depth).extension() != ".exr") {
-        throw clshade::InputError("--depth \"" + a.depth + "\": depth is written as a one-channel float EXR; use .exr");
-    }
+    if (!a.depth.empty()) clshade::check_image_path(a.depth, "--depth", true);
     clshade::Scene scene = clshade::load_scene(a.scene);
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "clshade: warning: %s\n", w.c_str());
+    for (const std::string& w : scene.warnings) warn(a.strict, w);
     if (!a.shading.empty()) {
         // --shading wins over the scene's and every object's own choice.
         scene.shading = clshade::parse_shading(a.shading);
@@ -150,13 +159,13 @@ int cmd_render(const RenderArgs& a) {
     // --orbit N: N frames around the target, -o (and --depth) being frame-number patterns.
     if (a.orbit > 0) {
         clshade::validate_scene(scene);
-        return run_plan(clshade::orbit_batch(a.scene, scene, size_t(a.orbit), a.output, a.depth), a.device, true, "", 8);
+        return run_plan(clshade::orbit_batch(a.scene, scene, size_t(a.orbit), a.output, a.depth), a.device, true, "", 8,
+                        a.strict);
     }
 
     // Read back only what will be written: 8-bit colour for 8-bit files.
     clshade::RenderOptions options;
-    std::string ext = std::filesystem::path(a.output).extension().string();
-    bool float_colour = ext == ".exr";
+    bool float_colour = clshade::is_float_image_path(a.output);
     options.outputs.colour = float_colour;
     options.outputs.colour8 = !float_colour;
     options.outputs.depth = !a.depth.empty();
@@ -178,9 +187,15 @@ int cmd_render(const RenderArgs& a) {
         double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
         std::printf("ms_per_frame=%.3f min_ms=%.3f max_ms=%.3f frames=%d\n", median, sorted.front(), sorted.back(), a.frames);
     }
-    if (float_colour) clshade::write_image(a.output, frame.colour);
-    else clshade::write_image(a.output, frame.colour8);
-    if (!a.depth.empty()) clshade::write_image(a.depth, frame.depth);
+    if (frame.stats.pixels_covered == 0) {
+        warn(a.strict, a.scene + ": the render covers no pixel (every triangle is culled, clipped or off screen)");
+    }
+    // Every output or none.
+    std::vector<clshade::EncodedImage> files;
+    files.push_back(float_colour ? clshade::encode_image(a.output, frame.colour)
+                                 : clshade::encode_image(a.output, frame.colour8));
+    if (!a.depth.empty()) files.push_back(clshade::encode_image(a.depth, frame.depth));
+    clshade::write_images(files);
     if (a.stats) print_stats(frame.stats);
     return 0;
 }
@@ -205,6 +220,8 @@ int main(int argc, char** argv) {
     render->add_option("--orbit", ra.orbit, "render N frames turning the camera once around its target; -o and "
                                             "--depth are then patterns such as frames/%04d.png")->check(CLI::Range(1, 10000000));
     render->add_flag("--stats", ra.stats, "print per-stage device times and triangle/fragment counts");
+    render->add_flag("--strict", ra.strict, "treat every warning (culled triangles, a render that covers no pixel) "
+                                            "as an error");
     CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
     BatchArgs ba;
     CLI::App* batch = app.add_subcommand("batch", "render the frames of a jobs file (docs/batch-format.md)");
@@ -215,6 +232,8 @@ int main(int argc, char** argv) {
     batch->add_flag("--force", ba.force, "render frames whose outputs exist too (default: skip them, so an "
                                          "interrupted batch resumes)");
     batch->add_option("--shard", ba.shard, "K/N: render only the frames with index % N == K (0 <= K < N)");
+    batch->add_flag("--strict", ba.strict, "treat every warning (culled triangles, a frame that covers no pixel) as "
+                                           "an error");
     batch->add_option("--views", ba.views, "views per render call (default 8)")->check(CLI::Range(1, 4096));
 
     if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "render" && std::string(argv[1]) != "devices" &&

@@ -1,9 +1,29 @@
-// mesh_import.cpp: mesh files through assimp. The node hierarchy is flattened with
-// each node's accumulated transform (normals by its inverse transpose), polygons are
-// triangulated, points and lines dropped, the file's materials ignored. Parts without
-// normals get area-weighted smooth normals.
-#include <filesystem>
+// mesh_import.cpp: mesh files through assimp, isolated. An importer that meets a hostile
+// file may assert, crash, loop forever or take all memory; none of that may reach the
+// caller. So the import runs in a child process (fork) with bounded time and address
+// space, and the child sends the flattened mesh back through a pipe; whatever happens
+// to the child becomes an InputError naming the file.
+//
+// In the child the node hierarchy is flattened with each node's accumulated transform
+// (normals by its inverse transpose), polygons are triangulated, points and lines
+// dropped, the file's materials ignored; parts without normals get area-weighted smooth
+// normals. Files the model refers to (glTF buffers, OBJ material libraries) are opened
+// only inside the model's own folder tree, after symlinks (ConfinedIOSystem).
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -12,6 +32,7 @@
 #include "clshade/scene.hpp"
 
 namespace clshade {
+namespace fs = std::filesystem;
 namespace {
 
 glm::mat4 to_glm(const aiMatrix4x4& m) {
@@ -19,10 +40,12 @@ glm::mat4 to_glm(const aiMatrix4x4& m) {
     return glm::mat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4, m.b4, m.c4, m.d4);
 }
 
-void append_node(const aiScene* scene, const aiNode* node, const glm::mat4& parent, Mesh& out) {
+void append_node(const aiScene* scene, const aiNode* node, const glm::mat4& parent, Mesh& out, int depth) {
+    if (depth > 1024) throw InputError("the node hierarchy is deeper than 1024 levels");
     glm::mat4 world = parent * to_glm(node->mTransformation);
     glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(world)));
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+        if (node->mMeshes[k] >= scene->mNumMeshes) throw InputError("a node refers to a mesh that does not exist");
         const aiMesh* am = scene->mMeshes[node->mMeshes[k]];
         Mesh part;
         for (unsigned i = 0; i < am->mNumVertices; ++i) {
@@ -49,32 +72,277 @@ void append_node(const aiScene* scene, const aiNode* node, const glm::mat4& pare
             part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
         }
         if (!am->HasNormals()) compute_smooth_normals(part);
+        if (out.positions.size() + part.positions.size() >= 0xFFFFFFFFull) {
+            throw InputError("more than 2^32 - 1 vertices");
+        }
         uint32_t base = uint32_t(out.positions.size());
         out.positions.insert(out.positions.end(), part.positions.begin(), part.positions.end());
         out.normals.insert(out.normals.end(), part.normals.begin(), part.normals.end());
         for (const glm::uvec3& t : part.triangles) out.triangles.push_back(t + glm::uvec3(base));
     }
-    for (unsigned c = 0; c < node->mNumChildren; ++c) append_node(scene, node->mChildren[c], world, out);
+    for (unsigned c = 0; c < node->mNumChildren; ++c) append_node(scene, node->mChildren[c], world, out, depth + 1);
+}
+
+// Is `p` (absolute, symlinks resolved) inside folder `root` (the same)?
+bool inside(const fs::path& p, const fs::path& root) {
+    auto r = root.begin(), q = p.begin();
+    for (; r != root.end(); ++r, ++q)
+        if (q == p.end() || *q != *r) return false;
+    return true;
+}
+
+// assimp's file access, confined to the model's folder tree: a file that resolves
+// elsewhere (an absolute path, ".." past the folder, a symlink out) is not opened, and
+// the first such refusal is kept for the error message.
+class ConfinedIOSystem : public Assimp::DefaultIOSystem {
+  public:
+    explicit ConfinedIOSystem(fs::path root) : root_(std::move(root)) {}
+
+    bool Exists(const char* file) const override { return allowed(file) && DefaultIOSystem::Exists(file); }
+
+    Assimp::IOStream* Open(const char* file, const char* mode) override {
+        return allowed(file) ? DefaultIOSystem::Open(file, mode) : nullptr;
+    }
+
+    const std::string& refused() const { return refused_; }
+
+  private:
+    bool allowed(const char* file) const {
+        std::error_code ec;
+        fs::path p = fs::weakly_canonical(fs::absolute(file, ec), ec);
+        if (!ec && inside(p, root_)) return true;
+        if (refused_.empty()) refused_ = ec ? std::string(file) : p.string();
+        return false;
+    }
+    fs::path root_;
+    mutable std::string refused_;
+};
+
+// The import proper (in the child): the file -> a flattened Mesh.
+Mesh import_mesh(const std::string& path, const fs::path& root) {
+    Assimp::Importer importer;
+    auto* io = new ConfinedIOSystem(root);  // the importer owns it
+    importer.SetIOHandler(io);
+    // Keep degenerate and NaN triangles as they are: they are culled and counted.
+    const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
+    if (!io->refused().empty()) {
+        throw InputError("refers to " + io->refused() + ", which is outside the model's folder " + root.string() +
+                         "; a model may only refer to files inside its own folder");
+    }
+    if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+        std::string why = importer.GetErrorString();
+        throw InputError("cannot read mesh" + (why.empty() ? std::string() : ": " + why));
+    }
+    Mesh mesh;
+    append_node(scene, scene->mRootNode, glm::mat4(1.0f), mesh, 0);
+    return mesh;
+}
+
+// The pipe protocol: a tag byte, then for 'M' the counts and the arrays, for 'E' the
+// message's length and text.
+struct Header {
+    uint64_t tag, vertices, triangles;
+};
+
+bool write_all(int fd, const void* data, size_t bytes) {
+    const char* p = static_cast<const char*>(data);
+    while (bytes) {
+        ssize_t n = write(fd, p, bytes);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        p += n;
+        bytes -= size_t(n);
+    }
+    return true;
+}
+
+[[noreturn]] void child_main(int fd, const std::string& path, const fs::path& root, rlim_t memory) {
+    // The library never prints: the importer's own messages (its assertions) go nowhere.
+    int null = open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (null >= 0) {
+        dup2(null, STDOUT_FILENO);
+        dup2(null, STDERR_FILENO);
+    }
+    if (memory) {
+        struct rlimit lim = {memory, memory};
+        setrlimit(RLIMIT_AS, &lim);
+    }
+    int code = 0;
+    try {
+        Mesh m = import_mesh(path, root);
+        Header h{'M', m.positions.size(), m.triangles.size()};
+        bool ok = write_all(fd, &h, sizeof h) &&
+                  write_all(fd, m.positions.data(), m.positions.size() * sizeof(glm::vec3)) &&
+                  write_all(fd, m.normals.data(), m.normals.size() * sizeof(glm::vec3)) &&
+                  write_all(fd, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
+        code = ok ? 0 : 3;
+    } catch (const std::bad_alloc&) {
+        code = 4;
+    } catch (const std::exception& e) {
+        std::string what = e.what();
+        if (what.size() > 2000) what.resize(2000);
+        Header h{'E', what.size(), 0};
+        code = write_all(fd, &h, sizeof h) && write_all(fd, what.data(), what.size()) ? 0 : 3;
+    }
+    _exit(code);
+}
+
+// Reads the child's answer before a deadline.
+class PipeReader {
+  public:
+    PipeReader(int fd, std::chrono::steady_clock::time_point deadline) : fd_(fd), deadline_(deadline) {}
+    // false at end of file, on a read error or when the deadline passes (timed_out()).
+    bool read(void* data, size_t bytes) {
+        char* p = static_cast<char*>(data);
+        while (bytes) {
+            int ms = int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ - std::chrono::steady_clock::now())
+                             .count());
+            if (ms <= 0) return !(timed_out_ = true);
+            struct pollfd pfd = {fd_, POLLIN, 0};
+            int r = poll(&pfd, 1, ms);
+            if (r < 0 && errno == EINTR) continue;
+            if (r == 0) return !(timed_out_ = true);
+            if (r < 0) return false;
+            ssize_t n = ::read(fd_, p, bytes);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) return false;
+            p += n;
+            bytes -= size_t(n);
+        }
+        return true;
+    }
+    bool timed_out() const { return timed_out_; }
+
+  private:
+    int fd_;
+    std::chrono::steady_clock::time_point deadline_;
+    bool timed_out_ = false;
+};
+
+template <typename T>
+bool read_vector(PipeReader& in, std::vector<T>& v, uint64_t n) {
+    v.resize(size_t(n));
+    return in.read(v.data(), v.size() * sizeof(T));
+}
+
+// Seconds the import may take: CLSHADE_IMPORT_TIMEOUT, else 30 s + 1 s per MiB.
+double import_seconds(uint64_t file_bytes) {
+    if (const char* env = std::getenv("CLSHADE_IMPORT_TIMEOUT")) {
+        double s = std::atof(env);
+        if (s > 0) return s;
+    }
+    return 30.0 + double(file_bytes) / double(1 << 20);
+}
+
+// The child's address-space limit: CLSHADE_IMPORT_MEMORY_MB, else the machine's physical
+// memory; none under AddressSanitizer, which reserves far more address space than it uses.
+rlim_t import_memory() {
+#if defined(__SANITIZE_ADDRESS__)
+    return 0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+    return 0;
+#endif
+#endif
+    if (const char* env = std::getenv("CLSHADE_IMPORT_MEMORY_MB")) {
+        long long mb = std::atoll(env);
+        if (mb > 0) return rlim_t(mb) << 20;
+    }
+    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    return pages > 0 && page > 0 ? rlim_t(pages) * rlim_t(page) : 0;
+}
+
+// Checks for what the importer cannot survive and that a look at the file settles
+// at once (the child would otherwise hang until its deadline).
+void precheck(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(65536, '\0');
+    in.read(&head[0], std::streamsize(head.size()));
+    head.resize(size_t(in.gcount()));
+    if (head.compare(0, 3, "ply") == 0 && head.find("end_header") == std::string::npos) {
+        throw InputError("cannot read mesh: a PLY file whose header has no end_header in its first 64 KiB");
+    }
 }
 
 }  // namespace
 
 Mesh load_mesh(const std::string& path) {
-    if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": mesh file not found");
-    Assimp::Importer importer;
-    // Keep degenerate and NaN triangles as they are: they are culled and counted.
-    const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
-    if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
-        std::string why = importer.GetErrorString();
-        throw InputError(path + ": cannot read mesh" + (why.empty() ? std::string() : ": " + why));
+    if (path.size() > 4096) throw InputError("a mesh path of " + std::to_string(path.size()) + " characters is too long");
+    std::error_code ec;
+    fs::file_status st = fs::status(path, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory) throw InputError(path + ": cannot open mesh file: " + ec.message());
+    if (!fs::exists(st)) throw InputError(path + ": mesh file not found");
+    if (!fs::is_regular_file(st)) throw InputError(path + ": mesh file is not a regular file");
+    const uint64_t bytes = fs::file_size(path, ec);
+    if (ec) throw InputError(path + ": cannot open mesh file: " + ec.message());
+    if (bytes > kMaxMeshFileBytes) {
+        throw InputError(path + ": mesh file has " + std::to_string(bytes) + " bytes; at most " +
+                         std::to_string(kMaxMeshFileBytes) + " are read");
     }
-    Mesh mesh;
-    mesh.source = path;
+    fs::path root = fs::canonical(path, ec).parent_path();
+    if (ec) throw InputError(path + ": cannot open mesh file: " + ec.message());
     try {
-        append_node(scene, scene->mRootNode, glm::mat4(1.0f), mesh);
+        precheck(path);
     } catch (const InputError& e) {
         throw InputError(path + ": " + e.what());
     }
+
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) throw Error(path + ": cannot start the mesh importer: pipe: " + std::strerror(errno));
+    const double seconds = import_seconds(bytes);
+    const rlim_t memory = import_memory();
+    pid_t pid = fork();
+    if (pid < 0) {
+        int err = errno;
+        close(fds[0]);
+        close(fds[1]);
+        throw Error(path + ": cannot start the mesh importer: fork: " + std::strerror(err));
+    }
+    if (pid == 0) {
+        close(fds[0]);
+        child_main(fds[1], path, root, memory);
+    }
+    close(fds[1]);
+
+    // Read the answer, then reap the child (killed first if it overran).
+    PipeReader in(fds[0], std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                                   std::chrono::duration<double>(seconds)));
+    Header h{};
+    Mesh mesh;
+    std::string message;
+    bool complete = in.read(&h, sizeof h);
+    if (complete && h.tag == 'M' && h.vertices < 0xFFFFFFFFull && h.triangles <= uint64_t(1) << 34) {
+        complete = read_vector(in, mesh.positions, h.vertices) && read_vector(in, mesh.normals, h.vertices) &&
+                   read_vector(in, mesh.triangles, h.triangles);
+    } else if (complete && h.tag == 'E' && h.vertices <= 2000) {
+        message.resize(size_t(h.vertices));
+        complete = in.read(&message[0], message.size());
+    } else {
+        complete = false;
+    }
+    const bool timed_out = in.timed_out();
+    close(fds[0]);
+    if (timed_out) kill(pid, SIGKILL);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+
+    if (timed_out) {
+        throw InputError(path + ": the mesh importer did not finish within " + std::to_string(int(seconds)) +
+                         " s (CLSHADE_IMPORT_TIMEOUT sets the limit)");
+    }
+    if (WIFSIGNALED(status)) {
+        throw InputError(path + ": the mesh importer crashed on this file (signal " + std::to_string(WTERMSIG(status)) +
+                         ", " + strsignal(WTERMSIG(status)) + ")");
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 4) {
+        throw InputError(path + ": the mesh importer ran out of memory (CLSHADE_IMPORT_MEMORY_MB sets the limit)");
+    }
+    if (!complete || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        throw InputError(path + ": the mesh importer failed on this file");
+    }
+    if (h.tag == 'E') throw InputError(path + ": " + message);
+    mesh.source = path;
     if (mesh.triangles.empty()) throw InputError(path + ": mesh has no triangles (it is empty or holds only points or lines)");
     return mesh;
 }

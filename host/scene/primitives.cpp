@@ -2,6 +2,7 @@
 // states (vertex order, seams, winding), plus area-weighted smooth normals.
 #include <cmath>
 
+#include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
 
 namespace clshade {
@@ -9,14 +10,30 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A (rows+1) x (cols+1) vertex grid, vertex (i, j) at index i * (cols + 1) + j.
-uint32_t grid_index(int i, int j, int cols) { return uint32_t(i * (cols + 1) + j); }
+// A (rows+1) x (cols+1) vertex grid, vertex (i, j) at index i * (cols + 1) + j (below
+// 2^32: check_tessellation bounds the grid first).
+uint32_t grid_index(int i, int j, int cols) { return uint32_t(uint64_t(i) * (uint64_t(cols) + 1) + uint64_t(j)); }
+
+// Refuse a tessellation whose factors are below their minimum or whose triangle count
+// exceeds kMaxPrimitiveTriangles, before any memory is taken.
+void check_tessellation(const std::string& what, int a, int min_a, int b, int min_b, uint64_t triangles) {
+    if (a < min_a || b < min_b) {
+        throw InputError(what + ": " + std::to_string(a) + " x " + std::to_string(b) + " is too coarse; at least " +
+                         std::to_string(min_a) + " x " + std::to_string(min_b));
+    }
+    if (triangles > kMaxPrimitiveTriangles) {
+        throw InputError(what + ": " + std::to_string(a) + " x " + std::to_string(b) + " makes " +
+                         std::to_string(triangles) + " triangles; a primitive may have at most " +
+                         std::to_string(kMaxPrimitiveTriangles) + " (2^25)");
+    }
+}
 
 }  // namespace
 
 Mesh make_sphere(float radius, int segments, int rings) {
     Mesh m;
     m.source = "sphere(segments=" + std::to_string(segments) + ", rings=" + std::to_string(rings) + ")";
+    check_tessellation("sphere segments x rings", segments, 3, rings, 2, uint64_t(segments) * (2 * uint64_t(rings) - 2));
     // Ring i at polar angle pi*i/rings from +Y; segment j at azimuth 2*pi*j/segments
     // from +Z towards +X. The seam column j = segments repeats j = 0.
     for (int i = 0; i <= rings; ++i) {
@@ -44,6 +61,7 @@ Mesh make_sphere(float radius, int segments, int rings) {
 Mesh make_torus(float major_radius, float minor_radius, int segments, int rings) {
     Mesh m;
     m.source = "torus(segments=" + std::to_string(segments) + ", rings=" + std::to_string(rings) + ")";
+    check_tessellation("torus segments x rings", segments, 3, rings, 3, 2 * uint64_t(segments) * uint64_t(rings));
     // Vertex (i, j): u = 2*pi*i/segments around +Y (from +Z towards +X), v = 2*pi*j/rings
     // around the tube (from the outer equator upwards).
     for (int i = 0; i <= segments; ++i) {
@@ -69,6 +87,7 @@ Mesh make_torus(float major_radius, float minor_radius, int segments, int rings)
 Mesh make_plane(float size_x, float size_z, int divisions_x, int divisions_z) {
     Mesh m;
     m.source = "plane(divisions=" + std::to_string(divisions_x) + "x" + std::to_string(divisions_z) + ")";
+    check_tessellation("plane divisions", divisions_x, 1, divisions_z, 1, 2 * uint64_t(divisions_x) * uint64_t(divisions_z));
     // In y = 0 facing +Y; vertex (j, i) at x = -size_x/2 + size_x*i/divisions_x,
     // z = -size_z/2 + size_z*j/divisions_z, index j * (divisions_x + 1) + i.
     for (int j = 0; j <= divisions_z; ++j) {

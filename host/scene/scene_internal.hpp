@@ -9,9 +9,25 @@
 
 namespace clshade {
 
+// The largest scene or jobs file clshade reads (JSON; meshes are files of their own).
+constexpr size_t kMaxJsonFileBytes = size_t(64) << 20;
+
+// The whole of a regular file of at most `limit` bytes; anything else (a folder, a
+// device, a FIFO, a larger file) is an InputError naming the file and `what` it is.
+std::string read_text_file(const std::string& path, const std::string& what, size_t limit = kMaxJsonFileBytes);
+
+// A value in double quotes for a message, cut after 64 characters (with its length) so
+// that a huge value cannot make a huge message.
+std::string quote(const std::string& value);
+
 // JSON text -> document; a syntax error is an InputError naming `name` and, from
 // nlohmann's message, the line and column.
 nlohmann::json parse_json(const std::string& text, const std::string& name);
+
+// The camera keys of a scene file's "camera" object (eye, target, up, fovy, near, far)
+// read from `j` over `camera`; errors name `file` and the JSON path `path`. Ranges are
+// checked by validate_camera.
+void parse_camera_json(const nlohmann::json& j, const std::string& file, const std::string& path, Camera& camera);
 
 // "" for a clean mesh, else a sentence counting triangles with NaN/Inf vertices and
 // triangles of zero area (they are culled at render time, not fatal).

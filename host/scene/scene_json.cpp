@@ -1,10 +1,15 @@
 // scene_json.cpp: the JSON scene format (docs/scene-format.md) -> Scene. Every key has
 // a default, an unknown key is an error, and every error names the file and the JSON
 // path. Range checks live in validate_scene(), whose paths are the JSON paths.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <limits>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -171,20 +176,32 @@ glm::mat4 parse_transform(const Node& n) {
     return glm::scale(m, s);
 }
 
-int count_param(const Node& n, const char* key, int def, int lo, int hi) {
+// A primitive's tessellation factor: a whole number of at least `lo`; the total it
+// makes with the other factor is checked by make_*.
+int count_param(const Node& n, const char* key, int def, int lo) {
     if (!n.has(key)) return def;
     int v = n[key].integer();
-    if (v < lo || v > hi) {
-        n[key].fail(std::to_string(v) + " is out of range; allowed: " + std::to_string(lo) + ".." + std::to_string(hi));
-    }
+    if (v < lo) n[key].fail(std::to_string(v) + " is out of range; at least " + std::to_string(lo));
     return v;
 }
 
 float size_param(const Node& n, const char* key, float def) {
     if (!n.has(key)) return def;
     double v = n[key].number();
-    if (!(v > 0.0)) n[key].fail(n[key].raw().dump() + " is out of range; allowed: > 0");
+    if (!(v > 0.0 && v <= std::numeric_limits<float>::max())) {
+        n[key].fail(n[key].raw().dump() + " is out of range; allowed: > 0 (and a finite float)");
+    }
     return float(v);
+}
+
+// make_* with its InputError (a tessellation too large) under the object's JSON path.
+template <typename F>
+std::shared_ptr<const Mesh> build(const Node& n, F make) {
+    try {
+        return std::make_shared<Mesh>(make());
+    } catch (const InputError& e) {
+        n.fail(e.what());
+    }
 }
 
 std::shared_ptr<const Mesh> parse_primitive(const Node& n) {
@@ -192,13 +209,15 @@ std::shared_ptr<const Mesh> parse_primitive(const Node& n) {
     std::string kind = n["primitive"].string();
     if (kind == "sphere") {
         n.expect_object({"primitive", "radius", "segments", "rings"});
-        return std::make_shared<Mesh>(make_sphere(size_param(n, "radius", 1.0f), count_param(n, "segments", 32, 3, 65536),
-                                                  count_param(n, "rings", 16, 2, 65536)));
+        float radius = size_param(n, "radius", 1.0f);
+        int segments = count_param(n, "segments", 32, 3), rings = count_param(n, "rings", 16, 2);
+        return build(n, [&] { return make_sphere(radius, segments, rings); });
     }
     if (kind == "torus") {
         n.expect_object({"primitive", "major_radius", "minor_radius", "segments", "rings"});
-        return std::make_shared<Mesh>(make_torus(size_param(n, "major_radius", 1.0f), size_param(n, "minor_radius", 0.25f),
-                                                 count_param(n, "segments", 48, 3, 65536), count_param(n, "rings", 24, 3, 65536)));
+        float major = size_param(n, "major_radius", 1.0f), minor = size_param(n, "minor_radius", 0.25f);
+        int segments = count_param(n, "segments", 48, 3), rings = count_param(n, "rings", 24, 3);
+        return build(n, [&] { return make_torus(major, minor, segments, rings); });
     }
     if (kind == "plane") {
         n.expect_object({"primitive", "size", "divisions"});
@@ -207,17 +226,17 @@ std::shared_ptr<const Mesh> parse_primitive(const Node& n) {
         if (!(size.x > 0 && size.y > 0)) n["size"].fail("both sizes must be > 0");
         optional(n, "divisions", div, [&](const Node& v) { return v.vec<2>(div, 2); });
         for (int i = 0; i < 2; ++i) {
-            if (div[i] != std::floor(div[i]) || div[i] < 1 || div[i] > 65536) {
-                n["divisions"].fail("each must be a whole number in 1..65536");
+            if (div[i] != std::floor(div[i]) || div[i] < 1 || div[i] > float(kMaxPrimitiveTriangles)) {
+                n["divisions"].fail("each must be a whole number of at least 1");
             }
         }
-        return std::make_shared<Mesh>(make_plane(size.x, size.y, int(div.x), int(div.y)));
+        return build(n, [&] { return make_plane(size.x, size.y, int(div.x), int(div.y)); });
     }
     if (kind == "cube") {
         n.expect_object({"primitive", "size"});
         return std::make_shared<Mesh>(make_cube(size_param(n, "size", 2.0f)));
     }
-    n["primitive"].fail("unknown primitive \"" + kind + "\"; allowed: sphere, torus, plane, cube");
+    n["primitive"].fail("unknown primitive " + quote(kind) + "; allowed: sphere, torus, plane, cube");
 }
 
 std::shared_ptr<const Mesh> parse_mesh(const Node& n, const std::string& base_dir, std::vector<std::string>& warnings,
@@ -239,14 +258,58 @@ std::shared_ptr<const Mesh> parse_mesh(const Node& n, const std::string& base_di
 
 }  // namespace
 
+void parse_camera_json(const json& j, const std::string& file, const std::string& path, Camera& camera) {
+    parse_camera(Node(j, path, file), camera);
+}
+
+std::string quote(const std::string& value) {
+    constexpr size_t kShown = 64;
+    if (value.size() <= kShown) return "\"" + value + "\"";
+    return "\"" + value.substr(0, kShown) + "\"... (" + std::to_string(value.size()) + " characters)";
+}
+
+std::string read_text_file(const std::string& path, const std::string& what, size_t limit) {
+    // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
+    int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) throw InputError(path + ": cannot open " + what + ": " + std::strerror(errno));
+    struct stat st;
+    std::string text;
+    try {
+        if (fstat(fd, &st) != 0) throw InputError(path + ": cannot read " + what + ": " + std::strerror(errno));
+        if (!S_ISREG(st.st_mode)) throw InputError(path + ": " + what + " is not a regular file");
+        if (size_t(st.st_size) > limit) {
+            throw InputError(path + ": " + what + " has " + std::to_string(st.st_size) + " bytes; at most " +
+                             std::to_string(limit) + " are read");
+        }
+        text.resize(size_t(st.st_size));
+        size_t done = 0;
+        while (done < text.size()) {
+            ssize_t n = read(fd, &text[done], text.size() - done);
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0) throw InputError(path + ": cannot read " + what + ": " + std::strerror(errno));
+            if (n == 0) break;  // the file shrank meanwhile
+            done += size_t(n);
+        }
+        text.resize(done);
+    } catch (...) {
+        close(fd);
+        throw;
+    }
+    close(fd);
+    return text;
+}
+
 json parse_json(const std::string& text, const std::string& name) {
     try {
         return json::parse(text);
     } catch (const json::exception& e) {
-        // nlohmann's message carries the line and column; drop its "[json.exception...]" tag.
+        // nlohmann's message carries the line and column; drop its "[json.exception...]"
+        // tag, and cut what it quotes of the text.
         std::string msg = e.what();
         auto pos = msg.find("] ");
-        throw InputError(name + ": invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos + 2)));
+        if (pos != std::string::npos) msg = msg.substr(pos + 2);
+        if (msg.size() > 300) msg = msg.substr(0, 300) + "...";
+        throw InputError(name + ": invalid JSON: " + msg);
     }
 }
 
@@ -263,7 +326,7 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
         if (v == "none") s.cull = Cull::None;
         else if (v == "back") s.cull = Cull::Back;
         else if (v == "front") s.cull = Cull::Front;
-        else root["cull"].fail("\"" + v + "\" is not a cull mode; allowed: none, back, front");
+        else root["cull"].fail(quote(v) + " is not a cull mode; allowed: none, back, front");
     }
     if (root.has("light_model")) {
         Node lm = root["light_model"];
@@ -302,12 +365,9 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
 }
 
 Scene load_scene(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open scene file");
-    std::stringstream ss;
-    ss << in.rdbuf();
+    std::string text = read_text_file(path, "scene file");
     std::string base = std::filesystem::path(path).parent_path().string();
-    return parse_scene(ss.str(), path, base.empty() ? "." : base);
+    return parse_scene(text, path, base.empty() ? "." : base);
 }
 
 }  // namespace clshade

@@ -63,6 +63,20 @@ std::string mesh_warning(const Mesh& m) {
            " of zero area will be culled";
 }
 
+void validate_camera(const Camera& c, const std::string& path) {
+    finite(c.eye, path + ".eye");
+    finite(c.target, path + ".target");
+    finite(c.up, path + ".up");
+    if (!(c.fovy > 0.0f && c.fovy < 180.0f)) bad(path + ".fovy", num(c.fovy) + " is out of range; allowed: (0, 180) degrees");
+    if (!(c.near > 0.0f)) bad(path + ".near", num(c.near) + " is out of range; allowed: > 0");
+    if (!(c.far > c.near) || !std::isfinite(c.far)) {
+        bad(path + ".far", num(c.far) + " must be finite and greater than near (" + num(c.near) + ")");
+    }
+    glm::vec3 dir = c.target - c.eye;
+    if (glm::length(dir) == 0.0f) bad(path + ".target", "equals " + path + ".eye; the view direction is undefined");
+    if (glm::length(glm::cross(dir, c.up)) == 0.0f) bad(path + ".up", "is zero or parallel to the view direction");
+}
+
 void validate_scene(const Scene& s) {
     range(s.image.width, 1, 16384, "image.width");
     range(s.image.height, 1, 16384, "image.height");
@@ -70,16 +84,7 @@ void validate_scene(const Scene& s) {
     if (s.image.samples != 1) {
         bad("image.samples", std::to_string(s.image.samples) + " is not supported; only 1 (anti-aliasing is not implemented yet)");
     }
-    const Camera& c = s.camera;
-    finite(c.eye, "camera.eye");
-    finite(c.target, "camera.target");
-    finite(c.up, "camera.up");
-    if (!(c.fovy > 0.0f && c.fovy < 180.0f)) bad("camera.fovy", num(c.fovy) + " is out of range; allowed: (0, 180) degrees");
-    if (!(c.near > 0.0f)) bad("camera.near", num(c.near) + " is out of range; allowed: > 0");
-    if (!(c.far > c.near) || !std::isfinite(c.far)) bad("camera.far", num(c.far) + " must be finite and greater than near (" + num(c.near) + ")");
-    glm::vec3 dir = c.target - c.eye;
-    if (glm::length(dir) == 0.0f) bad("camera.target", "equals camera.eye; the view direction is undefined");
-    if (glm::length(glm::cross(dir, c.up)) == 0.0f) bad("camera.up", "is zero or parallel to the view direction");
+    validate_camera(s.camera, "camera");
     finite(s.light_model.ambient, "light_model.ambient");
     for (size_t i = 0; i < s.lights.size(); ++i) {
         const Light& l = s.lights[i];
@@ -120,7 +125,7 @@ Shading parse_shading(const std::string& s) {
     if (s == "flat") return Shading::Flat;
     if (s == "gouraud") return Shading::Gouraud;
     if (s == "phong") return Shading::Phong;
-    throw InputError("\"" + s + "\" is not a shading mode; allowed: flat, gouraud, phong");
+    throw InputError(quote(s) + " is not a shading mode; allowed: flat, gouraud, phong");
 }
 
 const char* to_string(Shading s) {

@@ -55,6 +55,7 @@ struct BatchOptions {
     bool force = false;                    // render frames whose outputs exist
     size_t shard = 0, shards = 1;          // render frames with index % shards == shard
     size_t views_per_call = 8;             // views per render_batch call
+    bool strict = false;                   // a frame that covers no pixel is an InputError
     std::function<void(const BatchProgress&)> progress;  // called after each written frame
 };
 
@@ -63,10 +64,13 @@ struct BatchSummary {
     double seconds = 0.0;
     uint64_t triangles = 0, pixels = 0;  // triangles in and pixels written, all rendered frames
     std::vector<size_t> rendered_frames; // the global indices rendered, in order
+    std::vector<size_t> blank_frames;    // those of them that cover no pixel, in order
 };
 
 // Render the plan's frames of this shard whose outputs are missing (all with force).
-// Outputs are written atomically; leftovers of runs that died are removed first.
+// A frame's outputs are written all or none, each through a flushed temporary and a
+// rename, so every file found under a final name is whole; temporaries of writers that
+// provably died are removed first (docs/batch-format.md).
 BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options);
 
 }  // namespace clshade

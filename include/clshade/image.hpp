@@ -1,7 +1,7 @@
 // image.hpp: host images and image files. Files go through OpenImageIO, the format
 // chosen by extension; 8-bit formats store round(clamp(c, 0, 1) * 255), EXR stores
-// float. Files are written to a temporary name and renamed, so a failure never leaves
-// a half-written file.
+// float. Files are encoded in memory, written to a temporary name, flushed to disk and
+// renamed, so a failure never leaves a half-written file under the final name.
 #pragma once
 
 #include <string>
@@ -31,8 +31,31 @@ struct Image8 {
 unsigned char to_8bit(float c);
 Image8 to_8bit(const Image& image);
 
-// Write an image (png, jpg, tif, exr, ... by extension). Throws InputError for an
-// unknown extension, Error when the file cannot be written.
+// Image files clshade writes, by extension (upper or lower case): .png .jpg .jpeg .tif
+// .tiff .bmp .tga .ppm (8-bit; .jpg and .ppm without alpha) and .exr .hdr (float; .hdr
+// without alpha).
+bool is_image_path(const std::string& path);
+bool is_float_image_path(const std::string& path);
+// Throws InputError naming `what` (such as "-o") and the path unless it is an image
+// path (with exr_only, an .exr path: the one-channel outputs such as depth).
+void check_image_path(const std::string& path, const std::string& what, bool exr_only = false);
+
+// An image file encoded in memory: the bytes of the file `path` names, in the format of
+// its extension. Encoding never touches the disk, and the same image always gives the
+// same bytes (no time stamps in any format).
+struct EncodedImage {
+    std::string path;
+    std::vector<unsigned char> bytes;
+};
+EncodedImage encode_image(const std::string& path, const Image& image);
+EncodedImage encode_image(const std::string& path, const Image8& image);
+
+// Write several files all or none: each goes to a temporary beside its target, is
+// flushed to disk and checked, and only when all are written are they renamed into
+// place. A failure (a full disk, a folder as the target) throws and leaves no new file
+// under any final name: InputError where the path is at fault, Error otherwise.
+void write_images(const std::vector<EncodedImage>& files);
+// write_images of one image.
 void write_image(const std::string& path, const Image& image);
 void write_image(const std::string& path, const Image8& image);
 // Read an image file as float channels.

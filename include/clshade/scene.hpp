@@ -3,6 +3,7 @@
 // or built in code. Every field starts at the scene format's default.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -85,12 +86,25 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
 // Check every value against the scene format's ranges (throws InputError). Renderers
 // call it before uploading, so scenes built in code are held to the same rules.
 void validate_scene(const Scene& scene);
+// The camera part of validate_scene; messages start with `path` (such as "camera").
+void validate_camera(const Camera& camera, const std::string& path);
 
+// The largest mesh file load_mesh reads.
+constexpr uint64_t kMaxMeshFileBytes = uint64_t(4) << 30;
 // Mesh import through assimp (OBJ, PLY, STL, glTF/GLB, ...): triangulated, node
 // transforms flattened, points and lines dropped, materials ignored. Meshes without
-// normals get area-weighted smooth normals. Throws InputError.
+// normals get area-weighted smooth normals. The importer runs in a child process with
+// bounded time (CLSHADE_IMPORT_TIMEOUT seconds, default 30 s + 1 s per MiB) and address
+// space (CLSHADE_IMPORT_MEMORY_MB, default the physical memory), so a file that crashes
+// or hangs it is an InputError like any other bad file. Files the model refers to are
+// read only from inside its own folder tree (after symlinks). Throws InputError.
 Mesh load_mesh(const std::string& path);
-// Built-in primitives, tessellated as docs/scene-format.md describes.
+// The most triangles a built-in primitive may have. A triangle takes about 300 bytes on
+// its way through the pipeline (mesh, buffers, setup and shading records), so 2^25 of
+// them take about 10 GiB; a whole scene is further bounded by the 32-bit triangle ids.
+constexpr uint64_t kMaxPrimitiveTriangles = uint64_t(1) << 25;
+// Built-in primitives, tessellated as docs/scene-format.md describes. Throws InputError
+// for factors below their minimum or more than kMaxPrimitiveTriangles triangles.
 Mesh make_sphere(float radius, int segments, int rings);
 Mesh make_torus(float major_radius, float minor_radius, int segments, int rings);
 Mesh make_plane(float size_x, float size_z, int divisions_x, int divisions_z);
