@@ -4,6 +4,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <optional>
+
 #include <clshade/clshade.hpp>
 
 namespace py = pybind11;
@@ -11,15 +14,48 @@ using namespace clshade;
 
 namespace {
 
-glm::vec3 vec3(const py::sequence& s) {
-    if (py::len(s) != 3) throw py::value_error("expected 3 numbers");
-    return glm::vec3(s[0].cast<float>(), s[1].cast<float>(), s[2].cast<float>());
+// The numbers of a sequence of `lo`..`hi` of them; a TypeError or ValueError names `what`.
+std::vector<float> numbers(const py::handle& s, size_t lo, size_t hi, const char* what) {
+    if (!py::isinstance<py::sequence>(s) || py::isinstance<py::str>(s)) {
+        throw py::type_error(std::string(what) + ": expected a sequence of numbers, got " +
+                             std::string(py::str(py::type::of(s).attr("__name__"))));
+    }
+    py::sequence seq = py::reinterpret_borrow<py::sequence>(s);
+    size_t n = py::len(seq);
+    if (n < lo || n > hi) {
+        throw py::value_error(std::string(what) + ": expected " + std::to_string(lo) +
+                              (lo == hi ? "" : " or " + std::to_string(hi)) + " numbers, got " + std::to_string(n));
+    }
+    std::vector<float> out;
+    for (size_t i = 0; i < n; ++i) {
+        if (!py::isinstance<py::float_>(seq[i]) && !py::isinstance<py::int_>(seq[i]) &&
+            !py::hasattr(seq[i], "__float__")) {
+            throw py::type_error(std::string(what) + ": element " + std::to_string(i) + " is not a number");
+        }
+        out.push_back(py::float_(seq[i]).cast<float>());
+    }
+    return out;
 }
 
-glm::vec4 colour(const py::sequence& s) {
-    size_t n = py::len(s);
-    if (n != 3 && n != 4) throw py::value_error("expected 3 or 4 numbers");
-    return glm::vec4(s[0].cast<float>(), s[1].cast<float>(), s[2].cast<float>(), n == 4 ? s[3].cast<float>() : 1.0f);
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// An optional argument as a float array; a TypeError names `what`.
+FloatArray float_array(const py::object& o, const char* what) {
+    try {
+        return o.cast<FloatArray>();
+    } catch (const py::cast_error&) {
+        throw py::type_error(std::string(what) + ": expected a float array");
+    }
+}
+
+glm::vec3 vec3(const py::object& s, const char* what) {
+    std::vector<float> v = numbers(s, 3, 3, what);
+    return glm::vec3(v[0], v[1], v[2]);
+}
+
+glm::vec4 colour(const py::object& s, const char* what) {
+    std::vector<float> v = numbers(s, 3, 4, what);
+    return glm::vec4(v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f);
 }
 
 py::array_t<float> image(const Image& img) {
@@ -87,11 +123,11 @@ PYBIND11_MODULE(_clshade, m) {
     py::class_<Camera>(m, "Camera")
         .def(py::init<>())
         .def_property("eye", [](const Camera& c) { return py::make_tuple(c.eye.x, c.eye.y, c.eye.z); },
-                      [](Camera& c, const py::sequence& v) { c.eye = vec3(v); })
+                      [](Camera& c, const py::object& v) { c.eye = vec3(v, "eye"); })
         .def_property("target", [](const Camera& c) { return py::make_tuple(c.target.x, c.target.y, c.target.z); },
-                      [](Camera& c, const py::sequence& v) { c.target = vec3(v); })
+                      [](Camera& c, const py::object& v) { c.target = vec3(v, "target"); })
         .def_property("up", [](const Camera& c) { return py::make_tuple(c.up.x, c.up.y, c.up.z); },
-                      [](Camera& c, const py::sequence& v) { c.up = vec3(v); })
+                      [](Camera& c, const py::object& v) { c.up = vec3(v, "up"); })
         .def_readwrite("fovy", &Camera::fovy)
         .def_readwrite("near", &Camera::near)
         .def_readwrite("far", &Camera::far);
@@ -105,20 +141,19 @@ PYBIND11_MODULE(_clshade, m) {
                       [](Scene& s, const std::string& v) { s.shading = parse_shading(v); })
         .def_readwrite("camera", &Scene::camera)
         .def("add_light",
-             [](Scene& s, const py::sequence& position, const py::sequence& diffuse, const py::sequence& specular) {
+             [](Scene& s, const py::object& position, const py::object& diffuse, const py::object& specular) {
                  Light l;
-                 if (py::len(position) != 4) throw py::value_error("position: expected 4 numbers (w = 0: directional)");
-                 l.position = glm::vec4(position[0].cast<float>(), position[1].cast<float>(), position[2].cast<float>(),
-                                        position[3].cast<float>());
-                 l.diffuse = colour(diffuse);
-                 l.specular = colour(specular);
+                 std::vector<float> p = numbers(position, 4, 4, "position (w = 0: directional)");
+                 l.position = glm::vec4(p[0], p[1], p[2], p[3]);
+                 l.diffuse = colour(diffuse, "diffuse");
+                 l.specular = colour(specular, "specular");
                  s.lights.push_back(l);
              },
              py::arg("position"), py::arg("diffuse") = py::make_tuple(1, 1, 1), py::arg("specular") = py::make_tuple(1, 1, 1))
         .def("add_mesh",
              [](Scene& s, py::array_t<float, py::array::c_style | py::array::forcecast> positions,
                 py::array_t<uint32_t, py::array::c_style | py::array::forcecast> triangles, py::object normals,
-                const py::sequence& diffuse, const py::sequence& specular, float shininess, py::object transform) {
+                const py::object& diffuse, const py::object& specular, float shininess, py::object transform) {
                  if (positions.ndim() != 2 || positions.shape(1) != 3) throw py::value_error("positions: expected an (N, 3) array");
                  if (triangles.ndim() != 2 || triangles.shape(1) != 3) throw py::value_error("triangles: expected an (M, 3) array");
                  auto mesh = std::make_shared<Mesh>();
@@ -130,7 +165,7 @@ PYBIND11_MODULE(_clshade, m) {
                  if (normals.is_none()) {
                      compute_smooth_normals(*mesh);
                  } else {
-                     auto n = normals.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>();
+                     FloatArray n = float_array(normals, "normals");
                      if (n.ndim() != 2 || n.shape(0) != positions.shape(0) || n.shape(1) != 3) {
                          throw py::value_error("normals: expected an (N, 3) array like positions");
                      }
@@ -138,11 +173,11 @@ PYBIND11_MODULE(_clshade, m) {
                  }
                  Object o;
                  o.mesh = mesh;
-                 o.material.diffuse = colour(diffuse);
-                 o.material.specular = colour(specular);
+                 o.material.diffuse = colour(diffuse, "diffuse");
+                 o.material.specular = colour(specular, "specular");
                  o.material.shininess = shininess;
                  if (!transform.is_none()) {
-                     auto t = transform.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>();
+                     FloatArray t = float_array(transform, "transform");
                      if (t.ndim() != 2 || t.shape(0) != 4 || t.shape(1) != 4) throw py::value_error("transform: expected a 4x4 array");
                      for (int r = 0; r < 4; ++r)
                          for (int c = 0; c < 4; ++c) o.world_from_object[c][r] = t.at(r, c);  // numpy is row-major
@@ -166,11 +201,13 @@ PYBIND11_MODULE(_clshade, m) {
         .def_property_readonly("device", &Renderer::device_name)
         .def("upload", &Renderer::upload, py::arg("scene"))
         .def("render",
-             [](Renderer& r, py::object camera) {
+             // The camera is converted by pybind11 before the call, with the GIL held (a
+             // conversion after releasing it crashed the interpreter on a wrong type).
+             [](Renderer& r, std::optional<Camera> camera) {
                  Frame f;
                  {
                      py::gil_scoped_release release;
-                     f = camera.is_none() ? r.render() : r.render(camera.cast<Camera>());
+                     f = camera ? r.render(*camera) : r.render();
                  }
                  return frame_dict(f);
              },
@@ -190,7 +227,12 @@ PYBIND11_MODULE(_clshade, m) {
              },
              py::arg("cameras"), "Render many cameras in one call; returns a list of dicts.");
 
-    m.def("orbit_cameras", [](const Camera& c, size_t n, double degrees) { return orbit_cameras(c, n, degrees); },
+    m.def("orbit_cameras",
+          [](const Camera& c, size_t n, double degrees) {
+              if (n < 1 || n > 10000000) throw py::value_error("n: expected 1..10000000 cameras, got " + std::to_string(n));
+              if (!std::isfinite(degrees)) throw py::value_error("degrees: expected a finite number");
+              return orbit_cameras(c, n, degrees);
+          },
           py::arg("camera"), py::arg("n"), py::arg("degrees") = 360.0);
     m.def("write_image", [](const std::string& path, py::array_t<float, py::array::c_style | py::array::forcecast> a) {
         if (a.ndim() != 3) throw py::value_error("expected an (H, W, C) float array");

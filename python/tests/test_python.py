@@ -71,3 +71,51 @@ def test_bad_input_raises():
         scene.add_mesh(np.zeros((3, 2), np.float32), np.zeros((1, 3), np.uint32))
     with pytest.raises(ValueError):
         clshade.Renderer("cpu", outputs=["colour", "nonsense"])
+
+
+def test_wrong_types_raise_and_never_crash():
+    """Every function and property with arguments of the wrong type raises TypeError or
+    ValueError (clshade.InputError is a ValueError); none crashes the interpreter."""
+    scene = clshade.Scene.load(os.path.join(EXAMPLES, "shading_modes.json"))
+    renderer = clshade.Renderer("reference")
+    renderer.upload(scene)
+    camera = clshade.Camera()
+    bad = ["x", 3, None, [1, "a", 3], (1, 2), object(), np.zeros((2, 2)), b"bytes", {"a": 1}]
+    calls = [
+        lambda v: renderer.render(v),
+        lambda v: renderer.render_batch(v),
+        lambda v: renderer.upload(v),
+        lambda v: clshade.Renderer(v),
+        lambda v: clshade.Renderer("reference", outputs=v),
+        lambda v: clshade.Scene.load(v),
+        lambda v: setattr(camera, "eye", v),
+        lambda v: setattr(camera, "target", v),
+        lambda v: setattr(camera, "up", v),
+        lambda v: setattr(camera, "fovy", v),
+        lambda v: setattr(scene, "width", v),
+        lambda v: setattr(scene, "shading", v),
+        lambda v: setattr(scene, "camera", v),
+        lambda v: scene.add_light(v),
+        lambda v: scene.add_light((0, 0, 1, 0), diffuse=v),
+        lambda v: scene.add_mesh(v, np.array([[0, 1, 2]])),
+        lambda v: scene.add_mesh(np.zeros((3, 3)), v),
+        lambda v: scene.add_mesh(np.zeros((3, 3)), np.array([[0, 1, 2]]), normals=v),
+        lambda v: scene.add_mesh(np.zeros((3, 3)), np.array([[0, 1, 2]]), transform=v),
+        lambda v: clshade.orbit_cameras(v, 4),
+        lambda v: clshade.orbit_cameras(camera, v),
+        lambda v: clshade.write_image(v, np.zeros((2, 2, 4), dtype=np.float32)),
+        lambda v: clshade.write_image("/nonexistent-folder/x.png", v),
+    ]
+    for call in calls:
+        for v in bad:
+            try:
+                call(v)  # some values are valid for some arguments (3 as a width)
+            except (TypeError, ValueError):
+                pass
+    # The crash this guards against: a non-camera given to render().
+    with pytest.raises(TypeError):
+        renderer.render("x")
+    with pytest.raises(TypeError):
+        camera.eye = "abc"
+    with pytest.raises(ValueError):
+        camera.eye = (1, 2)
