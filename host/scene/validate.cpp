@@ -106,6 +106,17 @@ void validate_scene(const Scene& s) {
         if (l.spot_cutoff != 180.0f && glm::length(l.spot_direction) == 0.0f) bad(p + "spot_direction", "is zero for a spotlight");
         range(l.spot_exponent, 0, 128, p + "spot_exponent");
     }
+    // Vertex indices and triangle ids are 32-bit, 0xFFFFFFFF meaning "none".
+    uint64_t vertices = 0, triangles = 0;
+    for (const Object& o : s.objects) {
+        if (!o.mesh) continue;
+        vertices += o.mesh->positions.size();
+        triangles += o.mesh->triangles.size();
+    }
+    if (vertices >= 0xFFFFFFFFull || triangles >= 0xFFFFFFFFull) {
+        bad("objects", "the scene has " + std::to_string(vertices) + " vertices and " + std::to_string(triangles) +
+                           " triangles; at most 4294967294 of each");
+    }
     for (size_t i = 0; i < s.objects.size(); ++i) {
         const Object& o = s.objects[i];
         std::string p = "objects[" + std::to_string(i) + "].";
