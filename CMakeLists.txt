@@ -37,6 +37,7 @@ add_library(clshade_objects OBJECT
   host/scene/validate.cpp
   host/scene/primitives.cpp
   host/scene/mesh_import.cpp
+  host/scene/framing.cpp
   host/io/image_io.cpp
   host/io/atomic_write.cpp
   host/reference/lighting_ref.cpp

@@ -73,11 +73,13 @@ FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffe
     }
     for (const Light& l : scene.lights) {
         ClsLight cl{};
-        cl.position = f4(eye_from_world * glm::dvec4(l.position));
+        // Eye-space lights are already where the kernels light: the identity modelview.
+        const glm::dmat4 eye_from_light = l.space == LightSpace::Eye ? glm::dmat4(1.0) : eye_from_world;
+        cl.position = f4(eye_from_light * glm::dvec4(l.position));
         cl.ambient = f4(l.ambient);
         cl.diffuse = f4(l.diffuse);
         cl.specular = f4(l.specular);
-        glm::dvec3 sd = glm::dmat3(eye_from_world) * glm::dvec3(l.spot_direction);
+        glm::dvec3 sd = glm::dmat3(eye_from_light) * glm::dvec3(l.spot_direction);
         double len = glm::length(sd);
         cl.spot_direction = f4(glm::dvec4(len > 0.0 ? sd / len : sd, 0.0));
         cl.k0 = l.attenuation.x;

@@ -132,10 +132,15 @@ TEST_CASE("a model may read only files inside its own folder", "[cli][hostile]")
 }
 
 TEST_CASE("only regular files of bounded size are read as scenes and jobs", "[cli][hostile]") {
-    Run zero = render("/dev/zero");
+    Run zero = render("/dev/zero");  // not .json: a model file
     INFO(zero.output);
     CHECK(zero.code == 2);
-    CHECK(zero.output.find("/dev/zero: scene file is not a regular file") != std::string::npos);
+    CHECK(zero.output.find("/dev/zero: mesh file is not a regular file") != std::string::npos);
+    fs::remove(dir() / "zero_link.json");
+    fs::create_symlink("/dev/zero", dir() / "zero_link.json");
+    Run zero_json = render((dir() / "zero_link.json").string());
+    CHECK(zero_json.code == 2);
+    CHECK(zero_json.output.find("zero_link.json: scene file is not a regular file") != std::string::npos);
     fs::remove(dir() / "fifo.json");
     mkfifo((dir() / "fifo.json").c_str(), 0600);
     Run fifo = render((dir() / "fifo.json").string());

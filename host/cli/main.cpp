@@ -10,6 +10,7 @@
 #include <unistd.h>
 #include <vector>
 #include <filesystem>
+#include <optional>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -60,7 +61,9 @@ int cmd_devices() {
 }
 
 struct RenderArgs {
-    std::string scene, output, depth, device, shading;
+    std::string scene, output, depth, device, shading, up, normals;
+    std::optional<float> azimuth, elevation, fovy;
+    std::optional<std::vector<float>> eye, target;
     int width = 0, height = 0, frames = 0, orbit = 0;
     bool stats = false, strict = false;
 };
@@ -142,20 +145,48 @@ int cmd_batch(const BatchArgs& a) {
     return run_plan(plan, a.device, a.force, a.shard, a.views, a.strict);
 }
 
+glm::vec3 point(const std::vector<float>& v, const char* what) {
+    if (v.size() != 3) throw clshade::InputError(std::string(what) + ": expected X,Y,Z");
+    return glm::vec3(v[0], v[1], v[2]);
+}
+
+// The scene file, or a model file with the default scene; then the framing options.
+clshade::Scene load_input(const RenderArgs& a) {
+    const bool model = !clshade::is_scene_file(a.scene);
+    if (!model && (!a.up.empty() || !a.normals.empty())) {
+        throw clshade::InputError("--up and --normals are for model files; a scene file gives \"up\" and \"normals\" "
+                                  "per object");
+    }
+    clshade::MeshOptions mesh;
+    if (!a.up.empty()) mesh.up = clshade::parse_up_axis(a.up);
+    if (!a.normals.empty()) mesh.normals = clshade::parse_normals(a.normals);
+    clshade::Scene scene = model ? clshade::model_scene(a.scene, mesh) : clshade::load_scene(a.scene);
+    if (a.width) scene.image.width = a.width;
+    if (a.height) scene.image.height = a.height;
+    if (model || a.azimuth || a.elevation || a.fovy || a.eye || a.target) {
+        clshade::Framing f;
+        f.azimuth = a.azimuth.value_or(f.azimuth);
+        f.elevation = a.elevation.value_or(f.elevation);
+        f.fovy = a.fovy.value_or(model ? f.fovy : scene.camera.fovy);
+        if (a.eye) f.eye = point(*a.eye, "--eye");
+        if (a.target) f.target = point(*a.target, "--target");
+        scene.camera = clshade::frame_camera(scene, f);
+    }
+    return scene;
+}
+
 int cmd_render(const RenderArgs& a) {
     // Check the output names before any work, so a typo costs nothing.
     clshade::check_image_path(a.output, "-o");
     if (a.orbit > 0 && (a.frames > 0 || a.stats)) throw clshade::InputError("--orbit does not go with --frames or --stats");
     if (!a.depth.empty()) clshade::check_image_path(a.depth, "--depth", true);
-    clshade::Scene scene = clshade::load_scene(a.scene);
+    clshade::Scene scene = load_input(a);
     for (const std::string& w : scene.warnings) warn(a.strict, w);
     if (!a.shading.empty()) {
         // --shading wins over the scene's and every object's own choice.
         scene.shading = clshade::parse_shading(a.shading);
         for (clshade::Object& o : scene.objects) o.shading.reset();
     }
-    if (a.width) scene.image.width = a.width;
-    if (a.height) scene.image.height = a.height;
     // --orbit N: N frames around the target, -o (and --depth) being frame-number patterns.
     if (a.orbit > 0) {
         clshade::validate_scene(scene);
@@ -207,7 +238,9 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     RenderArgs ra;
     CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
-    render->add_option("scene", ra.scene, "scene file (JSON, see docs/scene-format.md)")->required();
+    render->add_option("scene", ra.scene, "scene file (.json, see docs/scene-format.md) or a model file (.glb, .gltf, "
+                                          ".obj, .fbx, .dae, .ply, .stl, ...: rendered with the default scene)")
+        ->required();
     render->add_option("-o,--output", ra.output, "output image: .png .jpg .tif (8-bit) or .exr (float)")->required();
     render->add_option("--depth", ra.depth, "also write window depth as a one-channel float .exr");
     render->add_option("--device", ra.device, "cpu, gpu, P:D (see `clshade devices`) or reference; default: "
@@ -219,6 +252,18 @@ int main(int argc, char** argv) {
                                               "ms_per_frame=<median> min_ms= max_ms= frames=")->check(CLI::Range(1, 1000000));
     render->add_option("--orbit", ra.orbit, "render N frames turning the camera once around its target; -o and "
                                             "--depth are then patterns such as frames/%04d.png")->check(CLI::Range(1, 10000000));
+    render->add_option("--up", ra.up, "model files: the file's up axis, turned to +Y (default: the file's own, else +y)")
+        ->check(CLI::IsMember({"+x", "-x", "+y", "-y", "+z", "-z"}));
+    render->add_option("--normals", ra.normals, "model files: auto (the file's, else smooth), file, smooth or flat")
+        ->check(CLI::IsMember({"auto", "file", "smooth", "flat"}));
+    render->add_option("--azimuth", ra.azimuth, "frame the camera from this azimuth, degrees about +Y from +Z towards "
+                                                "+X (default 35)");
+    render->add_option("--elevation", ra.elevation, "frame the camera from this elevation, degrees (default 25)");
+    render->add_option("--fovy", ra.fovy, "the framed camera's vertical field of view, degrees (default 45)");
+    render->add_option("--eye", ra.eye, "the framed camera's eye, X,Y,Z")->delimiter(',')->expected(3);
+    render->add_option("--target", ra.target, "the framed camera's target, X,Y,Z (default: the box's centre)")
+        ->delimiter(',')
+        ->expected(3);
     render->add_flag("--stats", ra.stats, "print per-stage device times and triangle/fragment counts");
     render->add_flag("--strict", ra.strict, "treat every warning (culled triangles, a render that covers no pixel) "
                                             "as an error");

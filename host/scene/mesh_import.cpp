@@ -5,9 +5,10 @@
 // to the child becomes an InputError naming the file.
 //
 // In the child the node hierarchy is flattened with each node's accumulated transform
-// (normals by its inverse transpose), polygons are triangulated, points and lines
-// dropped, the file's materials ignored; parts without normals get area-weighted smooth
-// normals. Files the model refers to (glTF buffers, OBJ material libraries) are opened
+// (normals by its inverse transpose; mirroring nodes reverse their winding), turned so
+// that the file's up axis is +Y; polygons are triangulated, points and lines dropped,
+// the file's materials ignored; normals come from the file or are generated with a
+// crease angle (MeshOptions). Files the model refers to (glTF buffers, OBJ material libraries) are opened
 // only inside the model's own folder tree, after symlinks (ConfinedIOSystem).
 #include <fcntl.h>
 #include <poll.h>
@@ -35,23 +36,68 @@ namespace clshade {
 namespace fs = std::filesystem;
 namespace {
 
+std::string lower_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    return ext;
+}
+
 glm::mat4 to_glm(const aiMatrix4x4& m) {
     // assimp is row-major (a1..a4 is the first row); glm is column-major.
     return glm::mat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4, m.b4, m.c4, m.d4);
 }
 
-void append_node(const aiScene* scene, const aiNode* node, const glm::mat4& parent, Mesh& out, int depth) {
-    if (depth > 1024) throw InputError("the node hierarchy is deeper than 1024 levels");
-    glm::mat4 world = parent * to_glm(node->mTransformation);
-    glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(world)));
-    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-        if (node->mMeshes[k] >= scene->mNumMeshes) throw InputError("a node refers to a mesh that does not exist");
-        const aiMesh* am = scene->mMeshes[node->mMeshes[k]];
+// The rotation that turns `up` to +Y (a right-handed turn of 90 or 180 degrees).
+glm::mat4 up_to_y(UpAxis up) {
+    switch (up) {
+        case UpAxis::PosX: return glm::mat4(0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);   // (x,y,z) -> (-y, x, z)
+        case UpAxis::NegX: return glm::mat4(0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);   // (x,y,z) -> (y, -x, z)
+        case UpAxis::NegY: return glm::mat4(1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);  // (x,y,z) -> (x, -y, -z)
+        case UpAxis::PosZ: return glm::mat4(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1);   // (x,y,z) -> (x, z, -y)
+        case UpAxis::NegZ: return glm::mat4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);   // (x,y,z) -> (x, -z, y)
+        default: return glm::mat4(1.0f);
+    }
+}
+
+// The file's own up axis: what the importer reports (FBX's UpAxis; assimp's Collada
+// reader turns Z_UP files itself), +Z for Blender files, else +Y.
+UpAxis file_up_axis(const aiScene* scene, const std::string& path) {
+    int axis = -1, sign = 1;
+    if (scene->mMetaData && scene->mMetaData->Get("UpAxis", axis)) {
+        scene->mMetaData->Get("UpAxisSign", sign);
+        const UpAxis pos[3] = {UpAxis::PosX, UpAxis::PosY, UpAxis::PosZ}, neg[3] = {UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ};
+        if (axis >= 0 && axis < 3) return sign < 0 ? neg[axis] : pos[axis];
+    }
+    return lower_extension(path) == ".blend" ? UpAxis::PosZ : UpAxis::PosY;
+}
+
+struct Flattener {
+    const aiScene* scene;
+    MeshOptions options;
+    bool file_normals_usable;  // false for STL: its facet normals are recomputed
+    Mesh out;
+
+    void append_node(const aiNode* node, const glm::mat4& parent, int depth) {
+        if (depth > 1024) throw InputError("the node hierarchy is deeper than 1024 levels");
+        glm::mat4 world = parent * to_glm(node->mTransformation);
+        glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(world)));
+        // A mirroring transform turns counter-clockwise triangles clockwise: reverse them.
+        const bool mirrored = glm::determinant(glm::mat3(world)) < 0.0f;
+        for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+            if (node->mMeshes[k] >= scene->mNumMeshes) throw InputError("a node refers to a mesh that does not exist");
+            append_part(scene->mMeshes[node->mMeshes[k]], world, normal_matrix, mirrored);
+        }
+        for (unsigned c = 0; c < node->mNumChildren; ++c) append_node(node->mChildren[c], world, depth + 1);
+    }
+
+    void append_part(const aiMesh* am, const glm::mat4& world, const glm::mat3& normal_matrix, bool mirrored) {
+        const bool own_normals = am->HasNormals() && options.normals != Normals::Smooth &&
+                                 options.normals != Normals::Flat && (file_normals_usable || options.normals == Normals::File);
         Mesh part;
         for (unsigned i = 0; i < am->mNumVertices; ++i) {
             const aiVector3D& p = am->mVertices[i];
             part.positions.emplace_back(world * glm::vec4(p.x, p.y, p.z, 1.0f));
-            if (am->HasNormals()) {
+            if (own_normals) {
                 const aiVector3D& n = am->mNormals[i];
                 glm::vec3 tn = normal_matrix * glm::vec3(n.x, n.y, n.z);
                 float len = glm::length(tn);
@@ -69,19 +115,17 @@ void append_node(const aiScene* scene, const aiNode* node, const glm::mat4& pare
                                      std::to_string(am->mNumVertices));
                 }
             }
-            part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
+            if (mirrored) part.triangles.emplace_back(face.mIndices[0], face.mIndices[2], face.mIndices[1]);
+            else part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
         }
-        if (!am->HasNormals()) compute_smooth_normals(part);
-        if (out.positions.size() + part.positions.size() >= 0xFFFFFFFFull) {
-            throw InputError("more than 2^32 - 1 vertices");
-        }
+        if (!own_normals) compute_crease_normals(part, options.normals == Normals::Flat ? 0.0f : options.crease_angle);
+        if (out.positions.size() + part.positions.size() >= 0xFFFFFFFFull) throw InputError("more than 2^32 - 2 vertices");
         uint32_t base = uint32_t(out.positions.size());
         out.positions.insert(out.positions.end(), part.positions.begin(), part.positions.end());
         out.normals.insert(out.normals.end(), part.normals.begin(), part.normals.end());
         for (const glm::uvec3& t : part.triangles) out.triangles.push_back(t + glm::uvec3(base));
     }
-    for (unsigned c = 0; c < node->mNumChildren; ++c) append_node(scene, node->mChildren[c], world, out, depth + 1);
-}
+};
 
 // Is `p` (absolute, symlinks resolved) inside folder `root` (the same)?
 bool inside(const fs::path& p, const fs::path& root) {
@@ -119,7 +163,7 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
 };
 
 // The import proper (in the child): the file -> a flattened Mesh.
-Mesh import_mesh(const std::string& path, const fs::path& root) {
+Mesh import_mesh(const std::string& path, const fs::path& root, const MeshOptions& options) {
     Assimp::Importer importer;
     auto* io = new ConfinedIOSystem(root);  // the importer owns it
     importer.SetIOHandler(io);
@@ -133,9 +177,9 @@ Mesh import_mesh(const std::string& path, const fs::path& root) {
         std::string why = importer.GetErrorString();
         throw InputError("cannot read mesh" + (why.empty() ? std::string() : ": " + why));
     }
-    Mesh mesh;
-    append_node(scene, scene->mRootNode, glm::mat4(1.0f), mesh, 0);
-    return mesh;
+    Flattener flat{scene, options, lower_extension(path) != ".stl", {}};
+    flat.append_node(scene->mRootNode, up_to_y(options.up.value_or(file_up_axis(scene, path))), 0);
+    return std::move(flat.out);
 }
 
 // The pipe protocol: a tag byte, then for 'M' the counts and the arrays, for 'E' the
@@ -156,7 +200,8 @@ bool write_all(int fd, const void* data, size_t bytes) {
     return true;
 }
 
-[[noreturn]] void child_main(int fd, const std::string& path, const fs::path& root, rlim_t memory) {
+[[noreturn]] void child_main(int fd, const std::string& path, const fs::path& root, const MeshOptions& options,
+                             rlim_t memory) {
     // The library never prints: the importer's own messages (its assertions) go nowhere.
     int null = open("/dev/null", O_WRONLY | O_CLOEXEC);
     if (null >= 0) {
@@ -169,7 +214,7 @@ bool write_all(int fd, const void* data, size_t bytes) {
     }
     int code = 0;
     try {
-        Mesh m = import_mesh(path, root);
+        Mesh m = import_mesh(path, root, options);
         Header h{'M', m.positions.size(), m.triangles.size()};
         bool ok = write_all(fd, &h, sizeof h) &&
                   write_all(fd, m.positions.data(), m.positions.size() * sizeof(glm::vec3)) &&
@@ -266,7 +311,10 @@ void precheck(const std::string& path) {
 
 }  // namespace
 
-Mesh load_mesh(const std::string& path) {
+Mesh load_mesh(const std::string& path, const MeshOptions& options) {
+    if (!(options.crease_angle >= 0.0f && options.crease_angle <= 180.0f)) {
+        throw InputError("crease_angle: " + std::to_string(options.crease_angle) + " is out of range; allowed: [0, 180] degrees");
+    }
     if (path.size() > 4096) throw InputError("a mesh path of " + std::to_string(path.size()) + " characters is too long");
     std::error_code ec;
     fs::file_status st = fs::status(path, ec);
@@ -300,7 +348,7 @@ Mesh load_mesh(const std::string& path) {
     }
     if (pid == 0) {
         close(fds[0]);
-        child_main(fds[1], path, root, memory);
+        child_main(fds[1], path, root, options, memory);
     }
     close(fds[1]);
 

@@ -1,6 +1,10 @@
 // primitives.cpp: the built-in meshes, tessellated exactly as docs/scene-format.md
 // states (vertex order, seams, winding), plus area-weighted smooth normals.
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <map>
+#include <unordered_map>
 
 #include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
@@ -147,6 +151,82 @@ void compute_smooth_normals(Mesh& m) {
         double len = glm::length(sum[i]);
         m.normals[i] = len > 0.0 ? glm::vec3(sum[i] / len) : glm::vec3(0.0f, 0.0f, 1.0f);
     }
+}
+
+}  // namespace clshade
+
+namespace clshade {
+namespace {
+
+// The bits of a vector, for exact comparisons in maps.
+std::array<uint32_t, 3> bits(const glm::vec3& v) {
+    std::array<uint32_t, 3> b;
+    std::memcpy(b.data(), &v, sizeof b);
+    return b;
+}
+
+struct BitsHash {
+    size_t operator()(const std::array<uint32_t, 3>& b) const {
+        return (size_t(b[0]) * 0x9E3779B97F4A7C15ull) ^ (size_t(b[1]) * 0xC2B2AE3D27D4EB4Full) ^ size_t(b[2]);
+    }
+};
+
+}  // namespace
+
+void compute_crease_normals(Mesh& m, float crease_degrees) {
+    const size_t nv = m.positions.size();
+    // Each triangle's area-weighted face normal (twice the area) and its direction; a
+    // degenerate or non-finite triangle (culled at render time) contributes nothing.
+    std::vector<glm::dvec3> face(m.triangles.size()), unit(m.triangles.size());
+    std::vector<char> valid(m.triangles.size(), 0);
+    for (size_t t = 0; t < m.triangles.size(); ++t) {
+        const glm::uvec3& tri = m.triangles[t];
+        if (tri.x >= nv || tri.y >= nv || tri.z >= nv) continue;
+        glm::dvec3 a(m.positions[tri.x]), b(m.positions[tri.y]), c(m.positions[tri.z]);
+        glm::dvec3 n = glm::cross(b - a, c - a);
+        double len = glm::length(n);
+        if (!(len > 0.0) || !std::isfinite(len)) continue;
+        face[t] = n;
+        unit[t] = n / len;
+        valid[t] = 1;
+    }
+    // The triangles around each position (vertices at the same place are one corner,
+    // whatever their index: a cube with split or shared vertices is the same cube).
+    std::unordered_map<std::array<uint32_t, 3>, std::vector<uint32_t>, BitsHash> around;
+    for (size_t t = 0; t < m.triangles.size(); ++t)
+        if (valid[t])
+            for (int k = 0; k < 3; ++k) around[bits(m.positions[m.triangles[t][k]])].push_back(uint32_t(t));
+    // A corner's normal: the sum of the face normals around its position that lie within
+    // the crease angle of its own face. Corners with the same position and normal share
+    // one vertex; the others split.
+    const double cos_crease = std::cos(glm::radians(double(crease_degrees))) - 1e-6;
+    Mesh out;
+    out.source = m.source;
+    std::map<std::pair<uint32_t, std::array<uint32_t, 3>>, uint32_t> vertex;  // (old vertex, normal) -> new
+    out.triangles.resize(m.triangles.size());
+    for (size_t t = 0; t < m.triangles.size(); ++t) {
+        for (int k = 0; k < 3; ++k) {
+            uint32_t v = m.triangles[t][k];
+            if (v >= nv) {
+                out.triangles[t][k] = 0xFFFFFFFFu;  // out of range: left for validation to report
+                continue;
+            }
+            glm::vec3 normal(0.0f, 0.0f, 1.0f);
+            if (valid[t]) {
+                glm::dvec3 sum(0.0);
+                for (uint32_t u : around[bits(m.positions[v])])
+                    if (glm::dot(unit[t], unit[u]) >= cos_crease) sum += face[u];
+                normal = glm::vec3(glm::normalize(sum));
+            }
+            auto [it, fresh] = vertex.emplace(std::make_pair(v, bits(normal)), uint32_t(out.positions.size()));
+            if (fresh) {
+                out.positions.push_back(m.positions[v]);
+                out.normals.push_back(normal);
+            }
+            out.triangles[t][k] = it->second;
+        }
+    }
+    m = std::move(out);
 }
 
 }  // namespace clshade

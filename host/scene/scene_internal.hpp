@@ -29,6 +29,12 @@ nlohmann::json parse_json(const std::string& text, const std::string& name);
 // checked by validate_camera.
 void parse_camera_json(const nlohmann::json& j, const std::string& file, const std::string& path, Camera& camera);
 
+// A mesh's triangles by kind (triangles with an index out of range are in none).
+struct MeshCensus {
+    size_t drawable = 0, nonfinite = 0, zero_area = 0;
+};
+MeshCensus mesh_census(const Mesh& mesh);
+
 // "" for a clean mesh, else a sentence counting triangles with NaN/Inf vertices and
 // triangles of zero area (they are culled at render time, not fatal).
 std::string mesh_warning(const Mesh& mesh);

@@ -104,13 +104,18 @@ void optional(const Node& n, const char* key, T& out, F get) {
 
 glm::vec4 colour(const Node& n, glm::vec4 def) { return n.vec<4>(def, 3); }
 
-Shading shading_value(const Node& n) {
+// A string value through one of the name parsers (parse_shading, ...), its error under
+// the value's JSON path.
+template <typename F>
+auto named(const Node& n, F parse) -> decltype(parse(std::string())) {
     try {
-        return parse_shading(n.string());
+        return parse(n.string());
     } catch (const InputError& e) {
         n.fail(e.what());
     }
 }
+
+Shading shading_value(const Node& n) { return named(n, parse_shading); }
 
 void parse_image(const Node& n, ImageSettings& im) {
     n.expect_object({"width", "height", "background", "samples"});
@@ -120,8 +125,21 @@ void parse_image(const Node& n, ImageSettings& im) {
     optional(n, "samples", im.samples, [](const Node& v) { return v.integer(); });
 }
 
-void parse_camera(const Node& n, Camera& c) {
-    n.expect_object({"eye", "target", "up", "fovy", "near", "far"});
+// The camera keys; with "frame", the framing keys too (into `framing`, else refused).
+void parse_camera(const Node& n, Camera& c, std::optional<Framing>* framing = nullptr) {
+    if (framing && n.has("frame") && n["frame"].boolean()) {
+        n.expect_object({"frame", "azimuth", "elevation", "fovy", "eye", "target"});
+        Framing f;
+        optional(n, "azimuth", f.azimuth, [](const Node& v) { return float(v.number()); });
+        optional(n, "elevation", f.elevation, [](const Node& v) { return float(v.number()); });
+        optional(n, "fovy", f.fovy, [](const Node& v) { return float(v.number()); });
+        if (n.has("eye")) f.eye = n["eye"].vec<3>(glm::vec3(0.0f), 3);
+        if (n.has("target")) f.target = n["target"].vec<3>(glm::vec3(0.0f), 3);
+        *framing = f;
+        return;
+    }
+    if (framing) n.expect_object({"frame", "eye", "target", "up", "fovy", "near", "far"});
+    else n.expect_object({"eye", "target", "up", "fovy", "near", "far"});
     optional(n, "eye", c.eye, [&](const Node& v) { return v.vec<3>(c.eye, 3); });
     optional(n, "target", c.target, [&](const Node& v) { return v.vec<3>(c.target, 3); });
     optional(n, "up", c.up, [&](const Node& v) { return v.vec<3>(c.up, 3); });
@@ -131,8 +149,15 @@ void parse_camera(const Node& n, Camera& c) {
 }
 
 void parse_light(const Node& n, Light& l) {
-    n.expect_object({"position", "ambient", "diffuse", "specular", "attenuation", "spot_direction",
+    n.expect_object({"space", "position", "ambient", "diffuse", "specular", "attenuation", "spot_direction",
                      "spot_cutoff", "spot_exponent"});
+    optional(n, "space", l.space, [](const Node& v) {
+        return named(v, [](const std::string& s) {
+            if (s == "world") return LightSpace::World;
+            if (s == "eye") return LightSpace::Eye;
+            throw InputError(quote(s) + " is not a light space; allowed: world, eye");
+        });
+    });
     optional(n, "position", l.position, [&](const Node& v) { return v.vec<4>(l.position, 4); });
     optional(n, "ambient", l.ambient, [&](const Node& v) { return colour(v, l.ambient); });
     optional(n, "diffuse", l.diffuse, [&](const Node& v) { return colour(v, l.diffuse); });
@@ -239,15 +264,30 @@ std::shared_ptr<const Mesh> parse_primitive(const Node& n) {
     n["primitive"].fail("unknown primitive " + quote(kind) + "; allowed: sphere, torus, plane, cube");
 }
 
-std::shared_ptr<const Mesh> parse_mesh(const Node& n, const std::string& base_dir, std::vector<std::string>& warnings,
+// An object's mesh: a primitive, or a file read with the object's "up", "normals" and
+// "crease_angle" (which only mesh files take).
+std::shared_ptr<const Mesh> parse_mesh(const Node& o, const std::string& base_dir, std::vector<std::string>& warnings,
                                        const std::string& file) {
-    if (n.raw().is_object()) return parse_primitive(n);
+    const Node n = o["mesh"];
+    if (n.raw().is_object()) {
+        for (const char* key : {"up", "normals", "crease_angle"})
+            if (o.has(key)) o[key].fail("only mesh files take this key, not primitives");
+        return parse_primitive(n);
+    }
+    MeshOptions options;
+    if (o.has("up")) options.up = named(o["up"], parse_up_axis);
+    if (o.has("normals")) options.normals = named(o["normals"], parse_normals);
+    if (o.has("crease_angle")) {
+        double a = o["crease_angle"].number();
+        if (!(a >= 0.0 && a <= 180.0)) o["crease_angle"].fail(o["crease_angle"].raw().dump() + " is out of range; allowed: [0, 180] degrees");
+        options.crease_angle = float(a);
+    }
     std::string rel = n.string();
     std::filesystem::path p(rel);
     if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
     Mesh mesh;
     try {
-        mesh = load_mesh(p.string());
+        mesh = load_mesh(p.string(), options);
     } catch (const InputError& e) {
         throw InputError(file + ": " + n.path() + ": " + e.what());
     }
@@ -319,7 +359,8 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     Node root(doc, "", name);
     root.expect_object({"image", "camera", "shading", "cull", "light_model", "lights", "objects"});
     if (root.has("image")) parse_image(root["image"], s.image);
-    if (root.has("camera")) parse_camera(root["camera"], s.camera);
+    std::optional<Framing> framing;
+    if (root.has("camera")) parse_camera(root["camera"], s.camera, &framing);
     if (root.has("shading")) s.shading = shading_value(root["shading"]);
     if (root.has("cull")) {
         std::string v = root["cull"].string();
@@ -346,14 +387,22 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
         Node os = root["objects"];
         for (size_t i = 0; i < os.array_size(); ++i) {
             Node o = os[i];
-            o.expect_object({"mesh", "transform", "material", "shading"});
+            o.expect_object({"mesh", "transform", "material", "shading", "up", "normals", "crease_angle"});
             if (!o.has("mesh")) o.fail("an object needs \"mesh\" (a file name or a primitive)");
             Object obj;
             if (o.has("transform")) obj.world_from_object = parse_transform(o["transform"]);
             if (o.has("material")) parse_material(o["material"], obj.material);
             if (o.has("shading")) obj.shading = shading_value(o["shading"]);
-            obj.mesh = parse_mesh(o["mesh"], base_dir, s.warnings, name);
+            obj.mesh = parse_mesh(o, base_dir, s.warnings, name);
             s.objects.push_back(std::move(obj));
+        }
+    }
+    if (framing) {
+        // Framed on the objects once they are loaded.
+        try {
+            s.camera = frame_camera(s, *framing);
+        } catch (const InputError& e) {
+            root["camera"].fail(e.what());
         }
     }
     try {
@@ -364,7 +413,14 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     return s;
 }
 
+bool is_scene_file(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    return ext == ".json";
+}
+
 Scene load_scene(const std::string& path) {
+    if (!is_scene_file(path)) return model_scene(path);
     std::string text = read_text_file(path, "scene file");
     std::string base = std::filesystem::path(path).parent_path().string();
     return parse_scene(text, path, base.empty() ? "." : base);

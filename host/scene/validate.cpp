@@ -48,18 +48,24 @@ void check_mesh(const Mesh& m, const std::string& path) {
 
 }  // namespace
 
-std::string mesh_warning(const Mesh& m) {
-    size_t nonfinite = 0, zero = 0;
+MeshCensus mesh_census(const Mesh& m) {
+    MeshCensus c;
     for (const glm::uvec3& t : m.triangles) {
         if (t.x >= m.positions.size() || t.y >= m.positions.size() || t.z >= m.positions.size()) continue;
-        glm::vec3 a = m.positions[t.x], b = m.positions[t.y], c = m.positions[t.z];
+        glm::vec3 a = m.positions[t.x], b = m.positions[t.y], d = m.positions[t.z];
         bool ok = true;
-        for (int i = 0; i < 3; ++i) ok &= std::isfinite(a[i]) && std::isfinite(b[i]) && std::isfinite(c[i]);
-        if (!ok) ++nonfinite;
-        else if (glm::cross(b - a, c - a) == glm::vec3(0.0f)) ++zero;
+        for (int i = 0; i < 3; ++i) ok &= std::isfinite(a[i]) && std::isfinite(b[i]) && std::isfinite(d[i]);
+        if (!ok) ++c.nonfinite;
+        else if (glm::cross(b - a, d - a) == glm::vec3(0.0f)) ++c.zero_area;
+        else ++c.drawable;
     }
-    if (nonfinite + zero == 0) return "";
-    return std::to_string(nonfinite) + " triangle(s) with NaN/Inf vertices and " + std::to_string(zero) +
+    return c;
+}
+
+std::string mesh_warning(const Mesh& m) {
+    MeshCensus c = mesh_census(m);
+    if (c.nonfinite + c.zero_area == 0) return "";
+    return std::to_string(c.nonfinite) + " triangle(s) with NaN/Inf vertices and " + std::to_string(c.zero_area) +
            " of zero area will be culled";
 }
 
@@ -137,6 +143,22 @@ Shading parse_shading(const std::string& s) {
     if (s == "gouraud") return Shading::Gouraud;
     if (s == "phong") return Shading::Phong;
     throw InputError(quote(s) + " is not a shading mode; allowed: flat, gouraud, phong");
+}
+
+UpAxis parse_up_axis(const std::string& s) {
+    const std::pair<const char*, UpAxis> names[] = {{"+x", UpAxis::PosX}, {"-x", UpAxis::NegX}, {"+y", UpAxis::PosY},
+                                                    {"-y", UpAxis::NegY}, {"+z", UpAxis::PosZ}, {"-z", UpAxis::NegZ}};
+    for (const auto& [name, axis] : names)
+        if (s == name) return axis;
+    throw InputError(quote(s) + " is not an axis; allowed: +x, -x, +y, -y, +z, -z");
+}
+
+Normals parse_normals(const std::string& s) {
+    if (s == "auto") return Normals::Auto;
+    if (s == "file") return Normals::File;
+    if (s == "smooth") return Normals::Smooth;
+    if (s == "flat") return Normals::Flat;
+    throw InputError(quote(s) + " is not a normals mode; allowed: auto, file, smooth, flat");
 }
 
 const char* to_string(Shading s) {

@@ -36,8 +36,13 @@ struct LightModel {
     bool two_side = false;
 };
 
-// An OpenGL light in world space.
+// World: the light is placed in the scene (and turns with it in a camera orbit). Eye:
+// fixed to the viewer, as glLight with an identity modelview (+Z towards the viewer).
+enum class LightSpace { World, Eye };
+
+// An OpenGL light, in world or eye space.
 struct Light {
+    LightSpace space = LightSpace::World;   // the space of position and spot_direction
     glm::vec4 position{1, 1, 1, 0};         // w == 0: directional (towards the light)
     glm::vec4 ambient{0, 0, 0, 1}, diffuse{1, 1, 1, 1}, specular{1, 1, 1, 1};
     glm::vec3 attenuation{1, 0, 0};         // constant, linear, quadratic; >= 0, not all 0
@@ -78,9 +83,12 @@ struct Scene {
     std::vector<std::string> warnings;  // non-fatal findings while loading (bad triangles)
 };
 
-// Load a scene file; mesh paths are relative to the file. Throws InputError naming the
-// file and the JSON path of anything wrong.
+// Load a scene file (.json; mesh paths are relative to the file), or a model file (any
+// other extension): model_scene(path). Throws InputError naming the file and the JSON
+// path of anything wrong.
 Scene load_scene(const std::string& path);
+// Is `path` a scene file (.json, any case) rather than a model file?
+bool is_scene_file(const std::string& path);
 // Parse scene JSON text; `name` is used in messages, `base_dir` resolves mesh paths.
 Scene parse_scene(const std::string& text, const std::string& name, const std::string& base_dir);
 // Check every value against the scene format's ranges (throws InputError). Renderers
@@ -88,6 +96,20 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
 void validate_scene(const Scene& scene);
 // The camera part of validate_scene; messages start with `path` (such as "camera").
 void validate_camera(const Camera& camera, const std::string& path);
+
+// Which way is up in a mesh file; the importer turns that axis to +Y.
+enum class UpAxis { PosX, NegX, PosY, NegY, PosZ, NegZ };
+// Where a mesh's normals come from. Auto: the file's where it has them (never STL's
+// facet normals, which are recomputed from the winding), else Smooth. Smooth: generated,
+// area-weighted, split where faces meet at more than the crease angle. Flat: one normal
+// per face (Smooth with a crease angle of 0). File: the file's, Smooth where it has none.
+enum class Normals { Auto, File, Smooth, Flat };
+
+struct MeshOptions {
+    std::optional<UpAxis> up;    // empty: the file's own (FBX, Collada), +Z for .blend, else +Y
+    Normals normals = Normals::Auto;
+    float crease_angle = 60.0f;  // degrees, [0, 180], for generated normals
+};
 
 // The largest mesh file load_mesh reads.
 constexpr uint64_t kMaxMeshFileBytes = uint64_t(4) << 30;
@@ -97,8 +119,10 @@ constexpr uint64_t kMaxMeshFileBytes = uint64_t(4) << 30;
 // bounded time (CLSHADE_IMPORT_TIMEOUT seconds, default 30 s + 1 s per MiB) and address
 // space (CLSHADE_IMPORT_MEMORY_MB, default the physical memory), so a file that crashes
 // or hangs it is an InputError like any other bad file. Files the model refers to are
-// read only from inside its own folder tree (after symlinks). Throws InputError.
-Mesh load_mesh(const std::string& path);
+// read only from inside its own folder tree (after symlinks). A node transform that
+// mirrors (negative determinant) reverses its triangles' winding, so that front faces
+// stay front faces. Throws InputError.
+Mesh load_mesh(const std::string& path, const MeshOptions& options = {});
 // The most triangles a built-in primitive may have. A triangle takes about 300 bytes on
 // its way through the pipeline (mesh, buffers, setup and shading records), so 2^25 of
 // them take about 10 GiB; a whole scene is further bounded by the 32-bit triangle ids.
@@ -111,6 +135,46 @@ Mesh make_plane(float size_x, float size_z, int divisions_x, int divisions_z);
 Mesh make_cube(float size);
 // Replace a mesh's normals with area-weighted smooth vertex normals.
 void compute_smooth_normals(Mesh& mesh);
+// Replace a mesh's normals with area-weighted smooth normals that do not cross creases:
+// at each position (vertices at the same place count as one), a corner takes the sum
+// of the face normals around it that lie within crease_degrees of its own face's.
+// Vertices are split where their corners' normals differ (and unused ones dropped).
+void compute_crease_normals(Mesh& mesh, float crease_degrees);
+
+// Names: "+x", "-x", "+y", "-y", "+z", "-z"; "auto", "file", "smooth", "flat".
+UpAxis parse_up_axis(const std::string& s);    // throws InputError
+Normals parse_normals(const std::string& s);  // throws InputError
+
+// An axis-aligned box; empty (min > max) until a point is added.
+struct Bounds {
+    glm::vec3 min{1e30f}, max{-1e30f};
+    bool empty() const { return min.x > max.x; }
+    glm::vec3 centre() const { return 0.5f * (min + max); }
+    float radius() const { return 0.5f * glm::length(max - min); }  // of the sphere around the box
+};
+// The world-space box of every finite vertex that a triangle uses (object transforms
+// applied).
+Bounds scene_bounds(const Scene& scene);
+
+// A camera framed on a scene's bounding sphere (centre c, radius r): it looks at c from
+// `azimuth` degrees (about +Y, from +Z towards +X) and `elevation` degrees (above the
+// XZ plane), far enough that the sphere fits the narrower of the vertical and the
+// horizontal field of view with a 5% margin; near and far hug the sphere
+// (distance -+ 1.05 r). `eye` or `target`, if given, replace the computed ones.
+struct Framing {
+    float azimuth = 35.0f, elevation = 25.0f;  // degrees; elevation in (-90, 90)
+    float fovy = 45.0f;                        // degrees, (0, 180)
+    std::optional<glm::vec3> eye, target;
+};
+Camera frame_camera(const Scene& scene, const Framing& framing = {});
+
+// The default scene for a model file: the model (with `options`) as one object with the
+// file's materials, framed by frame_camera with the default Framing, lit by the default
+// rig (default_lights) and OpenGL's global ambient (0.2); 640 x 480, phong shading.
+Scene model_scene(const std::string& path, const MeshOptions& options = {});
+// Three eye-space directional lights: a key light (upper left, in front), a fill light
+// (right) and a rim light (from behind), docs/scene-format.md lists their values.
+std::vector<Light> default_lights();
 
 // Shading modes by name: "flat", "gouraud", "phong".
 Shading parse_shading(const std::string& s);  // throws InputError
