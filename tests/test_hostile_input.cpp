@@ -146,7 +146,7 @@ TEST_CASE("only regular files of bounded size are read as scenes and jobs", "[cl
     Run fifo = render((dir() / "fifo.json").string());
     CHECK(fifo.code == 2);
     CHECK(fifo.output.find("fifo.json: scene file is not a regular file") != std::string::npos);
-    CHECK(render(dir().string()).output.find("scene file is not a regular file") != std::string::npos);
+    CHECK(render(dir().string()).output.find("hostile: mesh file is not a regular file") != std::string::npos);
     // A sparse file over the limit is refused by its size, without reading it.
     fs::path big = dir() / "big.json";
     std::ofstream(big.string()) << " ";
