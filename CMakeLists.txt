@@ -111,6 +111,8 @@ add_executable(clshade_minimal_example examples/minimal.cpp)
 target_link_libraries(clshade_minimal_example PRIVATE clshade)
 add_executable(clshade_batch_views_example examples/batch_views.cpp)
 target_link_libraries(clshade_batch_views_example PRIVATE clshade)
+add_executable(clshade_contact_sheet examples/contact_sheet.cpp)
+target_link_libraries(clshade_contact_sheet PRIVATE clshade)
 
 # Installation: headers, both libraries, the CLI, a CMake package and a pkg-config file
 # (pip's build of the Python module installs only the module).

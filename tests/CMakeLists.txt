@@ -12,7 +12,8 @@ add_executable(clshade_tests
   test_batch_cli.cpp
   test_bad_input.cpp
   test_output_files.cpp
-  test_hostile_input.cpp)
+  test_hostile_input.cpp
+  test_framing.cpp)
 target_include_directories(clshade_tests PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
 target_link_libraries(clshade_tests PRIVATE clshade Catch2::Catch2)
 target_compile_options(clshade_tests PRIVATE -ffp-contract=off)

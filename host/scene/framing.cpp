@@ -11,7 +11,8 @@
 namespace clshade {
 
 Bounds scene_bounds(const Scene& scene) {
-    Bounds b;
+    // The world-space points that triangles use and that are finite.
+    std::vector<glm::vec3> points;
     for (const Object& o : scene.objects) {
         if (!o.mesh) continue;
         const Mesh& m = *o.mesh;
@@ -20,13 +21,13 @@ Bounds scene_bounds(const Scene& scene) {
             for (int k = 0; k < 3; ++k)
                 if (t[k] < used.size()) used[t[k]] = 1;
         for (size_t i = 0; i < m.positions.size(); ++i) {
-            if (!used[i]) continue;
             glm::vec3 p = glm::vec3(o.world_from_object * glm::vec4(m.positions[i], 1.0f));
-            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-            b.min = glm::min(b.min, p);
-            b.max = glm::max(b.max, p);
+            if (used[i] && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) points.push_back(p);
         }
     }
+    Bounds b;
+    for (const glm::vec3& p : points) b.min = glm::min(b.min, p), b.max = glm::max(b.max, p);
+    for (const glm::vec3& p : points) b.radius = std::max(b.radius, glm::length(p - b.centre()));
     return b;
 }
 
@@ -41,7 +42,7 @@ Camera frame_camera(const Scene& scene, const Framing& f) {
     const Bounds b = scene_bounds(scene);
     if (b.empty()) throw InputError("nothing to frame: the scene has no finite vertex");
     // A point or a flat speck still gets a sphere to frame.
-    const double r = 1.05 * std::max(double(b.radius()), 1e-6 * std::max(1.0, double(glm::length(b.centre()))));
+    const double r = 1.05 * std::max(double(b.radius), 1e-6 * std::max(1.0, double(glm::length(b.centre()))));
     const glm::dvec3 target = f.target ? glm::dvec3(*f.target) : glm::dvec3(b.centre());
     // The narrower field of view: vertical, or horizontal when the image is taller than wide.
     const double half_v = glm::radians(double(f.fovy)) / 2.0;

@@ -199,7 +199,7 @@ void compute_crease_normals(Mesh& m, float crease_degrees) {
     // A corner's normal: the sum of the face normals around its position that lie within
     // the crease angle of its own face. Corners with the same position and normal share
     // one vertex; the others split.
-    const double cos_crease = std::cos(glm::radians(double(crease_degrees))) - 1e-6;
+    const double cos_crease = std::cos(glm::radians(double(crease_degrees))) - 1e-10;
     Mesh out;
     out.source = m.source;
     std::map<std::pair<uint32_t, std::array<uint32_t, 3>>, uint32_t> vertex;  // (old vertex, normal) -> new

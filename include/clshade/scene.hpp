@@ -145,18 +145,20 @@ void compute_crease_normals(Mesh& mesh, float crease_degrees);
 UpAxis parse_up_axis(const std::string& s);    // throws InputError
 Normals parse_normals(const std::string& s);  // throws InputError
 
-// An axis-aligned box; empty (min > max) until a point is added.
+// An axis-aligned box (empty, min > max, until a point is added) and the bounding
+// sphere about its centre.
 struct Bounds {
     glm::vec3 min{1e30f}, max{-1e30f};
+    float radius = 0.0f;  // the largest distance of a point from centre()
     bool empty() const { return min.x > max.x; }
     glm::vec3 centre() const { return 0.5f * (min + max); }
-    float radius() const { return 0.5f * glm::length(max - min); }  // of the sphere around the box
 };
 // The world-space box of every finite vertex that a triangle uses (object transforms
-// applied).
+// applied), and the sphere about its centre through the farthest of them.
 Bounds scene_bounds(const Scene& scene);
 
-// A camera framed on a scene's bounding sphere (centre c, radius r): it looks at c from
+// A camera framed on a scene's bounding sphere (scene_bounds: centre c, radius r): it
+// looks at c from
 // `azimuth` degrees (about +Y, from +Z towards +X) and `elevation` degrees (above the
 // XZ plane), far enough that the sphere fits the narrower of the vertical and the
 // horizontal field of view with a 5% margin; near and far hug the sphere

@@ -1,0 +1,306 @@
+// test_framing.cpp: model files rendered from the file alone. The framed camera in
+// closed form; every model of tests/data/framing_models.txt (22 files, 13 formats)
+// framed so that its covered pixels span 60-100% of the image's narrower side; up axes
+// (given, from the file, .blend); normals with a crease angle (a cube with shared
+// vertices stays a cube); mirrored nodes keep their front faces; eye-space lights; the
+// CLI on model files.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "helpers.hpp"
+
+using namespace clshade;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kModels = "/usr/share/assimp/models";
+
+fs::path dir() {
+    fs::path p = fs::path(CLSHADE_TEST_TMP) / "framing";
+    fs::create_directories(p);
+    return p;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+    fs::path p = dir() / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+}
+
+bool near(glm::vec3 a, glm::vec3 b, float eps = 1e-5f) { return glm::length(a - b) <= eps; }
+
+// A binary glTF-less PLY box of size (sx, sy, sz), one quad per face, 8 shared vertices.
+std::string box_ply(const std::string& name, glm::vec3 s) {
+    std::ostringstream o;
+    o << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+         "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
+    for (int i = 0; i < 8; ++i) o << (i & 1 ? s.x : 0) << " " << (i & 2 ? s.y : 0) << " " << (i & 4 ? s.z : 0) << "\n";
+    // Counter-clockwise seen from outside.
+    o << "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+    return write(name, o.str());
+}
+
+}  // namespace
+
+TEST_CASE("the framed camera in closed form", "[scene][framing]") {
+    Scene s;
+    s.image.width = 200;
+    s.image.height = 100;  // wider than tall: the vertical field of view is the narrower
+    Object o;
+    o.mesh = test::mesh(make_cube(2.0f));
+    o.world_from_object = glm::translate(glm::mat4(1.0f), glm::vec3(1, 2, 3));
+    s.objects.push_back(o);
+    Bounds b = scene_bounds(s);
+    CHECK(near(b.min, {0, 1, 2}));
+    CHECK(near(b.max, {2, 3, 4}));
+    CHECK(b.radius == Approx(std::sqrt(3.0f)));
+    Framing f;
+    f.fovy = 60.0f;
+    Camera c = frame_camera(s, f);
+    const double r = 1.05 * std::sqrt(3.0), d = r / std::sin(glm::radians(30.0));
+    const double az = glm::radians(35.0), el = glm::radians(25.0);
+    const glm::vec3 dir(float(std::cos(el) * std::sin(az)), float(std::sin(el)), float(std::cos(el) * std::cos(az)));
+    CHECK(near(c.target, {1, 2, 3}));
+    CHECK(near(c.eye, glm::vec3(1, 2, 3) + float(d) * dir, 1e-4f));
+    CHECK(c.near == Approx(d - r).epsilon(1e-5));
+    CHECK(c.far == Approx(d + r).epsilon(1e-5));
+    CHECK(c.fovy == 60.0f);
+    // Taller than wide: the horizontal field of view decides.
+    s.image.width = 100;
+    s.image.height = 200;
+    const double half_h = std::atan(std::tan(glm::radians(30.0)) * 0.5);
+    CHECK(glm::length(frame_camera(s, f).eye - c.target) == Approx(r / std::sin(half_h)).epsilon(1e-5));
+    // Given eye and target win; near and far still hug the sphere.
+    f.eye = glm::vec3(1, 2, 20);
+    f.target = glm::vec3(1, 2, 0);
+    Camera g = frame_camera(s, f);
+    CHECK(g.eye == glm::vec3(1, 2, 20));
+    CHECK(g.target == glm::vec3(1, 2, 0));
+    CHECK(g.near == Approx(17 - r).epsilon(1e-5));
+    CHECK(g.far == Approx(17 + r).epsilon(1e-5));
+    // Bad framings are bad input.
+    Framing up;
+    up.elevation = 90.0f;
+    CHECK_THROWS_AS(frame_camera(s, up), InputError);
+    CHECK_THROWS_AS(frame_camera(Scene{}), InputError);
+}
+
+TEST_CASE("the scene file's camera.frame is frame_camera on the loaded objects", "[scene][framing]") {
+    std::string scene = write("framed.json", R"({"image": {"width": 160, "height": 120},
+        "camera": {"frame": true, "azimuth": -60, "elevation": 10, "fovy": 30},
+        "objects": [{"mesh": {"primitive": "torus"}, "transform": {"translate": [5, 0, 0]}}]})");
+    Scene s = load_scene(scene);
+    Framing f;
+    f.azimuth = -60.0f;
+    f.elevation = 10.0f;
+    f.fovy = 30.0f;
+    Camera c = frame_camera(s, f);
+    CHECK(s.camera.eye == c.eye);
+    CHECK(s.camera.near == c.near);
+    CHECK(s.camera.fovy == 30.0f);
+    CHECK_THROWS_WITH(load_scene(write("framed_bad.json", R"({"camera": {"frame": true, "near": 1},
+                          "objects": [{"mesh": {"primitive": "cube"}}]})")),
+                      Catch::Contains("camera.near: unknown key"));
+}
+
+TEST_CASE("every listed model renders framed from its file alone", "[cl][framing]") {
+    RenderOptions options;
+    options.outputs.colour = options.outputs.depth = false;
+    auto r = test::cl_renderer(options);
+    REQUIRE_CL(r);
+    std::ifstream list(std::string(CLSHADE_SOURCE_DIR) + "/tests/data/framing_models.txt");
+    int models = 0;
+    for (std::string line; std::getline(list, line);) {
+        std::istringstream words(line);
+        std::string path, up;
+        if (!(words >> path) || path[0] == '#') continue;
+        words >> up;
+        INFO(path);
+        MeshOptions mesh;
+        if (!up.empty()) mesh.up = parse_up_axis(up);
+        Scene s = model_scene(kModels + "/" + path, mesh);
+        s.image.width = 160;
+        s.image.height = 120;
+        s.camera = frame_camera(s);
+        r->upload(s);
+        Frame f = r->render();
+        int x0 = 160, x1 = -1, y0 = 120, y1 = -1;
+        for (int y = 0; y < 120; ++y)
+            for (int x = 0; x < 160; ++x)
+                if (f.triangle[size_t(y) * 160 + x] != 0xFFFFFFFFu) {
+                    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+                }
+        REQUIRE(x1 >= 0);  // not blank
+        const double span = double(std::max(x1 - x0 + 1, y1 - y0 + 1)) / 120.0;
+        INFO("covered pixels span " << span * 100 << "% of the narrower side");
+        CHECK(span >= 0.6);
+        CHECK(span <= 1.0);
+        ++models;
+    }
+    CHECK(models >= 20);
+}
+
+TEST_CASE("up axes: given, from the file, and Blender's +Z", "[scene][framing]") {
+    std::string tall = box_ply("tall_z.ply", {1, 2, 5});  // tallest along z
+    auto extent = [](const Mesh& m) {
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (const glm::vec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        return hi - lo;
+    };
+    CHECK(near(extent(load_mesh(tall)), {1, 2, 5}));
+    const std::pair<UpAxis, glm::vec3> turns[] = {{UpAxis::PosZ, {1, 5, 2}}, {UpAxis::NegZ, {1, 5, 2}},
+                                                  {UpAxis::PosX, {2, 1, 5}}, {UpAxis::NegY, {1, 2, 5}}};
+    for (const auto& [axis, expected] : turns) {
+        MeshOptions o;
+        o.up = axis;
+        Mesh m = load_mesh(tall, o);
+        CHECK(near(extent(m), expected));
+        // A turn, not a mirror: the winding still matches the outward normals.
+        for (const glm::uvec3& t : m.triangles) {
+            glm::vec3 n = glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]);
+            CHECK(glm::dot(n, m.normals[t.x]) > 0.0f);
+        }
+    }
+    // +Z in the file goes to +Y: the top of the box (z = 5) is at y = 5 after the turn.
+    MeshOptions z;
+    z.up = UpAxis::PosZ;
+    float top = -1e30f;
+    for (const glm::vec3& p : load_mesh(tall, z).positions) top = std::max(top, p.y);
+    CHECK(top == 5.0f);
+    // Blender files are Z-up: the standing human is tallest along +Y once imported.
+    glm::vec3 human = extent(load_mesh(kModels + "/BLEND/HUMAN.blend"));
+    CHECK(human.y > 2.0f * std::max(human.x, human.z));
+    // The scene file's "up" and its errors.
+    std::string scene = write("up.json", R"({"objects": [{"mesh": "tall_z.ply", "up": "+z"}]})");
+    CHECK(near(extent(*load_scene(scene).objects[0].mesh), {1, 5, 2}));
+    CHECK_THROWS_WITH(load_scene(write("up_bad.json", R"({"objects": [{"mesh": "tall_z.ply", "up": "z"}]})")),
+                      Catch::Contains("objects[0].up: \"z\" is not an axis"));
+    CHECK_THROWS_WITH(load_scene(write("up_prim.json", R"({"objects": [{"mesh": {"primitive": "cube"}, "up": "+z"}]})")),
+                      Catch::Contains("objects[0].up: only mesh files take this key"));
+}
+
+TEST_CASE("generated normals keep creases: a cube with shared vertices stays a cube", "[scene][framing]") {
+    std::string cube = box_ply("shared_cube.ply", {1, 1, 1});
+    Mesh m = load_mesh(cube);  // auto: no normals in the file, smooth with a 60 degree crease
+    CHECK(m.triangles.size() == 12);
+    CHECK(m.positions.size() == 24);  // each corner split three ways
+    for (const glm::uvec3& t : m.triangles) {
+        glm::vec3 face = glm::normalize(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]));
+        for (int k = 0; k < 3; ++k) CHECK(near(m.normals[t[k]], face));
+    }
+    // Past the crease angle the corners are smoothed: 8 vertices, normals pointing out
+    // through the corner (weighted by the areas of the triangles that meet there).
+    MeshOptions wide;
+    wide.normals = Normals::Smooth;
+    wide.crease_angle = 91.0f;
+    Mesh s = load_mesh(cube, wide);
+    CHECK(s.positions.size() == 8);
+    for (size_t i = 0; i < s.positions.size(); ++i) {
+        glm::vec3 outward = glm::normalize(s.positions[i] - glm::vec3(0.5f));
+        CHECK(glm::dot(s.normals[i], outward) > 0.8f);
+    }
+    // Flat: each triangle's corners take its own face normal, on a smooth model too.
+    MeshOptions flat;
+    flat.normals = Normals::Flat;
+    Mesh f = load_mesh(kModels + "/PLY/Wuson.ply", flat);
+    size_t off = 0;
+    for (const glm::uvec3& t : f.triangles) {
+        glm::vec3 n = glm::cross(f.positions[t.y] - f.positions[t.x], f.positions[t.z] - f.positions[t.x]);
+        if (glm::length(n) == 0.0f) continue;
+        n = glm::normalize(n);
+        for (int k = 0; k < 3; ++k) off += !near(f.normals[t[k]], n, 1e-4f);
+    }
+    CHECK(off == 0);
+    // STL facet normals are recomputed from the winding, even where the file says otherwise.
+    std::string stl = write("opposed.stl", "solid t\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                           "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n");
+    Mesh st = load_mesh(stl);
+    for (const glm::vec3& n : st.normals) CHECK(near(n, {0, 0, 1}));
+    MeshOptions file;
+    file.normals = Normals::File;
+    for (const glm::vec3& n : load_mesh(stl, file).normals) CHECK(near(n, {0, 0, -1}));
+}
+
+TEST_CASE("a mirroring node transform keeps front faces in front", "[scene][framing]") {
+    // One triangle, counter-clockwise towards +z with its normal +z, under a node that
+    // mirrors x.
+    float data[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    std::ofstream(dir() / "mirror.bin", std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof data);
+    std::string gltf = write("mirror.gltf", R"({"asset": {"version": "2.0"},
+        "buffers": [{"uri": "mirror.bin", "byteLength": 72}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]},
+                      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}],
+        "nodes": [{"mesh": 0, "scale": [-1, 1, 1]}], "scenes": [{"nodes": [0]}], "scene": 0})");
+    Mesh m = load_mesh(gltf);
+    REQUIRE(m.triangles.size() == 1);
+    const glm::uvec3 t = m.triangles[0];
+    glm::vec3 winding = glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]);
+    CHECK(winding.z > 0.0f);  // still counter-clockwise seen from +z
+    CHECK(near(m.normals[t.x], {0, 0, 1}));
+}
+
+TEST_CASE("eye-space lights stay with the viewer", "[cl][framing]") {
+    // A plane facing the camera, lit head-on by an eye-space directional light: the
+    // colour is ambient + diffuse whatever the camera's position and orientation.
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    auto ref = open_reference_renderer();
+    Light l;
+    l.space = LightSpace::Eye;
+    l.position = glm::vec4(0, 0, 1, 0);
+    l.diffuse = glm::vec4(0.5f, 0.25f, 1.0f, 1.0f);
+    Material mat;
+    mat.diffuse = glm::vec4(0.8f, 0.6f, 0.4f, 1.0f);
+    const glm::vec3 eyes[] = {{0, 0, 4}, {3, 2, -4}, {-5, -1, 0.5f}};
+    for (const glm::vec3& eye : eyes) {
+        Scene s;
+        s.image.width = 32;
+        s.image.height = 32;
+        s.lights = {l};
+        // The plane (normal +Y) turned to face the eye.
+        glm::vec3 z = glm::normalize(eye), x = glm::normalize(glm::cross(glm::vec3(0.3f, 1, 0.2f), z)), y = glm::cross(z, x);
+        glm::mat4 face(glm::vec4(x, 0), glm::vec4(z, 0), glm::vec4(-y, 0), glm::vec4(0, 0, 0, 1));
+        s.objects = {test::object(make_plane(3, 3, 1, 1), mat, face)};
+        s.camera.eye = eye;
+        s.camera.up = glm::vec3(0.2f, 1, 0.1f);
+        for (Renderer* r : {cl.get(), ref.get()}) {
+            r->upload(s);
+            Frame f = r->render();
+            INFO(r->device_name() << " from " << eye.x << "," << eye.y << "," << eye.z);
+            REQUIRE(f.triangle[16 * 32 + 16] != 0xFFFFFFFFu);
+            // global ambient 0.2 x material ambient 0.2 + diffuse x N.L = 1
+            const glm::vec3 expected = glm::vec3(0.04f) + glm::vec3(0.4f, 0.15f, 0.4f);
+            for (int c = 0; c < 3; ++c) CHECK(f.colour.at(16, 16, c) == Approx(expected[c]).margin(1e-5));
+        }
+    }
+}
+
+TEST_CASE("the CLI renders model files with the default scene", "[cli][framing]") {
+    fs::path out = dir() / "duck.png";
+    fs::remove(out);
+    test::CliRun r = test::run_cli("render " + kModels + "/Collada/duck.dae -o \"" + out.string() +
+                                   "\" --device reference --width 80 --height 60 --azimuth 90 --stats");
+    INFO(r.output);
+    CHECK(r.code == 0);
+    CHECK(fs::exists(out));
+    // Only degenerate triangles: nothing to draw is bad input.
+    write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+    fs::path none = dir() / "none.png";
+    test::CliRun bad = test::run_cli("render \"" + (dir() / "flat.obj").string() + "\" -o \"" + none.string() +
+                                     "\" --device reference");
+    INFO(bad.output);
+    CHECK(bad.code == 2);
+    CHECK(bad.output.find("flat.obj: the model has no drawable triangle") != std::string::npos);
+    CHECK_FALSE(fs::exists(none));
+    // --up is for model files.
+    test::CliRun up = test::run_cli("render \"" + write("s.json", "{}") + "\" -o \"" + none.string() + "\" --up +z");
+    CHECK(up.code == 2);
+    CHECK(up.output.find("--up and --normals are for model files") != std::string::npos);
+}
