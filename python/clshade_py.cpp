@@ -141,15 +141,49 @@ PYBIND11_MODULE(_clshade, m) {
                       [](Scene& s, const std::string& v) { s.shading = parse_shading(v); })
         .def_readwrite("camera", &Scene::camera)
         .def("add_light",
-             [](Scene& s, const py::object& position, const py::object& diffuse, const py::object& specular) {
+             [](Scene& s, const py::object& position, const py::object& diffuse, const py::object& specular,
+                const std::string& space) {
                  Light l;
+                 if (space == "eye") l.space = LightSpace::Eye;
+                 else if (space != "world") throw py::value_error("space: expected \"world\" or \"eye\"");
                  std::vector<float> p = numbers(position, 4, 4, "position (w = 0: directional)");
                  l.position = glm::vec4(p[0], p[1], p[2], p[3]);
                  l.diffuse = colour(diffuse, "diffuse");
                  l.specular = colour(specular, "specular");
                  s.lights.push_back(l);
              },
-             py::arg("position"), py::arg("diffuse") = py::make_tuple(1, 1, 1), py::arg("specular") = py::make_tuple(1, 1, 1))
+             py::arg("position"), py::arg("diffuse") = py::make_tuple(1, 1, 1), py::arg("specular") = py::make_tuple(1, 1, 1),
+             py::arg("space") = "world",
+             "Add a light; space \"eye\" fixes it to the viewer (glLight with an identity modelview).")
+        .def_static(
+            "model",
+            [](const std::string& path, const std::string& up, const std::string& normals) {
+                MeshOptions o;
+                if (!up.empty()) o.up = parse_up_axis(up);
+                if (!normals.empty()) o.normals = parse_normals(normals);
+                return model_scene(path, o);
+            },
+            py::arg("path"), py::arg("up") = "", py::arg("normals") = "",
+            "The default scene of a model file: framed camera, eye-space key/fill/rim lights (docs/scene-format.md).")
+        .def("bounds",
+             [](const Scene& s) {
+                 Bounds b = scene_bounds(s);
+                 if (b.empty()) throw py::value_error("the scene has no finite vertex");
+                 return py::make_tuple(py::make_tuple(b.min.x, b.min.y, b.min.z), py::make_tuple(b.max.x, b.max.y, b.max.z),
+                                       b.radius);
+             },
+             "(min, max, radius): the world-space bounding box and the sphere about its centre.")
+        .def("frame",
+             [](Scene& s, float azimuth, float elevation, float fovy) {
+                 Framing f;
+                 f.azimuth = azimuth;
+                 f.elevation = elevation;
+                 f.fovy = fovy;
+                 s.camera = frame_camera(s, f);
+                 return s.camera;
+             },
+             py::arg("azimuth") = 35.0f, py::arg("elevation") = 25.0f, py::arg("fovy") = 45.0f,
+             "Frame the camera on the objects (as camera.frame in a scene file); returns the camera.")
         .def("add_mesh",
              [](Scene& s, py::array_t<float, py::array::c_style | py::array::forcecast> positions,
                 py::array_t<uint32_t, py::array::c_style | py::array::forcecast> triangles, py::object normals,

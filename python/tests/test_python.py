@@ -119,3 +119,24 @@ def test_wrong_types_raise_and_never_crash():
         camera.eye = "abc"
     with pytest.raises(ValueError):
         camera.eye = (1, 2)
+
+
+def test_model_files_framing_and_eye_lights():
+    duck = "/usr/share/assimp/models/Collada/duck.dae"
+    scene = clshade.Scene.model(duck)
+    lo, hi, radius = scene.bounds()
+    assert all(a < b for a, b in zip(lo, hi)) and radius > 0
+    camera = scene.frame(azimuth=90, elevation=0)
+    centre = [(a + b) / 2 for a, b in zip(lo, hi)]
+    assert camera.target == pytest.approx(centre, abs=1e-5)
+    assert camera.eye[0] > centre[0] and camera.eye[1] == pytest.approx(centre[1], abs=1e-4)
+    assert clshade.Scene.load(duck).bounds() == scene.bounds()  # load() takes model files too
+    scene.width, scene.height = 64, 48
+    scene.add_light((0, 0, 1, 0), space="eye")
+    renderer = clshade.Renderer("reference")
+    renderer.upload(scene)
+    assert renderer.render()["pixels_covered"] > 0
+    with pytest.raises(ValueError):
+        scene.add_light((0, 0, 1, 0), space="camera")
+    with pytest.raises(ValueError):
+        clshade.Scene.model(duck, up="z")
