@@ -18,38 +18,62 @@ void store(cls_float4 (&dst)[4], const glm::dmat4& m) {
     for (int c = 0; c < 4; ++c) dst[c] = f4(m[c]);
 }
 
+// Does the object draw its mesh's parts with their own materials?
+bool by_parts(const Object& o) { return o.file_materials && !o.mesh->parts.empty(); }
+
 }  // namespace
 
 SceneBuffers flatten_scene(const Scene& scene) {
     SceneBuffers b;
-    for (size_t o = 0; o < scene.objects.size(); ++o) {
-        const Mesh& mesh = *scene.objects[o].mesh;
+    b.materials = flatten_materials(scene, &b.scene_object);
+    uint32_t entry = 0;  // the object table's first entry of the current object
+    for (const Object& object : scene.objects) {
+        const Mesh& mesh = *object.mesh;
+        // Each vertex's entry: its part's (parts cover the vertices in order).
+        std::vector<uint32_t> vertex_entry(mesh.positions.size(), entry);
+        if (by_parts(object)) {
+            for (size_t k = 0; k < mesh.parts.size(); ++k) {
+                const MeshPart& part = mesh.parts[k];
+                for (uint32_t i = part.first_vertex; i < part.first_vertex + part.vertex_count && i < vertex_entry.size(); ++i)
+                    vertex_entry[i] = entry + uint32_t(k);
+            }
+        }
         uint32_t base = uint32_t(b.vertices.size());
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
             const glm::vec3 &p = mesh.positions[i], &n = mesh.normals[i];
-            b.vertices.push_back(ClsVertexIn{p.x, p.y, p.z, uint32_t(o), n.x, n.y, n.z, 0.0f});
+            b.vertices.push_back(ClsVertexIn{p.x, p.y, p.z, vertex_entry[i], n.x, n.y, n.z, 0.0f});
         }
         for (const glm::uvec3& t : mesh.triangles) {
-            b.triangles.push_back(ClsTriangleIn{base + t.x, base + t.y, base + t.z, uint32_t(o)});
+            uint32_t e = t.x < vertex_entry.size() ? vertex_entry[t.x] : entry;
+            b.triangles.push_back(ClsTriangleIn{base + t.x, base + t.y, base + t.z, e});
         }
+        entry += by_parts(object) ? uint32_t(mesh.parts.size()) : 1u;
     }
-    b.materials = flatten_materials(scene);
     return b;
 }
 
-std::vector<ClsMaterial> flatten_materials(const Scene& scene) {
+std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint32_t>* scene_object) {
     std::vector<ClsMaterial> out;
-    for (const Object& o : scene.objects) {
-        const Material& m = o.material;
+    auto add = [&](const Material& m, size_t o) {
         out.push_back(ClsMaterial{f4(m.emission), f4(m.ambient), f4(m.diffuse), f4(m.specular), m.shininess, {0, 0, 0}});
+        if (scene_object) scene_object->push_back(uint32_t(o));
+    };
+    for (size_t o = 0; o < scene.objects.size(); ++o) {
+        const Object& object = scene.objects[o];
+        if (by_parts(object)) {
+            for (const MeshPart& part : object.mesh->parts) add(part.material, o);
+        } else {
+            add(object.material, o);
+        }
     }
     return out;
 }
 
 bool same_meshes(const Scene& a, const Scene& b) {
     if (a.objects.size() != b.objects.size() || a.objects.empty()) return false;
+    // The same meshes drawn by the same parts: the object table keeps its layout.
     for (size_t o = 0; o < a.objects.size(); ++o)
-        if (a.objects[o].mesh != b.objects[o].mesh) return false;
+        if (a.objects[o].mesh != b.objects[o].mesh || by_parts(a.objects[o]) != by_parts(b.objects[o])) return false;
     return true;
 }
 
@@ -60,13 +84,17 @@ FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffe
     fs.world_from_eye = glm::inverse(glm::dmat3(eye_from_world));
     fs.clip_from_eye = glm::perspective(glm::radians(double(cam.fovy)), double(w) / double(h), double(cam.near), double(cam.far));
 
-    for (size_t o = 0; o < scene.objects.size(); ++o) {
+    // One entry per part with a material of its own: the scene object's transforms and
+    // shading, the part's material.
+    for (size_t e = 0; e < buffers.scene_object.size(); ++e) {
+        const uint32_t o = buffers.scene_object[e];
         ClsObject obj{};
         glm::dmat4 eye_from_object = eye_from_world * glm::dmat4(scene.objects[o].world_from_object);
         store(obj.clip_from_object, fs.clip_from_eye * eye_from_object);
         store(obj.eye_from_object, eye_from_object);
         store(obj.normal_from_object, glm::dmat4(glm::transpose(glm::inverse(glm::dmat3(eye_from_object)))));
-        obj.material = uint32_t(o);
+        obj.material = uint32_t(e);
+        obj.scene_object = o;
         Shading mode = scene.objects[o].shading.value_or(scene.shading);
         obj.shading = mode == Shading::Flat ? CLS_SHADE_FLAT : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD : CLS_SHADE_PHONG;
         fs.objects.push_back(obj);

@@ -16,7 +16,8 @@ namespace clshade {
 struct SceneBuffers {
     std::vector<ClsVertexIn> vertices;
     std::vector<ClsTriangleIn> triangles;  // scene order: object order, then mesh order
-    std::vector<ClsMaterial> materials;    // one per object
+    std::vector<ClsMaterial> materials;    // one per entry of the object table
+    std::vector<uint32_t> scene_object;    // per entry of the object table: its scene object
 };
 
 struct FrameSetup {
@@ -28,9 +29,12 @@ struct FrameSetup {
 };
 
 SceneBuffers flatten_scene(const Scene& scene);
-std::vector<ClsMaterial> flatten_materials(const Scene& scene);
-// The same mesh objects in the same order (then only materials, lights, transforms and
-// the camera can differ, and the geometry on the device can stay).
+// The object table's materials: per scene object its own material, or (file_materials)
+// one per part of its mesh; scene_object, if given, receives each entry's scene object.
+std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint32_t>* scene_object = nullptr);
+// The same mesh objects in the same order, drawn by the same parts (then only
+// materials, lights, transforms and the camera can differ, and the geometry on the
+// device can stay).
 bool same_meshes(const Scene& a, const Scene& b);
 FrameSetup prepare_frame(const Scene& scene, const Camera& camera, const SceneBuffers& buffers);
 // prepare_frame for a batch view, with its own object transforms if it has them.

@@ -320,8 +320,8 @@ class ClRenderer final : public Renderer {
             const glm::dmat3& r = p.fs.world_from_eye;
             cls_float4 col[3];
             for (int c = 0; c < 3; ++c) col[c] = cls_make_float4(float(r[c].x), float(r[c].y), float(r[c].z), 0.0f);
-            launch("shade", "shade_extras", pixels, local_for("shade_extras"), f, vis_tri, tris_.buffer, vout, extras, col[0],
-                   col[1], col[2], object, distance, normal_eye, normal_world, bary);
+            launch("shade", "shade_extras", pixels, local_for("shade_extras"), f, vis_tri, tris_.buffer, vout, objects_.buffer,
+                   extras, col[0], col[1], col[2], object, distance, normal_eye, normal_world, bary);
         }
 
         // Read back what was asked for, and the counters (no wait here).

@@ -285,7 +285,7 @@ __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global co
  * Barycentrics come from the clip-space vertices (lambda_i ~ (c_j x c_k) . (X, Y, 1)
  * over (x, y, w)), so they hold for clipped triangles too. */
 __kernel void shade_extras(ClsFrame f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
-                           __global const ClsVertexOut* verts, uint wanted, float4 world_x, float4 world_y,
+                           __global const ClsVertexOut* verts, __global const ClsObject* objects, uint wanted, float4 world_x, float4 world_y,
                            float4 world_z, __global uint* object, __global float* distance,
                            __global float4* normal_eye, __global float4* normal_world, __global float4* bary) {
     uint p = get_global_id(0);
@@ -296,7 +296,7 @@ __kernel void shade_extras(ClsFrame f, __global const uint* vis_tri, __global co
     float4 ne = (float4)(0.0f), nw = (float4)(0.0f), b = (float4)(0.0f);
     if (id != CLS_NO_TRIANGLE) {
         ClsTriangleIn t = tris[id];
-        obj = t.object;
+        obj = objects[t.object].scene_object;
         __global const ClsVertexOut* v[3] = {&verts[t.v0], &verts[t.v1], &verts[t.v2]};
         float3 c[3] = {(float3)(v[0]->clip.x, v[0]->clip.y, v[0]->clip.w), (float3)(v[1]->clip.x, v[1]->clip.y, v[1]->clip.w),
                        (float3)(v[2]->clip.x, v[2]->clip.y, v[2]->clip.w)};

@@ -304,3 +304,90 @@ TEST_CASE("the CLI renders model files with the default scene", "[cli][framing]"
     CHECK(up.code == 2);
     CHECK(up.output.find("--up and --normals are for model files") != std::string::npos);
 }
+
+TEST_CASE("each part keeps the file's material: OBJ/MTL colours in the lighting equation", "[cl][framing][materials]") {
+    // Two quads side by side, facing +z, with materials "red" and "blue" from the MTL.
+    write("two.mtl", "newmtl red\nKa 0.1 0.0 0.0\nKd 0.9 0.1 0.1\nKs 0.5 0.5 0.5\nKe 0.05 0 0\nNs 300\nd 0.5\n"
+                     "newmtl blue\nKa 0.0 0.0 0.2\nKd 0.1 0.2 0.8\nKs 0 0 0\nNs 10\n");
+    write("two.obj", "mtllib two.mtl\nv -2 -1 0\nv 0 -1 0\nv 0 1 0\nv -2 1 0\nv 0 -1 0\nv 2 -1 0\nv 2 1 0\nv 0 1 0\n"
+                     "vn 0 0 1\nusemtl red\nf 1//1 2//1 3//1 4//1\nusemtl blue\nf 5//1 6//1 7//1 8//1\n");
+    Mesh m = load_mesh((dir() / "two.obj").string());
+    REQUIRE(m.parts.size() == 2);
+    const Material& red = m.parts[0].material;
+    CHECK(red.diffuse == glm::vec4(0.9f, 0.1f, 0.1f, 0.5f));
+    CHECK(red.ambient == glm::vec4(0.1f, 0.0f, 0.0f, 1.0f));
+    CHECK(red.emission == glm::vec4(0.05f, 0.0f, 0.0f, 1.0f));
+    CHECK(red.shininess == 128.0f);  // Ns 300, clamped
+    // A directional light head-on, the viewer on +z: N.L = N.H = 1 in each pixel.
+    Scene s;
+    s.image.width = 64;
+    s.image.height = 32;
+    s.camera.eye = glm::vec3(0, 0, 6);
+    Light l;
+    l.position = glm::vec4(0, 0, 1, 0);
+    l.ambient = glm::vec4(0.1f, 0.1f, 0.1f, 1.0f);
+    l.diffuse = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+    l.specular = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
+    s.lights = {l};
+    s.objects = {test::object(m)};
+    s.objects[0].file_materials = true;
+    RenderOptions options;
+    options.outputs.object = true;
+    auto cl = test::cl_renderer(options);
+    REQUIRE_CL(cl);
+    auto ref = open_reference_renderer(options.outputs);
+    for (Renderer* r : {cl.get(), ref.get()}) {
+        r->upload(s);
+        Frame f = r->render();
+        INFO(r->device_name());
+        for (int side = 0; side < 2; ++side) {
+            const Material& mat = m.parts[size_t(side)].material;
+            glm::vec3 expected = glm::vec3(mat.emission) + glm::vec3(mat.ambient) * 0.2f +  // global ambient
+                                 glm::vec3(mat.ambient) * 0.1f + glm::vec3(mat.diffuse) * 0.8f +
+                                 glm::vec3(mat.specular) * 0.6f;  // (N.H)^shininess = 1
+            const int x = side == 0 ? 24 : 40;
+            for (int c = 0; c < 3; ++c) CHECK(f.colour.at(x, 16, c) == Approx(std::min(expected[c], 1.0f)).margin(1e-5));
+            CHECK(f.colour.at(x, 16, 3) == Approx(mat.diffuse.a));
+            CHECK(f.object[16 * 64 + size_t(x)] == 0u);  // the scene's object, whatever its part
+        }
+    }
+    // A material given in the scene overrides the file's for the whole object.
+    std::string scene = write("two.json", R"({"objects": [{"mesh": "two.obj"}, {"mesh": "two.obj", "material": {"diffuse": [0, 1, 0]}},
+                                              {"mesh": "two.obj", "material": "file"}]})");
+    Scene loaded = load_scene(scene);
+    CHECK(loaded.objects[0].file_materials);
+    CHECK_FALSE(loaded.objects[1].file_materials);
+    CHECK(loaded.objects[2].file_materials);
+    CHECK_THROWS_WITH(load_scene(write("two_bad.json", R"({"objects": [{"mesh": {"primitive": "cube"}, "material": "file"}]})")),
+                      Catch::Contains("objects[0].material: \"file\" is for mesh files"));
+}
+
+TEST_CASE("glTF metallic-roughness maps to OpenGL's material as documented", "[scene][materials]") {
+    float data[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    std::ofstream(dir() / "pbr.bin", std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof data);
+    std::string gltf = write("pbr.gltf", R"({"asset": {"version": "2.0"},
+        "buffers": [{"uri": "pbr.bin", "byteLength": 72}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]},
+                      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.4, 0.2, 0.9], "metallicFactor": 0.25,
+                                                "roughnessFactor": 0.5}, "emissiveFactor": [0.1, 0.2, 0.3]}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "material": 0}]}],
+        "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})");
+    Mesh m = load_mesh(gltf);
+    REQUIRE(m.parts.size() == 1);
+    const Material& mat = m.parts[0].material;
+    const glm::vec3 base(0.8f, 0.4f, 0.2f);
+    CHECK(near(glm::vec3(mat.diffuse), base * 0.75f));
+    CHECK(mat.diffuse.a == Approx(0.9f));
+    CHECK(near(glm::vec3(mat.ambient), base * 0.75f));
+    CHECK(near(glm::vec3(mat.specular), glm::mix(glm::vec3(0.04f), base, 0.25f)));
+    CHECK(mat.shininess == Approx(2.0f / 0.0625f - 2.0f));  // roughness^4 = 1/16: 30
+    CHECK(near(glm::vec3(mat.emission), {0.1f, 0.2f, 0.3f}));
+    // A file without materials gets OpenGL's default material.
+    Mesh plain = load_mesh(box_ply("plain.ply", {1, 1, 1}));
+    REQUIRE(plain.parts.size() == 1);
+    CHECK(plain.parts[0].material.diffuse == Material{}.diffuse);
+    CHECK(plain.parts[0].material.ambient == Material{}.ambient);
+    CHECK(plain.parts[0].material.specular == Material{}.specular);
+}

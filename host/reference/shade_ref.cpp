@@ -85,7 +85,7 @@ void extras_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<R
             if (f.two_side && s.triangles[id].back) n = -n;
             glm::dvec3 nw = fs.world_from_eye * n;
             size_t i = size_t(y) * w + x;
-            if (want.object) out.object[i] = t.object;
+            if (want.object) out.object[i] = fs.objects[t.object].scene_object;
             if (want.eye_distance) out.eye_distance.pixels[i] = float(glm::length(p));
             for (int c = 0; c < 3; ++c) {
                 if (want.normal_eye) out.normal_eye.pixels[i * 3 + c] = float(n[c]);

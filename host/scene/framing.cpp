@@ -95,6 +95,7 @@ Scene model_scene(const std::string& path, const MeshOptions& options) {
     std::string warning = mesh_warning(*mesh);
     if (!warning.empty()) s.warnings.push_back(path + ": " + warning);
     o.mesh = std::move(mesh);
+    o.file_materials = true;
     s.objects.push_back(o);
     s.lights = default_lights();
     s.camera = frame_camera(s);

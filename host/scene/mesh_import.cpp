@@ -25,6 +25,7 @@
 #include <fstream>
 
 #include <assimp/DefaultIOSystem.h>
+#include <assimp/material.h>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -71,10 +72,63 @@ UpAxis file_up_axis(const aiScene* scene, const std::string& path) {
     return lower_extension(path) == ".blend" ? UpAxis::PosZ : UpAxis::PosY;
 }
 
+// The file's material in OpenGL's terms (docs/scene-format.md, "Materials from the
+// file"); OpenGL's default material where the file has none.
+Material file_material(const aiScene* scene, unsigned index, bool ply) {
+    Material m;
+    if (index >= scene->mNumMaterials) return m;
+    const aiMaterial* a = scene->mMaterials[index];
+    // A file without materials: assimp's stand-in is called DefaultMaterial (STL, OBJ
+    // without MTL), or is the unnamed white one its PLY reader makes.
+    aiString name;
+    const bool named = a->Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0;
+    if ((named && std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME) || (ply && !named)) return m;
+    auto rgb = [&](const char* key, unsigned type, unsigned idx, glm::vec4& out) {
+        aiColor4D c;
+        if (a->Get(key, type, idx, c) != AI_SUCCESS) return false;
+        out = glm::vec4(c.r, c.g, c.b, out.a);
+        return true;
+    };
+    float metallic = 0.0f, roughness = 1.0f;
+    if (a->Get(AI_MATKEY_METALLIC_FACTOR, metallic) == AI_SUCCESS) {
+        // Metallic-roughness (glTF 2.0): the documented approximation.
+        aiColor4D base(1, 1, 1, 1);
+        a->Get(AI_MATKEY_BASE_COLOR, base);
+        a->Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness);
+        metallic = glm::clamp(metallic, 0.0f, 1.0f);
+        roughness = glm::clamp(roughness, 0.0f, 1.0f);
+        const glm::vec3 b(base.r, base.g, base.b);
+        m.diffuse = glm::vec4(b * (1.0f - metallic), base.a);
+        m.ambient = glm::vec4(b * (1.0f - metallic), 1.0f);
+        m.specular = glm::vec4(glm::mix(glm::vec3(0.04f), b, metallic), 1.0f);
+        // The Blinn-Phong exponent of the same highlight width: 2 / alpha^2 - 2, with
+        // alpha = roughness^2.
+        const float r4 = roughness * roughness * roughness * roughness;
+        m.shininess = r4 > 0.0f ? glm::clamp(2.0f / r4 - 2.0f, 0.0f, 128.0f) : 128.0f;
+        m.emission = glm::vec4(0, 0, 0, 1);
+        rgb(AI_MATKEY_COLOR_EMISSIVE, m.emission);
+        return m;
+    }
+    // Classic colours (OBJ/MTL, 3DS, FBX, Collada, ...): Ka, Kd, Ks, Ke, Ns, d.
+    rgb(AI_MATKEY_COLOR_AMBIENT, m.ambient);
+    rgb(AI_MATKEY_COLOR_DIFFUSE, m.diffuse);
+    rgb(AI_MATKEY_COLOR_SPECULAR, m.specular);
+    rgb(AI_MATKEY_COLOR_EMISSIVE, m.emission);
+    float shininess = 0.0f, opacity = 1.0f;
+    if (a->Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess)) {
+        m.shininess = glm::clamp(shininess, 0.0f, 128.0f);
+    }
+    if (a->Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS && std::isfinite(opacity)) {
+        m.diffuse.a = glm::clamp(opacity, 0.0f, 1.0f);
+    }
+    return m;
+}
+
 struct Flattener {
     const aiScene* scene;
     MeshOptions options;
     bool file_normals_usable;  // false for STL: its facet normals are recomputed
+    bool ply;                  // a PLY file (whose reader makes up an unnamed material)
     Mesh out;
 
     void append_node(const aiNode* node, const glm::mat4& parent, int depth) {
@@ -121,6 +175,7 @@ struct Flattener {
         if (!own_normals) compute_crease_normals(part, options.normals == Normals::Flat ? 0.0f : options.crease_angle);
         if (out.positions.size() + part.positions.size() >= 0xFFFFFFFFull) throw InputError("more than 2^32 - 2 vertices");
         uint32_t base = uint32_t(out.positions.size());
+        out.parts.push_back(MeshPart{base, uint32_t(part.positions.size()), file_material(scene, am->mMaterialIndex, ply)});
         out.positions.insert(out.positions.end(), part.positions.begin(), part.positions.end());
         out.normals.insert(out.normals.end(), part.normals.begin(), part.normals.end());
         for (const glm::uvec3& t : part.triangles) out.triangles.push_back(t + glm::uvec3(base));
@@ -177,7 +232,7 @@ Mesh import_mesh(const std::string& path, const fs::path& root, const MeshOption
         std::string why = importer.GetErrorString();
         throw InputError("cannot read mesh" + (why.empty() ? std::string() : ": " + why));
     }
-    Flattener flat{scene, options, lower_extension(path) != ".stl", {}};
+    Flattener flat{scene, options, lower_extension(path) != ".stl", lower_extension(path) == ".ply", {}};
     flat.append_node(scene->mRootNode, up_to_y(options.up.value_or(file_up_axis(scene, path))), 0);
     return std::move(flat.out);
 }
@@ -185,7 +240,33 @@ Mesh import_mesh(const std::string& path, const fs::path& root, const MeshOption
 // The pipe protocol: a tag byte, then for 'M' the counts and the arrays, for 'E' the
 // message's length and text.
 struct Header {
-    uint64_t tag, vertices, triangles;
+    uint64_t tag, vertices, triangles, parts;
+};
+
+// A MeshPart on the pipe.
+struct PartRecord {
+    uint32_t first_vertex, vertex_count;
+    float emission[4], ambient[4], diffuse[4], specular[4], shininess;
+
+    static PartRecord of(const MeshPart& p) {
+        PartRecord r{p.first_vertex, p.vertex_count, {}, {}, {}, {}, p.material.shininess};
+        for (int c = 0; c < 4; ++c) {
+            r.emission[c] = p.material.emission[c];
+            r.ambient[c] = p.material.ambient[c];
+            r.diffuse[c] = p.material.diffuse[c];
+            r.specular[c] = p.material.specular[c];
+        }
+        return r;
+    }
+    MeshPart part() const {
+        MeshPart p{first_vertex, vertex_count, {}};
+        p.material.emission = glm::vec4(emission[0], emission[1], emission[2], emission[3]);
+        p.material.ambient = glm::vec4(ambient[0], ambient[1], ambient[2], ambient[3]);
+        p.material.diffuse = glm::vec4(diffuse[0], diffuse[1], diffuse[2], diffuse[3]);
+        p.material.specular = glm::vec4(specular[0], specular[1], specular[2], specular[3]);
+        p.material.shininess = shininess;
+        return p;
+    }
 };
 
 bool write_all(int fd, const void* data, size_t bytes) {
@@ -215,18 +296,21 @@ bool write_all(int fd, const void* data, size_t bytes) {
     int code = 0;
     try {
         Mesh m = import_mesh(path, root, options);
-        Header h{'M', m.positions.size(), m.triangles.size()};
+        Header h{'M', m.positions.size(), m.triangles.size(), m.parts.size()};
+        std::vector<PartRecord> parts;
+        for (const MeshPart& p : m.parts) parts.push_back(PartRecord::of(p));
         bool ok = write_all(fd, &h, sizeof h) &&
                   write_all(fd, m.positions.data(), m.positions.size() * sizeof(glm::vec3)) &&
                   write_all(fd, m.normals.data(), m.normals.size() * sizeof(glm::vec3)) &&
-                  write_all(fd, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
+                  write_all(fd, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3)) &&
+                  write_all(fd, parts.data(), parts.size() * sizeof(PartRecord));
         code = ok ? 0 : 3;
     } catch (const std::bad_alloc&) {
         code = 4;
     } catch (const std::exception& e) {
         std::string what = e.what();
         if (what.size() > 2000) what.resize(2000);
-        Header h{'E', what.size(), 0};
+        Header h{'E', what.size(), 0, 0};
         code = write_all(fd, &h, sizeof h) && write_all(fd, what.data(), what.size()) ? 0 : 3;
     }
     _exit(code);
@@ -359,9 +443,11 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     Mesh mesh;
     std::string message;
     bool complete = in.read(&h, sizeof h);
-    if (complete && h.tag == 'M' && h.vertices < 0xFFFFFFFFull && h.triangles <= uint64_t(1) << 34) {
+    std::vector<PartRecord> parts;
+    if (complete && h.tag == 'M' && h.vertices < 0xFFFFFFFFull && h.triangles <= uint64_t(1) << 34 &&
+        h.parts <= h.vertices + 1) {
         complete = read_vector(in, mesh.positions, h.vertices) && read_vector(in, mesh.normals, h.vertices) &&
-                   read_vector(in, mesh.triangles, h.triangles);
+                   read_vector(in, mesh.triangles, h.triangles) && read_vector(in, parts, h.parts);
     } else if (complete && h.tag == 'E' && h.vertices <= 2000) {
         message.resize(size_t(h.vertices));
         complete = in.read(&message[0], message.size());
@@ -390,6 +476,14 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
         throw InputError(path + ": the mesh importer failed on this file");
     }
     if (h.tag == 'E') throw InputError(path + ": " + message);
+    // The parts must cover the vertices in order, one after the other.
+    uint64_t next = 0;
+    for (const PartRecord& r : parts) {
+        if (r.first_vertex != next) throw InputError(path + ": the mesh importer failed on this file (bad parts)");
+        next += r.vertex_count;
+        mesh.parts.push_back(r.part());
+    }
+    if (next != mesh.positions.size()) throw InputError(path + ": the mesh importer failed on this file (bad parts)");
     mesh.source = path;
     if (mesh.triangles.empty()) throw InputError(path + ": mesh has no triangles (it is empty or holds only points or lines)");
     return mesh;

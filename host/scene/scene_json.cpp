@@ -391,7 +391,19 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
             if (!o.has("mesh")) o.fail("an object needs \"mesh\" (a file name or a primitive)");
             Object obj;
             if (o.has("transform")) obj.world_from_object = parse_transform(o["transform"]);
-            if (o.has("material")) parse_material(o["material"], obj.material);
+            // A mesh file's parts keep the file's materials unless a material is given.
+            const bool file_mesh = o["mesh"].raw().is_string();
+            obj.file_materials = file_mesh;
+            if (o.has("material")) {
+                Node m = o["material"];
+                if (m.raw().is_string()) {
+                    if (m.string() != "file") m.fail(quote(m.string()) + ": expected a material object or \"file\"");
+                    if (!file_mesh) m.fail("\"file\" is for mesh files; a primitive takes a material object");
+                } else {
+                    obj.file_materials = false;
+                    parse_material(m, obj.material);
+                }
+            }
             if (o.has("shading")) obj.shading = shading_value(o["shading"]);
             obj.mesh = parse_mesh(o, base_dir, s.warnings, name);
             s.objects.push_back(std::move(obj));

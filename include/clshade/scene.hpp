@@ -57,18 +57,31 @@ struct Material {
     float shininess = 0.0f;  // [0, 128]
 };
 
+// A run of a mesh's vertices (and so of the triangles that use them) with a material
+// of its own: a sub-mesh of a model file and the file's material for it.
+struct MeshPart {
+    uint32_t first_vertex = 0, vertex_count = 0;
+    Material material;
+};
+
 // A triangle mesh in object space. Triangles wind counter-clockwise for the front.
 struct Mesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;  // one per position (unit length)
     std::vector<glm::uvec3> triangles;
+    // Model files: the sub-meshes, in vertex order, covering every vertex; a triangle
+    // uses the vertices of one part. Empty: one part, no material of the file's.
+    std::vector<MeshPart> parts;
     std::string source;              // file name or primitive description, for messages
 };
 
 struct Object {
     std::shared_ptr<const Mesh> mesh;
     glm::mat4 world_from_object{1.0f};  // T * R * S, or the scene's "matrix"
-    Material material;
+    Material material;                  // the object's material, unless file_materials
+    // Each part of the mesh keeps the file's material for it ("material": "file"); a
+    // mesh without parts still takes `material`.
+    bool file_materials = false;
     std::optional<Shading> shading;  // overrides Scene::shading for this object
 };
 

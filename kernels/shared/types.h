@@ -21,26 +21,30 @@
 /* One mesh vertex in object space, as uploaded. */
 typedef struct ClsVertexIn {
     float px, py, pz;  /* position, object space */
-    uint32_t object;   /* index into the object table */
+    uint32_t object;   /* index into the object table (the part of a scene object it is in) */
     float nx, ny, nz;  /* normal, object space, unit length */
     float pad;
 } ClsVertexIn;
 
-/* One triangle: three vertex indices (counter-clockwise = front) and its object. The
- * triangle's index in the buffer is its scene order (object order, then mesh order). */
+/* One triangle: three vertex indices (counter-clockwise = front) and its entry in the
+ * object table. The triangle's index in the buffer is its scene order (object order,
+ * then mesh order). */
 typedef struct ClsTriangleIn {
     uint32_t v0, v1, v2;
     uint32_t object;
 } ClsTriangleIn;
 
-/* Per-object transforms, column-major (column i = matrix[i]). */
+/* One entry per part of a scene object that has a material of its own (a mesh file's
+ * sub-meshes with "material": "file"; else one per object): transforms, column-major
+ * (column i = matrix[i]), material, shading, and the scene object it belongs to. */
 typedef struct ClsObject {
     cls_float4 clip_from_object[4];   /* projection * view * model */
     cls_float4 eye_from_object[4];    /* view * model */
     cls_float4 normal_from_object[4]; /* inverse transpose of eye_from_object's 3x3 (w unused) */
     uint32_t material;                /* index into the material table */
     uint32_t shading;                 /* CLS_SHADE_*: the object's own, else the scene's */
-    uint32_t pad[2];
+    uint32_t scene_object;            /* the index of the scene's object: the object-id output */
+    uint32_t pad;
 } ClsObject;
 
 /* An OpenGL material (front and back use the same one). */
@@ -139,6 +143,7 @@ CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
 CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
 #ifndef __OPENCL_VERSION__
 static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");
+static_assert(offsetof(ClsObject, scene_object) == 200, "ClsObject layout");
 static_assert(offsetof(ClsLight, k0) == 80, "ClsLight layout");
 static_assert(offsetof(ClsFrame, half_w) == 48, "ClsFrame layout");
 static_assert(offsetof(ClsFrame, global_ambient) == 64, "ClsFrame layout");
