@@ -1,11 +1,14 @@
-// helpers.hpp: what the tests share: scenes built in code, renderers, and image
-// comparisons that report their numbers when they fail.
+// helpers.hpp: what the tests share: scenes built in code, renderers (a [cl] test fails
+// without an OpenCL device unless CLSHADE_TESTS_ALLOW_NO_OPENCL=1 makes it a visible
+// skip), and NaN-aware image comparisons that report their numbers when they fail.
 #pragma once
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -16,7 +19,7 @@
 
 namespace test {
 
-// A renderer on PoCL's CPU device; the test is skipped (with a message) without one.
+// A renderer on PoCL's CPU device, or null when there is no OpenCL CPU device.
 inline std::unique_ptr<clshade::Renderer> cl_renderer(const clshade::RenderOptions& options = {}) {
     try {
         return clshade::open_renderer("cpu", options);
@@ -25,12 +28,25 @@ inline std::unique_ptr<clshade::Renderer> cl_renderer(const clshade::RenderOptio
         throw;
     }
 }
-#define REQUIRE_CL(r)                                               \
-    do {                                                            \
-        if (!(r)) {                                                 \
-            WARN("no OpenCL CPU device: kernel test skipped");      \
-            return;                                                 \
-        }                                                           \
+
+// Without a device a [cl] test FAILS: a kernel test that cannot run has not passed.
+// Setting CLSHADE_TESTS_ALLOW_NO_OPENCL=1 turns that into a visible skip instead: a
+// warning naming the test, and the test returns (for machines that have no OpenCL at all;
+// run the [ref] tests there with `clshade_tests "[ref]"`).
+inline bool allow_no_opencl() {
+    const char* v = std::getenv("CLSHADE_TESTS_ALLOW_NO_OPENCL");
+    return v && std::string(v) == "1";
+}
+#define REQUIRE_CL(r)                                                                                     \
+    do {                                                                                                  \
+        if (!(r)) {                                                                                       \
+            if (!test::allow_no_opencl()) {                                                               \
+                FAIL("no OpenCL CPU device: this [cl] test cannot run (set CLSHADE_TESTS_ALLOW_NO_OPENCL=1 " \
+                     "to report it as skipped instead)");                                                 \
+            }                                                                                             \
+            WARN("SKIPPED (CLSHADE_TESTS_ALLOW_NO_OPENCL=1): no OpenCL CPU device, kernel test not run"); \
+            return;                                                                                       \
+        }                                                                                                 \
     } while (0)
 
 // The real CLI, with stdout and stderr together.
@@ -92,30 +108,97 @@ inline clshade::Material shiny(glm::vec3 diffuse, float shininess = 32.0f) {
     return m;
 }
 
-// How two frames differ.
-struct Diff {
-    size_t pixels = 0, owner_mismatch = 0, colour_over = 0;
-    float max_colour = 0.0f, max_depth = 0.0f;
-    std::string describe() const {
-        std::ostringstream s;
-        s << pixels << " pixels: " << owner_mismatch << " owned by another triangle, max colour difference "
-          << max_colour * 255.0f << "/255 (" << colour_over << " pixels over tolerance), max depth difference " << max_depth;
-        return s.str();
+// Geometry placed at exact screen positions: a camera on +z looking straight at the
+// origin, and the world point on the plane z = `z` that projects to screen position
+// (sx, sy) (pixels, y down) of a width x height image. Points at pixel centres (k + 0.5)
+// snap exactly onto them (the rounding of the float transforms is far below the 1/256
+// grid), and every point of the plane z = 0 has the same window depth bit for bit (the
+// view has no rotation), so overlapping triangles there tie exactly.
+struct ScreenPlane {
+    int width = 64, height = 64;
+    double distance = 4.0, fovy = 40.0;
+    clshade::Camera camera() const {
+        clshade::Camera c;
+        c.eye = glm::vec3(0.0f, 0.0f, float(distance));
+        c.target = glm::vec3(0.0f);
+        c.up = glm::vec3(0.0f, 1.0f, 0.0f);
+        c.fovy = float(fovy);
+        c.near = 0.5f;
+        c.far = 20.0f;
+        return c;
+    }
+    glm::vec3 at(double sx, double sy, double z = 0.0) const {
+        double t = std::tan(fovy * 3.14159265358979323846 / 360.0), aspect = double(width) / height;
+        double ndc_x = sx / (0.5 * width) - 1.0, ndc_y = 1.0 - sy / (0.5 * height);
+        double depth = distance - z;
+        return glm::vec3(float(ndc_x * t * aspect * depth), float(ndc_y * t * depth), float(z));
     }
 };
 
-inline Diff compare(const clshade::Frame& a, const clshade::Frame& b, float tolerance) {
+// How two frames differ, output by output. A NaN on either side is a mismatch (never
+// hidden by a max), and coverage is counted both ways: pixels a covers and b does not,
+// and pixels b covers and a does not, besides pixels both cover with another triangle.
+struct Diff {
+    size_t pixels = 0;
+    size_t owner_mismatch = 0;          // every pixel whose triangle id differs (the three below)
+    size_t only_a = 0, only_b = 0;      // covered in one frame and not the other
+    size_t other_triangle = 0;          // covered in both, by different triangles
+    size_t colour_nan = 0, depth_nan = 0;  // pixels with a NaN in either frame
+    size_t colour_over = 0, depth_over = 0;  // pixels over the tolerance (NaN included)
+    float max_colour = 0.0f, max_depth = 0.0f;  // over the pixels without NaN
+    std::string describe() const {
+        std::ostringstream s;
+        s << pixels << " pixels: " << owner_mismatch << " with another triangle id (" << only_a << " covered only in the first, "
+          << only_b << " only in the second, " << other_triangle << " by different triangles), max colour difference "
+          << max_colour * 255.0f << "/255 (" << colour_over << " pixels over tolerance, " << colour_nan
+          << " with NaN), max depth difference " << max_depth << " (" << depth_over << " over tolerance, " << depth_nan
+          << " with NaN)";
+        return s.str();
+    }
+    // Every output within its tolerance and the same triangle on every pixel.
+    bool ok() const { return owner_mismatch == 0 && colour_over == 0 && depth_over == 0; }
+};
+
+// Compare colour, depth and triangle ids of a and b (all three must be present in both).
+inline Diff compare(const clshade::Frame& a, const clshade::Frame& b, float colour_tolerance, float depth_tolerance = 0.0f) {
     Diff d;
     REQUIRE(a.colour.width == b.colour.width);
     REQUIRE(a.colour.height == b.colour.height);
-    d.pixels = a.triangle.size();
+    d.pixels = size_t(a.colour.width) * a.colour.height;
+    REQUIRE(a.colour.pixels.size() == d.pixels * 4);
+    REQUIRE(b.colour.pixels.size() == d.pixels * 4);
+    REQUIRE(a.depth.pixels.size() == d.pixels);
+    REQUIRE(b.depth.pixels.size() == d.pixels);
+    REQUIRE(a.triangle.size() == d.pixels);
+    REQUIRE(b.triangle.size() == d.pixels);
+    const uint32_t none = 0xFFFFFFFFu;
     for (size_t p = 0; p < d.pixels; ++p) {
-        d.owner_mismatch += a.triangle[p] != b.triangle[p];
+        uint32_t ta = a.triangle[p], tb = b.triangle[p];
+        if (ta != tb) {
+            ++d.owner_mismatch;
+            if (tb == none) ++d.only_a;
+            else if (ta == none) ++d.only_b;
+            else ++d.other_triangle;
+        }
+        bool nan = false;
         float worst = 0.0f;
-        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::fabs(a.colour.pixels[p * 4 + c] - b.colour.pixels[p * 4 + c]));
+        for (int c = 0; c < 4; ++c) {
+            float x = a.colour.pixels[p * 4 + c], y = b.colour.pixels[p * 4 + c];
+            if (std::isnan(x) || std::isnan(y)) nan = true;
+            else worst = std::max(worst, std::fabs(x - y));
+        }
+        d.colour_nan += nan;
+        d.colour_over += nan || worst > colour_tolerance;
         d.max_colour = std::max(d.max_colour, worst);
-        d.colour_over += worst > tolerance;
-        d.max_depth = std::max(d.max_depth, std::fabs(a.depth.pixels[p] - b.depth.pixels[p]));
+        float za = a.depth.pixels[p], zb = b.depth.pixels[p];
+        if (std::isnan(za) || std::isnan(zb)) {
+            ++d.depth_nan;
+            ++d.depth_over;
+        } else {
+            float dz = std::fabs(za - zb);
+            d.max_depth = std::max(d.max_depth, dz);
+            d.depth_over += dz > depth_tolerance;
+        }
     }
     return d;
 }

@@ -1,9 +1,11 @@
 // test_kernel_vs_ref.cpp [cl]: the OpenCL pipeline on PoCL against the C++ reference
 // on many scenes: every light type, every shading mode, two-sided lighting, the local
-// viewer, culling, clipping and real meshes. The same triangle must own every pixel,
-// colours may differ by at most 2/255 per channel, depth by at most 1e-6.
+// viewer, culling, clipping, real meshes, edges through pixel centres and exact depth
+// ties. The same triangle must own every pixel and depth must be bit-identical; colours
+// may differ by the measured tolerance below.
 #include <CL/cl.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -14,8 +16,19 @@ using namespace clshade;
 
 namespace {
 
-constexpr float kColourTolerance = 2.0f / 255.0f;
-constexpr float kDepthTolerance = 1e-6f;
+// Tolerances, each just above the largest difference measured over every comparison scene
+// here and in examples/ (2026-12-15, PoCL 3.1 pthread on this project's 2-vCPU machine;
+// the tests print the measured values when run directly):
+// - colour: measured 0.024/255 (scenes below) and 0.061/255 (examples/), from the
+//   kernels' exp2/log2 pow and float interpolation against the reference's double
+//   math; 0.1/255 leaves room for another CPU's rounding, and is 20x below the 2/255
+//   this used to be (a single wrong term moves colours by far more);
+// - depth and triangle ids: bit-identical (both run the shared depth plane and
+//   coverage rule), so compared exactly;
+// - extras: eye distance measured 1.3e-5 (relative), normals 6.8e-5, barycentrics 2.6e-4.
+constexpr float kColourTolerance = 0.1f / 255.0f;
+constexpr float kDepthTolerance = 0.0f;
+constexpr double kEyeDistanceTolerance = 2e-5, kNormalTolerance = 1e-4, kBarycentricTolerance = 4e-4;
 
 Light directional(glm::vec3 towards, glm::vec3 colour) {
     Light l;
@@ -57,6 +70,29 @@ glm::mat4 trs(glm::vec3 t, float angle = 0.0f, glm::vec3 axis = glm::vec3(0, 1, 
     glm::mat4 m = glm::translate(glm::mat4(1.0f), t);
     if (angle != 0.0f) m = glm::rotate(m, glm::radians(angle), axis);
     return glm::scale(m, s);
+}
+
+// Geometry at exact screen positions (see test::ScreenPlane): a triangle, and a w x h
+// rectangle at (x, y) as two triangles split along its diagonal (clockwise if `cw`).
+void add_screen_tri(Mesh& m, const test::ScreenPlane& sp, glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, double z = 0.0) {
+    uint32_t base = uint32_t(m.positions.size());
+    for (glm::dvec2 p : {a, b, c}) {
+        m.positions.push_back(sp.at(p.x, p.y, z));
+        m.normals.emplace_back(0.0f, 0.0f, 1.0f);
+    }
+    m.triangles.emplace_back(base, base + 1, base + 2);
+}
+
+void add_screen_quad(Mesh& m, const test::ScreenPlane& sp, double x, double y, double w, double h, bool cw, double z = 0.0) {
+    glm::dvec2 p00(x, y), p10(x + w, y), p11(x + w, y + h), p01(x, y + h);
+    // Screen y runs down: (p01, p11, p10) is counter-clockwise in window space.
+    if (cw) {
+        add_screen_tri(m, sp, p01, p10, p11, z);
+        add_screen_tri(m, sp, p01, p00, p10, z);
+    } else {
+        add_screen_tri(m, sp, p01, p11, p10, z);
+        add_screen_tri(m, sp, p01, p10, p00, z);
+    }
 }
 
 struct NamedScene {
@@ -123,6 +159,41 @@ std::vector<NamedScene> scenes() {
         out.push_back({"near and far clipping", s});
     }
     {
+        // Edges through pixel centres: squares with corners on pixel centres share their
+        // sides with their neighbours, and their diagonals pass through pixel centres too;
+        // every other square winds clockwise. The fill rule decides every edge pixel.
+        test::ScreenPlane sp{96, 64};
+        Scene s = base_scene(sp.width, sp.height);
+        s.camera = sp.camera();
+        s.lights = {directional({0.3f, 0.4f, 1}, {1, 1, 1}), point({0.5f, 0.5f, 1.0f}, {0.6f, 0.5f, 0.3f}, {1, 0.2f, 0.1f})};
+        Mesh m;
+        for (int j = 0; j < 5; ++j)
+            for (int i = 0; i < 8; ++i) add_screen_quad(m, sp, 4.5 + 11 * i, 3.5 + 11 * j, 11, 11, (i + j) % 2 == 1);
+        // A fan whose edges have slopes 1:2 and 2:1 through pixel centres.
+        add_screen_tri(m, sp, {40.5, 60.5}, {50.5, 55.5}, {60.5, 60.5});
+        add_screen_tri(m, sp, {40.5, 60.5}, {45.5, 50.5}, {50.5, 55.5});
+        s.objects = {test::object(m, test::shiny({0.7f, 0.6f, 0.4f}, 12.0f))};
+        out.push_back({"edges through pixel centres", s});
+    }
+    {
+        // Depth ties: coplanar overlapping quads on z = 0 (the same window depth bit for
+        // bit), an exact duplicate, and one quad in front of part of them. Where depths
+        // are equal the earlier triangle in scene order keeps the pixel.
+        test::ScreenPlane sp{80, 64};
+        Scene s = base_scene(sp.width, sp.height);
+        s.camera = sp.camera();
+        s.lights = {directional({-0.2f, 0.5f, 1}, {1, 1, 1})};
+        Mesh a, b, c, front;
+        add_screen_quad(a, sp, 8.5, 8.5, 40, 30, false);
+        add_screen_quad(b, sp, 24.5, 16.5, 40, 30, true);
+        add_screen_quad(b, sp, 8.5, 8.5, 40, 30, false);  // an exact duplicate of a's quad
+        add_screen_quad(c, sp, 16.25, 4.75, 30.5, 50.5, false);
+        add_screen_quad(front, sp, 30.5, 30.5, 20, 20, false, 0.5);
+        s.objects = {test::object(a, test::shiny({1, 0.2f, 0.2f})), test::object(b, test::shiny({0.2f, 1, 0.2f})),
+                     test::object(c, test::shiny({0.2f, 0.2f, 1})), test::object(front, test::shiny({1, 1, 0.2f}))};
+        out.push_back({"depth ties between coplanar triangles", s});
+    }
+    {
         Scene s = base_scene();
         s.camera.eye = glm::vec3(0, 0.5f, 3.2f);
         s.lights = {directional({1, 1, 1}, {1, 1, 1}), point({-1, 1, 2}, {0.5f, 0.3f, 0.2f}, {1, 0, 0})};
@@ -139,25 +210,33 @@ std::vector<NamedScene> scenes() {
 
 namespace {
 
-void check_against_reference(Renderer& cl) {
+void check_against_reference(Renderer& cl, const char* build) {
     auto ref = open_renderer("reference");
+    float worst_colour = 0.0f, worst_depth = 0.0f;
+    size_t rows = 0, edge_rows = 0;
     for (NamedScene& ns : scenes()) {
         for (Shading mode : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
             ns.scene.shading = mode;
             cl.upload(ns.scene);
             ref->upload(ns.scene);
             Frame a = cl.render(), b = ref->render();
-            test::Diff d = test::compare(a, b, kColourTolerance);
+            test::Diff d = test::compare(a, b, kColourTolerance, kDepthTolerance);
             INFO(ns.name << ", " << to_string(mode) << ": " << d.describe());
+            ++rows;
+            worst_colour = std::max(worst_colour, d.max_colour);
+            worst_depth = std::max(worst_depth, d.max_depth);
             CHECK(d.owner_mismatch == 0);
             CHECK(d.colour_over == 0);
-            CHECK(d.max_depth <= kDepthTolerance);
+            CHECK(d.depth_over == 0);
             CHECK(a.stats.pixels_covered > 0);
             // The counters agree too, and account for every triangle.
             CHECK(a.stats.triangles_in == b.stats.triangles_in);
             CHECK(a.stats.drawn == b.stats.drawn);
             CHECK(a.stats.culled_facing == b.stats.culled_facing);
+            CHECK(a.stats.culled_degenerate == b.stats.culled_degenerate);
+            CHECK(a.stats.clipped_out == b.stats.clipped_out);
             CHECK(a.stats.clipped_split == b.stats.clipped_split);
+            CHECK(a.stats.setup_triangles == b.stats.setup_triangles);
             // The kernels skip triangles hidden behind a tile's farthest depth before
             // counting their samples; the reference counts every covered sample.
             CHECK(a.stats.fragments <= b.stats.fragments);
@@ -165,8 +244,17 @@ void check_against_reference(Renderer& cl) {
             CHECK(a.stats.pixels_covered == b.stats.pixels_covered);
             CHECK(a.stats.triangles_in == a.stats.drawn + a.stats.culled_nonfinite + a.stats.culled_degenerate +
                                               a.stats.culled_facing + a.stats.clipped_out);
+            // The screen-aligned scenes really put pixel centres on edges and tie depths.
+            if (ns.name == "edges through pixel centres" || ns.name == "depth ties between coplanar triangles") {
+                ++edge_rows;
+                CHECK(b.stats.fragments > b.stats.pixels_covered);  // centres claimed by two pieces' boxes
+            }
         }
     }
+    CHECK(edge_rows == 6);
+    // The measured differences, for the tolerances above.
+    std::printf("kernels (%s) vs reference, %zu rows: max colour difference %.4f/255, max depth difference %g\n", build, rows,
+                worst_colour * 255.0f, worst_depth);
 }
 
 }  // namespace
@@ -174,7 +262,7 @@ void check_against_reference(Renderer& cl) {
 TEST_CASE("kernels match the reference on every scene and shading mode", "[cl][end-to-end]") {
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
-    check_against_reference(*cl);
+    check_against_reference(*cl, "16 lanes");
 }
 
 TEST_CASE("kernels built as for a GPU (one pixel per work-item) match the reference", "[cl][end-to-end]") {
@@ -183,7 +271,7 @@ TEST_CASE("kernels built as for a GPU (one pixel per work-item) match the refere
     gpu_like.local_size = 256;
     auto cl = test::cl_renderer(gpu_like);
     REQUIRE_CL(cl);
-    check_against_reference(*cl);
+    check_against_reference(*cl, "1 lane, GPU-like");
 }
 
 TEST_CASE("culling and clipping do what they say", "[cl][end-to-end]") {
@@ -230,10 +318,9 @@ TEST_CASE("triangles with NaN/Inf vertices or zero area are culled and counted, 
     CHECK(a.stats.culled_nonfinite == 2);
     CHECK(a.stats.culled_degenerate == 1);
     CHECK(a.stats.drawn == good);
-    test::Diff d = test::compare(a, b, kColourTolerance);
+    test::Diff d = test::compare(a, b, kColourTolerance, kDepthTolerance);
     INFO(d.describe());
-    CHECK(d.owner_mismatch == 0);
-    CHECK(d.colour_over == 0);
+    CHECK(d.ok());
 }
 
 TEST_CASE("a renderer on the caller's own context and queue gives the same image", "[cl][end-to-end]") {
@@ -261,6 +348,7 @@ TEST_CASE("every example scene renders the same on the kernels and the reference
     REQUIRE_CL(cl);
     auto ref = open_renderer("reference");
     size_t n = 0;
+    float worst_colour = 0.0f, worst_depth = 0.0f;
     for (const auto& entry : std::filesystem::directory_iterator(std::string(CLSHADE_SOURCE_DIR) + "/examples")) {
         if (entry.path().extension() != ".json") continue;
         ++n;
@@ -268,12 +356,14 @@ TEST_CASE("every example scene renders the same on the kernels and the reference
         cl->upload(s);
         ref->upload(s);
         Frame a = cl->render(), b = ref->render();
-        test::Diff d = test::compare(a, b, kColourTolerance);
+        test::Diff d = test::compare(a, b, kColourTolerance, kDepthTolerance);
         INFO(entry.path().filename().string() << ": " << d.describe());
-        CHECK(d.owner_mismatch == 0);
-        CHECK(d.colour_over == 0);
-        CHECK(d.max_depth <= kDepthTolerance);
+        CHECK(d.ok());
+        worst_colour = std::max(worst_colour, d.max_colour);
+        worst_depth = std::max(worst_depth, d.max_depth);
     }
+    std::printf("kernels vs reference, %zu example scenes: max colour difference %.4f/255, max depth difference %g\n", n,
+                worst_colour * 255.0f, worst_depth);
     CHECK(n >= 5);
 }
 
@@ -312,6 +402,7 @@ TEST_CASE("object ids, eye distance, normals and barycentrics match the referenc
     auto cl = test::cl_renderer(o);
     REQUIRE_CL(cl);
     auto ref = open_reference_renderer(o.outputs);
+    double measured[4] = {0, 0, 0, 0};
     for (NamedScene& ns : scenes()) {
         cl->upload(ns.scene);
         ref->upload(ns.scene);
@@ -323,16 +414,20 @@ TEST_CASE("object ids, eye distance, normals and barycentrics match the referenc
             REQUIRE(x.pixels.size() == y.pixels.size());
             double m = 0.0;
             for (size_t i = 0; i < x.pixels.size(); ++i) {
+                if (std::isnan(x.pixels[i]) || std::isnan(y.pixels[i])) return double(INFINITY);  // NaN: a mismatch
                 double d = std::fabs(double(x.pixels[i]) - double(y.pixels[i]));
                 if (relative) d /= std::max(1.0, std::fabs(double(y.pixels[i])));
                 m = std::max(m, d);
             }
             return m;
         };
-        CHECK(worst(a.eye_distance, b.eye_distance, true) < 1e-4);
-        CHECK(worst(a.normal_eye, b.normal_eye, false) < 2e-3);
-        CHECK(worst(a.normal_world, b.normal_world, false) < 2e-3);
-        CHECK(worst(a.barycentric, b.barycentric, false) < 2e-3);
+        double e[4] = {worst(a.eye_distance, b.eye_distance, true), worst(a.normal_eye, b.normal_eye, false),
+                       worst(a.normal_world, b.normal_world, false), worst(a.barycentric, b.barycentric, false)};
+        for (int k = 0; k < 4; ++k) measured[k] = std::max(measured[k], e[k]);
+        CHECK(e[0] <= kEyeDistanceTolerance);
+        CHECK(e[1] <= kNormalTolerance);
+        CHECK(e[2] <= kNormalTolerance);
+        CHECK(e[3] <= kBarycentricTolerance);
         // Object ids are exact and say which object owns the pixel.
         size_t covered = 0;
         for (size_t p = 0; p < a.object.size(); ++p) {
@@ -341,6 +436,8 @@ TEST_CASE("object ids, eye distance, normals and barycentrics match the referenc
         }
         CHECK(covered == a.stats.pixels_covered);
     }
+    std::printf("extras vs reference: eye distance %.3g (relative), eye normal %.3g, world normal %.3g, barycentric %.3g\n",
+                measured[0], measured[1], measured[2], measured[3]);
 }
 
 TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the caller's context", "[cl][end-to-end]") {
