@@ -1,6 +1,9 @@
-// test_coverage.cpp [ref]: the shared coverage rule on its own: the top-left fill rule
-// case by case, tilings that must cover every pixel exactly once (also after near-plane
-// clipping), sub-pixel triangles, and huge triangles far outside the screen.
+// test_coverage.cpp [ref][cl]: the coverage rule: the top-left fill rule case by case,
+// tilings that must cover every pixel exactly once (also after near-plane clipping),
+// sub-pixel triangles, and huge triangles far outside the screen. The tables run on the
+// shared coverage.h directly and through whole renderers, the reference and the OpenCL
+// kernels (coverage counts from triangle ids rendered in scene order and reversed, on
+// coplanar geometry where every pixel is a depth tie).
 #include <cstdlib>
 
 #include "frame.hpp"
@@ -27,13 +30,99 @@ ClsClipVert at_screen(const ClsFrame& f, double sx, double sy, double z = 0.0) {
     return ClsClipVert{float(sx / f.half_w - 1.0), float(1.0 - sy / f.half_h), float(z), 1.0f};
 }
 
+// Where coverage comes from: the shared rule called directly, or a whole renderer.
+enum class Source { Shared, Reference, Kernels };
+const char* name(Source s) { return s == Source::Shared ? "shared coverage.h" : s == Source::Reference ? "reference" : "kernels"; }
+
 struct Coverage {
-    std::vector<int> count;  // pieces covering each pixel centre
+    std::vector<int> count;  // pieces covering each pixel centre (from a renderer: 0, 1, or 2 for "more")
     int w = 0, h = 0;
     int at(int x, int y) const { return count[size_t(y) * w + x]; }
 };
 
-Coverage cover(const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
+// The renderer that the kernel source uses (set by the [cl] test cases below).
+clshade::Renderer* g_kernels = nullptr;
+
+// The triangles as a scene of one mesh on the plane z = 0 (test::ScreenPlane), in the
+// given order or reversed; every pixel is a depth tie, so the earliest triangle covering
+// a centre owns it.
+Scene screen_scene(const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, bool reversed) {
+    test::ScreenPlane sp{int(f.width), int(f.height)};
+    Mesh m;
+    for (size_t i = 0; i < tris.size(); ++i) {
+        const auto& t = tris[reversed ? tris.size() - 1 - i : i];
+        for (const ClsClipVert& v : t) {
+            // Back from clip space (w = 1) to the screen position, then onto the plane.
+            double sx = (double(v.x) / v.w + 1.0) * f.half_w, sy = (1.0 - double(v.y) / v.w) * f.half_h;
+            m.positions.push_back(sp.at(sx, sy));
+            m.normals.emplace_back(0.0f, 0.0f, 1.0f);
+        }
+        uint32_t b = uint32_t(3 * i);
+        m.triangles.emplace_back(b, b + 1, b + 2);
+    }
+    Scene s;
+    s.image.width = int(f.width);
+    s.image.height = int(f.height);
+    s.camera = sp.camera();
+    s.objects = {test::object(m)};
+    return s;
+}
+
+// Coverage counts through a renderer: render in scene order and reversed. A centre no
+// triangle covers has no owner; one that exactly one covers has the same owner both
+// ways; one that two or more cover has the first in one order and the last in the
+// other. `drawn` counts the drawn triangles (the renderer's counter).
+Coverage cover_rendered(Renderer& r, const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn) {
+    Coverage c;
+    c.w = int(f.width);
+    c.h = int(f.height);
+    c.count.assign(size_t(c.w) * c.h, 0);
+    r.upload(screen_scene(f, tris, false));
+    Frame forward = r.render();
+    r.upload(screen_scene(f, tris, true));
+    Frame backward = r.render();
+    if (drawn) *drawn = int(forward.stats.drawn);
+    CHECK(forward.stats.drawn == backward.stats.drawn);
+    const uint32_t n = uint32_t(tris.size()), none = 0xFFFFFFFFu;
+    // The owners the shared rule gives: the first and the last triangle covering a centre.
+    std::vector<uint32_t> shared_first(c.count.size(), none), shared_last(c.count.size(), none);
+    for (uint32_t t = 0; t < n; ++t) {
+        ClsSetupTri pieces[CLS_MAX_SUBTRIS];
+        int k, split, back;
+        cls_setup_triangle(tris[t].data(), t, &f, pieces, &k, &split, &back);
+        for (int i = 0; i < k; ++i)
+            for (int y = pieces[i].min_y; y <= pieces[i].max_y; ++y)
+                for (int x = pieces[i].min_x; x <= pieces[i].max_x; ++x) {
+                    if (!cls_covers(&pieces[i], x, y)) continue;
+                    size_t p = size_t(y) * c.w + x;
+                    if (shared_first[p] == none) shared_first[p] = t;
+                    shared_last[p] = t;
+                }
+    }
+    size_t other_owner = 0;
+    for (size_t p = 0; p < c.count.size(); ++p) {
+        uint32_t first = forward.triangle[p], last = backward.triangle[p];
+        other_owner += first != shared_first[p] || (last == none ? none : n - 1 - last) != shared_last[p];
+        REQUIRE((first == none) == (last == none));
+        if (first == none) continue;
+        REQUIRE(first < n);
+        REQUIRE(last < n);
+        c.count[p] = first == n - 1 - last ? 1 : 2;
+    }
+    INFO(other_owner << " pixels owned by another triangle than the shared rule says");
+    CHECK(other_owner == 0);
+    return c;
+}
+
+Coverage cover(Source source, const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
+    if (source == Source::Reference) {
+        auto ref = open_renderer("reference");
+        return cover_rendered(*ref, f, tris, drawn);
+    }
+    if (source == Source::Kernels) {
+        REQUIRE(g_kernels);
+        return cover_rendered(*g_kernels, f, tris, drawn);
+    }
     Coverage c;
     c.w = int(f.width);
     c.h = int(f.height);
@@ -55,16 +144,22 @@ Coverage cover(const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>&
     return c;
 }
 
+Coverage cover(const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
+    return cover(Source::Shared, f, tris, drawn);
+}
+
 std::array<ClsClipVert, 3> screen_tri(const ClsFrame& f, double ax, double ay, double bx, double by, double cx, double cy) {
     return {at_screen(f, ax, ay), at_screen(f, bx, by), at_screen(f, cx, cy)};
 }
 
 }  // namespace
 
-TEST_CASE("fill rule: centres on top, left, bottom, right edges and on vertices", "[ref][coverage]") {
+// fill rule: centres on top, left, bottom, right edges and on vertices
+void fill_rule_cases(Source src) {
+    INFO("coverage from " << name(src));
     ClsFrame f = frame(8, 8);
     // A: top edge y = 0.5, left edge x = 0.5, hypotenuse x + y = 5 (its bottom-right).
-    Coverage a = cover(f, {screen_tri(f, 0.5, 0.5, 4.5, 0.5, 0.5, 4.5)});
+    Coverage a = cover(src, f, {screen_tri(f, 0.5, 0.5, 4.5, 0.5, 0.5, 4.5)});
     CHECK(a.at(0, 0) == 1);  // vertex on the top and left edges
     CHECK(a.at(2, 0) == 1);  // on the top edge
     CHECK(a.at(0, 2) == 1);  // on the left edge
@@ -73,25 +168,27 @@ TEST_CASE("fill rule: centres on top, left, bottom, right edges and on vertices"
     CHECK(a.at(0, 4) == 0);  // vertex where left edge meets the hypotenuse
     CHECK(a.at(1, 1) == 1);  // strictly inside
     // B: the other half of the square: bottom edge y = 4.5, right edge x = 4.5.
-    Coverage b = cover(f, {screen_tri(f, 4.5, 4.5, 0.5, 4.5, 4.5, 0.5)});
+    Coverage b = cover(src, f, {screen_tri(f, 4.5, 4.5, 0.5, 4.5, 4.5, 0.5)});
     CHECK(b.at(2, 2) == 1);  // the hypotenuse is B's top-left edge
     CHECK(b.at(2, 4) == 0);  // on the bottom edge
     CHECK(b.at(4, 2) == 0);  // on the right edge
     CHECK(b.at(4, 4) == 0);  // bottom-right vertex
     // Winding does not matter for coverage: B reversed covers the same pixels.
-    Coverage b2 = cover(f, {screen_tri(f, 4.5, 4.5, 4.5, 0.5, 0.5, 4.5)});
+    Coverage b2 = cover(src, f, {screen_tri(f, 4.5, 4.5, 4.5, 0.5, 0.5, 4.5)});
     CHECK(b2.count == b.count);
     // Together: each of the 4x4 centres inside the square exactly once.
     for (int y = 0; y < 8; ++y)
         for (int x = 0; x < 8; ++x) CHECK(a.at(x, y) + b.at(x, y) == (x < 4 && y < 4 ? 1 : 0));
     // A horizontal bottom edge and a vertical right edge exclude their centres.
-    Coverage c = cover(f, {screen_tri(f, 6.5, 1.5, 6.5, 6.5, 1.5, 6.5)});
+    Coverage c = cover(src, f, {screen_tri(f, 6.5, 1.5, 6.5, 6.5, 1.5, 6.5)});
     CHECK(c.at(6, 3) == 0);
     CHECK(c.at(3, 6) == 0);
     CHECK(c.at(5, 5) == 1);
 }
 
-TEST_CASE("a fan around a point covers every pixel of its polygon once", "[ref][coverage]") {
+// a fan around a point covers every pixel of its polygon once
+void fan_cases(Source src) {
+    INFO("coverage from " << name(src));
     ClsFrame f = frame(64, 64);
     // Square [2.5, 60.5]^2 with points along its edges, fanned around an off-grid centre
     // and, separately, around a centre that sits on a pixel centre.
@@ -100,14 +197,14 @@ TEST_CASE("a fan around a point covers every pixel of its polygon once", "[ref][
     for (int i = 0; i < 8; ++i) ring.emplace_back(60.5, 2.5 + 58.0 * i / 8);
     for (int i = 0; i < 8; ++i) ring.emplace_back(60.5 - 58.0 * i / 8, 60.5);
     for (int i = 0; i < 8; ++i) ring.emplace_back(2.5, 60.5 - 58.0 * i / 8);
-    Coverage whole = cover(f, {screen_tri(f, 2.5, 2.5, 60.5, 2.5, 60.5, 60.5), screen_tri(f, 2.5, 2.5, 60.5, 60.5, 2.5, 60.5)});
+    Coverage whole = cover(src, f, {screen_tri(f, 2.5, 2.5, 60.5, 2.5, 60.5, 60.5), screen_tri(f, 2.5, 2.5, 60.5, 60.5, 2.5, 60.5)});
     for (glm::dvec2 centre : {glm::dvec2(31.37, 29.81), glm::dvec2(30.5, 30.5)}) {
         std::vector<std::array<ClsClipVert, 3>> fan;
         for (size_t i = 0; i < ring.size(); ++i) {
             glm::dvec2 a = ring[i], b = ring[(i + 1) % ring.size()];
             fan.push_back(screen_tri(f, centre.x, centre.y, a.x, a.y, b.x, b.y));
         }
-        Coverage c = cover(f, fan);
+        Coverage c = cover(src, f, fan);
         size_t twice = 0, holes = 0, inside = 0;
         for (size_t p = 0; p < c.count.size(); ++p) {
             twice += c.count[p] > 1;
@@ -122,7 +219,9 @@ TEST_CASE("a fan around a point covers every pixel of its polygon once", "[ref][
     }
 }
 
-TEST_CASE("a jittered grid of triangles covers every pixel once", "[ref][coverage]") {
+// a jittered grid of triangles covers every pixel once
+void grid_cases(Source src) {
+    INFO("coverage from " << name(src));
     ClsFrame f = frame(80, 60);
     const int n = 12;
     std::srand(7);
@@ -143,8 +242,8 @@ TEST_CASE("a jittered grid of triangles covers every pixel once", "[ref][coverag
             tris.push_back(screen_tri(f, a.x, a.y, c.x, c.y, d.x, d.y));
         }
     }
-    Coverage c = cover(f, tris);
-    Coverage whole = cover(f, {screen_tri(f, 3.25, 2.5, 75.75, 2.5, 75.75, 57.5), screen_tri(f, 3.25, 2.5, 75.75, 57.5, 3.25, 57.5)});
+    Coverage c = cover(src, f, tris);
+    Coverage whole = cover(src, f, {screen_tri(f, 3.25, 2.5, 75.75, 2.5, 75.75, 57.5), screen_tri(f, 3.25, 2.5, 75.75, 57.5, 3.25, 57.5)});
     size_t twice = 0, holes = 0;
     for (size_t p = 0; p < c.count.size(); ++p) {
         twice += c.count[p] > 1;
@@ -209,20 +308,22 @@ TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[re
     CHECK(fine == coarse);
 }
 
-TEST_CASE("sub-pixel triangles cover the centres they contain and nothing else", "[ref][coverage]") {
+// sub-pixel triangles cover the centres they contain and nothing else
+void subpixel_cases(Source src) {
+    INFO("coverage from " << name(src));
     ClsFrame f = frame(16, 16);
     int drawn = 0;
     // Between pixel centres: nothing to cover, so it is culled.
-    Coverage none = cover(f, {screen_tri(f, 3.6, 3.6, 3.9, 3.6, 3.6, 3.9)}, &drawn);
+    Coverage none = cover(src, f, {screen_tri(f, 3.6, 3.6, 3.9, 3.6, 3.6, 3.9)}, &drawn);
     CHECK(drawn == 0);
     for (int v : none.count) CHECK(v == 0);
     // Around one centre: exactly that pixel.
-    Coverage one = cover(f, {screen_tri(f, 5.4, 7.4, 5.7, 7.45, 5.45, 7.7)}, &drawn);
+    Coverage one = cover(src, f, {screen_tri(f, 5.4, 7.4, 5.7, 7.45, 5.45, 7.7)}, &drawn);
     CHECK(drawn == 1);
     for (int y = 0; y < 16; ++y)
         for (int x = 0; x < 16; ++x) CHECK(one.at(x, y) == (x == 5 && y == 7 ? 1 : 0));
     // Collapses to zero area on the 1/256 grid: culled.
-    Coverage flat = cover(f, {screen_tri(f, 2.0, 2.0, 9.0, 2.0, 5.0, 2.0005)}, &drawn);
+    Coverage flat = cover(src, f, {screen_tri(f, 2.0, 2.0, 9.0, 2.0, 5.0, 2.0005)}, &drawn);
     CHECK(drawn == 0);
 }
 
@@ -270,4 +371,31 @@ TEST_CASE("NaN and Inf vertices are culled", "[ref][coverage]") {
     t[1] = ClsClipVert{INFINITY, 0, 0, 1};
     CHECK(cls_setup_triangle(t.data(), 0, &f, pieces, &n, &split, &back) == CLS_SETUP_NONFINITE);
     CHECK(n == 0);
+}
+
+// The tables above, from the shared rule, the reference renderer and the kernels (whose
+// vector setup path and raster have their own copies of the rule's steps).
+TEST_CASE("coverage tables: the shared rule and the reference renderer", "[ref][coverage]") {
+    for (Source src : {Source::Shared, Source::Reference}) {
+        fill_rule_cases(src);
+        fan_cases(src);
+        grid_cases(src);
+        subpixel_cases(src);
+    }
+}
+
+TEST_CASE("coverage tables: the OpenCL renderer, vector and one-lane builds", "[cl][coverage]") {
+    for (int lanes : {16, 1}) {
+        RenderOptions o;
+        o.lanes = lanes;
+        auto cl = test::cl_renderer(o);
+        REQUIRE_CL(cl);
+        g_kernels = cl.get();
+        INFO(lanes << " lanes");
+        fill_rule_cases(Source::Kernels);
+        fan_cases(Source::Kernels);
+        grid_cases(Source::Kernels);
+        subpixel_cases(Source::Kernels);
+        g_kernels = nullptr;
+    }
 }
