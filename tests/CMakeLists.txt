@@ -9,6 +9,7 @@ add_executable(clshade_tests
   test_kernel_vs_ref.cpp
   test_determinism.cpp
   test_setup_vector.cpp
+  test_frame_lighting.cpp
   test_batch.cpp
   test_batch_cli.cpp
   test_bad_input.cpp)
