@@ -3,6 +3,8 @@
 // Scene buffers stay on the device between renders; per-frame buffers grow as needed.
 // Two small reads per frame (the piece and bin totals) size the variable buffers.
 #include <algorithm>
+#include <exception>
+#include <list>
 #include <map>
 #include <mutex>
 
@@ -61,6 +63,8 @@ class ClRenderer final : public Renderer {
 
     void upload(const Scene& scene) override {
         validate_scene(scene);
+        // Outstanding batches first: their redraws need the scene they were enqueued with.
+        drain();
         // The same meshes again: only the materials go to the device (lights, transforms
         // and the camera go with every render anyway).
         bool keep_geometry = same_meshes(scene_, scene);
@@ -132,22 +136,44 @@ class ClRenderer final : public Renderer {
         return stats;
     }
 
+    // The batch belongs to the renderer (in_flight_) until it is collected; the future
+    // only refers to it. get() collects it if nothing has yet; upload() and the
+    // destructor collect every outstanding batch first (drain), so a future may be
+    // dropped without get(), or outlive the renderer, and a redraw after an overflow
+    // always uses the scene the batch was enqueued with.
     std::future<std::vector<Frame>> render_async(const std::vector<View>& views) override {
-        auto pending = std::make_shared<std::vector<Pending>>(views.size());
-        for (size_t i = 0; i < views.size(); ++i) {
-            (*pending)[i].fs = prepare_view(scene_, buffers_, views[i]);
-            (*pending)[i].want = outputs_;
+        // Batches whose futures are gone: finish them now, so that they do not pile up.
+        for (auto it = in_flight_.begin(); it != in_flight_.end();) {
+            std::shared_ptr<Batch> b = *it++;
+            if (b.use_count() == 2) complete(*b);  // only in_flight_ and `b` hold it
         }
-        guard([&] {
-            for (Pending& p : *pending) enqueue(p);
-            queue_.flush();
-        });
-        return std::async(std::launch::deferred, [this, pending] {
-            std::vector<Frame> frames;
-            guard([&] { frames = collect(*pending); });
-            return frames;
+        auto batch = std::make_shared<Batch>();
+        batch->pending.resize(views.size());
+        for (size_t i = 0; i < views.size(); ++i) {
+            batch->pending[i].fs = prepare_view(scene_, buffers_, views[i]);
+            batch->pending[i].want = outputs_;
+        }
+        in_flight_.push_back(batch);
+        try {
+            guard([&] {
+                for (Pending& p : batch->pending) enqueue(p);
+                queue_.flush();
+            });
+        } catch (...) {
+            // Nothing usable was enqueued: wait for what was, then forget the batch.
+            queue_.finish();
+            in_flight_.remove(batch);
+            throw;
+        }
+        return std::async(std::launch::deferred, [this, batch] {
+            // The renderer is alive while the batch is not done (its destructor drains).
+            if (!batch->done) complete(*batch);
+            if (batch->error) std::rethrow_exception(batch->error);
+            return std::move(batch->frames);
         });
     }
+
+    ~ClRenderer() override { drain(); }
 
   private:
     // Turn OpenCL C++ exceptions into DeviceError naming the call.
@@ -222,6 +248,33 @@ class ClRenderer final : public Renderer {
         std::vector<std::vector<float>> staging;  // float4 extras before they become 3-channel images
         std::vector<std::pair<std::string, cl::Event>> events;
     };
+
+    // A render_async() batch: owned by the renderer while in flight (the device reads
+    // its inputs from and writes its results into this memory), then until the future
+    // takes the frames.
+    struct Batch {
+        std::vector<Pending> pending;
+        bool done = false;
+        std::vector<Frame> frames;
+        std::exception_ptr error;  // what collecting it threw, for get()
+    };
+
+    // Collect a batch (redrawing what overflowed) and let it go from in_flight_.
+    void complete(Batch& b) {
+        try {
+            guard([&] { b.frames = collect(b.pending); });
+        } catch (...) {
+            b.error = std::current_exception();
+        }
+        b.done = true;
+        b.pending.clear();
+        in_flight_.remove_if([&](const std::shared_ptr<Batch>& p) { return p.get() == &b; });
+    }
+
+    // Collect every outstanding batch, in the order they were enqueued.
+    void drain() {
+        while (!in_flight_.empty()) complete(*in_flight_.front());
+    }
 
     // Every view was enqueued back to back (the queue is in order, so the views reuse the
     // same device buffers): wait once, then take the frames.
@@ -433,6 +486,7 @@ class ClRenderer final : public Renderer {
     SceneBuffers buffers_;
     size_t raster_local_ = 1;
     Outputs outputs_;
+    std::list<std::shared_ptr<Batch>> in_flight_;  // render_async() batches not yet collected, in order
     uint32_t extra_capacity_ = 1024;  // room for clipped triangles' extra pieces; grows
     uint32_t pair_capacity_ = 0;      // room for (tile, piece) pairs; 0 = guess from the scene
     GrowBuffer vin_, tris_, materials_, objects_, lights_, vout_, tri_shade_, outcome_, visible_, stats_, setup_, tile_counts_, tile_start_,

@@ -10,6 +10,8 @@ add_executable(clshade_tests
   test_determinism.cpp
   test_setup_vector.cpp
   test_frame_lighting.cpp
+  test_overflow.cpp
+  test_render_async.cpp
   test_batch.cpp
   test_batch_cli.cpp
   test_bad_input.cpp)

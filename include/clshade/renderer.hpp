@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <exception>
 #include <future>
 #include <memory>
 #include <string>
@@ -138,10 +139,18 @@ class Renderer {
     // The same, asynchronously: the OpenCL renderer enqueues the whole batch and returns
     // at once; the device renders while the caller goes on (and may enqueue the next
     // batch: the queue is in order), and get() waits for the frames, redrawing any view
-    // that outgrew the buffers. upload() waits for outstanding batches first. (The
-    // reference renders when get() is called.)
+    // that outgrew the buffers. The renderer owns outstanding batches: a future may be
+    // dropped without get() or outlive the renderer, and upload() and the destructor
+    // finish outstanding batches first (their frames are those of the scene they were
+    // enqueued with). (The reference renders at once and returns a ready future.)
     virtual std::future<std::vector<Frame>> render_async(const std::vector<View>& views) {
-        return std::async(std::launch::deferred, [this, views] { return render_batch(views); });
+        std::promise<std::vector<Frame>> done;
+        try {
+            done.set_value(render_batch(views));
+        } catch (...) {
+            done.set_exception(std::current_exception());
+        }
+        return done.get_future();
     }
     // render_batch with the outputs put into the caller's memory (targets[i] for view i);
     // the returned frames hold the outputs that have no target, and the counters.
