@@ -24,6 +24,8 @@ namespace {
 // 5.7e-7 (float rounding; the kernels' pow is exp2/log2); a wrong matrix or light
 // parameter moves colours by 1e-3 and more.
 constexpr double kTolerance = 1e-5;
+// The normal outputs: measured 1.5e-7 (kernels), 3.8e-8 (reference): float rounding.
+constexpr double kNormalTolerance = 1e-5;
 
 const glm::dvec3 kEye(3.0, 2.0, 4.5), kTarget(0.3, -0.2, 0.1), kUp(0.15, 1.0, 0.25);
 constexpr double kFovy = 50.0;
@@ -238,13 +240,17 @@ std::vector<Case> cases() {
 }
 
 void check_closed_form(Renderer& r, const char* which) {
-    double worst = 0.0;
+    double worst = 0.0, worst_normal = 0.0;
+    // The view's rotation, from the camera's own vectors (rows: right, up, back).
+    glm::dvec3 forward = glm::normalize(kTarget - kEye), right = glm::normalize(glm::cross(forward, kUp));
+    glm::dvec3 up = glm::cross(right, forward);
+    glm::dmat3 eye_from_world = glm::transpose(glm::dmat3(right, up, -forward));
     for (const Case& c : cases()) {
         World w = world(c);
         for (Shading mode : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
             r.upload(scene_for(c, mode));
             Frame f = r.render();
-            size_t checked = 0, off = 0, lit_by_light = 0;
+            size_t checked = 0, off = 0, lit_by_light = 0, normal_off = 0;
             double case_worst = 0.0;
             for (int y = 0; y < kHeight; ++y) {
                 for (int x = 0; x < kWidth; ++x) {
@@ -262,6 +268,15 @@ void check_closed_form(Renderer& r, const char* which) {
                         off += d > kTolerance;
                     }
                     lit_by_light += e.r > 0.2;
+                    // The normal lighting used, in world and in eye space.
+                    bool back = glm::dot(kEye - w.corner[0], w.normal) < 0.0;
+                    glm::dvec3 nw = c.two_side && back ? -w.normal : w.normal, ne = eye_from_world * nw;
+                    for (int k = 0; k < 3; ++k) {
+                        double dw = std::fabs(f.normal_world.pixels[(size_t(y) * kWidth + x) * 3 + k] - nw[k]);
+                        double de = std::fabs(f.normal_eye.pixels[(size_t(y) * kWidth + x) * 3 + k] - ne[k]);
+                        normal_off += !(dw <= kNormalTolerance) + !(de <= kNormalTolerance);
+                        worst_normal = std::max(worst_normal, std::max(dw, de));
+                    }
                 }
             }
             INFO(which << ", " << c.name << ", " << to_string(mode) << ": " << checked << " pixels checked, " << off
@@ -272,23 +287,33 @@ void check_closed_form(Renderer& r, const char* which) {
             bool dark = (c.flip && !c.two_side) || (c.light.spot_cutoff != 180.0f && mode == Shading::Gouraud);
             if (!dark) CHECK(lit_by_light > 0);
             CHECK(off == 0);
+            CHECK(normal_off == 0);
             worst = std::max(worst, case_worst);
         }
     }
-    std::printf("closed-form lighting (%s): max difference %.3g\n", which, worst);
+    std::printf("closed-form lighting (%s): max colour difference %.3g, max normal difference %.3g\n", which, worst,
+                worst_normal);
+}
+
+Outputs outputs() {
+    Outputs o;
+    o.normal_eye = o.normal_world = true;
+    return o;
 }
 
 }  // namespace
 
 TEST_CASE("frame preparation: the reference renders closed-form colours (rotated camera, scaled object, each light)",
           "[ref][frame]") {
-    auto ref = open_renderer("reference");
+    auto ref = open_reference_renderer(outputs());
     check_closed_form(*ref, "reference");
 }
 
 TEST_CASE("frame preparation: the kernels render closed-form colours (rotated camera, scaled object, each light)",
           "[cl][frame]") {
-    auto cl = test::cl_renderer();
+    RenderOptions o;
+    o.outputs = outputs();
+    auto cl = test::cl_renderer(o);
     REQUIRE_CL(cl);
     check_closed_form(*cl, "kernels");
 }

@@ -165,7 +165,10 @@ std::vector<NamedScene> scenes() {
         test::ScreenPlane sp{96, 64};
         Scene s = base_scene(sp.width, sp.height);
         s.camera = sp.camera();
-        s.lights = {directional({0.3f, 0.4f, 1}, {1, 1, 1}), point({0.5f, 0.5f, 1.0f}, {0.6f, 0.5f, 0.3f}, {1, 0.2f, 0.1f})};
+        // The third light grazes the surface exactly (n.L == 0): the f_i gate keeps its
+        // highlight off, although n.h > 0.
+        s.lights = {directional({0.3f, 0.4f, 1}, {1, 1, 1}), point({0.5f, 0.5f, 1.0f}, {0.6f, 0.5f, 0.3f}, {1, 0.2f, 0.1f}),
+                    directional({1, 0, 0}, {0.5f, 0.5f, 0.5f})};
         Mesh m;
         for (int j = 0; j < 5; ++j)
             for (int i = 0; i < 8; ++i) add_screen_quad(m, sp, 4.5 + 11 * i, 3.5 + 11 * j, 11, 11, (i + j) % 2 == 1);
@@ -284,12 +287,31 @@ TEST_CASE("culling and clipping do what they say", "[cl][end-to-end]") {
         FAIL("no scene " << name);
         return Scene{};
     };
-    cl->upload(find("back-face culling"));
-    RenderStats back = cl->render().stats;
+    Scene culled = find("back-face culling");
+    cl->upload(culled);
+    Frame back_frame = cl->render();
+    RenderStats back = back_frame.stats;
     CHECK(back.culled_facing >= 6);  // half the cube, the plane turned away
+    culled.cull = Cull::None;
+    cl->upload(culled);
+    Frame none_frame = cl->render();
     cl->upload(find("front-face culling"));
-    RenderStats front = cl->render().stats;
+    Frame front_frame = cl->render();
+    RenderStats front = front_frame.stats;
     CHECK(front.culled_facing >= 6);
+    // Which faces go: the closed cube's nearest faces face the viewer, so culling back
+    // faces leaves its pixels as they are; culling front faces shows its inside.
+    const uint32_t cube_tris = uint32_t(make_cube(1.5f).triangles.size());
+    size_t cube = 0, same_back = 0, same_front = 0;
+    for (size_t p = 0; p < none_frame.triangle.size(); ++p) {
+        if (none_frame.triangle[p] >= cube_tris) continue;
+        ++cube;
+        same_back += back_frame.triangle[p] == none_frame.triangle[p];
+        same_front += front_frame.triangle[p] == none_frame.triangle[p];
+    }
+    CHECK(cube > 500);
+    CHECK(same_back == cube);
+    CHECK(same_front == 0);
     cl->upload(find("near and far clipping"));
     RenderStats clip = cl->render().stats;
     CHECK(clip.clipped_split > 0);

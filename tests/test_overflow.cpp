@@ -201,3 +201,24 @@ TEST_CASE("a triangle reaching 10^7 pixels off screen is clipped to the guard ba
     CHECK(huge + small == b.triangle.size());
     CHECK(small > 50);
 }
+
+TEST_CASE("an image of more tiles than one scan block holds bins and matches the reference", "[cl][overflow]") {
+    // 720 x 560 pixels: 45 x 35 = 1575 tiles, more than CLS_SCAN_BLOCK, so the tile scan
+    // runs its block-sums pass.
+    Scene s;
+    s.image.width = 720;
+    s.image.height = 560;
+    s.camera.eye = glm::vec3(0.4f, 1.2f, 4.0f);
+    s.lights = {sun()};
+    s.objects = {test::object(make_sphere(1.0f, 32, 16), test::shiny({0.8f, 0.3f, 0.3f})),
+                 test::object(make_plane(8, 8, 12, 12), Material{}, glm::translate(glm::mat4(1.0f), glm::vec3(0, -1, 0)))};
+    REQUIRE((720 / CLS_TILE_SIZE) * (560 / CLS_TILE_SIZE) > CLS_SCAN_BLOCK);
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    auto ref = open_renderer("reference");
+    cl->upload(s);
+    ref->upload(s);
+    test::Diff d = test::compare(cl->render(), ref->render(), kColourTolerance);
+    INFO(d.describe());
+    CHECK(d.ok());
+}
