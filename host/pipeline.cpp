@@ -63,8 +63,7 @@ class ClRenderer final : public Renderer {
 
     void upload(const Scene& scene) override {
         validate_scene(scene);
-        // Outstanding batches first: their redraws need the scene they were enqueued with.
-        drain();
+        drain();  // outstanding batches first: their redraws need the scene they were enqueued with
         // The same meshes again: only the materials go to the device (lights, transforms
         // and the camera go with every render anyway).
         bool keep_geometry = same_meshes(scene_, scene);
