@@ -12,6 +12,7 @@ add_executable(clshade_tests
   test_frame_lighting.cpp
   test_overflow.cpp
   test_render_async.cpp
+  test_compare.cpp
   test_batch.cpp
   test_batch_cli.cpp
   test_bad_input.cpp)

@@ -64,7 +64,8 @@ TEST_CASE("work-group size does not change a bit, lane width only the last bit o
         test::Diff d = test::compare(expect, w, 0.0f);
         INFO("lanes " << lanes << " vs the default: " << d.describe());
         CHECK(d.owner_mismatch == 0);
-        CHECK(d.max_depth == 0.0f);
+        CHECK(d.depth_over == 0);  // exact, and no NaN
+        CHECK(d.colour_nan == 0);
         CHECK(d.max_colour <= 2e-7f);
     }
 }

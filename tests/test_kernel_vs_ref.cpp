@@ -192,8 +192,15 @@ std::vector<NamedScene> scenes() {
         add_screen_quad(b, sp, 8.5, 8.5, 40, 30, false);  // an exact duplicate of a's quad
         add_screen_quad(c, sp, 16.25, 4.75, 30.5, 50.5, false);
         add_screen_quad(front, sp, 30.5, 30.5, 20, 20, false, 0.5);
+        // Hierarchical depth rejection at its margin: a tile filled by 24 coplanar quads
+        // (so the raster's farthest-depth bound has been refreshed), then, later in scene
+        // order, a quad a few float steps of window depth nearer, which must still win.
+        Mesh stack, nearer;
+        for (int k = 0; k < 24; ++k) add_screen_quad(stack, sp, 48.0, 32.0, 32.0, 32.0, k % 2 == 0);
+        add_screen_quad(nearer, sp, 52.5, 36.5, 20.0, 20.0, false, 1e-5);
         s.objects = {test::object(a, test::shiny({1, 0.2f, 0.2f})), test::object(b, test::shiny({0.2f, 1, 0.2f})),
-                     test::object(c, test::shiny({0.2f, 0.2f, 1})), test::object(front, test::shiny({1, 1, 0.2f}))};
+                     test::object(c, test::shiny({0.2f, 0.2f, 1})), test::object(front, test::shiny({1, 1, 0.2f})),
+                     test::object(stack, test::shiny({0.5f, 0.5f, 0.5f})), test::object(nearer, test::shiny({0.9f, 0.5f, 0.1f}))};
         out.push_back({"depth ties between coplanar triangles", s});
     }
     {

@@ -6,7 +6,8 @@
 // the extra pieces of clipped triangles, whose order is not fixed), every outcome byte and
 // the extra-piece counter must equal the host's. Triangles: random ones on and off
 // screen, vertices on pixel centres, sub-pixel and degenerate ones, both windings, ones
-// crossing the near plane or behind the eye, NaN; every cull mode; 16, 8, 4 and 1 lanes.
+// crossing the near plane or behind the eye, slivers along the borders, NaN; every cull
+// mode; 16, 8, 4 and 1 lanes.
 #include <algorithm>
 #include <cstring>
 #include <random>
@@ -43,9 +44,24 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsFrame& f, uint32_t se
     auto at_centre = [&](int px, int py, float w) {  // a pixel centre, scaled by w
         return ClsClipVert{float(((px + 0.5) / f.half_w - 1.0) * w), float((1.0 - (py + 0.5) / f.half_h) * w), 0.25f * w, w};
     };
-    for (int i = 0; i < 600; ++i) {
+    auto at_screen = [&](double sx, double sy) {
+        return ClsClipVert{float(sx / f.half_w - 1.0), float(1.0 - sy / f.half_h), 0.5f, 1.0f};
+    };
+    for (int i = 0; i < 700; ++i) {
         std::array<ClsClipVert, 3> t;
-        int kind = i % 6;
+        int kind = i % 7;
+        if (kind == 6) {
+            // Slivers along a border that cover no pixel centre: their vertices are in or
+            // out of the viewport one by one, which decides "degenerate" or "outside".
+            std::uniform_real_distribution<double> edge(-3.0, 0.45), along(-12.0, double(std::max(f.width, f.height)) + 12.0);
+            for (auto& v : t) {
+                double e = edge(rng), a = along(rng);
+                int side = (i / 7) % 4;
+                v = side == 0 ? at_screen(e, a) : side == 1 ? at_screen(f.width - e, a) : side == 2 ? at_screen(a, e) : at_screen(a, f.height - e);
+            }
+            out.push_back(t);
+            continue;
+        }
         if (kind == 0 || kind == 1) {
             // Anywhere near the screen, perspective (w varies per vertex).
             for (auto& v : t) {

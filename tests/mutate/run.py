@@ -13,7 +13,7 @@ reference) are mutated in a copy of the source tree, build-mutate/src, built
 incrementally in build-mutate/build; the tests then read that copy's kernels too. The
 working tree itself is never touched.
 
-Usage: tests/mutate/run.py [--build build] [--only SUBSTRING] [--list] [--timeout S] [-j N]
+Usage: tests/mutate/run.py [--build build] [--only SUBSTRING[,...]] [--list] [--timeout S] [-j N]
 Run by hand (not in CI): about 25 minutes on a 2-core machine.
 """
 import argparse
@@ -100,10 +100,14 @@ def run_groups(binary, kernel_dir, timeout, log):
 
 
 def sync_source_copy():
+    """A fresh copy of the working tree (without .git and build folders) in
+    build-mutate/src; file times are kept, so the incremental build there only rebuilds
+    what changed since the last run."""
     src = os.path.join(MUTATE_DIR, "src")
-    os.makedirs(src, exist_ok=True)
-    subprocess.run(["rsync", "-a", "--delete", "--exclude", "/.git", "--exclude", "/build", "--exclude", "/build-*",
-                    "--exclude", "__pycache__", ROOT + "/", src + "/"], check=True)
+    if os.path.isdir(src):
+        shutil.rmtree(src)
+    ignore = shutil.ignore_patterns(".git", "build", "build-*", "__pycache__", "*.egg-info", "_skbuild", "dist")
+    shutil.copytree(ROOT, src, ignore=ignore, copy_function=shutil.copy2, symlinks=True)
     return src
 
 
@@ -121,13 +125,13 @@ def build_copy(src, jobs, log):
 def main():
     ap = argparse.ArgumentParser(description="apply each listed mistake, run the tests, report survivors")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="build folder of the working tree (kernel mutants)")
-    ap.add_argument("--only", default="", help="only mutations whose name contains this")
+    ap.add_argument("--only", default="", help="only mutations whose name contains this (or one of these, comma-separated)")
     ap.add_argument("--list", action="store_true", help="list the mutations and check that each applies")
     ap.add_argument("--timeout", type=int, default=240, help="seconds per test group before a mutant counts as hung")
     ap.add_argument("-j", type=int, default=2, help="build jobs for host mutants")
     args = ap.parse_args()
 
-    muts = [m for m in load(os.path.join(os.path.dirname(__file__), "mutations.txt")) if args.only in m["name"]]
+    muts = [m for m in load(os.path.join(os.path.dirname(__file__), "mutations.txt")) if any(o in m["name"] for o in args.only.split(","))]
     bad = [(m, validate(m)) for m in muts]
     bad = [(m, e) for m, e in bad if e]
     for m, e in bad:
