@@ -13,6 +13,7 @@ add_executable(clshade_tests
   test_overflow.cpp
   test_render_async.cpp
   test_compare.cpp
+  test_no_device.cpp
   test_batch.cpp
   test_batch_cli.cpp
   test_bad_input.cpp)
