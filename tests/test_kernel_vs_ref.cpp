@@ -10,7 +10,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "frame.hpp"
 #include "helpers.hpp"
+#include "reference/reference.hpp"
 
 using namespace clshade;
 
@@ -220,6 +222,37 @@ std::vector<NamedScene> scenes() {
 
 namespace {
 
+// How many pixel centres of a scene lie exactly on a piece's edge, and how many covered
+// centres tie exactly in depth with an earlier piece (from the shared setup).
+struct EdgeCases {
+    size_t on_edge = 0, ties = 0;
+};
+
+EdgeCases edge_cases(const Scene& s) {
+    SceneBuffers b = flatten_scene(s);
+    FrameSetup fs = prepare_frame(s, s.camera, b);
+    RefSetup setup = setup_ref(fs, b, vertex_ref(fs, b));
+    EdgeCases e;
+    std::vector<float> depth(size_t(fs.frame.width) * fs.frame.height, 2.0f);
+    for (const ClsSetupTri& t : setup.pieces) {
+        for (int y = t.min_y; y <= t.max_y; ++y) {
+            for (int x = t.min_x; x <= t.max_x; ++x) {
+                int64_t cx = cls_pixel_centre(x), cy = cls_pixel_centre(y);
+                for (int k = 0; k < 3; ++k) {
+                    int j = k == 2 ? 0 : k + 1;
+                    e.on_edge += cls_edge(t.x[k], t.y[k], t.x[j], t.y[j], cx, cy) == 0;
+                }
+                if (!cls_covers(&t, x, y)) continue;
+                float z = cls_depth_at(&t, x, y);
+                float& d = depth[size_t(y) * fs.frame.width + x];
+                e.ties += z == d;
+                d = std::min(d, z);
+            }
+        }
+    }
+    return e;
+}
+
 void check_against_reference(Renderer& cl, const char* build) {
     auto ref = open_renderer("reference");
     float worst_colour = 0.0f, worst_depth = 0.0f;
@@ -257,7 +290,10 @@ void check_against_reference(Renderer& cl, const char* build) {
             // The screen-aligned scenes really put pixel centres on edges and tie depths.
             if (ns.name == "edges through pixel centres" || ns.name == "depth ties between coplanar triangles") {
                 ++edge_rows;
-                CHECK(b.stats.fragments > b.stats.pixels_covered);  // centres claimed by two pieces' boxes
+                EdgeCases e = edge_cases(ns.scene);
+                INFO(e.on_edge << " pixel centres on an edge, " << e.ties << " exact depth ties");
+                CHECK(e.on_edge > 200);
+                if (ns.name == "depth ties between coplanar triangles") CHECK(e.ties > 1000);
             }
         }
     }
