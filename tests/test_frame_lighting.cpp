@@ -230,6 +230,16 @@ std::vector<Case> cases() {
         out.push_back({"point, attenuated" + viewer, point, local});
         out.push_back({"spot" + viewer, spot, local});
     }
+    // A cutoff of 180 is no spotlight: its exponent and direction are ignored. A cutoff
+    // of 90 is one: a hemisphere, with its exponent.
+    Light not_spot = point;
+    not_spot.spot_exponent = 20.0f;
+    not_spot.spot_direction = glm::vec3(1.0f, 0.0f, 0.0f);
+    out.push_back({"point with an exponent, cutoff 180", not_spot, false});
+    Light hemisphere = spot;
+    hemisphere.spot_cutoff = 90.0f;
+    hemisphere.spot_exponent = 2.0f;
+    out.push_back({"spot, cutoff 90", hemisphere, true});
     // The back face: lit with the negated normal only under two-sided lighting.
     for (bool two_side : {false, true}) {
         std::string side = two_side ? ", back face, two-sided" : ", back face, one-sided";
