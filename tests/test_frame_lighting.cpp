@@ -7,7 +7,8 @@
 // equation term by term, the eye ray through the pixel centre built from the camera's
 // own vectors), for a rotated camera, a non-uniformly scaled and rotated planar object
 // and each light type, in every shading mode, with an infinite and a local viewer, and
-// for a back face with and without two-sided lighting.
+// for a back face with and without two-sided lighting; also the window depth and the
+// normal outputs.
 #include <cmath>
 #include <cstdio>
 
@@ -26,6 +27,9 @@ namespace {
 constexpr double kTolerance = 1e-5;
 // The normal outputs: measured 1.5e-7 (kernels), 3.8e-8 (reference): float rounding.
 constexpr double kNormalTolerance = 1e-5;
+// Window depth (the image is 72 = 4.5 tiles wide: partial tiles too): measured 3.9e-6 on
+// both renderers (the depth plane runs through the vertices snapped to 1/256 pixel).
+constexpr double kDepthTolerance = 1e-5;
 
 const glm::dvec3 kEye(3.0, 2.0, 4.5), kTarget(0.3, -0.2, 0.1), kUp(0.15, 1.0, 0.25);
 constexpr double kFovy = 50.0;
@@ -250,7 +254,7 @@ std::vector<Case> cases() {
 }
 
 void check_closed_form(Renderer& r, const char* which) {
-    double worst = 0.0, worst_normal = 0.0;
+    double worst = 0.0, worst_normal = 0.0, worst_depth = 0.0;
     // The view's rotation, from the camera's own vectors (rows: right, up, back).
     glm::dvec3 forward = glm::normalize(kTarget - kEye), right = glm::normalize(glm::cross(forward, kUp));
     glm::dvec3 up = glm::cross(right, forward);
@@ -260,7 +264,7 @@ void check_closed_form(Renderer& r, const char* which) {
         for (Shading mode : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
             r.upload(scene_for(c, mode));
             Frame f = r.render();
-            size_t checked = 0, off = 0, lit_by_light = 0, normal_off = 0;
+            size_t checked = 0, off = 0, lit_by_light = 0, normal_off = 0, depth_off = 0;
             double case_worst = 0.0;
             for (int y = 0; y < kHeight; ++y) {
                 for (int x = 0; x < kWidth; ++x) {
@@ -278,6 +282,12 @@ void check_closed_form(Renderer& r, const char* which) {
                         off += d > kTolerance;
                     }
                     lit_by_light += e.r > 0.2;
+                    // Window depth of the hit point: gluPerspective's z row, then the viewport.
+                    double ze = -glm::dot(hit(w, x, y) - kEye, forward), n = 0.5, fa = 40.0;
+                    double z_ndc = ((fa + n) / (fa - n) * ze + 2.0 * fa * n / (fa - n)) / ze;
+                    double dz = std::fabs(f.depth.pixels[size_t(y) * kWidth + x] - (0.5 * z_ndc + 0.5));
+                    depth_off += !(dz <= kDepthTolerance);
+                    worst_depth = std::max(worst_depth, dz);
                     // The normal lighting used, in world and in eye space.
                     bool back = glm::dot(kEye - w.corner[0], w.normal) < 0.0;
                     glm::dvec3 nw = c.two_side && back ? -w.normal : w.normal, ne = eye_from_world * nw;
@@ -298,11 +308,12 @@ void check_closed_form(Renderer& r, const char* which) {
             if (!dark) CHECK(lit_by_light > 0);
             CHECK(off == 0);
             CHECK(normal_off == 0);
+            CHECK(depth_off == 0);
             worst = std::max(worst, case_worst);
         }
     }
-    std::printf("closed-form lighting (%s): max colour difference %.3g, max normal difference %.3g\n", which, worst,
-                worst_normal);
+    std::printf("closed-form lighting (%s): max colour difference %.3g, max normal difference %.3g, max depth difference %.3g\n",
+                which, worst, worst_normal, worst_depth);
 }
 
 Outputs outputs() {

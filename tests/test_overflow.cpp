@@ -173,8 +173,8 @@ TEST_CASE("a triangle reaching 10^7 pixels off screen is clipped to the guard ba
     // Snapped coordinates only fit 32 bits within 2^23 pixels: without the guard band
     // the huge triangle would wrap around.
     Scene s;
-    s.image.width = 96;
-    s.image.height = 64;
+    s.image.width = 100;  // not a whole number of tiles either way: partial tile rows and columns
+    s.image.height = 60;
     s.camera.eye = glm::vec3(0.0f, 0.0f, 1.0f);
     s.lights = {sun()};
     Mesh m;
