@@ -54,9 +54,9 @@ CLS_ALWAYS_INLINE int setup_pieces(uint t, const ClsClipVert* c, int category, i
 
 /* The direct path of cls_setup_classify() + cls_setup_fan() for triangles that need
  * no clipping, on CLS_LANES triangles at once: the same operations in the same order
- * as the shared scalar code (kernel: vectors; reference: the scalar functions; the
- * kernel-vs-reference tests check that the pieces agree bit for bit). Lanes it does
- * not take (clipping, NaN/Inf, culled, degenerate) go through the scalar code. */
+ * as the shared scalar code (kernel: vectors; reference: the scalar functions;
+ * tests/test_setup_vector.cpp checks that every record agrees bit for bit). Lanes it
+ * does not take (clipping, NaN/Inf, culled, degenerate) go through the scalar code. */
 typedef struct SetupLanes {
     int direct[CLS_LANES], drawn[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
     int X[3][CLS_LANES], Y[3][CLS_LANES], bias[3][CLS_LANES], box[4][CLS_LANES];
