@@ -14,7 +14,7 @@ incrementally in build-mutate/build; the tests then read that copy's kernels too
 working tree itself is never touched.
 
 Usage: tests/mutate/run.py [--build build] [--only SUBSTRING[,...]] [--list] [--timeout S] [-j N]
-Run by hand (not in CI): about 25 minutes on a 2-core machine.
+Run by hand (not in CI): about 15 minutes on a 2-core machine.
 """
 import argparse
 import configparser
