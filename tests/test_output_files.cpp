@@ -222,3 +222,24 @@ TEST_CASE("start-up cleanup removes only clshade's temporaries of dead writers",
     std::sort(left.begin(), left.end());
     CHECK(names(d) == left);
 }
+
+TEST_CASE("a batch on a full disk leaves no file that a resume would take as done", "[cli][io][batch]") {
+    fs::path d = fresh("full_disk_batch");
+    std::string scene = std::string(CLSHADE_SOURCE_DIR) + "/examples/shading_modes.json";
+    std::ofstream((d / "jobs.json").string()) << R"({"jobs": [{"scene": ")" << scene
+                                              << R"(", "output": "f/%02d.png", "depth": "f/%02d.exr", "orbit": {"frames": 6}}]})";
+    const std::string batch = "\"" + std::string(CLSHADE_CLI) + "\" batch \"" + (d / "jobs.json").string() + "\" -o \"" +
+                              (d / "out").string() + "\" --device reference";
+    // 16 KiB of room: less than one frame's depth file.
+    test::CliRun full = test::run_cli_in_shell("trap '' XFSZ; ulimit -f 32; exec " + batch);
+    INFO(full.output);
+    CHECK(full.code == 1);
+    CHECK(full.output.find("cannot write") != std::string::npos);
+    CHECK(names(d / "out/f").empty());
+    // With room, a resume renders every frame.
+    test::CliRun resume = test::run_cli_in_shell("exec " + batch);
+    INFO(resume.output);
+    CHECK(resume.code == 0);
+    CHECK(resume.output.find("0 already there (skipped), 6 rendered") != std::string::npos);
+    CHECK(names(d / "out/f").size() == 12);
+}
