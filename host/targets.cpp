@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "clshade/errors.hpp"
-#include "clshade/renderer.hpp"
+#include "clshade/interop.hpp"
 
 namespace clshade {
 namespace {

@@ -19,7 +19,8 @@ add_executable(clshade_tests
   test_bad_input.cpp
   test_output_files.cpp
   test_hostile_input.cpp
-  test_framing.cpp)
+  test_framing.cpp
+  test_public_header.cpp)
 target_include_directories(clshade_tests PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
 target_link_libraries(clshade_tests PRIVATE clshade Catch2::Catch2)
 target_compile_options(clshade_tests PRIVATE -ffp-contract=off)

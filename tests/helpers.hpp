@@ -16,6 +16,7 @@
 #include <catch2/catch.hpp>
 
 #include "clshade/clshade.hpp"
+#include "clshade/interop.hpp"
 
 namespace test {
 

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "clshade/errors.hpp"
-#include "clshade/renderer.hpp"
+#include "clshade/interop.hpp"
 
 namespace clshade {
 

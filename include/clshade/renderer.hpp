@@ -11,11 +11,6 @@
 #include <utility>
 #include <vector>
 
-#ifndef CL_TARGET_OPENCL_VERSION
-#define CL_TARGET_OPENCL_VERSION 120
-#endif
-#include <CL/cl.h>
-
 #include "clshade/image.hpp"
 #include "clshade/scene.hpp"
 
@@ -109,14 +104,8 @@ struct HostTargets {
     float* eye_distance = nullptr;
 };
 
-// Buffers on the renderer's own context (see open_renderer with a cl_context) that
-// render_to_device() fills, so that results stay on the device: RGBA8 colour (4 bytes
-// per pixel), float RGBA colour (16), window depth (4), triangle ids (4). Null: not wanted.
-// The fill is a copy on the device; on devices that share host memory (PoCL), targets
-// made with CL_MEM_USE_HOST_PTR are the caller's own memory, and mapping them is free.
-struct DeviceTargets {
-    cl_mem colour8 = nullptr, colour = nullptr, depth = nullptr, triangle = nullptr;
-};
+// The caller's OpenCL buffers for render_to_device(): clshade/interop.hpp.
+struct DeviceTargets;
 
 class Renderer {
   public:
@@ -156,7 +145,8 @@ class Renderer {
     // the returned frames hold the outputs that have no target, and the counters.
     std::vector<Frame> render_into(const std::vector<View>& views, const std::vector<HostTargets>& targets);
     // Render views[i] into targets[i] on the device, for work that goes on there; returns
-    // each view's counters once the buffers are filled. The OpenCL renderer only.
+    // each view's counters once the buffers are filled. The OpenCL renderer only; the
+    // targets are declared in clshade/interop.hpp.
     virtual std::vector<RenderStats> render_to_device(const std::vector<View>& views,
                                                       const std::vector<DeviceTargets>& targets);
 };
@@ -168,9 +158,6 @@ class Renderer {
 std::unique_ptr<Renderer> open_renderer(const std::string& device = "", const RenderOptions& options = {});
 // The C++ reference renderer (what "reference" opens).
 std::unique_ptr<Renderer> open_reference_renderer(const Outputs& outputs = {});
-// Bring your own OpenCL: render on `queue` of `context` and `device`. clshade retains
-// them and leaves the queue as it found it (it only enqueues and finishes its work).
-std::unique_ptr<Renderer> open_renderer(cl_context context, cl_device_id device, cl_command_queue queue,
-                                        const RenderOptions& options = {});
+// Renderers on the caller's own OpenCL context and queue: clshade/interop.hpp.
 
 }  // namespace clshade
