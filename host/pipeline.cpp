@@ -495,11 +495,7 @@ class ClRenderer final : public Renderer {
 }  // namespace
 
 std::unique_ptr<Renderer> open_renderer(const std::string& device, const RenderOptions& options) {
-    std::string spec = device;
-    if (spec.empty()) {
-        const char* env = std::getenv("CLSHADE_DEVICE");
-        spec = env ? env : "";
-    }
+    const std::string spec = device_spec(device);
     if (spec == "reference") return open_reference_renderer(options.outputs);
     // The ICD loader's first calls are not safe from several threads at once.
     static std::mutex opening;

@@ -20,8 +20,11 @@ const char* cl_error_name(cl_int err);
 // A DeviceError for a failed OpenCL call.
 DeviceError cl_failure(const std::string& call, cl_int err);
 
-// The device a spec ("cpu", "gpu", "P:D", "" for the default) names. Throws InputError
-// for a malformed spec and DeviceError when there is no such device.
+// The device spec asked for, or CLSHADE_DEVICE when it is empty ("" if that is unset).
+std::string device_spec(const std::string& requested);
+// The device a spec ("cpu", "gpu", "P:D", "" for the default; device_spec applied)
+// names. Throws InputError for a malformed spec and DeviceError when there is no such
+// device.
 cl::Device select_device(const std::string& spec);
 DeviceInfo describe_device(const cl::Device& device, int platform, int index);
 

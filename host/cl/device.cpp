@@ -66,12 +66,14 @@ std::vector<DeviceInfo> list_devices() {
     }
 }
 
+std::string device_spec(const std::string& requested) {
+    if (!requested.empty()) return requested;
+    const char* env = std::getenv("CLSHADE_DEVICE");
+    return env ? env : "";
+}
+
 cl::Device select_device(const std::string& requested) {
-    std::string spec = requested;
-    if (spec.empty()) {
-        const char* env = std::getenv("CLSHADE_DEVICE");
-        spec = env ? env : "";
-    }
+    const std::string spec = device_spec(requested);
     try {
         auto platforms = all_devices();
         auto first_of = [&](cl_device_type t) -> const cl::Device* {

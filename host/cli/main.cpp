@@ -246,8 +246,8 @@ int main(int argc, char** argv) {
     render->add_option("--device", ra.device, "cpu, gpu, P:D (see `clshade devices`) or reference; default: "
                                               "$CLSHADE_DEVICE, else a GPU, else the CPU device");
     render->add_option("--shading", ra.shading, "override the shading of the scene and of every object")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
-    render->add_option("--width", ra.width, "override image.width")->check(CLI::Range(1, 16384));
-    render->add_option("--height", ra.height, "override image.height")->check(CLI::Range(1, 16384));
+    render->add_option("--width", ra.width, "override image.width")->check(CLI::Range(1, clshade::kMaxImageSize));
+    render->add_option("--height", ra.height, "override image.height")->check(CLI::Range(1, clshade::kMaxImageSize));
     render->add_option("--frames", ra.frames, "after the first (warm-up) frame, time N more and print "
                                               "ms_per_frame=<median> min_ms= max_ms= frames=")->check(CLI::Range(1, 1000000));
     render->add_option("--orbit", ra.orbit, "render N frames turning the camera once around its target; -o and "

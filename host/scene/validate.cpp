@@ -6,6 +6,9 @@
 #include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
 #include "scene/scene_internal.hpp"
+#include "shared/limits.h"
+
+static_assert(clshade::kMaxImageSize == CLS_MAX_IMAGE_SIZE, "the public limit is the kernels' limit");
 
 namespace clshade {
 namespace {
@@ -84,8 +87,8 @@ void validate_camera(const Camera& c, const std::string& path) {
 }
 
 void validate_scene(const Scene& s) {
-    range(s.image.width, 1, 16384, "image.width");
-    range(s.image.height, 1, 16384, "image.height");
+    range(s.image.width, 1, kMaxImageSize, "image.width");
+    range(s.image.height, 1, kMaxImageSize, "image.height");
     finite(s.image.background, "image.background");
     if (s.image.samples != 1) {
         bad("image.samples", std::to_string(s.image.samples) + " is not supported; only 1 (anti-aliasing is not implemented yet)");

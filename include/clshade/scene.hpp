@@ -16,8 +16,11 @@ namespace clshade {
 enum class Shading { Flat, Gouraud, Phong };
 enum class Cull { None, Back, Front };
 
+// The largest image side (the kernels' CLS_MAX_IMAGE_SIZE).
+constexpr int kMaxImageSize = 16384;
+
 struct ImageSettings {
-    int width = 640, height = 480;      // 1..16384
+    int width = 640, height = 480;      // 1..kMaxImageSize
     glm::vec4 background{0, 0, 0, 1};   // colour of uncovered pixels
     int samples = 1;                    // only 1 is supported
 };
