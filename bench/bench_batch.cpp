@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
     for (const auto& c : cams) views.push_back(clshade::View{c, {}});
 
     clshade::RenderOptions o;
-    o.outputs = clshade::Outputs{false, true, false, false};
+    o.outputs = clshade::Outputs::none();
+    o.outputs.colour8 = true;
     auto r = clshade::open_renderer(device, o);
     r->upload(scene);
     r->render_batch({views.front()});  // warm-up

@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
         rows = keep;
     }
     clshade::RenderOptions options;
-    options.outputs = clshade::Outputs{false, true, false, false};
+    options.outputs = clshade::Outputs::none();
+    options.outputs.colour8 = true;
     auto cl = clshade::open_renderer(device, options);
     auto ref = clshade::open_renderer("reference");
     bench::GlHarness gl;

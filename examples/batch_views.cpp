@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
         scene.image.width = 256;
         scene.image.height = 128;
         clshade::RenderOptions options;
-        options.outputs = clshade::Outputs{false, true, false, true};  // 8-bit colour, triangle ids
+        options.outputs = clshade::Outputs::none();
+        options.outputs.colour8 = options.outputs.triangle = true;
         auto renderer = clshade::open_renderer(argc > 2 ? argv[2] : "", options);
         renderer->upload(scene);
 

@@ -118,7 +118,9 @@ class ClRenderer final : public Renderer {
                 check(t.colour, pixels * 16, "colour");
                 check(t.depth, pixels * 4, "depth");
                 check(t.triangle, pixels * 4, "triangle");
-                p.want = Outputs{t.colour != nullptr, t.colour8 != nullptr, false, false};
+                p.want = Outputs::none();
+                p.want.colour = t.colour != nullptr;
+                p.want.colour8 = t.colour8 != nullptr;
                 p.read_outputs = false;
                 p.targets = &t;
                 enqueue(p);

@@ -97,7 +97,7 @@ py::dict frame_dict(const Frame& f) {
 }
 
 Outputs outputs_from(const std::vector<std::string>& names) {
-    Outputs o{false, false, false, false};
+    Outputs o = Outputs::none();
     for (const std::string& n : names) {
         if (n == "colour") o.colour = true;
         else if (n == "colour8") o.colour8 = true;

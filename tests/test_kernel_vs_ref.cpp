@@ -445,7 +445,8 @@ TEST_CASE("8-bit colour is round(clamp(c, 0, 1) * 255) of the float colour, outp
     CHECK(to_8bit(-1.0f) == 0);
     CHECK(to_8bit(2.0f) == 255);
     // Only what is asked for comes back; the counters always do.
-    o.outputs = Outputs{false, true, false, false};
+    o.outputs = Outputs::none();
+    o.outputs.colour8 = true;
     auto lean = test::cl_renderer(o);
     lean->upload(s);
     Frame g = lean->render();
@@ -463,7 +464,8 @@ TEST_CASE("8-bit colour is round(clamp(c, 0, 1) * 255) of the float colour, outp
 
 TEST_CASE("object ids, eye distance, normals and barycentrics match the reference", "[cl][end-to-end]") {
     RenderOptions o;
-    o.outputs = Outputs{true, false, true, true, true, true, true, true, true};
+    o.outputs = Outputs::all();
+    o.outputs.colour8 = false;
     auto cl = test::cl_renderer(o);
     REQUIRE_CL(cl);
     auto ref = open_reference_renderer(o.outputs);
@@ -511,7 +513,8 @@ TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the calle
     Scene s = scenes().front().scene;
     const size_t pixels = size_t(s.image.width) * s.image.height;
     RenderOptions o;
-    o.outputs = Outputs{true, true, true, true, true, false, false, false, false};
+    o.outputs = Outputs::none();
+    o.outputs.colour = o.outputs.colour8 = o.outputs.depth = o.outputs.triangle = o.outputs.object = true;
     // The caller's host memory.
     auto r = test::cl_renderer(o);
     r->upload(s);

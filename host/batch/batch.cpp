@@ -255,7 +255,7 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
     // Open the renderers (here, so that a device that fails stops the run before any
     // work), then run one thread each.
     RenderOptions ro;
-    ro.outputs.colour = ro.outputs.depth = ro.outputs.triangle = false;
+    ro.outputs = Outputs::none();
     ro.outputs.colour8 = true;
     for (const BatchJob& j : plan.jobs) {
         ro.outputs.colour |= is_float_image_path(j.output);

@@ -40,6 +40,18 @@ struct Outputs {
     bool normal_eye = false;    // Frame::normal_eye
     bool normal_world = false;  // Frame::normal_world
     bool barycentric = false;   // Frame::barycentric
+
+    // Nothing (then set the fields wanted), or everything.
+    static Outputs none() {
+        Outputs o;
+        o.colour = o.depth = o.triangle = false;
+        return o;
+    }
+    static Outputs all() {
+        Outputs o;
+        o.colour8 = o.object = o.eye_distance = o.normal_eye = o.normal_world = o.barycentric = true;
+        return o;
+    }
 };
 
 struct RenderOptions {
