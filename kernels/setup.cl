@@ -96,7 +96,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupL
     /* cls_project and cls_snap. */
     intN X[3], Y[3];
     floatN sz[3];
-    intN onscreen = (intN)(0);
+    intN onscreen = (intN)(0), snappable = (intN)(-1);
     for (int k = 0; k < 3; ++k) {
         floatN inv_w = 1.0f / w[k];
         floatN sx = (x[k] * inv_w) * f.half_w + f.half_w;
@@ -105,6 +105,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupL
         X[k] = convert_intN_sat(rint(sx * (float)CLS_SUBPIXEL));
         Y[k] = convert_intN_sat(rint(sy * (float)CLS_SUBPIXEL));
         onscreen |= (sx >= 0.0f) & (sx <= (float)f.width) & (sy >= 0.0f) & (sy <= (float)f.height);
+        snappable &= (fabs(sx) <= CLS_SCREEN_LIMIT) & (fabs(sy) <= CLS_SCREEN_LIMIT);
     }
     /* cls_make_setup_tri: area, orientation, fill bias, box, depth plane. */
     longN area = convert_longN(X[1] - X[0]) * convert_longN(Y[2] - Y[0]) - convert_longN(Y[1] - Y[0]) * convert_longN(X[2] - X[0]);
@@ -128,7 +129,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupL
     intN lo_y = select((miny - centre + CLS_SUBPIXEL - 1) >> CLS_SUBPIXEL_LOG2, (intN)(0), miny <= centre);
     intN hi_x = min(select((maxx - centre) >> CLS_SUBPIXEL_LOG2, (intN)(-1), maxx < centre), (intN)((int)f.width - 1));
     intN hi_y = min(select((maxy - centre) >> CLS_SUBPIXEL_LOG2, (intN)(-1), maxy < centre), (intN)((int)f.height - 1));
-    intN drawn = direct & convert_intN(area != 0) & (lo_x <= hi_x) & (lo_y <= hi_y);
+    intN drawn = direct & snappable & convert_intN(area != 0) & (lo_x <= hi_x) & (lo_y <= hi_y);
     vstoreN(lo_x, 0, out->box[0]);
     vstoreN(lo_y, 0, out->box[1]);
     vstoreN(hi_x, 0, out->box[2]);

@@ -12,6 +12,7 @@
 
 #include "helpers.hpp"
 
+using namespace clshade;
 namespace fs = std::filesystem;
 
 namespace {
@@ -282,4 +283,24 @@ TEST_CASE("a render that covers no pixel warns, and fails with --strict", "[cli]
                            "\" --device reference --strict");
     CHECK(bs.code == 2);
     CHECK_FALSE(fs::exists(dir() / "away_strict/0.png"));
+}
+
+TEST_CASE("a vertex near w = 0 after clipping is dropped, not snapped (found by fuzzing)", "[cl][hostile]") {
+    // A torus whose matrix puts 2^32 in the w row: clipped vertices reach the projection
+    // with w ~ 0, so their screen coordinates are not finite (converting them to the
+    // fixed-point grid was undefined behaviour, caught by UBSan in the sanitizer build).
+    Scene s = load_scene(write("huge_w.json", R"({"image": {"width": 32, "height": 12},
+        "camera": {"eye": [1, 0, 2], "near": 0.5, "far": 20, "fovy": 50}, "lights": [{}],
+        "objects": [{"mesh": {"primitive": "torus", "rings": 4, "segments": 9},
+                     "transform": {"matrix": [1, 0, 0, -1.0, 0, 1, 0, 4294967296, 0, 0, 1, 8, 0, 0, -2, 1]}},
+                    {"mesh": {"primitive": "sphere", "radius": 0.5, "rings": 3, "segments": 3}}]})"));
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    auto ref = open_reference_renderer();
+    cl->upload(s);
+    ref->upload(s);
+    Frame a = cl->render(), b = ref->render();
+    CHECK(a.triangle == b.triangle);
+    CHECK(a.stats.pixels_covered == b.stats.pixels_covered);
+    CHECK(a.stats.pixels_covered > 0);  // the sphere
 }

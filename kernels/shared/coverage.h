@@ -171,6 +171,11 @@ CLS_FUNC void cls_pixel_span(int32_t a, int32_t b, int32_t size, int32_t* lo, in
  * degenerate after snapping, or covers no pixel centre of the viewport. */
 CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* sz, uint32_t tri,
                                 int32_t width, int32_t height, ClsSetupTri* out) {
+    /* A vertex the fixed-point grid cannot hold (NaN, or beyond CLS_SCREEN_LIMIT) =>
+     * nothing to cover (snapping it would overflow). */
+    for (int i = 0; i < 3; ++i) {
+        if (!(cls_fabs(sx[i]) <= CLS_SCREEN_LIMIT && cls_fabs(sy[i]) <= CLS_SCREEN_LIMIT)) return 0;
+    }
     int32_t x0 = cls_snap(sx[0]), y0 = cls_snap(sy[0]);
     int32_t x1 = cls_snap(sx[1]), y1 = cls_snap(sy[1]);
     int32_t x2 = cls_snap(sx[2]), y2 = cls_snap(sy[2]);

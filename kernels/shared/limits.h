@@ -15,6 +15,9 @@
 /* Guard band: after clipping, every window coordinate lies within +-2^20 pixels, so
  * snapped coordinates fit in 29 bits and edge functions in 64-bit integers. */
 #define CLS_GUARD_LOG2 20
+/* A projected coordinate past twice the guard band (only a vertex at w ~ 0 gets there,
+ * or one that is not finite) is not snapped: its triangle covers nothing. */
+#define CLS_SCREEN_LIMIT ((float)(1 << (CLS_GUARD_LOG2 + 1)))
 
 /* Clipping one triangle against near, far and four guard-band planes yields a convex
  * polygon of at most 3 + 6 vertices, i.e. at most 7 triangles of a fan. */
