@@ -8,6 +8,19 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 option(CLSHADE_BUILD_TESTS "Build the Catch2 test suite" ON)
 
+# Fuzzing (tests/fuzz, tests/fuzz/run.sh): the libFuzzer harnesses, with all of clshade
+# instrumented for libFuzzer and built with ASan + UBSan. Needs clang.
+option(CLSHADE_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only)" OFF)
+if(CLSHADE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CLSHADE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+endif()
+
 find_package(OpenCL REQUIRED)
 find_package(glm REQUIRED)
 # OpenImageIO through pkg-config: Debian 12's CMake config for it names OpenCV's

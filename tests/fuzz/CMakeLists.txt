@@ -1,0 +1,15 @@
+# tests/fuzz: the libFuzzer harnesses (CLSHADE_FUZZ=ON, clang only; the top-level
+# CMakeLists.txt then builds all of clshade with -fsanitize=fuzzer-no-link,address,undefined)
+# and one CTest test per harness that replays its seed corpus and its regression inputs
+# (tests/fuzz/replay.sh). tests/fuzz/run.sh builds these and fuzzes for a while.
+foreach(target scene jobs mesh)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_include_directories(fuzz_${target} PRIVATE ${CMAKE_SOURCE_DIR}/host)
+  target_link_libraries(fuzz_${target} PRIVATE clshade)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  add_test(NAME fuzz_regressions_${target}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay.sh $<TARGET_FILE:fuzz_${target}> ${target})
+  set_tests_properties(fuzz_regressions_${target} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan.supp:print_suppressions=0")
+endforeach()
