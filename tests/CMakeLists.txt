@@ -24,7 +24,13 @@ add_dependencies(clshade_tests clshade_cli)
 set(CLSHADE_TEST_ENV "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;CLSHADE_DEVICE=")
 # --warn NoTests: a test name CTest cannot pass through to Catch (a ';' splits it) fails
 # instead of passing with nothing run.
-catch_discover_tests(clshade_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}")
+catch_discover_tests(clshade_tests EXTRA_ARGS --warn NoTests)
+# The environment, set on the discovered tests by a file CTest reads after Catch's list:
+# catch_discover_tests(PROPERTIES ENVIRONMENT ...) would split the list and set only its
+# first entry.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/clshade_tests_env.cmake
+  "set_tests_properties(\${clshade_tests_TESTS} PROPERTIES ENVIRONMENT \"${CLSHADE_TEST_ENV}\")\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/clshade_tests_env.cmake)
 
 # The installed package works for a consumer (CMake package, static and shared, and
 # pkg-config). Installs into the build tree only.

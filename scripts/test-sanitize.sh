@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# test-sanitize.sh [CTEST ARGS...]: the whole test suite built with AddressSanitizer and
+# UndefinedBehaviorSanitizer (g++, RelWithDebInfo) in ./build-asan, the installed-package
+# consumer included (it builds and links with the same flags, from CXXFLAGS/LDFLAGS). The
+# Python module is left out of this build: loading an ASan library into an uninstrumented
+# python would need libasan preloaded. Any sanitizer report fails its test; leaks are
+# reported except those tests/sanitizers/lsan.supp names (inside the OpenCL driver and
+# LLVM only). Runs scripts/setup.sh first for the packages.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh >/dev/null
+
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# CMake takes these as its initial flags; tests/consumer/run.sh passes them on to its builds.
+export CXXFLAGS="$flags" LDFLAGS="-fsanitize=address,undefined"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=g++ -DCMAKE_CXX_FLAGS="$flags" \
+      -DCLSHADE_BUILD_PYTHON=OFF >/dev/null
+cmake --build build-asan -j2
+
+# halt_on_error/abort: a report ends the process with an error, so the test fails.
+export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:halt_on_error=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
+cd build-asan
+ctest --output-on-failure -j2 "$@"
