@@ -10,15 +10,23 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh >/dev/null
 
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# float-cast-overflow: a float out of an integer's range (NaN included) converted to it;
+# g++'s -fsanitize=undefined leaves it out.
+flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer"
 # CMake takes these as its initial flags; tests/consumer/run.sh passes them on to its builds.
-export CXXFLAGS="$flags" LDFLAGS="-fsanitize=address,undefined"
+export CXXFLAGS="$flags" LDFLAGS="-fsanitize=address,undefined,float-cast-overflow"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=g++ -DCMAKE_CXX_FLAGS="$flags" \
       -DCLSHADE_BUILD_PYTHON=OFF >/dev/null
 cmake --build build-asan -j2
 
-# halt_on_error/abort: a report ends the process with an error, so the test fails.
-export ASAN_OPTIONS="detect_leaks=1:fast_unwind_on_malloc=0:check_initialization_order=1:strict_init_order=1:halt_on_error=1"
+# Every report ends the process with an error (ASan's default; UBSan's with
+# halt_on_error and -fno-sanitize-recover), so its test fails.
+# fast_unwind_on_malloc=0: whole allocation stacks through PoCL and LLVM (built without
+# frame pointers), which lsan.supp's one suppression needs to match (costs time in
+# LLVM's compiles). check_initialization_order/strict_init_order: static-initialisation
+# order bugs. No option is needed for PoCL's JIT-compiled kernels (dlopen'ed, not
+# instrumented, so not checked).
+export ASAN_OPTIONS="detect_leaks=1:fast_unwind_on_malloc=0:check_initialization_order=1:strict_init_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
 cd build-asan

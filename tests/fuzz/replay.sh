@@ -22,12 +22,13 @@ for f in "$here/corpus/$target"/* "$here/regressions/$target"/*; do
 done
 status=0
 echo "replay $target: ${#inputs[@]} inputs"
-if ((${#inputs[@]})) && ! "$fuzzer" -timeout=$timeout_s -rss_limit_mb=2048 "${inputs[@]}" > "${TMPDIR:-/tmp}/replay-$target.$$.log" 2>&1; then
-    cat "${TMPDIR:-/tmp}/replay-$target.$$.log"
+log=$(mktemp)
+if ((${#inputs[@]})) && ! "$fuzzer" -timeout=$timeout_s -rss_limit_mb=2048 "${inputs[@]}" > "$log" 2>&1; then
+    cat "$log"
     echo "replay $target: FAILED (the input is the last 'Running:' line above)"
     status=1
 fi
-rm -f "${TMPDIR:-/tmp}/replay-$target.$$.log"
+rm -f "$log"
 for k in "${known[@]}"; do
     [ -f "$k" ] || { echo "replay $target: $k is listed in known-failing.txt but missing"; status=1; continue; }
     if "$fuzzer" -timeout=$timeout_s -rss_limit_mb=2048 "$k" > /dev/null 2>&1; then

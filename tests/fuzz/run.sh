@@ -5,7 +5,7 @@
 # fuzz each harness for SECONDS (default 60) from its seeds. New inputs go to
 # build-fuzz/corpus/TARGET (not in git); a finding is written as build-fuzz/findings/
 # TARGET/crash-* (or timeout-*, oom-*, leak-*) and fails the run. Extra arguments go to
-# libFuzzer, e.g. run.sh 14400 -jobs=2 -workers=2 to fuzz for four hours on two cores.
+# libFuzzer, e.g. run.sh 14400 -fork=2 to fuzz for four hours on two cores.
 # A harness whose inputs tests/fuzz/known-failing.txt lists is not fuzzed (it would find
 # those again) unless FUZZ_TARGETS names it (FUZZ_TARGETS="scene mesh": those only).
 set -euo pipefail
@@ -37,7 +37,7 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/sanitizers/lsan.supp
 status=0
 for target in ${FUZZ_TARGETS:-scene jobs mesh}; do
     if [ -z "${FUZZ_TARGETS:-}" ] && grep -q "^$target/" tests/fuzz/known-failing.txt; then
-        echo "fuzz $target: skipped, tests/fuzz/known-failing.txt lists its inputs (FUZZ_TARGETS=$target to fuzz it anyway)"
+        echo "fuzz $target: skipped, tests/fuzz/known-failing.txt lists its inputs (FUZZ_TARGETS=$target: fuzz it)"
         continue
     fi
     corpus=build-fuzz/corpus/$target findings=build-fuzz/findings/$target
@@ -46,15 +46,18 @@ for target in ${FUZZ_TARGETS:-scene jobs mesh}; do
     # regressions/mesh/assimp-stl-leak-truncated-facet), which would end every run within
     # seconds, and the only cure, suppressing libassimp, would hide nothing but the findings
     # the mesh harness exists for. The replays above still check those inputs for leaks.
-    leaks=()
-    [ "$target" = mesh ] && leaks=(-detect_leaks=0)
+    extra=()
+    [ "$target" = mesh ] && extra+=(-detect_leaks=0)
+    [ -f "tests/fuzz/$target.dict" ] && extra+=(-dict="tests/fuzz/$target.dict")
     echo "fuzz $target: ${seconds} s"
     # -timeout: an input running over 10 s is a hang, and a finding; -rss_limit_mb: over 2 GiB is one too.
     if ! build-fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
-            -print_final_stats=1 -artifact_prefix="$findings/" "${leaks[@]}" "$@" "$corpus" "tests/fuzz/corpus/$target" \
+            -print_final_stats=1 -artifact_prefix="$findings/" "${extra[@]}" "$@" \
+            "$corpus" "tests/fuzz/corpus/$target" \
             > "build-fuzz/fuzz-$target.log" 2>&1; then
         tail -n 60 "build-fuzz/fuzz-$target.log"
-        echo "fuzz $target: FINDING in $findings (log: build-fuzz/fuzz-$target.log); keep it in tests/fuzz/regressions/$target/"
+        echo "fuzz $target: FINDING in $findings (log: build-fuzz/fuzz-$target.log)"
+        echo "fuzz $target: fix it and keep the input in tests/fuzz/regressions/$target/ (see README.md)"
         status=1
     else
         grep -E '^stat::(number_of_executed_units|new_units_added)' "build-fuzz/fuzz-$target.log" | tr '\n' ' '
