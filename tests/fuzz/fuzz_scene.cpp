@@ -8,6 +8,7 @@
 #include <string>
 
 #include "fuzz_common.hpp"
+#include "json_mutator.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     fuzz::write_file("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -16,6 +17,19 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
                      "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
     return 0;
+}
+
+// JSON-aware mutations (json_mutator.hpp) with the format's words (as in scene.dict).
+extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned seed) {
+    static const std::vector<std::string> words = {
+        "ambient", "attenuation", "back", "background", "camera", "cull", "diffuse", "emission", "eye", "far",
+        "flat", "fovy", "front", "gouraud", "height", "image", "light_model", "lights", "local_viewer", "material",
+        "matrix", "mesh", "near", "none", "objects", "phong", "position", "primitive", "rotate", "samples",
+        "scale", "shading", "shininess", "specular", "spot_cutoff", "spot_direction", "spot_exponent", "target",
+        "transform", "translate", "two_side", "up", "width", "sphere", "torus", "plane", "cube", "radius",
+        "segments", "rings", "major_radius", "minor_radius", "size", "divisions", "tri.obj", "quad.ply", "true",
+        "false", "null"};
+    return fuzz::mutate_json(data, size, max_size, seed, words);
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
