@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# test-sanitize.sh [CTEST ARGS...]: the whole test suite built with AddressSanitizer and
+# UndefinedBehaviorSanitizer (g++, RelWithDebInfo) in ./build-asan, the installed-package
+# consumer included (it builds and links with the same flags, from CXXFLAGS/LDFLAGS). The
+# Python module is left out of this build: loading an ASan library into an uninstrumented
+# python would need libasan preloaded. Any sanitizer report fails its test; leaks are
+# reported except those tests/sanitizers/lsan.supp names (inside the OpenCL driver and
+# LLVM only). Runs scripts/setup.sh first for the packages.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh >/dev/null
+
+# float-cast-overflow: a float out of an integer's range (NaN included) converted to it;
+# g++'s -fsanitize=undefined leaves it out.
+flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# CMake takes these as its initial flags; tests/consumer/run.sh passes them on to its builds.
+export CXXFLAGS="$flags" LDFLAGS="-fsanitize=address,undefined,float-cast-overflow"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=g++ -DCMAKE_CXX_FLAGS="$flags" \
+      -DCLSHADE_BUILD_PYTHON=OFF >/dev/null
+cmake --build build-asan -j2
+
+# Every report ends the process with an error (ASan's default; UBSan's with
+# halt_on_error and -fno-sanitize-recover), so its test fails.
+# fast_unwind_on_malloc=0: whole allocation stacks through PoCL and LLVM (built without
+# frame pointers), which lsan.supp's one suppression needs to match (costs time in
+# LLVM's compiles). check_initialization_order/strict_init_order: static-initialisation
+# order bugs. No option is needed for PoCL's JIT-compiled kernels (dlopen'ed, not
+# instrumented, so not checked).
+export ASAN_OPTIONS="detect_leaks=1:fast_unwind_on_malloc=0:check_initialization_order=1:strict_init_order=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
+cd build-asan
+ctest --output-on-failure -j2 "$@"
