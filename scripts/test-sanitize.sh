@@ -16,7 +16,7 @@ flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=al
 # CMake takes these as its initial flags; tests/consumer/run.sh passes them on to its builds.
 export CXXFLAGS="$flags" LDFLAGS="-fsanitize=address,undefined,float-cast-overflow"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=g++ -DCMAKE_CXX_FLAGS="$flags" \
-      -DCLSHADE_BUILD_PYTHON=OFF >/dev/null
+      -DCLSHADE_BUILD_PYTHON=OFF -DCLSHADE_POCL_CACHE_DIR="$PWD/build/pocl-cache" >/dev/null
 cmake --build build-asan -j2
 
 # Every report ends the process with an error (ASan's default; UBSan's with

@@ -31,7 +31,10 @@ target_compile_definitions(clshade_tests PRIVATE
 add_dependencies(clshade_tests clshade_cli)
 
 # PoCL: its CPU device only, and its kernel cache inside the build tree.
-set(CLSHADE_TEST_ENV "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;CLSHADE_DEVICE=")
+# (The sanitizer build shares build/'s cache: the kernels are the same, and PoCL's
+# compiles are what makes ASan's slow unwinding slow.)
+set(CLSHADE_POCL_CACHE_DIR ${CMAKE_BINARY_DIR}/pocl-cache CACHE PATH "PoCL's kernel cache for the tests")
+set(CLSHADE_TEST_ENV "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CLSHADE_POCL_CACHE_DIR};CLSHADE_DEVICE=")
 # --warn NoTests: a test name CTest cannot pass through to Catch (a ';' splits it) fails
 # instead of passing with nothing run.
 catch_discover_tests(clshade_tests EXTRA_ARGS --warn NoTests)
