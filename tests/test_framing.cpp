@@ -45,6 +45,22 @@ std::string box_ply(const std::string& name, glm::vec3 s) {
     return write(name, o.str());
 }
 
+// A glTF of one triangle, counter-clockwise towards +z with normals +z; `materials` is
+// the JSON of its materials list (or empty), `node` the fields of its one node.
+std::string triangle_gltf(const std::string& name, const std::string& materials, const std::string& node) {
+    float data[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    std::ofstream(dir() / (name + ".bin"), std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof data);
+    return write(name + ".gltf", R"({"asset": {"version": "2.0"},
+        "buffers": [{"uri": ")" + name + R"(.bin", "byteLength": 72}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]},
+                      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}],)" +
+                                    (materials.empty() ? "" : R"("materials": )" + materials + ",") + R"(
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1})" +
+                                    (materials.empty() ? "" : R"(, "material": 0)") + R"(}]}],
+        "nodes": [{"mesh": 0)" + node + R"(}], "scenes": [{"nodes": [0]}], "scene": 0})");
+}
+
 }  // namespace
 
 TEST_CASE("the framed camera in closed form", "[scene][framing]") {
@@ -229,16 +245,7 @@ TEST_CASE("generated normals keep creases: a cube with shared vertices stays a c
 TEST_CASE("a mirroring node transform keeps front faces in front", "[scene][framing]") {
     // One triangle, counter-clockwise towards +z with its normal +z, under a node that
     // mirrors x.
-    float data[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 1};
-    std::ofstream(dir() / "mirror.bin", std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof data);
-    std::string gltf = write("mirror.gltf", R"({"asset": {"version": "2.0"},
-        "buffers": [{"uri": "mirror.bin", "byteLength": 72}],
-        "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
-        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]},
-                      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}],
-        "nodes": [{"mesh": 0, "scale": [-1, 1, 1]}], "scenes": [{"nodes": [0]}], "scene": 0})");
-    Mesh m = load_mesh(gltf);
+    Mesh m = load_mesh(triangle_gltf("mirror", "", R"(, "scale": [-1, 1, 1])"));
     REQUIRE(m.triangles.size() == 1);
     const glm::uvec3 t = m.triangles[0];
     glm::vec3 winding = glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]);
@@ -363,17 +370,8 @@ TEST_CASE("each part keeps the file's material: OBJ/MTL colours in the lighting 
 }
 
 TEST_CASE("glTF metallic-roughness maps to OpenGL's material as documented", "[scene][materials]") {
-    float data[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 1};
-    std::ofstream(dir() / "pbr.bin", std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof data);
-    std::string gltf = write("pbr.gltf", R"({"asset": {"version": "2.0"},
-        "buffers": [{"uri": "pbr.bin", "byteLength": 72}],
-        "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
-        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]},
-                      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}],
-        "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.4, 0.2, 0.9], "metallicFactor": 0.25,
-                                                "roughnessFactor": 0.5}, "emissiveFactor": [0.1, 0.2, 0.3]}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "material": 0}]}],
-        "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})");
+    std::string gltf = triangle_gltf("pbr", R"([{"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.4, 0.2, 0.9],
+        "metallicFactor": 0.25, "roughnessFactor": 0.5}, "emissiveFactor": [0.1, 0.2, 0.3]}])", "");
     Mesh m = load_mesh(gltf);
     REQUIRE(m.parts.size() == 1);
     const Material& mat = m.parts[0].material;
