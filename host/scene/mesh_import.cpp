@@ -33,6 +33,17 @@
 #include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define CLSHADE_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CLSHADE_ASAN 1
+#endif
+#endif
+#ifdef CLSHADE_ASAN
+#include <sanitizer/common_interface_defs.h>
+#endif
+
 namespace clshade {
 namespace fs = std::filesystem;
 namespace {
@@ -283,6 +294,12 @@ bool write_all(int fd, const void* data, size_t bytes) {
 
 [[noreturn]] void child_main(int fd, const std::string& path, const fs::path& root, const MeshOptions& options,
                              rlim_t memory) {
+    // A fault dies by its own signal, which the parent reports, whatever handlers the
+    // caller's process installed (a runtime's, a fuzzer's).
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGSYS}) signal(sig, SIG_DFL);
+#ifdef CLSHADE_ASAN
+    __sanitizer_set_death_callback(nullptr);  // a fuzzer's, which would report the importer's fault as its own
+#endif
     // The library never prints: the importer's own messages (its assertions) go nowhere.
     int null = open("/dev/null", O_WRONLY | O_CLOEXEC);
     if (null >= 0) {
@@ -366,12 +383,8 @@ double import_seconds(uint64_t file_bytes) {
 // The child's address-space limit: CLSHADE_IMPORT_MEMORY_MB, else the machine's physical
 // memory; none under AddressSanitizer, which reserves far more address space than it uses.
 rlim_t import_memory() {
-#if defined(__SANITIZE_ADDRESS__)
+#ifdef CLSHADE_ASAN
     return 0;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-    return 0;
-#endif
 #endif
     if (const char* env = std::getenv("CLSHADE_IMPORT_MEMORY_MB")) {
         long long mb = std::atoll(env);

@@ -6,11 +6,19 @@
 // clshade::Error is the expected answer to a bad file; anything else (a crash, another
 // exception, a sanitizer report, a hang) is a finding.
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
 #include "fuzz_common.hpp"
 #include "scene/scene_internal.hpp"
+
+// The import's own deadline (load_mesh's child process) well inside libFuzzer's -timeout
+// of 10 s, so that an importer that hangs is the InputError it is for users, not a hang.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+    setenv("CLSHADE_IMPORT_TIMEOUT", "3", 1);
+    return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const char* const extensions[] = {"ply", "obj", "stl", "off", "gltf", "glb", "dae", "fbx", "3ds"};
