@@ -42,7 +42,7 @@ add_custom_command(
 
 # The library, compiled once (position-independent) into a static and a shared copy.
 add_library(clshade_objects OBJECT
-  host/frame.cpp
+  host/scene_buffers.cpp
   host/pipeline.cpp
   host/cl/device.cpp
   host/cl/program.cpp

@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "frame.hpp"
+#include "scene_buffers.hpp"
 
 namespace bench {
 namespace {
@@ -119,7 +119,7 @@ struct GlHarness::Impl {
     std::vector<unsigned char> buffer;
     int width = 0, height = 0;
     clshade::Scene scene;
-    clshade::FrameSetup frame;
+    clshade::PreparedView frame;
     std::vector<Buffers> meshes;
     GLuint phong = 0, flat = 0;
 
@@ -216,7 +216,7 @@ void GlHarness::upload(const clshade::Scene& s) {
     }
     m.scene = s;
     clshade::SceneBuffers flat = clshade::flatten_scene(s);
-    m.frame = clshade::prepare_frame(s, s.camera, flat);
+    m.frame = clshade::prepare_view(s, s.camera, flat);
     std::string header = "#version 120\n#define MAXL " + std::to_string(std::max<size_t>(1, s.lights.size())) + "\n";
     m.phong = program(header, kPhongVS, kPhongFS, false);
     m.flat = program(header, kFlatVS, kFlatFS, true);

@@ -9,7 +9,7 @@
 #include <mutex>
 
 #include "cl/cl.hpp"
-#include "frame.hpp"
+#include "scene_buffers.hpp"
 #include "reference/reference.hpp"
 
 namespace clshade {
@@ -48,7 +48,7 @@ class ClRenderer final : public Renderer {
         int raster_rows = lanes_ == CLS_TILE_SIZE ? CLS_TILE_SIZE : 1;
         raster_local_ = CLS_TILE_PIXELS / size_t(lanes_ * raster_rows);
         cl::Program program = build_program(ctx_, dev_, lanes_, raster_rows);
-        for (const char* k : {"vertex_transform", "setup_triangles", "setup_stats", "shade_setup", "shade_extras", "scan_blocks", "scan_block_sums",
+        for (const char* k : {"vertex_transform", "setup_triangles", "setup_stats", "shade_triangles", "shade_extras", "scan_blocks", "scan_block_sums",
                               "scan_apply", "bin_count", "bin_scatter", "raster_tiles", "shade_pixels"}) {
             kernels_[k] = cl::Kernel(program, k);
         }
@@ -237,7 +237,7 @@ class ClRenderer final : public Renderer {
     // One view in flight: its inputs, the capacities it was enqueued with, and the host
     // memory its results are read into.
     struct Pending {
-        FrameSetup fs;
+        PreparedView fs;
         Outputs want;              // what the shade kernels write
         bool read_outputs = true;  // read them back into `out` (false: they go to device targets)
         const DeviceTargets* targets = nullptr;
@@ -308,7 +308,7 @@ class ClRenderer final : public Renderer {
     }
 
     void enqueue(Pending& p) {
-        const ClsFrame& f = p.fs.frame;
+        const ClsView& f = p.fs.frame;
         const size_t pixels = size_t(f.width) * f.height, tiles = size_t(f.tiles_x) * f.tiles_y;
         const size_t lanes = size_t(lanes_);
         p.events.clear();
@@ -354,7 +354,7 @@ class ClRenderer final : public Renderer {
         launch("raster", "raster_tiles", tiles * raster_local_, raster_local_, f, setup, p.pair_capacity, tile_tris,
                tile_start, tile_counts_.buffer, vis_depth, vis_tri, tile_stats, visible_.buffer);
         // 5. shade: the visible triangles' planes or flat colours, then CLS_LANES pixels per work-item.
-        launch("shade", "shade_setup", (f.num_triangles + lanes - 1) / lanes, local_for("shade_setup"), f, tris_.buffer,
+        launch("shade", "shade_triangles", (f.num_triangles + lanes - 1) / lanes, local_for("shade_triangles"), f, tris_.buffer,
                vout, objects_.buffer, materials_.buffer, lights_.buffer, setup, visible_.buffer, tri_shade);
         const Outputs& want = p.want;
         cl::Buffer& colour = colour_.ensure(ctx_, want.colour ? pixels * 16 : 0);

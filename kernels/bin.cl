@@ -45,14 +45,14 @@ __kernel void scan_apply(uint n, __global const uint* in, __global const uint* b
 }
 
 /* Setup pieces to bin: one slot per triangle, plus the extra pieces of clipped ones. */
-CLS_ALWAYS_INLINE uint num_pieces(ClsFrame f, __global const ClsStats* stats, uint extra_capacity) {
+CLS_ALWAYS_INLINE uint num_pieces(ClsView f, __global const ClsStats* stats, uint extra_capacity) {
     return f.num_triangles + min(stats->extra_pieces, extra_capacity);
 }
 
 /* Each work-item bins CLS_BIN_RUN consecutive pieces. Consecutive small pieces
  * usually fall in the same tile, so runs of single-tile pieces take one atomic per run
  * instead of one per piece. */
-__kernel void bin_count(ClsFrame f, uint extra_capacity, __global const ClsStats* stats,
+__kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats* stats,
                         __global const ClsSetupTri* setup, __global uint* tile_counts) {
     uint n = num_pieces(f, stats, extra_capacity);
     uint begin = get_global_id(0) * CLS_BIN_RUN;
@@ -74,7 +74,7 @@ __kernel void bin_count(ClsFrame f, uint extra_capacity, __global const ClsStats
     if (run) atomic_add(&tile_counts[run_tile], run);
 }
 
-__kernel void bin_scatter(ClsFrame f, uint extra_capacity, __global const ClsStats* stats,
+__kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStats* stats,
                           __global const ClsSetupTri* setup, __global const uint* tile_start,
                           __global uint* tile_fill, uint pair_capacity, __global uint* tile_tris) {
     uint n = num_pieces(f, stats, extra_capacity);

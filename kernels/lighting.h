@@ -94,7 +94,7 @@ CLS_ALWAYS_INLINE floatN cls_powr_n(floatN x, floatN y) {
 
 /* The lit colour at eye-space points p with unit normals n, every lane, clamped. */
 CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, floatN ny, floatN nz, const ClsMaterialN* m,
-                                   __global const ClsLight* lights, ClsFrame f, floatN* out_r, floatN* out_g,
+                                   __global const ClsLight* lights, ClsView f, floatN* out_r, floatN* out_g,
                                    floatN* out_b) {
     floatN ar = m->ar, ag = m->ag, ab = m->ab, dr = m->dr, dg = m->dg, db = m->db;
     floatN sr = m->sr, sg = m->sg, sb = m->sb, shin = m->shininess;

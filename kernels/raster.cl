@@ -7,7 +7,7 @@
  * scene), which equals OpenGL's in-order LESS test whatever order the tile's list is in.
  * Out: vis_depth (cleared to 1), vis_tri (CLS_NO_TRIANGLE where uncovered), per tile
  * the covered samples that were depth-tested and the covered pixels, and a
- * visible flag per triangle that owns a pixel (for shade_setup). */
+ * visible flag per triangle that owns a pixel (for shade_triangles). */
 #include "shared/coverage.h"
 #include "lanes.h"
 
@@ -30,7 +30,7 @@
         best_tri[r] = select(best_tri[r], (uintN)(tri), pass);                                             \
     } while (0)
 
-__kernel void raster_tiles(ClsFrame f, __global const ClsSetupTri* setup, uint pair_capacity, __global const uint* tile_tris,
+__kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity, __global const uint* tile_tris,
                            __global const uint* tile_start, __global const uint* tile_counts, __global float* vis_depth,
                            __global uint* vis_tri, __global uint* tile_stats, __global uint* visible) {
     __local uint fragments, covered_pixels;

@@ -21,10 +21,10 @@ CLS_ALWAYS_INLINE void write_empty(__global ClsSetupTri* s) {
 
 /* The scalar setup of triangle t (classified already): its pieces go to slot t and,
  * past the first, to the extra region. Returns the category; *count the pieces. */
-CLS_ALWAYS_INLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int split, const ClsFrame* fp,
+CLS_ALWAYS_INLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int split, const ClsView* fp,
                                    uint extra_capacity, __global ClsSetupTri* setup, __global ClsStats* stats,
                                    int* count_out) {
-    ClsFrame f = *fp;
+    ClsView f = *fp;
     int count = 0;
     if (category == CLS_SETUP_DRAWN && !split) {
         /* The common case: nothing to clip, at most one piece, straight to its slot. */
@@ -63,7 +63,7 @@ typedef struct SetupLanes {
     float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES], zmin[CLS_LANES];
 } SetupLanes;
 
-CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupLanes* out) {
+CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsView f, SetupLanes* out) {
     floatN x[3], y[3], z[3], w[3];
     for (int k = 0; k < 3; ++k) {
         x[k] = vloadN(0, V[4 * k]);
@@ -147,7 +147,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsFrame f, SetupL
     vstoreN(select((intN)(CLS_SETUP_OUTSIDE), (intN)(CLS_SETUP_DEGENERATE), onscreen), 0, out->empty_category);
 }
 
-__kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+__kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
                               uint extra_capacity, __global ClsSetupTri* setup, __global uchar* outcome,
                               __global ClsStats* stats) {
     uint base = get_global_id(0) * CLS_LANES;
@@ -214,7 +214,7 @@ __kernel void setup_triangles(ClsFrame f, __global const ClsTriangleIn* tris, __
 
 /* Add up setup_triangles' outcomes into ClsStats: one work-item per CLS_SCAN_BLOCK
  * triangles, a private histogram, one atomic per counter per block. */
-__kernel void setup_stats(ClsFrame f, __global const uchar* outcome, __global ClsStats* stats) {
+__kernel void setup_stats(ClsView f, __global const uchar* outcome, __global ClsStats* stats) {
     uint begin = get_global_id(0) * CLS_SCAN_BLOCK;
     if (begin >= f.num_triangles) return;
     uint end = min(begin + CLS_SCAN_BLOCK, f.num_triangles);

@@ -1,5 +1,5 @@
 /* shade.cl: stage 5.
- * shade_setup: per visible triangle, what shading needs (ClsTriShade, types.h).
+ * shade_triangles: per visible triangle, what shading needs (ClsTriShade, types.h).
  * shade_pixels: one work-item per CLS_LANES consecutive pixels (row-major): read
  * the visibility buffer and each covered pixel's ClsTriShade record (attribute planes,
  * see types.h), and write the colour: the triangle's flat colour, the interpolated
@@ -19,7 +19,7 @@
  * vertex) so that the constant terms stay small; an attribute's plane is
  * sum_i value_i * b_i, and w's is sum_i b_i. */
 CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const int* drawn, const int* back,
-                                       float O[2][CLS_LANES], ClsFrame f, __global const ClsTriangleIn* tris,
+                                       float O[2][CLS_LANES], ClsView f, __global const ClsTriangleIn* tris,
                                        __global const ClsVertexOut* verts, __global const ClsObject* objects,
                                        __global ClsTriShade* shade) {
     /* Gather the drawn lanes' vertex values: eye position and normal (phong, normals of
@@ -102,7 +102,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const 
  * lit once at the eye-space centroid with the geometric normal of the counter-clockwise
  * winding (negated for back faces under two-sided lighting), the others' attribute
  * planes. Triangles the raster left without a pixel are skipped. */
-__kernel void shade_setup(ClsFrame f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+__kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
                           __global const ClsObject* objects, __global const ClsMaterial* materials,
                           __global const ClsLight* lights, __global const ClsSetupTri* setup,
                           __global const uint* visible, __global ClsTriShade* shade) {
@@ -167,7 +167,7 @@ __kernel void shade_setup(ClsFrame f, __global const ClsTriangleIn* tris, __glob
 
 CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f)); }
 
-__kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global const ClsMaterial* materials,
+__kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global const ClsMaterial* materials,
                            __global const ClsLight* lights, __global const ClsTriShade* tri_shade, uint write_float,
                            __global float4* colour, uint write_8bit, __global uchar4* colour8) {
     uint pixels = f.width * f.height;
@@ -284,7 +284,7 @@ __kernel void shade_pixels(ClsFrame f, __global const uint* vis_tri, __global co
  * `wanted` has bit 0 object, 1 distance, 2 eye normal, 3 world normal, 4 barycentrics).
  * Barycentrics come from the clip-space vertices (lambda_i ~ (c_j x c_k) . (X, Y, 1)
  * over (x, y, w)), so they hold for clipped triangles too. */
-__kernel void shade_extras(ClsFrame f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
+__kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
                            __global const ClsVertexOut* verts, __global const ClsObject* objects, uint wanted, float4 world_x, float4 world_y,
                            float4 world_z, __global uint* object, __global float* distance,
                            __global float4* normal_eye, __global float4* normal_world, __global float4* bary) {

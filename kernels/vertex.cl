@@ -6,7 +6,7 @@
 #include "shared/coverage.h"
 #include "lighting.h"
 
-__kernel void vertex_transform(ClsFrame f, __global const ClsVertexIn* vin, __global const ClsObject* objects,
+__kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsObject* objects,
                                __global const ClsMaterial* materials, __global const ClsLight* lights,
                                __global ClsVertexOut* vout) {
     uint base = get_global_id(0) * CLS_LANES;

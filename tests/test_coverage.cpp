@@ -6,7 +6,7 @@
 // coplanar geometry where every pixel is a depth tie).
 #include <cstdlib>
 
-#include "frame.hpp"
+#include "scene_buffers.hpp"
 #include "helpers.hpp"
 #include "reference/reference.hpp"
 
@@ -14,8 +14,8 @@ using namespace clshade;
 
 namespace {
 
-ClsFrame frame(int w, int h) {
-    ClsFrame f{};
+ClsView frame(int w, int h) {
+    ClsView f{};
     f.width = uint32_t(w);
     f.height = uint32_t(h);
     f.half_w = 0.5f * w;
@@ -26,7 +26,7 @@ ClsFrame frame(int w, int h) {
 }
 
 // A clip-space vertex (w = 1) at screen position (sx, sy) of frame f.
-ClsClipVert at_screen(const ClsFrame& f, double sx, double sy, double z = 0.0) {
+ClsClipVert at_screen(const ClsView& f, double sx, double sy, double z = 0.0) {
     return ClsClipVert{float(sx / f.half_w - 1.0), float(1.0 - sy / f.half_h), float(z), 1.0f};
 }
 
@@ -46,7 +46,7 @@ clshade::Renderer* g_kernels = nullptr;
 // The triangles as a scene of one mesh on the plane z = 0 (test::ScreenPlane), in the
 // given order or reversed; every pixel is a depth tie, so the earliest triangle covering
 // a centre owns it.
-Scene screen_scene(const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, bool reversed) {
+Scene screen_scene(const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris, bool reversed) {
     test::ScreenPlane sp{int(f.width), int(f.height)};
     Mesh m;
     for (size_t i = 0; i < tris.size(); ++i) {
@@ -72,7 +72,7 @@ Scene screen_scene(const ClsFrame& f, const std::vector<std::array<ClsClipVert, 
 // triangle covers has no owner; one that exactly one covers has the same owner both
 // ways; one that two or more cover has the first in one order and the last in the
 // other. `drawn` counts the drawn triangles (the renderer's counter).
-Coverage cover_rendered(Renderer& r, const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn) {
+Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn) {
     Coverage c;
     c.w = int(f.width);
     c.h = int(f.height);
@@ -114,7 +114,7 @@ Coverage cover_rendered(Renderer& r, const ClsFrame& f, const std::vector<std::a
     return c;
 }
 
-Coverage cover(Source source, const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
+Coverage cover(Source source, const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
     if (source == Source::Reference) {
         auto ref = open_renderer("reference");
         return cover_rendered(*ref, f, tris, drawn);
@@ -144,11 +144,11 @@ Coverage cover(Source source, const ClsFrame& f, const std::vector<std::array<Cl
     return c;
 }
 
-Coverage cover(const ClsFrame& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
+Coverage cover(const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
     return cover(Source::Shared, f, tris, drawn);
 }
 
-std::array<ClsClipVert, 3> screen_tri(const ClsFrame& f, double ax, double ay, double bx, double by, double cx, double cy) {
+std::array<ClsClipVert, 3> screen_tri(const ClsView& f, double ax, double ay, double bx, double by, double cx, double cy) {
     return {at_screen(f, ax, ay), at_screen(f, bx, by), at_screen(f, cx, cy)};
 }
 
@@ -157,7 +157,7 @@ std::array<ClsClipVert, 3> screen_tri(const ClsFrame& f, double ax, double ay, d
 // fill rule: centres on top, left, bottom, right edges and on vertices
 void fill_rule_cases(Source src) {
     INFO("coverage from " << name(src));
-    ClsFrame f = frame(8, 8);
+    ClsView f = frame(8, 8);
     // A: top edge y = 0.5, left edge x = 0.5, hypotenuse x + y = 5 (its bottom-right).
     Coverage a = cover(src, f, {screen_tri(f, 0.5, 0.5, 4.5, 0.5, 0.5, 4.5)});
     CHECK(a.at(0, 0) == 1);  // vertex on the top and left edges
@@ -189,7 +189,7 @@ void fill_rule_cases(Source src) {
 // a fan around a point covers every pixel of its polygon once
 void fan_cases(Source src) {
     INFO("coverage from " << name(src));
-    ClsFrame f = frame(64, 64);
+    ClsView f = frame(64, 64);
     // Square [2.5, 60.5]^2 with points along its edges, fanned around an off-grid centre
     // and, separately, around a centre that sits on a pixel centre.
     std::vector<glm::dvec2> ring;
@@ -222,7 +222,7 @@ void fan_cases(Source src) {
 // a jittered grid of triangles covers every pixel once
 void grid_cases(Source src) {
     INFO("coverage from " << name(src));
-    ClsFrame f = frame(80, 60);
+    ClsView f = frame(80, 60);
     const int n = 12;
     std::srand(7);
     // Grid vertices over [3.25, 75.75] x [2.5, 57.5]; interior ones jittered.
@@ -287,7 +287,7 @@ TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[re
     auto coverage = [&](const Mesh& m, uint64_t* split) {
         scene.objects = {test::object(m)};
         SceneBuffers b = flatten_scene(scene);
-        FrameSetup fs = prepare_frame(scene, scene.camera, b);
+        PreparedView fs = prepare_view(scene, scene.camera, b);
         RefSetup s = setup_ref(fs, b, vertex_ref(fs, b));
         *split = 0;
         for (const RefTriangle& t : s.triangles) *split += t.split;
@@ -311,7 +311,7 @@ TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[re
 // sub-pixel triangles cover the centres they contain and nothing else
 void subpixel_cases(Source src) {
     INFO("coverage from " << name(src));
-    ClsFrame f = frame(16, 16);
+    ClsView f = frame(16, 16);
     int drawn = 0;
     // Between pixel centres: nothing to cover, so it is culled.
     Coverage none = cover(src, f, {screen_tri(f, 3.6, 3.6, 3.9, 3.6, 3.6, 3.9)}, &drawn);
@@ -328,7 +328,7 @@ void subpixel_cases(Source src) {
 }
 
 TEST_CASE("huge triangles far off screen are clipped to the guard band, never dropped", "[ref][coverage]") {
-    ClsFrame f = frame(64, 48);
+    ClsView f = frame(64, 48);
     int drawn = 0;
     // Vertices a million viewports away; the triangle still covers the whole screen.
     std::array<ClsClipVert, 3> huge = {ClsClipVert{-1e6f, -1e6f, 0, 1}, ClsClipVert{3e6f, -1e6f, 0, 1}, ClsClipVert{-1e6f, 3e6f, 0, 1}};
@@ -363,7 +363,7 @@ TEST_CASE("huge triangles far off screen are clipped to the guard band, never dr
 }
 
 TEST_CASE("NaN and Inf vertices are culled", "[ref][coverage]") {
-    ClsFrame f = frame(16, 16);
+    ClsView f = frame(16, 16);
     ClsSetupTri pieces[CLS_MAX_SUBTRIS];
     int n, split, back;
     std::array<ClsClipVert, 3> t = {ClsClipVert{0, 0, 0, 1}, ClsClipVert{NAN, 0, 0, 1}, ClsClipVert{0, 1, 0, 1}};

@@ -1,7 +1,7 @@
-// test_frame_lighting.cpp [cl][ref]: the shared host preparation (host/frame.cpp: the
+// test_frame_lighting.cpp [cl][ref]: the shared host preparation (host/scene_buffers.cpp: the
 // view, the normal matrices, lights and spot directions in eye space, attenuation,
 // cutoff cosines, the light-model flags) checked end to end against closed-form colours.
-// Kernels and reference both read what frame.cpp prepares, so comparing them with each
+// Kernels and reference both read what scene_buffers.cpp prepares, so comparing them with each
 // other cannot catch its mistakes; here the expected colour of every covered pixel is
 // worked out independently in world space (double precision, the OpenGL 2.1 lighting
 // equation term by term, the eye ray through the pixel centre built from the camera's

@@ -10,7 +10,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "frame.hpp"
+#include "scene_buffers.hpp"
 #include "helpers.hpp"
 #include "reference/reference.hpp"
 
@@ -230,7 +230,7 @@ struct EdgeCases {
 
 EdgeCases edge_cases(const Scene& s) {
     SceneBuffers b = flatten_scene(s);
-    FrameSetup fs = prepare_frame(s, s.camera, b);
+    PreparedView fs = prepare_view(s, s.camera, b);
     RefSetup setup = setup_ref(fs, b, vertex_ref(fs, b));
     EdgeCases e;
     std::vector<float> depth(size_t(fs.frame.width) * fs.frame.height, 2.0f);

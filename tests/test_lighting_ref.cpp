@@ -34,8 +34,8 @@ ClsLight light(cls_float4 position) {
     return l;
 }
 
-ClsFrame frame(float global_ambient = 0.0f, bool local_viewer = false) {
-    ClsFrame f{};
+ClsView frame(float global_ambient = 0.0f, bool local_viewer = false) {
+    ClsView f{};
     f.global_ambient = c4(global_ambient, global_ambient, global_ambient);
     f.local_viewer = local_viewer;
     return f;
@@ -46,7 +46,7 @@ const cls_float4 kWhite = c4(1, 1, 1);
 const glm::vec3 kUp(0, 0, 1);  // the normal used throughout
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-glm::vec4 lit(const ClsMaterial& m, const std::vector<ClsLight>& lights, const ClsFrame& f,
+glm::vec4 lit(const ClsMaterial& m, const std::vector<ClsLight>& lights, const ClsView& f,
               glm::vec3 p = glm::vec3(0.0f), glm::vec3 n = kUp) {
     return light_ref(p, n, m, lights, f);
 }

@@ -7,7 +7,7 @@
 // or loses pieces. Also the guard band: a triangle reaching 10^7 pixels off screen.
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "frame.hpp"
+#include "scene_buffers.hpp"
 #include "helpers.hpp"
 #include "reference/reference.hpp"
 
@@ -28,7 +28,7 @@ struct Need {
 
 Need need(const Scene& s) {
     SceneBuffers b = flatten_scene(s);
-    FrameSetup fs = prepare_frame(s, s.camera, b);
+    PreparedView fs = prepare_view(s, s.camera, b);
     RefSetup setup = setup_ref(fs, b, vertex_ref(fs, b));
     Need n;
     n.triangles = b.triangles.size();

@@ -6,7 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "frame.hpp"
+#include "scene_buffers.hpp"
 #include "helpers.hpp"
 #include "shared/coverage.h"
 
@@ -187,7 +187,7 @@ TEST_CASE("the camera is gluLookAt + gluPerspective, lights go to eye space", "[
         "lights": [{"position": [0, 10, 0, 1], "spot_direction": [0, 0, -2], "spot_cutoff": 60}],
         "objects": [{"mesh": {"primitive": "cube"}}]})");
     SceneBuffers b = flatten_scene(s);
-    FrameSetup fs = prepare_frame(s, s.camera, b);
+    PreparedView fs = prepare_view(s, s.camera, b);
     auto project = [&](glm::vec3 p) {
         ClsClipVert c = cls_clip_position(&fs.objects[0], p.x, p.y, p.z);
         return glm::vec3(c.x / c.w, c.y / c.w, c.z / c.w);

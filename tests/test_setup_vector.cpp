@@ -20,8 +20,8 @@ using namespace clshade;
 
 namespace {
 
-ClsFrame frame(int w, int h, uint32_t cull, uint32_t n) {
-    ClsFrame f{};
+ClsView frame(int w, int h, uint32_t cull, uint32_t n) {
+    ClsView f{};
     f.width = uint32_t(w);
     f.height = uint32_t(h);
     f.tiles_x = uint32_t((w + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
@@ -37,7 +37,7 @@ ClsFrame frame(int w, int h, uint32_t cull, uint32_t n) {
 }
 
 // Clip-space triangles of every kind the setup stage distinguishes.
-std::vector<std::array<ClsClipVert, 3>> triangles(const ClsFrame& f, uint32_t seed) {
+std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-1.3f, 1.3f), uw(0.4f, 3.0f), uz(-0.95f, 0.95f), small(-0.02f, 0.02f);
     std::vector<std::array<ClsClipVert, 3>> out;
@@ -110,7 +110,7 @@ struct Counts {
 };
 
 // Run setup_triangles on `tris` and compare everything it writes with the shared code.
-void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, const ClsFrame& f,
+void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, const ClsView& f,
                  const std::vector<std::array<ClsClipVert, 3>>& tris, Counts& counts) {
     const uint32_t n = uint32_t(tris.size());
     std::vector<ClsTriangleIn> in(n);
@@ -197,10 +197,10 @@ TEST_CASE("the vector setup path writes the shared scalar setup's records bit fo
         Counts counts;
         for (uint32_t cull : {CLS_CULL_NONE, CLS_CULL_BACK, CLS_CULL_FRONT}) {
             for (auto size : {std::pair<int, int>(64, 48), std::pair<int, int>(37, 29)}) {
-                ClsFrame probe_frame = frame(size.first, size.second, cull, 0);
+                ClsView probe_frame = frame(size.first, size.second, cull, 0);
                 auto tris = triangles(probe_frame, uint32_t(7 + cull + size.first));
                 tris.resize(tris.size() - 3);  // not a multiple of the lane count
-                ClsFrame f = frame(size.first, size.second, cull, uint32_t(tris.size()));
+                ClsView f = frame(size.first, size.second, cull, uint32_t(tris.size()));
                 INFO(lanes << " lanes, cull " << cull << ", " << size.first << "x" << size.second);
                 check_setup(ctx, queue, kernel, f, tris, counts);
             }

@@ -14,7 +14,7 @@ glm::vec3 rgb(const cls_float4& c) { return glm::vec3(c.x, c.y, c.z); }
 }  // namespace
 
 glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
-                    const ClsFrame& f) {
+                    const ClsView& f) {
     // Emission and the material's ambient times the global ambient.
     glm::vec3 colour = rgb(m.emission) + rgb(m.ambient) * rgb(f.global_ambient);
     for (const ClsLight& light : lights) {

@@ -6,7 +6,7 @@
 
 namespace clshade {
 
-RefVisibility raster_ref(const ClsFrame& f, const std::vector<ClsSetupTri>& pieces) {
+RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& pieces) {
     RefVisibility vis;
     vis.depth.assign(size_t(f.width) * f.height, 1.0f);
     vis.tri.assign(size_t(f.width) * f.height, CLS_NO_TRIANGLE);

@@ -10,7 +10,7 @@
 #include <glm/glm.hpp>
 
 #include "clshade/renderer.hpp"
-#include "frame.hpp"
+#include "scene_buffers.hpp"
 #include "shared/coverage.h"
 
 namespace clshade {
@@ -40,15 +40,15 @@ struct RefVisibility {
 
 // OpenGL 2.1's lighting equation at eye-space point p with unit normal n, clamped.
 glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
-                    const ClsFrame& f);
+                    const ClsView& f);
 
-std::vector<RefVertex> vertex_ref(const FrameSetup& fs, const SceneBuffers& b);
-RefSetup setup_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v);
-RefVisibility raster_ref(const ClsFrame& f, const std::vector<ClsSetupTri>& pieces);
-Image shade_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b);
+RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v);
+RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& pieces);
+Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis);
 // The optional extras (object, eye distance, normals, barycentrics) that `want` asks for.
-void extras_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis, const Outputs& want, Frame& out);
 
 }  // namespace clshade

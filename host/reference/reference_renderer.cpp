@@ -40,7 +40,7 @@ class ReferenceRenderer final : public Renderer {
             st.stage_ms.emplace_back(stage, std::chrono::duration<double, std::milli>(now - clock).count());
             clock = now;
         };
-        FrameSetup fs = prepare_view(scene_, buffers_, view);
+        PreparedView fs = prepare_view(scene_, buffers_, view);
         std::vector<RefVertex> verts = vertex_ref(fs, buffers_);
         lap("vertex");
         RefSetup setup = setup_ref(fs, buffers_, verts);

@@ -4,7 +4,7 @@
 
 namespace clshade {
 
-RefSetup setup_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v) {
+RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v) {
     RefSetup s;
     s.triangles.resize(b.triangles.size());
     for (size_t t = 0; t < b.triangles.size(); ++t) {

@@ -8,7 +8,7 @@ namespace {
 
 // Barycentrics of the point where the eye ray through pixel centre (sx, sy) meets
 // triangle (a, b, c), all in eye space.
-glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsFrame& f, double sx, double sy,
+glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsView& f, double sx, double sy,
                             const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
     double ndc_x = sx / f.half_w - 1.0, ndc_y = 1.0 - sy / f.half_h;
     glm::dvec4 q = eye_from_clip * glm::dvec4(ndc_x, ndc_y, -1.0, 1.0);
@@ -24,9 +24,9 @@ glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsFrame& f, 
 
 }  // namespace
 
-Image shade_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis) {
-    const ClsFrame& f = fs.frame;
+    const ClsView& f = fs.frame;
     Image out(int(f.width), int(f.height), 4);
     glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
     for (uint32_t y = 0; y < f.height; ++y) {
@@ -62,9 +62,9 @@ Image shade_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<R
     return out;
 }
 
-void extras_ref(const FrameSetup& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis, const Outputs& want, Frame& out) {
-    const ClsFrame& f = fs.frame;
+    const ClsView& f = fs.frame;
     const int w = int(f.width), h = int(f.height);
     glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
     if (want.object) out.object.assign(size_t(w) * h, CLS_NO_TRIANGLE);

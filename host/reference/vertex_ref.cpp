@@ -12,7 +12,7 @@ glm::mat4 mat(const cls_float4 (&c)[4]) {
 
 }  // namespace
 
-std::vector<RefVertex> vertex_ref(const FrameSetup& fs, const SceneBuffers& b) {
+std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b) {
     std::vector<RefVertex> out(b.vertices.size());
     for (size_t i = 0; i < b.vertices.size(); ++i) {
         const ClsVertexIn& v = b.vertices[i];

@@ -233,7 +233,7 @@ CLS_FUNC int cls_finite(ClsClipVert v) {
 /* First step of setup: classify triangle c[0..3). Returns CLS_SETUP_DRAWN when it goes
  * on to be clipped and projected, else why it is dropped. *back: clockwise in window
  * space; *needs_clip: some vertex is outside the near, far or a guard-band plane. */
-CLS_FUNC int cls_setup_classify(const ClsClipVert* c, const ClsFrame* f, int* back, int* needs_clip) {
+CLS_FUNC int cls_setup_classify(const ClsClipVert* c, const ClsView* f, int* back, int* needs_clip) {
     *back = 0;
     *needs_clip = 0;
     /* NaN or Inf anywhere => cull. */
@@ -265,7 +265,7 @@ CLS_FUNC int cls_setup_classify(const ClsClipVert* c, const ClsFrame* f, int* ba
 
 /* Project the convex polygon poly[0..n) and write its fan (0, i, i+1) of screen
  * triangles to out[] (at most n - 2). Returns how many cover a pixel centre. */
-CLS_FUNC int cls_setup_fan(const ClsClipVert* poly, int n, uint32_t tri, const ClsFrame* f, ClsSetupTri* out) {
+CLS_FUNC int cls_setup_fan(const ClsClipVert* poly, int n, uint32_t tri, const ClsView* f, ClsSetupTri* out) {
     if (n == 3) {
         float sx[3], sy[3], sz[3];
         for (int i = 0; i < 3; ++i) cls_project(poly[i], f->half_w, f->half_h, &sx[i], &sy[i], &sz[i]);
@@ -285,7 +285,7 @@ CLS_FUNC int cls_setup_fan(const ClsClipVert* poly, int n, uint32_t tri, const C
 
 /* Why a classified triangle produced no pieces: off to the side of the viewport
  * (outside) or too small to cover a pixel centre (degenerate). */
-CLS_FUNC int cls_empty_category(const ClsClipVert* poly, int n, const ClsFrame* f) {
+CLS_FUNC int cls_empty_category(const ClsClipVert* poly, int n, const ClsView* f) {
     int onscreen = 0;
     for (int i = 0; i < n; ++i) {
         float sx, sy, sz;
@@ -297,7 +297,7 @@ CLS_FUNC int cls_empty_category(const ClsClipVert* poly, int n, const ClsFrame* 
 
 /* Clip the classified triangle c[0..3) into poly[] (CLS_CLIP_MAX_VERTS) and write its
  * pieces to out[] (CLS_MAX_SUBTRIS). Returns the piece count; *n gets the polygon's. */
-CLS_FUNC int cls_setup_clipped(const ClsClipVert* c, uint32_t tri, const ClsFrame* f, ClsClipVert* poly, int* n,
+CLS_FUNC int cls_setup_clipped(const ClsClipVert* c, uint32_t tri, const ClsView* f, ClsClipVert* poly, int* n,
                                ClsSetupTri* out) {
     ClsClipVert scratch[CLS_CLIP_MAX_VERTS];
     int split;
@@ -313,7 +313,7 @@ CLS_FUNC int cls_setup_clipped(const ClsClipVert* c, uint32_t tri, const ClsFram
  * the category (CLS_SETUP_*); *count gets the number of pieces, *split whether
  * clipping was needed, *back whether it is clockwise in window space. The kernels run
  * the same steps, with a direct path for triangles that need no clipping. */
-CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsFrame* f,
+CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsView* f,
                                 ClsSetupTri* out, int* count, int* split, int* back) {
     *count = 0;
     int category = cls_setup_classify(c, f, back, split);

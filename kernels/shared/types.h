@@ -10,7 +10,7 @@
 #include "compat.h"
 #include "limits.h"
 
-/* Shading modes (ClsObject.shading), cull modes (ClsFrame.cull). */
+/* Shading modes (ClsObject.shading), cull modes (ClsView.cull). */
 #define CLS_SHADE_FLAT 0u
 #define CLS_SHADE_GOURAUD 1u
 #define CLS_SHADE_PHONG 2u
@@ -67,7 +67,7 @@ typedef struct ClsLight {
 } ClsLight;
 
 /* The one parameter struct, passed by value to every stage. */
-typedef struct ClsFrame {
+typedef struct ClsView {
     uint32_t width, height;     /* pixels, 1..CLS_MAX_IMAGE_SIZE */
     uint32_t tiles_x, tiles_y;  /* ceil(size / CLS_TILE_SIZE) */
     uint32_t num_vertices, num_triangles, num_lights;
@@ -80,7 +80,7 @@ typedef struct ClsFrame {
     float guard_x, guard_y;     /* guard-band half-extent in NDC units (>= 1) */
     cls_float4 global_ambient;  /* light_model.ambient */
     cls_float4 background;      /* colour of uncovered pixels */
-} ClsFrame;
+} ClsView;
 
 /* A vertex after the vertex stage. */
 typedef struct ClsVertexOut {
@@ -136,7 +136,7 @@ CLS_STATIC_ASSERT(sizeof(ClsTriangleIn) == 16, "ClsTriangleIn layout");
 CLS_STATIC_ASSERT(sizeof(ClsObject) == 208, "ClsObject layout");
 CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
 CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
-CLS_STATIC_ASSERT(sizeof(ClsFrame) == 96, "ClsFrame layout");
+CLS_STATIC_ASSERT(sizeof(ClsView) == 96, "ClsView layout");
 CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 80, "ClsVertexOut layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 112, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
@@ -145,8 +145,8 @@ CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
 static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");
 static_assert(offsetof(ClsObject, scene_object) == 200, "ClsObject layout");
 static_assert(offsetof(ClsLight, k0) == 80, "ClsLight layout");
-static_assert(offsetof(ClsFrame, half_w) == 48, "ClsFrame layout");
-static_assert(offsetof(ClsFrame, global_ambient) == 64, "ClsFrame layout");
+static_assert(offsetof(ClsView, half_w) == 48, "ClsView layout");
+static_assert(offsetof(ClsView, global_ambient) == 64, "ClsView layout");
 static_assert(offsetof(ClsTriShade, a) == 16, "ClsTriShade layout");
 static_assert(offsetof(ClsSetupTri, z0) == 52, "ClsSetupTri layout");
 #endif

@@ -1,6 +1,6 @@
-// frame.hpp (internal): a Scene turned into the buffers the kernels and the reference
-// read. SceneBuffers is uploaded once per scene; FrameSetup is made per camera (the
-// per-object matrices, the lights in eye space and the ClsFrame parameters).
+// scene_buffers.hpp (internal): a Scene turned into the buffers the kernels and the reference
+// read. SceneBuffers is uploaded once per scene; PreparedView is made per camera (the
+// per-object matrices, the lights in eye space and the ClsView parameters).
 #pragma once
 
 #include <vector>
@@ -20,8 +20,8 @@ struct SceneBuffers {
     std::vector<uint32_t> scene_object;    // per entry of the object table: its scene object
 };
 
-struct FrameSetup {
-    ClsFrame frame{};
+struct PreparedView {
+    ClsView frame{};
     std::vector<ClsObject> objects;
     std::vector<ClsLight> lights;
     glm::dmat4 clip_from_eye{1.0};  // the projection, for the reference's own math
@@ -36,8 +36,8 @@ std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint3
 // materials, lights, transforms and the camera can differ, and the geometry on the
 // device can stay).
 bool same_meshes(const Scene& a, const Scene& b);
-FrameSetup prepare_frame(const Scene& scene, const Camera& camera, const SceneBuffers& buffers);
-// prepare_frame for a batch view, with its own object transforms if it has them.
-FrameSetup prepare_view(const Scene& scene, const SceneBuffers& buffers, const View& view);
+PreparedView prepare_view(const Scene& scene, const Camera& camera, const SceneBuffers& buffers);
+// prepare_view for a batch view, with its own object transforms if it has them.
+PreparedView prepare_view(const Scene& scene, const SceneBuffers& buffers, const View& view);
 
 }  // namespace clshade

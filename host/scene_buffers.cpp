@@ -1,6 +1,6 @@
-// frame.cpp: Scene -> SceneBuffers and Camera -> FrameSetup. Matrices are built in
+// scene_buffers.cpp: Scene -> SceneBuffers and Camera -> PreparedView. Matrices are built in
 // double (gluLookAt, gluPerspective) and rounded to float once.
-#include "frame.hpp"
+#include "scene_buffers.hpp"
 
 #include <cmath>
 
@@ -77,8 +77,8 @@ bool same_meshes(const Scene& a, const Scene& b) {
     return true;
 }
 
-FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffers& buffers) {
-    FrameSetup fs;
+PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuffers& buffers) {
+    PreparedView fs;
     const int w = scene.image.width, h = scene.image.height;
     glm::dmat4 eye_from_world = glm::lookAt(glm::dvec3(cam.eye), glm::dvec3(cam.target), glm::dvec3(cam.up));
     fs.world_from_eye = glm::inverse(glm::dmat3(eye_from_world));
@@ -119,7 +119,7 @@ FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffe
         fs.lights.push_back(cl);
     }
 
-    ClsFrame& f = fs.frame;
+    ClsView& f = fs.frame;
     f.width = uint32_t(w);
     f.height = uint32_t(h);
     f.tiles_x = uint32_t((w + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
@@ -140,8 +140,8 @@ FrameSetup prepare_frame(const Scene& scene, const Camera& cam, const SceneBuffe
     return fs;
 }
 
-FrameSetup prepare_view(const Scene& scene, const SceneBuffers& buffers, const View& view) {
-    if (view.world_from_object.empty()) return prepare_frame(scene, view.camera, buffers);
+PreparedView prepare_view(const Scene& scene, const SceneBuffers& buffers, const View& view) {
+    if (view.world_from_object.empty()) return prepare_view(scene, view.camera, buffers);
     if (view.world_from_object.size() != scene.objects.size()) {
         throw InputError("view: " + std::to_string(view.world_from_object.size()) + " transforms for " +
                          std::to_string(scene.objects.size()) + " objects");
@@ -155,7 +155,7 @@ FrameSetup prepare_view(const Scene& scene, const SceneBuffers& buffers, const V
                 }
         posed.objects[o].world_from_object = view.world_from_object[o];
     }
-    return prepare_frame(posed, view.camera, buffers);
+    return prepare_view(posed, view.camera, buffers);
 }
 
 }  // namespace clshade
