@@ -46,6 +46,13 @@ add_library(clshade_objects OBJECT
   host/pipeline.cpp
   host/cl/device.cpp
   host/cl/program.cpp
+  host/cl/kernel.cpp
+  host/stages/view_arrays.cpp
+  host/stages/vertex_stage.cpp
+  host/stages/setup_stage.cpp
+  host/stages/bin_stage.cpp
+  host/stages/raster_stage.cpp
+  host/stages/shade_stage.cpp
   host/scene/scene_json.cpp
   host/scene/validate.cpp
   host/scene/primitives.cpp

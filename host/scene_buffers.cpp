@@ -119,7 +119,7 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
         fs.lights.push_back(cl);
     }
 
-    ClsView& f = fs.frame;
+    ClsView& f = fs.params;
     f.width = uint32_t(w);
     f.height = uint32_t(h);
     f.tiles_x = uint32_t((w + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);

@@ -21,7 +21,7 @@ struct SceneBuffers {
 };
 
 struct PreparedView {
-    ClsView frame{};
+    ClsView params{};
     std::vector<ClsObject> objects;
     std::vector<ClsLight> lights;
     glm::dmat4 clip_from_eye{1.0};  // the projection, for the reference's own math

@@ -3,8 +3,7 @@
 // render_to_device() is only possible on an OpenCL renderer (which overrides it).
 #include <cstring>
 
-#include "clshade/errors.hpp"
-#include "clshade/interop.hpp"
+#include "cl/cl.hpp"
 
 namespace clshade {
 namespace {
@@ -34,6 +33,23 @@ std::vector<Frame> Renderer::render_into(const std::vector<View>& views, const s
         move_into(f.eye_distance.pixels, t.eye_distance);
     }
     return frames;
+}
+
+void check_device_targets(const DeviceTargets& targets, size_t pixels, size_t view) {
+    auto check = [&](cl_mem m, size_t bytes, const char* what) {
+        if (!m) return;
+        size_t size = 0;
+        cl_int err = clGetMemObjectInfo(m, CL_MEM_SIZE, sizeof size, &size, nullptr);
+        if (err != CL_SUCCESS) throw cl_failure(std::string("clGetMemObjectInfo(") + what + ")", err);
+        if (size < bytes) {
+            throw InputError(std::string("render_to_device: the ") + what + " buffer of view " + std::to_string(view) +
+                             " has " + std::to_string(size) + " bytes; it needs " + std::to_string(bytes));
+        }
+    };
+    check(targets.colour8, pixels * 4, "colour8");
+    check(targets.colour, pixels * 16, "colour");
+    check(targets.depth, pixels * 4, "depth");
+    check(targets.triangle, pixels * 4, "triangle");
 }
 
 std::vector<RenderStats> Renderer::render_to_device(const std::vector<View>&, const std::vector<DeviceTargets>&) {

@@ -286,7 +286,7 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
  * over (x, y, w)), so they hold for clipped triangles too. */
 __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
                            __global const ClsVertexOut* verts, __global const ClsObject* objects, uint wanted, float4 world_x, float4 world_y,
-                           float4 world_z, __global uint* object, __global float* distance,
+                           float4 world_z, __global uint* object, __global float* eye_distance,
                            __global float4* normal_eye, __global float4* normal_world, __global float4* bary) {
     uint p = get_global_id(0);
     if (p >= f.width * f.height) return;
@@ -319,7 +319,7 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
         nw = (float4)(world_x.xyz * n.x + world_y.xyz * n.y + world_z.xyz * n.z, 0.0f);
     }
     if (wanted & 1u) object[p] = obj;
-    if (wanted & 2u) distance[p] = dist;
+    if (wanted & 2u) eye_distance[p] = dist;
     if (wanted & 4u) normal_eye[p] = ne;
     if (wanted & 8u) normal_world[p] = nw;
     if (wanted & 16u) bary[p] = b;

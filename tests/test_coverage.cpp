@@ -291,10 +291,10 @@ TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[re
         RefSetup s = setup_ref(fs, b, vertex_ref(fs, b));
         *split = 0;
         for (const RefTriangle& t : s.triangles) *split += t.split;
-        std::vector<int> count(size_t(fs.frame.width) * fs.frame.height, 0);
+        std::vector<int> count(size_t(fs.params.width) * fs.params.height, 0);
         for (const ClsSetupTri& p : s.pieces)
             for (int y = p.min_y; y <= p.max_y; ++y)
-                for (int x = p.min_x; x <= p.max_x; ++x) count[size_t(y) * fs.frame.width + x] += cls_covers(&p, x, y);
+                for (int x = p.min_x; x <= p.max_x; ++x) count[size_t(y) * fs.params.width + x] += cls_covers(&p, x, y);
         return count;
     };
     uint64_t split_fine = 0, split_coarse = 0;

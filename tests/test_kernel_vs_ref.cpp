@@ -233,7 +233,7 @@ EdgeCases edge_cases(const Scene& s) {
     PreparedView fs = prepare_view(s, s.camera, b);
     RefSetup setup = setup_ref(fs, b, vertex_ref(fs, b));
     EdgeCases e;
-    std::vector<float> depth(size_t(fs.frame.width) * fs.frame.height, 2.0f);
+    std::vector<float> depth(size_t(fs.params.width) * fs.params.height, 2.0f);
     for (const ClsSetupTri& t : setup.pieces) {
         for (int y = t.min_y; y <= t.max_y; ++y) {
             for (int x = t.min_x; x <= t.max_x; ++x) {
@@ -244,7 +244,7 @@ EdgeCases edge_cases(const Scene& s) {
                 }
                 if (!cls_covers(&t, x, y)) continue;
                 float z = cls_depth_at(&t, x, y);
-                float& d = depth[size_t(y) * fs.frame.width + x];
+                float& d = depth[size_t(y) * fs.params.width + x];
                 e.ties += z == d;
                 d = std::min(d, z);
             }

@@ -32,7 +32,7 @@ Need need(const Scene& s) {
     RefSetup setup = setup_ref(fs, b, vertex_ref(fs, b));
     Need n;
     n.triangles = b.triangles.size();
-    n.tiles = uint64_t(fs.frame.tiles_x) * fs.frame.tiles_y;
+    n.tiles = uint64_t(fs.params.tiles_x) * fs.params.tiles_y;
     uint64_t drawn = 0;
     for (const RefTriangle& t : setup.triangles) drawn += t.category == CLS_SETUP_DRAWN;
     n.extra = setup.pieces.size() - drawn;

@@ -203,8 +203,8 @@ TEST_CASE("the camera is gluLookAt + gluPerspective, lights go to eye space", "[
     CHECK(near(glm::vec3(l.spot_direction.x, l.spot_direction.y, l.spot_direction.z), glm::vec3(0, 0, -1)));
     CHECK(l.spot_cos_cutoff == Approx(0.5f));
     CHECK(l.is_spot == 1u);
-    CHECK(fs.frame.tiles_x == 13);
-    CHECK(fs.frame.tiles_y == 7);
+    CHECK(fs.params.tiles_x == 13);
+    CHECK(fs.params.tiles_y == 7);
 }
 
 TEST_CASE("scenes built in code are held to the same rules", "[ref][scene]") {

@@ -31,5 +31,12 @@ DeviceInfo describe_device(const cl::Device& device, int platform, int index);
 // Build clshade's program for `device` with CLS_LANES = lanes, CLS_RASTER_ROWS = raster_rows. The source is the copy
 // embedded at build time, or kernels/clshade.cl under $CLSHADE_KERNEL_DIR if set.
 cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows);
+// build_program, once per context, device, options and source: renderers opened on one
+// context share the program while any of them holds it.
+cl::Program shared_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows);
+
+// render_to_device: throws InputError if a target of view `view` (of `pixels` pixels)
+// is smaller than its output, DeviceError if it is not a buffer.
+void check_device_targets(const DeviceTargets& targets, size_t pixels, size_t view);
 
 }  // namespace clshade

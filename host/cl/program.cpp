@@ -2,6 +2,10 @@
 // lane width, and correctly rounded division where the device offers it (the shared
 // position path divides, and must round like the host).
 #include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <tuple>
 #include <fstream>
 #include <sstream>
 #include <regex>
@@ -45,14 +49,22 @@ DeviceError cl_failure(const std::string& call, cl_int err) {
     return DeviceError(call + " failed: " + cl_error_name(err) + " (" + std::to_string(err) + ")");
 }
 
-cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows) {
+namespace {
+
+// The kernel source and build options for a device, and where the source came from.
+struct ProgramSource {
+    std::string text, options, origin;
+};
+
+ProgramSource program_source(const cl::Device& device, int lanes, int raster_rows) {
     std::string cver = device.getInfo<CL_DEVICE_OPENCL_C_VERSION>();
     std::smatch m;
     if (!std::regex_search(cver, m, std::regex(R"(OpenCL C (\d+)\.(\d+))")) ||
         std::stoi(m[1]) * 10 + std::stoi(m[2]) < 12) {
         throw DeviceError("device \"" + device.getInfo<CL_DEVICE_NAME>() + "\" offers \"" + cver + "\"; clshade needs OpenCL C 1.2");
     }
-    std::string options = "-cl-std=CL1.2 -DCLS_LANES=" + std::to_string(lanes) + " -DCLS_RASTER_ROWS=" + std::to_string(raster_rows);
+    // Argument info: the host checks every kernel's signature against its own (kernel.hpp).
+    std::string options = "-cl-std=CL1.2 -cl-kernel-arg-info -DCLS_LANES=" + std::to_string(lanes) + " -DCLS_RASTER_ROWS=" + std::to_string(raster_rows);
     if (device.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) {
         options += " -cl-fp32-correctly-rounded-divide-sqrt";
     }
@@ -68,7 +80,13 @@ cl::Program build_program(const cl::Context& context, const cl::Device& device, 
         source = ss.str();
         options += " -I " + std::string(dir);
     }
-    cl::Program program(context, source);
+    return ProgramSource{source, options, origin};
+}
+
+cl::Program build(const cl::Context& context, const cl::Device& device, const ProgramSource& src) {
+    const std::string& options = src.options;
+    const std::string& origin = src.origin;
+    cl::Program program(context, src.text);
     try {
         program.build(std::vector<cl::Device>{device}, options.c_str());
     } catch (const cl::BuildError& e) {
@@ -82,6 +100,29 @@ cl::Program build_program(const cl::Context& context, const cl::Device& device, 
         throw KernelBuildError("building " + origin + " failed: " + cl_error_name(e.err()) + "\n" + log, options, log);
     }
     return program;
+}
+
+}  // namespace
+
+cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows) {
+    return build(context, device, program_source(device, lanes, raster_rows));
+}
+
+cl::Program shared_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows) {
+    // A program retains its context, so while an entry's program is alive its context
+    // handle cannot be reused by another context; an entry no renderer holds any more
+    // is dead, and rebuilt if asked for again.
+    using Key = std::tuple<cl_context, cl_device_id, std::string, std::string>;
+    static std::mutex lock;
+    static std::map<Key, std::weak_ptr<cl::Program>> cache;
+    ProgramSource src = program_source(device, lanes, raster_rows);
+    Key key{context(), device(), src.options, src.text};
+    std::lock_guard<std::mutex> hold(lock);
+    for (auto it = cache.begin(); it != cache.end();) it = it->second.expired() ? cache.erase(it) : std::next(it);
+    if (auto it = cache.find(key); it != cache.end()) return *it->second.lock();
+    auto program = std::make_shared<cl::Program>(build(context, device, src));
+    cache[key] = program;
+    return *program;
 }
 
 }  // namespace clshade

@@ -45,7 +45,7 @@ class ReferenceRenderer final : public Renderer {
         lap("vertex");
         RefSetup setup = setup_ref(fs, buffers_, verts);
         lap("setup");
-        RefVisibility vis = raster_ref(fs.frame, setup.pieces);
+        RefVisibility vis = raster_ref(fs.params, setup.pieces);
         lap("raster");
         out.colour = shade_ref(fs, buffers_, verts, setup, vis);
         lap("shade");
@@ -67,7 +67,7 @@ class ReferenceRenderer final : public Renderer {
         if (outputs_.colour8) out.colour8 = to_8bit(out.colour);
         if (!outputs_.colour) out.colour = Image();
         if (outputs_.depth) {
-            out.depth = Image(int(fs.frame.width), int(fs.frame.height), 1);
+            out.depth = Image(int(fs.params.width), int(fs.params.height), 1);
             out.depth.pixels = std::move(vis.depth);
         }
         if (outputs_.triangle) out.triangle = std::move(vis.tri);

@@ -13,7 +13,7 @@ RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vec
         ClsSetupTri pieces[CLS_MAX_SUBTRIS];
         int count, split, back;
         RefTriangle& r = s.triangles[t];
-        r.category = cls_setup_triangle(c, uint32_t(t), &fs.frame, pieces, &count, &split, &back);
+        r.category = cls_setup_triangle(c, uint32_t(t), &fs.params, pieces, &count, &split, &back);
         r.back = back;
         r.split = split;
         s.pieces.insert(s.pieces.end(), pieces, pieces + count);
@@ -22,8 +22,8 @@ RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vec
         const glm::vec3 &p0 = v[tri.v0].eye_pos, &p1 = v[tri.v1].eye_pos, &p2 = v[tri.v2].eye_pos;
         glm::vec3 n = glm::cross(p1 - p0, p2 - p0);
         if (glm::length(n) > 0.0f) n = glm::normalize(n);
-        if (r.back && fs.frame.two_side) n = -n;
-        r.flat_colour = light_ref((p0 + p1 + p2) / 3.0f, n, b.materials[fs.objects[tri.object].material], fs.lights, fs.frame);
+        if (r.back && fs.params.two_side) n = -n;
+        r.flat_colour = light_ref((p0 + p1 + p2) / 3.0f, n, b.materials[fs.objects[tri.object].material], fs.lights, fs.params);
     }
     return s;
 }

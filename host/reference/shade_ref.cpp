@@ -26,7 +26,7 @@ glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsView& f, d
 
 Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis) {
-    const ClsView& f = fs.frame;
+    const ClsView& f = fs.params;
     Image out(int(f.width), int(f.height), 4);
     glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
     for (uint32_t y = 0; y < f.height; ++y) {
@@ -64,7 +64,7 @@ Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector
 
 void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis, const Outputs& want, Frame& out) {
-    const ClsView& f = fs.frame;
+    const ClsView& f = fs.params;
     const int w = int(f.width), h = int(f.height);
     glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
     if (want.object) out.object.assign(size_t(w) * h, CLS_NO_TRIANGLE);

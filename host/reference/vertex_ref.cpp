@@ -27,8 +27,8 @@ std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b)
         // Gouraud: light the vertex (and its back side for two-sided lighting).
         if (o.shading == CLS_SHADE_GOURAUD) {
             const ClsMaterial& m = b.materials[o.material];
-            r.colour_front = light_ref(r.eye_pos, r.eye_normal, m, fs.lights, fs.frame);
-            if (fs.frame.two_side) r.colour_back = light_ref(r.eye_pos, -r.eye_normal, m, fs.lights, fs.frame);
+            r.colour_front = light_ref(r.eye_pos, r.eye_normal, m, fs.lights, fs.params);
+            if (fs.params.two_side) r.colour_back = light_ref(r.eye_pos, -r.eye_normal, m, fs.lights, fs.params);
         }
     }
     return out;

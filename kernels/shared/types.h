@@ -18,6 +18,13 @@
 #define CLS_CULL_BACK 1u
 #define CLS_CULL_FRONT 2u
 
+/* The extra per-pixel outputs shade_extras writes (its `wanted` mask). */
+#define CLS_EXTRA_OBJECT 1u
+#define CLS_EXTRA_DISTANCE 2u
+#define CLS_EXTRA_NORMAL_EYE 4u
+#define CLS_EXTRA_NORMAL_WORLD 8u
+#define CLS_EXTRA_BARYCENTRIC 16u
+
 /* One mesh vertex in object space, as uploaded. */
 typedef struct ClsVertexIn {
     float px, py, pz;  /* position, object space */

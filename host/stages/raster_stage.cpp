@@ -1,0 +1,26 @@
+// raster_stage.cpp: stage 4, kernels/raster.cl. One work-group per tile, each
+// work-item a block of CLS_RASTER_ROWS rows x CLS_LANES pixels; with a full tile row of
+// lanes (CPU devices), one work-item rasterizes the whole tile.
+#include "stages/stages.hpp"
+
+namespace clshade {
+
+RasterStage::RasterStage(const ProgramInfo& p)
+    : local_(CLS_TILE_PIXELS / size_t(p.lanes * p.raster_rows)),
+      tiles_(p.program, p.device, "raster", "raster_tiles",
+             {"f", "setup", "pair_capacity", "tile_tris", "tile_start", "tile_counts", "vis_depth", "vis_tri",
+              "tile_stats", "visible"}) {
+    if (local_ > tiles_.max_local_size()) {
+        throw DeviceError("raster_tiles needs work-groups of " + std::to_string(local_) + " but the device allows " +
+                          std::to_string(tiles_.max_local_size()) + "; use more lanes");
+    }
+}
+
+void RasterStage::run(Queue& q, const ClsView& view, ViewArrays& a, const Capacities& room) {
+    const size_t tiles = size_t(view.tiles_x) * view.tiles_y;
+    fill_zero(q, a.visible, view.num_triangles);
+    tiles_.launch(q, tiles * local_, local_, view, a.pieces, room.pairs, a.tile_pieces, a.tile_start, a.tile_counts,
+                  a.depth, a.triangle, a.tile_stats, a.visible);
+}
+
+}  // namespace clshade

@@ -1,0 +1,110 @@
+// stages.hpp (internal): the host side of each pipeline stage, in launch order. Each
+// class holds its stage's kernels (argument lists checked against the kernel source,
+// cl/kernel.hpp), the scratch buffers only it uses, and its launch; the buffers the
+// stages hand each other are in view_arrays.hpp. Stage, kernel file and reference
+// share a stem: vertex_stage.cpp ~ kernels/vertex.cl ~ reference/vertex_ref.cpp.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include "stages/view_arrays.hpp"
+
+namespace clshade {
+
+// The built program and what it was built for.
+struct ProgramInfo {
+    cl::Program program;
+    cl::Device device;
+    int lanes = 1;        // CLS_LANES: items (vertices, triangles, pixels) per work-item
+    int raster_rows = 1;  // CLS_RASTER_ROWS: tile rows per raster work-item
+};
+
+// 1. Vertices to clip and eye space; Gouraud colours lit per vertex.
+class VertexStage {
+  public:
+    explicit VertexStage(const ProgramInfo& p);
+    void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a);
+
+  private:
+    size_t lanes_;
+    Kernel<ClsView, Global<const ClsVertexIn>, Global<const ClsObject>, Global<const ClsMaterial>,
+           Global<const ClsLight>, Global<ClsVertexOut>>
+        transform_;
+};
+
+// 2. Triangles culled, clipped, projected and snapped into pieces (slot t, clipped
+//    triangles' further pieces in the extra region), and the counters.
+class SetupStage {
+  public:
+    explicit SetupStage(const ProgramInfo& p);
+    void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room);
+
+  private:
+    size_t lanes_;
+    Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, cl_uint, Global<ClsSetupTri>,
+           Global<cl_uchar>, Global<ClsStats>>
+        triangles_;
+    Kernel<ClsView, Global<const cl_uchar>, Global<ClsStats>> stats_;
+};
+
+// 3. Pieces sorted into per-tile lists: count, exclusive scan, scatter. Pieces past
+//    the pair capacity are dropped; pairs_needed() says how many there were.
+class BinStage {
+  public:
+    explicit BinStage(const ProgramInfo& p);
+    void run(Queue& q, const ClsView& view, ViewArrays& a, const Capacities& room);
+    const DeviceArray<cl_uint>& pairs_needed() const { return total_; }
+
+  private:
+    void scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uint>& out, cl_uint n);
+
+    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const ClsSetupTri>, Global<cl_uint>> count_;
+    Kernel<cl_uint, Global<const cl_uint>, Global<cl_uint>> scan_blocks_;
+    Kernel<cl_uint, Global<cl_uint>, Global<cl_uint>> scan_block_sums_;
+    Kernel<cl_uint, Global<const cl_uint>, Global<const cl_uint>, Global<cl_uint>> scan_apply_;
+    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const ClsSetupTri>, Global<const cl_uint>,
+           Global<cl_uint>, cl_uint, Global<cl_uint>>
+        scatter_;
+    DeviceArray<cl_uint> block_sums_, total_;
+};
+
+// 4. One work-group per tile: coverage, depth test, the visible triangle per pixel.
+class RasterStage {
+  public:
+    explicit RasterStage(const ProgramInfo& p);
+    void run(Queue& q, const ClsView& view, ViewArrays& a, const Capacities& room);
+
+  private:
+    size_t local_;  // work-items per tile
+    Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint>, Global<const cl_uint>,
+           Global<const cl_uint>, Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uint>>
+        tiles_;
+};
+
+// 5. The visible triangles' shading records, then colour per pixel, then the extra
+//    outputs asked for.
+class ShadeStage {
+  public:
+    explicit ShadeStage(const ProgramInfo& p);
+    void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want,
+             const glm::dmat3& world_from_eye);
+
+  private:
+    size_t lanes_;
+    Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsObject>,
+           Global<const ClsMaterial>, Global<const ClsLight>, Global<const ClsSetupTri>, Global<const cl_uint>,
+           Global<ClsTriShade>>
+        triangles_;
+    Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>,
+           Global<const ClsTriShade>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
+        pixels_;
+    Kernel<ClsView, Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>,
+           Global<const ClsObject>, cl_uint, cls_float4, cls_float4, cls_float4, Global<cl_uint>, Global<cl_float>,
+           Global<cls_float4>, Global<cls_float4>, Global<cls_float4>>
+        extras_;
+};
+
+// ceil(n / per_item) work-items.
+inline size_t items(size_t n, size_t per_item) { return (n + per_item - 1) / per_item; }
+
+}  // namespace clshade

@@ -1,0 +1,60 @@
+// view_arrays.hpp (internal): the device buffers the stages hand each other. SceneArrays
+// arrive with the scene (objects and lights with every view); ViewArrays are written
+// and read within one view, all reserved in one place, reserve(), from the view's
+// sizes and the two capacities that grow when a view needs more.
+#pragma once
+
+#include "cl/kernel.hpp"
+#include "clshade/renderer.hpp"
+
+namespace clshade {
+
+struct SceneArrays {
+    DeviceArray<ClsVertexIn> vertices;
+    DeviceArray<ClsTriangleIn> triangles;
+    DeviceArray<ClsMaterial> materials;
+    DeviceArray<ClsObject> objects;  // per view: its matrices
+    DeviceArray<ClsLight> lights;    // per view: in its eye space
+};
+
+// The room of the two buffers whose need is known only after the view is drawn: the
+// pieces clipped triangles add beyond their first (setup), and the (tile, piece)
+// pairs (bin). A view that needed more is drawn again once they have grown.
+struct Capacities {
+    static constexpr uint32_t kInitialExtraPieces = 1024;
+    // The first pair guess: a few tiles per triangle, and one pair per tile.
+    static constexpr uint32_t kPairsPerTriangle = 4, kMinPairs = 1024;
+
+    uint32_t extra_pieces = kInitialExtraPieces;
+    uint32_t pairs = 0;  // 0: guess from the next view's triangles and tiles
+
+    void guess_pairs(const ClsView& view);
+    // Did a view enqueued with `used` fit, needing this much? If not, grow to its need
+    // with headroom (x 1.25), so that it fits when drawn again.
+    bool fit(const Capacities& used, uint32_t extra_pieces_needed, uint32_t pairs_needed);
+};
+
+struct ViewArrays {
+    DeviceArray<ClsVertexOut> vertices;   // vertex -> setup, shade
+    DeviceArray<ClsSetupTri> pieces;      // setup -> bin, raster, shade: slot t, then the extra region
+    DeviceArray<cl_uchar> outcome;        // setup_triangles -> setup_stats: one byte per triangle
+    DeviceArray<ClsStats> stats;          // setup's counters -> bin (the piece count), read back
+    DeviceArray<cl_uint> tile_counts;     // bin: pieces per tile
+    DeviceArray<cl_uint> tile_start;      // bin: each tile's segment of tile_pieces
+    DeviceArray<cl_uint> tile_fill;       // bin_scatter's cursor per tile
+    DeviceArray<cl_uint> tile_pieces;     // bin -> raster: piece indices, tile by tile
+    DeviceArray<cl_float> depth;          // raster: window depth per pixel
+    DeviceArray<cl_uint> triangle;        // raster -> shade: the visible triangle per pixel
+    DeviceArray<cl_uint> tile_stats;      // raster: fragments and covered pixels per tile
+    DeviceArray<cl_uint> visible;         // raster -> shade_triangles: owns a pixel
+    DeviceArray<ClsTriShade> tri_shade;   // shade_triangles -> shade_pixels
+    DeviceArray<cls_float4> colour;       // the outputs asked for (others stay at 16 bytes)
+    DeviceArray<cl_uchar4> colour8;
+    DeviceArray<cl_uint> object;
+    DeviceArray<cl_float> eye_distance;
+    DeviceArray<cls_float4> normal_eye, normal_world, barycentric;
+
+    void reserve(const cl::Context& context, const ClsView& view, const Capacities& room, const Outputs& want);
+};
+
+}  // namespace clshade
