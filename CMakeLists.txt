@@ -46,10 +46,13 @@ add_library(clshade_objects OBJECT
   host/pipeline.cpp
   host/cl/device.cpp
   host/cl/program.cpp
+  host/scene/json_file.cpp
   host/scene/scene_json.cpp
+  host/scene/scene_objects.cpp
   host/scene/validate.cpp
   host/scene/primitives.cpp
   host/scene/mesh_import.cpp
+  host/scene/assimp_import.cpp
   host/scene/framing.cpp
   host/io/image_io.cpp
   host/io/atomic_write.cpp

@@ -1,15 +1,8 @@
 // mesh_import.cpp: mesh files through assimp, isolated. An importer that meets a hostile
 // file may assert, crash, loop forever or take all memory; none of that may reach the
-// caller. So the import runs in a child process (fork) with bounded time and address
-// space, and the child sends the flattened mesh back through a pipe; whatever happens
-// to the child becomes an InputError naming the file.
-//
-// In the child the node hierarchy is flattened with each node's accumulated transform
-// (normals by its inverse transpose; mirroring nodes reverse their winding), turned so
-// that the file's up axis is +Y; polygons are triangulated, points and lines dropped,
-// the file's materials ignored; normals come from the file or are generated with a
-// crease angle (MeshOptions). Files the model refers to (glTF buffers, OBJ material libraries) are opened
-// only inside the model's own folder tree, after symlinks (ConfinedIOSystem).
+// caller. So the import (assimp_import.cpp) runs in a child process (fork) with bounded
+// time and address space, and the child sends the flattened mesh back through a pipe;
+// whatever happens to the child becomes an InputError naming the file.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -24,14 +17,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include <assimp/DefaultIOSystem.h>
-#include <assimp/material.h>
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
 #include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
+#include "scene/scene_internal.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define CLSHADE_ASAN 1
@@ -47,206 +35,6 @@
 namespace clshade {
 namespace fs = std::filesystem;
 namespace {
-
-std::string lower_extension(const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower((unsigned char)c));
-    return ext;
-}
-
-glm::mat4 to_glm(const aiMatrix4x4& m) {
-    // assimp is row-major (a1..a4 is the first row); glm is column-major.
-    return glm::mat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4, m.b4, m.c4, m.d4);
-}
-
-// The rotation that turns `up` to +Y (a right-handed turn of 90 or 180 degrees).
-glm::mat4 up_to_y(UpAxis up) {
-    switch (up) {
-        case UpAxis::PosX: return glm::mat4(0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);   // (x,y,z) -> (-y, x, z)
-        case UpAxis::NegX: return glm::mat4(0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);   // (x,y,z) -> (y, -x, z)
-        case UpAxis::NegY: return glm::mat4(1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);  // (x,y,z) -> (x, -y, -z)
-        case UpAxis::PosZ: return glm::mat4(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1);   // (x,y,z) -> (x, z, -y)
-        case UpAxis::NegZ: return glm::mat4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);   // (x,y,z) -> (x, -z, y)
-        default: return glm::mat4(1.0f);
-    }
-}
-
-// The file's own up axis: what the importer reports (FBX's UpAxis; assimp's Collada
-// reader turns Z_UP files itself), +Z for Blender files, else +Y.
-UpAxis file_up_axis(const aiScene* scene, const std::string& path) {
-    int axis = -1, sign = 1;
-    if (scene->mMetaData && scene->mMetaData->Get("UpAxis", axis)) {
-        scene->mMetaData->Get("UpAxisSign", sign);
-        const UpAxis pos[3] = {UpAxis::PosX, UpAxis::PosY, UpAxis::PosZ}, neg[3] = {UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ};
-        if (axis >= 0 && axis < 3) return sign < 0 ? neg[axis] : pos[axis];
-    }
-    return lower_extension(path) == ".blend" ? UpAxis::PosZ : UpAxis::PosY;
-}
-
-// The file's material in OpenGL's terms (docs/scene-format.md, "Materials from the
-// file"); OpenGL's default material where the file has none.
-Material file_material(const aiScene* scene, unsigned index, bool ply) {
-    Material m;
-    if (index >= scene->mNumMaterials) return m;
-    const aiMaterial* a = scene->mMaterials[index];
-    // A file without materials: assimp's stand-in is called DefaultMaterial (STL, OBJ
-    // without MTL), or is the unnamed white one its PLY reader makes.
-    aiString name;
-    const bool named = a->Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0;
-    if ((named && std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME) || (ply && !named)) return m;
-    auto rgb = [&](const char* key, unsigned type, unsigned idx, glm::vec4& out) {
-        aiColor4D c;
-        if (a->Get(key, type, idx, c) != AI_SUCCESS) return false;
-        out = glm::vec4(c.r, c.g, c.b, out.a);
-        return true;
-    };
-    float metallic = 0.0f, roughness = 1.0f;
-    if (a->Get(AI_MATKEY_METALLIC_FACTOR, metallic) == AI_SUCCESS) {
-        // Metallic-roughness (glTF 2.0): the documented approximation.
-        aiColor4D base(1, 1, 1, 1);
-        a->Get(AI_MATKEY_BASE_COLOR, base);
-        a->Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness);
-        metallic = glm::clamp(metallic, 0.0f, 1.0f);
-        roughness = glm::clamp(roughness, 0.0f, 1.0f);
-        const glm::vec3 b(base.r, base.g, base.b);
-        m.diffuse = glm::vec4(b * (1.0f - metallic), base.a);
-        m.ambient = glm::vec4(b * (1.0f - metallic), 1.0f);
-        m.specular = glm::vec4(glm::mix(glm::vec3(0.04f), b, metallic), 1.0f);
-        // The Blinn-Phong exponent of the same highlight width: 2 / alpha^2 - 2, with
-        // alpha = roughness^2.
-        const float r4 = roughness * roughness * roughness * roughness;
-        m.shininess = r4 > 0.0f ? glm::clamp(2.0f / r4 - 2.0f, 0.0f, 128.0f) : 128.0f;
-        m.emission = glm::vec4(0, 0, 0, 1);
-        rgb(AI_MATKEY_COLOR_EMISSIVE, m.emission);
-        return m;
-    }
-    // Classic colours (OBJ/MTL, 3DS, FBX, Collada, ...): Ka, Kd, Ks, Ke, Ns, d.
-    rgb(AI_MATKEY_COLOR_AMBIENT, m.ambient);
-    rgb(AI_MATKEY_COLOR_DIFFUSE, m.diffuse);
-    rgb(AI_MATKEY_COLOR_SPECULAR, m.specular);
-    rgb(AI_MATKEY_COLOR_EMISSIVE, m.emission);
-    float shininess = 0.0f, opacity = 1.0f;
-    if (a->Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess)) {
-        m.shininess = glm::clamp(shininess, 0.0f, 128.0f);
-    }
-    if (a->Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS && std::isfinite(opacity)) {
-        m.diffuse.a = glm::clamp(opacity, 0.0f, 1.0f);
-    }
-    return m;
-}
-
-struct Flattener {
-    const aiScene* scene;
-    MeshOptions options;
-    bool file_normals_usable;  // false for STL: its facet normals are recomputed
-    bool ply;                  // a PLY file (whose reader makes up an unnamed material)
-    Mesh out;
-
-    void append_node(const aiNode* node, const glm::mat4& parent, int depth) {
-        if (depth > 1024) throw InputError("the node hierarchy is deeper than 1024 levels");
-        glm::mat4 world = parent * to_glm(node->mTransformation);
-        glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(world)));
-        // A mirroring transform turns counter-clockwise triangles clockwise: reverse them.
-        const bool mirrored = glm::determinant(glm::mat3(world)) < 0.0f;
-        for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-            if (node->mMeshes[k] >= scene->mNumMeshes) throw InputError("a node refers to a mesh that does not exist");
-            append_part(scene->mMeshes[node->mMeshes[k]], world, normal_matrix, mirrored);
-        }
-        for (unsigned c = 0; c < node->mNumChildren; ++c) append_node(node->mChildren[c], world, depth + 1);
-    }
-
-    void append_part(const aiMesh* am, const glm::mat4& world, const glm::mat3& normal_matrix, bool mirrored) {
-        const bool own_normals = am->HasNormals() && options.normals != Normals::Smooth &&
-                                 options.normals != Normals::Flat && (file_normals_usable || options.normals == Normals::File);
-        Mesh part;
-        for (unsigned i = 0; i < am->mNumVertices; ++i) {
-            const aiVector3D& p = am->mVertices[i];
-            part.positions.emplace_back(world * glm::vec4(p.x, p.y, p.z, 1.0f));
-            if (own_normals) {
-                const aiVector3D& n = am->mNormals[i];
-                glm::vec3 tn = normal_matrix * glm::vec3(n.x, n.y, n.z);
-                float len = glm::length(tn);
-                part.normals.push_back(len > 0.0f ? tn / len : glm::vec3(0, 0, 1));
-            }
-        }
-        for (unsigned f = 0; f < am->mNumFaces; ++f) {
-            const aiFace& face = am->mFaces[f];
-            // Points and lines are dropped; triangulation left only triangles otherwise.
-            if (face.mNumIndices != 3) continue;
-            for (int i = 0; i < 3; ++i) {
-                if (face.mIndices[i] >= am->mNumVertices) {
-                    throw InputError(std::string("mesh \"") + am->mName.C_Str() + "\": face " + std::to_string(f) +
-                                     " uses vertex " + std::to_string(face.mIndices[i]) + " but there are only " +
-                                     std::to_string(am->mNumVertices));
-                }
-            }
-            if (mirrored) part.triangles.emplace_back(face.mIndices[0], face.mIndices[2], face.mIndices[1]);
-            else part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
-        }
-        if (!own_normals) compute_crease_normals(part, options.normals == Normals::Flat ? 0.0f : options.crease_angle);
-        if (out.positions.size() + part.positions.size() >= 0xFFFFFFFFull) throw InputError("more than 2^32 - 2 vertices");
-        uint32_t base = uint32_t(out.positions.size());
-        out.parts.push_back(MeshPart{base, uint32_t(part.positions.size()), file_material(scene, am->mMaterialIndex, ply)});
-        out.positions.insert(out.positions.end(), part.positions.begin(), part.positions.end());
-        out.normals.insert(out.normals.end(), part.normals.begin(), part.normals.end());
-        for (const glm::uvec3& t : part.triangles) out.triangles.push_back(t + glm::uvec3(base));
-    }
-};
-
-// Is `p` (absolute, symlinks resolved) inside folder `root` (the same)?
-bool inside(const fs::path& p, const fs::path& root) {
-    auto r = root.begin(), q = p.begin();
-    for (; r != root.end(); ++r, ++q)
-        if (q == p.end() || *q != *r) return false;
-    return true;
-}
-
-// assimp's file access, confined to the model's folder tree: a file that resolves
-// elsewhere (an absolute path, ".." past the folder, a symlink out) is not opened, and
-// the first such refusal is kept for the error message.
-class ConfinedIOSystem : public Assimp::DefaultIOSystem {
-  public:
-    explicit ConfinedIOSystem(fs::path root) : root_(std::move(root)) {}
-
-    bool Exists(const char* file) const override { return allowed(file) && DefaultIOSystem::Exists(file); }
-
-    Assimp::IOStream* Open(const char* file, const char* mode) override {
-        return allowed(file) ? DefaultIOSystem::Open(file, mode) : nullptr;
-    }
-
-    const std::string& refused() const { return refused_; }
-
-  private:
-    bool allowed(const char* file) const {
-        std::error_code ec;
-        fs::path p = fs::weakly_canonical(fs::absolute(file, ec), ec);
-        if (!ec && inside(p, root_)) return true;
-        if (refused_.empty()) refused_ = ec ? std::string(file) : p.string();
-        return false;
-    }
-    fs::path root_;
-    mutable std::string refused_;
-};
-
-// The import proper (in the child): the file -> a flattened Mesh.
-Mesh import_mesh(const std::string& path, const fs::path& root, const MeshOptions& options) {
-    Assimp::Importer importer;
-    auto* io = new ConfinedIOSystem(root);  // the importer owns it
-    importer.SetIOHandler(io);
-    // Keep degenerate and NaN triangles as they are: they are culled and counted.
-    const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
-    if (!io->refused().empty()) {
-        throw InputError("refers to " + io->refused() + ", which is outside the model's folder " + root.string() +
-                         "; a model may only refer to files inside its own folder");
-    }
-    if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
-        std::string why = importer.GetErrorString();
-        throw InputError("cannot read mesh" + (why.empty() ? std::string() : ": " + why));
-    }
-    Flattener flat{scene, options, lower_extension(path) != ".stl", lower_extension(path) == ".ply", {}};
-    flat.append_node(scene->mRootNode, up_to_y(options.up.value_or(file_up_axis(scene, path))), 0);
-    return std::move(flat.out);
-}
 
 // The pipe protocol: a tag byte, then for 'M' the counts and the arrays, for 'E' the
 // message's length and text.

@@ -1,6 +1,8 @@
 // scene_internal.hpp: helpers shared by the scene loaders, not part of the public API.
 #pragma once
 
+#include <cctype>
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -23,6 +25,17 @@ std::string quote(const std::string& value);
 // JSON text -> document; a syntax error is an InputError naming `name` and, from
 // nlohmann's message, the line and column.
 nlohmann::json parse_json(const std::string& text, const std::string& name);
+
+// A path's extension in lower case, with its dot (".ply"; "" for none).
+inline std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    return ext;
+}
+
+// The import proper, in the mesh importer's child process (assimp_import.cpp): the file
+// -> a flattened Mesh, its files confined to folder `root`. load_mesh runs it isolated.
+Mesh import_mesh(const std::string& path, const std::filesystem::path& root, const MeshOptions& options);
 
 // The camera keys of a scene file's "camera" object (eye, target, up, fovy, near, far)
 // read from `j` over `camera`; errors name `file` and the JSON path `path`. Ranges are
