@@ -68,16 +68,23 @@ struct PartRecord {
     }
 };
 
-bool write_all(int fd, const void* data, size_t bytes) {
-    const char* p = static_cast<const char*>(data);
+// Moves `bytes` bytes at `p` by calls of `step(p, n)` (a read or a write of at most n
+// bytes: how many it moved, 0 at end of file, or -1 with errno), again after EINTR;
+// false if a step fails or ends the file first.
+template <typename Byte, typename Step>
+bool transfer_all(Byte* p, size_t bytes, Step step) {
     while (bytes) {
-        ssize_t n = write(fd, p, bytes);
+        ssize_t n = step(p, bytes);
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) return false;
         p += n;
         bytes -= size_t(n);
     }
     return true;
+}
+
+bool write_all(int fd, const void* data, size_t bytes) {
+    return transfer_all(static_cast<const char*>(data), bytes, [&](const char* p, size_t n) { return write(fd, p, n); });
 }
 
 [[noreturn]] void child_main(int fd, const std::string& path, const fs::path& root, const MeshOptions& options,
@@ -127,23 +134,19 @@ class PipeReader {
     PipeReader(int fd, std::chrono::steady_clock::time_point deadline) : fd_(fd), deadline_(deadline) {}
     // false at end of file, on a read error or when the deadline passes (timed_out()).
     bool read(void* data, size_t bytes) {
-        char* p = static_cast<char*>(data);
-        while (bytes) {
+        return transfer_all(static_cast<char*>(data), bytes, [&](char* p, size_t n) -> ssize_t {
             int ms = int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ - std::chrono::steady_clock::now())
                              .count());
-            if (ms <= 0) return !(timed_out_ = true);
+            if (ms <= 0) {
+                timed_out_ = true;
+                return 0;
+            }
             struct pollfd pfd = {fd_, POLLIN, 0};
             int r = poll(&pfd, 1, ms);
-            if (r < 0 && errno == EINTR) continue;
-            if (r == 0) return !(timed_out_ = true);
-            if (r < 0) return false;
-            ssize_t n = ::read(fd_, p, bytes);
-            if (n < 0 && errno == EINTR) continue;
-            if (n <= 0) return false;
-            p += n;
-            bytes -= size_t(n);
-        }
-        return true;
+            if (r == 0) timed_out_ = true;
+            if (r <= 0) return r;  // 0: the deadline passed; -1: poll's errno (EINTR: polled again)
+            return ::read(fd_, p, n);
+        });
     }
     bool timed_out() const { return timed_out_; }
 
@@ -214,11 +217,7 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     }
     fs::path root = fs::canonical(path, ec).parent_path();
     if (ec) throw InputError(path + ": cannot open mesh file: " + ec.message());
-    try {
-        precheck(path);
-    } catch (const InputError& e) {
-        throw InputError(path + ": " + e.what());
-    }
+    with_prefix(path, [&] { precheck(path); });
 
     int fds[2];
     if (pipe2(fds, O_CLOEXEC) != 0) throw Error(path + ": cannot start the mesh importer: pipe: " + std::strerror(errno));

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <string>
 #include <unordered_map>
+#include <utility>
 
 #include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
@@ -17,6 +19,32 @@ constexpr double kPi = 3.14159265358979323846;
 // A (rows+1) x (cols+1) vertex grid, vertex (i, j) at index i * (cols + 1) + j (below
 // 2^32: check_tessellation bounds the grid first).
 uint32_t grid_index(int i, int j, int cols) { return uint32_t(uint64_t(i) * (uint64_t(cols) + 1) + uint64_t(j)); }
+
+// A grid mesh: vertex (i, j) for i in [0, rows], j in [0, cols] is `vertex(i, j)` (its
+// position and normal), at grid_index(i, j, cols); each quad (a, b, c, d) = (i,j),
+// (i+1,j), (i+1,j+1), (i,j+1) gives triangles (a,b,c) and (a,c,d), except that with
+// `poles` (a sphere, whose first and last rows are its poles) only the one with area.
+template <typename F>
+Mesh grid_mesh(std::string source, int rows, int cols, bool poles, F vertex) {
+    Mesh m;
+    m.source = std::move(source);
+    for (int i = 0; i <= rows; ++i) {
+        for (int j = 0; j <= cols; ++j) {
+            const std::pair<glm::vec3, glm::vec3> v = vertex(i, j);
+            m.positions.push_back(v.first);
+            m.normals.push_back(v.second);
+        }
+    }
+    for (int i = 0; i < rows; ++i) {
+        for (int j = 0; j < cols; ++j) {
+            uint32_t a = grid_index(i, j, cols), b = grid_index(i + 1, j, cols);
+            uint32_t c = grid_index(i + 1, j + 1, cols), d = grid_index(i, j + 1, cols);
+            if (!poles || i != rows - 1) m.triangles.emplace_back(a, b, c);
+            if (!poles || i != 0) m.triangles.emplace_back(a, c, d);
+        }
+    }
+    return m;
+}
 
 // Refuse a tessellation whose factors are below their minimum or whose triangle count
 // exceeds kMaxPrimitiveTriangles, before any memory is taken.
@@ -35,81 +63,40 @@ void check_tessellation(const std::string& what, int a, int min_a, int b, int mi
 }  // namespace
 
 Mesh make_sphere(float radius, int segments, int rings) {
-    Mesh m;
-    m.source = "sphere(segments=" + std::to_string(segments) + ", rings=" + std::to_string(rings) + ")";
     check_tessellation("sphere segments x rings", segments, 3, rings, 2, uint64_t(segments) * (2 * uint64_t(rings) - 2));
     // Ring i at polar angle pi*i/rings from +Y; segment j at azimuth 2*pi*j/segments
     // from +Z towards +X. The seam column j = segments repeats j = 0.
-    for (int i = 0; i <= rings; ++i) {
-        double theta = kPi * i / rings;
-        for (int j = 0; j <= segments; ++j) {
-            double phi = 2.0 * kPi * j / segments;
-            glm::vec3 n(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)), float(std::sin(theta) * std::cos(phi)));
-            m.positions.push_back(radius * n);
-            m.normals.push_back(n);
-        }
-    }
-    // Each band of quads (a, b, c, d) = (i,j), (i+1,j), (i+1,j+1), (i,j+1) gives
-    // triangles (a,b,c) and (a,c,d); at the poles only the one with area.
-    for (int i = 0; i < rings; ++i) {
-        for (int j = 0; j < segments; ++j) {
-            uint32_t a = grid_index(i, j, segments), b = grid_index(i + 1, j, segments);
-            uint32_t c = grid_index(i + 1, j + 1, segments), d = grid_index(i, j + 1, segments);
-            if (i != rings - 1) m.triangles.emplace_back(a, b, c);
-            if (i != 0) m.triangles.emplace_back(a, c, d);
-        }
-    }
-    return m;
+    const std::string source = "sphere(segments=" + std::to_string(segments) + ", rings=" + std::to_string(rings) + ")";
+    return grid_mesh(source, rings, segments, true, [&](int i, int j) {
+        double theta = kPi * i / rings, phi = 2.0 * kPi * j / segments;
+        glm::vec3 n(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)), float(std::sin(theta) * std::cos(phi)));
+        return std::make_pair(radius * n, n);
+    });
 }
 
 Mesh make_torus(float major_radius, float minor_radius, int segments, int rings) {
-    Mesh m;
-    m.source = "torus(segments=" + std::to_string(segments) + ", rings=" + std::to_string(rings) + ")";
     check_tessellation("torus segments x rings", segments, 3, rings, 3, 2 * uint64_t(segments) * uint64_t(rings));
     // Vertex (i, j): u = 2*pi*i/segments around +Y (from +Z towards +X), v = 2*pi*j/rings
     // around the tube (from the outer equator upwards).
-    for (int i = 0; i <= segments; ++i) {
-        double u = 2.0 * kPi * i / segments;
-        for (int j = 0; j <= rings; ++j) {
-            double v = 2.0 * kPi * j / rings;
-            double r = major_radius + minor_radius * std::cos(v);
-            m.positions.emplace_back(float(r * std::sin(u)), float(minor_radius * std::sin(v)), float(r * std::cos(u)));
-            m.normals.emplace_back(float(std::cos(v) * std::sin(u)), float(std::sin(v)), float(std::cos(v) * std::cos(u)));
-        }
-    }
-    for (int i = 0; i < segments; ++i) {
-        for (int j = 0; j < rings; ++j) {
-            uint32_t a = grid_index(i, j, rings), b = grid_index(i + 1, j, rings);
-            uint32_t c = grid_index(i + 1, j + 1, rings), d = grid_index(i, j + 1, rings);
-            m.triangles.emplace_back(a, b, c);
-            m.triangles.emplace_back(a, c, d);
-        }
-    }
-    return m;
+    const std::string source = "torus(segments=" + std::to_string(segments) + ", rings=" + std::to_string(rings) + ")";
+    return grid_mesh(source, segments, rings, false, [&](int i, int j) {
+        double u = 2.0 * kPi * i / segments, v = 2.0 * kPi * j / rings;
+        double r = major_radius + minor_radius * std::cos(v);
+        return std::make_pair(glm::vec3(float(r * std::sin(u)), float(minor_radius * std::sin(v)), float(r * std::cos(u))),
+                              glm::vec3(float(std::cos(v) * std::sin(u)), float(std::sin(v)), float(std::cos(v) * std::cos(u))));
+    });
 }
 
 Mesh make_plane(float size_x, float size_z, int divisions_x, int divisions_z) {
-    Mesh m;
-    m.source = "plane(divisions=" + std::to_string(divisions_x) + "x" + std::to_string(divisions_z) + ")";
     check_tessellation("plane divisions", divisions_x, 1, divisions_z, 1, 2 * uint64_t(divisions_x) * uint64_t(divisions_z));
     // In y = 0 facing +Y; vertex (j, i) at x = -size_x/2 + size_x*i/divisions_x,
     // z = -size_z/2 + size_z*j/divisions_z, index j * (divisions_x + 1) + i.
-    for (int j = 0; j <= divisions_z; ++j) {
-        for (int i = 0; i <= divisions_x; ++i) {
-            m.positions.emplace_back(float(-0.5 * size_x + double(size_x) * i / divisions_x), 0.0f,
-                                     float(-0.5 * size_z + double(size_z) * j / divisions_z));
-            m.normals.emplace_back(0.0f, 1.0f, 0.0f);
-        }
-    }
-    for (int j = 0; j < divisions_z; ++j) {
-        for (int i = 0; i < divisions_x; ++i) {
-            uint32_t a = grid_index(j, i, divisions_x), b = grid_index(j, i + 1, divisions_x);
-            uint32_t c = grid_index(j + 1, i + 1, divisions_x), d = grid_index(j + 1, i, divisions_x);
-            m.triangles.emplace_back(a, d, c);
-            m.triangles.emplace_back(a, c, b);
-        }
-    }
-    return m;
+    const std::string source = "plane(divisions=" + std::to_string(divisions_x) + "x" + std::to_string(divisions_z) + ")";
+    return grid_mesh(source, divisions_z, divisions_x, false, [&](int j, int i) {
+        return std::make_pair(glm::vec3(float(-0.5 * size_x + double(size_x) * i / divisions_x), 0.0f,
+                                         float(-0.5 * size_z + double(size_z) * j / divisions_z)),
+                              glm::vec3(0.0f, 1.0f, 0.0f));
+    });
 }
 
 Mesh make_cube(float size) {

@@ -4,9 +4,11 @@
 #include <cctype>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
+#include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
 
 namespace clshade {
@@ -21,6 +23,28 @@ std::string read_text_file(const std::string& path, const std::string& what, siz
 // A value in double quotes for a message, cut after 64 characters (with its length) so
 // that a huge value cannot make a huge message.
 std::string quote(const std::string& value);
+
+// f(), an InputError from it given the prefix `prefix` (a file name, a JSON path) and ": ".
+template <typename F>
+auto with_prefix(const std::string& prefix, F f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const InputError& e) {
+        throw InputError(prefix + ": " + e.what());
+    }
+}
+
+// The value that `names` (name and value pairs) gives the name `s`; any other name is an
+// InputError: "<s> is not <what>; allowed: <the names>".
+template <typename T, size_t N>
+T value_named(const std::string& s, const std::pair<const char*, T> (&names)[N], const std::string& what) {
+    std::string allowed;
+    for (const auto& [name, value] : names) {
+        if (s == name) return value;
+        allowed += std::string(allowed.empty() ? "" : ", ") + name;
+    }
+    throw InputError(quote(s) + " is not " + what + "; allowed: " + allowed);
+}
 
 // JSON text -> document; a syntax error is an InputError naming `name` and, from
 // nlohmann's message, the line and column.

@@ -56,9 +56,8 @@ void parse_light(const Node& n, Light& l) {
                      "spot_cutoff", "spot_exponent"});
     optional(n, "space", l.space, [](const Node& v) {
         return named(v, [](const std::string& s) {
-            if (s == "world") return LightSpace::World;
-            if (s == "eye") return LightSpace::Eye;
-            throw InputError(quote(s) + " is not a light space; allowed: world, eye");
+            const std::pair<const char*, LightSpace> names[] = {{"world", LightSpace::World}, {"eye", LightSpace::Eye}};
+            return value_named(s, names, "a light space");
         });
     });
     optional(n, "position", l.position, [&](const Node& v) { return v.vec<4>(l.position, 4); });
@@ -144,25 +143,13 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     }
     if (framing) {
         // Framed on the objects once they are loaded.
-        try {
-            s.camera = frame_camera(s, *framing);
-        } catch (const InputError& e) {
-            root["camera"].fail(e.what());
-        }
+        s.camera = with_prefix(root["camera"].where(), [&] { return frame_camera(s, *framing); });
     }
-    try {
-        validate_scene(s);
-    } catch (const InputError& e) {
-        throw InputError(name + ": " + e.what());
-    }
+    with_prefix(name, [&] { validate_scene(s); });
     return s;
 }
 
-bool is_scene_file(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower((unsigned char)c));
-    return ext == ".json";
-}
+bool is_scene_file(const std::string& path) { return lower_extension(path) == ".json"; }
 
 Scene load_scene(const std::string& path) {
     if (!is_scene_file(path)) return model_scene(path);

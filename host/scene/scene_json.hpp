@@ -14,6 +14,7 @@
 
 #include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
+#include "scene/scene_internal.hpp"
 
 namespace clshade {
 
@@ -27,9 +28,9 @@ class Node {
   public:
     Node(const nlohmann::json& j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {}
 
-    [[noreturn]] void fail(const std::string& what) const {
-        throw InputError(file_ + ": " + (path_.empty() ? std::string("(top level)") : path_) + ": " + what);
-    }
+    // "file: path", the prefix of this value's messages.
+    std::string where() const { return file_ + ": " + (path_.empty() ? std::string("(top level)") : path_); }
+    [[noreturn]] void fail(const std::string& what) const { throw InputError(where() + ": " + what); }
     // Require an object whose keys are all in `allowed`.
     void expect_object(std::initializer_list<const char*> allowed) const {
         if (!j_.is_object()) fail("expected an object, got " + type_name(j_));
@@ -101,11 +102,7 @@ inline glm::vec4 colour(const Node& n, glm::vec4 def) { return n.vec<4>(def, 3);
 // the value's JSON path.
 template <typename F>
 auto named(const Node& n, F parse) -> decltype(parse(std::string())) {
-    try {
-        return parse(n.string());
-    } catch (const InputError& e) {
-        n.fail(e.what());
-    }
+    return with_prefix(n.where(), [&] { return parse(n.string()); });
 }
 
 // The object's "transform" (scene_objects.cpp).

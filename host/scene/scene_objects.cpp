@@ -37,11 +37,7 @@ float size_param(const Node& n, const char* key, float def) {
 // make_* with its InputError (a tessellation too large) under the object's JSON path.
 template <typename F>
 std::shared_ptr<const Mesh> build(const Node& n, F make) {
-    try {
-        return std::make_shared<Mesh>(make());
-    } catch (const InputError& e) {
-        n.fail(e.what());
-    }
+    return with_prefix(n.where(), [&] { return std::make_shared<Mesh>(make()); });
 }
 
 std::shared_ptr<const Mesh> parse_primitive(const Node& n) {
@@ -126,12 +122,7 @@ std::shared_ptr<const Mesh> parse_mesh(const Node& o, const std::string& base_di
     std::string rel = n.string();
     std::filesystem::path p(rel);
     if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-    Mesh mesh;
-    try {
-        mesh = load_mesh(p.string(), options);
-    } catch (const InputError& e) {
-        throw InputError(file + ": " + n.path() + ": " + e.what());
-    }
+    Mesh mesh = with_prefix(file + ": " + n.path(), [&] { return load_mesh(p.string(), options); });
     std::string warning = mesh_warning(mesh);
     if (!warning.empty()) warnings.push_back(p.string() + ": " + warning);
     return std::make_shared<Mesh>(std::move(mesh));

@@ -142,26 +142,21 @@ void validate_scene(const Scene& s) {
 }
 
 Shading parse_shading(const std::string& s) {
-    if (s == "flat") return Shading::Flat;
-    if (s == "gouraud") return Shading::Gouraud;
-    if (s == "phong") return Shading::Phong;
-    throw InputError(quote(s) + " is not a shading mode; allowed: flat, gouraud, phong");
+    const std::pair<const char*, Shading> names[] = {
+        {"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}};
+    return value_named(s, names, "a shading mode");
 }
 
 UpAxis parse_up_axis(const std::string& s) {
     const std::pair<const char*, UpAxis> names[] = {{"+x", UpAxis::PosX}, {"-x", UpAxis::NegX}, {"+y", UpAxis::PosY},
                                                     {"-y", UpAxis::NegY}, {"+z", UpAxis::PosZ}, {"-z", UpAxis::NegZ}};
-    for (const auto& [name, axis] : names)
-        if (s == name) return axis;
-    throw InputError(quote(s) + " is not an axis; allowed: +x, -x, +y, -y, +z, -z");
+    return value_named(s, names, "an axis");
 }
 
 Normals parse_normals(const std::string& s) {
-    if (s == "auto") return Normals::Auto;
-    if (s == "file") return Normals::File;
-    if (s == "smooth") return Normals::Smooth;
-    if (s == "flat") return Normals::Flat;
-    throw InputError(quote(s) + " is not a normals mode; allowed: auto, file, smooth, flat");
+    const std::pair<const char*, Normals> names[] = {
+        {"auto", Normals::Auto}, {"file", Normals::File}, {"smooth", Normals::Smooth}, {"flat", Normals::Flat}};
+    return value_named(s, names, "a normals mode");
 }
 
 const char* to_string(Shading s) {
