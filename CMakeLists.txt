@@ -53,10 +53,13 @@ add_library(clshade_objects OBJECT
   host/stages/bin_stage.cpp
   host/stages/raster_stage.cpp
   host/stages/shade_stage.cpp
+  host/scene/json_file.cpp
   host/scene/scene_json.cpp
+  host/scene/scene_objects.cpp
   host/scene/validate.cpp
   host/scene/primitives.cpp
   host/scene/mesh_import.cpp
+  host/scene/assimp_import.cpp
   host/scene/framing.cpp
   host/io/image_io.cpp
   host/io/atomic_write.cpp
