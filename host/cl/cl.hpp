@@ -8,6 +8,7 @@
 #define CL_HPP_MINIMUM_OPENCL_VERSION 120
 #include <CL/opencl.hpp>
 
+#include <memory>
 #include <string>
 
 #include "clshade/errors.hpp"
@@ -33,7 +34,8 @@ DeviceInfo describe_device(const cl::Device& device, int platform, int index);
 cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows);
 // build_program, once per context, device, options and source: renderers opened on one
 // context share the program while any of them holds it.
-cl::Program shared_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows);
+std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, const cl::Device& device, int lanes,
+                                                  int raster_rows);
 
 // render_to_device: throws InputError if a target of view `view` (of `pixels` pixels)
 // is smaller than its output, DeviceError if it is not a buffer.

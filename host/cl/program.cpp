@@ -108,21 +108,22 @@ cl::Program build_program(const cl::Context& context, const cl::Device& device, 
     return build(context, device, program_source(device, lanes, raster_rows));
 }
 
-cl::Program shared_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows) {
+std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, const cl::Device& device, int lanes,
+                                                  int raster_rows) {
     // A program retains its context, so while an entry's program is alive its context
     // handle cannot be reused by another context; an entry no renderer holds any more
     // is dead, and rebuilt if asked for again.
     using Key = std::tuple<cl_context, cl_device_id, std::string, std::string>;
     static std::mutex lock;
-    static std::map<Key, std::weak_ptr<cl::Program>> cache;
+    static std::map<Key, std::weak_ptr<const cl::Program>> cache;
     ProgramSource src = program_source(device, lanes, raster_rows);
     Key key{context(), device(), src.options, src.text};
     std::lock_guard<std::mutex> hold(lock);
     for (auto it = cache.begin(); it != cache.end();) it = it->second.expired() ? cache.erase(it) : std::next(it);
-    if (auto it = cache.find(key); it != cache.end()) return *it->second.lock();
-    auto program = std::make_shared<cl::Program>(build(context, device, src));
+    if (auto it = cache.find(key); it != cache.end()) return it->second.lock();
+    auto program = std::make_shared<const cl::Program>(build(context, device, src));
     cache[key] = program;
-    return *program;
+    return program;
 }
 
 }  // namespace clshade

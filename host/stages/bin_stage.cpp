@@ -7,11 +7,11 @@
 namespace clshade {
 
 BinStage::BinStage(const ProgramInfo& p)
-    : count_(p.program, p.device, "bin", "bin_count", {"f", "extra_capacity", "stats", "setup", "tile_counts"}),
-      scan_blocks_(p.program, p.device, "bin", "scan_blocks", {"n", "in", "block_sums"}),
-      scan_block_sums_(p.program, p.device, "bin", "scan_block_sums", {"num_blocks", "block_sums", "total"}),
-      scan_apply_(p.program, p.device, "bin", "scan_apply", {"n", "in", "block_sums", "out"}),
-      scatter_(p.program, p.device, "bin", "bin_scatter",
+    : count_(*p.program, p.device, "bin", "bin_count", {"f", "extra_capacity", "stats", "setup", "tile_counts"}),
+      scan_blocks_(*p.program, p.device, "bin", "scan_blocks", {"n", "in", "block_sums"}),
+      scan_block_sums_(*p.program, p.device, "bin", "scan_block_sums", {"num_blocks", "block_sums", "total"}),
+      scan_apply_(*p.program, p.device, "bin", "scan_apply", {"n", "in", "block_sums", "out"}),
+      scatter_(*p.program, p.device, "bin", "bin_scatter",
                {"f", "extra_capacity", "stats", "setup", "tile_start", "tile_fill", "pair_capacity", "tile_tris"}) {}
 
 // Exclusive scan of n uints from `in` into `out`, in blocks; the total lands in total_.

@@ -7,7 +7,7 @@ namespace clshade {
 
 RasterStage::RasterStage(const ProgramInfo& p)
     : local_(CLS_TILE_PIXELS / size_t(p.lanes * p.raster_rows)),
-      tiles_(p.program, p.device, "raster", "raster_tiles",
+      tiles_(*p.program, p.device, "raster", "raster_tiles",
              {"f", "setup", "pair_capacity", "tile_tris", "tile_start", "tile_counts", "vis_depth", "vis_tri",
               "tile_stats", "visible"}) {
     if (local_ > tiles_.max_local_size()) {

@@ -8,9 +8,9 @@ namespace clshade {
 
 SetupStage::SetupStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
-      triangles_(p.program, p.device, "setup", "setup_triangles",
+      triangles_(*p.program, p.device, "setup", "setup_triangles",
                  {"f", "tris", "verts", "extra_capacity", "setup", "outcome", "stats"}),
-      stats_(p.program, p.device, "setup", "setup_stats", {"f", "outcome", "stats"}) {}
+      stats_(*p.program, p.device, "setup", "setup_stats", {"f", "outcome", "stats"}) {}
 
 void SetupStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room) {
     fill_zero(q, a.stats, 1);

@@ -7,11 +7,11 @@ namespace clshade {
 
 ShadeStage::ShadeStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
-      triangles_(p.program, p.device, "shade", "shade_triangles",
+      triangles_(*p.program, p.device, "shade", "shade_triangles",
                  {"f", "tris", "verts", "objects", "materials", "lights", "setup", "visible", "shade"}),
-      pixels_(p.program, p.device, "shade", "shade_pixels",
+      pixels_(*p.program, p.device, "shade", "shade_pixels",
               {"f", "vis_tri", "materials", "lights", "tri_shade", "write_float", "colour", "write_8bit", "colour8"}),
-      extras_(p.program, p.device, "shade", "shade_extras",
+      extras_(*p.program, p.device, "shade", "shade_extras",
               {"f", "vis_tri", "tris", "verts", "objects", "wanted", "world_x", "world_y", "world_z", "object",
                "eye_distance", "normal_eye", "normal_world", "bary"}) {}
 

@@ -13,7 +13,7 @@ namespace clshade {
 
 // The built program and what it was built for.
 struct ProgramInfo {
-    cl::Program program;
+    std::shared_ptr<const cl::Program> program;  // shared by the renderers on its context
     cl::Device device;
     int lanes = 1;        // CLS_LANES: items (vertices, triangles, pixels) per work-item
     int raster_rows = 1;  // CLS_RASTER_ROWS: tile rows per raster work-item

@@ -1,0 +1,84 @@
+// test_kernel_args.cpp [cl]: the host's typed kernel argument lists (host/cl/kernel.hpp)
+// are checked against the program when a renderer opens: a kernel whose signature
+// drifted from the host's (a renamed, retyped or no longer const argument) is refused
+// with both spellings, not run with its arguments in the wrong places. And renderers
+// on one context share one built program.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cl/cl.hpp"
+#include "helpers.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A copy of kernels/ with one exact fragment of shade.cl replaced (and `prelude` put
+// before it), read through CLSHADE_KERNEL_DIR while the object lives.
+struct EditedKernels {
+    fs::path dir = fs::path(CLSHADE_TEST_TMP) / "edited-kernels";
+    EditedKernels(const std::string& from, const std::string& to, const std::string& prelude = "") {
+        fs::remove_all(dir);
+        fs::create_directories(dir.parent_path());
+        fs::copy(fs::path(CLSHADE_SOURCE_DIR) / "kernels", dir, fs::copy_options::recursive);
+        std::ifstream in(dir / "shade.cl");
+        std::stringstream ss;
+        ss << in.rdbuf();
+        std::string text = ss.str();
+        size_t at = text.find(from);
+        REQUIRE(at != std::string::npos);
+        REQUIRE(text.find(from, at + 1) == std::string::npos);
+        text.replace(at, from.size(), to);
+        std::ofstream(dir / "shade.cl") << prelude << text;
+        setenv("CLSHADE_KERNEL_DIR", dir.c_str(), 1);
+    }
+    ~EditedKernels() { unsetenv("CLSHADE_KERNEL_DIR"); }
+};
+
+std::string open_error() {
+    try {
+        clshade::open_renderer("cpu");
+    } catch (const clshade::DeviceError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("a kernel whose signature drifted from the host's is refused when the renderer opens", "[cl][kernel-args]") {
+    REQUIRE_CL(test::cl_renderer());
+    SECTION("renamed") {
+        EditedKernels k("uint write_float,", "uint write_floats,", "#define write_float write_floats\n");
+        CHECK(open_error() ==
+              "kernel shade_pixels argument 5 is `uint write_floats`; the host passes `uint write_float`");
+    }
+    SECTION("retyped") {
+        EditedKernels k("uint write_float,", "int write_float,");
+        CHECK(open_error() == "kernel shade_pixels argument 5 is `int write_float`; the host passes `uint write_float`");
+    }
+    SECTION("no longer const") {
+        EditedKernels k("__global const ClsTriShade* tri_shade", "__global ClsTriShade* tri_shade");
+        CHECK(open_error() == "kernel shade_pixels argument 4 is `__global ClsTriShade* tri_shade`; the host passes "
+                              "`__global const ClsTriShade* tri_shade`");
+    }
+    SECTION("one argument more") {
+        EditedKernels k("uint write_float,", "uint write_float, uint unused,");
+        CHECK(open_error() == "kernel shade_pixels takes 10 arguments; the host passes 9");
+    }
+}
+
+TEST_CASE("renderers on one context share the built program", "[cl][kernel-args]") {
+    REQUIRE_CL(test::cl_renderer());
+    cl::Context context(CL_DEVICE_TYPE_CPU);
+    cl::Device device = context.getInfo<CL_CONTEXT_DEVICES>().front();
+    auto a = clshade::shared_program(context, device, 16, 16);
+    auto b = clshade::shared_program(context, device, 16, 16);
+    auto other_lanes = clshade::shared_program(context, device, 4, 1);
+    CHECK((*a)() == (*b)());
+    CHECK((*a)() != (*other_lanes)());
+    cl::Context second(CL_DEVICE_TYPE_CPU);
+    CHECK((*clshade::shared_program(second, second.getInfo<CL_CONTEXT_DEVICES>().front(), 16, 16))() != (*a)());
+}
