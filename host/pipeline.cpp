@@ -74,14 +74,7 @@ class ClRenderer final : public Renderer {
                 p.targets = &targets[i];
                 enqueue(p);
             }
-            q_.queue.finish();
-            for (Pending& p : pending) {
-                while (!fits(p)) {
-                    enqueue(p);
-                    q_.queue.finish();
-                }
-                stats.push_back(finish(p).stats);
-            }
+            for (Frame& f : collect(pending)) stats.push_back(std::move(f.stats));
         });
         return stats;
     }

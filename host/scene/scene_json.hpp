@@ -102,7 +102,8 @@ inline glm::vec4 colour(const Node& n, glm::vec4 def) { return n.vec<4>(def, 3);
 // the value's JSON path.
 template <typename F>
 auto named(const Node& n, F parse) -> decltype(parse(std::string())) {
-    return with_prefix(n.where(), [&] { return parse(n.string()); });
+    const std::string s = n.string();  // a non-string fails with its own path, once
+    return with_prefix(n.where(), [&] { return parse(s); });
 }
 
 // The object's "transform" (scene_objects.cpp).
