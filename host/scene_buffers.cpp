@@ -38,10 +38,16 @@ SceneBuffers flatten_scene(const Scene& scene) {
                     vertex_entry[i] = entry + uint32_t(k);
             }
         }
+        if (by_parts(object)) {
+            for (const MeshPart& part : mesh.parts) b.colour_material.push_back(part.vertex_colours);
+        } else {
+            b.colour_material.push_back(0);
+        }
         uint32_t base = uint32_t(b.vertices.size());
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
             const glm::vec3 &p = mesh.positions[i], &n = mesh.normals[i];
-            b.vertices.push_back(ClsVertexIn{p.x, p.y, p.z, vertex_entry[i], n.x, n.y, n.z, 0.0f});
+            const glm::vec4 c = mesh.colours.empty() ? glm::vec4(1.0f) : mesh.colours[i];
+            b.vertices.push_back(ClsVertexIn{p.x, p.y, p.z, vertex_entry[i], n.x, n.y, n.z, 0.0f, f4(c)});
         }
         for (const glm::uvec3& t : mesh.triangles) {
             uint32_t e = t.x < vertex_entry.size() ? vertex_entry[t.x] : entry;
@@ -95,6 +101,7 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
         store(obj.normal_from_object, glm::dmat4(glm::transpose(glm::inverse(glm::dmat3(eye_from_object)))));
         obj.material = uint32_t(e);
         obj.scene_object = o;
+        obj.colour_material = buffers.colour_material[e];
         Shading mode = scene.objects[o].shading.value_or(scene.shading);
         obj.shading = mode == Shading::Flat ? CLS_SHADE_FLAT : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD : CLS_SHADE_PHONG;
         fs.objects.push_back(obj);

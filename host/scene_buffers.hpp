@@ -18,6 +18,7 @@ struct SceneBuffers {
     std::vector<ClsTriangleIn> triangles;  // scene order: object order, then mesh order
     std::vector<ClsMaterial> materials;    // one per entry of the object table
     std::vector<uint32_t> scene_object;    // per entry of the object table: its scene object
+    std::vector<uint32_t> colour_material; // per entry: 1 if its vertex colours replace ambient and diffuse
 };
 
 struct PreparedView {

@@ -13,6 +13,12 @@ glm::vec3 rgb(const cls_float4& c) { return glm::vec3(c.x, c.y, c.z); }
 
 }  // namespace
 
+ClsMaterial material_ref(const ClsObject& o, const SceneBuffers& b, const glm::vec4& colour) {
+    ClsMaterial m = b.materials[o.material];
+    if (o.colour_material) m.ambient = m.diffuse = cls_make_float4(colour.r, colour.g, colour.b, colour.a);
+    return m;
+}
+
 glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
                     const ClsView& f) {
     // Emission and the material's ambient times the global ambient.

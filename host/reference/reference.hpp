@@ -18,6 +18,7 @@ namespace clshade {
 struct RefVertex {
     ClsClipVert clip;
     glm::vec3 eye_pos, eye_normal;
+    glm::vec4 colour;  // the vertex colour
     glm::vec4 colour_front, colour_back;
 };
 
@@ -41,6 +42,10 @@ struct RefVisibility {
 // OpenGL 2.1's lighting equation at eye-space point p with unit normal n, clamped.
 glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
                     const ClsView& f);
+// The material object `o` lights with where the vertex colour (interpolated, or the
+// mean for flat shading) is `colour`: glColorMaterial(GL_AMBIENT_AND_DIFFUSE) replaces
+// its ambient and diffuse when the object has colour_material.
+ClsMaterial material_ref(const ClsObject& o, const SceneBuffers& b, const glm::vec4& colour);
 
 std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b);
 RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v);

@@ -23,7 +23,9 @@ RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vec
         glm::vec3 n = glm::cross(p1 - p0, p2 - p0);
         if (glm::length(n) > 0.0f) n = glm::normalize(n);
         if (r.back && fs.params.two_side) n = -n;
-        r.flat_colour = light_ref((p0 + p1 + p2) / 3.0f, n, b.materials[fs.objects[tri.object].material], fs.lights, fs.params);
+        const glm::vec4 mean_colour = (v[tri.v0].colour + v[tri.v1].colour + v[tri.v2].colour) / 3.0f;
+        const ClsMaterial m = material_ref(fs.objects[tri.object], b, mean_colour);
+        r.flat_colour = light_ref((p0 + p1 + p2) / 3.0f, n, m, fs.lights, fs.params);
     }
     return s;
 }

@@ -52,7 +52,9 @@ Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector
                         glm::dvec3 n = w.x * glm::dvec3(va->eye_normal) + w.y * glm::dvec3(vb->eye_normal) + w.z * glm::dvec3(vc->eye_normal);
                         if (glm::length(n) > 0.0) n = glm::normalize(n);
                         if (flip) n = -n;
-                        c = light_ref(glm::vec3(p), glm::vec3(n), b.materials[fs.objects[t.object].material], fs.lights, f);
+                        glm::dvec4 colour = w.x * glm::dvec4(va->colour) + w.y * glm::dvec4(vb->colour) + w.z * glm::dvec4(vc->colour);
+                        const ClsMaterial m = material_ref(fs.objects[t.object], b, glm::vec4(colour));
+                        c = light_ref(glm::vec3(p), glm::vec3(n), m, fs.lights, f);
                     }
                 }
             }

@@ -24,9 +24,10 @@ std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b)
         r.eye_pos = glm::vec3(mat(o.eye_from_object) * glm::vec4(v.px, v.py, v.pz, 1.0f));
         glm::vec3 n = glm::mat3(mat(o.normal_from_object)) * glm::vec3(v.nx, v.ny, v.nz);
         r.eye_normal = glm::length(n) > 0.0f ? glm::normalize(n) : n;
+        r.colour = glm::vec4(v.colour.x, v.colour.y, v.colour.z, v.colour.w);
         // Gouraud: light the vertex (and its back side for two-sided lighting).
         if (o.shading == CLS_SHADE_GOURAUD) {
-            const ClsMaterial& m = b.materials[o.material];
+            const ClsMaterial m = material_ref(o, b, r.colour);
             r.colour_front = light_ref(r.eye_pos, r.eye_normal, m, fs.lights, fs.params);
             if (fs.params.two_side) r.colour_back = light_ref(r.eye_pos, -r.eye_normal, m, fs.lights, fs.params);
         }

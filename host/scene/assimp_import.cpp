@@ -110,6 +110,7 @@ struct Flattener {
     bool file_normals_usable;  // false for STL: its facet normals are recomputed
     bool ply;                  // a PLY file (whose reader makes up an unnamed material)
     Mesh out;
+    bool any_colours = false;  // some part so far had vertex colours
 
     void append_node(const aiNode* node, const glm::mat4& parent, int depth) {
         if (depth > 1024) throw InputError("the node hierarchy is deeper than 1024 levels");
@@ -128,9 +129,14 @@ struct Flattener {
         const bool own_normals = am->HasNormals() && options.normals != Normals::Smooth &&
                                  options.normals != Normals::Flat && (file_normals_usable || options.normals == Normals::File);
         Mesh part;
+        const bool colours = am->HasVertexColors(0);
         for (unsigned i = 0; i < am->mNumVertices; ++i) {
             const aiVector3D& p = am->mVertices[i];
             part.positions.emplace_back(world * glm::vec4(p.x, p.y, p.z, 1.0f));
+            if (colours) {
+                const aiColor4D& c = am->mColors[0][i];
+                part.colours.emplace_back(c.r, c.g, c.b, c.a);
+            }
             if (own_normals) {
                 const aiVector3D& n = am->mNormals[i];
                 glm::vec3 tn = normal_matrix * glm::vec3(n.x, n.y, n.z);
@@ -155,9 +161,17 @@ struct Flattener {
         if (!own_normals) compute_crease_normals(part, options.normals == Normals::Flat ? 0.0f : options.crease_angle);
         if (out.positions.size() + part.positions.size() >= 0xFFFFFFFFull) throw InputError("more than 2^32 - 2 vertices");
         uint32_t base = uint32_t(out.positions.size());
-        out.parts.push_back(MeshPart{base, uint32_t(part.positions.size()), file_material(scene, am->mMaterialIndex, ply)});
+        out.parts.push_back(
+            MeshPart{base, uint32_t(part.positions.size()), file_material(scene, am->mMaterialIndex, ply), colours});
         out.positions.insert(out.positions.end(), part.positions.begin(), part.positions.end());
         out.normals.insert(out.normals.end(), part.normals.begin(), part.normals.end());
+        // Colours for every vertex once any part has them (white where a part has none).
+        any_colours |= colours;
+        if (any_colours) {
+            out.colours.resize(base, glm::vec4(1.0f));
+            if (colours) out.colours.insert(out.colours.end(), part.colours.begin(), part.colours.end());
+            out.colours.resize(out.positions.size(), glm::vec4(1.0f));
+        }
         for (const glm::uvec3& t : part.triangles) out.triangles.push_back(t + glm::uvec3(base));
     }
 };

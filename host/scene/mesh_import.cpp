@@ -39,16 +39,17 @@ namespace {
 // The pipe protocol: a tag byte, then for 'M' the counts and the arrays, for 'E' the
 // message's length and text.
 struct Header {
-    uint64_t tag, vertices, triangles, parts;
+    uint64_t tag, vertices, triangles, parts, colours;
 };
 
 // A MeshPart on the pipe.
 struct PartRecord {
     uint32_t first_vertex, vertex_count;
     float emission[4], ambient[4], diffuse[4], specular[4], shininess;
+    uint32_t vertex_colours;
 
     static PartRecord of(const MeshPart& p) {
-        PartRecord r{p.first_vertex, p.vertex_count, {}, {}, {}, {}, p.material.shininess};
+        PartRecord r{p.first_vertex, p.vertex_count, {}, {}, {}, {}, p.material.shininess, p.vertex_colours};
         for (int c = 0; c < 4; ++c) {
             r.emission[c] = p.material.emission[c];
             r.ambient[c] = p.material.ambient[c];
@@ -64,6 +65,7 @@ struct PartRecord {
         p.material.diffuse = glm::vec4(diffuse[0], diffuse[1], diffuse[2], diffuse[3]);
         p.material.specular = glm::vec4(specular[0], specular[1], specular[2], specular[3]);
         p.material.shininess = shininess;
+        p.vertex_colours = vertex_colours != 0;
         return p;
     }
 };
@@ -108,12 +110,13 @@ bool write_all(int fd, const void* data, size_t bytes) {
     int code = 0;
     try {
         Mesh m = import_mesh(path, root, options);
-        Header h{'M', m.positions.size(), m.triangles.size(), m.parts.size()};
+        Header h{'M', m.positions.size(), m.triangles.size(), m.parts.size(), m.colours.size()};
         std::vector<PartRecord> parts;
         for (const MeshPart& p : m.parts) parts.push_back(PartRecord::of(p));
         bool ok = write_all(fd, &h, sizeof h) &&
                   write_all(fd, m.positions.data(), m.positions.size() * sizeof(glm::vec3)) &&
                   write_all(fd, m.normals.data(), m.normals.size() * sizeof(glm::vec3)) &&
+                  write_all(fd, m.colours.data(), m.colours.size() * sizeof(glm::vec4)) &&
                   write_all(fd, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3)) &&
                   write_all(fd, parts.data(), parts.size() * sizeof(PartRecord));
         code = ok ? 0 : 3;
@@ -122,7 +125,7 @@ bool write_all(int fd, const void* data, size_t bytes) {
     } catch (const std::exception& e) {
         std::string what = e.what();
         if (what.size() > 2000) what.resize(2000);
-        Header h{'E', what.size(), 0, 0};
+        Header h{'E', what.size(), 0, 0, 0};
         code = write_all(fd, &h, sizeof h) && write_all(fd, what.data(), what.size()) ? 0 : 3;
     }
     _exit(code);
@@ -245,8 +248,9 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     bool complete = in.read(&h, sizeof h);
     std::vector<PartRecord> parts;
     if (complete && h.tag == 'M' && h.vertices < 0xFFFFFFFFull && h.triangles <= uint64_t(1) << 34 &&
-        h.parts <= h.vertices + 1) {
+        h.parts <= h.vertices + 1 && (h.colours == 0 || h.colours == h.vertices)) {
         complete = read_vector(in, mesh.positions, h.vertices) && read_vector(in, mesh.normals, h.vertices) &&
+                   read_vector(in, mesh.colours, h.colours) &&
                    read_vector(in, mesh.triangles, h.triangles) && read_vector(in, parts, h.parts);
     } else if (complete && h.tag == 'E' && h.vertices <= 2000) {
         message.resize(size_t(h.vertices));
@@ -282,6 +286,9 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
         if (r.first_vertex != next) throw InputError(path + ": the mesh importer failed on this file (bad parts)");
         next += r.vertex_count;
         mesh.parts.push_back(r.part());
+        if (r.vertex_colours && mesh.colours.empty()) {
+            throw InputError(path + ": the mesh importer failed on this file (bad parts)");
+        }
     }
     if (next != mesh.positions.size()) throw InputError(path + ": the mesh importer failed on this file (bad parts)");
     mesh.source = path;

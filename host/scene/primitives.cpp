@@ -209,6 +209,7 @@ void compute_crease_normals(Mesh& m, float crease_degrees) {
             if (fresh) {
                 out.positions.push_back(m.positions[v]);
                 out.normals.push_back(normal);
+                if (!m.colours.empty()) out.colours.push_back(m.colours[v]);
             }
             out.triangles[t][k] = it->second;
         }

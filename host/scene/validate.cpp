@@ -38,6 +38,14 @@ void check_mesh(const Mesh& m, const std::string& path) {
         bad(path, m.source + ": " + std::to_string(m.normals.size()) + " normals for " +
                       std::to_string(m.positions.size()) + " positions");
     }
+    if (!m.colours.empty() && m.colours.size() != m.positions.size()) {
+        bad(path, m.source + ": " + std::to_string(m.colours.size()) + " vertex colours for " +
+                      std::to_string(m.positions.size()) + " positions");
+    }
+    for (size_t v = 0; v < m.colours.size(); ++v) finite(m.colours[v], path + ": " + m.source + ": vertex colour " + std::to_string(v));
+    for (const MeshPart& p : m.parts) {
+        if (p.vertex_colours && m.colours.empty()) bad(path, m.source + ": a part has vertex colours but the mesh has none");
+    }
     for (size_t t = 0; t < m.triangles.size(); ++t) {
         for (int k = 0; k < 3; ++k) {
             if (m.triangles[t][k] >= m.positions.size()) {

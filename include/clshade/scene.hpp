@@ -65,12 +65,19 @@ struct Material {
 struct MeshPart {
     uint32_t first_vertex = 0, vertex_count = 0;
     Material material;
+    // The file gives this part's vertices colours (Mesh::colours): with the file's
+    // material they replace its ambient and diffuse colour, as OpenGL's
+    // glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE).
+    bool vertex_colours = false;
 };
 
 // A triangle mesh in object space. Triangles wind counter-clockwise for the front.
 struct Mesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;  // one per position (unit length)
+    // RGBA per position, or empty; used only by the parts marked vertex_colours (the
+    // others' entries are white).
+    std::vector<glm::vec4> colours;
     std::vector<glm::uvec3> triangles;
     // Model files: the sub-meshes, in vertex order, covering every vertex; a triangle
     // uses the vertices of one part. Empty: one part, no material of the file's.
@@ -130,8 +137,9 @@ struct MeshOptions {
 // The largest mesh file load_mesh reads.
 constexpr uint64_t kMaxMeshFileBytes = uint64_t(4) << 30;
 // Mesh import through assimp (OBJ, PLY, STL, glTF/GLB, ...): triangulated, node
-// transforms flattened, points and lines dropped, materials ignored. Meshes without
-// normals get area-weighted smooth normals. The importer runs in a child process with
+// transforms flattened, points and lines dropped; each sub-mesh a MeshPart with the
+// file's material in OpenGL's terms and its vertex colours (colour set 0). Normals
+// follow MeshOptions::normals (the file's, else smooth with the crease angle). The importer runs in a child process with
 // bounded time (CLSHADE_IMPORT_TIMEOUT seconds, default 30 s + 1 s per MiB) and address
 // space (CLSHADE_IMPORT_MEMORY_MB, default the physical memory), so a file that crashes
 // or hangs it is an InputError like any other bad file. Files the model refers to are

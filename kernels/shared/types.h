@@ -27,10 +27,12 @@
 
 /* One mesh vertex in object space, as uploaded. */
 typedef struct ClsVertexIn {
-    float px, py, pz;  /* position, object space */
-    uint32_t object;   /* index into the object table (the part of a scene object it is in) */
-    float nx, ny, nz;  /* normal, object space, unit length */
+    float px, py, pz;   /* position, object space */
+    uint32_t object;    /* index into the object table (the part of a scene object it is in) */
+    float nx, ny, nz;   /* normal, object space, unit length */
     float pad;
+    cls_float4 colour;  /* RGBA: the ambient and diffuse colour where the object entry has
+                           colour_material (else unused, white) */
 } ClsVertexIn;
 
 /* One triangle: three vertex indices (counter-clockwise = front) and its entry in the
@@ -51,7 +53,8 @@ typedef struct ClsObject {
     uint32_t material;                /* index into the material table */
     uint32_t shading;                 /* CLS_SHADE_*: the object's own, else the scene's */
     uint32_t scene_object;            /* the index of the scene's object: the object-id output */
-    uint32_t pad;
+    uint32_t colour_material;         /* 0/1: vertex colours replace the material's ambient and
+                                         diffuse (glColorMaterial(GL_AMBIENT_AND_DIFFUSE)) */
 } ClsObject;
 
 /* An OpenGL material (front and back use the same one). */
@@ -96,6 +99,7 @@ typedef struct ClsVertexOut {
     cls_float4 eye_normal;   /* eye-space unit normal (w = 0) */
     cls_float4 colour_front; /* gouraud: lit with the normal, clamped */
     cls_float4 colour_back;  /* gouraud and two_side: lit with the negated normal */
+    cls_float4 colour;       /* the vertex colour (colour_material objects) */
 } ClsVertexOut;
 
 /* Per drawn triangle, written by setup, read by shade: attribute planes, so that a
@@ -138,13 +142,13 @@ typedef struct ClsStats {
     uint32_t pad[3];
 } ClsStats;
 
-CLS_STATIC_ASSERT(sizeof(ClsVertexIn) == 32, "ClsVertexIn layout");
+CLS_STATIC_ASSERT(sizeof(ClsVertexIn) == 48, "ClsVertexIn layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriangleIn) == 16, "ClsTriangleIn layout");
 CLS_STATIC_ASSERT(sizeof(ClsObject) == 208, "ClsObject layout");
 CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
 CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
 CLS_STATIC_ASSERT(sizeof(ClsView) == 96, "ClsView layout");
-CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 80, "ClsVertexOut layout");
+CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 96, "ClsVertexOut layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 112, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
 CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
