@@ -1,6 +1,7 @@
-// helpers.hpp: what the tests share: scenes built in code, renderers (a [cl] test fails
-// without an OpenCL device unless CLSHADE_TESTS_ALLOW_NO_OPENCL=1 makes it a visible
-// skip), and NaN-aware image comparisons that report their numbers when they fail.
+// helpers.hpp: what the tests share: scenes built in code, renderers on one OpenCL
+// context and queue per process (a [cl] test fails without an OpenCL device unless
+// CLSHADE_TESTS_ALLOW_NO_OPENCL=1 makes it a visible skip), and NaN-aware image
+// comparisons that report their numbers when they fail.
 #pragma once
 
 #include <sys/wait.h>
@@ -12,6 +13,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -20,14 +22,41 @@
 
 namespace test {
 
-// A renderer on PoCL's CPU device, or null when there is no OpenCL CPU device.
+// The process's one OpenCL context, CPU device and profiling command queue (some tests
+// read stage times), shared by every renderer the tests open: made on first use, on the
+// first CPU device of the first platform that has one (as open_renderer("cpu") picks),
+// and kept until the process exits. Null when there is no OpenCL CPU device.
+struct Device {
+    cl_context context = nullptr;
+    cl_device_id device = nullptr;
+    cl_command_queue queue = nullptr;
+};
+inline const Device* device() {
+    static const Device* shared = []() -> const Device* {
+        cl_uint n = 0;
+        if (clGetPlatformIDs(0, nullptr, &n) != CL_SUCCESS || n == 0) return nullptr;
+        std::vector<cl_platform_id> platforms(n);
+        if (clGetPlatformIDs(n, platforms.data(), nullptr) != CL_SUCCESS) return nullptr;
+        for (cl_platform_id p : platforms) {
+            cl_device_id dev;
+            if (clGetDeviceIDs(p, CL_DEVICE_TYPE_CPU, 1, &dev, nullptr) != CL_SUCCESS) continue;
+            cl_int err;
+            cl_context ctx = clCreateContext(nullptr, 1, &dev, nullptr, nullptr, &err);
+            if (err != CL_SUCCESS) throw clshade::DeviceError("clCreateContext failed: " + std::to_string(err));
+            cl_command_queue q = clCreateCommandQueue(ctx, dev, CL_QUEUE_PROFILING_ENABLE, &err);
+            if (err != CL_SUCCESS) throw clshade::DeviceError("clCreateCommandQueue failed: " + std::to_string(err));
+            return new Device{ctx, dev, q};  // never released: renderers retain what they use
+        }
+        return nullptr;
+    }();
+    return shared;
+}
+
+// A renderer on the shared device (PoCL's CPU device), or null when there is none.
 inline std::unique_ptr<clshade::Renderer> cl_renderer(const clshade::RenderOptions& options = {}) {
-    try {
-        return clshade::open_renderer("cpu", options);
-    } catch (const clshade::DeviceError& e) {
-        if (std::string(e.what()).find("no OpenCL") != std::string::npos) return nullptr;
-        throw;
-    }
+    const Device* d = device();
+    if (!d) return nullptr;
+    return clshade::open_renderer(d->context, d->device, d->queue, options);
 }
 
 // Without a device a [cl] test FAILS: a kernel test that cannot run has not passed.

@@ -508,8 +508,7 @@ TEST_CASE("object ids, eye distance, normals and barycentrics match the referenc
 }
 
 TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the caller's context", "[cl][end-to-end]") {
-    auto probe = test::cl_renderer();
-    REQUIRE_CL(probe);
+    REQUIRE_CL(test::device());
     Scene s = scenes().front().scene;
     const size_t pixels = size_t(s.image.width) * s.image.height;
     RenderOptions o;

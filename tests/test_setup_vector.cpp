@@ -186,11 +186,11 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
 }  // namespace
 
 TEST_CASE("the vector setup path writes the shared scalar setup's records bit for bit", "[cl][setup]") {
-    auto probe = test::cl_renderer();
-    REQUIRE_CL(probe);
-    cl::Device dev = select_device("cpu");
-    cl::Context ctx(dev);
-    cl::CommandQueue queue(ctx, dev);
+    const test::Device* shared = test::device();
+    REQUIRE_CL(shared);
+    cl::Device dev(shared->device, true);
+    cl::Context ctx(shared->context, true);
+    cl::CommandQueue queue(shared->queue, true);
     for (int lanes : {16, 8, 4, 1}) {
         cl::Program program = build_program(ctx, dev, lanes, 1);
         cl::Kernel kernel(program, "setup_triangles");
