@@ -3,14 +3,13 @@ include(Catch)
 
 add_executable(clshade_tests
   main.cpp
-  test_lighting_ref.cpp
-  test_coverage.cpp
+  test_vertex.cpp
+  test_setup.cpp
+  test_bin.cpp
+  test_raster.cpp
+  test_shade.cpp
+  test_end_to_end.cpp
   test_scene.cpp
-  test_kernel_vs_ref.cpp
-  test_determinism.cpp
-  test_setup_vector.cpp
-  test_frame_lighting.cpp
-  test_overflow.cpp
   test_render_async.cpp
   test_compare.cpp
   test_no_device.cpp

@@ -1,4 +1,4 @@
-// helpers.hpp: what the tests share: scenes built in code, renderers on one OpenCL
+// helpers.hpp: what the tests share (the scenes are in scenes.hpp): renderers on one OpenCL
 // context and queue per process (a [cl] test fails without an OpenCL device unless
 // CLSHADE_TESTS_ALLOW_NO_OPENCL=1 makes it a visible skip), and NaN-aware image
 // comparisons that report their numbers when they fail.
@@ -124,51 +124,19 @@ struct CallerOpenCL {
     }
 };
 
-inline std::shared_ptr<clshade::Mesh> mesh(clshade::Mesh m) { return std::make_shared<clshade::Mesh>(std::move(m)); }
-
-// One object with the given mesh and material.
-inline clshade::Object object(clshade::Mesh m, const clshade::Material& mat = {}, const glm::mat4& xf = glm::mat4(1.0f)) {
-    clshade::Object o;
-    o.mesh = mesh(std::move(m));
-    o.material = mat;
-    o.world_from_object = xf;
-    return o;
-}
-
-inline clshade::Material shiny(glm::vec3 diffuse, float shininess = 32.0f) {
-    clshade::Material m;
-    m.diffuse = glm::vec4(diffuse, 1.0f);
-    m.specular = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
-    m.shininess = shininess;
-    return m;
-}
-
-// Geometry placed at exact screen positions: a camera on +z looking straight at the
-// origin, and the world point on the plane z = `z` that projects to screen position
-// (sx, sy) (pixels, y down) of a width x height image. Points at pixel centres (k + 0.5)
-// snap exactly onto them (the rounding of the float transforms is far below the 1/256
-// grid), and every point of the plane z = 0 has the same window depth bit for bit (the
-// view has no rotation), so overlapping triangles there tie exactly.
-struct ScreenPlane {
-    int width = 64, height = 64;
-    double distance = 4.0, fovy = 40.0;
-    clshade::Camera camera() const {
-        clshade::Camera c;
-        c.eye = glm::vec3(0.0f, 0.0f, float(distance));
-        c.target = glm::vec3(0.0f);
-        c.up = glm::vec3(0.0f, 1.0f, 0.0f);
-        c.fovy = float(fovy);
-        c.near = 0.5f;
-        c.far = 20.0f;
-        return c;
-    }
-    glm::vec3 at(double sx, double sy, double z = 0.0) const {
-        double t = std::tan(fovy * 3.14159265358979323846 / 360.0), aspect = double(width) / height;
-        double ndc_x = sx / (0.5 * width) - 1.0, ndc_y = 1.0 - sy / (0.5 * height);
-        double depth = distance - z;
-        return glm::vec3(float(ndc_x * t * aspect * depth), float(ndc_y * t * depth), float(z));
-    }
-};
+// Tolerances, each just above the largest difference measured over every comparison scene
+// in test_end_to_end.cpp and examples/ (2026-12-15, PoCL 3.1 pthread on this project's 2-vCPU machine;
+// the tests print the measured values when run directly):
+// - colour: measured 0.024/255 (scenes below) and 0.061/255 (examples/), from the
+//   kernels' exp2/log2 pow and float interpolation against the reference's double
+//   math; 0.1/255 leaves room for another CPU's rounding, and is 20x below the 2/255
+//   this used to be (a single wrong term moves colours by far more);
+// - depth and triangle ids: bit-identical (both run the shared depth plane and
+//   coverage rule), so compared exactly;
+// - extras: eye distance measured 1.3e-5 (relative), normals 6.8e-5, barycentrics 2.6e-4.
+inline constexpr float kColourTolerance = 0.1f / 255.0f;
+inline constexpr float kDepthTolerance = 0.0f;
+inline constexpr double kEyeDistanceTolerance = 2e-5, kNormalTolerance = 1e-4, kBarycentricTolerance = 4e-4;
 
 // How two frames differ, output by output. A NaN on either side is a mismatch (never
 // hidden by a max), and coverage is counted both ways: pixels a covers and b does not,

@@ -6,22 +6,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "helpers.hpp"
+#include "scenes.hpp"
 
 using namespace clshade;
 
 namespace {
-
-Scene two_objects() {
-    Scene s;
-    s.image.width = 96;
-    s.image.height = 72;
-    Light l;
-    l.position = glm::vec4(1, 2, 3, 0);
-    s.lights = {l};
-    s.objects = {test::object(make_torus(1.0f, 0.3f, 24, 12), test::shiny({0.9f, 0.5f, 0.1f})),
-                 test::object(make_cube(0.8f), test::shiny({0.2f, 0.4f, 0.9f}), glm::translate(glm::mat4(1.0f), glm::vec3(1.5f, 0, 0)))};
-    return s;
-}
 
 std::vector<View> orbit(const Scene& s, int n, bool move_objects) {
     std::vector<View> views;
@@ -44,7 +33,7 @@ std::vector<View> orbit(const Scene& s, int n, bool move_objects) {
 TEST_CASE("a batch of views equals rendering them one at a time", "[cl][batch]") {
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
-    Scene s = two_objects();
+    Scene s = test::two_objects();
     cl->upload(s);
     for (bool move : {false, true}) {
         std::vector<View> views = orbit(s, 6, move);
@@ -69,7 +58,7 @@ TEST_CASE("a batch of views equals rendering them one at a time", "[cl][batch]")
 TEST_CASE("per-view transforms pose the objects as the scene's transforms would", "[cl][batch]") {
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
-    Scene s = two_objects();
+    Scene s = test::two_objects();
     View v;
     v.camera = s.camera;
     v.world_from_object = {glm::rotate(glm::mat4(1.0f), 0.7f, glm::vec3(0, 1, 0)), glm::mat4(1.0f)};
@@ -123,7 +112,7 @@ TEST_CASE("views whose bins outgrow the first guess are drawn again, nothing los
 TEST_CASE("distinct renderers render concurrently on distinct threads", "[cl][batch]") {
     auto probe = test::cl_renderer();
     REQUIRE_CL(probe);
-    Scene a = two_objects(), b = two_objects();
+    Scene a = test::two_objects(), b = test::two_objects();
     b.shading = Shading::Flat;
     b.camera.eye = glm::vec3(2, 3, 4);
     // Expected: one after the other on one renderer. The scenes share their meshes.
@@ -148,7 +137,7 @@ TEST_CASE("distinct renderers render concurrently on distinct threads", "[cl][ba
 TEST_CASE("uploading the same meshes again changes materials and lights without the geometry", "[cl][batch]") {
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
-    Scene s = two_objects();
+    Scene s = test::two_objects();
     cl->upload(s);
     Frame first = cl->render();
     // New materials and lights on the same meshes: the picture follows them.
@@ -167,7 +156,7 @@ TEST_CASE("uploading the same meshes again changes materials and lights without 
 TEST_CASE("render_async returns at once and gives the batch's frames", "[cl][batch]") {
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
-    Scene s = two_objects();
+    Scene s = test::two_objects();
     cl->upload(s);
     std::vector<View> views = orbit(s, 5, true);
     std::vector<Frame> expect = cl->render_batch(views);
@@ -183,7 +172,7 @@ TEST_CASE("render_async returns at once and gives the batch's frames", "[cl][bat
 TEST_CASE("several render_async batches may be outstanding at once", "[cl][batch]") {
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
-    Scene s = two_objects();
+    Scene s = test::two_objects();
     cl->upload(s);
     std::vector<View> first = orbit(s, 4, false), second = orbit(s, 3, true);
     std::vector<Frame> expect_first = cl->render_batch(first), expect_second = cl->render_batch(second);

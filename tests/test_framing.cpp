@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "helpers.hpp"
+#include "scenes.hpp"
 
 using namespace clshade;
 namespace fs = std::filesystem;

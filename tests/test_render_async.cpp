@@ -11,48 +11,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "helpers.hpp"
+#include "scenes.hpp"
 
 using namespace clshade;
 
 namespace {
-
-constexpr float kColourTolerance = 0.1f / 255.0f;  // as in test_kernel_vs_ref.cpp (measured there)
-
-Scene big_scene() {
-    Scene s;
-    s.image.width = 1600;
-    s.image.height = 1400;
-    s.camera.eye = glm::vec3(0.5f, 1.0f, 4.0f);
-    Light l;
-    l.position = glm::vec4(1, 2, 3, 0);
-    s.lights = {l};
-    s.objects = {test::object(make_sphere(1.0f, 48, 24), test::shiny({0.8f, 0.4f, 0.2f})),
-                 test::object(make_plane(6, 6, 8, 8), Material{}, glm::translate(glm::mat4(1.0f), glm::vec3(0, -1, 0)))};
-    return s;
-}
-
-// Stacked screen-filling quads: far more (tile, piece) pairs than a new renderer's first
-// guess, so that the first attempt at every view overflows and is drawn again.
-Scene overflowing_scene(float r, float g, float b) {
-    Scene s;
-    s.image.width = 320;
-    s.image.height = 240;
-    s.camera.eye = glm::vec3(0.0f, 0.0f, 5.0f);
-    Light l;
-    l.position = glm::vec4(0.3f, 0.5f, 1.0f, 0.0f);
-    s.lights = {l};
-    Mesh m;
-    for (int k = 0; k < 40; ++k) {
-        float z = -0.05f * float(k), y = 0.02f * float(k);
-        uint32_t base = uint32_t(m.positions.size());
-        m.positions.insert(m.positions.end(), {glm::vec3(-4, -3 + y, z), glm::vec3(4, -3, z), glm::vec3(4, 3, z), glm::vec3(-4, 3 - y, z)});
-        for (int i = 0; i < 4; ++i) m.normals.emplace_back(0.0f, 0.2f * float(k % 3), 1.0f);
-        m.triangles.emplace_back(base, base + 1, base + 2);
-        m.triangles.emplace_back(base, base + 2, base + 3);
-    }
-    s.objects = {test::object(m, test::shiny({r, g, b}))};
-    return s;
-}
 
 std::vector<View> views_of(const Scene& s, int n) {
     std::vector<View> v;
@@ -69,7 +32,7 @@ std::vector<View> views_of(const Scene& s, int n) {
 TEST_CASE("render_async: a future dropped without get() is safe and the renderer goes on", "[cl][async]") {
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
-    Scene s = big_scene();
+    Scene s = test::big_scene();
     cl->upload(s);
     std::vector<View> views = views_of(s, 3);
     std::vector<Frame> expect = cl->render_batch(views);
@@ -88,7 +51,7 @@ TEST_CASE("render_async: a future dropped without get() is safe and the renderer
 TEST_CASE("render_async: the future outlives the renderer", "[cl][async]") {
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
-    Scene s = big_scene();
+    Scene s = test::big_scene();
     cl->upload(s);
     std::vector<View> views = views_of(s, 2);
     std::vector<Frame> expect = cl->render_batch(views);
@@ -107,7 +70,7 @@ TEST_CASE("render_async: the future outlives the renderer", "[cl][async]") {
 }
 
 TEST_CASE("render_async: upload() before get() does not redraw overflowed views with the new scene", "[cl][async]") {
-    Scene red = overflowing_scene(0.9f, 0.1f, 0.1f), blue = overflowing_scene(0.1f, 0.2f, 0.9f);
+    Scene red = test::overflowing_scene(0.9f, 0.1f, 0.1f), blue = test::overflowing_scene(0.1f, 0.2f, 0.9f);
     // Another mesh: other geometry, another triangle count.
     blue.objects[0].mesh = test::mesh(make_sphere(1.5f, 8, 6));
     auto ref = open_renderer("reference");
@@ -126,14 +89,14 @@ TEST_CASE("render_async: upload() before get() does not redraw overflowed views 
         std::vector<Frame> frames = pending.get();
         REQUIRE(frames.size() == views.size());
         for (size_t i = 0; i < views.size(); ++i) {
-            test::Diff d = test::compare(frames[i], expect[i], kColourTolerance);
+            test::Diff d = test::compare(frames[i], expect[i], test::kColourTolerance);
             INFO("view " << i << ": " << d.describe());
             CHECK(d.ok());
         }
         // And the new scene is what renders next.
         auto ref_next = open_renderer("reference");
         ref_next->upload(next);
-        test::Diff d = test::compare(cl->render(), ref_next->render(), kColourTolerance);
+        test::Diff d = test::compare(cl->render(), ref_next->render(), test::kColourTolerance);
         INFO("after: " << d.describe());
         CHECK(d.ok());
     }

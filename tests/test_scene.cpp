@@ -8,6 +8,7 @@
 
 #include "frame.hpp"
 #include "helpers.hpp"
+#include "scenes.hpp"
 #include "shared/coverage.h"
 
 using namespace clshade;

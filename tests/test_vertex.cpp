@@ -1,6 +1,7 @@
-// test_frame_lighting.cpp [cl][ref]: the shared host preparation (host/frame.cpp: the
-// view, the normal matrices, lights and spot directions in eye space, attenuation,
-// cutoff cosines, the light-model flags) checked end to end against closed-form colours.
+// test_vertex.cpp [cl][ref]: the vertex stage and the shared host preparation it reads
+// (host/frame.cpp: the view, the normal matrices, lights and spot directions in eye
+// space, attenuation, cutoff cosines, the light-model flags) checked end to end against
+// closed-form colours.
 // Kernels and reference both read what frame.cpp prepares, so comparing them with each
 // other cannot catch its mistakes; here the expected colour of every covered pixel is
 // worked out independently in world space (double precision, the OpenGL 2.1 lighting
@@ -15,6 +16,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "helpers.hpp"
+#include "scenes.hpp"
 
 using namespace clshade;
 

@@ -1,14 +1,17 @@
-// test_coverage.cpp [ref][cl]: the coverage rule: the top-left fill rule case by case,
-// tilings that must cover every pixel exactly once (also after near-plane clipping),
-// sub-pixel triangles, and huge triangles far outside the screen. The tables run on the
-// shared coverage.h directly and through whole renderers, the reference and the OpenCL
-// kernels (coverage counts from triangle ids rendered in scene order and reversed, on
-// coplanar geometry where every pixel is a depth tie).
+// test_raster.cpp [ref][cl]: which pixels a triangle covers and which triangle keeps
+// them. The coverage rule: the top-left fill rule case by case, tilings that must cover
+// every pixel exactly once, sub-pixel triangles, and huge triangles far outside the
+// screen. The tables run on the shared coverage.h directly and through whole renderers,
+// the reference and the OpenCL kernels (coverage counts from triangle ids rendered in
+// scene order and reversed, on coplanar geometry where every pixel is a depth tie).
+// Then determinism: the same scene gives bit-identical output on every run (depth ties
+// go to the earlier triangle), for every work-group size and every lane width.
 #include <cstdlib>
 
 #include "frame.hpp"
 #include "helpers.hpp"
 #include "reference/reference.hpp"
+#include "scenes.hpp"
 
 using namespace clshade;
 
@@ -253,61 +256,6 @@ void grid_cases(Source src) {
     CHECK(c.count == whole.count);
 }
 
-TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[ref][coverage]") {
-    // A floor under a low camera: the floor runs behind the near plane (clipped there)
-    // and past both sides; only its far edge, a horizontal line, is on screen.
-    Scene scene;
-    scene.image.width = 96;
-    scene.image.height = 64;
-    scene.camera.eye = glm::vec3(0.0f, 0.5f, 0.0f);
-    scene.camera.target = glm::vec3(0.0f, 0.3f, -1.0f);
-    scene.camera.near = 0.1f;
-    // Rows run from z = 5 (behind the eye) to z = -40, so the first row crosses the
-    // near plane and is still on screen.
-    auto make_floor = [](int nx, int nz, bool jitter) {
-        Mesh m;
-        std::srand(11);
-        for (int j = 0; j <= nz; ++j) {
-            for (int i = 0; i <= nx; ++i) {
-                glm::vec3 p(-30.0f + 60.0f * i / nx, 0.0f, 5.0f - 45.0f * j / nz);
-                if (jitter && i > 0 && i < nx && j > 0 && j < nz) p += glm::vec3(std::rand() % 100 - 50, 0, std::rand() % 100 - 50) * 0.005f;
-                m.positions.push_back(p);
-                m.normals.emplace_back(0, 1, 0);
-            }
-        }
-        for (int j = 0; j < nz; ++j) {
-            for (int i = 0; i < nx; ++i) {
-                uint32_t a = j * (nx + 1) + i, b = a + 1, d = a + nx + 1, c = d + 1;
-                m.triangles.emplace_back(a, c, b);
-                m.triangles.emplace_back(a, d, c);
-            }
-        }
-        return m;
-    };
-    auto coverage = [&](const Mesh& m, uint64_t* split) {
-        scene.objects = {test::object(m)};
-        SceneBuffers b = flatten_scene(scene);
-        FrameSetup fs = prepare_frame(scene, scene.camera, b);
-        RefSetup s = setup_ref(fs, b, vertex_ref(fs, b));
-        *split = 0;
-        for (const RefTriangle& t : s.triangles) *split += t.split;
-        std::vector<int> count(size_t(fs.frame.width) * fs.frame.height, 0);
-        for (const ClsSetupTri& p : s.pieces)
-            for (int y = p.min_y; y <= p.max_y; ++y)
-                for (int x = p.min_x; x <= p.max_x; ++x) count[size_t(y) * fs.frame.width + x] += cls_covers(&p, x, y);
-        return count;
-    };
-    uint64_t split_fine = 0, split_coarse = 0;
-    std::vector<int> fine = coverage(make_floor(40, 5, true), &split_fine);
-    std::vector<int> coarse = coverage(make_floor(1, 1, false), &split_coarse);
-    CHECK(split_fine > 0);
-    CHECK(split_coarse > 0);
-    size_t covered = 0;
-    for (int v : coarse) covered += v;
-    CHECK(covered > 96 * 20);  // the floor fills the lower part of the picture
-    CHECK(fine == coarse);
-}
-
 // sub-pixel triangles cover the centres they contain and nothing else
 void subpixel_cases(Source src) {
     INFO("coverage from " << name(src));
@@ -397,5 +345,51 @@ TEST_CASE("coverage tables: the OpenCL renderer, vector and one-lane builds", "[
         grid_cases(Source::Kernels);
         subpixel_cases(Source::Kernels);
         g_kernels = nullptr;
+    }
+}
+
+TEST_CASE("the same scene twice is bit-identical", "[cl][determinism]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    cl->upload(test::tricky_scene());
+    Frame a = cl->render(), b = cl->render();
+    CHECK(test::identical(a, b));
+    // Equal depth: the earlier object (the red sphere) keeps the pixel.
+    size_t green = 0;
+    for (size_t p = 0; p < a.triangle.size(); ++p) {
+        uint32_t per_sphere = 40 * (2 * 20 - 2);
+        green += a.triangle[p] != 0xFFFFFFFFu && a.triangle[p] >= per_sphere && a.triangle[p] < 2 * per_sphere;
+    }
+    CHECK(green == 0);
+}
+
+TEST_CASE("work-group size does not change a bit, lane width only the last bit of a colour", "[cl][determinism]") {
+    Scene s = test::tricky_scene();
+    for (int lanes : {1, 4, 16}) {
+        RenderOptions base_options;
+        base_options.lanes = lanes;
+        auto base = test::cl_renderer(base_options);
+        REQUIRE_CL(base);
+        base->upload(s);
+        Frame expect = base->render();
+        for (size_t local : {1, 16, 64, 256}) {
+            RenderOptions o = base_options;
+            o.local_size = local;
+            auto r = test::cl_renderer(o);
+            r->upload(s);
+            INFO("local size " << local << ", lanes " << lanes);
+            CHECK(test::identical(r->render(), expect));
+        }
+        // Another lane width is another build of the kernels: PoCL's scalar and vector
+        // math may round differently in the last bit, but coverage and depth are exact.
+        auto wide = test::cl_renderer();
+        wide->upload(s);
+        Frame w = wide->render();
+        test::Diff d = test::compare(expect, w, 0.0f);
+        INFO("lanes " << lanes << " vs the default: " << d.describe());
+        CHECK(d.owner_mismatch == 0);
+        CHECK(d.depth_over == 0);  // exact, and no NaN
+        CHECK(d.colour_nan == 0);
+        CHECK(d.max_colour <= 2e-7f);
     }
 }

@@ -1,9 +1,13 @@
-// test_lighting_ref.cpp [ref]: the reference's lighting equation against values
-// worked out by hand, one term at a time.
+// test_shade.cpp [ref][cl]: the shade stage. The reference's lighting equation against
+// values worked out by hand, one term at a time; then the kernels' outputs: 8-bit colour
+// from the float colour, outputs on request, and object ids, eye distance, normals and
+// barycentrics against the reference.
 #include <cmath>
+#include <cstdio>
 
 #include "helpers.hpp"
 #include "reference/reference.hpp"
+#include "scenes.hpp"
 
 using namespace clshade;
 
@@ -180,4 +184,79 @@ TEST_CASE("the sum is clamped to [0,1] and alpha is the diffuse alpha", "[ref][l
     // Several lights add up.
     ClsMaterial dim = material(kBlack, kBlack, c4(0.1f, 0.1f, 0.1f), kBlack, 0);
     check_rgb(lit(dim, {l, l, l}, frame()), 0.3, 0.3, 0.3);
+}
+
+TEST_CASE("8-bit colour is round(clamp(c, 0, 1) * 255) of the float colour, outputs are optional", "[cl][end-to-end]") {
+    RenderOptions o;
+    o.outputs.colour8 = true;
+    auto cl = test::cl_renderer(o);
+    REQUIRE_CL(cl);
+    Scene s = test::scenes().front().scene;
+    cl->upload(s);
+    Frame f = cl->render();
+    CHECK(f.colour8.pixels == to_8bit(f.colour).pixels);
+    CHECK(to_8bit(0.5f / 255.0f) == 1);  // halves round up
+    CHECK(to_8bit(-1.0f) == 0);
+    CHECK(to_8bit(2.0f) == 255);
+    // Only what is asked for comes back; the counters always do.
+    o.outputs = Outputs::none();
+    o.outputs.colour8 = true;
+    auto lean = test::cl_renderer(o);
+    lean->upload(s);
+    Frame g = lean->render();
+    CHECK(g.colour.pixels.empty());
+    CHECK(g.depth.pixels.empty());
+    CHECK(g.triangle.empty());
+    CHECK(g.colour8.pixels == f.colour8.pixels);
+    CHECK(g.stats.pixels_covered == f.stats.pixels_covered);
+    auto ref = open_reference_renderer(o.outputs);
+    ref->upload(s);
+    Frame r = ref->render();
+    CHECK(r.colour.pixels.empty());
+    CHECK(r.colour8.pixels.size() == f.colour8.pixels.size());
+}
+
+TEST_CASE("object ids, eye distance, normals and barycentrics match the reference", "[cl][end-to-end]") {
+    RenderOptions o;
+    o.outputs = Outputs::all();
+    o.outputs.colour8 = false;
+    auto cl = test::cl_renderer(o);
+    REQUIRE_CL(cl);
+    auto ref = open_reference_renderer(o.outputs);
+    double measured[4] = {0, 0, 0, 0};
+    for (test::NamedScene& ns : test::scenes()) {
+        cl->upload(ns.scene);
+        ref->upload(ns.scene);
+        Frame a = cl->render(), b = ref->render();
+        INFO(ns.name);
+        REQUIRE(a.triangle == b.triangle);
+        CHECK(a.object == b.object);
+        auto worst = [](const Image& x, const Image& y, bool relative) {
+            REQUIRE(x.pixels.size() == y.pixels.size());
+            double m = 0.0;
+            for (size_t i = 0; i < x.pixels.size(); ++i) {
+                if (std::isnan(x.pixels[i]) || std::isnan(y.pixels[i])) return double(INFINITY);  // NaN: a mismatch
+                double d = std::fabs(double(x.pixels[i]) - double(y.pixels[i]));
+                if (relative) d /= std::max(1.0, std::fabs(double(y.pixels[i])));
+                m = std::max(m, d);
+            }
+            return m;
+        };
+        double e[4] = {worst(a.eye_distance, b.eye_distance, true), worst(a.normal_eye, b.normal_eye, false),
+                       worst(a.normal_world, b.normal_world, false), worst(a.barycentric, b.barycentric, false)};
+        for (int k = 0; k < 4; ++k) measured[k] = std::max(measured[k], e[k]);
+        CHECK(e[0] <= test::kEyeDistanceTolerance);
+        CHECK(e[1] <= test::kNormalTolerance);
+        CHECK(e[2] <= test::kNormalTolerance);
+        CHECK(e[3] <= test::kBarycentricTolerance);
+        // Object ids are exact and say which object owns the pixel.
+        size_t covered = 0;
+        for (size_t p = 0; p < a.object.size(); ++p) {
+            covered += a.object[p] != 0xFFFFFFFFu;
+            if (a.triangle[p] == 0xFFFFFFFFu) CHECK(a.object[p] == 0xFFFFFFFFu);
+        }
+        CHECK(covered == a.stats.pixels_covered);
+    }
+    std::printf("extras vs reference: eye distance %.3g (relative), eye normal %.3g, world normal %.3g, barycentric %.3g\n",
+                measured[0], measured[1], measured[2], measured[3]);
 }

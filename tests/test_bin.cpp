@@ -1,0 +1,120 @@
+// test_bin.cpp [cl]: the bin stage (kernels/bin.cl) at its capacities, and the
+// measure-and-redraw paths of host/pipeline.cpp around it, shown to run. A view whose
+// (tile, piece) pairs outgrow the pair list guessed from the scene, and one whose
+// clipped triangles' extra pieces (binned after the per-triangle slots) outgrow the
+// initial extra region (1024), are drawn again with room; each scene is built so that
+// the first attempt cannot fit (checked from the reference's own setup), and the final
+// frame must equal the reference's, which it cannot if the redraw is skipped, drawn with
+// the old capacity, or loses pieces. Also an image of more tiles than one block of the
+// tile scan holds.
+#include "frame.hpp"
+#include "helpers.hpp"
+#include "reference/reference.hpp"
+#include "scenes.hpp"
+
+using namespace clshade;
+
+namespace {
+
+constexpr uint32_t kInitialExtraCapacity = 1024;  // pipeline.cpp's extra_capacity_ start
+
+// What the reference's setup says the view needs: pieces beyond one per triangle, and
+// (tile, piece) pairs.
+struct Need {
+    uint64_t extra = 0, pairs = 0, triangles = 0, tiles = 0;
+};
+
+Need need(const Scene& s) {
+    SceneBuffers b = flatten_scene(s);
+    FrameSetup fs = prepare_frame(s, s.camera, b);
+    RefSetup setup = setup_ref(fs, b, vertex_ref(fs, b));
+    Need n;
+    n.triangles = b.triangles.size();
+    n.tiles = uint64_t(fs.frame.tiles_x) * fs.frame.tiles_y;
+    uint64_t drawn = 0;
+    for (const RefTriangle& t : setup.triangles) drawn += t.category == CLS_SETUP_DRAWN;
+    n.extra = setup.pieces.size() - drawn;
+    for (const ClsSetupTri& p : setup.pieces) {
+        int32_t tx0, ty0, tx1, ty1;
+        cls_tile_range(&p, &tx0, &ty0, &tx1, &ty1);
+        if (tx1 >= tx0 && ty1 >= ty0) n.pairs += uint64_t(tx1 - tx0 + 1) * uint64_t(ty1 - ty0 + 1);
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn again and matches", "[cl][overflow]") {
+    Scene s = test::many_pairs_scene();
+    Need n = need(s);
+    // The first attempt cannot fit: pipeline.cpp guesses max(4 * triangles + tiles, 1024).
+    INFO(n.pairs << " pairs for " << n.triangles << " triangles over " << n.tiles << " tiles");
+    REQUIRE(n.pairs > std::max<uint64_t>(4 * n.triangles + n.tiles, 1024) * 2);
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    auto ref = open_renderer("reference");
+    cl->upload(s);
+    ref->upload(s);
+    Frame expect = ref->render();
+    // Twice: the redraw (first), then the grown list (no redraw).
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        Frame a = cl->render();
+        test::Diff d = test::compare(a, expect, test::kColourTolerance);
+        INFO("render " << attempt << ": " << d.describe());
+        CHECK(d.ok());
+        CHECK(a.stats.pixels_covered == uint64_t(s.image.width) * s.image.height);
+    }
+    // A batch of views, each overflowing in turn (a new renderer starts from the guess).
+    auto fresh = test::cl_renderer();
+    fresh->upload(s);
+    Camera moved = s.camera;
+    moved.eye = glm::vec3(0.3f, -0.2f, 4.0f);
+    std::vector<Frame> frames = fresh->render_batch({View{s.camera, {}}, View{moved, {}}, View{s.camera, {}}});
+    CHECK(test::compare(frames[0], expect, test::kColourTolerance).ok());
+    CHECK(test::compare(frames[2], expect, test::kColourTolerance).ok());
+    CHECK(test::compare(frames[1], ref->render(moved), test::kColourTolerance).ok());
+}
+
+TEST_CASE("a view with more clipped pieces than the extra region holds is drawn again and matches", "[cl][overflow]") {
+    Scene s = test::many_extra_pieces_scene(1600);
+    Need n = need(s);
+    INFO(n.extra << " extra pieces");
+    REQUIRE(n.extra > kInitialExtraCapacity + 256);
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    auto ref = open_renderer("reference");
+    cl->upload(s);
+    ref->upload(s);
+    Frame expect = ref->render();
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        Frame a = cl->render();
+        test::Diff d = test::compare(a, expect, test::kColourTolerance);
+        INFO("render " << attempt << ": " << d.describe());
+        CHECK(d.ok());
+        CHECK(a.stats.clipped_split == expect.stats.clipped_split);
+        CHECK(a.stats.clipped_split >= 1600);
+        CHECK(a.stats.setup_triangles == expect.stats.setup_triangles);
+        CHECK(a.stats.setup_triangles - a.stats.drawn == n.extra);
+    }
+}
+
+TEST_CASE("an image of more tiles than one scan block holds bins and matches the reference", "[cl][overflow]") {
+    // 720 x 560 pixels: 45 x 35 = 1575 tiles, more than CLS_SCAN_BLOCK, so the tile scan
+    // runs its block-sums pass.
+    Scene s;
+    s.image.width = 720;
+    s.image.height = 560;
+    s.camera.eye = glm::vec3(0.4f, 1.2f, 4.0f);
+    s.lights = {test::sun()};
+    s.objects = {test::object(make_sphere(1.0f, 32, 16), test::shiny({0.8f, 0.3f, 0.3f})),
+                 test::object(make_plane(8, 8, 12, 12), Material{}, glm::translate(glm::mat4(1.0f), glm::vec3(0, -1, 0)))};
+    REQUIRE((720 / CLS_TILE_SIZE) * (560 / CLS_TILE_SIZE) > CLS_SCAN_BLOCK);
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    auto ref = open_renderer("reference");
+    cl->upload(s);
+    ref->upload(s);
+    test::Diff d = test::compare(cl->render(), ref->render(), test::kColourTolerance);
+    INFO(d.describe());
+    CHECK(d.ok());
+}
