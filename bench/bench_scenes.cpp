@@ -5,16 +5,10 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "../tests/scenes.hpp"  // test::object, test::directional (no Catch)
+
 namespace bench {
 namespace {
-
-clshade::Light directional(glm::vec3 towards, glm::vec3 colour) {
-    clshade::Light l;
-    l.position = glm::vec4(towards, 0.0f);
-    l.diffuse = glm::vec4(colour, 1.0f);
-    l.specular = glm::vec4(colour, 1.0f);
-    return l;
-}
 
 clshade::Material material(glm::vec3 diffuse, glm::vec3 specular, float shininess) {
     clshade::Material m;
@@ -23,14 +17,6 @@ clshade::Material material(glm::vec3 diffuse, glm::vec3 specular, float shinines
     m.specular = glm::vec4(specular, 1.0f);
     m.shininess = shininess;
     return m;
-}
-
-clshade::Object object(clshade::Mesh mesh, const clshade::Material& m, const glm::mat4& xf = glm::mat4(1.0f)) {
-    clshade::Object o;
-    o.mesh = std::make_shared<clshade::Mesh>(std::move(mesh));
-    o.material = m;
-    o.world_from_object = xf;
-    return o;
 }
 
 }  // namespace
@@ -45,10 +31,10 @@ clshade::Scene engine_scene(int width, int height) {
     s.camera.fovy = 40.0f;
     s.camera.near = 10.0f;
     s.camera.far = 3000.0f;
-    s.lights = {directional({1, 2, 1.5f}, {0.9f, 0.85f, 0.8f}), directional({-1, 0.5f, -1}, {0.3f, 0.35f, 0.5f}),
-                directional({0, -1, 0.3f}, {0.2f, 0.2f, 0.2f})};
-    s.objects = {object(clshade::load_mesh("/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"),
-                        material({0.55f, 0.57f, 0.6f}, {0.6f, 0.6f, 0.6f}, 40.0f))};
+    s.lights = {test::directional({1, 2, 1.5f}, {0.9f, 0.85f, 0.8f}), test::directional({-1, 0.5f, -1}, {0.3f, 0.35f, 0.5f}),
+                test::directional({0, -1, 0.3f}, {0.2f, 0.2f, 0.2f})};
+    s.objects = {test::object(clshade::load_mesh("/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"),
+                              material({0.55f, 0.57f, 0.6f}, {0.6f, 0.6f, 0.6f}, 40.0f))};
     return s;
 }
 
@@ -59,8 +45,8 @@ clshade::Scene sphere_scene(int width, int height, int approx_triangles) {
     s.image.width = width;
     s.image.height = height;
     s.camera.eye = glm::vec3(0, 0.5f, 3.2f);
-    s.lights = {directional({1, 1, 1}, {1, 0.95f, 0.9f}), directional({-1, -0.3f, 0.5f}, {0.2f, 0.3f, 0.6f})};
-    s.objects = {object(clshade::make_sphere(1.0f, 2 * rings, rings), material({0.8f, 0.3f, 0.2f}, {0.7f, 0.7f, 0.7f}, 32.0f))};
+    s.lights = {test::directional({1, 1, 1}, {1, 0.95f, 0.9f}), test::directional({-1, -0.3f, 0.5f}, {0.2f, 0.3f, 0.6f})};
+    s.objects = {test::object(clshade::make_sphere(1.0f, 2 * rings, rings), material({0.8f, 0.3f, 0.2f}, {0.7f, 0.7f, 0.7f}, 32.0f))};
     return s;
 }
 
@@ -77,7 +63,7 @@ clshade::Scene lights_scene(int width, int height, int num_lights) {
         float a = 6.2831853f * float(i) / float(num_lights);
         glm::vec3 colour(0.5f + 0.5f * std::cos(a), 0.5f + 0.5f * std::cos(a + 2.1f), 0.5f + 0.5f * std::cos(a + 4.2f));
         colour *= 2.0f / float(std::max(num_lights, 2));
-        clshade::Light l = directional({std::cos(a), 1.5f, std::sin(a)}, colour);
+        clshade::Light l = test::directional({std::cos(a), 1.5f, std::sin(a)}, colour);
         if (i % 3 == 1) {
             l.position = glm::vec4(3.0f * std::cos(a), 1.5f, 3.0f * std::sin(a), 1.0f);
             l.attenuation = glm::vec3(0.5f, 0.1f, 0.02f);
@@ -91,13 +77,13 @@ clshade::Scene lights_scene(int width, int height, int num_lights) {
         s.lights.push_back(l);
     }
     s.objects = {
-        object(clshade::make_plane(12, 12, 256, 256), material({0.7f, 0.7f, 0.7f}, {0.3f, 0.3f, 0.3f}, 16.0f)),
-        object(clshade::make_torus(1.0f, 0.35f, 128, 64), material({0.75f, 0.61f, 0.23f}, {0.63f, 0.56f, 0.37f}, 51.2f),
-               glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(-2.2f, 1.0f, 0.0f)), 1.2f, glm::vec3(1, 0, 0))),
-        object(clshade::make_sphere(1.0f, 128, 64), material({0.15f, 0.25f, 0.8f}, {0.8f, 0.8f, 0.8f}, 96.0f),
-               glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 1.0f, 0.0f))),
-        object(clshade::load_mesh("/usr/share/assimp/models/PLY/Wuson.ply"), material({0.7f, 0.7f, 0.6f}, {0.0f, 0.0f, 0.0f}, 0.0f),
-               glm::translate(glm::mat4(1.0f), glm::vec3(2.3f, 0.9f, 0.0f)))};
+        test::object(clshade::make_plane(12, 12, 256, 256), material({0.7f, 0.7f, 0.7f}, {0.3f, 0.3f, 0.3f}, 16.0f)),
+        test::object(clshade::make_torus(1.0f, 0.35f, 128, 64), material({0.75f, 0.61f, 0.23f}, {0.63f, 0.56f, 0.37f}, 51.2f),
+                     glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(-2.2f, 1.0f, 0.0f)), 1.2f, glm::vec3(1, 0, 0))),
+        test::object(clshade::make_sphere(1.0f, 128, 64), material({0.15f, 0.25f, 0.8f}, {0.8f, 0.8f, 0.8f}, 96.0f),
+                     glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 1.0f, 0.0f))),
+        test::object(clshade::load_mesh("/usr/share/assimp/models/PLY/Wuson.ply"), material({0.7f, 0.7f, 0.6f}, {0.0f, 0.0f, 0.0f}, 0.0f),
+                     glm::translate(glm::mat4(1.0f), glm::vec3(2.3f, 0.9f, 0.0f)))};
     return s;
 }
 

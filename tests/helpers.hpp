@@ -85,12 +85,9 @@ struct CliRun {
     std::string output;
 };
 
-// A bash command line (for limits such as `ulimit -f` before running the CLI).
-inline CliRun run_cli_in_shell(const std::string& script) {
+// A /bin/sh command line, its output and exit code (-1 if it did not exit).
+inline CliRun run_command(const std::string& cmd) {
     CliRun r;
-    std::string quoted;
-    for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    std::string cmd = "POCL_DEVICES=pthread bash -c '" + quoted + "' 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     REQUIRE(p);
     char buf[4096];
@@ -99,6 +96,13 @@ inline CliRun run_cli_in_shell(const std::string& script) {
     int status = pclose(p);
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
+}
+
+// A bash command line (for limits such as `ulimit -f` before running the CLI).
+inline CliRun run_cli_in_shell(const std::string& script) {
+    std::string quoted;
+    for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return run_command("POCL_DEVICES=pthread bash -c '" + quoted + "' 2>&1");
 }
 
 inline CliRun run_cli(const std::string& args) { return run_cli_in_shell(std::string("\"") + CLSHADE_CLI + "\" " + args); }

@@ -7,6 +7,8 @@
 // frame must equal the reference's, which it cannot if the redraw is skipped, drawn with
 // the old capacity, or loses pieces. Also an image of more tiles than one block of the
 // tile scan holds.
+#include <functional>
+
 #include "frame.hpp"
 #include "helpers.hpp"
 #include "reference/reference.hpp"
@@ -42,6 +44,18 @@ Need need(const Scene& s) {
     return n;
 }
 
+// Render twice on `cl`: the redraw (first), then the grown buffers (no redraw). Each
+// frame must match `expect`, the reference's; `check` looks at each one further.
+void render_twice(Renderer& cl, const Frame& expect, const std::function<void(const Frame&)>& check) {
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        Frame a = cl.render();
+        test::Diff d = test::compare(a, expect, test::kColourTolerance);
+        INFO("render " << attempt << ": " << d.describe());
+        CHECK(d.ok());
+        check(a);
+    }
+}
+
 }  // namespace
 
 TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn again and matches", "[cl][overflow]") {
@@ -56,14 +70,7 @@ TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn ag
     cl->upload(s);
     ref->upload(s);
     Frame expect = ref->render();
-    // Twice: the redraw (first), then the grown list (no redraw).
-    for (int attempt = 0; attempt < 2; ++attempt) {
-        Frame a = cl->render();
-        test::Diff d = test::compare(a, expect, test::kColourTolerance);
-        INFO("render " << attempt << ": " << d.describe());
-        CHECK(d.ok());
-        CHECK(a.stats.pixels_covered == uint64_t(s.image.width) * s.image.height);
-    }
+    render_twice(*cl, expect, [&](const Frame& a) { CHECK(a.stats.pixels_covered == uint64_t(s.image.width) * s.image.height); });
     // A batch of views, each overflowing in turn (a new renderer starts from the guess).
     auto fresh = test::cl_renderer();
     fresh->upload(s);
@@ -86,16 +93,12 @@ TEST_CASE("a view with more clipped pieces than the extra region holds is drawn 
     cl->upload(s);
     ref->upload(s);
     Frame expect = ref->render();
-    for (int attempt = 0; attempt < 2; ++attempt) {
-        Frame a = cl->render();
-        test::Diff d = test::compare(a, expect, test::kColourTolerance);
-        INFO("render " << attempt << ": " << d.describe());
-        CHECK(d.ok());
+    render_twice(*cl, expect, [&](const Frame& a) {
         CHECK(a.stats.clipped_split == expect.stats.clipped_split);
         CHECK(a.stats.clipped_split >= 1600);
         CHECK(a.stats.setup_triangles == expect.stats.setup_triangles);
         CHECK(a.stats.setup_triangles - a.stats.drawn == n.extra);
-    }
+    });
 }
 
 TEST_CASE("an image of more tiles than one scan block holds bins and matches the reference", "[cl][overflow]") {

@@ -18,17 +18,8 @@ std::string self() {
 }
 
 test::CliRun run_without_opencl(const std::string& env) {
-    test::CliRun r;
-    std::string cmd = "OCL_ICD_VENDORS=/nonexistent-clshade-vendors OPENCL_VENDOR_PATH=/nonexistent-clshade-vendors " + env +
-                      " \"" + self() + "\" \"the same scene twice is bit-identical\" 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p);
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
+    return test::run_command("OCL_ICD_VENDORS=/nonexistent-clshade-vendors OPENCL_VENDOR_PATH=/nonexistent-clshade-vendors " +
+                             env + " \"" + self() + "\" \"the same scene twice is bit-identical\" 2>&1");
 }
 
 }  // namespace
