@@ -128,10 +128,11 @@ struct CallerOpenCL {
     }
 };
 
-// Tolerances, each just above the largest difference measured over every comparison scene
-// in test_end_to_end.cpp and examples/ (2026-12-15, PoCL 3.1 pthread on this project's 2-vCPU machine;
-// the tests print the measured values when run directly):
-// - colour: measured 0.024/255 (scenes below) and 0.061/255 (examples/), from the
+// Kernels against the reference: tolerances, each just above the largest difference
+// measured over every comparison scene (test::scenes()) and examples/ (2026-12-15, PoCL
+// 3.1 pthread on this project's 2-vCPU machine; test_end_to_end.cpp and test_shade.cpp
+// print the measured values when run directly):
+// - colour: measured 0.024/255 (test::scenes()) and 0.061/255 (examples/), from the
 //   kernels' exp2/log2 pow and float interpolation against the reference's double
 //   math; 0.1/255 leaves room for another CPU's rounding, and is 20x below the 2/255
 //   this used to be (a single wrong term moves colours by far more);
