@@ -3,14 +3,13 @@ include(Catch)
 
 add_executable(clshade_tests
   main.cpp
-  test_lighting_ref.cpp
-  test_coverage.cpp
+  test_vertex.cpp
+  test_setup.cpp
+  test_bin.cpp
+  test_raster.cpp
+  test_shade.cpp
+  test_end_to_end.cpp
   test_scene.cpp
-  test_kernel_vs_ref.cpp
-  test_determinism.cpp
-  test_setup_vector.cpp
-  test_frame_lighting.cpp
-  test_overflow.cpp
   test_render_async.cpp
   test_compare.cpp
   test_no_device.cpp
@@ -21,8 +20,7 @@ add_executable(clshade_tests
   test_hostile_input.cpp
   test_framing.cpp
   test_public_header.cpp
-  test_kernel_args.cpp
-  test_vertex_colours.cpp)
+  test_kernel_args.cpp)
 target_include_directories(clshade_tests PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
 target_link_libraries(clshade_tests PRIVATE clshade Catch2::Catch2)
 target_compile_options(clshade_tests PRIVATE -ffp-contract=off)

@@ -1,6 +1,7 @@
-// helpers.hpp: what the tests share: scenes built in code, renderers (a [cl] test fails
-// without an OpenCL device unless CLSHADE_TESTS_ALLOW_NO_OPENCL=1 makes it a visible
-// skip), and NaN-aware image comparisons that report their numbers when they fail.
+// helpers.hpp: what the tests share (the scenes are in scenes.hpp): renderers on one OpenCL
+// context and queue per process (a [cl] test fails without an OpenCL device unless
+// CLSHADE_TESTS_ALLOW_NO_OPENCL=1 makes it a visible skip), and NaN-aware image
+// comparisons that report their numbers when they fail.
 #pragma once
 
 #include <sys/wait.h>
@@ -12,6 +13,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -20,14 +22,41 @@
 
 namespace test {
 
-// A renderer on PoCL's CPU device, or null when there is no OpenCL CPU device.
+// The process's one OpenCL context, CPU device and profiling command queue (some tests
+// read stage times), shared by every renderer the tests open: made on first use, on the
+// first CPU device of the first platform that has one (as open_renderer("cpu") picks),
+// and kept until the process exits. Null when there is no OpenCL CPU device.
+struct Device {
+    cl_context context = nullptr;
+    cl_device_id device = nullptr;
+    cl_command_queue queue = nullptr;
+};
+inline const Device* device() {
+    static const Device* shared = []() -> const Device* {
+        cl_uint n = 0;
+        if (clGetPlatformIDs(0, nullptr, &n) != CL_SUCCESS || n == 0) return nullptr;
+        std::vector<cl_platform_id> platforms(n);
+        if (clGetPlatformIDs(n, platforms.data(), nullptr) != CL_SUCCESS) return nullptr;
+        for (cl_platform_id p : platforms) {
+            cl_device_id dev;
+            if (clGetDeviceIDs(p, CL_DEVICE_TYPE_CPU, 1, &dev, nullptr) != CL_SUCCESS) continue;
+            cl_int err;
+            cl_context ctx = clCreateContext(nullptr, 1, &dev, nullptr, nullptr, &err);
+            if (err != CL_SUCCESS) throw clshade::DeviceError("clCreateContext failed: " + std::to_string(err));
+            cl_command_queue q = clCreateCommandQueue(ctx, dev, CL_QUEUE_PROFILING_ENABLE, &err);
+            if (err != CL_SUCCESS) throw clshade::DeviceError("clCreateCommandQueue failed: " + std::to_string(err));
+            return new Device{ctx, dev, q};  // never released: renderers retain what they use
+        }
+        return nullptr;
+    }();
+    return shared;
+}
+
+// A renderer on the shared device (PoCL's CPU device), or null when there is none.
 inline std::unique_ptr<clshade::Renderer> cl_renderer(const clshade::RenderOptions& options = {}) {
-    try {
-        return clshade::open_renderer("cpu", options);
-    } catch (const clshade::DeviceError& e) {
-        if (std::string(e.what()).find("no OpenCL") != std::string::npos) return nullptr;
-        throw;
-    }
+    const Device* d = device();
+    if (!d) return nullptr;
+    return clshade::open_renderer(d->context, d->device, d->queue, options);
 }
 
 // Without a device a [cl] test FAILS: a kernel test that cannot run has not passed.
@@ -56,12 +85,9 @@ struct CliRun {
     std::string output;
 };
 
-// A bash command line (for limits such as `ulimit -f` before running the CLI).
-inline CliRun run_cli_in_shell(const std::string& script) {
+// A /bin/sh command line, its output and exit code (-1 if it did not exit).
+inline CliRun run_command(const std::string& cmd) {
     CliRun r;
-    std::string quoted;
-    for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    std::string cmd = "POCL_DEVICES=pthread bash -c '" + quoted + "' 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     REQUIRE(p);
     char buf[4096];
@@ -70,6 +96,13 @@ inline CliRun run_cli_in_shell(const std::string& script) {
     int status = pclose(p);
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
+}
+
+// A bash command line (for limits such as `ulimit -f` before running the CLI).
+inline CliRun run_cli_in_shell(const std::string& script) {
+    std::string quoted;
+    for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return run_command("POCL_DEVICES=pthread bash -c '" + quoted + "' 2>&1");
 }
 
 inline CliRun run_cli(const std::string& args) { return run_cli_in_shell(std::string("\"") + CLSHADE_CLI + "\" " + args); }
@@ -95,51 +128,20 @@ struct CallerOpenCL {
     }
 };
 
-inline std::shared_ptr<clshade::Mesh> mesh(clshade::Mesh m) { return std::make_shared<clshade::Mesh>(std::move(m)); }
-
-// One object with the given mesh and material.
-inline clshade::Object object(clshade::Mesh m, const clshade::Material& mat = {}, const glm::mat4& xf = glm::mat4(1.0f)) {
-    clshade::Object o;
-    o.mesh = mesh(std::move(m));
-    o.material = mat;
-    o.world_from_object = xf;
-    return o;
-}
-
-inline clshade::Material shiny(glm::vec3 diffuse, float shininess = 32.0f) {
-    clshade::Material m;
-    m.diffuse = glm::vec4(diffuse, 1.0f);
-    m.specular = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
-    m.shininess = shininess;
-    return m;
-}
-
-// Geometry placed at exact screen positions: a camera on +z looking straight at the
-// origin, and the world point on the plane z = `z` that projects to screen position
-// (sx, sy) (pixels, y down) of a width x height image. Points at pixel centres (k + 0.5)
-// snap exactly onto them (the rounding of the float transforms is far below the 1/256
-// grid), and every point of the plane z = 0 has the same window depth bit for bit (the
-// view has no rotation), so overlapping triangles there tie exactly.
-struct ScreenPlane {
-    int width = 64, height = 64;
-    double distance = 4.0, fovy = 40.0;
-    clshade::Camera camera() const {
-        clshade::Camera c;
-        c.eye = glm::vec3(0.0f, 0.0f, float(distance));
-        c.target = glm::vec3(0.0f);
-        c.up = glm::vec3(0.0f, 1.0f, 0.0f);
-        c.fovy = float(fovy);
-        c.near = 0.5f;
-        c.far = 20.0f;
-        return c;
-    }
-    glm::vec3 at(double sx, double sy, double z = 0.0) const {
-        double t = std::tan(fovy * 3.14159265358979323846 / 360.0), aspect = double(width) / height;
-        double ndc_x = sx / (0.5 * width) - 1.0, ndc_y = 1.0 - sy / (0.5 * height);
-        double depth = distance - z;
-        return glm::vec3(float(ndc_x * t * aspect * depth), float(ndc_y * t * depth), float(z));
-    }
-};
+// Kernels against the reference: tolerances, each just above the largest difference
+// measured over every comparison scene (test::scenes()) and examples/ (2026-12-15, PoCL
+// 3.1 pthread on this project's 2-vCPU machine; test_end_to_end.cpp and test_shade.cpp
+// print the measured values when run directly):
+// - colour: measured 0.024/255 (test::scenes()) and 0.061/255 (examples/), from the
+//   kernels' exp2/log2 pow and float interpolation against the reference's double
+//   math; 0.1/255 leaves room for another CPU's rounding, and is 20x below the 2/255
+//   this used to be (a single wrong term moves colours by far more);
+// - depth and triangle ids: bit-identical (both run the shared depth plane and
+//   coverage rule), so compared exactly;
+// - extras: eye distance measured 1.3e-5 (relative), normals 6.8e-5, barycentrics 2.6e-4.
+inline constexpr float kColourTolerance = 0.1f / 255.0f;
+inline constexpr float kDepthTolerance = 0.0f;
+inline constexpr double kEyeDistanceTolerance = 2e-5, kNormalTolerance = 1e-4, kBarycentricTolerance = 4e-4;
 
 // How two frames differ, output by output. A NaN on either side is a mismatch (never
 // hidden by a max), and coverage is counted both ways: pixels a covers and b does not,
