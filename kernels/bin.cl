@@ -1,4 +1,4 @@
-/* bin.cl: stage 3, plus the exclusive scan the setup and binning stages share.
+/* bin.cl: stage 3, and the exclusive scan it runs over the tile counts.
  * scan_*: exclusive prefix sum of n uints in three deterministic passes (block sums,
  *   a scan of the block sums, then each block scanned with its offset); the total
  *   lands in total[0]. No atomics, so the result is the same on every run.
@@ -6,11 +6,11 @@
  * bin_scatter: each setup triangle writes its index into every such tile's segment
  *   [tile_start, tile_start + count). The segments are sized by the counts; the list
  *   as a whole has pair_capacity places, and a frame that needs more (the scan's total
- *   says so) is drawn again with a longer list, so no pair is ever lost. The order inside a segment is not fixed (atomics); the
- *   raster resolves each pixel by the smallest (depth, triangle index), which is the
- *   same answer as OpenGL's in-order LESS test for any order, so output is exact. */
-#include "shared/coverage.h"
-#include "lighting.h"
+ *   says so) is drawn again with a longer list, so no pair is ever lost. The order
+ *   inside a segment is not fixed (atomics); the raster resolves each pixel by the
+ *   smallest (depth, triangle index), which is the same answer as OpenGL's in-order
+ *   LESS test for any order, so output is exact. */
+#include "common.h"
 
 __kernel void scan_blocks(uint n, __global const uint* in, __global uint* block_sums) {
     uint b = get_global_id(0);

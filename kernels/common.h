@@ -3,6 +3,7 @@
 #define CLSHADE_COMMON_H
 
 #include "shared/coverage.h"
+#include "lanes.h"
 
 #define CLS_ALWAYS_INLINE static inline __attribute__((always_inline))
 
@@ -14,6 +15,29 @@ CLS_ALWAYS_INLINE void cls_load_clip(__global const ClsVertexOut* v, ClsTriangle
         c[k].y = p[k].y;
         c[k].z = p[k].z;
         c[k].w = p[k].w;
+    }
+}
+
+/* The same, also stored in lane l of the rows clip[4 * k .. 4 * k + 3] (vertex k's x,
+ * y, z, w) that the vector code of setup and shading reads. */
+CLS_ALWAYS_INLINE void cls_gather_clip(__global const ClsVertexOut* v, ClsTriangleIn t, int l, float clip[12][CLS_LANES],
+                                       ClsClipVert* c) {
+    cls_load_clip(v, t, c);
+    for (int k = 0; k < 3; ++k) {
+        clip[4 * k][l] = c[k].x;
+        clip[4 * k + 1][l] = c[k].y;
+        clip[4 * k + 2][l] = c[k].z;
+        clip[4 * k + 3][l] = c[k].w;
+    }
+}
+
+/* Those rows as vectors: vertex k's x[k], y[k], z[k], w[k] on every lane. */
+CLS_ALWAYS_INLINE void cls_clip_rows_n(float clip[12][CLS_LANES], floatN* x, floatN* y, floatN* z, floatN* w) {
+    for (int k = 0; k < 3; ++k) {
+        x[k] = vloadN(0, clip[4 * k]);
+        y[k] = vloadN(0, clip[4 * k + 1]);
+        z[k] = vloadN(0, clip[4 * k + 2]);
+        w[k] = vloadN(0, clip[4 * k + 3]);
     }
 }
 

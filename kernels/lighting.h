@@ -16,7 +16,8 @@ typedef struct ClsMaterialN {
     floatN er, eg, eb, ar, ag, ab, dr, dg, db, sr, sg, sb, shininess;
 } ClsMaterialN;
 
-/* Lane l uses material index[l] (an index < 0: lane unused, gets lane 0's). */
+/* Lane l uses material index[l]; an unused lane (index < 0) gets the first used lane's
+ * (material 0 when no lane is used). */
 CLS_ALWAYS_INLINE ClsMaterialN cls_material_n(__global const ClsMaterial* materials, const int* index) {
     int first = -1, same = 1;
     for (int l = 0; l < CLS_LANES; ++l) {
@@ -59,13 +60,21 @@ CLS_ALWAYS_INLINE void cls_normalize_n(floatN* x, floatN* y, floatN* z) {
     *z *= inv;
 }
 
+/* Single-precision bit fields: 23 mantissa bits under an 8-bit exponent biased by 127;
+ * the bits of 1.0f (exponent 0, mantissa 0). */
+#define CLS_F32_MANTISSA_BITS 23
+#define CLS_F32_MANTISSA_MASK 0x007fffff
+#define CLS_F32_EXPONENT_MASK 0xff
+#define CLS_F32_EXPONENT_BIAS 127
+#define CLS_F32_ONE 0x3f800000
+
 /* log2(x) for normal x > 0 on vectors: x = 2^e * m with m in [sqrt(1/2), sqrt(2)),
  * log2(m) = 2/ln(2) * atanh((m - 1) / (m + 1)) by its series to t^9 (error < 1e-9).
  * PoCL's own log2 is a scalar call per lane. */
 CLS_ALWAYS_INLINE floatN cls_log2_n(floatN x) {
     intN bits = as_intN(x);
-    intN e = ((bits >> 23) & 0xff) - 127;
-    floatN m = as_floatN((bits & 0x007fffff) | 0x3f800000);
+    intN e = ((bits >> CLS_F32_MANTISSA_BITS) & CLS_F32_EXPONENT_MASK) - CLS_F32_EXPONENT_BIAS;
+    floatN m = as_floatN((bits & CLS_F32_MANTISSA_MASK) | CLS_F32_ONE);
     intN big = m > 1.41421356f;
     m = select(m, m * 0.5f, big);
     e = select(e, e + 1, big);
@@ -81,7 +90,7 @@ CLS_ALWAYS_INLINE floatN cls_exp2_n(floatN x) {
     floatN i = floor(x), t = x - i;
     floatN p = 1.0f + t * (0.693147182f + t * (0.240226507f + t * (0.0555041087f + t * (0.00961812911f +
                      t * (0.00133335581f + t * 0.000154035304f)))));
-    return p * as_floatN((convert_intN(i) + 127) << 23);
+    return p * as_floatN((convert_intN(i) + CLS_F32_EXPONENT_BIAS) << CLS_F32_MANTISSA_BITS);
 }
 
 /* x^y for x >= 0, with 0^0 = 1 (as pow); 2^(y*log2(x)) is much faster than pow on
@@ -159,6 +168,31 @@ CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, f
     *out_r = clamp(cr, 0.0f, 1.0f);
     *out_g = clamp(cg, 0.0f, 1.0f);
     *out_b = clamp(cb, 0.0f, 1.0f);
+}
+
+/* Lane l of the lighting's input rows (cls_light_lanes): eye-space point p, unit normal n. */
+CLS_ALWAYS_INLINE void cls_set_light_in(float in[6][CLS_LANES], int l, float3 p, float3 n) {
+    in[0][l] = p.x, in[1][l] = p.y, in[2][l] = p.z;
+    in[3][l] = n.x, in[4][l] = n.y, in[5][l] = n.z;
+}
+
+/* cls_light_n on the rows in[] (cls_set_light_in), into colour[l] for every lane l with
+ * a material (material[l] >= 0, m gathered from them): RGBA, the alpha being the
+ * material's diffuse alpha, clamped like the colour. */
+CLS_ALWAYS_INLINE void cls_light_lanes(float in[6][CLS_LANES], const int* material, const ClsMaterialN* m,
+                                       __global const ClsMaterial* materials, __global const ClsLight* lights, ClsView f,
+                                       float4* colour) {
+    floatN r, g, b;
+    cls_light_n(vloadN(0, in[0]), vloadN(0, in[1]), vloadN(0, in[2]), vloadN(0, in[3]), vloadN(0, in[4]), vloadN(0, in[5]), m,
+                lights, f, &r, &g, &b);
+    float rgb[3][CLS_LANES];
+    vstoreN(r, 0, rgb[0]);
+    vstoreN(g, 0, rgb[1]);
+    vstoreN(b, 0, rgb[2]);
+    for (int l = 0; l < CLS_LANES; ++l) {
+        if (material[l] < 0) continue;
+        colour[l] = (float4)(rgb[0][l], rgb[1][l], rgb[2][l], clamp(materials[material[l]].diffuse.w, 0.0f, 1.0f));
+    }
 }
 
 #endif /* CLSHADE_LIGHTING_H */

@@ -15,6 +15,14 @@
 #define CLS_RASTER_ROWS 1
 #endif
 
+/* The block's farthest depth is refreshed once per this many of the tile's triangles
+ * (a power of two). */
+#define CLS_ZMAX_REFRESH 16u
+
+/* Triangles whose edges all span fewer fixed-point units than this (64 pixels) in x and
+ * y take the 32-bit edge functions (see below). */
+#define CLS_EDGE32_EXTENT (1L << 14)
+
 /* Count row r's covered samples, then the depth test LESS (equal depth goes to the
  * earlier triangle) for them. */
 #define CLS_DEPTH_TEST(r, cov)                                                                             \
@@ -28,6 +36,20 @@
                              ((z == best_z[r]) & (best_tri[r] > tri) & (best_tri[r] != CLS_NO_TRIANGLE))); \
         best_z[r] = select(best_z[r], z, pass);                                                            \
         best_tri[r] = select(best_tri[r], (uintN)(tri), pass);                                             \
+    } while (0)
+
+/* Rows r0..r1: a sample is covered where all three edge values are >= 0 (32- or 64-bit
+ * lanes, as a 32-bit mask); then the values step to the next row and the row's samples
+ * take the depth test. */
+#define CLS_COVER_ROWS()                                                                       \
+    do {                                                                                       \
+        for (int r = r0; r <= r1; ++r) {                                                       \
+            intN cov = convert_intN((edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0));         \
+            edge[0] += step[0];                                                                \
+            edge[1] += step[1];                                                                \
+            edge[2] += step[2];                                                                \
+            CLS_DEPTH_TEST(r, cov);                                                            \
+        }                                                                                      \
     } while (0)
 
 __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity, __global const uint* tile_tris,
@@ -63,7 +85,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
     /* (A list cut short by pair_capacity only happens in a frame that is drawn again.) */
     uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
     for (uint k = begin; k < end; ++k) {
-        if (((k - begin) & 15u) == 15u) {
+        if (((k - begin) & (CLS_ZMAX_REFRESH - 1u)) == CLS_ZMAX_REFRESH - 1u) {
             floatN m = best_z[0];
             for (int r = 1; r < CLS_RASTER_ROWS; ++r) m = max(m, best_z[r]);
             block_zmax = cls_hmax_n(m);
@@ -87,9 +109,10 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
             extent = max(extent, max(ax, ay));
         }
         /* Edge functions (the shared cls_edge() + fill bias) at row r0, stepped row by
-         * row. A triangle under 64 pixels across keeps every value of the block within
-         * 32 bits (|E| < 2 * 2^14 * (2^14 + 2^12)), so half-width vectors do. */
-        if (extent < (1L << 14)) {
+         * row. A triangle under CLS_EDGE32_EXTENT across keeps every value of the block
+         * within 32 bits (|E| < 2 * 2^14 * (2^14 + 2^12), 2^12 being a tile's width in
+         * fixed units), so half-width vectors do. */
+        if (extent < CLS_EDGE32_EXTENT) {
             intN edge[3];
             int step[3];
             for (int e = 0; e < 3; ++e) {
@@ -98,13 +121,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
                 edge[e] = (int)at_x0 - (int)ey[e] * CLS_SUBPIXEL * CLS_LANE_IDS;
                 step[e] = (int)ex[e] * CLS_SUBPIXEL;
             }
-            for (int r = r0; r <= r1; ++r) {
-                intN cov = (edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0);
-                edge[0] += step[0];
-                edge[1] += step[1];
-                edge[2] += step[2];
-                CLS_DEPTH_TEST(r, cov);
-            }
+            CLS_COVER_ROWS();
         } else {
             longN edge[3];
             long step[3];
@@ -112,13 +129,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
                 edge[e] = ex[e] * (cy0 - (long)t->y[e]) - ey[e] * (cx - (long)t->x[e]) + (long)t->bias[e];
                 step[e] = ex[e] * CLS_SUBPIXEL;
             }
-            for (int r = r0; r <= r1; ++r) {
-                intN cov = convert_intN((edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0));
-                edge[0] += step[0];
-                edge[1] += step[1];
-                edge[2] += step[2];
-                CLS_DEPTH_TEST(r, cov);
-            }
+            CLS_COVER_ROWS();
         }
     }
 

@@ -1,12 +1,13 @@
 /* setup.cl: stage 2.
- * setup_triangles: one work-item per CLS_LANES original triangles: cull (NaN/Inf, degenerate, facing), clip against near/far and the
- *   guard band where needed (the common unclipped case on vectors, the rest through
- *   the shared scalar code), and write the screen pieces: the first at slot t of the
- *   setup buffer (an empty box when there is none), the rest of a clipped triangle's
- *   appended after the num_triangles slots with an atomic counter (the raster's result
- *   does not depend on the pieces' order). If more are needed than there is room for,
- *   the counter says how many, and the host grows the buffer and runs the frame again.
- *   Also writes one outcome byte per triangle.
+ * setup_triangles: one work-item per CLS_LANES original triangles: cull (NaN/Inf,
+ *   degenerate, facing), clip against near/far and the guard band where needed (the
+ *   common unclipped case on vectors, the rest through the shared scalar code), and
+ *   write the screen pieces: the first at slot t of the setup buffer (an empty box when
+ *   there is none), the rest of a clipped triangle's appended after the num_triangles
+ *   slots with an atomic counter (the raster's result does not depend on the pieces'
+ *   order). If more are needed than there is room for, the counter says how many, and
+ *   the host grows the buffer and runs the frame again. Also writes one outcome byte
+ *   per triangle.
  * setup_stats: adds the outcome bytes up into ClsStats (a global atomic per triangle
  *   would serialize both cores on one cache line). */
 #include "common.h"
@@ -63,17 +64,12 @@ typedef struct SetupLanes {
     float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES], zmin[CLS_LANES];
 } SetupLanes;
 
-CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsView f, SetupLanes* out) {
+CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, SetupLanes* out) {
     floatN x[3], y[3], z[3], w[3];
-    for (int k = 0; k < 3; ++k) {
-        x[k] = vloadN(0, V[4 * k]);
-        y[k] = vloadN(0, V[4 * k + 1]);
-        z[k] = vloadN(0, V[4 * k + 2]);
-        w[k] = vloadN(0, V[4 * k + 3]);
-    }
+    cls_clip_rows_n(clip, x, y, z, w);
     /* cls_setup_classify: finite, not trivially outside, facing, needs no clipping. */
     intN ok = (intN)(-1);
-    intN out_l = ok, out_r = ok, out_b = ok, out_t = ok, out_n = ok, out_f = ok, clip = (intN)(0);
+    intN out_l = ok, out_r = ok, out_b = ok, out_t = ok, out_n = ok, out_f = ok, needs_clip = (intN)(0);
     for (int k = 0; k < 3; ++k) {
         ok &= isfinite(x[k]) & isfinite(y[k]) & isfinite(z[k]) & isfinite(w[k]);
         out_l &= x[k] < -w[k];
@@ -83,7 +79,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsView f, SetupLa
         out_n &= z[k] < -w[k];
         out_f &= z[k] > w[k];
         floatN gxw = f.guard_x * w[k], gyw = f.guard_y * w[k];
-        clip |= (z[k] + w[k] < 0.0f) | (w[k] - z[k] < 0.0f) | (gxw - x[k] < 0.0f) | (gxw + x[k] < 0.0f) |
+        needs_clip |= (z[k] + w[k] < 0.0f) | (w[k] - z[k] < 0.0f) | (gxw - x[k] < 0.0f) | (gxw + x[k] < 0.0f) |
                 (gyw - y[k] < 0.0f) | (gyw + y[k] < 0.0f);
     }
     floatN m0 = y[1] * w[2] - y[2] * w[1];
@@ -92,7 +88,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float V[12][CLS_LANES], ClsView f, SetupLa
     floatN orient = (x[0] * m0 + x[1] * m1) + x[2] * m2;
     intN back = orient < 0.0f;
     intN culled = f.cull == CLS_CULL_BACK ? back : (f.cull == CLS_CULL_FRONT ? (back == 0) : (intN)(0));
-    intN direct = ok & ((out_l | out_r | out_b | out_t | out_n | out_f) == 0) & (orient != 0.0f) & (culled == 0) & (clip == 0);
+    intN direct = ok & ((out_l | out_r | out_b | out_t | out_n | out_f) == 0) & (orient != 0.0f) & (culled == 0) & (needs_clip == 0);
     /* cls_project and cls_snap. */
     intN X[3], Y[3];
     floatN sz[3];
@@ -153,29 +149,23 @@ __kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_triangles) return;
     /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate). */
-    float V[12][CLS_LANES];
-    CLS_FILL_ROWS(V, 12, 1.0f);
+    float clip[12][CLS_LANES];
+    CLS_FILL_ROWS(clip, 12, 1.0f);
     for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
         ClsClipVert c[3];
-        cls_load_clip(verts, tris[base + (uint)l], c);
-        for (int k = 0; k < 3; ++k) {
-            V[4 * k][l] = c[k].x;
-            V[4 * k + 1][l] = c[k].y;
-            V[4 * k + 2][l] = c[k].z;
-            V[4 * k + 3][l] = c[k].w;
-        }
+        cls_gather_clip(verts, tris[base + (uint)l], l, clip, c);
     }
     SetupLanes d;
-    setup_direct_n(V, f, &d);
+    setup_direct_n(clip, f, &d);
 
     for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
         uint t = base + (uint)l;
         ClsClipVert c[3];
         for (int k = 0; k < 3; ++k) {
-            c[k].x = V[4 * k][l];
-            c[k].y = V[4 * k + 1][l];
-            c[k].z = V[4 * k + 2][l];
-            c[k].w = V[4 * k + 3][l];
+            c[k].x = clip[4 * k][l];
+            c[k].y = clip[4 * k + 1][l];
+            c[k].z = clip[4 * k + 2][l];
+            c[k].w = clip[4 * k + 3][l];
         }
         int back, split = 0, count = 0, category;
         if (d.direct[l]) {
@@ -207,8 +197,9 @@ __kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
             category = cls_setup_classify(c, &f, &back, &split);
             category = setup_pieces(t, c, category, split, &f, extra_capacity, setup, stats, &count);
         }
-        /* One byte per triangle for the counters: category | pieces << 3 | split << 6. */
-        outcome[t] = (uchar)(category | (count << 3) | ((category == CLS_SETUP_DRAWN && split) << 6));
+        /* One byte per triangle for the counters (layout: types.h). */
+        outcome[t] = (uchar)(category | (count << CLS_OUTCOME_COUNT_SHIFT) |
+                             ((category == CLS_SETUP_DRAWN && split) << CLS_OUTCOME_SPLIT_SHIFT));
     }
 }
 
@@ -218,13 +209,13 @@ __kernel void setup_stats(ClsView f, __global const uchar* outcome, __global Cls
     uint begin = get_global_id(0) * CLS_SCAN_BLOCK;
     if (begin >= f.num_triangles) return;
     uint end = min(begin + CLS_SCAN_BLOCK, f.num_triangles);
-    uint by_category[CLS_SETUP_CATEGORIES] = {0, 0, 0, 0, 0};
+    uint by_category[CLS_SETUP_CATEGORIES] = {0};
     uint pieces = 0, split = 0;
     for (uint t = begin; t < end; ++t) {
         uint o = outcome[t];
-        by_category[o & 7u]++;
-        pieces += (o >> 3) & 7u;
-        split += o >> 6;
+        by_category[o & CLS_OUTCOME_CATEGORY_MASK]++;
+        pieces += (o >> CLS_OUTCOME_COUNT_SHIFT) & CLS_OUTCOME_COUNT_MASK;
+        split += o >> CLS_OUTCOME_SPLIT_SHIFT;
     }
     atomic_add(&stats->triangles_in, end - begin);
     atomic_add(&stats->drawn, by_category[CLS_SETUP_DRAWN]);

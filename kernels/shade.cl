@@ -8,9 +8,16 @@
  * in the block reads its record once and evaluates its planes on all lanes; lighting
  * and the 8-bit conversion then run on all lanes at once. Uncovered pixels get the
  * background. The colour is written as float RGBA and/or as 8-bit RGBA
- * (round(clamp(c, 0, 1) * 255), halves up). */
+ * (round(clamp(c, 0, 1) * 255), halves up).
+ * shade_extras: the optional per-pixel outputs besides colour (one work-item per pixel). */
 #include "shared/coverage.h"
 #include "lighting.h"
+
+/* The shading tag (types.h): material index and shading mode in one uint, carried as
+ * the bits of ClsTriShade.w_plane.w. */
+CLS_ALWAYS_INLINE uint cls_shade_tag(uint material, uint mode) { return material << CLS_TAG_MODE_BITS | mode; }
+CLS_ALWAYS_INLINE uint cls_tag_mode(uint tag) { return tag & CLS_TAG_MODE_MASK; }
+CLS_ALWAYS_INLINE uint cls_tag_material(uint tag) { return tag >> CLS_TAG_MODE_BITS; }
 
 /* What shading needs of the drawn triangles among CLS_LANES: ClsTriShade's attribute
  * planes (types.h), on vectors. Perspective-correct barycentrics are lambda_i ~ b_i . q
@@ -18,22 +25,23 @@
  * coordinates taken relative to an origin on the triangle (the first piece's first
  * vertex) so that the constant terms stay small; an attribute's plane is
  * sum_i value_i * b_i, and w's is sum_i b_i. */
-CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const int* drawn, const int* back,
-                                       float O[2][CLS_LANES], ClsView f, __global const ClsTriangleIn* tris,
+CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], const int* drawn, const int* back,
+                                       float origin[2][CLS_LANES], ClsView f, __global const ClsTriangleIn* tris,
                                        __global const ClsVertexOut* verts, __global const ClsObject* objects,
                                        __global ClsTriShade* shade) {
     /* Gather the drawn lanes' vertex values: eye position and normal (phong, normals of
-     * the side facing the viewer) or the facing side's colours (gouraud). */
-    float A[18][CLS_LANES];
+     * the side facing the viewer) or the facing side's colours (gouraud): value a of
+     * vertex i in row 3 * a + i. */
+    float attrs[18][CLS_LANES];
     uint tag[CLS_LANES];
     int any_planes = 0;
-    CLS_FILL_ROWS(A, 18, 0.0f);
+    CLS_FILL_ROWS(attrs, 18, 0.0f);
     for (int l = 0; l < CLS_LANES; ++l) {
         tag[l] = 0;
         if (!drawn[l]) continue;
         ClsTriangleIn tri = tris[base + (uint)l];
         __global const ClsObject* o = &objects[tri.object];
-        tag[l] = o->material * 4u + o->shading;
+        tag[l] = cls_shade_tag(o->material, o->shading);
         /* Flat triangles need only their tag (and the colour flat lighting writes). */
         if (o->shading == CLS_SHADE_FLAT) {
             shade[base + (uint)l].w_plane = (float4)(0.0f, 0.0f, 1.0f, as_float(tag[l]));
@@ -50,18 +58,14 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const 
             } else if (flip) {
                 n = -n;
             }
-            A[3 * 0 + i][l] = p.x, A[3 * 1 + i][l] = p.y, A[3 * 2 + i][l] = p.z;
-            A[3 * 3 + i][l] = n.x, A[3 * 4 + i][l] = n.y, A[3 * 5 + i][l] = n.z;
+            attrs[3 * 0 + i][l] = p.x, attrs[3 * 1 + i][l] = p.y, attrs[3 * 2 + i][l] = p.z;
+            attrs[3 * 3 + i][l] = n.x, attrs[3 * 4 + i][l] = n.y, attrs[3 * 5 + i][l] = n.z;
         }
     }
     if (!any_planes) return;
-    floatN cx[3], cy[3], cw[3];
-    for (int k = 0; k < 3; ++k) {
-        cx[k] = vloadN(0, V[4 * k]);
-        cy[k] = vloadN(0, V[4 * k + 1]);
-        cw[k] = vloadN(0, V[4 * k + 3]);
-    }
-    floatN ox = vloadN(0, O[0]), oy = vloadN(0, O[1]);
+    floatN cx[3], cy[3], cz[3], cw[3];
+    cls_clip_rows_n(clip, cx, cy, cz, cw);
+    floatN ox = vloadN(0, origin[0]), oy = vloadN(0, origin[1]);
     floatN X0 = ox / f.half_w - 1.0f, Y0 = 1.0f - oy / f.half_h;
     floatN bx[3], by[3], bz[3];
     for (int i = 0; i < 3; ++i) {
@@ -74,27 +78,28 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float V[12][CLS_LANES], const 
         by[i] = -ry / f.half_h;
         bz[i] = rx * X0 + ry * Y0 + rz;
     }
-    float P[21][CLS_LANES];
-    vstoreN(bx[0] + bx[1] + bx[2], 0, P[0]);
-    vstoreN(by[0] + by[1] + by[2], 0, P[1]);
-    vstoreN(bz[0] + bz[1] + bz[2], 0, P[2]);
+    /* The planes' coefficients, three rows per plane: w's, then each attribute's. */
+    float planes[21][CLS_LANES];
+    vstoreN(bx[0] + bx[1] + bx[2], 0, planes[0]);
+    vstoreN(by[0] + by[1] + by[2], 0, planes[1]);
+    vstoreN(bz[0] + bz[1] + bz[2], 0, planes[2]);
     for (int a = 0; a < 6; ++a) {
-        floatN v0 = vloadN(0, A[3 * a]), v1 = vloadN(0, A[3 * a + 1]), v2 = vloadN(0, A[3 * a + 2]);
-        vstoreN(v0 * bx[0] + v1 * bx[1] + v2 * bx[2], 0, P[3 + 3 * a]);
-        vstoreN(v0 * by[0] + v1 * by[1] + v2 * by[2], 0, P[4 + 3 * a]);
-        vstoreN(v0 * bz[0] + v1 * bz[1] + v2 * bz[2], 0, P[5 + 3 * a]);
+        floatN v0 = vloadN(0, attrs[3 * a]), v1 = vloadN(0, attrs[3 * a + 1]), v2 = vloadN(0, attrs[3 * a + 2]);
+        vstoreN(v0 * bx[0] + v1 * bx[1] + v2 * bx[2], 0, planes[3 + 3 * a]);
+        vstoreN(v0 * by[0] + v1 * by[1] + v2 * by[2], 0, planes[4 + 3 * a]);
+        vstoreN(v0 * bz[0] + v1 * bz[1] + v2 * bz[2], 0, planes[5 + 3 * a]);
     }
     for (int l = 0; l < CLS_LANES; ++l) {
-        if (!drawn[l] || (tag[l] & 3u) == CLS_SHADE_FLAT) continue;
+        if (!drawn[l] || cls_tag_mode(tag[l]) == CLS_SHADE_FLAT) continue;
         __global ClsTriShade* s = &shade[base + (uint)l];
-        s->w_plane = (float4)(P[0][l], P[1][l], P[2][l], as_float(tag[l]));
-        s->a[0] = (float4)(P[3][l], P[4][l], P[5][l], O[0][l]);
-        s->a[1] = (float4)(P[6][l], P[7][l], P[8][l], O[1][l]);
-        s->a[2] = (float4)(P[9][l], P[10][l], P[11][l], 0.0f);
-        s->a[3] = (float4)(P[12][l], P[13][l], P[14][l], 0.0f);
-        if ((tag[l] & 3u) == CLS_SHADE_GOURAUD) continue;
-        s->a[4] = (float4)(P[15][l], P[16][l], P[17][l], 0.0f);
-        s->a[5] = (float4)(P[18][l], P[19][l], P[20][l], 0.0f);
+        s->w_plane = (float4)(planes[0][l], planes[1][l], planes[2][l], as_float(tag[l]));
+        s->a[0] = (float4)(planes[3][l], planes[4][l], planes[5][l], origin[0][l]);
+        s->a[1] = (float4)(planes[6][l], planes[7][l], planes[8][l], origin[1][l]);
+        s->a[2] = (float4)(planes[9][l], planes[10][l], planes[11][l], 0.0f);
+        s->a[3] = (float4)(planes[12][l], planes[13][l], planes[14][l], 0.0f);
+        if (cls_tag_mode(tag[l]) == CLS_SHADE_GOURAUD) continue;
+        s->a[4] = (float4)(planes[15][l], planes[16][l], planes[17][l], 0.0f);
+        s->a[5] = (float4)(planes[18][l], planes[19][l], planes[20][l], 0.0f);
     }
 }
 
@@ -108,12 +113,14 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
                           __global const uint* visible, __global ClsTriShade* shade) {
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_triangles) return;
-    float V[12][CLS_LANES], O[2][CLS_LANES], P[6][CLS_LANES];
+    /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
+     * eye-space point and normal. */
+    float clip[12][CLS_LANES], origin[2][CLS_LANES], light_in[6][CLS_LANES];
     int drawn[CLS_LANES], back[CLS_LANES], material[CLS_LANES];
     int any = 0, any_flat = 0;
-    CLS_FILL_ROWS(V, 12, 1.0f);
-    CLS_FILL_ROWS(O, 2, 0.0f);
-    CLS_FILL_ROWS(P, 6, 0.0f);
+    CLS_FILL_ROWS(clip, 12, 1.0f);
+    CLS_FILL_ROWS(origin, 2, 0.0f);
+    CLS_FILL_ROWS(light_in, 6, 0.0f);
     for (int l = 0; l < CLS_LANES; ++l) {
         uint t = base + (uint)l;
         drawn[l] = back[l] = 0;
@@ -121,17 +128,11 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
         if (t >= f.num_triangles || !visible[t]) continue;
         ClsTriangleIn tri = tris[t];
         ClsClipVert c[3];
-        cls_load_clip(verts, tri, c);
-        for (int k = 0; k < 3; ++k) {
-            V[4 * k][l] = c[k].x;
-            V[4 * k + 1][l] = c[k].y;
-            V[4 * k + 2][l] = c[k].z;
-            V[4 * k + 3][l] = c[k].w;
-        }
+        cls_gather_clip(verts, tri, l, clip, c);
         /* Facing as setup decided it; the planes' origin: the first piece's first vertex. */
         back[l] = cls_clip_orientation(c[0], c[1], c[2]) < 0.0f;
-        O[0][l] = (float)setup[t].x[0] * (1.0f / CLS_SUBPIXEL);
-        O[1][l] = (float)setup[t].y[0] * (1.0f / CLS_SUBPIXEL);
+        origin[0][l] = (float)setup[t].x[0] * (1.0f / CLS_SUBPIXEL);
+        origin[1][l] = (float)setup[t].y[0] * (1.0f / CLS_SUBPIXEL);
         drawn[l] = 1;
         any = 1;
         __global const ClsObject* o = &objects[tri.object];
@@ -143,26 +144,25 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
         n = len > 0.0f ? n / len : n;
         if (f.two_side && back[l]) n = -n;
         float3 centroid = (p0 + p1 + p2) / 3.0f;
-        P[0][l] = centroid.x, P[1][l] = centroid.y, P[2][l] = centroid.z, P[3][l] = n.x, P[4][l] = n.y, P[5][l] = n.z;
+        cls_set_light_in(light_in, l, centroid, n);
         material[l] = (int)o->material;
         any_flat = 1;
     }
     if (!any) return;
-    setup_shading_n(base, V, drawn, back, O, f, tris, verts, objects, shade);
+    setup_shading_n(base, clip, drawn, back, origin, f, tris, verts, objects, shade);
     if (!any_flat) return;
     ClsMaterialN m = cls_material_n(materials, material);
-    floatN r, g, b;
-    cls_light_n(vloadN(0, P[0]), vloadN(0, P[1]), vloadN(0, P[2]), vloadN(0, P[3]), vloadN(0, P[4]), vloadN(0, P[5]), &m,
-                lights, f, &r, &g, &b);
-    float R[CLS_LANES], G[CLS_LANES], B[CLS_LANES];
-    vstoreN(r, 0, R);
-    vstoreN(g, 0, G);
-    vstoreN(b, 0, B);
-    for (int l = 0; l < CLS_LANES; ++l) {
-        if (material[l] < 0) continue;
-        float alpha = materials[material[l]].diffuse.w;
-        shade[base + (uint)l].a[0] = (float4)(R[l], G[l], B[l], clamp(alpha, 0.0f, 1.0f));
-    }
+    float4 colour[CLS_LANES];
+    cls_light_lanes(light_in, material, &m, materials, lights, f, colour);
+    for (int l = 0; l < CLS_LANES; ++l)
+        if (material[l] >= 0) shade[base + (uint)l].a[0] = colour[l];
+}
+
+/* Where mask `mine` is set, (x, y, z) take the values (vx, vy, vz). */
+CLS_ALWAYS_INLINE void select3_n(floatN* x, floatN* y, floatN* z, floatN vx, floatN vy, floatN vz, intN mine) {
+    *x = select(*x, vx, mine);
+    *y = select(*y, vy, mine);
+    *z = select(*z, vz, mine);
 }
 
 CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f)); }
@@ -204,12 +204,10 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
         intN mine = idv == id;
         __global const ClsTriShade* s = &tri_shade[id];
         float4 wp = s->w_plane;
-        uint mode = as_uint(wp.w) & 3u;
+        uint tag = as_uint(wp.w), mode = cls_tag_mode(tag);
         if (mode == CLS_SHADE_FLAT) {
             float4 c = s->a[0];
-            r = select(r, (floatN)(c.x), mine);
-            g = select(g, (floatN)(c.y), mine);
-            b = select(b, (floatN)(c.z), mine);
+            select3_n(&r, &g, &b, (floatN)(c.x), (floatN)(c.y), (floatN)(c.z), mine);
             a = select(a, (floatN)(c.w), mine);
             continue;
         }
@@ -223,20 +221,16 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
         floatN v2 = (a2.x * qx + a2.y * qy + a2.z) * inv_w;
         floatN v3 = (a3.x * qx + a3.y * qy + a3.z) * inv_w;
         if (mode == CLS_SHADE_GOURAUD) {
-            r = select(r, v0, mine);
-            g = select(g, v1, mine);
-            b = select(b, v2, mine);
+            select3_n(&r, &g, &b, v0, v1, v2, mine);
             a = select(a, v3, mine);
             continue;
         }
         float4 a4 = s->a[4], a5 = s->a[5];
-        uint m = as_uint(wp.w) >> 2;
-        px = select(px, v0, mine);
-        py = select(py, v1, mine);
-        pz = select(pz, v2, mine);
-        nx = select(nx, v3, mine);
-        ny = select(ny, (a4.x * qx + a4.y * qy + a4.z) * inv_w, mine);
-        nz = select(nz, (a5.x * qx + a5.y * qy + a5.z) * inv_w, mine);
+        floatN v4 = (a4.x * qx + a4.y * qy + a4.z) * inv_w;
+        floatN v5 = (a5.x * qx + a5.y * qy + a5.z) * inv_w;
+        uint m = cls_tag_material(tag);
+        select3_n(&px, &py, &pz, v0, v1, v2, mine);
+        select3_n(&nx, &ny, &nz, v3, v4, v5, mine);
         a = select(a, (floatN)(clamp(materials[m].diffuse.w, 0.0f, 1.0f)), mine);
         material = select(material, (intN)((int)m), mine);
         phong |= mine;
@@ -281,7 +275,7 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
 
 /* The optional per-pixel outputs besides colour: object index, eye distance, normal in
  * eye and world space, perspective-correct barycentrics (one work-item per pixel;
- * `wanted` has bit 0 object, 1 distance, 2 eye normal, 3 world normal, 4 barycentrics).
+ * `wanted`: the CLS_EXTRA_* bits of those to write).
  * Barycentrics come from the clip-space vertices (lambda_i ~ (c_j x c_k) . (X, Y, 1)
  * over (x, y, w)), so they hold for clipped triangles too. */
 __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
@@ -298,8 +292,9 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
         ClsTriangleIn t = tris[id];
         obj = objects[t.object].scene_object;
         __global const ClsVertexOut* v[3] = {&verts[t.v0], &verts[t.v1], &verts[t.v2]};
-        float3 c[3] = {(float3)(v[0]->clip.x, v[0]->clip.y, v[0]->clip.w), (float3)(v[1]->clip.x, v[1]->clip.y, v[1]->clip.w),
-                       (float3)(v[2]->clip.x, v[2]->clip.y, v[2]->clip.w)};
+        ClsClipVert cv[3];
+        cls_load_clip(verts, t, cv);
+        float3 c[3] = {(float3)(cv[0].x, cv[0].y, cv[0].w), (float3)(cv[1].x, cv[1].y, cv[1].w), (float3)(cv[2].x, cv[2].y, cv[2].w)};
         float3 q = (float3)(((float)(p % f.width) + 0.5f) / f.half_w - 1.0f, 1.0f - ((float)(p / f.width) + 0.5f) / f.half_h, 1.0f);
         float l0 = dot(cross(c[1], c[2]), q), l1 = dot(cross(c[2], c[0]), q), l2 = dot(cross(c[0], c[1]), q);
         float inv = 1.0f / (l0 + l1 + l2);
@@ -312,15 +307,13 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
         float3 n = l0 * v[0]->eye_normal.xyz + l1 * v[1]->eye_normal.xyz + l2 * v[2]->eye_normal.xyz;
         float len = length(n);
         n = len > 0.0f ? n / len : n;
-        ClsClipVert cv[3];
-        cls_load_clip(verts, t, cv);
         if (f.two_side && cls_clip_orientation(cv[0], cv[1], cv[2]) < 0.0f) n = -n;
         ne = (float4)(n, 0.0f);
         nw = (float4)(world_x.xyz * n.x + world_y.xyz * n.y + world_z.xyz * n.z, 0.0f);
     }
-    if (wanted & 1u) object[p] = obj;
-    if (wanted & 2u) distance[p] = dist;
-    if (wanted & 4u) normal_eye[p] = ne;
-    if (wanted & 8u) normal_world[p] = nw;
-    if (wanted & 16u) bary[p] = b;
+    if (wanted & CLS_EXTRA_OBJECT) object[p] = obj;
+    if (wanted & CLS_EXTRA_DISTANCE) distance[p] = dist;
+    if (wanted & CLS_EXTRA_NORMAL_EYE) normal_eye[p] = ne;
+    if (wanted & CLS_EXTRA_NORMAL_WORLD) normal_world[p] = nw;
+    if (wanted & CLS_EXTRA_BARYCENTRIC) bary[p] = b;
 }

@@ -11,10 +11,10 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
                                __global ClsVertexOut* vout) {
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_vertices) return;
-    float P[6][CLS_LANES];  /* eye position and normal per lane */
+    float light_in[6][CLS_LANES];  /* eye position and normal per lane */
     int material[CLS_LANES];
     int any_gouraud = 0;
-    CLS_FILL_ROWS(P, 6, 0.0f);
+    CLS_FILL_ROWS(light_in, 6, 0.0f);
     for (int l = 0; l < CLS_LANES; ++l) {
         uint i = base + (uint)l;
         material[l] = -1;
@@ -34,7 +34,7 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
         r->eye_pos = (float4)(p, 1.0f);
         r->eye_normal = (float4)(n, 0.0f);
         if (o->shading == CLS_SHADE_GOURAUD) {
-            P[0][l] = p.x, P[1][l] = p.y, P[2][l] = p.z, P[3][l] = n.x, P[4][l] = n.y, P[5][l] = n.z;
+            cls_set_light_in(light_in, l, p, n);
             material[l] = (int)o->material;
             any_gouraud = 1;
         }
@@ -42,21 +42,16 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
     /* Gouraud lights every vertex; two-sided lighting needs the back colour too. */
     if (!any_gouraud) return;
     ClsMaterialN m = cls_material_n(materials, material);
-    floatN px = vloadN(0, P[0]), py = vloadN(0, P[1]), pz = vloadN(0, P[2]);
-    floatN nx = vloadN(0, P[3]), ny = vloadN(0, P[4]), nz = vloadN(0, P[5]);
     for (int side = 0; side <= (int)f.two_side; ++side) {
-        floatN r, g, b;
-        float R[CLS_LANES], G[CLS_LANES], B[CLS_LANES];
-        cls_light_n(px, py, pz, side ? -nx : nx, side ? -ny : ny, side ? -nz : nz, &m, lights, f, &r, &g, &b);
-        vstoreN(r, 0, R);
-        vstoreN(g, 0, G);
-        vstoreN(b, 0, B);
+        /* The back side: the negated normal. */
+        if (side)
+            for (int k = 3; k < 6; ++k) vstoreN(-vloadN(0, light_in[k]), 0, light_in[k]);
+        float4 colour[CLS_LANES];
+        cls_light_lanes(light_in, material, &m, materials, lights, f, colour);
         for (int l = 0; l < CLS_LANES; ++l) {
             if (material[l] < 0) continue;
-            uint i = base + (uint)l;
-            float4 c = (float4)(R[l], G[l], B[l], clamp(materials[material[l]].diffuse.w, 0.0f, 1.0f));
-            if (side) vout[i].colour_back = c;
-            else vout[i].colour_front = c;
+            if (side) vout[base + (uint)l].colour_back = colour[l];
+            else vout[base + (uint)l].colour_front = colour[l];
         }
     }
 }

@@ -36,6 +36,7 @@ CLS_FUNC ClsClipVert cls_clip_position(CLS_GLOBAL const ClsObject* o, float x, f
 }
 
 /* Signed distance of v to clip plane p (inside when >= 0): 0 near, 1 far, 2..5 guard. */
+#define CLS_CLIP_PLANES 6
 CLS_FUNC float cls_plane_distance(ClsClipVert v, int p, float gx, float gy) {
     switch (p) {
         case 0: return v.z + v.w;
@@ -82,7 +83,7 @@ CLS_FUNC int cls_clip_plane(const ClsClipVert* poly, int n, ClsClipVert* out, in
 CLS_FUNC int cls_clip_triangle(ClsClipVert* poly, ClsClipVert* scratch, float gx, float gy, int* split) {
     int n = 3;
     *split = 0;
-    for (int p = 0; p < 6 && n >= 3; ++p) {
+    for (int p = 0; p < CLS_CLIP_PLANES && n >= 3; ++p) {
         /* Skip planes that every vertex is inside of. */
         int outside = 0;
         for (int i = 0; i < n; ++i) outside |= cls_plane_distance(poly[i], p, gx, gy) < 0.0f;
@@ -133,7 +134,7 @@ CLS_FUNC int32_t cls_fill_bias(int32_t ax, int32_t ay, int32_t bx, int32_t by) {
     return (dy < 0 || (dy == 0 && dx > 0)) ? 0 : -1;
 }
 
-/* Fixed-point position of the centre of pixel (px, py). */
+/* Fixed-point position of the centre of pixel column (or row) p. */
 CLS_FUNC int64_t cls_pixel_centre(int32_t p) {
     return (int64_t)p * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
 }

@@ -1,6 +1,7 @@
-/* types.h: every struct that crosses the host/device boundary, written once for both
- * sides. Buffer structs hold only 32-bit scalars and float4 (OpenCL's float3 is 16
- * bytes, glm::vec3 is 12), and the host static_asserts every size and offset below.
+/* types.h: every struct and bit layout that crosses the host/device boundary, written
+ * once for both sides. Buffer structs hold only 32-bit scalars and float4 (OpenCL's
+ * float3 is 16 bytes, glm::vec3 is 12), and the host static_asserts every size and
+ * offset below.
  * Spaces: "object" is the mesh's own space, "eye" is OpenGL eye space (camera at the
  * origin looking down -z), "clip" is after the projection, "screen" is pixels with
  * y running down from the top row, "fixed" is screen * CLS_SUBPIXEL. */
@@ -17,6 +18,26 @@
 #define CLS_CULL_NONE 0u
 #define CLS_CULL_BACK 1u
 #define CLS_CULL_FRONT 2u
+
+/* The shading tag of a drawn triangle (ClsTriShade.w_plane.w): its material index
+ * shifted past CLS_TAG_MODE_BITS bits of shading mode. */
+#define CLS_TAG_MODE_BITS 2
+#define CLS_TAG_MODE_MASK ((1u << CLS_TAG_MODE_BITS) - 1u)
+
+/* Bits of shade_extras' `wanted`: which optional per-pixel outputs to write. */
+#define CLS_EXTRA_OBJECT 1u
+#define CLS_EXTRA_DISTANCE 2u
+#define CLS_EXTRA_NORMAL_EYE 4u
+#define CLS_EXTRA_NORMAL_WORLD 8u
+#define CLS_EXTRA_BARYCENTRIC 16u
+
+/* setup_triangles' outcome byte per triangle, added up by setup_stats: bits 0-2 the
+ * category (CLS_SETUP_*), bits 3-5 the number of pieces (at most CLS_MAX_SUBTRIS),
+ * bit 6 set for a drawn triangle that was clipped. */
+#define CLS_OUTCOME_CATEGORY_MASK 7u
+#define CLS_OUTCOME_COUNT_SHIFT 3
+#define CLS_OUTCOME_COUNT_MASK 7u
+#define CLS_OUTCOME_SPLIT_SHIFT 6
 
 /* One mesh vertex in object space, as uploaded. */
 typedef struct ClsVertexIn {
@@ -102,7 +123,7 @@ typedef struct ClsVertexOut {
  * which is perspective-correct interpolation of the vertex values (the colours and
  * normals already those of the side that faces the viewer). */
 typedef struct ClsTriShade {
-    cls_float4 w_plane;  /* xyz: the plane of w; w: material index * 4 + shading mode, as bits */
+    cls_float4 w_plane;  /* xyz: the plane of w; w: the shading tag (material, mode: shade.cl), as bits */
     cls_float4 a[6];
 } ClsTriShade;
 
@@ -141,6 +162,8 @@ CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 80, "ClsVertexOut layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 112, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
 CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
+CLS_STATIC_ASSERT(CLS_SHADE_PHONG <= CLS_TAG_MODE_MASK, "shading modes fit the tag");
+CLS_STATIC_ASSERT(CLS_MAX_SUBTRIS <= CLS_OUTCOME_COUNT_MASK, "piece counts fit the outcome byte");
 #ifndef __OPENCL_VERSION__
 static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");
 static_assert(offsetof(ClsObject, scene_object) == 200, "ClsObject layout");
