@@ -80,7 +80,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
         out_f &= z[k] > w[k];
         floatN gxw = f.guard_x * w[k], gyw = f.guard_y * w[k];
         needs_clip |= (z[k] + w[k] < 0.0f) | (w[k] - z[k] < 0.0f) | (gxw - x[k] < 0.0f) | (gxw + x[k] < 0.0f) |
-                (gyw - y[k] < 0.0f) | (gyw + y[k] < 0.0f);
+                      (gyw - y[k] < 0.0f) | (gyw + y[k] < 0.0f);
     }
     floatN m0 = y[1] * w[2] - y[2] * w[1];
     floatN m1 = y[2] * w[0] - y[0] * w[2];
