@@ -170,6 +170,33 @@ CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, f
     *out_b = clamp(cb, 0.0f, 1.0f);
 }
 
+/* glColorMaterial(GL_AMBIENT_AND_DIFFUSE) on vectors: where `use`, the colour (r, g, b)
+ * replaces the material's ambient and diffuse. */
+CLS_ALWAYS_INLINE void cls_colour_material_n(ClsMaterialN* m, floatN r, floatN g, floatN b, intN use) {
+    m->ar = select(m->ar, r, use), m->ag = select(m->ag, g, use), m->ab = select(m->ab, b, use);
+    m->dr = select(m->dr, r, use), m->dg = select(m->dg, g, use), m->db = select(m->db, b, use);
+}
+
+/* Per lane, the colour that replaces the material's ambient and diffuse (and gives the
+ * alpha), where use[l]. */
+typedef struct ClsColourLanes {
+    float rgba[4][CLS_LANES];
+    int use[CLS_LANES];
+    int any;
+} ClsColourLanes;
+
+CLS_ALWAYS_INLINE void cls_colour_lanes_none(ClsColourLanes* c) {
+    CLS_FILL_ROWS(c->rgba, 4, 0.0f);
+    for (int l = 0; l < CLS_LANES; ++l) c->use[l] = 0;
+    c->any = 0;
+}
+
+CLS_ALWAYS_INLINE void cls_colour_lanes_set(ClsColourLanes* c, int l, float4 rgba) {
+    c->rgba[0][l] = rgba.x, c->rgba[1][l] = rgba.y, c->rgba[2][l] = rgba.z, c->rgba[3][l] = rgba.w;
+    c->use[l] = -1;
+    c->any = 1;
+}
+
 /* Lane l of the lighting's input rows (cls_light_lanes): eye-space point p, unit normal n. */
 CLS_ALWAYS_INLINE void cls_set_light_in(float in[6][CLS_LANES], int l, float3 p, float3 n) {
     in[0][l] = p.x, in[1][l] = p.y, in[2][l] = p.z;
@@ -177,13 +204,18 @@ CLS_ALWAYS_INLINE void cls_set_light_in(float in[6][CLS_LANES], int l, float3 p,
 }
 
 /* cls_light_n on the rows in[] (cls_set_light_in), into colour[l] for every lane l with
- * a material (material[l] >= 0, m gathered from them): RGBA, the alpha being the
- * material's diffuse alpha, clamped like the colour. */
-CLS_ALWAYS_INLINE void cls_light_lanes(float in[6][CLS_LANES], const int* material, const ClsMaterialN* m,
-                                       __global const ClsMaterial* materials, __global const ClsLight* lights, ClsView f,
-                                       float4* colour) {
+ * a material (material[l] >= 0, m gathered from them), with the vertex colours of
+ * `colours` where they apply: RGBA, the alpha being the material's diffuse alpha (the
+ * colour's where it applies), clamped like the colour. */
+CLS_ALWAYS_INLINE void cls_light_lanes(float in[6][CLS_LANES], const int* material, ClsMaterialN m,
+                                       const ClsColourLanes* colours, __global const ClsMaterial* materials,
+                                       __global const ClsLight* lights, ClsView f, float4* colour) {
+    if (colours->any) {
+        cls_colour_material_n(&m, vloadN(0, colours->rgba[0]), vloadN(0, colours->rgba[1]), vloadN(0, colours->rgba[2]),
+                              vloadN(0, colours->use));
+    }
     floatN r, g, b;
-    cls_light_n(vloadN(0, in[0]), vloadN(0, in[1]), vloadN(0, in[2]), vloadN(0, in[3]), vloadN(0, in[4]), vloadN(0, in[5]), m,
+    cls_light_n(vloadN(0, in[0]), vloadN(0, in[1]), vloadN(0, in[2]), vloadN(0, in[3]), vloadN(0, in[4]), vloadN(0, in[5]), &m,
                 lights, f, &r, &g, &b);
     float rgb[3][CLS_LANES];
     vstoreN(r, 0, rgb[0]);
@@ -191,7 +223,8 @@ CLS_ALWAYS_INLINE void cls_light_lanes(float in[6][CLS_LANES], const int* materi
     vstoreN(b, 0, rgb[2]);
     for (int l = 0; l < CLS_LANES; ++l) {
         if (material[l] < 0) continue;
-        colour[l] = (float4)(rgb[0][l], rgb[1][l], rgb[2][l], clamp(materials[material[l]].diffuse.w, 0.0f, 1.0f));
+        float alpha = colours->use[l] ? colours->rgba[3][l] : materials[material[l]].diffuse.w;
+        colour[l] = (float4)(rgb[0][l], rgb[1][l], rgb[2][l], clamp(alpha, 0.0f, 1.0f));
     }
 }
 

@@ -30,18 +30,20 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
                                        __global const ClsVertexOut* verts, __global const ClsObject* objects,
                                        __global ClsTriShade* shade) {
     /* Gather the drawn lanes' vertex values: eye position and normal (phong, normals of
-     * the side facing the viewer) or the facing side's colours (gouraud): value a of
-     * vertex i in row 3 * a + i. */
-    float attrs[18][CLS_LANES];
+     * the side facing the viewer; with colour_material the vertex colours too) or the
+     * facing side's colours (gouraud): value a of vertex i in row 3 * a + i. */
+    float attrs[30][CLS_LANES];
     uint tag[CLS_LANES];
-    int any_planes = 0;
-    CLS_FILL_ROWS(attrs, 18, 0.0f);
+    int any_planes = 0, any_coloured = 0;
+    CLS_FILL_ROWS(attrs, 30, 0.0f);
     for (int l = 0; l < CLS_LANES; ++l) {
         tag[l] = 0;
         if (!drawn[l]) continue;
         ClsTriangleIn tri = tris[base + (uint)l];
         __global const ClsObject* o = &objects[tri.object];
-        tag[l] = cls_shade_tag(o->material, o->shading);
+        const int coloured = o->shading == CLS_SHADE_PHONG && o->colour_material;
+        tag[l] = cls_shade_tag(o->material, coloured ? CLS_TAG_PHONG_COLOURED : o->shading);
+        any_coloured |= coloured;
         /* Flat triangles need only their tag (and the colour flat lighting writes). */
         if (o->shading == CLS_SHADE_FLAT) {
             shade[base + (uint)l].w_plane = (float4)(0.0f, 0.0f, 1.0f, as_float(tag[l]));
@@ -60,6 +62,9 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
             }
             attrs[3 * 0 + i][l] = p.x, attrs[3 * 1 + i][l] = p.y, attrs[3 * 2 + i][l] = p.z;
             attrs[3 * 3 + i][l] = n.x, attrs[3 * 4 + i][l] = n.y, attrs[3 * 5 + i][l] = n.z;
+            if (!coloured) continue;
+            float4 c = v[i]->colour;
+            attrs[3 * 6 + i][l] = c.x, attrs[3 * 7 + i][l] = c.y, attrs[3 * 8 + i][l] = c.z, attrs[3 * 9 + i][l] = c.w;
         }
     }
     if (!any_planes) return;
@@ -79,11 +84,12 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         bz[i] = rx * X0 + ry * Y0 + rz;
     }
     /* The planes' coefficients, three rows per plane: w's, then each attribute's. */
-    float planes[21][CLS_LANES];
+    float planes[33][CLS_LANES];
     vstoreN(bx[0] + bx[1] + bx[2], 0, planes[0]);
     vstoreN(by[0] + by[1] + by[2], 0, planes[1]);
     vstoreN(bz[0] + bz[1] + bz[2], 0, planes[2]);
-    for (int a = 0; a < 6; ++a) {
+    const int num_attrs = any_coloured ? 10 : 6;
+    for (int a = 0; a < num_attrs; ++a) {
         floatN v0 = vloadN(0, attrs[3 * a]), v1 = vloadN(0, attrs[3 * a + 1]), v2 = vloadN(0, attrs[3 * a + 2]);
         vstoreN(v0 * bx[0] + v1 * bx[1] + v2 * bx[2], 0, planes[3 + 3 * a]);
         vstoreN(v0 * by[0] + v1 * by[1] + v2 * by[2], 0, planes[4 + 3 * a]);
@@ -100,6 +106,8 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         if (cls_tag_mode(tag[l]) == CLS_SHADE_GOURAUD) continue;
         s->a[4] = (float4)(planes[15][l], planes[16][l], planes[17][l], 0.0f);
         s->a[5] = (float4)(planes[18][l], planes[19][l], planes[20][l], 0.0f);
+        if (cls_tag_mode(tag[l]) != CLS_TAG_PHONG_COLOURED) continue;
+        for (int k = 6; k < 10; ++k) s->a[k] = (float4)(planes[3 * k + 3][l], planes[3 * k + 4][l], planes[3 * k + 5][l], 0.0f);
     }
 }
 
@@ -118,9 +126,11 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
     float clip[12][CLS_LANES], origin[2][CLS_LANES], light_in[6][CLS_LANES];
     int drawn[CLS_LANES], back[CLS_LANES], material[CLS_LANES];
     int any = 0, any_flat = 0;
+    ClsColourLanes colours;
     CLS_FILL_ROWS(clip, 12, 1.0f);
     CLS_FILL_ROWS(origin, 2, 0.0f);
     CLS_FILL_ROWS(light_in, 6, 0.0f);
+    cls_colour_lanes_none(&colours);
     for (int l = 0; l < CLS_LANES; ++l) {
         uint t = base + (uint)l;
         drawn[l] = back[l] = 0;
@@ -145,6 +155,10 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
         if (f.two_side && back[l]) n = -n;
         float3 centroid = (p0 + p1 + p2) / 3.0f;
         cls_set_light_in(light_in, l, centroid, n);
+        /* With colour_material: the mean of the vertex colours. */
+        if (o->colour_material) {
+            cls_colour_lanes_set(&colours, l, (verts[tri.v0].colour + verts[tri.v1].colour + verts[tri.v2].colour) / 3.0f);
+        }
         material[l] = (int)o->material;
         any_flat = 1;
     }
@@ -153,7 +167,7 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
     if (!any_flat) return;
     ClsMaterialN m = cls_material_n(materials, material);
     float4 colour[CLS_LANES];
-    cls_light_lanes(light_in, material, &m, materials, lights, f, colour);
+    cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour);
     for (int l = 0; l < CLS_LANES; ++l)
         if (material[l] >= 0) shade[base + (uint)l].a[0] = colour[l];
 }
@@ -196,8 +210,9 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
     floatN a = (floatN)(f.background.w);
     floatN px = (floatN)(0.0f), py = (floatN)(0.0f), pz = (floatN)(-1.0f);
     floatN nx = (floatN)(0.0f), ny = (floatN)(0.0f), nz = (floatN)(1.0f);
-    intN phong = (intN)(0), material = (intN)(-1);
-    int any_phong = 0;
+    floatN vr = (floatN)(0.0f), vg = (floatN)(0.0f), vb = (floatN)(0.0f);  /* vertex colours (coloured phong) */
+    intN phong = (intN)(0), coloured = (intN)(0), material = (intN)(-1);
+    int any_phong = 0, any_coloured = 0;
     for (int l = 0; l < CLS_LANES; ++l) {
         uint id = ids[l];
         if (id == CLS_NO_TRIANGLE || (l > 0 && id == ids[l - 1])) continue;
@@ -231,7 +246,19 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
         uint m = cls_tag_material(tag);
         select3_n(&px, &py, &pz, v0, v1, v2, mine);
         select3_n(&nx, &ny, &nz, v3, v4, v5, mine);
-        a = select(a, (floatN)(clamp(materials[m].diffuse.w, 0.0f, 1.0f)), mine);
+        floatN alpha = (floatN)(clamp(materials[m].diffuse.w, 0.0f, 1.0f));
+        if (mode == CLS_TAG_PHONG_COLOURED) {
+            floatN c[4];
+            for (int k = 0; k < 4; ++k) {
+                float4 ak = s->a[6 + k];
+                c[k] = (ak.x * qx + ak.y * qy + ak.z) * inv_w;
+            }
+            select3_n(&vr, &vg, &vb, c[0], c[1], c[2], mine);
+            alpha = clamp(c[3], 0.0f, 1.0f);
+            coloured |= mine;
+            any_coloured = 1;
+        }
+        a = select(a, alpha, mine);
         material = select(material, (intN)((int)m), mine);
         phong |= mine;
         any_phong = 1;
@@ -242,6 +269,7 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
         int mat[CLS_LANES];
         vstoreN(material, 0, mat);
         ClsMaterialN m = cls_material_n(materials, mat);
+        if (any_coloured) cls_colour_material_n(&m, vr, vg, vb, coloured);
         floatN lr, lg, lb;
         cls_light_n(px, py, pz, nx, ny, nz, &m, lights, f, &lr, &lg, &lb);
         r = select(r, lr, phong);

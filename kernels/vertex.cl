@@ -14,7 +14,9 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
     float light_in[6][CLS_LANES];  /* eye position and normal per lane */
     int material[CLS_LANES];
     int any_gouraud = 0;
+    ClsColourLanes colours;
     CLS_FILL_ROWS(light_in, 6, 0.0f);
+    cls_colour_lanes_none(&colours);
     for (int l = 0; l < CLS_LANES; ++l) {
         uint i = base + (uint)l;
         material[l] = -1;
@@ -33,8 +35,10 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
         r->clip = (float4)(c.x, c.y, c.z, c.w);
         r->eye_pos = (float4)(p, 1.0f);
         r->eye_normal = (float4)(n, 0.0f);
+        if (o->colour_material) r->colour = v.colour;
         if (o->shading == CLS_SHADE_GOURAUD) {
             cls_set_light_in(light_in, l, p, n);
+            if (o->colour_material) cls_colour_lanes_set(&colours, l, v.colour);
             material[l] = (int)o->material;
             any_gouraud = 1;
         }
@@ -47,7 +51,7 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
         if (side)
             for (int k = 3; k < 6; ++k) vstoreN(-vloadN(0, light_in[k]), 0, light_in[k]);
         float4 colour[CLS_LANES];
-        cls_light_lanes(light_in, material, &m, materials, lights, f, colour);
+        cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour);
         for (int l = 0; l < CLS_LANES; ++l) {
             if (material[l] < 0) continue;
             if (side) vout[base + (uint)l].colour_back = colour[l];

@@ -187,7 +187,8 @@ PYBIND11_MODULE(_clshade, m) {
         .def("add_mesh",
              [](Scene& s, py::array_t<float, py::array::c_style | py::array::forcecast> positions,
                 py::array_t<uint32_t, py::array::c_style | py::array::forcecast> triangles, py::object normals,
-                const py::object& diffuse, const py::object& specular, float shininess, py::object transform) {
+                const py::object& diffuse, const py::object& specular, float shininess, py::object transform,
+                py::object colours) {
                  if (positions.ndim() != 2 || positions.shape(1) != 3) throw py::value_error("positions: expected an (N, 3) array");
                  if (triangles.ndim() != 2 || triangles.shape(1) != 3) throw py::value_error("triangles: expected an (M, 3) array");
                  auto mesh = std::make_shared<Mesh>();
@@ -206,10 +207,23 @@ PYBIND11_MODULE(_clshade, m) {
                      for (py::ssize_t i = 0; i < n.shape(0); ++i) mesh->normals.emplace_back(n.at(i, 0), n.at(i, 1), n.at(i, 2));
                  }
                  Object o;
-                 o.mesh = mesh;
                  o.material.diffuse = colour(diffuse, "diffuse");
                  o.material.specular = colour(specular, "specular");
                  o.material.shininess = shininess;
+                 if (!colours.is_none()) {
+                     // Vertex colours: one part with the object's material, its ambient
+                     // and diffuse replaced per vertex (as a model file's would be).
+                     FloatArray c = float_array(colours, "colours");
+                     if (c.ndim() != 2 || c.shape(0) != positions.shape(0) || (c.shape(1) != 3 && c.shape(1) != 4)) {
+                         throw py::value_error("colours: expected an (N, 3) or (N, 4) array like positions");
+                     }
+                     for (py::ssize_t i = 0; i < c.shape(0); ++i) {
+                         mesh->colours.emplace_back(c.at(i, 0), c.at(i, 1), c.at(i, 2), c.shape(1) == 4 ? c.at(i, 3) : 1.0f);
+                     }
+                     mesh->parts = {MeshPart{0, uint32_t(mesh->positions.size()), o.material, true}};
+                     o.file_materials = true;
+                 }
+                 o.mesh = mesh;
                  if (!transform.is_none()) {
                      FloatArray t = float_array(transform, "transform");
                      if (t.ndim() != 2 || t.shape(0) != 4 || t.shape(1) != 4) throw py::value_error("transform: expected a 4x4 array");
@@ -220,8 +234,10 @@ PYBIND11_MODULE(_clshade, m) {
              },
              py::arg("positions"), py::arg("triangles"), py::arg("normals") = py::none(),
              py::arg("diffuse") = py::make_tuple(0.8, 0.8, 0.8, 1.0), py::arg("specular") = py::make_tuple(0, 0, 0),
-             py::arg("shininess") = 0.0f, py::arg("transform") = py::none(),
-             "Add an object from (N, 3) float positions and (M, 3) integer triangles (counter-clockwise = front).");
+             py::arg("shininess") = 0.0f, py::arg("transform") = py::none(), py::arg("colours") = py::none(),
+             "Add an object from (N, 3) float positions and (M, 3) integer triangles (counter-clockwise = front); "
+             "colours, an (N, 3) or (N, 4) array, replace the material's ambient and diffuse per vertex "
+             "(glColorMaterial(GL_AMBIENT_AND_DIFFUSE)).");
 
     py::class_<Renderer, std::unique_ptr<Renderer>>(m, "Renderer")
         .def(py::init([](const std::string& device, const std::vector<std::string>& outputs) {

@@ -18,6 +18,9 @@
 #define CLS_CULL_NONE 0u
 #define CLS_CULL_BACK 1u
 #define CLS_CULL_FRONT 2u
+/* A shading tag's mode (never an object's): phong with colour_material, whose record
+ * also has the vertex colour's planes. */
+#define CLS_TAG_PHONG_COLOURED 3u
 
 /* The shading tag of a drawn triangle (ClsTriShade.w_plane.w): its material index
  * shifted past CLS_TAG_MODE_BITS bits of shading mode. */
@@ -116,7 +119,7 @@ typedef struct ClsVertexOut {
     cls_float4 colour;       /* the vertex colour (colour_material objects) */
 } ClsVertexOut;
 
-/* Per drawn triangle, written by setup, read by shade: attribute planes, so that a
+/* Per drawn triangle, written by shade_triangles, read by shade_pixels: attribute planes, so that a
  * pixel needs this one record (and its material) and no vertex. At screen point
  * q = (sx - a[0].w, sy - a[1].w, 1) (relative to an origin on the triangle, for
  * precision), with w = dot(w_plane.xyz, q) (proportional to 1/clip w):
@@ -124,11 +127,13 @@ typedef struct ClsVertexOut {
  *   gouraud: rgba_k = dot(a[k].xyz, q) / w             (k = 0..3)
  *   phong:   eye position_k = dot(a[k].xyz, q) / w     (k = 0..2)
  *            normal_k ~ dot(a[3 + k].xyz, q) / w        (k = 0..2, renormalised)
+ *            and with CLS_TAG_PHONG_COLOURED the vertex colour's
+ *            rgba_k = dot(a[6 + k].xyz, q) / w           (k = 0..3)
  * which is perspective-correct interpolation of the vertex values (the colours and
  * normals already those of the side that faces the viewer). */
 typedef struct ClsTriShade {
     cls_float4 w_plane;  /* xyz: the plane of w; w: the shading tag (material, mode: shade.cl), as bits */
-    cls_float4 a[6];
+    cls_float4 a[10];
 } ClsTriShade;
 
 /* A screen-space triangle ready to rasterize: one piece of a clipped triangle. */
@@ -163,10 +168,10 @@ CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
 CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
 CLS_STATIC_ASSERT(sizeof(ClsView) == 96, "ClsView layout");
 CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 96, "ClsVertexOut layout");
-CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 112, "ClsTriShade layout");
+CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 176, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
 CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
-CLS_STATIC_ASSERT(CLS_SHADE_PHONG <= CLS_TAG_MODE_MASK, "shading modes fit the tag");
+CLS_STATIC_ASSERT(CLS_TAG_PHONG_COLOURED <= CLS_TAG_MODE_MASK, "shading modes fit the tag");
 CLS_STATIC_ASSERT(CLS_MAX_SUBTRIS <= CLS_OUTCOME_COUNT_MASK, "piece counts fit the outcome byte");
 #ifndef __OPENCL_VERSION__
 static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");

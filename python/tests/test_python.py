@@ -140,3 +140,27 @@ def test_model_files_framing_and_eye_lights():
         scene.add_light((0, 0, 1, 0), space="camera")
     with pytest.raises(ValueError):
         clshade.Scene.model(duck, up="z")
+
+
+def test_vertex_colours_from_numpy():
+    # A quad lit head-on (white directional light, default global ambient 0.2, no
+    # specular): each pixel is 1.2 x its interpolated colour; one colour everywhere
+    # gives exactly that colour, and kernels match the reference.
+    scene = clshade.Scene()
+    scene.width, scene.height = 32, 32
+    scene.add_light((0, 0, 1, 0))
+    positions = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], dtype=np.float32)
+    triangles = np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32)
+    colours = np.tile(np.array([0.2, 0.5, 0.25, 0.5], dtype=np.float32), (4, 1))
+    scene.add_mesh(positions, triangles, colours=colours)
+    frames = []
+    for device in ("cpu", "reference"):
+        r = clshade.Renderer(device)
+        r.upload(scene)
+        frames.append(r.render())
+    for f in frames:
+        covered = f["triangle"] != 0xFFFFFFFF
+        assert covered.sum() > 0
+        assert np.abs(f["colour"][covered] - [0.24, 0.6, 0.3, 0.5]).max() < 1e-6
+    with pytest.raises(ValueError, match="colours"):
+        scene.add_mesh(positions, triangles, colours=np.zeros((3, 3), dtype=np.float32))
