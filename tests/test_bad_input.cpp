@@ -78,6 +78,8 @@ TEST_CASE("broken scenes: message, exit code 2, no output", "[cli][bad-input]") 
         {"far below near", R"({"camera": {"near": 5, "far": 1}})", "camera.far"},
         {"eye on target", R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, 0]}})", "camera.target"},
         {"shading", R"({"shading": "toon"})", "shading: \"toon\" is not a shading mode"},
+        {"shading not a string", R"({"shading": 3})", "json: shading: expected a string, got a number"},
+        {"light space not a string", with_light(R"("space": true)"), "json: lights[1].space: expected a string"},
         {"cull", R"({"cull": "sideways"})", "cull: \"sideways\" is not a cull mode"},
         {"spot cutoff 95", with_light(R"("spot_cutoff": 95)"), "lights[1].spot_cutoff: 95 is out of range"},
         {"spot cutoff -1", with_light(R"("spot_cutoff": -1)"), "lights[1].spot_cutoff"},
@@ -108,7 +110,11 @@ TEST_CASE("broken scenes: message, exit code 2, no output", "[cli][bad-input]") 
         INFO(c.what << ":\n" << r.output);
         CHECK(r.code == 2);
         CHECK(r.output.find(c.expected) != std::string::npos);
-        CHECK(r.output.find("case" + std::to_string(i) + ".json") != std::string::npos);  // names the file
+        // Names the file, once (a message re-prefixed on its way up would name it twice).
+        const std::string file = "case" + std::to_string(i) + ".json";
+        const size_t first = r.output.find(file);
+        CHECK(first != std::string::npos);
+        CHECK(r.output.find(file, first + 1) == std::string::npos);
         CHECK(no_output(out));
     }
 }
