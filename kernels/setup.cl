@@ -56,7 +56,7 @@ CLS_ALWAYS_INLINE int setup_pieces(uint t, const ClsClipVert* c, int category, i
 /* The direct path of cls_setup_classify() + cls_setup_fan() for triangles that need
  * no clipping, on CLS_LANES triangles at once: the same operations in the same order
  * as the shared scalar code (kernel: vectors; reference: the scalar functions;
- * tests/test_setup_vector.cpp checks that every record agrees bit for bit). Lanes it
+ * tests/test_setup.cpp checks that every record agrees bit for bit). Lanes it
  * does not take (clipping, NaN/Inf, culled, degenerate) go through the scalar code. */
 typedef struct SetupLanes {
     int direct[CLS_LANES], drawn[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
