@@ -24,12 +24,21 @@ def test_example_scene_matches_the_reference():
     assert a["pixels_covered"] == b["pixels_covered"] > 0
 
 
-def test_mesh_from_numpy_arrays_and_extra_outputs():
+QUAD_POSITIONS = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], dtype=np.float32)
+QUAD_TRIANGLES = np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32)
+
+
+def head_on_scene(width, height):
+    """An empty scene of the given size, lit by one white directional light along the view."""
     scene = clshade.Scene()
-    scene.width, scene.height = 64, 48
+    scene.width, scene.height = width, height
     scene.add_light((0, 0, 1, 0))
-    positions = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], dtype=np.float32)
-    triangles = np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32)
+    return scene
+
+
+def test_mesh_from_numpy_arrays_and_extra_outputs():
+    scene = head_on_scene(64, 48)
+    positions, triangles = QUAD_POSITIONS, QUAD_TRIANGLES
     scene.add_mesh(positions, triangles, diffuse=(1, 0, 0), transform=np.eye(4))
     outputs = ["colour8", "triangle", "object", "barycentric", "normal_eye"]
     cl = clshade.Renderer("cpu", outputs=outputs)
@@ -146,11 +155,8 @@ def test_vertex_colours_from_numpy():
     # A quad lit head-on (white directional light, default global ambient 0.2, no
     # specular): each pixel is 1.2 x its interpolated colour; one colour everywhere
     # gives exactly that colour, and kernels match the reference.
-    scene = clshade.Scene()
-    scene.width, scene.height = 32, 32
-    scene.add_light((0, 0, 1, 0))
-    positions = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], dtype=np.float32)
-    triangles = np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32)
+    scene = head_on_scene(32, 32)
+    positions, triangles = QUAD_POSITIONS, QUAD_TRIANGLES
     colours = np.tile(np.array([0.2, 0.5, 0.25, 0.5], dtype=np.float32), (4, 1))
     scene.add_mesh(positions, triangles, colours=colours)
     frames = []
