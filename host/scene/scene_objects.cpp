@@ -94,11 +94,7 @@ glm::mat4 parse_transform(const Node& n) {
     optional(n, "translate", t, [&](const Node& v) { return v.vec<3>(t, 3); });
     optional(n, "rotate", r, [&](const Node& v) { return v.vec<4>(r, 4); });
     optional(n, "scale", s, [&](const Node& v) { return v.vec<3>(s, 3); });
-    glm::vec3 axis(r.y, r.z, r.w);
-    if (r.x != 0.0f && glm::length(axis) == 0.0f) n["rotate"].fail("rotation axis is zero");
-    glm::mat4 m = glm::translate(glm::mat4(1.0f), t);
-    if (r.x != 0.0f) m = glm::rotate(m, glm::radians(r.x), glm::normalize(axis));
-    return glm::scale(m, s);
+    return with_prefix(n.where(), [&] { return make_transform(t, r, s); });
 }
 
 // An object's mesh: a primitive, or a file read with the object's "up", "normals" and

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
 #include "scene/scene_internal.hpp"
@@ -94,6 +96,43 @@ void validate_camera(const Camera& c, const std::string& path) {
     if (glm::length(glm::cross(dir, c.up)) == 0.0f) bad(path + ".up", "is zero or parallel to the view direction");
 }
 
+void validate_light(const Light& l, const std::string& path) {
+    const std::string p = path + ".";
+    finite(l.position, p + "position");
+    if (l.position == glm::vec4(0.0f)) bad(p + "position", "is all zero; a direction or a point is needed");
+    finite(l.ambient, p + "ambient");
+    finite(l.diffuse, p + "diffuse");
+    finite(l.specular, p + "specular");
+    finite(l.attenuation, p + "attenuation");
+    for (int k = 0; k < 3; ++k) {
+        if (!(l.attenuation[k] >= 0.0f)) bad(p + "attenuation", "component " + std::to_string(k) + " is " + num(l.attenuation[k]) + "; allowed: >= 0");
+    }
+    if (l.attenuation == glm::vec3(0.0f)) bad(p + "attenuation", "all three are 0; at least one must be > 0");
+    finite(l.spot_direction, p + "spot_direction");
+    if (!((l.spot_cutoff >= 0.0f && l.spot_cutoff <= 90.0f) || l.spot_cutoff == 180.0f)) {
+        bad(p + "spot_cutoff", num(l.spot_cutoff) + " is out of range; allowed: [0, 90] or exactly 180");
+    }
+    if (l.spot_cutoff != 180.0f && glm::length(l.spot_direction) == 0.0f) bad(p + "spot_direction", "is zero for a spotlight");
+    range(l.spot_exponent, 0, 128, p + "spot_exponent");
+}
+
+void validate_material(const Material& m, const std::string& path) {
+    const std::string p = path + ".";
+    finite(m.emission, p + "emission");
+    finite(m.ambient, p + "ambient");
+    finite(m.diffuse, p + "diffuse");
+    finite(m.specular, p + "specular");
+    range(m.shininess, 0, 128, p + "shininess");
+}
+
+glm::mat4 make_transform(const glm::vec3& translate, const glm::vec4& rotate, const glm::vec3& scale) {
+    const glm::vec3 axis(rotate.y, rotate.z, rotate.w);
+    if (rotate.x != 0.0f && glm::length(axis) == 0.0f) throw InputError("rotate: rotation axis is zero");
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), translate);
+    if (rotate.x != 0.0f) m = glm::rotate(m, glm::radians(rotate.x), glm::normalize(axis));
+    return glm::scale(m, scale);
+}
+
 void validate_scene(const Scene& s) {
     range(s.image.width, 1, kMaxImageSize, "image.width");
     range(s.image.height, 1, kMaxImageSize, "image.height");
@@ -103,26 +142,7 @@ void validate_scene(const Scene& s) {
     }
     validate_camera(s.camera, "camera");
     finite(s.light_model.ambient, "light_model.ambient");
-    for (size_t i = 0; i < s.lights.size(); ++i) {
-        const Light& l = s.lights[i];
-        std::string p = "lights[" + std::to_string(i) + "].";
-        finite(l.position, p + "position");
-        if (l.position == glm::vec4(0.0f)) bad(p + "position", "is all zero; a direction or a point is needed");
-        finite(l.ambient, p + "ambient");
-        finite(l.diffuse, p + "diffuse");
-        finite(l.specular, p + "specular");
-        finite(l.attenuation, p + "attenuation");
-        for (int k = 0; k < 3; ++k) {
-            if (!(l.attenuation[k] >= 0.0f)) bad(p + "attenuation", "component " + std::to_string(k) + " is " + num(l.attenuation[k]) + "; allowed: >= 0");
-        }
-        if (l.attenuation == glm::vec3(0.0f)) bad(p + "attenuation", "all three are 0; at least one must be > 0");
-        finite(l.spot_direction, p + "spot_direction");
-        if (!((l.spot_cutoff >= 0.0f && l.spot_cutoff <= 90.0f) || l.spot_cutoff == 180.0f)) {
-            bad(p + "spot_cutoff", num(l.spot_cutoff) + " is out of range; allowed: [0, 90] or exactly 180");
-        }
-        if (l.spot_cutoff != 180.0f && glm::length(l.spot_direction) == 0.0f) bad(p + "spot_direction", "is zero for a spotlight");
-        range(l.spot_exponent, 0, 128, p + "spot_exponent");
-    }
+    for (size_t i = 0; i < s.lights.size(); ++i) validate_light(s.lights[i], "lights[" + std::to_string(i) + "]");
     // Vertex indices and triangle ids are 32-bit, 0xFFFFFFFF meaning "none".
     uint64_t vertices = 0, triangles = 0;
     for (const Object& o : s.objects) {
@@ -138,12 +158,7 @@ void validate_scene(const Scene& s) {
         const Object& o = s.objects[i];
         std::string p = "objects[" + std::to_string(i) + "].";
         for (int k = 0; k < 4; ++k) finite(o.world_from_object[k], p + "transform");
-        const Material& m = o.material;
-        finite(m.emission, p + "material.emission");
-        finite(m.ambient, p + "material.ambient");
-        finite(m.diffuse, p + "material.diffuse");
-        finite(m.specular, p + "material.specular");
-        range(m.shininess, 0, 128, p + "material.shininess");
+        validate_material(o.material, p + "material");
         if (!o.mesh) bad(p + "mesh", "no mesh");
         check_mesh(*o.mesh, p + "mesh");
     }

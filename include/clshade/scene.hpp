@@ -119,6 +119,13 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
 void validate_scene(const Scene& scene);
 // The camera part of validate_scene; messages start with `path` (such as "camera").
 void validate_camera(const Camera& camera, const std::string& path);
+// The scene file's transform: T * R * S, rotate = (degrees, axis x, y, z) about the
+// object's origin. Throws InputError for a zero axis with a non-zero angle.
+glm::mat4 make_transform(const glm::vec3& translate, const glm::vec4& rotate = {0, 0, 1, 0},
+                         const glm::vec3& scale = glm::vec3(1.0f));
+// The light and material parts of validate_scene, messages likewise under `path`.
+void validate_light(const Light& light, const std::string& path);
+void validate_material(const Material& material, const std::string& path);
 
 // Which way is up in a mesh file; the importer turns that axis to +Y.
 enum class UpAxis { PosX, NegX, PosY, NegY, PosZ, NegZ };
