@@ -61,6 +61,7 @@ add_library(clshade_objects OBJECT
   host/scene/mesh_import.cpp
   host/scene/assimp_import.cpp
   host/scene/framing.cpp
+  host/scene/texture.cpp
   host/io/image_io.cpp
   host/io/atomic_write.cpp
   host/reference/lighting_ref.cpp

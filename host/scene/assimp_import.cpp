@@ -4,12 +4,16 @@
 // their winding), turned so that the file's up axis is +Y; polygons are triangulated,
 // points and lines dropped; each of the file's meshes becomes a MeshPart with the file's
 // material in OpenGL's terms; normals come from the file or are generated with a crease
-// angle (MeshOptions). Files the model refers to (glTF buffers, OBJ material libraries)
+// angle (MeshOptions); UV set 0 and each material's base colour texture reference (the
+// image itself is read by the parent, texture.cpp). Files the model refers to (glTF buffers, OBJ material libraries)
 // are opened only inside the model's own folder tree, after symlinks (ConfinedIOSystem).
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include <assimp/DefaultIOSystem.h>
+#include <assimp/GltfMaterial.h>
 #include <assimp/material.h>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -87,6 +91,12 @@ Material file_material(const aiScene* scene, unsigned index, bool ply) {
         m.shininess = r4 > 0.0f ? glm::clamp(2.0f / r4 - 2.0f, 0.0f, 128.0f) : 128.0f;
         m.emission = glm::vec4(0, 0, 0, 1);
         rgb(AI_MATKEY_COLOR_EMISSIVE, m.emission);
+        aiString mode;
+        float cutoff = 0.5f;
+        if (a->Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "MASK") {
+            a->Get(AI_MATKEY_GLTF_ALPHACUTOFF, cutoff);
+            m.alpha_cutoff = std::isfinite(cutoff) ? glm::clamp(cutoff, 0.0f, 1.0f) : 0.5f;
+        }
         return m;
     }
     // Classic colours (OBJ/MTL, 3DS, FBX, Collada, ...): Ka, Kd, Ks, Ke, Ns, d.
@@ -104,13 +114,61 @@ Material file_material(const aiScene* scene, unsigned index, bool ply) {
     return m;
 }
 
+Wrap wrap_of(int mode) {
+    // assimp's decal (transparent outside [0, 1]) is clamped to the edge.
+    return mode == aiTextureMapMode_Wrap ? Wrap::Repeat : mode == aiTextureMapMode_Mirror ? Wrap::MirroredRepeat : Wrap::ClampToEdge;
+}
+
+// The base colour (glTF) or diffuse texture of material `index` as the file names it;
+// an embedded image's bytes are copied into `embedded` once.
+TextureRef texture_ref(const aiScene* scene, unsigned index, std::vector<EmbeddedImage>& embedded,
+                       std::vector<const aiTexture*>& seen) {
+    TextureRef r;
+    if (index >= scene->mNumMaterials) return r;
+    const aiMaterial* a = scene->mMaterials[index];
+    aiString name;
+    if (a->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) r.material = std::string(name.C_Str()).substr(0, 256);
+    aiString mode;
+    r.blend = a->Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "BLEND";
+    aiTextureType type = a->GetTextureCount(aiTextureType_BASE_COLOR) ? aiTextureType_BASE_COLOR : aiTextureType_DIFFUSE;
+    aiString path;
+    if (a->GetTexture(type, 0, &path) != AI_SUCCESS || path.length == 0) return r;
+    r.path = std::string(path.C_Str(), std::min<size_t>(path.length, 4096));
+    int u = aiTextureMapMode_Wrap, v = aiTextureMapMode_Wrap;
+    a->Get(AI_MATKEY_MAPPINGMODE_U(type, 0), u);
+    a->Get(AI_MATKEY_MAPPINGMODE_V(type, 0), v);
+    r.wrap_s = wrap_of(u);
+    r.wrap_t = wrap_of(v);
+    if (const aiTexture* t = scene->GetEmbeddedTexture(path.C_Str())) {
+        auto at = std::find(seen.begin(), seen.end(), t);
+        r.embedded = int32_t(at - seen.begin());
+        if (at != seen.end()) return r;
+        // Compressed (mHeight 0: mWidth bytes) or raw BGRA texels, within the texture limits.
+        const uint64_t bytes = t->mHeight == 0 ? uint64_t(t->mWidth) : uint64_t(t->mWidth) * t->mHeight * 4;
+        if (bytes > kMaxTextureTexels * 16 || (t->mHeight && (t->mWidth > kMaxTextureSize || t->mHeight > kMaxTextureSize))) {
+            throw InputError("embedded texture " + quote(r.path) + " is larger than " + std::to_string(kMaxTextureSize) +
+                             " texels on a side or 256 MiB");
+        }
+        EmbeddedImage e;
+        e.width = t->mWidth;
+        e.height = t->mHeight;
+        e.hint = std::string(t->achFormatHint, strnlen(t->achFormatHint, sizeof t->achFormatHint));
+        e.bytes.assign(reinterpret_cast<const char*>(t->pcData), size_t(bytes));
+        seen.push_back(t);
+        embedded.push_back(std::move(e));
+    }
+    return r;
+}
+
 struct Flattener {
     const aiScene* scene;
     MeshOptions options;
     bool file_normals_usable;  // false for STL: its facet normals are recomputed
     bool ply;                  // a PLY file (whose reader makes up an unnamed material)
-    Mesh out;
+    ImportedMesh out;
     bool any_colours = false;  // some part so far had vertex colours
+    bool any_uvs = false;      // some part so far had texture coordinates
+    std::vector<const aiTexture*> seen;  // the embedded images in out.embedded
 
     void append_node(const aiNode* node, const glm::mat4& parent, int depth) {
         if (depth > 1024) throw InputError("the node hierarchy is deeper than 1024 levels");
@@ -129,10 +187,11 @@ struct Flattener {
         const bool own_normals = am->HasNormals() && options.normals != Normals::Smooth &&
                                  options.normals != Normals::Flat && (file_normals_usable || options.normals == Normals::File);
         Mesh part;
-        const bool colours = am->HasVertexColors(0);
+        const bool colours = am->HasVertexColors(0), uvs = am->HasTextureCoords(0);
         for (unsigned i = 0; i < am->mNumVertices; ++i) {
             const aiVector3D& p = am->mVertices[i];
             part.positions.emplace_back(world * glm::vec4(p.x, p.y, p.z, 1.0f));
+            if (uvs) part.uvs.emplace_back(am->mTextureCoords[0][i].x, am->mTextureCoords[0][i].y);
             if (colours) {
                 const aiColor4D& c = am->mColors[0][i];
                 part.colours.emplace_back(c.r, c.g, c.b, c.a);
@@ -159,30 +218,32 @@ struct Flattener {
             else part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
         }
         if (!own_normals) compute_crease_normals(part, options.normals == Normals::Flat ? 0.0f : options.crease_angle);
-        if (out.positions.size() + part.positions.size() >= 0xFFFFFFFFull) throw InputError("more than 2^32 - 2 vertices");
-        uint32_t base = uint32_t(out.positions.size());
-        out.parts.push_back(
+        Mesh& m = out.mesh;
+        if (m.positions.size() + part.positions.size() >= 0xFFFFFFFFull) throw InputError("more than 2^32 - 2 vertices");
+        uint32_t base = uint32_t(m.positions.size());
+        m.parts.push_back(
             MeshPart{base, uint32_t(part.positions.size()), file_material(scene, am->mMaterialIndex, ply), colours});
-        out.positions.insert(out.positions.end(), part.positions.begin(), part.positions.end());
-        out.normals.insert(out.normals.end(), part.normals.begin(), part.normals.end());
-        // Colours for every vertex once any part has them (white where a part has none).
+        out.textures.push_back(texture_ref(scene, am->mMaterialIndex, out.embedded, seen));
+        out.textures.back().has_uvs = uvs;
+        m.positions.insert(m.positions.end(), part.positions.begin(), part.positions.end());
+        m.normals.insert(m.normals.end(), part.normals.begin(), part.normals.end());
+        // Colours for every vertex once any part has them (white where a part has none),
+        // texture coordinates likewise ((0, 0)).
         any_colours |= colours;
         if (any_colours) {
-            out.colours.resize(base, glm::vec4(1.0f));
-            if (colours) out.colours.insert(out.colours.end(), part.colours.begin(), part.colours.end());
-            out.colours.resize(out.positions.size(), glm::vec4(1.0f));
+            m.colours.resize(base, glm::vec4(1.0f));
+            if (colours) m.colours.insert(m.colours.end(), part.colours.begin(), part.colours.end());
+            m.colours.resize(m.positions.size(), glm::vec4(1.0f));
         }
-        for (const glm::uvec3& t : part.triangles) out.triangles.push_back(t + glm::uvec3(base));
+        any_uvs |= uvs;
+        if (any_uvs) {
+            m.uvs.resize(base, glm::vec2(0.0f));
+            if (uvs) m.uvs.insert(m.uvs.end(), part.uvs.begin(), part.uvs.end());
+            m.uvs.resize(m.positions.size(), glm::vec2(0.0f));
+        }
+        for (const glm::uvec3& t : part.triangles) m.triangles.push_back(t + glm::uvec3(base));
     }
 };
-
-// Is `p` (absolute, symlinks resolved) inside folder `root` (the same)?
-bool inside(const fs::path& p, const fs::path& root) {
-    auto r = root.begin(), q = p.begin();
-    for (; r != root.end(); ++r, ++q)
-        if (q == p.end() || *q != *r) return false;
-    return true;
-}
 
 // assimp's file access, confined to the model's folder tree: a file that resolves
 // elsewhere (an absolute path, ".." past the folder, a symlink out) is not opened, and
@@ -201,10 +262,9 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
 
   private:
     bool allowed(const char* file) const {
-        std::error_code ec;
-        fs::path p = fs::weakly_canonical(fs::absolute(file, ec), ec);
-        if (!ec && inside(p, root_)) return true;
-        if (refused_.empty()) refused_ = ec ? std::string(file) : p.string();
+        std::string resolved;
+        if (confined(file, root_, resolved)) return true;
+        if (refused_.empty()) refused_ = resolved;
         return false;
     }
     fs::path root_;
@@ -213,8 +273,20 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
 
 }  // namespace
 
+bool confined(const fs::path& file, const fs::path& root, std::string& resolved) {
+    std::error_code ec;
+    fs::path p = fs::weakly_canonical(fs::absolute(file, ec), ec);
+    resolved = ec ? file.string() : p.string();
+    if (ec) return false;
+    // Inside: root's components are p's first ones.
+    auto r = root.begin(), q = p.begin();
+    for (; r != root.end(); ++r, ++q)
+        if (q == p.end() || *q != *r) return false;
+    return true;
+}
+
 // The import proper (in the child): the file -> a flattened Mesh.
-Mesh import_mesh(const std::string& path, const fs::path& root, const MeshOptions& options) {
+ImportedMesh import_mesh(const std::string& path, const fs::path& root, const MeshOptions& options) {
     Assimp::Importer importer;
     auto* io = new ConfinedIOSystem(root);  // the importer owns it
     importer.SetIOHandler(io);
@@ -228,7 +300,7 @@ Mesh import_mesh(const std::string& path, const fs::path& root, const MeshOption
         std::string why = importer.GetErrorString();
         throw InputError("cannot read mesh" + (why.empty() ? std::string() : ": " + why));
     }
-    Flattener flat{scene, options, lower_extension(path) != ".stl", lower_extension(path) == ".ply", {}};
+    Flattener flat{scene, options, lower_extension(path) != ".stl", lower_extension(path) == ".ply", {}, false, false, {}};
     flat.append_node(scene->mRootNode, up_to_y(options.up.value_or(file_up_axis(scene, path))), 0);
     return std::move(flat.out);
 }

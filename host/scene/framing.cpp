@@ -92,8 +92,7 @@ Scene model_scene(const std::string& path, const MeshOptions& options) {
     if (mesh_census(*mesh).drawable == 0) {
         throw InputError(path + ": the model has no drawable triangle (every one is degenerate or not finite)");
     }
-    std::string warning = mesh_warning(*mesh);
-    if (!warning.empty()) s.warnings.push_back(path + ": " + warning);
+    add_mesh_warnings(*mesh, path, s.warnings);
     o.mesh = std::move(mesh);
     o.file_materials = true;
     s.objects.push_back(o);

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -36,20 +37,27 @@ namespace clshade {
 namespace fs = std::filesystem;
 namespace {
 
-// The pipe protocol: a tag byte, then for 'M' the counts and the arrays, for 'E' the
+// The pipe protocol: a tag, then for 'M' the counts and the arrays (the parts' texture
+// paths and material names as one string, then the embedded images), for 'E' the
 // message's length and text.
 struct Header {
-    uint64_t tag, vertices, triangles, parts, colours;
+    uint64_t tag, vertices, triangles, parts, colours, uvs, text, embedded;
 };
 
-// A MeshPart on the pipe.
+// A MeshPart and its TextureRef on the pipe.
 struct PartRecord {
     uint32_t first_vertex, vertex_count;
     float emission[4], ambient[4], diffuse[4], specular[4], shininess;
     uint32_t vertex_colours;
+    float alpha_cutoff;
+    int32_t embedded;
+    uint32_t wrap_s, wrap_t, blend, has_uvs;
+    uint32_t path_bytes, name_bytes;  // the lengths of its texture path and material name in the text
 
-    static PartRecord of(const MeshPart& p) {
-        PartRecord r{p.first_vertex, p.vertex_count, {}, {}, {}, {}, p.material.shininess, p.vertex_colours};
+    static PartRecord of(const MeshPart& p, const TextureRef& t) {
+        PartRecord r{p.first_vertex, p.vertex_count, {}, {}, {}, {}, p.material.shininess, p.vertex_colours,
+                     p.material.alpha_cutoff, t.embedded, uint32_t(t.wrap_s), uint32_t(t.wrap_t), t.blend, t.has_uvs,
+                     uint32_t(t.path.size()), uint32_t(t.material.size())};
         for (int c = 0; c < 4; ++c) {
             r.emission[c] = p.material.emission[c];
             r.ambient[c] = p.material.ambient[c];
@@ -65,10 +73,34 @@ struct PartRecord {
         p.material.diffuse = glm::vec4(diffuse[0], diffuse[1], diffuse[2], diffuse[3]);
         p.material.specular = glm::vec4(specular[0], specular[1], specular[2], specular[3]);
         p.material.shininess = shininess;
+        p.material.alpha_cutoff = alpha_cutoff;
         p.vertex_colours = vertex_colours != 0;
         return p;
     }
+    // The TextureRef, its strings from `text` at `at` (moved on); false if they do not fit.
+    bool texture(const std::string& text, size_t& at, TextureRef& t) const {
+        if (path_bytes > 4096 || name_bytes > 256 || text.size() - at < size_t(path_bytes) + name_bytes) return false;
+        if (wrap_s > 2 || wrap_t > 2) return false;
+        t.path = text.substr(at, path_bytes);
+        t.material = text.substr(at + path_bytes, name_bytes);
+        at += size_t(path_bytes) + name_bytes;
+        t.embedded = embedded;
+        t.wrap_s = Wrap(wrap_s);
+        t.wrap_t = Wrap(wrap_t);
+        t.blend = blend != 0;
+        t.has_uvs = has_uvs != 0;
+        return true;
+    }
 };
+
+// An EmbeddedImage on the pipe, followed by its bytes.
+struct EmbeddedRecord {
+    uint32_t width, height;
+    char hint[16];
+    uint64_t bytes;
+};
+// The most bytes of embedded images one import may send.
+constexpr uint64_t kMaxEmbeddedBytes = uint64_t(1) << 30;
 
 // Moves `bytes` bytes at `p` by calls of `step(p, n)` (a read or a write of at most n
 // bytes: how many it moved, 0 at end of file, or -1 with errno), again after EINTR;
@@ -109,23 +141,38 @@ bool write_all(int fd, const void* data, size_t bytes) {
     }
     int code = 0;
     try {
-        Mesh m = import_mesh(path, root, options);
-        Header h{'M', m.positions.size(), m.triangles.size(), m.parts.size(), m.colours.size()};
+        ImportedMesh im = import_mesh(path, root, options);
+        const Mesh& m = im.mesh;
         std::vector<PartRecord> parts;
-        for (const MeshPart& p : m.parts) parts.push_back(PartRecord::of(p));
+        std::string text;
+        for (size_t k = 0; k < m.parts.size(); ++k) {
+            parts.push_back(PartRecord::of(m.parts[k], im.textures[k]));
+            text += im.textures[k].path + im.textures[k].material;
+        }
+        uint64_t embedded_bytes = 0;
+        for (const EmbeddedImage& e : im.embedded) embedded_bytes += e.bytes.size();
+        if (embedded_bytes > kMaxEmbeddedBytes) throw InputError("the embedded textures have more than 1 GiB");
+        Header h{'M', m.positions.size(), m.triangles.size(), m.parts.size(), m.colours.size(), m.uvs.size(), text.size(),
+                 im.embedded.size()};
         bool ok = write_all(fd, &h, sizeof h) &&
                   write_all(fd, m.positions.data(), m.positions.size() * sizeof(glm::vec3)) &&
                   write_all(fd, m.normals.data(), m.normals.size() * sizeof(glm::vec3)) &&
                   write_all(fd, m.colours.data(), m.colours.size() * sizeof(glm::vec4)) &&
+                  write_all(fd, m.uvs.data(), m.uvs.size() * sizeof(glm::vec2)) &&
                   write_all(fd, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3)) &&
-                  write_all(fd, parts.data(), parts.size() * sizeof(PartRecord));
+                  write_all(fd, parts.data(), parts.size() * sizeof(PartRecord)) && write_all(fd, text.data(), text.size());
+        for (const EmbeddedImage& e : im.embedded) {
+            EmbeddedRecord r{e.width, e.height, {}, e.bytes.size()};
+            std::memcpy(r.hint, e.hint.data(), std::min(e.hint.size(), sizeof r.hint - 1));
+            ok = ok && write_all(fd, &r, sizeof r) && write_all(fd, e.bytes.data(), e.bytes.size());
+        }
         code = ok ? 0 : 3;
     } catch (const std::bad_alloc&) {
         code = 4;
     } catch (const std::exception& e) {
         std::string what = e.what();
         if (what.size() > 2000) what.resize(2000);
-        Header h{'E', what.size(), 0, 0, 0};
+        Header h{'E', what.size(), 0, 0, 0, 0, 0, 0};
         code = write_all(fd, &h, sizeof h) && write_all(fd, what.data(), what.size()) ? 0 : 3;
     }
     _exit(code);
@@ -243,15 +290,30 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     PipeReader in(fds[0], std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                                    std::chrono::duration<double>(seconds)));
     Header h{};
-    Mesh mesh;
-    std::string message;
+    ImportedMesh imported;
+    Mesh& mesh = imported.mesh;
+    std::string message, text;
     bool complete = in.read(&h, sizeof h);
     std::vector<PartRecord> parts;
     if (complete && h.tag == 'M' && h.vertices < 0xFFFFFFFFull && h.triangles <= uint64_t(1) << 34 &&
-        h.parts <= h.vertices + 1 && (h.colours == 0 || h.colours == h.vertices)) {
+        h.parts <= h.vertices + 1 && (h.colours == 0 || h.colours == h.vertices) && (h.uvs == 0 || h.uvs == h.vertices) &&
+        h.text <= h.parts * (4096 + 256) && h.embedded <= h.parts) {
         complete = read_vector(in, mesh.positions, h.vertices) && read_vector(in, mesh.normals, h.vertices) &&
-                   read_vector(in, mesh.colours, h.colours) &&
+                   read_vector(in, mesh.colours, h.colours) && read_vector(in, mesh.uvs, h.uvs) &&
                    read_vector(in, mesh.triangles, h.triangles) && read_vector(in, parts, h.parts);
+        text.resize(size_t(h.text));
+        complete = complete && in.read(&text[0], text.size());
+        uint64_t total = 0;
+        for (uint64_t k = 0; complete && k < h.embedded; ++k) {
+            EmbeddedRecord r{};
+            complete = in.read(&r, sizeof r) && r.bytes <= kMaxEmbeddedBytes - total;
+            if (!complete) break;
+            total += r.bytes;
+            EmbeddedImage e{r.width, r.height, std::string(r.hint, strnlen(r.hint, sizeof r.hint)), {}};
+            e.bytes.resize(size_t(r.bytes));
+            complete = in.read(&e.bytes[0], e.bytes.size());
+            imported.embedded.push_back(std::move(e));
+        }
     } else if (complete && h.tag == 'E' && h.vertices <= 2000) {
         message.resize(size_t(h.vertices));
         complete = in.read(&message[0], message.size());
@@ -282,10 +344,15 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     if (h.tag == 'E') throw InputError(path + ": " + message);
     // The parts must cover the vertices in order, one after the other.
     uint64_t next = 0;
+    size_t at = 0;
     for (const PartRecord& r : parts) {
         if (r.first_vertex != next) throw InputError(path + ": the mesh importer failed on this file (bad parts)");
         next += r.vertex_count;
         mesh.parts.push_back(r.part());
+        imported.textures.emplace_back();
+        if (!r.texture(text, at, imported.textures.back()) || r.embedded < -1 || r.embedded >= int64_t(h.embedded)) {
+            throw InputError(path + ": the mesh importer failed on this file (bad parts)");
+        }
         if (r.vertex_colours && mesh.colours.empty()) {
             throw InputError(path + ": the mesh importer failed on this file (bad parts)");
         }
@@ -293,7 +360,8 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     if (next != mesh.positions.size()) throw InputError(path + ": the mesh importer failed on this file (bad parts)");
     mesh.source = path;
     if (mesh.triangles.empty()) throw InputError(path + ": mesh has no triangles (it is empty or holds only points or lines)");
-    return mesh;
+    attach_textures(imported, path, root);
+    return std::move(imported.mesh);
 }
 
 }  // namespace clshade

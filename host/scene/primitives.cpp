@@ -189,6 +189,7 @@ void compute_crease_normals(Mesh& m, float crease_degrees) {
     const double cos_crease = std::cos(glm::radians(double(crease_degrees))) - 1e-10;
     Mesh out;
     out.source = m.source;
+    out.warnings = m.warnings;
     std::map<std::pair<uint32_t, std::array<uint32_t, 3>>, uint32_t> vertex;  // (old vertex, normal) -> new
     out.triangles.resize(m.triangles.size());
     for (size_t t = 0; t < m.triangles.size(); ++t) {
@@ -210,6 +211,7 @@ void compute_crease_normals(Mesh& m, float crease_degrees) {
                 out.positions.push_back(m.positions[v]);
                 out.normals.push_back(normal);
                 if (!m.colours.empty()) out.colours.push_back(m.colours[v]);
+                if (!m.uvs.empty()) out.uvs.push_back(m.uvs[v]);
             }
             out.triangles[t][k] = it->second;
         }

@@ -57,9 +57,44 @@ inline std::string lower_extension(const std::string& path) {
     return ext;
 }
 
+// A part's base colour texture as the file names it: the child finds it, the parent
+// reads it (texture.cpp).
+struct TextureRef {
+    std::string path;          // as the file spells it; "" for none
+    int32_t embedded = -1;     // an image in ImportedMesh::embedded, else a file
+    Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+    bool blend = false;        // glTF's alpha mode BLEND (rendered opaque)
+    bool has_uvs = false;      // the part has texture coordinates
+    std::string material;      // the material's name, for messages
+};
+// An image embedded in the model file (GLB, FBX): a compressed file (height 0, `hint`
+// its format) or width x height raw BGRA8 texels, top row first.
+struct EmbeddedImage {
+    uint32_t width = 0, height = 0;
+    std::string hint, bytes;
+};
+struct ImportedMesh {
+    Mesh mesh;
+    std::vector<TextureRef> textures;  // per part
+    std::vector<EmbeddedImage> embedded;
+};
+
 // The import proper, in the mesh importer's child process (assimp_import.cpp): the file
 // -> a flattened Mesh, its files confined to folder `root`. load_mesh runs it isolated.
-Mesh import_mesh(const std::string& path, const std::filesystem::path& root, const MeshOptions& options);
+ImportedMesh import_mesh(const std::string& path, const std::filesystem::path& root, const MeshOptions& options);
+
+// The folder rule for files a model refers to: does `file` (relative to the working
+// directory, or absolute) resolve, symlinks followed, inside folder `root` (canonical)?
+// `resolved` receives the resolved path (or `file` if it cannot be resolved).
+bool confined(const std::filesystem::path& file, const std::filesystem::path& root, std::string& resolved);
+
+// The textures of an imported mesh read into its parts' materials (texture.cpp); what
+// cannot be read, or that lies outside the folder `root` (the model's, canonical), is
+// not read and is a warning in mesh.warnings. `model` is the model file.
+void attach_textures(ImportedMesh& imported, const std::string& model, const std::filesystem::path& root);
+
+// mesh_warning (prefixed with `path`) and Mesh::warnings (which name the file), appended to `out`.
+void add_mesh_warnings(const Mesh& mesh, const std::string& path, std::vector<std::string>& out);
 
 // The camera keys of a scene file's "camera" object (eye, target, up, fovy, near, far)
 // read from `j` over `camera`; errors name `file` and the JSON path `path`. Ranges are

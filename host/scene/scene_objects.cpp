@@ -123,8 +123,7 @@ std::shared_ptr<const Mesh> parse_mesh(const Node& o, const std::string& base_di
     std::filesystem::path p(rel);
     if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
     Mesh mesh = with_prefix(file + ": " + n.path(), [&] { return load_mesh(p.string(), options); });
-    std::string warning = mesh_warning(mesh);
-    if (!warning.empty()) warnings.push_back(p.string() + ": " + warning);
+    add_mesh_warnings(mesh, p.string(), warnings);
     return std::make_shared<Mesh>(std::move(mesh));
 }
 

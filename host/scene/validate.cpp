@@ -32,6 +32,25 @@ void range(double v, double lo, double hi, const std::string& path) {
     if (!(v >= lo && v <= hi)) bad(path, num(v) + " is out of range; allowed: [" + num(lo) + ", " + num(hi) + "]");
 }
 
+// A material's texture and alpha test (scenes built in code are held to the import's rules).
+void check_texture(const Material& m, const std::string& path) {
+    if (!std::isfinite(m.alpha_cutoff)) bad(path + ".alpha_cutoff", "is not a finite number");
+    if (!m.texture) return;
+    const Texture& t = *m.texture;
+    if (t.width < 1 || t.height < 1 || t.width > kMaxTextureSize || t.height > kMaxTextureSize ||
+        uint64_t(t.width) * uint64_t(t.height) > kMaxTextureTexels) {
+        bad(path + ".texture", t.source + " is " + std::to_string(t.width) + " x " + std::to_string(t.height) +
+                                   " texels; allowed: 1.." + std::to_string(kMaxTextureSize) + " on a side, at most " +
+                                   std::to_string(kMaxTextureTexels) + " texels");
+    }
+    if (t.texels.size() != size_t(t.width) * size_t(t.height)) {
+        bad(path + ".texture", t.source + ": " + std::to_string(t.texels.size()) + " texels for " + std::to_string(t.width) +
+                                   " x " + std::to_string(t.height));
+    }
+    for (Wrap w : {t.wrap_s, t.wrap_t})
+        if (w != Wrap::Repeat && w != Wrap::ClampToEdge && w != Wrap::MirroredRepeat) bad(path + ".texture", "bad wrap mode");
+}
+
 void check_mesh(const Mesh& m, const std::string& path) {
     if (m.triangles.empty()) bad(path, m.source + " has no triangles (it is empty or holds only points or lines)");
     if (m.normals.size() != m.positions.size()) {
@@ -43,8 +62,14 @@ void check_mesh(const Mesh& m, const std::string& path) {
                       std::to_string(m.positions.size()) + " positions");
     }
     for (size_t v = 0; v < m.colours.size(); ++v) finite(m.colours[v], path + ": " + m.source + ": vertex colour " + std::to_string(v));
+    if (!m.uvs.empty() && m.uvs.size() != m.positions.size()) {
+        bad(path, m.source + ": " + std::to_string(m.uvs.size()) + " texture coordinates for " +
+                      std::to_string(m.positions.size()) + " positions");
+    }
+    for (size_t v = 0; v < m.uvs.size(); ++v) finite(m.uvs[v], path + ": " + m.source + ": texture coordinate " + std::to_string(v));
     for (const MeshPart& p : m.parts) {
         if (p.vertex_colours && m.colours.empty()) bad(path, m.source + ": a part has vertex colours but the mesh has none");
+        check_texture(p.material, path + ": " + m.source + ": a part's material");
     }
     for (size_t t = 0; t < m.triangles.size(); ++t) {
         for (int k = 0; k < 3; ++k) {
@@ -71,6 +96,12 @@ MeshCensus mesh_census(const Mesh& m) {
         else ++c.drawable;
     }
     return c;
+}
+
+void add_mesh_warnings(const Mesh& mesh, const std::string& path, std::vector<std::string>& out) {
+    std::string warning = mesh_warning(mesh);
+    if (!warning.empty()) out.push_back(path + ": " + warning);
+    out.insert(out.end(), mesh.warnings.begin(), mesh.warnings.end());
 }
 
 std::string mesh_warning(const Mesh& m) {
@@ -144,6 +175,7 @@ void validate_scene(const Scene& s) {
         finite(m.diffuse, p + "material.diffuse");
         finite(m.specular, p + "material.specular");
         range(m.shininess, 0, 128, p + "material.shininess");
+        check_texture(m, p + "material");
         if (!o.mesh) bad(p + "mesh", "no mesh");
         check_mesh(*o.mesh, p + "mesh");
     }

@@ -54,10 +54,34 @@ struct Light {
     float spot_exponent = 0.0f;             // [0, 128]
 };
 
+// Texture wrap modes (OpenGL 2.1 section 3.8.7): GL_REPEAT, GL_CLAMP_TO_EDGE,
+// GL_MIRRORED_REPEAT.
+enum class Wrap { Repeat, ClampToEdge, MirroredRepeat };
+
+// The largest texture side, and the most texels (float RGBA: 256 MiB) a texture may have.
+constexpr int kMaxTextureSize = 16384;
+constexpr uint64_t kMaxTextureTexels = uint64_t(1) << 24;
+
+// An RGBA image as stored in its file (no sRGB decoding, as OpenGL 2.1's fixed
+// function), float, row-major, row 0 the image's bottom row (t = 0, OpenGL's
+// glTexImage2D order); greyscale is spread to RGB, a missing alpha is 1.
+struct Texture {
+    int width = 0, height = 0;          // 1..kMaxTextureSize, at most kMaxTextureTexels texels
+    std::vector<glm::vec4> texels;      // width * height
+    Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+    std::string source;                 // file name (or "<model>: embedded texture N"), for messages
+};
+
 struct Material {
     glm::vec4 emission{0, 0, 0, 1}, ambient{0.2f, 0.2f, 0.2f, 1.0f};
     glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1.0f}, specular{0, 0, 0, 1};
     float shininess = 0.0f;  // [0, 128]
+    // The base colour / diffuse texture, GL_MODULATE with GL_SEPARATE_SPECULAR_COLOR
+    // (docs/scene-format.md, "Textures"); used only on meshes with texture coordinates.
+    std::shared_ptr<const Texture> texture;
+    // Alpha test: fragments whose alpha is below it are discarded before the depth test
+    // (glTF's MASK); negative: no alpha test.
+    float alpha_cutoff = -1.0f;
 };
 
 // A run of a mesh's vertices (and so of the triangles that use them) with a material
@@ -78,11 +102,17 @@ struct Mesh {
     // RGBA per position, or empty; used only by the parts marked vertex_colours (the
     // others' entries are white).
     std::vector<glm::vec4> colours;
+    // Texture coordinates (s, t) per position (UV set 0; t = 0 at the image's bottom
+    // row), or empty; (0, 0) for the vertices of parts without them.
+    std::vector<glm::vec2> uvs;
     std::vector<glm::uvec3> triangles;
     // Model files: the sub-meshes, in vertex order, covering every vertex; a triangle
     // uses the vertices of one part. Empty: one part, no material of the file's.
     std::vector<MeshPart> parts;
     std::string source;              // file name or primitive description, for messages
+    // Non-fatal findings of the import (a texture that cannot be read, ...), each naming
+    // the file; the scene loaders add them to Scene::warnings.
+    std::vector<std::string> warnings;
 };
 
 struct Object {
@@ -138,7 +168,9 @@ struct MeshOptions {
 constexpr uint64_t kMaxMeshFileBytes = uint64_t(4) << 30;
 // Mesh import through assimp (OBJ, PLY, STL, glTF/GLB, ...): triangulated, node
 // transforms flattened, points and lines dropped; each sub-mesh a MeshPart with the
-// file's material in OpenGL's terms and its vertex colours (colour set 0). Normals
+// file's material in OpenGL's terms, its vertex colours (colour set 0), texture
+// coordinates (UV set 0) and base colour texture (read in this process with
+// OpenImageIO; one that cannot be read is a warning in Mesh::warnings). Normals
 // follow MeshOptions::normals (the file's, else smooth with the crease angle). The importer runs in a child process with
 // bounded time (CLSHADE_IMPORT_TIMEOUT seconds, default 30 s + 1 s per MiB) and address
 // space (CLSHADE_IMPORT_MEMORY_MB, default the physical memory), so a file that crashes

@@ -1,0 +1,206 @@
+// texture.cpp: a model's textures, read in the caller's process after the import child
+// has named them (assimp_import.cpp): image files inside the model's folder tree or the
+// images embedded in the file, decoded with OpenImageIO; and the box-filtered mip chain
+// the renderers sample. A texture that cannot be used is a warning, and its part renders
+// untextured. A reference outside the model's folder tree is not read (a warning too,
+// so that a model with one stray path still renders).
+#include "scene/texture.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <tuple>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include "clshade/errors.hpp"
+#include "scene/scene_internal.hpp"
+
+namespace clshade {
+namespace fs = std::filesystem;
+
+int mip_levels(int width, int height) {
+    int levels = 1;
+    while ((std::max(width, height) >> levels) > 0) ++levels;
+    return levels;
+}
+
+glm::ivec2 mip_size(int width, int height, int level) {
+    return glm::ivec2(std::max(1, width >> level), std::max(1, height >> level));
+}
+
+MipChain build_mip_chain(const Texture& t) {
+    MipChain c;
+    const int levels = mip_levels(t.width, t.height);
+    c.texels = t.texels;
+    c.size.push_back(glm::ivec2(t.width, t.height));
+    c.offset.push_back(0);
+    for (int l = 1; l < levels; ++l) {
+        const glm::ivec2 from = c.size.back(), to = mip_size(t.width, t.height, l);
+        const uint64_t src = c.offset.back();
+        c.offset.push_back(c.texels.size());
+        c.size.push_back(to);
+        auto at = [&](int i, int j) { return c.texels[src + uint64_t(std::min(j, from.y - 1)) * from.x + std::min(i, from.x - 1)]; };
+        for (int j = 0; j < to.y; ++j) {
+            for (int i = 0; i < to.x; ++i) {
+                glm::vec4 sum = (at(2 * i, 2 * j) + at(2 * i + 1, 2 * j)) + (at(2 * i, 2 * j + 1) + at(2 * i + 1, 2 * j + 1));
+                c.texels.push_back(sum * 0.25f);
+            }
+        }
+    }
+    return c;
+}
+
+namespace {
+
+// The file image reader: null and `why` set if the image cannot be used.
+std::shared_ptr<Texture> decode(const std::string& name, OIIO::Filesystem::IOProxy* proxy, std::string& why,
+                                const std::string& format = "") {
+    // In memory: the format's reader, given the proxy before it opens (OpenImageIO 2.4's
+    // ImageInput::open(name, config, proxy) and create(name) look for the file by name).
+    std::unique_ptr<OIIO::ImageInput> in;
+    if (proxy) {
+        in = OIIO::ImageInput::create(format);
+        OIIO::ImageSpec opened;
+        if (in && !(in->set_ioproxy(proxy) && in->open(name, opened))) {
+            why = in->geterror();
+            in.reset();
+        }
+    } else {
+        in = OIIO::ImageInput::open(name);
+    }
+    if (!in) {
+        if (why.empty()) why = OIIO::geterror();
+        if (why.empty()) why = "not an image OpenImageIO reads";
+        return nullptr;
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    const int w = spec.width, h = spec.height, n = spec.nchannels;
+    if (w < 1 || h < 1 || n < 1 || spec.depth != 1) {
+        why = "not a 2D image";
+        return nullptr;
+    }
+    if (w > kMaxTextureSize || h > kMaxTextureSize || uint64_t(w) * uint64_t(h) > kMaxTextureTexels) {
+        why = "it is " + std::to_string(w) + " x " + std::to_string(h) + " texels; at most " + std::to_string(kMaxTextureSize) +
+              " on a side and " + std::to_string(kMaxTextureTexels) + " texels (256 MiB as float RGBA) are read";
+        return nullptr;
+    }
+    const int channels = std::min(n, 4);
+    std::vector<float> data(size_t(w) * h * channels);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data())) {
+        why = in->geterror();
+        if (why.empty()) why = "cannot decode it";
+        return nullptr;
+    }
+    auto t = std::make_shared<Texture>();
+    t->width = w;
+    t->height = h;
+    t->texels.resize(size_t(w) * h);
+    // Files store the top row first; row 0 of a Texture is the bottom row (t = 0).
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const float* p = &data[(size_t(h - 1 - y) * w + x) * channels];
+            glm::vec4 c = channels >= 3 ? glm::vec4(p[0], p[1], p[2], channels == 4 ? p[3] : 1.0f)
+                                        : glm::vec4(p[0], p[0], p[0], channels == 2 ? p[1] : 1.0f);
+            t->texels[size_t(y) * w + x] = c;
+        }
+    }
+    return t;
+}
+
+// An embedded image: a compressed file (its format from the hint or its first bytes)
+// or raw BGRA8 texels.
+std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& why) {
+    if (e.height != 0) {
+        if (e.width < 1 || e.width > uint32_t(kMaxTextureSize) || e.height > uint32_t(kMaxTextureSize) ||
+            e.bytes.size() != size_t(e.width) * e.height * 4) {
+            why = "bad raw texel data";
+            return nullptr;
+        }
+        auto t = std::make_shared<Texture>();
+        t->width = int(e.width);
+        t->height = int(e.height);
+        t->texels.resize(size_t(e.width) * e.height);
+        const auto* p = reinterpret_cast<const unsigned char*>(e.bytes.data());
+        for (uint32_t y = 0; y < e.height; ++y)
+            for (uint32_t x = 0; x < e.width; ++x) {
+                const unsigned char* b = p + (size_t(e.height - 1 - y) * e.width + x) * 4;
+                t->texels[size_t(y) * e.width + x] = glm::vec4(b[2], b[1], b[0], b[3]) / 255.0f;
+            }
+        return t;
+    }
+    std::string ext = e.hint;
+    if (ext.empty() || ext == "jpeg") {
+        ext = e.bytes.compare(0, 2, "\xFF\xD8") == 0 ? "jpg" : e.bytes.compare(0, 4, "\x89PNG") == 0 ? "png" : ext;
+    }
+    for (char& c : ext)
+        if (!std::isalnum((unsigned char)c)) c = '_';
+    OIIO::Filesystem::IOMemReader memory(e.bytes.data(), e.bytes.size());
+    if (ext.empty()) ext = "png";
+    return decode("embedded." + ext, &memory, why, ext);
+}
+
+}  // namespace
+
+void attach_textures(ImportedMesh& im, const std::string& model, const fs::path& root) {
+    Mesh& mesh = im.mesh;
+    // One read (and one warning) per image and sampler state.
+    std::map<std::tuple<std::string, int32_t, int, int>, std::shared_ptr<const Texture>> cache;
+    std::string blend;  // the materials with alpha mode BLEND
+    for (size_t k = 0; k < mesh.parts.size() && k < im.textures.size(); ++k) {
+        const TextureRef& r = im.textures[k];
+        const std::string material = "material " + quote(r.material);
+        if (r.blend && blend.find(quote(r.material)) == std::string::npos) blend += (blend.empty() ? "" : ", ") + quote(r.material);
+        if (r.path.empty()) continue;
+        if (!r.has_uvs) {
+            mesh.warnings.push_back(model + ": " + material + " has the texture " + quote(r.path) +
+                                    " but its mesh has no texture coordinates; it renders untextured");
+            continue;
+        }
+        std::string file;  // the resolved file; "" for an embedded image
+        if (r.embedded < 0) {
+            std::string spelt = r.path;
+            std::replace(spelt.begin(), spelt.end(), '\\', '/');
+            if (spelt.compare(0, 7, "file://") == 0) spelt = spelt.substr(7);
+            const bool relative = fs::path(spelt).is_relative();
+            if (!confined(relative ? root / spelt : fs::path(spelt), root, file) || !relative) {
+                mesh.warnings.push_back(model + ": " + material + ": its texture " + quote(r.path) + " (" + file +
+                                        ") is outside the model's folder " + root.string() +
+                                        " and is not read (a model may only refer to files inside its own folder); "
+                                        "it renders untextured");
+                continue;
+            }
+        }
+        auto key = std::make_tuple(file, r.embedded, int(r.wrap_s), int(r.wrap_t));
+        auto found = cache.find(key);
+        if (found == cache.end()) {
+            std::string why;
+            std::shared_ptr<Texture> t;
+            if (r.embedded >= 0) {
+                t = decode_embedded(im.embedded[size_t(r.embedded)], why);
+            } else {
+                std::error_code ec;
+                if (!fs::exists(file, ec)) why = "no such file";
+                else if (!fs::is_regular_file(file, ec)) why = "not a regular file";
+                else t = decode(file, nullptr, why);
+            }
+            if (t) {
+                t->wrap_s = r.wrap_s;
+                t->wrap_t = r.wrap_t;
+                t->source = r.embedded >= 0 ? model + ": embedded texture " + quote(r.path) : file;
+            } else {
+                mesh.warnings.push_back(model + ": " + material + ": cannot read its texture " +
+                                        (r.embedded >= 0 ? "(embedded) " + quote(r.path) : file) + ": " + why +
+                                        "; it renders untextured");
+            }
+            found = cache.emplace(key, std::move(t)).first;
+        }
+        mesh.parts[k].material.texture = found->second;
+    }
+    if (!blend.empty()) {
+        mesh.warnings.push_back(model + ": alpha mode BLEND (material " + blend + ") renders opaque");
+    }
+}
+
+}  // namespace clshade

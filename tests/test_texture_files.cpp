@@ -1,0 +1,170 @@
+// test_texture_files.cpp: textures from model files: UV set 0 and the image's rows in
+// OpenGL's order (t = 0 the bottom row); a missing, unreadable or out-of-folder texture
+// and a texture on a mesh without texture coordinates are warnings, naming the file and
+// the material, and the part renders untextured; glTF's alpha modes; the textured
+// models of assimp-testmodels (files next to the model and embedded).
+#include <filesystem>
+#include <fstream>
+
+#include "helpers.hpp"
+
+using namespace clshade;
+using namespace std::string_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kModels = "/usr/share/assimp/models";
+
+fs::path dir(const std::string& name) {
+    fs::path p = fs::path(CLSHADE_TEST_TMP) / "texture-files" / name;
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+// A 2 x 2 binary PPM, top row first: red, green / blue, white.
+void write_ppm(const fs::path& p) { write(p, std::string("P6\n2 2\n255\n") + "\xff\0\0\0\xff\0\0\0\xff\xff\xff\xff"s); }
+
+// An OBJ quad (texture coordinates unless `uvs` is false) with material "skin", whose
+// MTL names `map` as its diffuse texture.
+std::string obj_quad(const fs::path& d, const std::string& map, bool uvs = true) {
+    write(d / "quad.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd " + map + "\n");
+    std::string faces = uvs ? "f 1/1/1 2/2/1 3/3/1 4/4/1\n" : "f 1//1 2//1 3//1 4//1\n";
+    write(d / "quad.obj", "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                          "vn 0 0 1\nusemtl skin\n" + faces);
+    return (d / "quad.obj").string();
+}
+
+bool has_warning(const std::vector<std::string>& warnings, std::initializer_list<std::string> parts) {
+    for (const std::string& w : warnings) {
+        bool all = true;
+        for (const std::string& p : parts) all = all && w.find(p) != std::string::npos;
+        if (all) return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+TEST_CASE("an OBJ's texture: UV set 0, the image's bottom row is t = 0", "[textures][scene]") {
+    fs::path d = dir("obj");
+    write_ppm(d / "tex.ppm");
+    Mesh m = load_mesh(obj_quad(d, "tex.ppm"));
+    REQUIRE(m.uvs.size() == m.positions.size());
+    REQUIRE(m.parts.size() == 1);
+    REQUIRE(m.parts[0].material.texture);
+    CHECK(m.warnings.empty());
+    const Texture& t = *m.parts[0].material.texture;
+    CHECK(t.width == 2);
+    CHECK(t.height == 2);
+    CHECK(t.wrap_s == Wrap::Repeat);
+    CHECK(t.source == (d / "tex.ppm").string());
+    REQUIRE(t.texels.size() == 4);
+    CHECK(t.texels[0] == glm::vec4(0, 0, 1, 1));  // the file's bottom row first
+    CHECK(t.texels[1] == glm::vec4(1, 1, 1, 1));
+    CHECK(t.texels[2] == glm::vec4(1, 0, 0, 1));
+    CHECK(t.texels[3] == glm::vec4(0, 1, 0, 1));
+    // Each position keeps its coordinates (the OBJ's vt, v = 0 at the bottom).
+    for (size_t i = 0; i < m.positions.size(); ++i) CHECK(m.uvs[i] == glm::vec2(m.positions[i].x, m.positions[i].y));
+}
+
+TEST_CASE("a missing or unreadable texture is a warning naming file and material", "[textures][scene]") {
+    fs::path d = dir("missing");
+    Scene s = model_scene(obj_quad(d, "missing.png"));
+    CHECK(!s.objects[0].mesh->parts[0].material.texture);
+    CHECK(has_warning(s.warnings, {(d / "missing.png").string(), "\"skin\"", "untextured"}));
+    // It renders, untextured.
+    auto r = open_reference_renderer();
+    r->upload(s);
+    CHECK(r->render().stats.pixels_covered > 0);
+    // Not an image.
+    write(d / "text.png", "this is not an image");
+    Mesh m = load_mesh(obj_quad(d, "text.png"));
+    CHECK(!m.parts[0].material.texture);
+    CHECK(has_warning(m.warnings, {(d / "text.png").string(), "\"skin\"", "cannot read"}));
+}
+
+TEST_CASE("a texture outside the model's folder is not read", "[textures][scene]") {
+    fs::path d = dir("confined");
+    fs::create_directories(d / "model");
+    write_ppm(d / "outside.ppm");
+    for (const std::string& ref : {"../outside.ppm"s, (d / "outside.ppm").string(), "link.ppm"s}) {
+        if (ref == "link.ppm") fs::create_symlink(d / "outside.ppm", d / "model" / "link.ppm");
+        Mesh m = load_mesh(obj_quad(d / "model", ref));
+        INFO(ref);
+        CHECK(!m.parts[0].material.texture);
+        CHECK(has_warning(m.warnings, {"\"skin\"", "outside the model's folder", (d / "model").string()}));
+    }
+    // Inside, through a subfolder and back: read.
+    fs::create_directories(d / "model" / "sub");
+    write_ppm(d / "model" / "in.ppm");
+    CHECK(load_mesh(obj_quad(d / "model", "sub/../in.ppm")).parts[0].material.texture);
+}
+
+TEST_CASE("a texture on a mesh without texture coordinates is a warning", "[textures][scene]") {
+    fs::path d = dir("no-uvs");
+    write_ppm(d / "tex.ppm");
+    Mesh m = load_mesh(obj_quad(d, "tex.ppm", false));
+    CHECK(m.uvs.empty());
+    CHECK(!m.parts[0].material.texture);
+    CHECK(has_warning(m.warnings, {"quad.obj", "\"skin\"", "no texture coordinates"}));
+}
+
+TEST_CASE("glTF alpha modes: MASK with its cutoff (default 0.5), BLEND opaque with a warning", "[textures][scene]") {
+    fs::path d = dir("alpha");
+    float data[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    std::ofstream(d / "t.bin", std::ios::binary).write(reinterpret_cast<const char*>(data), 36);
+    auto gltf = [&](const std::string& name, const std::string& material) {
+        write(d / name, R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "t.bin", "byteLength": 36}],
+            "bufferViews": [{"buffer": 0, "byteLength": 36}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]}],
+            "materials": [)" + material + R"(],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+            "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})");
+        return (d / name).string();
+    };
+    CHECK(load_mesh(gltf("mask.gltf", R"({"alphaMode": "MASK", "alphaCutoff": 0.25})")).parts[0].material.alpha_cutoff == 0.25f);
+    CHECK(load_mesh(gltf("default.gltf", R"({"alphaMode": "MASK"})")).parts[0].material.alpha_cutoff == 0.5f);
+    CHECK(load_mesh(gltf("opaque.gltf", R"({"alphaMode": "OPAQUE"})")).parts[0].material.alpha_cutoff < 0.0f);
+    Mesh blend = load_mesh(gltf("blend.gltf", R"({"name": "glass", "alphaMode": "BLEND"})"));
+    CHECK(blend.parts[0].material.alpha_cutoff < 0.0f);
+    CHECK(blend.warnings.size() == 1);
+    CHECK(has_warning(blend.warnings, {"blend.gltf", "BLEND", "\"glass\"", "opaque"}));
+}
+
+TEST_CASE("the textured test models load with their textures", "[textures][scene]") {
+    struct Model {
+        std::string file;
+        int parts_textured, width, height;
+    };
+    const Model models[] = {
+        {"glTF2/BoxTextured-glTF/BoxTextured.gltf", 1, 211, 211},            // a PNG next to it
+        {"glTF2/BoxTextured-glTF-Binary/BoxTextured.glb", 1, 211, 211},      // embedded
+        {"glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf", 1, 211, 211},   // a data URI
+        {"Collada/duck.dae", 1, 512, 512},                                   // duckCM.tga
+        {"glTF/CesiumMilkTruck/CesiumMilkTruck.gltf", 3, 2048, 2048},        // glTF 1.0
+    };
+    for (const Model& model : models) {
+        INFO(model.file);
+        Scene s = model_scene(kModels + "/" + model.file);
+        CHECK(s.warnings.empty());
+        const Mesh& m = *s.objects[0].mesh;
+        CHECK(m.uvs.size() == m.positions.size());
+        int textured = 0;
+        for (const MeshPart& p : m.parts) {
+            if (!p.material.texture) continue;
+            ++textured;
+            CHECK(p.material.texture->width == model.width);
+            CHECK(p.material.texture->height == model.height);
+            CHECK(p.material.texture->texels.size() == size_t(model.width) * model.height);
+        }
+        CHECK(textured == model.parts_textured);
+    }
+    // The glTF sampler's wrap modes: MIRRORED_REPEAT across, CLAMP_TO_EDGE up.
+    Mesh box = load_mesh(kModels + "/glTF2/BoxTextured-glTF/BoxTextured.gltf");
+    CHECK(box.parts[0].material.texture->wrap_s == Wrap::MirroredRepeat);
+    CHECK(box.parts[0].material.texture->wrap_t == Wrap::ClampToEdge);
+}
