@@ -4,7 +4,10 @@
 
 #include <cmath>
 
+#include <algorithm>
+
 #include "clshade/errors.hpp"
+#include "scene/texture.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -21,11 +24,31 @@ void store(cls_float4 (&dst)[4], const glm::dmat4& m) {
 // Does the object draw its mesh's parts with their own materials?
 bool by_parts(const Object& o) { return o.file_materials && !o.mesh->parts.empty(); }
 
+// A texture's mip chain appended to the texel array, and its table entry.
+ClsTexture add_texture(const Texture& t, std::vector<cls_float4>& texels) {
+    const MipChain chain = build_mip_chain(t);
+    if (texels.size() + chain.texels.size() > 0xFFFFFFFFull) throw InputError("the scene's textures have more than 2^32 texels");
+    auto wrap = [](Wrap w) {
+        return w == Wrap::ClampToEdge ? CLS_WRAP_CLAMP_TO_EDGE : w == Wrap::MirroredRepeat ? CLS_WRAP_MIRRORED_REPEAT : CLS_WRAP_REPEAT;
+    };
+    ClsTexture e{};
+    e.width = uint32_t(t.width);
+    e.height = uint32_t(t.height);
+    e.levels = uint32_t(chain.size.size());
+    e.wrap_s = wrap(t.wrap_s);
+    e.wrap_t = wrap(t.wrap_t);
+    for (size_t l = 0; l < chain.size.size(); ++l) e.offset[l] = uint32_t(texels.size() + chain.offset[l]);
+    for (const glm::vec4& c : chain.texels) texels.push_back(f4(c));
+    return e;
+}
+
 }  // namespace
 
 SceneBuffers flatten_scene(const Scene& scene) {
     SceneBuffers b;
-    b.materials = flatten_materials(scene, &b.scene_object);
+    std::vector<const Texture*> textures;
+    b.materials = flatten_materials(scene, &b.scene_object, &textures);
+    for (const Texture* t : textures) b.textures.push_back(add_texture(*t, b.texels));
     uint32_t entry = 0;  // the object table's first entry of the current object
     for (const Object& object : scene.objects) {
         const Mesh& mesh = *object.mesh;
@@ -47,7 +70,8 @@ SceneBuffers flatten_scene(const Scene& scene) {
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
             const glm::vec3 &p = mesh.positions[i], &n = mesh.normals[i];
             const glm::vec4 c = mesh.colours.empty() ? glm::vec4(1.0f) : mesh.colours[i];
-            b.vertices.push_back(ClsVertexIn{p.x, p.y, p.z, vertex_entry[i], n.x, n.y, n.z, 0.0f, f4(c)});
+            const glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
+            b.vertices.push_back(ClsVertexIn{p.x, p.y, p.z, vertex_entry[i], n.x, n.y, n.z, 0.0f, f4(c), uv.x, uv.y, {0, 0}});
         }
         for (const glm::uvec3& t : mesh.triangles) {
             uint32_t e = t.x < vertex_entry.size() ? vertex_entry[t.x] : entry;
@@ -58,10 +82,19 @@ SceneBuffers flatten_scene(const Scene& scene) {
     return b;
 }
 
-std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint32_t>* scene_object) {
+std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint32_t>* scene_object,
+                                           std::vector<const Texture*>* textures) {
     std::vector<ClsMaterial> out;
+    std::vector<const Texture*> table;  // each texture once, in first use
     auto add = [&](const Material& m, size_t o) {
-        out.push_back(ClsMaterial{f4(m.emission), f4(m.ambient), f4(m.diffuse), f4(m.specular), m.shininess, {0, 0, 0}});
+        int32_t texture = -1;
+        if (m.texture && !scene.objects[o].mesh->uvs.empty()) {
+            auto at = std::find(table.begin(), table.end(), m.texture.get());
+            texture = int32_t(at - table.begin());
+            if (at == table.end()) table.push_back(m.texture.get());
+        }
+        out.push_back(ClsMaterial{f4(m.emission), f4(m.ambient), f4(m.diffuse), f4(m.specular), m.shininess, texture,
+                                  m.alpha_cutoff, 0.0f});
         if (scene_object) scene_object->push_back(uint32_t(o));
     };
     for (size_t o = 0; o < scene.objects.size(); ++o) {
@@ -72,6 +105,7 @@ std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint3
             add(object.material, o);
         }
     }
+    if (textures) *textures = std::move(table);
     return out;
 }
 

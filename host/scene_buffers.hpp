@@ -19,6 +19,8 @@ struct SceneBuffers {
     std::vector<ClsMaterial> materials;    // one per entry of the object table
     std::vector<uint32_t> scene_object;    // per entry of the object table: its scene object
     std::vector<uint32_t> colour_material; // per entry: 1 if its vertex colours replace ambient and diffuse
+    std::vector<ClsTexture> textures;      // the materials' textures (ClsMaterial.texture), each once
+    std::vector<cls_float4> texels;        // their mip chains (ClsTexture.offset)
 };
 
 struct PreparedView {
@@ -31,8 +33,11 @@ struct PreparedView {
 
 SceneBuffers flatten_scene(const Scene& scene);
 // The object table's materials: per scene object its own material, or (file_materials)
-// one per part of its mesh; scene_object, if given, receives each entry's scene object.
-std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint32_t>* scene_object = nullptr);
+// one per part of its mesh; scene_object, if given, receives each entry's scene object,
+// and textures the texture table's textures (ClsMaterial.texture: an index into it; -1
+// also for a texture on a mesh without texture coordinates).
+std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint32_t>* scene_object = nullptr,
+                                           std::vector<const Texture*>* textures = nullptr);
 // The same mesh objects in the same order, drawn by the same parts (then only
 // materials, lights, transforms and the camera can differ, and the geometry on the
 // device can stay).

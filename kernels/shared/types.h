@@ -25,6 +25,13 @@
 #define CLS_EXTRA_NORMAL_WORLD 8u
 #define CLS_EXTRA_BARYCENTRIC 16u
 
+/* Texture wrap modes (ClsTexture.wrap_s, wrap_t), OpenGL 2.1 section 3.8.7. */
+#define CLS_WRAP_REPEAT 0u
+#define CLS_WRAP_CLAMP_TO_EDGE 1u
+#define CLS_WRAP_MIRRORED_REPEAT 2u
+/* The most mip levels of a texture (a side of at most 2^(16-1) texels). */
+#define CLS_MAX_TEXTURE_LEVELS 16
+
 /* One mesh vertex in object space, as uploaded. */
 typedef struct ClsVertexIn {
     float px, py, pz;   /* position, object space */
@@ -33,6 +40,9 @@ typedef struct ClsVertexIn {
     float pad;
     cls_float4 colour;  /* RGBA: the ambient and diffuse colour where the object entry has
                            colour_material (else unused, white) */
+    float u, v;         /* texture coordinates (UV set 0; 0 where the mesh has none);
+                           v = 0 is the image's bottom row */
+    float pad2[2];
 } ClsVertexIn;
 
 /* One triangle: three vertex indices (counter-clockwise = front) and its entry in the
@@ -61,8 +71,22 @@ typedef struct ClsObject {
 typedef struct ClsMaterial {
     cls_float4 emission, ambient, diffuse, specular; /* RGBA; diffuse.w is the output alpha */
     float shininess;                                 /* [0,128] */
-    float pad[3];
+    int32_t texture;                                 /* index into the texture table, -1: none */
+    float alpha_cutoff;                              /* alpha test: a fragment whose alpha is below
+                                                        it is discarded; negative: no test */
+    float pad;
 } ClsMaterial;
+
+/* A texture's mip chain in the scene's texel array (float4 RGBA, row-major, row 0 the
+ * image's bottom row, t = 0): level l is max(1, width >> l) by max(1, height >> l)
+ * texels from texel offset[l]; levels run down to 1 x 1. */
+typedef struct ClsTexture {
+    uint32_t width, height;  /* level 0 */
+    uint32_t levels;         /* 1 + floor(log2(max(width, height))) */
+    uint32_t wrap_s, wrap_t; /* CLS_WRAP_* */
+    uint32_t pad[3];
+    uint32_t offset[CLS_MAX_TEXTURE_LEVELS]; /* first texel of each level (unused ones 0) */
+} ClsTexture;
 
 /* An OpenGL light, already in eye space. */
 typedef struct ClsLight {
@@ -142,10 +166,11 @@ typedef struct ClsStats {
     uint32_t pad[3];
 } ClsStats;
 
-CLS_STATIC_ASSERT(sizeof(ClsVertexIn) == 48, "ClsVertexIn layout");
+CLS_STATIC_ASSERT(sizeof(ClsVertexIn) == 64, "ClsVertexIn layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriangleIn) == 16, "ClsTriangleIn layout");
 CLS_STATIC_ASSERT(sizeof(ClsObject) == 208, "ClsObject layout");
 CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
+CLS_STATIC_ASSERT(sizeof(ClsTexture) == 96, "ClsTexture layout");
 CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
 CLS_STATIC_ASSERT(sizeof(ClsView) == 96, "ClsView layout");
 CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 96, "ClsVertexOut layout");
@@ -153,7 +178,12 @@ CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 112, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
 CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
 #ifndef __OPENCL_VERSION__
+static_assert(offsetof(ClsVertexIn, colour) == 32, "ClsVertexIn layout");
+static_assert(offsetof(ClsVertexIn, u) == 48, "ClsVertexIn layout");
 static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");
+static_assert(offsetof(ClsMaterial, texture) == 68, "ClsMaterial layout");
+static_assert(offsetof(ClsMaterial, alpha_cutoff) == 72, "ClsMaterial layout");
+static_assert(offsetof(ClsTexture, offset) == 32, "ClsTexture layout");
 static_assert(offsetof(ClsObject, scene_object) == 200, "ClsObject layout");
 static_assert(offsetof(ClsLight, k0) == 80, "ClsLight layout");
 static_assert(offsetof(ClsView, half_w) == 48, "ClsView layout");
