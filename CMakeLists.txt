@@ -69,6 +69,7 @@ add_library(clshade_objects OBJECT
   host/reference/setup_ref.cpp
   host/reference/raster_ref.cpp
   host/reference/shade_ref.cpp
+  host/reference/texture_ref.cpp
   host/reference/reference_renderer.cpp
   host/batch/batch.cpp
   host/targets.cpp

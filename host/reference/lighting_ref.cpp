@@ -21,8 +21,15 @@ ClsMaterial material_ref(const ClsObject& o, const SceneBuffers& b, const glm::v
 
 glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
                     const ClsView& f) {
-    // Emission and the material's ambient times the global ambient.
+    return light_split_ref(p, n, m, lights, f).colour;
+}
+
+RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
+                       const ClsView& f) {
+    // Emission and the material's ambient times the global ambient. The sum and its two
+    // parts are accumulated apart, so that the sum does not depend on the parts.
     glm::vec3 colour = rgb(m.emission) + rgb(m.ambient) * rgb(f.global_ambient);
+    glm::vec3 primary = colour, secondary(0.0f);
     for (const ClsLight& light : lights) {
         // L: unit vector from the point towards the light; d: distance to it.
         glm::vec3 L;
@@ -52,8 +59,15 @@ glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m
             specular = std::pow(std::max(glm::dot(n, h), 0.0f), m.shininess) * rgb(m.specular) * rgb(light.specular);
         }
         colour += attenuation * spot * (ambient + diffuse + specular);
+        primary += attenuation * spot * (ambient + diffuse);
+        secondary += attenuation * spot * specular;
     }
-    return glm::vec4(glm::clamp(colour, 0.0f, 1.0f), glm::clamp(m.diffuse.w, 0.0f, 1.0f));
+    const float alpha = glm::clamp(m.diffuse.w, 0.0f, 1.0f);
+    RefLit lit;
+    lit.colour = glm::vec4(glm::clamp(colour, 0.0f, 1.0f), alpha);
+    lit.primary = glm::vec4(glm::clamp(primary, 0.0f, 1.0f), alpha);
+    lit.secondary = glm::clamp(secondary, 0.0f, 1.0f);
+    return lit;
 }
 
 }  // namespace clshade

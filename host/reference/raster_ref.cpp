@@ -1,12 +1,14 @@
 // raster_ref.cpp: stage 4 of the reference. No tiles and no bins: every piece in scene
 // order, every pixel of its box, the shared coverage rule and depth plane, and a plain
 // z-buffer with OpenGL's LESS test. (The kernel resolves by the smallest (depth,
-// triangle) instead; this loop is what that must equal.)
+// triangle) instead; this loop is what that must equal.) The alpha test, if any, drops a
+// fragment before the depth test.
 #include "reference/reference.hpp"
 
 namespace clshade {
 
-RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& pieces) {
+RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& pieces,
+                         const std::function<bool(uint32_t, int, int)>& discard) {
     RefVisibility vis;
     vis.depth.assign(size_t(f.width) * f.height, 1.0f);
     vis.tri.assign(size_t(f.width) * f.height, CLS_NO_TRIANGLE);
@@ -15,6 +17,7 @@ RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& piece
             for (int x = t.min_x; x <= t.max_x; ++x) {
                 if (!cls_covers(&t, x, y)) continue;
                 ++vis.fragments;
+                if (discard && discard(t.tri, x, y)) continue;
                 float z = cls_depth_at(&t, x, y);
                 size_t p = size_t(y) * f.width + x;
                 // kernel: min over (depth, triangle); reference: in-order LESS.

@@ -4,6 +4,7 @@
 // written here again, plainly with GLM, so that comparing the two catches mistakes.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -15,17 +16,26 @@
 
 namespace clshade {
 
+// The lighting equation's result: the clamped sum, and for textured materials
+// (GL_SEPARATE_SPECULAR_COLOR) its primary part (emission, ambient and diffuse terms,
+// clamped; alpha the material's) and its secondary part (the specular terms, clamped).
+struct RefLit {
+    glm::vec4 colour{0.0f}, primary{0.0f};
+    glm::vec3 secondary{0.0f};
+};
+
 struct RefVertex {
     ClsClipVert clip;
     glm::vec3 eye_pos, eye_normal;
     glm::vec4 colour;  // the vertex colour
-    glm::vec4 colour_front, colour_back;
+    glm::vec2 uv;      // texture coordinates
+    RefLit front, back;  // gouraud: lit with the normal, and (two_side) with its negation
 };
 
 struct RefTriangle {
     int category = CLS_SETUP_OUTSIDE;
     bool back = false, split = false;
-    glm::vec4 flat_colour{0.0f};
+    RefLit flat;  // flat: lit at the centroid
 };
 
 struct RefSetup {
@@ -42,6 +52,19 @@ struct RefVisibility {
 // OpenGL 2.1's lighting equation at eye-space point p with unit normal n, clamped.
 glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
                     const ClsView& f);
+// The same, with its primary and secondary parts (colour is light_ref's, bit for bit).
+RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
+                       const ClsView& f);
+
+// Texturing (texture_ref.cpp). The level of detail lambda = log2(rho) of OpenGL 2.1
+// section 3.8.8 at pixel centre (sx, sy) for triangle (a, b, c) (eye space) with texture
+// coordinates uv[3] over a width x height texture: rho is the larger length of the
+// screen-space derivatives (d/dx, d/dy) of the perspective-correct (u, v) in texels.
+double lod_ref(const glm::dmat4& clip_from_eye, const ClsView& f, double sx, double sy, const glm::dvec3 (&eye)[3],
+               const glm::dvec2 (&uv)[3], double width, double height);
+// The texel value at (s, t) with level of detail lambda: GL_LINEAR at level 0 for
+// lambda <= 0, else GL_LINEAR_MIPMAP_LINEAR; the texture's wrap modes.
+glm::vec4 sample_ref(const SceneBuffers& b, const ClsTexture& t, glm::dvec2 st, double lambda);
 // The material object `o` lights with where the vertex colour (interpolated, or the
 // mean for flat shading) is `colour`: glColorMaterial(GL_AMBIENT_AND_DIFFUSE) replaces
 // its ambient and diffuse when the object has colour_material.
@@ -49,7 +72,18 @@ ClsMaterial material_ref(const ClsObject& o, const SceneBuffers& b, const glm::v
 
 std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b);
 RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v);
-RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& pieces);
+// `discard(tri, x, y)`, if given, is the alpha test: the fragment of triangle `tri` at
+// pixel (x, y) is dropped before the depth test.
+RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& pieces,
+                         const std::function<bool(uint32_t, int, int)>& discard = nullptr);
+// The colour of triangle `id`'s fragment at pixel (x, y): lit, textured (GL_MODULATE,
+// separate specular) where its material has a texture.
+glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+                       uint32_t id, int x, int y);
+// Does the alpha test drop that fragment (its material's alpha_cutoff >= 0 and the
+// fragment's alpha below it)?
+bool alpha_discard_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+                       uint32_t id, int x, int y);
 Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis);
 // The optional extras (object, eye distance, normals, barycentrics) that `want` asks for.

@@ -25,7 +25,7 @@ RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vec
         if (r.back && fs.params.two_side) n = -n;
         const glm::vec4 mean_colour = (v[tri.v0].colour + v[tri.v1].colour + v[tri.v2].colour) / 3.0f;
         const ClsMaterial m = material_ref(fs.objects[tri.object], b, mean_colour);
-        r.flat_colour = light_ref((p0 + p1 + p2) / 3.0f, n, m, fs.lights, fs.params);
+        r.flat = light_split_ref((p0 + p1 + p2) / 3.0f, n, m, fs.lights, fs.params);
     }
     return s;
 }

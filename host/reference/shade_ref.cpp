@@ -1,6 +1,7 @@
 // shade_ref.cpp: stage 5 of the reference. Perspective-correct interpolation done the
 // plain way: the eye ray through the pixel centre meets the triangle's plane in eye
-// space, and the barycentrics of that point weight the vertex attributes.
+// space, and the barycentrics of that point weight the vertex attributes; textured
+// materials modulate the lit colour by the texel (texture_ref.cpp).
 #include "reference/reference.hpp"
 
 namespace clshade {
@@ -24,40 +25,63 @@ glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsView& f, d
 
 }  // namespace
 
+glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+                       uint32_t id, int x, int y) {
+    const ClsView& f = fs.params;
+    const ClsTriangleIn& t = b.triangles[id];
+    const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
+    const bool flip = f.two_side && s.triangles[id].back;
+    const uint32_t shading = fs.objects[t.object].shading;
+    const int32_t texture = b.materials[fs.objects[t.object].material].texture;
+    const glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
+    if (shading == CLS_SHADE_FLAT && texture < 0) return s.triangles[id].flat.colour;
+    glm::dvec3 w = ray_barycentrics(eye_from_clip, f, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
+    RefLit lit;
+    if (shading == CLS_SHADE_FLAT) {
+        lit = s.triangles[id].flat;
+    } else if (shading == CLS_SHADE_GOURAUD) {
+        // The clamped sum and (for texturing) its two parts, each interpolated.
+        const RefLit &la = flip ? va->back : va->front, &lb = flip ? vb->back : vb->front, &lc = flip ? vc->back : vc->front;
+        lit.colour = glm::vec4(w.x * glm::dvec4(la.colour) + w.y * glm::dvec4(lb.colour) + w.z * glm::dvec4(lc.colour));
+        lit.primary = glm::vec4(w.x * glm::dvec4(la.primary) + w.y * glm::dvec4(lb.primary) + w.z * glm::dvec4(lc.primary));
+        lit.secondary =
+            glm::vec3(w.x * glm::dvec3(la.secondary) + w.y * glm::dvec3(lb.secondary) + w.z * glm::dvec3(lc.secondary));
+    } else {
+        glm::dvec3 p = w.x * glm::dvec3(va->eye_pos) + w.y * glm::dvec3(vb->eye_pos) + w.z * glm::dvec3(vc->eye_pos);
+        glm::dvec3 n = w.x * glm::dvec3(va->eye_normal) + w.y * glm::dvec3(vb->eye_normal) + w.z * glm::dvec3(vc->eye_normal);
+        if (glm::length(n) > 0.0) n = glm::normalize(n);
+        if (flip) n = -n;
+        glm::dvec4 colour = w.x * glm::dvec4(va->colour) + w.y * glm::dvec4(vb->colour) + w.z * glm::dvec4(vc->colour);
+        const ClsMaterial m = material_ref(fs.objects[t.object], b, glm::vec4(colour));
+        lit = light_split_ref(glm::vec3(p), glm::vec3(n), m, fs.lights, f);
+    }
+    if (texture < 0) return lit.colour;
+    // GL_MODULATE with GL_SEPARATE_SPECULAR_COLOR: texel x primary + secondary.
+    const ClsTexture& tex = b.textures[size_t(texture)];
+    const glm::dvec3 eye[3] = {va->eye_pos, vb->eye_pos, vc->eye_pos};
+    const glm::dvec2 uv[3] = {va->uv, vb->uv, vc->uv};
+    const glm::dvec2 st = w.x * uv[0] + w.y * uv[1] + w.z * uv[2];
+    const double lambda = lod_ref(fs.clip_from_eye, f, x + 0.5, y + 0.5, eye, uv, tex.width, tex.height);
+    const glm::vec4 texel = sample_ref(b, tex, st, lambda);
+    return glm::vec4(glm::clamp(glm::vec3(texel) * glm::vec3(lit.primary) + lit.secondary, 0.0f, 1.0f),
+                     texel.a * lit.primary.a);
+}
+
+bool alpha_discard_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+                       uint32_t id, int x, int y) {
+    const float cutoff = b.materials[fs.objects[b.triangles[id].object].material].alpha_cutoff;
+    return cutoff >= 0.0f && fragment_ref(fs, b, v, s, id, x, y).a < cutoff;
+}
+
 Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis) {
     const ClsView& f = fs.params;
     Image out(int(f.width), int(f.height), 4);
-    glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
     for (uint32_t y = 0; y < f.height; ++y) {
         for (uint32_t x = 0; x < f.width; ++x) {
             uint32_t id = vis.tri[size_t(y) * f.width + x];
             glm::vec4 c(f.background.x, f.background.y, f.background.z, f.background.w);
-            if (id != CLS_NO_TRIANGLE) {
-                const ClsTriangleIn& t = b.triangles[id];
-                const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
-                bool flip = f.two_side && s.triangles[id].back;
-                uint32_t shading = fs.objects[t.object].shading;
-                if (shading == CLS_SHADE_FLAT) {
-                    c = s.triangles[id].flat_colour;
-                } else {
-                    glm::dvec3 w = ray_barycentrics(eye_from_clip, f, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
-                    if (shading == CLS_SHADE_GOURAUD) {
-                        glm::dvec4 ca = flip ? va->colour_back : va->colour_front;
-                        glm::dvec4 cb = flip ? vb->colour_back : vb->colour_front;
-                        glm::dvec4 cc = flip ? vc->colour_back : vc->colour_front;
-                        c = glm::vec4(w.x * ca + w.y * cb + w.z * cc);
-                    } else {
-                        glm::dvec3 p = w.x * glm::dvec3(va->eye_pos) + w.y * glm::dvec3(vb->eye_pos) + w.z * glm::dvec3(vc->eye_pos);
-                        glm::dvec3 n = w.x * glm::dvec3(va->eye_normal) + w.y * glm::dvec3(vb->eye_normal) + w.z * glm::dvec3(vc->eye_normal);
-                        if (glm::length(n) > 0.0) n = glm::normalize(n);
-                        if (flip) n = -n;
-                        glm::dvec4 colour = w.x * glm::dvec4(va->colour) + w.y * glm::dvec4(vb->colour) + w.z * glm::dvec4(vc->colour);
-                        const ClsMaterial m = material_ref(fs.objects[t.object], b, glm::vec4(colour));
-                        c = light_ref(glm::vec3(p), glm::vec3(n), m, fs.lights, f);
-                    }
-                }
-            }
+            if (id != CLS_NO_TRIANGLE) c = fragment_ref(fs, b, v, s, id, int(x), int(y));
             for (int k = 0; k < 4; ++k) out.at(int(x), int(y), k) = c[k];
         }
     }

@@ -25,11 +25,12 @@ std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b)
         glm::vec3 n = glm::mat3(mat(o.normal_from_object)) * glm::vec3(v.nx, v.ny, v.nz);
         r.eye_normal = glm::length(n) > 0.0f ? glm::normalize(n) : n;
         r.colour = glm::vec4(v.colour.x, v.colour.y, v.colour.z, v.colour.w);
+        r.uv = glm::vec2(v.u, v.v);
         // Gouraud: light the vertex (and its back side for two-sided lighting).
         if (o.shading == CLS_SHADE_GOURAUD) {
             const ClsMaterial m = material_ref(o, b, r.colour);
-            r.colour_front = light_ref(r.eye_pos, r.eye_normal, m, fs.lights, fs.params);
-            if (fs.params.two_side) r.colour_back = light_ref(r.eye_pos, -r.eye_normal, m, fs.lights, fs.params);
+            r.front = light_split_ref(r.eye_pos, r.eye_normal, m, fs.lights, fs.params);
+            if (fs.params.two_side) r.back = light_split_ref(r.eye_pos, -r.eye_normal, m, fs.lights, fs.params);
         }
     }
     return out;
