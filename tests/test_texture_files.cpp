@@ -168,3 +168,28 @@ TEST_CASE("the textured test models load with their textures", "[textures][scene
     CHECK(box.parts[0].material.texture->wrap_s == Wrap::MirroredRepeat);
     CHECK(box.parts[0].material.texture->wrap_t == Wrap::ClampToEdge);
 }
+
+TEST_CASE("vertices split at creases keep their texture coordinates", "[textures][scene]") {
+    // Two triangles folded 90 degrees along the shared edge (0,0,0)-(1,0,0); uv = (x, y + z).
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    m.uvs = {{0, 0}, {1, 0}, {0, 1}, {0, 1.5f}};
+    m.positions[3] = {1, 0, 1};
+    m.uvs[3] = {1, 1};
+    m.triangles = {{0, 1, 2}, {1, 0, 3}};
+    compute_crease_normals(m, 30.0f);
+    REQUIRE(m.positions.size() == 6);  // the edge's two vertices split
+    REQUIRE(m.uvs.size() == 6);
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        const glm::vec3& p = m.positions[i];
+        CHECK(m.uvs[i] == glm::vec2(p.x, p.y + p.z));
+    }
+    // And through the import: an OBJ with flat normals.
+    fs::path d = dir("crease");
+    write_ppm(d / "tex.ppm");
+    MeshOptions flat;
+    flat.normals = Normals::Flat;
+    Mesh q = load_mesh(obj_quad(d, "tex.ppm"), flat);
+    REQUIRE(q.uvs.size() == q.positions.size());
+    for (size_t i = 0; i < q.positions.size(); ++i) CHECK(q.uvs[i] == glm::vec2(q.positions[i].x, q.positions[i].y));
+}
