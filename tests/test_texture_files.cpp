@@ -85,6 +85,11 @@ TEST_CASE("a missing or unreadable texture is a warning naming file and material
     Mesh m = load_mesh(obj_quad(d, "text.png"));
     CHECK(!m.parts[0].material.texture);
     CHECK(has_warning(m.warnings, {(d / "text.png").string(), "\"skin\"", "cannot read"}));
+    // Too large: 16385 texels across.
+    write(d / "wide.ppm", "P6\n16385 1\n255\n" + std::string(16385 * 3, '\x80'));
+    Mesh wide = load_mesh(obj_quad(d, "wide.ppm"));
+    CHECK(!wide.parts[0].material.texture);
+    CHECK(has_warning(wide.warnings, {(d / "wide.ppm").string(), "\"skin\"", "16385 x 1", "at most 16384"}));
 }
 
 TEST_CASE("a texture outside the model's folder is not read", "[textures][scene]") {

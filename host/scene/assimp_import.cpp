@@ -146,8 +146,8 @@ TextureRef texture_ref(const aiScene* scene, unsigned index, std::vector<Embedde
         // Compressed (mHeight 0: mWidth bytes) or raw BGRA texels, within the texture limits.
         const uint64_t bytes = t->mHeight == 0 ? uint64_t(t->mWidth) : uint64_t(t->mWidth) * t->mHeight * 4;
         if (bytes > kMaxTextureTexels * 16 || (t->mHeight && (t->mWidth > kMaxTextureSize || t->mHeight > kMaxTextureSize))) {
-            throw InputError("embedded texture " + quote(r.path) + " is larger than " + std::to_string(kMaxTextureSize) +
-                             " texels on a side or 256 MiB");
+            r.embedded = kEmbeddedTooLarge;  // not sent; the parent warns
+            return r;
         }
         EmbeddedImage e;
         e.width = t->mWidth;

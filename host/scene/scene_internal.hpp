@@ -57,11 +57,14 @@ inline std::string lower_extension(const std::string& path) {
     return ext;
 }
 
+// TextureRef::embedded for an embedded image over the texture limits (not sent).
+constexpr int32_t kEmbeddedTooLarge = -2;
+
 // A part's base colour texture as the file names it: the child finds it, the parent
 // reads it (texture.cpp).
 struct TextureRef {
     std::string path;          // as the file spells it; "" for none
-    int32_t embedded = -1;     // an image in ImportedMesh::embedded, else a file
+    int32_t embedded = -1;     // an image in ImportedMesh::embedded, -1 a file, kEmbeddedTooLarge
     Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
     bool blend = false;        // glTF's alpha mode BLEND (rendered opaque)
     bool has_uvs = false;      // the part has texture coordinates

@@ -114,8 +114,8 @@ std::shared_ptr<Texture> decode(const std::string& name, OIIO::Filesystem::IOPro
 std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& why) {
     if (e.height != 0) {
         if (e.width < 1 || e.width > uint32_t(kMaxTextureSize) || e.height > uint32_t(kMaxTextureSize) ||
-            e.bytes.size() != size_t(e.width) * e.height * 4) {
-            why = "bad raw texel data";
+            uint64_t(e.width) * e.height > kMaxTextureTexels || e.bytes.size() != size_t(e.width) * e.height * 4) {
+            why = "raw texels over the limits or of the wrong size";
             return nullptr;
         }
         auto t = std::make_shared<Texture>();
@@ -156,6 +156,12 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
         if (!r.has_uvs) {
             mesh.warnings.push_back(model + ": " + material + " has the texture " + quote(r.path) +
                                     " but its mesh has no texture coordinates; it renders untextured");
+            continue;
+        }
+        if (r.embedded == kEmbeddedTooLarge) {
+            mesh.warnings.push_back(model + ": " + material + ": its embedded texture " + quote(r.path) + " is larger than " +
+                                    std::to_string(kMaxTextureSize) + " texels on a side or 256 MiB and is not read; "
+                                    "it renders untextured");
             continue;
         }
         std::string file;  // the resolved file; "" for an embedded image
