@@ -23,8 +23,10 @@ int main(int argc, char** argv) {
     std::string cli = "build/clshade", device = "cpu";
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
-        if (a == "--device" && i + 1 < argc) device = argv[++i];
-        else cli = a;
+        if (a == "--device" && i + 1 < argc)
+            device = argv[++i];
+        else
+            cli = a;
     }
     const size_t n = 64;
     clshade::Scene scene = bench::engine_scene(640, 480);
@@ -59,12 +61,14 @@ int main(int argc, char** argv) {
         const clshade::Camera& c = cams[i];
         std::string scene_file = (dir / ("view" + std::to_string(i) + ".json")).string();
         std::ofstream(scene_file) << R"({"image": {"width": 640, "height": 480, "background": [0.9, 0.9, 0.92, 1]},
-            "camera": {"eye": [)" << c.eye.x << "," << c.eye.y << "," << c.eye.z << R"(], "target": [40, 20, 0],
+            "camera": {"eye": [)" << c.eye.x
+                                  << "," << c.eye.y << "," << c.eye.z << R"(], "target": [40, 20, 0],
             "fovy": 40, "near": 10, "far": 3000}, "lights": [{"position": [1, 2, 1.5, 0]}, {"position": [-1, 0.5, -1, 0]},
             {"position": [0, -1, 0.3, 0]}], "objects": [{"mesh":
             "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"}]})";
-        std::string cmd = cli + " render " + scene_file + " -o " + (dir / ("view" + std::to_string(i) + ".png")).string() +
-                          " --device " + device + " 2>/dev/null";
+        std::string cmd = cli + " render " + scene_file + " -o " +
+                          (dir / ("view" + std::to_string(i) + ".png")).string() + " --device " + device +
+                          " 2>/dev/null";
         if (std::system(cmd.c_str()) != 0) {
             std::fprintf(stderr, "failed: %s\n", cmd.c_str());
             return 1;
@@ -74,8 +78,10 @@ int main(int argc, char** argv) {
     std::filesystem::remove_all(dir);
 
     std::printf("device: %s\n64 views of the engine at 640x480, 8-bit colour\n", r->device_name().c_str());
-    std::printf("render_batch (64 views, one call):   %7.1f frames/s  (%.1f ms per frame)\n", n / batch, 1e3 * batch / n);
-    std::printf("render() per view, same process:     %7.1f frames/s  (%.1f ms per frame)\n", n / single, 1e3 * single / n);
+    std::printf("render_batch (64 views, one call):   %7.1f frames/s  (%.1f ms per frame)\n", n / batch,
+                1e3 * batch / n);
+    std::printf("render() per view, same process:     %7.1f frames/s  (%.1f ms per frame)\n", n / single,
+                1e3 * single / n);
     std::printf("clshade render, one process per view: %6.1f frames/s  (%.1f ms per frame, %zu processes timed)\n",
                 1.0 / per_process, 1e3 * per_process, processes);
     std::printf("batch vs per-view calls: %.2fx; batch vs processes: %.1fx\n", single / batch, per_process * n / batch);

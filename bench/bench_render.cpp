@@ -66,7 +66,8 @@ double agreement(const clshade::Image8& colour, const std::vector<unsigned char>
     size_t ok = 0, n = size_t(colour.width) * colour.height;
     for (size_t p = 0; p < n; ++p) {
         int worst = 0;
-        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(colour.pixels[p * 4 + c]) - int(gl[p * 4 + c])));
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::abs(int(colour.pixels[p * 4 + c]) - int(gl[p * 4 + c])));
         ok += worst <= 8;
     }
     return double(ok) / double(n);
@@ -79,13 +80,19 @@ int main(int argc, char** argv) {
     bool quick = false;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
-        if (a == "--quick") quick = true;
-        else if (a == "--device" && i + 1 < argc) device = argv[++i];
-        else if (a == "--csv" && i + 1 < argc) csv = argv[++i];
-        else if (a == "--json" && i + 1 < argc) json = argv[++i];
-        else if (a == "--only" && i + 1 < argc) only = argv[++i];
+        if (a == "--quick")
+            quick = true;
+        else if (a == "--device" && i + 1 < argc)
+            device = argv[++i];
+        else if (a == "--csv" && i + 1 < argc)
+            csv = argv[++i];
+        else if (a == "--json" && i + 1 < argc)
+            json = argv[++i];
+        else if (a == "--only" && i + 1 < argc)
+            only = argv[++i];
         else {
-            std::fprintf(stderr, "usage: clshade_bench [--quick] [--device SPEC] [--csv FILE] [--json FILE] [--only TEXT]\n");
+            std::fprintf(stderr,
+                         "usage: clshade_bench [--quick] [--device SPEC] [--csv FILE] [--json FILE] [--only TEXT]\n");
             return 2;
         }
     }
@@ -99,11 +106,15 @@ int main(int argc, char** argv) {
         rows.push_back({"8 lights 1080p", [&] { return bench::lights_scene(W, H, 8); }, s});
     }
     if (!quick) {
-        rows.push_back({"sphere 10M 1080p", [&] { return bench::sphere_scene(W, H, 10000000); }, Shading::Phong, true, false});
-        rows.push_back({"engine 3840x2160", [&] { return bench::engine_scene(3840, 2160); }, Shading::Phong, true, false});
-        rows.push_back({"engine 16384x16384", [&] { return bench::engine_scene(16384, 16384); }, Shading::Phong, false, false});
+        rows.push_back(
+            {"sphere 10M 1080p", [&] { return bench::sphere_scene(W, H, 10000000); }, Shading::Phong, true, false});
+        rows.push_back(
+            {"engine 3840x2160", [&] { return bench::engine_scene(3840, 2160); }, Shading::Phong, true, false});
+        rows.push_back(
+            {"engine 16384x16384", [&] { return bench::engine_scene(16384, 16384); }, Shading::Phong, false, false});
         for (int n : {1, 8, 64, 256})
-            rows.push_back({std::to_string(n) + " lights 1080p", [n] { return bench::lights_scene(1920, 1080, n); }, Shading::Phong, n <= 8, false});
+            rows.push_back({std::to_string(n) + " lights 1080p", [n] { return bench::lights_scene(1920, 1080, n); },
+                            Shading::Phong, n <= 8, false});
     }
 
     if (!only.empty()) {
@@ -143,7 +154,8 @@ int main(int argc, char** argv) {
         const clshade::RenderStats& st = frame.stats;
         r.triangles = st.triangles_in;
         r.covered = st.pixels_covered;
-        r.accounted = st.triangles_in == st.drawn + st.culled_nonfinite + st.culled_degenerate + st.culled_facing + st.clipped_out;
+        r.accounted = st.triangles_in ==
+                      st.drawn + st.culled_nonfinite + st.culled_degenerate + st.culled_facing + st.clipped_out;
         bool use_gl = row.llvmpipe;
         if (use_gl) {
             try {
@@ -188,11 +200,13 @@ int main(int argc, char** argv) {
         for (auto& [stage, v] : stages) r.stages.emplace_back(stage, median(v));
         std::sort(r.stages.begin(), r.stages.end(), [&](auto& a, auto& b) {
             const char* order[] = {"vertex", "setup", "bin", "raster", "shade"};
-            auto idx = [&](const std::string& s) { return std::find(std::begin(order), std::end(order), s) - std::begin(order); };
+            auto idx = [&](const std::string& s) {
+                return std::find(std::begin(order), std::end(order), s) - std::begin(order);
+            };
             return idx(a.first) < idx(b.first);
         });
-        std::printf("%-20s %-8s clshade %8.2f ms  llvmpipe %8.2f ms  ratio %5.2fx  reference %8.1f ms  | ", r.name.c_str(),
-                    r.shading.c_str(), r.cl_ms, r.gl_ms, r.gl_ms / r.cl_ms, r.ref_ms);
+        std::printf("%-20s %-8s clshade %8.2f ms  llvmpipe %8.2f ms  ratio %5.2fx  reference %8.1f ms  | ",
+                    r.name.c_str(), r.shading.c_str(), r.cl_ms, r.gl_ms, r.gl_ms / r.cl_ms, r.ref_ms);
         for (auto& [stage, ms] : r.stages) std::printf("%s %.2f ", stage.c_str(), ms);
         std::printf("| %.1f Mtri/s %.1f Mpix/s peak %.0f MiB agree %.3f%s\n", r.triangles / r.cl_ms / 1e3,
                     r.covered / r.cl_ms / 1e3, r.peak_mib, r.agree, r.accounted ? "" : " TRIANGLES NOT ACCOUNTED FOR");
@@ -203,21 +217,25 @@ int main(int argc, char** argv) {
     // Machine-readable copies.
     std::ofstream c(csv);
     c << "scene,shading,triangles,pixels,covered,clshade_ms,llvmpipe_ms,reference_ms,speedup_vs_llvmpipe,"
-         "vertex_ms,setup_ms,bin_ms,raster_ms,shade_ms,mtri_per_s,mpix_per_s,peak_mib,agree_8_255,triangles_accounted\n";
+         "vertex_ms,setup_ms,bin_ms,raster_ms,shade_ms,mtri_per_s,mpix_per_s,peak_mib,agree_8_255,triangles_"
+         "accounted\n";
     std::ostringstream j;
-    j << "{\n  \"clshade_device\": \"" << cl->device_name() << "\",\n  \"llvmpipe\": \"" << gl_name << "\",\n  \"rows\": [\n";
+    j << "{\n  \"clshade_device\": \"" << cl->device_name() << "\",\n  \"llvmpipe\": \"" << gl_name
+      << "\",\n  \"rows\": [\n";
     for (size_t i = 0; i < results.size(); ++i) {
         const Result& r = results[i];
         std::map<std::string, double> st(r.stages.begin(), r.stages.end());
-        c << r.name << "," << r.shading << "," << r.triangles << "," << r.pixels << "," << r.covered << "," << r.cl_ms << ","
-          << r.gl_ms << "," << r.ref_ms << "," << r.gl_ms / r.cl_ms << "," << st["vertex"] << "," << st["setup"] << ","
-          << st["bin"] << "," << st["raster"] << "," << st["shade"] << "," << r.triangles / r.cl_ms / 1e3 << ","
+        c << r.name << "," << r.shading << "," << r.triangles << "," << r.pixels << "," << r.covered << "," << r.cl_ms
+          << "," << r.gl_ms << "," << r.ref_ms << "," << r.gl_ms / r.cl_ms << "," << st["vertex"] << "," << st["setup"]
+          << "," << st["bin"] << "," << st["raster"] << "," << st["shade"] << "," << r.triangles / r.cl_ms / 1e3 << ","
           << r.covered / r.cl_ms / 1e3 << "," << r.peak_mib << "," << r.agree << "," << r.accounted << "\n";
-        j << "    {\"scene\": \"" << r.name << "\", \"shading\": \"" << r.shading << "\", \"triangles\": " << r.triangles
-          << ", \"pixels\": " << r.pixels << ", \"clshade_ms\": " << r.cl_ms << ", \"llvmpipe_ms\": "
-          << (std::isnan(r.gl_ms) ? std::string("null") : std::to_string(r.gl_ms)) << ", \"reference_ms\": "
-          << (std::isnan(r.ref_ms) ? std::string("null") : std::to_string(r.ref_ms)) << ", \"stages_ms\": {";
-        for (size_t k = 0; k < r.stages.size(); ++k) j << (k ? ", " : "") << "\"" << r.stages[k].first << "\": " << r.stages[k].second;
+        j << "    {\"scene\": \"" << r.name << "\", \"shading\": \"" << r.shading
+          << "\", \"triangles\": " << r.triangles << ", \"pixels\": " << r.pixels << ", \"clshade_ms\": " << r.cl_ms
+          << ", \"llvmpipe_ms\": " << (std::isnan(r.gl_ms) ? std::string("null") : std::to_string(r.gl_ms))
+          << ", \"reference_ms\": " << (std::isnan(r.ref_ms) ? std::string("null") : std::to_string(r.ref_ms))
+          << ", \"stages_ms\": {";
+        for (size_t k = 0; k < r.stages.size(); ++k)
+            j << (k ? ", " : "") << "\"" << r.stages[k].first << "\": " << r.stages[k].second;
         j << "}, \"peak_mib\": " << r.peak_mib << "}" << (i + 1 < results.size() ? "," : "") << "\n";
     }
     j << "  ]\n}\n";

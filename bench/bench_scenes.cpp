@@ -31,10 +31,12 @@ clshade::Scene engine_scene(int width, int height) {
     s.camera.fovy = 40.0f;
     s.camera.near = 10.0f;
     s.camera.far = 3000.0f;
-    s.lights = {test::directional({1, 2, 1.5f}, {0.9f, 0.85f, 0.8f}), test::directional({-1, 0.5f, -1}, {0.3f, 0.35f, 0.5f}),
+    s.lights = {test::directional({1, 2, 1.5f}, {0.9f, 0.85f, 0.8f}),
+                test::directional({-1, 0.5f, -1}, {0.3f, 0.35f, 0.5f}),
                 test::directional({0, -1, 0.3f}, {0.2f, 0.2f, 0.2f})};
-    s.objects = {test::object(clshade::load_mesh("/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"),
-                              material({0.55f, 0.57f, 0.6f}, {0.6f, 0.6f, 0.6f}, 40.0f))};
+    s.objects = {test::object(
+        clshade::load_mesh("/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"),
+        material({0.55f, 0.57f, 0.6f}, {0.6f, 0.6f, 0.6f}, 40.0f))};
     return s;
 }
 
@@ -45,8 +47,10 @@ clshade::Scene sphere_scene(int width, int height, int approx_triangles) {
     s.image.width = width;
     s.image.height = height;
     s.camera.eye = glm::vec3(0, 0.5f, 3.2f);
-    s.lights = {test::directional({1, 1, 1}, {1, 0.95f, 0.9f}), test::directional({-1, -0.3f, 0.5f}, {0.2f, 0.3f, 0.6f})};
-    s.objects = {test::object(clshade::make_sphere(1.0f, 2 * rings, rings), material({0.8f, 0.3f, 0.2f}, {0.7f, 0.7f, 0.7f}, 32.0f))};
+    s.lights = {test::directional({1, 1, 1}, {1, 0.95f, 0.9f}),
+                test::directional({-1, -0.3f, 0.5f}, {0.2f, 0.3f, 0.6f})};
+    s.objects = {test::object(clshade::make_sphere(1.0f, 2 * rings, rings),
+                              material({0.8f, 0.3f, 0.2f}, {0.7f, 0.7f, 0.7f}, 32.0f))};
     return s;
 }
 
@@ -78,11 +82,13 @@ clshade::Scene lights_scene(int width, int height, int num_lights) {
     }
     s.objects = {
         test::object(clshade::make_plane(12, 12, 256, 256), material({0.7f, 0.7f, 0.7f}, {0.3f, 0.3f, 0.3f}, 16.0f)),
-        test::object(clshade::make_torus(1.0f, 0.35f, 128, 64), material({0.75f, 0.61f, 0.23f}, {0.63f, 0.56f, 0.37f}, 51.2f),
-                     glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(-2.2f, 1.0f, 0.0f)), 1.2f, glm::vec3(1, 0, 0))),
+        test::object(
+            clshade::make_torus(1.0f, 0.35f, 128, 64), material({0.75f, 0.61f, 0.23f}, {0.63f, 0.56f, 0.37f}, 51.2f),
+            glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(-2.2f, 1.0f, 0.0f)), 1.2f, glm::vec3(1, 0, 0))),
         test::object(clshade::make_sphere(1.0f, 128, 64), material({0.15f, 0.25f, 0.8f}, {0.8f, 0.8f, 0.8f}, 96.0f),
                      glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 1.0f, 0.0f))),
-        test::object(clshade::load_mesh("/usr/share/assimp/models/PLY/Wuson.ply"), material({0.7f, 0.7f, 0.6f}, {0.0f, 0.0f, 0.0f}, 0.0f),
+        test::object(clshade::load_mesh("/usr/share/assimp/models/PLY/Wuson.ply"),
+                     material({0.7f, 0.7f, 0.6f}, {0.0f, 0.0f, 0.0f}, 0.0f),
                      glm::translate(glm::mat4(1.0f), glm::vec3(2.3f, 0.9f, 0.0f)))};
     return s;
 }

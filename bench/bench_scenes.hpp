@@ -10,8 +10,8 @@
 
 namespace bench {
 
-clshade::Scene engine_scene(int width, int height);                      // 3 lights
-clshade::Scene sphere_scene(int width, int height, int approx_triangles); // 2 lights
-clshade::Scene lights_scene(int width, int height, int num_lights);      // directional, point, spot
+clshade::Scene engine_scene(int width, int height);                        // 3 lights
+clshade::Scene sphere_scene(int width, int height, int approx_triangles);  // 2 lights
+clshade::Scene lights_scene(int width, int height, int num_lights);        // directional, point, spot
 
 }  // namespace bench

@@ -262,8 +262,10 @@ void GlHarness::render(clshade::Shading mode) {
     glMatrixMode(GL_PROJECTION);
     glm::mat4 proj(m.frame.clip_from_eye);
     glLoadMatrixf(&proj[0][0]);
-    if (mode == clshade::Shading::Gouraud) m.set_fixed_function();
-    else glDisable(GL_LIGHTING);
+    if (mode == clshade::Shading::Gouraud)
+        m.set_fixed_function();
+    else
+        glDisable(GL_LIGHTING);
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_NORMAL_ARRAY);
     for (size_t o = 0; o < m.meshes.size(); ++o) {
@@ -307,7 +309,8 @@ std::vector<unsigned char> GlHarness::pixels() const {
     const Impl& m = *impl_;
     std::vector<unsigned char> out(m.buffer.size());
     size_t row = size_t(m.width) * 4;
-    for (int y = 0; y < m.height; ++y) std::copy_n(&m.buffer[size_t(m.height - 1 - y) * row], row, &out[size_t(y) * row]);
+    for (int y = 0; y < m.height; ++y)
+        std::copy_n(&m.buffer[size_t(m.height - 1 - y) * row], row, &out[size_t(y) * row]);
     return out;
 }
 

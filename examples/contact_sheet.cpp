@@ -22,14 +22,19 @@ int main(int argc, char** argv) {
     std::string device;
     std::vector<std::string> positional;
     for (size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--columns" && i + 1 < args.size()) columns = std::stoi(args[++i]);
-        else if (args[i] == "--size" && i + 1 < args.size()) std::sscanf(args[++i].c_str(), "%dx%d", &w, &h);
-        else if (args[i] == "--device" && i + 1 < args.size()) device = args[++i];
-        else positional.push_back(args[i]);
+        if (args[i] == "--columns" && i + 1 < args.size())
+            columns = std::stoi(args[++i]);
+        else if (args[i] == "--size" && i + 1 < args.size())
+            std::sscanf(args[++i].c_str(), "%dx%d", &w, &h);
+        else if (args[i] == "--device" && i + 1 < args.size())
+            device = args[++i];
+        else
+            positional.push_back(args[i]);
     }
     if (positional.size() < 2 || columns < 1 || w < 1 || h < 1) {
-        std::fprintf(stderr, "usage: clshade_contact_sheet OUT.png LIST.txt [MODEL_DIR] [--columns N] [--size WxH] "
-                             "[--device SPEC]\n");
+        std::fprintf(stderr,
+                     "usage: clshade_contact_sheet OUT.png LIST.txt [MODEL_DIR] [--columns N] [--size WxH] "
+                     "[--device SPEC]\n");
         return 2;
     }
     namespace fs = std::filesystem;
@@ -69,7 +74,8 @@ int main(int argc, char** argv) {
             for (int y = 0; y < h; ++y)
                 for (int x = 0; x < w; ++x)
                     for (int c = 0; c < 4; ++c) sheet.at(x0 + x, y0 + y, c) = f.colour.at(x, y, c);
-            std::printf("%s: %llu pixels covered\n", models[m].first.c_str(), (unsigned long long)f.stats.pixels_covered);
+            std::printf("%s: %llu pixels covered\n", models[m].first.c_str(),
+                        (unsigned long long)f.stats.pixels_covered);
         }
         clshade::write_image(positional[0], sheet);
     } catch (const clshade::Error& e) {

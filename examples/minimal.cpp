@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
         for (float x : {-2.0f, 0.0f, 2.0f}) {
             clshade::Camera cam = scene.camera;
             cam.eye = {x, 1.0f, 5.0f};
-            clshade::Frame frame = renderer->render(cam);                 // colour, depth, triangle ids
+            clshade::Frame frame = renderer->render(cam);  // colour, depth, triangle ids
             clshade::write_image("minimal_" + std::to_string(int(x)) + ".png", frame.colour);
         }
         std::printf("rendered on %s\n", renderer->device_name().c_str());

@@ -323,7 +323,8 @@ class ClRenderer final : public Renderer {
             std::vector<std::string> order;
             for (auto& [stage, ev] : p.events) {
                 double t = (ev.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
-                            ev.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-6;
+                            ev.getProfilingInfo<CL_PROFILING_COMMAND_START>()) *
+                           1e-6;
                 if (!ms.count(stage)) order.push_back(stage);
                 ms[stage] += t;
             }

@@ -27,9 +27,12 @@ bool by_parts(const Object& o) { return o.file_materials && !o.mesh->parts.empty
 // A texture's mip chain appended to the texel array, and its table entry.
 ClsTexture add_texture(const Texture& t, std::vector<cls_float4>& texels) {
     const MipChain chain = build_mip_chain(t);
-    if (texels.size() + chain.texels.size() > 0xFFFFFFFFull) throw InputError("the scene's textures have more than 2^32 texels");
+    if (texels.size() + chain.texels.size() > 0xFFFFFFFFull)
+        throw InputError("the scene's textures have more than 2^32 texels");
     auto wrap = [](Wrap w) {
-        return w == Wrap::ClampToEdge ? CLS_WRAP_CLAMP_TO_EDGE : w == Wrap::MirroredRepeat ? CLS_WRAP_MIRRORED_REPEAT : CLS_WRAP_REPEAT;
+        return w == Wrap::ClampToEdge      ? CLS_WRAP_CLAMP_TO_EDGE
+               : w == Wrap::MirroredRepeat ? CLS_WRAP_MIRRORED_REPEAT
+                                           : CLS_WRAP_REPEAT;
     };
     ClsTexture e{};
     e.width = uint32_t(t.width);
@@ -57,7 +60,8 @@ SceneBuffers flatten_scene(const Scene& scene) {
         if (by_parts(object)) {
             for (size_t k = 0; k < mesh.parts.size(); ++k) {
                 const MeshPart& part = mesh.parts[k];
-                for (uint32_t i = part.first_vertex; i < part.first_vertex + part.vertex_count && i < vertex_entry.size(); ++i)
+                for (uint32_t i = part.first_vertex;
+                     i < part.first_vertex + part.vertex_count && i < vertex_entry.size(); ++i)
                     vertex_entry[i] = entry + uint32_t(k);
             }
         }
@@ -71,7 +75,8 @@ SceneBuffers flatten_scene(const Scene& scene) {
             const glm::vec3 &p = mesh.positions[i], &n = mesh.normals[i];
             const glm::vec4 c = mesh.colours.empty() ? glm::vec4(1.0f) : mesh.colours[i];
             const glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
-            b.vertices.push_back(ClsVertexIn{p.x, p.y, p.z, vertex_entry[i], n.x, n.y, n.z, 0.0f, f4(c), uv.x, uv.y, {0, 0}});
+            b.vertices.push_back(
+                ClsVertexIn{p.x, p.y, p.z, vertex_entry[i], n.x, n.y, n.z, 0.0f, f4(c), uv.x, uv.y, {0, 0}});
         }
         for (const glm::uvec3& t : mesh.triangles) {
             uint32_t e = t.x < vertex_entry.size() ? vertex_entry[t.x] : entry;
@@ -122,7 +127,8 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
     const int w = scene.image.width, h = scene.image.height;
     glm::dmat4 eye_from_world = glm::lookAt(glm::dvec3(cam.eye), glm::dvec3(cam.target), glm::dvec3(cam.up));
     fs.world_from_eye = glm::inverse(glm::dmat3(eye_from_world));
-    fs.clip_from_eye = glm::perspective(glm::radians(double(cam.fovy)), double(w) / double(h), double(cam.near), double(cam.far));
+    fs.clip_from_eye =
+        glm::perspective(glm::radians(double(cam.fovy)), double(w) / double(h), double(cam.near), double(cam.far));
 
     // One entry per part with a material of its own: the scene object's transforms and
     // shading, the part's material.
@@ -137,7 +143,9 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
         obj.scene_object = o;
         obj.colour_material = buffers.colour_material[e];
         Shading mode = scene.objects[o].shading.value_or(scene.shading);
-        obj.shading = mode == Shading::Flat ? CLS_SHADE_FLAT : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD : CLS_SHADE_PHONG;
+        obj.shading = mode == Shading::Flat      ? CLS_SHADE_FLAT
+                      : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD
+                                                 : CLS_SHADE_PHONG;
         fs.objects.push_back(obj);
     }
     for (const Light& l : scene.lights) {

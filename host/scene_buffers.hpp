@@ -15,20 +15,20 @@ namespace clshade {
 
 struct SceneBuffers {
     std::vector<ClsVertexIn> vertices;
-    std::vector<ClsTriangleIn> triangles;  // scene order: object order, then mesh order
-    std::vector<ClsMaterial> materials;    // one per entry of the object table
-    std::vector<uint32_t> scene_object;    // per entry of the object table: its scene object
-    std::vector<uint32_t> colour_material; // per entry: 1 if its vertex colours replace ambient and diffuse
-    std::vector<ClsTexture> textures;      // the materials' textures (ClsMaterial.texture), each once
-    std::vector<cls_float4> texels;        // their mip chains (ClsTexture.offset)
+    std::vector<ClsTriangleIn> triangles;   // scene order: object order, then mesh order
+    std::vector<ClsMaterial> materials;     // one per entry of the object table
+    std::vector<uint32_t> scene_object;     // per entry of the object table: its scene object
+    std::vector<uint32_t> colour_material;  // per entry: 1 if its vertex colours replace ambient and diffuse
+    std::vector<ClsTexture> textures;       // the materials' textures (ClsMaterial.texture), each once
+    std::vector<cls_float4> texels;         // their mip chains (ClsTexture.offset)
 };
 
 struct PreparedView {
     ClsView params{};
     std::vector<ClsObject> objects;
     std::vector<ClsLight> lights;
-    glm::dmat4 clip_from_eye{1.0};  // the projection, for the reference's own math
-    glm::dmat3 world_from_eye{1.0}; // the view's rotation, inverted (world-space normals)
+    glm::dmat4 clip_from_eye{1.0};   // the projection, for the reference's own math
+    glm::dmat3 world_from_eye{1.0};  // the view's rotation, inverted (world-space normals)
 };
 
 SceneBuffers flatten_scene(const Scene& scene);

@@ -19,7 +19,8 @@ void move_into(std::vector<T>& from, T* to) {
 
 std::vector<Frame> Renderer::render_into(const std::vector<View>& views, const std::vector<HostTargets>& targets) {
     if (targets.size() != views.size()) {
-        throw InputError("render_into: " + std::to_string(targets.size()) + " targets for " + std::to_string(views.size()) + " views");
+        throw InputError("render_into: " + std::to_string(targets.size()) + " targets for " +
+                         std::to_string(views.size()) + " views");
     }
     std::vector<Frame> frames = render_batch(views);
     for (size_t i = 0; i < frames.size(); ++i) {

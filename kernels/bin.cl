@@ -75,8 +75,8 @@ __kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats*
 }
 
 __kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStats* stats,
-                          __global const ClsSetupTri* setup, __global const uint* tile_start,
-                          __global uint* tile_fill, uint pair_capacity, __global uint* tile_tris) {
+                          __global const ClsSetupTri* setup, __global const uint* tile_start, __global uint* tile_fill,
+                          uint pair_capacity, __global uint* tile_tris) {
     uint n = num_pieces(f, stats, extra_capacity);
     uint begin = get_global_id(0) * CLS_BIN_RUN;
     uint end = min(begin + CLS_BIN_RUN, n);

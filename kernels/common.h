@@ -20,8 +20,8 @@ CLS_ALWAYS_INLINE void cls_load_clip(__global const ClsVertexOut* v, ClsTriangle
 
 /* The same, also stored in lane l of the rows clip[4 * k .. 4 * k + 3] (vertex k's x,
  * y, z, w) that the vector code of setup and shading reads. */
-CLS_ALWAYS_INLINE void cls_gather_clip(__global const ClsVertexOut* v, ClsTriangleIn t, int l, float clip[12][CLS_LANES],
-                                       ClsClipVert* c) {
+CLS_ALWAYS_INLINE void cls_gather_clip(__global const ClsVertexOut* v, ClsTriangleIn t, int l,
+                                       float clip[12][CLS_LANES], ClsClipVert* c) {
     cls_load_clip(v, t, c);
     for (int k = 0; k < 3; ++k) {
         clip[4 * k][l] = c[k].x;

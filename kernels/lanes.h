@@ -101,8 +101,8 @@ static inline __attribute__((always_inline)) float cls_hmax_n(floatN v) {
 /* Per-lane values live in arrays a[k][CLS_LANES], one row per quantity: fill a row
  * with one vector store. (Filling them lane by lane in a loop over k lets LLVM emit a
  * scatter, which is microcoded and very slow on AMD CPUs.) */
-#define CLS_FILL_ROWS(a, rows, value)                                  \
-    do {                                                               \
+#define CLS_FILL_ROWS(a, rows, value)                                                     \
+    do {                                                                                  \
         for (int row_ = 0; row_ < (rows); ++row_) vstoreN((floatN)(value), 0, (a)[row_]); \
     } while (0)
 

@@ -88,8 +88,10 @@ CLS_ALWAYS_INLINE floatN cls_log2_n(floatN x) {
 CLS_ALWAYS_INLINE floatN cls_exp2_n(floatN x) {
     x = clamp(x, -126.0f, 126.0f);
     floatN i = floor(x), t = x - i;
-    floatN p = 1.0f + t * (0.693147182f + t * (0.240226507f + t * (0.0555041087f + t * (0.00961812911f +
-                     t * (0.00133335581f + t * 0.000154035304f)))));
+    floatN p =
+        1.0f + t * (0.693147182f +
+                    t * (0.240226507f +
+                         t * (0.0555041087f + t * (0.00961812911f + t * (0.00133335581f + t * 0.000154035304f)))));
     return p * as_floatN((convert_intN(i) + CLS_F32_EXPONENT_BIAS) << CLS_F32_MANTISSA_BITS);
 }
 
@@ -102,9 +104,9 @@ CLS_ALWAYS_INLINE floatN cls_powr_n(floatN x, floatN y) {
 }
 
 /* The lit colour at eye-space points p with unit normals n, every lane, clamped. */
-CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, floatN ny, floatN nz, const ClsMaterialN* m,
-                                   __global const ClsLight* lights, ClsView f, floatN* out_r, floatN* out_g,
-                                   floatN* out_b) {
+CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, floatN ny, floatN nz,
+                                   const ClsMaterialN* m, __global const ClsLight* lights, ClsView f, floatN* out_r,
+                                   floatN* out_g, floatN* out_b) {
     floatN ar = m->ar, ag = m->ag, ab = m->ab, dr = m->dr, dg = m->dg, db = m->db;
     floatN sr = m->sr, sg = m->sg, sb = m->sb, shin = m->shininess;
     /* Emission and the global ambient. */
@@ -215,8 +217,8 @@ CLS_ALWAYS_INLINE void cls_light_lanes(float in[6][CLS_LANES], const int* materi
                               vloadN(0, colours->use));
     }
     floatN r, g, b;
-    cls_light_n(vloadN(0, in[0]), vloadN(0, in[1]), vloadN(0, in[2]), vloadN(0, in[3]), vloadN(0, in[4]), vloadN(0, in[5]), &m,
-                lights, f, &r, &g, &b);
+    cls_light_n(vloadN(0, in[0]), vloadN(0, in[1]), vloadN(0, in[2]), vloadN(0, in[3]), vloadN(0, in[4]),
+                vloadN(0, in[5]), &m, lights, f, &r, &g, &b);
     float rgb[3][CLS_LANES];
     vstoreN(r, 0, rgb[0]);
     vstoreN(g, 0, rgb[1]);

@@ -25,36 +25,37 @@
 
 /* Count row r's covered samples, then the depth test LESS (equal depth goes to the
  * earlier triangle) for them. */
-#define CLS_DEPTH_TEST(r, cov)                                                                             \
-    do {                                                                                                   \
-        covered += (cov) & 1;                                                                              \
-        float dy = (float)((y0 + (r)) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - t->y[0]);                        \
-        floatN z = zx + t->dzdy * dy;                                                                      \
-        z = select(z, (floatN)(0.0f), z < 0.0f);                                                           \
-        z = select(z, (floatN)(1.0f), z > 1.0f);                                                           \
-        intN pass = (cov) & ((z < best_z[r]) |                                                             \
-                             ((z == best_z[r]) & (best_tri[r] > tri) & (best_tri[r] != CLS_NO_TRIANGLE))); \
-        best_z[r] = select(best_z[r], z, pass);                                                            \
-        best_tri[r] = select(best_tri[r], (uintN)(tri), pass);                                             \
+#define CLS_DEPTH_TEST(r, cov)                                                                                       \
+    do {                                                                                                             \
+        covered += 1 & (cov);                                                                                        \
+        float dy = (float)((y0 + (r)) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - t->y[0]);                                  \
+        floatN z = zx + t->dzdy * dy;                                                                                \
+        z = select(z, (floatN)(0.0f), z < 0.0f);                                                                     \
+        z = select(z, (floatN)(1.0f), z > 1.0f);                                                                     \
+        intN pass =                                                                                                  \
+            (cov) & ((z < best_z[r]) | ((z == best_z[r]) & (best_tri[r] > tri) & (best_tri[r] != CLS_NO_TRIANGLE))); \
+        best_z[r] = select(best_z[r], z, pass);                                                                      \
+        best_tri[r] = select(best_tri[r], (uintN)(tri), pass);                                                       \
     } while (0)
 
 /* Rows r0..r1: a sample is covered where all three edge values are >= 0 (32- or 64-bit
  * lanes, as a 32-bit mask); then the values step to the next row and the row's samples
  * take the depth test. */
-#define CLS_COVER_ROWS()                                                                       \
-    do {                                                                                       \
-        for (int r = r0; r <= r1; ++r) {                                                       \
-            intN cov = convert_intN((edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0));         \
-            edge[0] += step[0];                                                                \
-            edge[1] += step[1];                                                                \
-            edge[2] += step[2];                                                                \
-            CLS_DEPTH_TEST(r, cov);                                                            \
-        }                                                                                      \
+#define CLS_COVER_ROWS()                                                               \
+    do {                                                                               \
+        for (int r = r0; r <= r1; ++r) {                                               \
+            intN cov = convert_intN((edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0)); \
+            edge[0] += step[0];                                                        \
+            edge[1] += step[1];                                                        \
+            edge[2] += step[2];                                                        \
+            CLS_DEPTH_TEST(r, cov);                                                    \
+        }                                                                              \
     } while (0)
 
-__kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity, __global const uint* tile_tris,
-                           __global const uint* tile_start, __global const uint* tile_counts, __global float* vis_depth,
-                           __global uint* vis_tri, __global uint* tile_stats, __global uint* visible) {
+__kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
+                           __global const uint* tile_tris, __global const uint* tile_start,
+                           __global const uint* tile_counts, __global float* vis_depth, __global uint* vis_tri,
+                           __global uint* tile_stats, __global uint* visible) {
     __local uint fragments, covered_pixels;
     uint tile = get_group_id(0);
     uint lid = get_local_id(0);
@@ -66,7 +67,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
     int x0 = (int)(tile % f.tiles_x) * CLS_TILE_SIZE + first % CLS_TILE_SIZE;
     int y0 = (int)(tile / f.tiles_x) * CLS_TILE_SIZE + first / CLS_TILE_SIZE;
     intN px = (intN)(x0) + CLS_LANE_IDS;
-    longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;  /* fixed-point pixel centres */
+    longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; /* fixed-point pixel centres */
     floatN best_z[CLS_RASTER_ROWS];
     uintN best_tri[CLS_RASTER_ROWS];
     /* Pixels outside the image start at depth 0: nothing passes LESS there, so they
@@ -116,8 +117,8 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
             intN edge[3];
             int step[3];
             for (int e = 0; e < 3; ++e) {
-                long at_x0 = ex[e] * (cy0 - (long)t->y[e]) - ey[e] * ((long)x0 * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - (long)t->x[e]) +
-                             (long)t->bias[e];
+                long at_x0 = ex[e] * (cy0 - (long)t->y[e]) -
+                             ey[e] * ((long)x0 * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - (long)t->x[e]) + (long)t->bias[e];
                 edge[e] = (int)at_x0 - (int)ey[e] * CLS_SUBPIXEL * CLS_LANE_IDS;
                 step[e] = (int)ex[e] * CLS_SUBPIXEL;
             }

@@ -31,8 +31,10 @@ CLS_ALWAYS_INLINE int setup_pieces(uint t, const ClsClipVert* c, int category, i
         /* The common case: nothing to clip, at most one piece, straight to its slot. */
         ClsSetupTri piece;
         count = cls_setup_fan(c, 3, t, &f, &piece);
-        if (count) setup[t] = piece;
-        else category = cls_empty_category(c, 3, &f);
+        if (count)
+            setup[t] = piece;
+        else
+            category = cls_empty_category(c, 3, &f);
     } else if (category == CLS_SETUP_DRAWN) {
         ClsClipVert poly[CLS_CLIP_MAX_VERTS];
         ClsSetupTri pieces[CLS_MAX_SUBTRIS];
@@ -88,7 +90,8 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
     floatN orient = (x[0] * m0 + x[1] * m1) + x[2] * m2;
     intN back = orient < 0.0f;
     intN culled = f.cull == CLS_CULL_BACK ? back : (f.cull == CLS_CULL_FRONT ? (back == 0) : (intN)(0));
-    intN direct = ok & ((out_l | out_r | out_b | out_t | out_n | out_f) == 0) & (orient != 0.0f) & (culled == 0) & (needs_clip == 0);
+    intN direct = ok & ((out_l | out_r | out_b | out_t | out_n | out_f) == 0) & (orient != 0.0f) & (culled == 0) &
+                  (needs_clip == 0);
     /* cls_project and cls_snap. */
     intN X[3], Y[3];
     floatN sz[3];
@@ -104,7 +107,8 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
         snappable &= (fabs(sx) <= CLS_SCREEN_LIMIT) & (fabs(sy) <= CLS_SCREEN_LIMIT);
     }
     /* cls_make_setup_tri: area, orientation, fill bias, box, depth plane. */
-    longN area = convert_longN(X[1] - X[0]) * convert_longN(Y[2] - Y[0]) - convert_longN(Y[1] - Y[0]) * convert_longN(X[2] - X[0]);
+    longN area = convert_longN(X[1] - X[0]) * convert_longN(Y[2] - Y[0]) -
+                 convert_longN(Y[1] - Y[0]) * convert_longN(X[2] - X[0]);
     intN flip = convert_intN(area < 0);
     area = convert_longN(abs(area));
     intN X1 = select(X[1], X[2], flip), X2 = select(X[2], X[1], flip);

@@ -107,7 +107,8 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         s->a[4] = (float4)(planes[15][l], planes[16][l], planes[17][l], 0.0f);
         s->a[5] = (float4)(planes[18][l], planes[19][l], planes[20][l], 0.0f);
         if (cls_tag_mode(tag[l]) != CLS_TAG_PHONG_COLOURED) continue;
-        for (int k = 6; k < 10; ++k) s->a[k] = (float4)(planes[3 * k + 3][l], planes[3 * k + 4][l], planes[3 * k + 5][l], 0.0f);
+        for (int k = 6; k < 10; ++k)
+            s->a[k] = (float4)(planes[3 * k + 3][l], planes[3 * k + 4][l], planes[3 * k + 5][l], 0.0f);
     }
 }
 
@@ -116,9 +117,9 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
  * winding (negated for back faces under two-sided lighting), the others' attribute
  * planes. Triangles the raster left without a pixel are skipped. */
 __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                          __global const ClsObject* objects, __global const ClsMaterial* materials,
-                          __global const ClsLight* lights, __global const ClsSetupTri* setup,
-                          __global const uint* visible, __global ClsTriShade* shade) {
+                              __global const ClsObject* objects, __global const ClsMaterial* materials,
+                              __global const ClsLight* lights, __global const ClsSetupTri* setup,
+                              __global const uint* visible, __global ClsTriShade* shade) {
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_triangles) return;
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
@@ -157,7 +158,8 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
         cls_set_light_in(light_in, l, centroid, n);
         /* With colour_material: the mean of the vertex colours. */
         if (o->colour_material) {
-            cls_colour_lanes_set(&colours, l, (verts[tri.v0].colour + verts[tri.v1].colour + verts[tri.v2].colour) / 3.0f);
+            cls_colour_lanes_set(&colours, l,
+                                 (verts[tri.v0].colour + verts[tri.v1].colour + verts[tri.v2].colour) / 3.0f);
         }
         material[l] = (int)o->material;
         any_flat = 1;
@@ -210,7 +212,7 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
     floatN a = (floatN)(f.background.w);
     floatN px = (floatN)(0.0f), py = (floatN)(0.0f), pz = (floatN)(-1.0f);
     floatN nx = (floatN)(0.0f), ny = (floatN)(0.0f), nz = (floatN)(1.0f);
-    floatN vr = (floatN)(0.0f), vg = (floatN)(0.0f), vb = (floatN)(0.0f);  /* vertex colours (coloured phong) */
+    floatN vr = (floatN)(0.0f), vg = (floatN)(0.0f), vb = (floatN)(0.0f); /* vertex colours (coloured phong) */
     intN phong = (intN)(0), coloured = (intN)(0), material = (intN)(-1);
     int any_phong = 0, any_coloured = 0;
     for (int l = 0; l < CLS_LANES; ++l) {
@@ -307,9 +309,10 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
  * Barycentrics come from the clip-space vertices (lambda_i ~ (c_j x c_k) . (X, Y, 1)
  * over (x, y, w)), so they hold for clipped triangles too. */
 __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
-                           __global const ClsVertexOut* verts, __global const ClsObject* objects, uint wanted, float4 world_x, float4 world_y,
-                           float4 world_z, __global uint* object, __global float* eye_distance,
-                           __global float4* normal_eye, __global float4* normal_world, __global float4* bary) {
+                           __global const ClsVertexOut* verts, __global const ClsObject* objects, uint wanted,
+                           float4 world_x, float4 world_y, float4 world_z, __global uint* object,
+                           __global float* eye_distance, __global float4* normal_eye, __global float4* normal_world,
+                           __global float4* bary) {
     uint p = get_global_id(0);
     if (p >= f.width * f.height) return;
     uint id = vis_tri[p];
@@ -322,8 +325,10 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
         __global const ClsVertexOut* v[3] = {&verts[t.v0], &verts[t.v1], &verts[t.v2]};
         ClsClipVert cv[3];
         cls_load_clip(verts, t, cv);
-        float3 c[3] = {(float3)(cv[0].x, cv[0].y, cv[0].w), (float3)(cv[1].x, cv[1].y, cv[1].w), (float3)(cv[2].x, cv[2].y, cv[2].w)};
-        float3 q = (float3)(((float)(p % f.width) + 0.5f) / f.half_w - 1.0f, 1.0f - ((float)(p / f.width) + 0.5f) / f.half_h, 1.0f);
+        float3 c[3] = {(float3)(cv[0].x, cv[0].y, cv[0].w), (float3)(cv[1].x, cv[1].y, cv[1].w),
+                       (float3)(cv[2].x, cv[2].y, cv[2].w)};
+        float3 q = (float3)(((float)(p % f.width) + 0.5f) / f.half_w - 1.0f,
+                            1.0f - ((float)(p / f.width) + 0.5f) / f.half_h, 1.0f);
         float l0 = dot(cross(c[1], c[2]), q), l1 = dot(cross(c[2], c[0]), q), l2 = dot(cross(c[0], c[1]), q);
         float inv = 1.0f / (l0 + l1 + l2);
         l0 *= inv;

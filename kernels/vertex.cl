@@ -11,7 +11,7 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
                                __global ClsVertexOut* vout) {
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_vertices) return;
-    float light_in[6][CLS_LANES];  /* eye position and normal per lane */
+    float light_in[6][CLS_LANES]; /* eye position and normal per lane */
     int material[CLS_LANES];
     int any_gouraud = 0;
     ClsColourLanes colours;
@@ -54,8 +54,10 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
         cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour);
         for (int l = 0; l < CLS_LANES; ++l) {
             if (material[l] < 0) continue;
-            if (side) vout[base + (uint)l].colour_back = colour[l];
-            else vout[base + (uint)l].colour_front = colour[l];
+            if (side)
+                vout[base + (uint)l].colour_back = colour[l];
+            else
+                vout[base + (uint)l].colour_front = colour[l];
         }
     }
 }

@@ -67,16 +67,17 @@ inline bool allow_no_opencl() {
     const char* v = std::getenv("CLSHADE_TESTS_ALLOW_NO_OPENCL");
     return v && std::string(v) == "1";
 }
-#define REQUIRE_CL(r)                                                                                     \
-    do {                                                                                                  \
-        if (!(r)) {                                                                                       \
-            if (!test::allow_no_opencl()) {                                                               \
-                FAIL("no OpenCL CPU device: this [cl] test cannot run (set CLSHADE_TESTS_ALLOW_NO_OPENCL=1 " \
-                     "to report it as skipped instead)");                                                 \
-            }                                                                                             \
-            WARN("SKIPPED (CLSHADE_TESTS_ALLOW_NO_OPENCL=1): no OpenCL CPU device, kernel test not run"); \
-            return;                                                                                       \
-        }                                                                                                 \
+#define REQUIRE_CL(r)                                                                                       \
+    do {                                                                                                    \
+        if (!(r)) {                                                                                         \
+            if (!test::allow_no_opencl()) {                                                                 \
+                FAIL(                                                                                       \
+                    "no OpenCL CPU device: this [cl] test cannot run (set CLSHADE_TESTS_ALLOW_NO_OPENCL=1 " \
+                    "to report it as skipped instead)");                                                    \
+            }                                                                                               \
+            WARN("SKIPPED (CLSHADE_TESTS_ALLOW_NO_OPENCL=1): no OpenCL CPU device, kernel test not run");   \
+            return;                                                                                         \
+        }                                                                                                   \
     } while (0)
 
 // The real CLI, with stdout and stderr together.
@@ -105,7 +106,9 @@ inline CliRun run_cli_in_shell(const std::string& script) {
     return run_command("POCL_DEVICES=pthread bash -c '" + quoted + "' 2>&1");
 }
 
-inline CliRun run_cli(const std::string& args) { return run_cli_in_shell(std::string("\"") + CLSHADE_CLI + "\" " + args); }
+inline CliRun run_cli(const std::string& args) {
+    return run_cli_in_shell(std::string("\"") + CLSHADE_CLI + "\" " + args);
+}
 
 // A context and queue of the caller's own on the first CPU device (released on scope exit).
 struct CallerOpenCL {
@@ -148,19 +151,19 @@ inline constexpr double kEyeDistanceTolerance = 2e-5, kNormalTolerance = 1e-4, k
 // and pixels b covers and a does not, besides pixels both cover with another triangle.
 struct Diff {
     size_t pixels = 0;
-    size_t owner_mismatch = 0;          // every pixel whose triangle id differs (the three below)
-    size_t only_a = 0, only_b = 0;      // covered in one frame and not the other
-    size_t other_triangle = 0;          // covered in both, by different triangles
-    size_t colour_nan = 0, depth_nan = 0;  // pixels with a NaN in either frame
-    size_t colour_over = 0, depth_over = 0;  // pixels over the tolerance (NaN included)
+    size_t owner_mismatch = 0;                  // every pixel whose triangle id differs (the three below)
+    size_t only_a = 0, only_b = 0;              // covered in one frame and not the other
+    size_t other_triangle = 0;                  // covered in both, by different triangles
+    size_t colour_nan = 0, depth_nan = 0;       // pixels with a NaN in either frame
+    size_t colour_over = 0, depth_over = 0;     // pixels over the tolerance (NaN included)
     float max_colour = 0.0f, max_depth = 0.0f;  // over the pixels without NaN
     std::string describe() const {
         std::ostringstream s;
-        s << pixels << " pixels: " << owner_mismatch << " with another triangle id (" << only_a << " covered only in the first, "
-          << only_b << " only in the second, " << other_triangle << " by different triangles), max colour difference "
-          << max_colour * 255.0f << "/255 (" << colour_over << " pixels over tolerance, " << colour_nan
-          << " with NaN), max depth difference " << max_depth << " (" << depth_over << " over tolerance, " << depth_nan
-          << " with NaN)";
+        s << pixels << " pixels: " << owner_mismatch << " with another triangle id (" << only_a
+          << " covered only in the first, " << only_b << " only in the second, " << other_triangle
+          << " by different triangles), max colour difference " << max_colour * 255.0f << "/255 (" << colour_over
+          << " pixels over tolerance, " << colour_nan << " with NaN), max depth difference " << max_depth << " ("
+          << depth_over << " over tolerance, " << depth_nan << " with NaN)";
         return s.str();
     }
     // Every output within its tolerance and the same triangle on every pixel.
@@ -168,7 +171,8 @@ struct Diff {
 };
 
 // Compare colour, depth and triangle ids of a and b (all three must be present in both).
-inline Diff compare(const clshade::Frame& a, const clshade::Frame& b, float colour_tolerance, float depth_tolerance = 0.0f) {
+inline Diff compare(const clshade::Frame& a, const clshade::Frame& b, float colour_tolerance,
+                    float depth_tolerance = 0.0f) {
     Diff d;
     REQUIRE(a.colour.width == b.colour.width);
     REQUIRE(a.colour.height == b.colour.height);
@@ -184,16 +188,21 @@ inline Diff compare(const clshade::Frame& a, const clshade::Frame& b, float colo
         uint32_t ta = a.triangle[p], tb = b.triangle[p];
         if (ta != tb) {
             ++d.owner_mismatch;
-            if (tb == none) ++d.only_a;
-            else if (ta == none) ++d.only_b;
-            else ++d.other_triangle;
+            if (tb == none)
+                ++d.only_a;
+            else if (ta == none)
+                ++d.only_b;
+            else
+                ++d.other_triangle;
         }
         bool nan = false;
         float worst = 0.0f;
         for (int c = 0; c < 4; ++c) {
             float x = a.colour.pixels[p * 4 + c], y = b.colour.pixels[p * 4 + c];
-            if (std::isnan(x) || std::isnan(y)) nan = true;
-            else worst = std::max(worst, std::fabs(x - y));
+            if (std::isnan(x) || std::isnan(y))
+                nan = true;
+            else
+                worst = std::max(worst, std::fabs(x - y));
         }
         d.colour_nan += nan;
         d.colour_over += nan || worst > colour_tolerance;

@@ -17,7 +17,8 @@ namespace test {
 inline std::shared_ptr<clshade::Mesh> mesh(clshade::Mesh m) { return std::make_shared<clshade::Mesh>(std::move(m)); }
 
 // One object with the given mesh and material.
-inline clshade::Object object(clshade::Mesh m, const clshade::Material& mat = {}, const glm::mat4& xf = glm::mat4(1.0f)) {
+inline clshade::Object object(clshade::Mesh m, const clshade::Material& mat = {},
+                              const glm::mat4& xf = glm::mat4(1.0f)) {
     clshade::Object o;
     o.mesh = mesh(std::move(m));
     o.material = mat;
@@ -109,7 +110,8 @@ inline clshade::Scene base_scene(int w = 160, int h = 120) {
     return s;
 }
 
-inline glm::mat4 trs(glm::vec3 t, float angle = 0.0f, glm::vec3 axis = glm::vec3(0, 1, 0), glm::vec3 s = glm::vec3(1.0f)) {
+inline glm::mat4 trs(glm::vec3 t, float angle = 0.0f, glm::vec3 axis = glm::vec3(0, 1, 0),
+                     glm::vec3 s = glm::vec3(1.0f)) {
     glm::mat4 m = glm::translate(glm::mat4(1.0f), t);
     if (angle != 0.0f) m = glm::rotate(m, glm::radians(angle), axis);
     return glm::scale(m, s);
@@ -117,7 +119,8 @@ inline glm::mat4 trs(glm::vec3 t, float angle = 0.0f, glm::vec3 axis = glm::vec3
 
 // Geometry at exact screen positions (see ScreenPlane): a triangle, and a w x h
 // rectangle at (x, y) as two triangles split along its diagonal (clockwise if `cw`).
-inline void add_screen_tri(clshade::Mesh& m, const ScreenPlane& sp, glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, double z = 0.0) {
+inline void add_screen_tri(clshade::Mesh& m, const ScreenPlane& sp, glm::dvec2 a, glm::dvec2 b, glm::dvec2 c,
+                           double z = 0.0) {
     uint32_t base = uint32_t(m.positions.size());
     for (glm::dvec2 p : {a, b, c}) {
         m.positions.push_back(sp.at(p.x, p.y, z));
@@ -126,7 +129,8 @@ inline void add_screen_tri(clshade::Mesh& m, const ScreenPlane& sp, glm::dvec2 a
     m.triangles.emplace_back(base, base + 1, base + 2);
 }
 
-inline void add_screen_quad(clshade::Mesh& m, const ScreenPlane& sp, double x, double y, double w, double h, bool cw, double z = 0.0) {
+inline void add_screen_quad(clshade::Mesh& m, const ScreenPlane& sp, double x, double y, double w, double h, bool cw,
+                            double z = 0.0) {
     glm::dvec2 p00(x, y), p10(x + w, y), p11(x + w, y + h), p01(x, y + h);
     // Screen y runs down: (p01, p11, p10) is counter-clockwise in window space.
     if (cw) {
@@ -158,8 +162,10 @@ inline std::vector<NamedScene> scenes() {
     {
         clshade::Scene s = base_scene();
         s.light_model.local_viewer = true;
-        s.lights = {point({1.5f, 1.0f, 1.5f}, {1, 1, 1}, {0.5f, 0.2f, 0.05f}), point({-2, 0.5f, 0.5f}, {0.3f, 0.6f, 1}, {1, 0, 0.2f})};
-        s.objects = {object(clshade::make_torus(1.0f, 0.35f, 24, 12), shiny({0.3f, 0.7f, 0.3f}, 64.0f), trs({0, 0, 0}, 60, {1, 0, 0})),
+        s.lights = {point({1.5f, 1.0f, 1.5f}, {1, 1, 1}, {0.5f, 0.2f, 0.05f}),
+                    point({-2, 0.5f, 0.5f}, {0.3f, 0.6f, 1}, {1, 0, 0.2f})};
+        s.objects = {object(clshade::make_torus(1.0f, 0.35f, 24, 12), shiny({0.3f, 0.7f, 0.3f}, 64.0f),
+                            trs({0, 0, 0}, 60, {1, 0, 0})),
                      object(clshade::make_plane(8, 8, 8, 8), clshade::Material{}, trs({0, -1.2f, 0}))};
         out.push_back({"attenuated point lights, local viewer", s});
     }
@@ -213,7 +219,8 @@ inline std::vector<NamedScene> scenes() {
         s.camera = sp.camera();
         // The third light grazes the surface exactly (n.L == 0): the f_i gate keeps its
         // highlight off, although n.h > 0.
-        s.lights = {directional({0.3f, 0.4f, 1}, {1, 1, 1}), point({0.5f, 0.5f, 1.0f}, {0.6f, 0.5f, 0.3f}, {1, 0.2f, 0.1f}),
+        s.lights = {directional({0.3f, 0.4f, 1}, {1, 1, 1}),
+                    point({0.5f, 0.5f, 1.0f}, {0.6f, 0.5f, 0.3f}, {1, 0.2f, 0.1f}),
                     directional({1, 0, 0}, {0.5f, 0.5f, 0.5f})};
         clshade::Mesh m;
         for (int j = 0; j < 5; ++j)
@@ -244,8 +251,8 @@ inline std::vector<NamedScene> scenes() {
         clshade::Mesh stack, nearer;
         for (int k = 0; k < 24; ++k) add_screen_quad(stack, sp, 48.0, 32.0, 32.0, 32.0, k % 2 == 0);
         add_screen_quad(nearer, sp, 52.5, 36.5, 20.0, 20.0, false, 1e-5);
-        s.objects = {object(a, shiny({1, 0.2f, 0.2f})), object(b, shiny({0.2f, 1, 0.2f})),
-                     object(c, shiny({0.2f, 0.2f, 1})), object(front, shiny({1, 1, 0.2f})),
+        s.objects = {object(a, shiny({1, 0.2f, 0.2f})),        object(b, shiny({0.2f, 1, 0.2f})),
+                     object(c, shiny({0.2f, 0.2f, 1})),        object(front, shiny({1, 1, 0.2f})),
                      object(stack, shiny({0.5f, 0.5f, 0.5f})), object(nearer, shiny({0.9f, 0.5f, 0.1f}))};
         out.push_back({"depth ties between coplanar triangles", s});
     }
@@ -262,7 +269,6 @@ inline std::vector<NamedScene> scenes() {
     return out;
 }
 
-
 // Overlapping, coplanar and intersecting geometry, so that depth ties and the bin
 // order matter: two identical spheres (a tie on every pixel) and a plane through them.
 inline clshade::Scene tricky_scene() {
@@ -278,7 +284,8 @@ inline clshade::Scene tricky_scene() {
 inline clshade::Scene two_objects() {
     clshade::Scene s = lit_scene(96, 72);
     s.objects = {object(clshade::make_torus(1.0f, 0.3f, 24, 12), shiny({0.9f, 0.5f, 0.1f})),
-                 object(clshade::make_cube(0.8f), shiny({0.2f, 0.4f, 0.9f}), glm::translate(glm::mat4(1.0f), glm::vec3(1.5f, 0, 0)))};
+                 object(clshade::make_cube(0.8f), shiny({0.2f, 0.4f, 0.9f}),
+                        glm::translate(glm::mat4(1.0f), glm::vec3(1.5f, 0, 0)))};
     return s;
 }
 
@@ -287,7 +294,8 @@ inline clshade::Scene big_scene() {
     clshade::Scene s = lit_scene(1600, 1400);
     s.camera.eye = glm::vec3(0.5f, 1.0f, 4.0f);
     s.objects = {object(clshade::make_sphere(1.0f, 48, 24), shiny({0.8f, 0.4f, 0.2f})),
-                 object(clshade::make_plane(6, 6, 8, 8), clshade::Material{}, glm::translate(glm::mat4(1.0f), glm::vec3(0, -1, 0)))};
+                 object(clshade::make_plane(6, 6, 8, 8), clshade::Material{},
+                        glm::translate(glm::mat4(1.0f), glm::vec3(0, -1, 0)))};
     return s;
 }
 
@@ -300,7 +308,8 @@ inline clshade::Scene overflowing_scene(float r, float g, float b) {
     for (int k = 0; k < 40; ++k) {
         float z = -0.05f * float(k), y = 0.02f * float(k);
         uint32_t base = uint32_t(m.positions.size());
-        m.positions.insert(m.positions.end(), {glm::vec3(-4, -3 + y, z), glm::vec3(4, -3, z), glm::vec3(4, 3, z), glm::vec3(-4, 3 - y, z)});
+        m.positions.insert(m.positions.end(), {glm::vec3(-4, -3 + y, z), glm::vec3(4, -3, z), glm::vec3(4, 3, z),
+                                               glm::vec3(-4, 3 - y, z)});
         for (int i = 0; i < 4; ++i) m.normals.emplace_back(0.0f, 0.2f * float(k % 3), 1.0f);
         m.triangles.emplace_back(base, base + 1, base + 2);
         m.triangles.emplace_back(base, base + 2, base + 3);
@@ -328,7 +337,8 @@ inline clshade::Scene many_pairs_scene() {
     for (int k = 0; k < 40; ++k) {
         float z = -0.05f * float(k), tilt = 0.01f * float(k % 7);
         uint32_t base = uint32_t(m.positions.size());
-        m.positions.insert(m.positions.end(), {glm::vec3(-4, -3, z), glm::vec3(4, -3, z + tilt), glm::vec3(4, 3, z), glm::vec3(-4, 3, z - tilt)});
+        m.positions.insert(m.positions.end(), {glm::vec3(-4, -3, z), glm::vec3(4, -3, z + tilt), glm::vec3(4, 3, z),
+                                               glm::vec3(-4, 3, z - tilt)});
         for (int i = 0; i < 4; ++i) m.normals.emplace_back(0.0f, 0.0f, 1.0f);
         // Alternate which diagonal splits the quad, so the layers do not share edges.
         if (k % 2) {
@@ -345,7 +355,8 @@ inline clshade::Scene many_pairs_scene() {
             if ((i + j) % 2) continue;
             float x = -3.6f + 1.2f * float(i), y = -2.4f + 1.2f * float(j);
             uint32_t base = uint32_t(m.positions.size());
-            m.positions.insert(m.positions.end(), {glm::vec3(x, y, 0.5f), glm::vec3(x + 1.1f, y, 0.5f), glm::vec3(x + 1.1f, y + 1.1f, 0.6f)});
+            m.positions.insert(m.positions.end(), {glm::vec3(x, y, 0.5f), glm::vec3(x + 1.1f, y, 0.5f),
+                                                   glm::vec3(x + 1.1f, y + 1.1f, 0.6f)});
             for (int k = 0; k < 3; ++k) m.normals.emplace_back(0.0f, 0.0f, 1.0f);
             m.triangles.emplace_back(base, base + 1, base + 2);
         }

@@ -44,9 +44,7 @@ struct BadCase {
     std::string expected;  // a part of the message
 };
 
-std::string with_object(const std::string& object_fields) {
-    return R"({"objects": [{)" + object_fields + "}]}";
-}
+std::string with_object(const std::string& object_fields) { return R"({"objects": [{)" + object_fields + "}]}"; }
 
 std::string with_light(const std::string& light_fields) {
     return R"({"lights": [{}, {)" + light_fields + R"(}], "objects": [{)" + kCube + "}]}";
@@ -64,8 +62,10 @@ TEST_CASE("broken scenes: message, exit code 2, no output", "[cli][bad-input]") 
     const std::vector<BadCase> cases = {
         {"JSON syntax error", "{\n  \"image\": {\n    \"width\": 640,,\n  }\n}", "line 3, column"},
         {"top-level unknown key", R"({"imgae": {}})", "imgae: unknown key"},
-        {"nested unknown key", with_object(std::string(kCube) + R"(, "materal": {})"), "objects[0].materal: unknown key"},
-        {"unknown material key", with_object(std::string(kCube) + R"(, "material": {"shine": 3})"), "objects[0].material.shine: unknown key"},
+        {"nested unknown key", with_object(std::string(kCube) + R"(, "materal": {})"),
+         "objects[0].materal: unknown key"},
+        {"unknown material key", with_object(std::string(kCube) + R"(, "material": {"shine": 3})"),
+         "objects[0].material.shine: unknown key"},
         {"wrong type", R"({"image": {"width": "640"}})", "image.width: expected a number"},
         {"wrong array length", R"({"camera": {"eye": [0, 1]}})", "camera.eye: expected 3 numbers"},
         {"fractional size", R"({"image": {"width": 64.5}})", "image.width: expected a whole number"},
@@ -87,13 +87,21 @@ TEST_CASE("broken scenes: message, exit code 2, no output", "[cli][bad-input]") 
         {"negative attenuation", with_light(R"("attenuation": [1, -0.5, 0])"), "lights[1].attenuation"},
         {"zero attenuation", with_light(R"("attenuation": [0, 0, 0])"), "lights[1].attenuation: all three are 0"},
         {"infinite colour", with_light(R"("diffuse": [1e999, 0, 0])"), "number overflow parsing '1e999'"},
-        {"shininess", with_object(std::string(kCube) + R"(, "material": {"shininess": 200})"), "objects[0].material.shininess: 200"},
-        {"negative shininess", with_object(std::string(kCube) + R"(, "material": {"shininess": -1})"), "objects[0].material.shininess"},
+        {"shininess", with_object(std::string(kCube) + R"(, "material": {"shininess": 200})"),
+         "objects[0].material.shininess: 200"},
+        {"negative shininess", with_object(std::string(kCube) + R"(, "material": {"shininess": -1})"),
+         "objects[0].material.shininess"},
         {"object without mesh", with_object(R"("material": {})"), "objects[0]: an object needs \"mesh\""},
-        {"unknown primitive", with_object(R"("mesh": {"primitive": "cone"})"), "objects[0].mesh.primitive: unknown primitive"},
-        {"sphere segments", with_object(R"("mesh": {"primitive": "sphere", "segments": 2})"), "objects[0].mesh.segments: 2 is out of range"},
-        {"matrix and translate", with_object(std::string(kCube) + R"(, "transform": {"matrix": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1], "translate": [1,0,0]})"), "objects[0].transform"},
-        {"matrix length", with_object(std::string(kCube) + R"(, "transform": {"matrix": [1, 0, 0]})"), "objects[0].transform.matrix: expected 16 numbers"},
+        {"unknown primitive", with_object(R"("mesh": {"primitive": "cone"})"),
+         "objects[0].mesh.primitive: unknown primitive"},
+        {"sphere segments", with_object(R"("mesh": {"primitive": "sphere", "segments": 2})"),
+         "objects[0].mesh.segments: 2 is out of range"},
+        {"matrix and translate",
+         with_object(std::string(kCube) +
+                     R"(, "transform": {"matrix": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1], "translate": [1,0,0]})"),
+         "objects[0].transform"},
+        {"matrix length", with_object(std::string(kCube) + R"(, "transform": {"matrix": [1, 0, 0]})"),
+         "objects[0].transform.matrix: expected 16 numbers"},
         {"missing mesh file", with_object(R"("mesh": "nowhere.obj")"), "nowhere.obj: mesh file not found"},
         {"not a mesh", with_object(R"("mesh": "garbage.ply")"), "garbage.ply: cannot read mesh"},
         {"not an STL", with_object(R"("mesh": "garbage.stl")"), "garbage.stl"},
@@ -126,7 +134,8 @@ TEST_CASE("bad arguments: exit code 2, no output", "[cli][bad-input]") {
     } cases[] = {
         {"render missing.json -o " + (dir() / "o1.png").string() + " --device reference", "missing.json: cannot open"},
         {"render " + scene + " -o " + (dir() / "o2.xyz").string() + " --device reference", "unknown image extension"},
-        {"render " + scene + " -o " + (dir() / "o3.png").string() + " --depth " + (dir() / "o3.png").string(), "--depth"},
+        {"render " + scene + " -o " + (dir() / "o3.png").string() + " --depth " + (dir() / "o3.png").string(),
+         "--depth"},
         {"render " + scene + " -o " + (dir() / "o4.png").string() + " --device bogus", "bogus"},
         {"render " + scene + " -o " + (dir() / "o5.png").string() + " --device 7:3", "7:3"},
         {"render " + scene + " -o " + (dir() / "o6.png").string() + " --shading toon", "toon"},
@@ -146,8 +155,9 @@ TEST_CASE("bad arguments: exit code 2, no output", "[cli][bad-input]") {
 }
 
 TEST_CASE("bad triangles inside a good mesh: one warning, the rest renders", "[cli][bad-input]") {
-    write("some_bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 0 0\nv 3 0 0\n"
-                          "f 1 2 3\nf 2 4 3\nf 1 2 5\nf 1 5 6\n");  // the last two are collinear
+    write("some_bad.obj",
+          "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 0 0\nv 3 0 0\n"
+          "f 1 2 3\nf 2 4 3\nf 1 2 5\nf 1 5 6\n");  // the last two are collinear
     std::string scene = write("some_bad.json", R"({"image": {"width": 64, "height": 48},
         "camera": {"eye": [0.5, 0.5, 3], "target": [0.5, 0.5, 0]}, "lights": [{}],
         "objects": [{"mesh": "some_bad.obj"}]})");

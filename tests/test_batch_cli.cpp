@@ -49,7 +49,8 @@ std::set<std::string> files(const fs::path& d) {
 std::string jobs(const fs::path& d, int orbit_frames = 10) {
     std::string scene = std::string(CLSHADE_SOURCE_DIR) + "/examples/shading_modes.json";
     std::ofstream((d / "jobs.json").string()) << R"({"jobs": [
-        {"scene": ")" << scene << R"(", "output": "orbit/%03d.png", "orbit": {"frames": )" << orbit_frames << R"(}},
+        {"scene": ")" << scene << R"(", "output": "orbit/%03d.png", "orbit": {"frames": )"
+                                              << orbit_frames << R"(}},
         {"scene": ")" << scene << R"(", "output": "list/%d.png", "depth": "list/depth%d.exr",
          "frames": [{"eye": [0, 0, 9]}, {"eye": [3, 1, 8]}, {"eye": [-3, 1, 8], "fovy": 30}]}]})";
     return (d / "jobs.json").string();
@@ -91,7 +92,8 @@ TEST_CASE("batch: frames split among several devices are the same files", "[cli]
     CHECK(count_rendered(two.output) == 13);
     for (const std::string& f : files(d / "one")) {
         INFO(f);
-        CHECK(clshade::read_image((d / "one" / f).string()).pixels == clshade::read_image((d / "two" / f).string()).pixels);
+        CHECK(clshade::read_image((d / "one" / f).string()).pixels ==
+              clshade::read_image((d / "two" / f).string()).pixels);
     }
 }
 
@@ -107,7 +109,8 @@ TEST_CASE("batch: a killed run leaves no truncated file and resumes", "[cli][bat
         dup2(null, 2);
         setenv("POCL_DEVICES", "pthread", 1);
         std::string out = (d / "out").string();
-        execl(CLSHADE_CLI, CLSHADE_CLI, "batch", j.c_str(), "-o", out.c_str(), "--device", "cpu", "--views", "2", nullptr);
+        execl(CLSHADE_CLI, CLSHADE_CLI, "batch", j.c_str(), "-o", out.c_str(), "--device", "cpu", "--views", "2",
+              nullptr);
         _exit(127);
     }
     auto finished = [&] {
@@ -162,8 +165,8 @@ TEST_CASE("batch: shards K/N cover every frame exactly once", "[cli][batch]") {
     fs::path d2 = fresh("batch_shard_one");
     std::string j2 = jobs(d2);
     run("batch " + j2 + " -o " + (d2 / "out").string() + " --device cpu --shard 1/3");
-    CHECK(files(d2 / "out") == std::set<std::string>{"orbit/001.png", "orbit/004.png", "orbit/007.png", "list/0.png",
-                                                     "list/depth0.exr"});
+    CHECK(files(d2 / "out") ==
+          std::set<std::string>{"orbit/001.png", "orbit/004.png", "orbit/007.png", "list/0.png", "list/depth0.exr"});
     CHECK(run("batch " + j + " -o " + (d / "out").string() + " --shard 3/3").code == 2);
 }
 
@@ -172,7 +175,8 @@ TEST_CASE("an orbit's first frame equals a plain render of the scene's camera", 
     std::string scene = std::string(CLSHADE_SOURCE_DIR) + "/examples/shading_modes.json";
     REQUIRE(run("render " + scene + " --orbit 4 -o " + (d / "f%02d.png").string() + " --device cpu").code == 0);
     REQUIRE(run("render " + scene + " -o " + (d / "single.png").string() + " --device cpu").code == 0);
-    clshade::Image a = clshade::read_image((d / "f00.png").string()), b = clshade::read_image((d / "single.png").string());
+    clshade::Image a = clshade::read_image((d / "f00.png").string()),
+                   b = clshade::read_image((d / "single.png").string());
     CHECK(a.pixels == b.pixels);
     CHECK(clshade::read_image((d / "f01.png").string()).pixels != b.pixels);
     // A pattern without a frame number is bad input.
@@ -190,10 +194,13 @@ TEST_CASE("bad jobs files are bad input", "[cli][batch][bad-input]") {
         {R"({"jobz": []})", "jobz: unknown key"},
         {R"({"jobs": [{"output": "a/%d.png", "orbit": {"frames": 2}}]})", "jobs[0].scene"},
         {R"({"jobs": [{"scene": ")" + scene + R"(", "output": "a.png", "orbit": {"frames": 2}}]})", "frame number"},
-        {R"({"jobs": [{"scene": ")" + scene + R"(", "output": "a/%d.xyz", "orbit": {"frames": 2}}]})", "unknown image extension"},
+        {R"({"jobs": [{"scene": ")" + scene + R"(", "output": "a/%d.xyz", "orbit": {"frames": 2}}]})",
+         "unknown image extension"},
         {R"({"jobs": [{"scene": ")" + scene + R"(", "output": "a/%d.png"}]})", "either \"frames\""},
-        {R"({"jobs": [{"scene": ")" + scene + R"(", "output": "a/%d.png", "frames": [{"eye": [1, 2]}]}]})", "jobs[0].frames[0].eye"},
-        {R"({"jobs": [{"scene": ")" + scene + R"(", "output": "a/%d.png", "orbit": {"frames": 0}}]})", "jobs[0].orbit.frames"},
+        {R"({"jobs": [{"scene": ")" + scene + R"(", "output": "a/%d.png", "frames": [{"eye": [1, 2]}]}]})",
+         "jobs[0].frames[0].eye"},
+        {R"({"jobs": [{"scene": ")" + scene + R"(", "output": "a/%d.png", "orbit": {"frames": 0}}]})",
+         "jobs[0].orbit.frames"},
         {R"({"jobs": [{"scene": "missing.json", "output": "a/%d.png", "orbit": {"frames": 2}}]})", "missing.json"},
         {"{ not json", "invalid JSON"},
     };

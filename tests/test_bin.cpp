@@ -70,7 +70,8 @@ TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn ag
     cl->upload(s);
     ref->upload(s);
     Frame expect = ref->render();
-    render_twice(*cl, expect, [&](const Frame& a) { CHECK(a.stats.pixels_covered == uint64_t(s.image.width) * s.image.height); });
+    render_twice(*cl, expect,
+                 [&](const Frame& a) { CHECK(a.stats.pixels_covered == uint64_t(s.image.width) * s.image.height); });
     // A batch of views, each overflowing in turn (a new renderer starts from the guess).
     auto fresh = test::cl_renderer();
     fresh->upload(s);
@@ -109,8 +110,9 @@ TEST_CASE("an image of more tiles than one scan block holds bins and matches the
     s.image.height = 560;
     s.camera.eye = glm::vec3(0.4f, 1.2f, 4.0f);
     s.lights = {test::sun()};
-    s.objects = {test::object(make_sphere(1.0f, 32, 16), test::shiny({0.8f, 0.3f, 0.3f})),
-                 test::object(make_plane(8, 8, 12, 12), Material{}, glm::translate(glm::mat4(1.0f), glm::vec3(0, -1, 0)))};
+    s.objects = {
+        test::object(make_sphere(1.0f, 32, 16), test::shiny({0.8f, 0.3f, 0.3f})),
+        test::object(make_plane(8, 8, 12, 12), Material{}, glm::translate(glm::mat4(1.0f), glm::vec3(0, -1, 0)))};
     REQUIRE((720 / CLS_TILE_SIZE) * (560 / CLS_TILE_SIZE) > CLS_SCAN_BLOCK);
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);

@@ -96,8 +96,8 @@ void check_against_reference(Renderer& cl, const char* build) {
     }
     CHECK(edge_rows == 6);
     // The measured differences, for the tolerances above.
-    std::printf("kernels (%s) vs reference, %zu rows: max colour difference %.4f/255, max depth difference %g\n", build, rows,
-                worst_colour * 255.0f, worst_depth);
+    std::printf("kernels (%s) vs reference, %zu rows: max colour difference %.4f/255, max depth difference %g\n", build,
+                rows, worst_colour * 255.0f, worst_depth);
 }
 
 }  // namespace
@@ -156,8 +156,8 @@ TEST_CASE("every example scene renders the same on the kernels and the reference
         worst_colour = std::max(worst_colour, d.max_colour);
         worst_depth = std::max(worst_depth, d.max_depth);
     }
-    std::printf("kernels vs reference, %zu example scenes: max colour difference %.4f/255, max depth difference %g\n", n,
-                worst_colour * 255.0f, worst_depth);
+    std::printf("kernels vs reference, %zu example scenes: max colour difference %.4f/255, max depth difference %g\n",
+                n, worst_colour * 255.0f, worst_depth);
     CHECK(n >= 5);
 }
 
@@ -185,8 +185,8 @@ TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the calle
     CHECK(depth == expect.depth.pixels);
     CHECK(tri == expect.triangle);
     CHECK(obj == expect.object);
-    CHECK(frames[0].colour8.pixels.empty());                        // it went to the target
-    CHECK(frames[0].colour.pixels == expect.colour.pixels);          // no target: still in the frame
+    CHECK(frames[0].colour8.pixels.empty());                 // it went to the target
+    CHECK(frames[0].colour.pixels == expect.colour.pixels);  // no target: still in the frame
     CHECK(frames[0].stats.pixels_covered == expect.stats.pixels_covered);
 
     // cl_mem buffers on the caller's context, filled on the device.
@@ -208,8 +208,10 @@ TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the calle
         CHECK(st.at(0).pixels_covered == expect.stats.pixels_covered);
         std::vector<unsigned char> back(pixels * 4);
         std::vector<uint32_t> back_tri(pixels);
-        REQUIRE(clEnqueueReadBuffer(q, colour8, CL_TRUE, 0, pixels * 4, back.data(), 0, nullptr, nullptr) == CL_SUCCESS);
-        REQUIRE(clEnqueueReadBuffer(q, tris, CL_TRUE, 0, pixels * 4, back_tri.data(), 0, nullptr, nullptr) == CL_SUCCESS);
+        REQUIRE(clEnqueueReadBuffer(q, colour8, CL_TRUE, 0, pixels * 4, back.data(), 0, nullptr, nullptr) ==
+                CL_SUCCESS);
+        REQUIRE(clEnqueueReadBuffer(q, tris, CL_TRUE, 0, pixels * 4, back_tri.data(), 0, nullptr, nullptr) ==
+                CL_SUCCESS);
         CHECK(back == expect.colour8.pixels);
         CHECK(back_tri == expect.triangle);
         dt.triangle = small;  // too small: bad input, nothing written

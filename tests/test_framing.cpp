@@ -52,14 +52,16 @@ std::string triangle_gltf(const std::string& name, const std::string& materials,
     float data[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 1};
     std::ofstream(dir() / (name + ".bin"), std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof data);
     return write(name + ".gltf", R"({"asset": {"version": "2.0"},
-        "buffers": [{"uri": ")" + name + R"(.bin", "byteLength": 72}],
+        "buffers": [{"uri": ")" + name +
+                                     R"(.bin", "byteLength": 72}],
         "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
         "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]},
                       {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}],)" +
-                                    (materials.empty() ? "" : R"("materials": )" + materials + ",") + R"(
+                                     (materials.empty() ? "" : R"("materials": )" + materials + ",") + R"(
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1})" +
-                                    (materials.empty() ? "" : R"(, "material": 0)") + R"(}]}],
-        "nodes": [{"mesh": 0)" + node + R"(}], "scenes": [{"nodes": [0]}], "scene": 0})");
+                                     (materials.empty() ? "" : R"(, "material": 0)") + R"(}]}],
+        "nodes": [{"mesh": 0)" + node +
+                                     R"(}], "scenes": [{"nodes": [0]}], "scene": 0})");
 }
 
 }  // namespace
@@ -170,8 +172,8 @@ TEST_CASE("up axes: given, from the file, and Blender's +Z", "[scene][framing]")
         return hi - lo;
     };
     CHECK(near(extent(load_mesh(tall)), {1, 2, 5}));
-    const std::pair<UpAxis, glm::vec3> turns[] = {{UpAxis::PosZ, {1, 5, 2}}, {UpAxis::NegZ, {1, 5, 2}},
-                                                  {UpAxis::PosX, {2, 1, 5}}, {UpAxis::NegY, {1, 2, 5}}};
+    const std::pair<UpAxis, glm::vec3> turns[] = {
+        {UpAxis::PosZ, {1, 5, 2}}, {UpAxis::NegZ, {1, 5, 2}}, {UpAxis::PosX, {2, 1, 5}}, {UpAxis::NegY, {1, 2, 5}}};
     for (const auto& [axis, expected] : turns) {
         MeshOptions o;
         o.up = axis;
@@ -197,8 +199,9 @@ TEST_CASE("up axes: given, from the file, and Blender's +Z", "[scene][framing]")
     CHECK(near(extent(*load_scene(scene).objects[0].mesh), {1, 5, 2}));
     CHECK_THROWS_WITH(load_scene(write("up_bad.json", R"({"objects": [{"mesh": "tall_z.ply", "up": "z"}]})")),
                       Catch::Contains("objects[0].up: \"z\" is not an axis"));
-    CHECK_THROWS_WITH(load_scene(write("up_prim.json", R"({"objects": [{"mesh": {"primitive": "cube"}, "up": "+z"}]})")),
-                      Catch::Contains("objects[0].up: only mesh files take this key"));
+    CHECK_THROWS_WITH(
+        load_scene(write("up_prim.json", R"({"objects": [{"mesh": {"primitive": "cube"}, "up": "+z"}]})")),
+        Catch::Contains("objects[0].up: only mesh files take this key"));
 }
 
 TEST_CASE("generated normals keep creases: a cube with shared vertices stays a cube", "[scene][framing]") {
@@ -207,7 +210,8 @@ TEST_CASE("generated normals keep creases: a cube with shared vertices stays a c
     CHECK(m.triangles.size() == 12);
     CHECK(m.positions.size() == 24);  // each corner split three ways
     for (const glm::uvec3& t : m.triangles) {
-        glm::vec3 face = glm::normalize(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]));
+        glm::vec3 face =
+            glm::normalize(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]));
         for (int k = 0; k < 3; ++k) CHECK(near(m.normals[t[k]], face));
     }
     // Past the crease angle the corners are smoothed: 8 vertices, normals pointing out
@@ -234,8 +238,9 @@ TEST_CASE("generated normals keep creases: a cube with shared vertices stays a c
     }
     CHECK(off == 0);
     // STL facet normals are recomputed from the winding, even where the file says otherwise.
-    std::string stl = write("opposed.stl", "solid t\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-                                           "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n");
+    std::string stl = write("opposed.stl",
+                            "solid t\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                            "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n");
     Mesh st = load_mesh(stl);
     for (const glm::vec3& n : st.normals) CHECK(near(n, {0, 0, 1}));
     MeshOptions file;
@@ -273,7 +278,8 @@ TEST_CASE("eye-space lights stay with the viewer", "[cl][framing]") {
         s.image.height = 32;
         s.lights = {l};
         // The plane (normal +Y) turned to face the eye.
-        glm::vec3 z = glm::normalize(eye), x = glm::normalize(glm::cross(glm::vec3(0.3f, 1, 0.2f), z)), y = glm::cross(z, x);
+        glm::vec3 z = glm::normalize(eye), x = glm::normalize(glm::cross(glm::vec3(0.3f, 1, 0.2f), z)),
+                  y = glm::cross(z, x);
         glm::mat4 face(glm::vec4(x, 0), glm::vec4(z, 0), glm::vec4(-y, 0), glm::vec4(0, 0, 0, 1));
         s.objects = {test::object(make_plane(3, 3, 1, 1), mat, face)};
         s.camera.eye = eye;
@@ -315,10 +321,12 @@ TEST_CASE("the CLI renders model files with the default scene", "[cli][framing]"
 
 TEST_CASE("each part keeps the file's material: OBJ/MTL colours in the lighting equation", "[cl][framing][materials]") {
     // Two quads side by side, facing +z, with materials "red" and "blue" from the MTL.
-    write("two.mtl", "newmtl red\nKa 0.1 0.0 0.0\nKd 0.9 0.1 0.1\nKs 0.5 0.5 0.5\nKe 0.05 0 0\nNs 300\nd 0.5\n"
-                     "newmtl blue\nKa 0.0 0.0 0.2\nKd 0.1 0.2 0.8\nKs 0 0 0\nNs 10\n");
-    write("two.obj", "mtllib two.mtl\nv -2 -1 0\nv 0 -1 0\nv 0 1 0\nv -2 1 0\nv 0 -1 0\nv 2 -1 0\nv 2 1 0\nv 0 1 0\n"
-                     "vn 0 0 1\nusemtl red\nf 1//1 2//1 3//1 4//1\nusemtl blue\nf 5//1 6//1 7//1 8//1\n");
+    write("two.mtl",
+          "newmtl red\nKa 0.1 0.0 0.0\nKd 0.9 0.1 0.1\nKs 0.5 0.5 0.5\nKe 0.05 0 0\nNs 300\nd 0.5\n"
+          "newmtl blue\nKa 0.0 0.0 0.2\nKd 0.1 0.2 0.8\nKs 0 0 0\nNs 10\n");
+    write("two.obj",
+          "mtllib two.mtl\nv -2 -1 0\nv 0 -1 0\nv 0 1 0\nv -2 1 0\nv 0 -1 0\nv 2 -1 0\nv 2 1 0\nv 0 1 0\n"
+          "vn 0 0 1\nusemtl red\nf 1//1 2//1 3//1 4//1\nusemtl blue\nf 5//1 6//1 7//1 8//1\n");
     Mesh m = load_mesh((dir() / "two.obj").string());
     REQUIRE(m.parts.size() == 2);
     const Material& red = m.parts[0].material;
@@ -354,25 +362,29 @@ TEST_CASE("each part keeps the file's material: OBJ/MTL colours in the lighting 
                                  glm::vec3(mat.ambient) * 0.1f + glm::vec3(mat.diffuse) * 0.8f +
                                  glm::vec3(mat.specular) * 0.6f;  // (N.H)^shininess = 1
             const int x = side == 0 ? 24 : 40;
-            for (int c = 0; c < 3; ++c) CHECK(f.colour.at(x, 16, c) == Approx(std::min(expected[c], 1.0f)).margin(1e-5));
+            for (int c = 0; c < 3; ++c)
+                CHECK(f.colour.at(x, 16, c) == Approx(std::min(expected[c], 1.0f)).margin(1e-5));
             CHECK(f.colour.at(x, 16, 3) == Approx(mat.diffuse.a));
             CHECK(f.object[16 * 64 + size_t(x)] == 0u);  // the scene's object, whatever its part
         }
     }
     // A material given in the scene overrides the file's for the whole object.
-    std::string scene = write("two.json", R"({"objects": [{"mesh": "two.obj"}, {"mesh": "two.obj", "material": {"diffuse": [0, 1, 0]}},
+    std::string scene =
+        write("two.json", R"({"objects": [{"mesh": "two.obj"}, {"mesh": "two.obj", "material": {"diffuse": [0, 1, 0]}},
                                               {"mesh": "two.obj", "material": "file"}]})");
     Scene loaded = load_scene(scene);
     CHECK(loaded.objects[0].file_materials);
     CHECK_FALSE(loaded.objects[1].file_materials);
     CHECK(loaded.objects[2].file_materials);
-    CHECK_THROWS_WITH(load_scene(write("two_bad.json", R"({"objects": [{"mesh": {"primitive": "cube"}, "material": "file"}]})")),
-                      Catch::Contains("objects[0].material: \"file\" is for mesh files"));
+    CHECK_THROWS_WITH(
+        load_scene(write("two_bad.json", R"({"objects": [{"mesh": {"primitive": "cube"}, "material": "file"}]})")),
+        Catch::Contains("objects[0].material: \"file\" is for mesh files"));
 }
 
 TEST_CASE("glTF metallic-roughness maps to OpenGL's material as documented", "[scene][materials]") {
     std::string gltf = triangle_gltf("pbr", R"([{"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.4, 0.2, 0.9],
-        "metallicFactor": 0.25, "roughnessFactor": 0.5}, "emissiveFactor": [0.1, 0.2, 0.3]}])", "");
+        "metallicFactor": 0.25, "roughnessFactor": 0.5}, "emissiveFactor": [0.1, 0.2, 0.3]}])",
+                                     "");
     Mesh m = load_mesh(gltf);
     REQUIRE(m.parts.size() == 1);
     const Material& mat = m.parts[0].material;

@@ -83,7 +83,8 @@ TEST_CASE("mesh files that crash or hang the importer are bad input", "[cli][hos
     Run hang = render(mesh_scene("no_end.json", "\"no_end.ply\""));
     INFO(hang.output);
     CHECK(hang.code == 2);
-    CHECK(hang.output.find("no_end.ply: cannot read mesh: a PLY file whose header has no end_header") != std::string::npos);
+    CHECK(hang.output.find("no_end.ply: cannot read mesh: a PLY file whose header has no end_header") !=
+          std::string::npos);
     CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10));
 
     // Any import that overruns its time is stopped (here a real mesh with a tiny limit).
@@ -230,7 +231,8 @@ TEST_CASE("jobs files are validated like scene files, with JSON paths", "[cli][h
         {R"("frames": [{}, {"fovy": 200}])", "jobs[0].frames[1].fovy: 200 is out of range"},
         {R"("frames": [{"near": 0}])", "jobs[0].frames[0].near: 0 is out of range; allowed: > 0"},
         {R"("frames": [{"near": 5, "far": 2}])", "jobs[0].frames[0].far: 2 must be finite and greater than near (5)"},
-        {R"("frames": [{"eye": [0, 0, 0], "target": [0, 0, 0]}])", "jobs[0].frames[0].target: equals jobs[0].frames[0].eye"},
+        {R"("frames": [{"eye": [0, 0, 0], "target": [0, 0, 0]}])",
+         "jobs[0].frames[0].target: equals jobs[0].frames[0].eye"},
         {R"("frames": [{"up": [0, 0, 0]}])", "jobs[0].frames[0].up: is zero or parallel to the view direction"},
         {R"("frames": [{"fovy": "wide"}])", "jobs[0].frames[0].fovy: expected a number, got a string"},
         {R"("frames": [{"zoom": 2}])", "jobs[0].frames[0].zoom: unknown key"},
@@ -273,9 +275,11 @@ TEST_CASE("a render that covers no pixel warns, and fails with --strict", "[cli]
     CHECK(strict.code == 2);
     CHECK(strict.output.find("the render covers no pixel") != std::string::npos);
     // In a batch: a summary warning, or with --strict an error.
-    std::string jobs = write("away_jobs.json", R"({"jobs": [{"scene": ")" + scene +
-                                                   R"(", "output": "%d.png", "frames": [{}, {"target": [0, 0, 0]}]}]})");
-    Run b = test::run_cli("batch \"" + jobs + "\" -o \"" + (dir() / "away_out").string() + "\" --device reference --force");
+    std::string jobs =
+        write("away_jobs.json", R"({"jobs": [{"scene": ")" + scene +
+                                    R"(", "output": "%d.png", "frames": [{}, {"target": [0, 0, 0]}]}]})");
+    Run b =
+        test::run_cli("batch \"" + jobs + "\" -o \"" + (dir() / "away_out").string() + "\" --device reference --force");
     INFO(b.output);
     CHECK(b.code == 0);
     CHECK(b.output.find("warning: 1 frame(s) cover no pixel") != std::string::npos);

@@ -57,12 +57,14 @@ TEST_CASE("a kernel whose signature drifted from the host's is refused when the 
     }
     SECTION("retyped") {
         EditedKernels k("uint write_float,", "int write_float,");
-        CHECK(open_error() == "kernel shade_pixels argument 5 is `int write_float`; the host passes `uint write_float`");
+        CHECK(open_error() ==
+              "kernel shade_pixels argument 5 is `int write_float`; the host passes `uint write_float`");
     }
     SECTION("no longer const") {
         EditedKernels k("__global const ClsTriShade* tri_shade", "__global ClsTriShade* tri_shade");
-        CHECK(open_error() == "kernel shade_pixels argument 4 is `__global ClsTriShade* tri_shade`; the host passes "
-                              "`__global const ClsTriShade* tri_shade`");
+        CHECK(open_error() ==
+              "kernel shade_pixels argument 4 is `__global ClsTriShade* tri_shade`; the host passes "
+              "`__global const ClsTriShade* tri_shade`");
     }
     SECTION("one argument more") {
         EditedKernels k("uint write_float,", "uint write_float, uint unused,");

@@ -18,8 +18,9 @@ std::string self() {
 }
 
 test::CliRun run_without_opencl(const std::string& env) {
-    return test::run_command("OCL_ICD_VENDORS=/nonexistent-clshade-vendors OPENCL_VENDOR_PATH=/nonexistent-clshade-vendors " +
-                             env + " \"" + self() + "\" \"the same scene twice is bit-identical\" 2>&1");
+    return test::run_command(
+        "OCL_ICD_VENDORS=/nonexistent-clshade-vendors OPENCL_VENDOR_PATH=/nonexistent-clshade-vendors " + env + " \"" +
+        self() + "\" \"the same scene twice is bit-identical\" 2>&1");
 }
 
 }  // namespace

@@ -136,7 +136,8 @@ TEST_CASE("the CLI with -o and --depth on a full disk writes neither", "[cli][io
     fs::path d = fresh("all_or_none_cli");
     std::string scene = std::string(CLSHADE_SOURCE_DIR) + "/examples/shading_modes.json";
     std::string png = (d / "c.png").string(), exr = (d / "z.exr").string();
-    test::CliRun ok = test::run_cli("render \"" + scene + "\" -o \"" + png + "\" --depth \"" + exr + "\" --device reference");
+    test::CliRun ok =
+        test::run_cli("render \"" + scene + "\" -o \"" + png + "\" --depth \"" + exr + "\" --device reference");
     REQUIRE(ok.code == 0);
     const uintmax_t png_size = fs::file_size(png), exr_size = fs::file_size(exr);
     INFO("png " << png_size << " bytes, exr " << exr_size << " bytes");
@@ -145,16 +146,17 @@ TEST_CASE("the CLI with -o and --depth on a full disk writes neither", "[cli][io
     fs::remove(exr);
     // Room for the PNG, not for the EXR.
     std::string blocks = std::to_string((png_size + 511) / 512 + 1);
-    test::CliRun r = test::run_cli_in_shell("trap '' XFSZ; ulimit -f " + blocks + "; exec \"" + std::string(CLSHADE_CLI) +
-                                            "\" render \"" + scene + "\" -o \"" + png + "\" --depth \"" + exr +
-                                            "\" --device reference");
+    test::CliRun r = test::run_cli_in_shell("trap '' XFSZ; ulimit -f " + blocks + "; exec \"" +
+                                            std::string(CLSHADE_CLI) + "\" render \"" + scene + "\" -o \"" + png +
+                                            "\" --depth \"" + exr + "\" --device reference");
     INFO(r.output);
     CHECK(r.code == 1);
     CHECK(r.output.find(exr + ": cannot write") != std::string::npos);
     CHECK(names(d).empty());
     // A folder given as -o: exit 2 and a message that says so.
     fs::create_directories(d / "folder.png");
-    test::CliRun f = test::run_cli("render \"" + scene + "\" -o \"" + (d / "folder.png").string() + "\" --device reference");
+    test::CliRun f =
+        test::run_cli("render \"" + scene + "\" -o \"" + (d / "folder.png").string() + "\" --device reference");
     INFO(f.output);
     CHECK(f.code == 2);
     CHECK(f.output.find("folder.png: is a folder") != std::string::npos);
@@ -201,7 +203,8 @@ TEST_CASE("start-up cleanup removes only clshade's temporaries of dead writers",
         if (old) fs::last_write_time(d / name, fs::file_time_type::clock::now() - std::chrono::hours(25));
     };
     const std::string ours_dead = ".clshade-tmp-" + me + "-" + pidns + "-" + std::to_string(dead) + token + "0.png";
-    const std::string ours_alive = ".clshade-tmp-" + me + "-" + pidns + "-" + std::to_string(getpid()) + token + "1.png";
+    const std::string ours_alive =
+        ".clshade-tmp-" + me + "-" + pidns + "-" + std::to_string(getpid()) + token + "1.png";
     const std::string other_host = ".clshade-tmp-elsewhere-" + pidns + "-" + std::to_string(dead) + token + "2.png";
     const std::string other_host_old = ".clshade-tmp-elsewhere-" + pidns + "-" + std::to_string(dead) + token + "3.png";
     const std::string other_ns = ".clshade-tmp-" + me + "-1-" + std::to_string(dead) + token + "4.png";
@@ -226,10 +229,11 @@ TEST_CASE("start-up cleanup removes only clshade's temporaries of dead writers",
 TEST_CASE("a batch on a full disk leaves no file that a resume would take as done", "[cli][io][batch]") {
     fs::path d = fresh("full_disk_batch");
     std::string scene = std::string(CLSHADE_SOURCE_DIR) + "/examples/shading_modes.json";
-    std::ofstream((d / "jobs.json").string()) << R"({"jobs": [{"scene": ")" << scene
-                                              << R"(", "output": "f/%02d.png", "depth": "f/%02d.exr", "orbit": {"frames": 6}}]})";
-    const std::string batch = "\"" + std::string(CLSHADE_CLI) + "\" batch \"" + (d / "jobs.json").string() + "\" -o \"" +
-                              (d / "out").string() + "\" --device reference";
+    std::ofstream((d / "jobs.json").string())
+        << R"({"jobs": [{"scene": ")" << scene
+        << R"(", "output": "f/%02d.png", "depth": "f/%02d.exr", "orbit": {"frames": 6}}]})";
+    const std::string batch = "\"" + std::string(CLSHADE_CLI) + "\" batch \"" + (d / "jobs.json").string() +
+                              "\" -o \"" + (d / "out").string() + "\" --device reference";
     // 16 KiB of room: less than one frame's depth file.
     test::CliRun full = test::run_cli_in_shell("trap '' XFSZ; ulimit -f 32; exec " + batch);
     INFO(full.output);

@@ -35,7 +35,9 @@ ClsClipVert at_screen(const ClsView& f, double sx, double sy, double z = 0.0) {
 
 // Where coverage comes from: the shared rule called directly, or a whole renderer.
 enum class Source { Shared, Reference, Kernels };
-const char* name(Source s) { return s == Source::Shared ? "shared coverage.h" : s == Source::Reference ? "reference" : "kernels"; }
+const char* name(Source s) {
+    return s == Source::Shared ? "shared coverage.h" : s == Source::Reference ? "reference" : "kernels";
+}
 
 struct Coverage {
     std::vector<int> count;  // pieces covering each pixel centre (from a renderer: 0, 1, or 2 for "more")
@@ -75,7 +77,8 @@ Scene screen_scene(const ClsView& f, const std::vector<std::array<ClsClipVert, 3
 // triangle covers has no owner; one that exactly one covers has the same owner both
 // ways; one that two or more cover has the first in one order and the last in the
 // other. `drawn` counts the drawn triangles (the renderer's counter).
-Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn) {
+Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris,
+                        int* drawn) {
     Coverage c;
     c.w = int(f.width);
     c.h = int(f.height);
@@ -117,7 +120,8 @@ Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<std::ar
     return c;
 }
 
-Coverage cover(Source source, const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
+Coverage cover(Source source, const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris,
+               int* drawn = nullptr) {
     if (source == Source::Reference) {
         auto ref = open_renderer("reference");
         return cover_rendered(*ref, f, tris, drawn);
@@ -151,7 +155,8 @@ Coverage cover(const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& 
     return cover(Source::Shared, f, tris, drawn);
 }
 
-std::array<ClsClipVert, 3> screen_tri(const ClsView& f, double ax, double ay, double bx, double by, double cx, double cy) {
+std::array<ClsClipVert, 3> screen_tri(const ClsView& f, double ax, double ay, double bx, double by, double cx,
+                                      double cy) {
     return {at_screen(f, ax, ay), at_screen(f, bx, by), at_screen(f, cx, cy)};
 }
 
@@ -200,7 +205,8 @@ void fan_cases(Source src) {
     for (int i = 0; i < 8; ++i) ring.emplace_back(60.5, 2.5 + 58.0 * i / 8);
     for (int i = 0; i < 8; ++i) ring.emplace_back(60.5 - 58.0 * i / 8, 60.5);
     for (int i = 0; i < 8; ++i) ring.emplace_back(2.5, 60.5 - 58.0 * i / 8);
-    Coverage whole = cover(src, f, {screen_tri(f, 2.5, 2.5, 60.5, 2.5, 60.5, 60.5), screen_tri(f, 2.5, 2.5, 60.5, 60.5, 2.5, 60.5)});
+    Coverage whole =
+        cover(src, f, {screen_tri(f, 2.5, 2.5, 60.5, 2.5, 60.5, 60.5), screen_tri(f, 2.5, 2.5, 60.5, 60.5, 2.5, 60.5)});
     for (glm::dvec2 centre : {glm::dvec2(31.37, 29.81), glm::dvec2(30.5, 30.5)}) {
         std::vector<std::array<ClsClipVert, 3>> fan;
         for (size_t i = 0; i < ring.size(); ++i) {
@@ -214,7 +220,8 @@ void fan_cases(Source src) {
             holes += whole.count[p] == 1 && c.count[p] == 0;
             inside += whole.count[p];
         }
-        INFO("centre (" << centre.x << ", " << centre.y << "): " << twice << " pixels hit twice, " << holes << " holes");
+        INFO("centre (" << centre.x << ", " << centre.y << "): " << twice << " pixels hit twice, " << holes
+                        << " holes");
         CHECK(inside == 58 * 58);
         CHECK(twice == 0);
         CHECK(holes == 0);
@@ -233,20 +240,23 @@ void grid_cases(Source src) {
     for (int j = 0; j <= n; ++j) {
         for (int i = 0; i <= n; ++i) {
             glm::dvec2 p(3.25 + 72.5 * i / n, 2.5 + 55.0 * j / n);
-            if (i > 0 && i < n && j > 0 && j < n) p += glm::dvec2(std::rand() % 100 - 50, std::rand() % 100 - 50) * 0.02;  // < 1 px: no folds
+            if (i > 0 && i < n && j > 0 && j < n)
+                p += glm::dvec2(std::rand() % 100 - 50, std::rand() % 100 - 50) * 0.02;  // < 1 px: no folds
             v[j * (n + 1) + i] = p;
         }
     }
     std::vector<std::array<ClsClipVert, 3>> tris;
     for (int j = 0; j < n; ++j) {
         for (int i = 0; i < n; ++i) {
-            glm::dvec2 a = v[j * (n + 1) + i], b = v[j * (n + 1) + i + 1], c = v[(j + 1) * (n + 1) + i + 1], d = v[(j + 1) * (n + 1) + i];
+            glm::dvec2 a = v[j * (n + 1) + i], b = v[j * (n + 1) + i + 1], c = v[(j + 1) * (n + 1) + i + 1],
+                       d = v[(j + 1) * (n + 1) + i];
             tris.push_back(screen_tri(f, a.x, a.y, b.x, b.y, c.x, c.y));
             tris.push_back(screen_tri(f, a.x, a.y, c.x, c.y, d.x, d.y));
         }
     }
     Coverage c = cover(src, f, tris);
-    Coverage whole = cover(src, f, {screen_tri(f, 3.25, 2.5, 75.75, 2.5, 75.75, 57.5), screen_tri(f, 3.25, 2.5, 75.75, 57.5, 3.25, 57.5)});
+    Coverage whole = cover(
+        src, f, {screen_tri(f, 3.25, 2.5, 75.75, 2.5, 75.75, 57.5), screen_tri(f, 3.25, 2.5, 75.75, 57.5, 3.25, 57.5)});
     size_t twice = 0, holes = 0;
     for (size_t p = 0; p < c.count.size(); ++p) {
         twice += c.count[p] > 1;
@@ -279,7 +289,8 @@ TEST_CASE("huge triangles far off screen are clipped to the guard band, never dr
     ClsView f = frame(64, 48);
     int drawn = 0;
     // Vertices a million viewports away; the triangle still covers the whole screen.
-    std::array<ClsClipVert, 3> huge = {ClsClipVert{-1e6f, -1e6f, 0, 1}, ClsClipVert{3e6f, -1e6f, 0, 1}, ClsClipVert{-1e6f, 3e6f, 0, 1}};
+    std::array<ClsClipVert, 3> huge = {ClsClipVert{-1e6f, -1e6f, 0, 1}, ClsClipVert{3e6f, -1e6f, 0, 1},
+                                       ClsClipVert{-1e6f, 3e6f, 0, 1}};
     Coverage c = cover(f, {huge}, &drawn);
     CHECK(drawn == 1);
     for (int v : c.count) CHECK(v == 1);
@@ -295,16 +306,20 @@ TEST_CASE("huge triangles far off screen are clipped to the guard band, never dr
             CHECK(std::abs(pieces[k].y[v]) <= limit);
         }
     // Two huge triangles sharing a diagonal: every pixel exactly once.
-    std::array<ClsClipVert, 3> h1 = {ClsClipVert{-5e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, 4e5f, 0, 1}};
-    std::array<ClsClipVert, 3> h2 = {ClsClipVert{-5e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, 4e5f, 0, 1}, ClsClipVert{-5e5f, 4e5f, 0, 1}};
+    std::array<ClsClipVert, 3> h1 = {ClsClipVert{-5e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, -7e5f, 0, 1},
+                                     ClsClipVert{6e5f, 4e5f, 0, 1}};
+    std::array<ClsClipVert, 3> h2 = {ClsClipVert{-5e5f, -7e5f, 0, 1}, ClsClipVert{6e5f, 4e5f, 0, 1},
+                                     ClsClipVert{-5e5f, 4e5f, 0, 1}};
     Coverage pair = cover(f, {h1, h2});
     for (int v : pair.count) CHECK(v == 1);
     // Wholly to the right of the view volume: rejected.
-    std::array<ClsClipVert, 3> off = {ClsClipVert{2e6f, 0, 0, 1}, ClsClipVert{3e6f, 1, 0, 1}, ClsClipVert{2e6f, 1e6f, 0, 1}};
+    std::array<ClsClipVert, 3> off = {ClsClipVert{2e6f, 0, 0, 1}, ClsClipVert{3e6f, 1, 0, 1},
+                                      ClsClipVert{2e6f, 1e6f, 0, 1}};
     CHECK(cls_setup_triangle(off.data(), 0, &f, pieces, &n, &split, &back) == CLS_SETUP_OUTSIDE);
     CHECK(n == 0);
     // Partly behind the eye (w < 0): clipped at the near plane, not dropped.
-    std::array<ClsClipVert, 3> behind = {ClsClipVert{0, -0.5f, 0, 1}, ClsClipVert{0.5f, 0.5f, 0, 1}, ClsClipVert{-3, 3, 2, -2}};
+    std::array<ClsClipVert, 3> behind = {ClsClipVert{0, -0.5f, 0, 1}, ClsClipVert{0.5f, 0.5f, 0, 1},
+                                         ClsClipVert{-3, 3, 2, -2}};
     CHECK(cls_setup_triangle(behind.data(), 0, &f, pieces, &n, &split, &back) == CLS_SETUP_DRAWN);
     CHECK(split == 1);
     CHECK(n >= 1);

@@ -102,9 +102,9 @@ TEST_CASE("primitives have the documented tessellation", "[ref][scene]") {
         CHECK(glm::length(sphere.positions[i]) == Approx(2.0f));
         CHECK(near(sphere.normals[i], sphere.positions[i] / 2.0f));
     }
-    CHECK(near(sphere.positions[0], glm::vec3(0, 2, 0)));           // ring 0 is the north pole
-    CHECK(near(sphere.positions[2 * 9], glm::vec3(0, 0, 2)));       // equator, segment 0 faces +Z
-    CHECK(near(sphere.positions[2 * 9 + 2], glm::vec3(2, 0, 0)));   // a quarter turn on: +X
+    CHECK(near(sphere.positions[0], glm::vec3(0, 2, 0)));          // ring 0 is the north pole
+    CHECK(near(sphere.positions[2 * 9], glm::vec3(0, 0, 2)));      // equator, segment 0 faces +Z
+    CHECK(near(sphere.positions[2 * 9 + 2], glm::vec3(2, 0, 0)));  // a quarter turn on: +X
     check_winding(sphere);
     Mesh torus = make_torus(1.0f, 0.25f, 6, 4);
     CHECK(torus.positions.size() == 7 * 5);
@@ -120,7 +120,8 @@ TEST_CASE("primitives have the documented tessellation", "[ref][scene]") {
     Mesh cube = make_cube(2.0f);
     CHECK(cube.positions.size() == 24);
     CHECK(cube.triangles.size() == 12);
-    for (const glm::vec3& p : cube.positions) CHECK(glm::max(glm::abs(p.x), glm::max(glm::abs(p.y), glm::abs(p.z))) == 1.0f);
+    for (const glm::vec3& p : cube.positions)
+        CHECK(glm::max(glm::abs(p.x), glm::max(glm::abs(p.y), glm::abs(p.z))) == 1.0f);
     check_winding(cube);
 }
 
@@ -153,7 +154,8 @@ TEST_CASE("real meshes import through assimp", "[ref][scene][mesh]") {
 TEST_CASE("node transforms are flattened, normals go by the inverse transpose", "[ref][scene][mesh]") {
     // One triangle under a child node scaled (2,1,1), under a parent rotated 90 degrees
     // about +y and moved to x = 10.
-    float data[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.70710678f, 0, 0.70710678f, 0.70710678f, 0, 0.70710678f, 0.70710678f, 0, 0.70710678f};
+    float data[18] = {0,           0, 0,           1,           0, 0,           0,           1, 0,
+                      0.70710678f, 0, 0.70710678f, 0.70710678f, 0, 0.70710678f, 0.70710678f, 0, 0.70710678f};
     uint16_t idx[3] = {0, 1, 2};
     std::string bin = tmp_path("tri.bin");
     {
@@ -194,10 +196,10 @@ TEST_CASE("the camera is gluLookAt + gluPerspective, lights go to eye space", "[
         return glm::vec3(c.x / c.w, c.y / c.w, c.z / c.w);
     };
     CHECK(near(project({0, 0, 0}), glm::vec3(0, 0, project({0, 0, 0}).z)));  // the target is the centre
-    CHECK(project({0, 0, 9}).z == Approx(-1.0f).margin(1e-5));                // the near plane
-    CHECK(project({0, 0, -11}).z == Approx(1.0f).margin(1e-5));               // the far plane
-    CHECK(project({0, 10, 0}).y == Approx(1.0f).margin(1e-5));                // fovy 90: top edge at distance 10
-    CHECK(project({20, 0, 0}).x == Approx(1.0f).margin(1e-5));                // aspect 2
+    CHECK(project({0, 0, 9}).z == Approx(-1.0f).margin(1e-5));               // the near plane
+    CHECK(project({0, 0, -11}).z == Approx(1.0f).margin(1e-5));              // the far plane
+    CHECK(project({0, 10, 0}).y == Approx(1.0f).margin(1e-5));               // fovy 90: top edge at distance 10
+    CHECK(project({20, 0, 0}).x == Approx(1.0f).margin(1e-5));               // aspect 2
     const ClsLight& l = fs.lights[0];
     CHECK(near(glm::vec3(l.position.x, l.position.y, l.position.z), glm::vec3(0, 10, -10)));
     CHECK(l.position.w == 1.0f);

@@ -49,7 +49,8 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t see
     std::uniform_real_distribution<float> u(-1.3f, 1.3f), uw(0.4f, 3.0f), uz(-0.95f, 0.95f), small(-0.02f, 0.02f);
     std::vector<std::array<ClsClipVert, 3>> out;
     auto at_centre = [&](int px, int py, float w) {  // a pixel centre, scaled by w
-        return ClsClipVert{float(((px + 0.5) / f.half_w - 1.0) * w), float((1.0 - (py + 0.5) / f.half_h) * w), 0.25f * w, w};
+        return ClsClipVert{float(((px + 0.5) / f.half_w - 1.0) * w), float((1.0 - (py + 0.5) / f.half_h) * w),
+                           0.25f * w, w};
     };
     auto at_screen = [&](double sx, double sy) {
         return ClsClipVert{float(sx / f.half_w - 1.0), float(1.0 - sy / f.half_h), 0.5f, 1.0f};
@@ -60,11 +61,15 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t see
         if (kind == 6) {
             // Slivers along a border that cover no pixel centre: their vertices are in or
             // out of the viewport one by one, which decides "degenerate" or "outside".
-            std::uniform_real_distribution<double> edge(-3.0, 0.45), along(-12.0, double(std::max(f.width, f.height)) + 12.0);
+            std::uniform_real_distribution<double> edge(-3.0, 0.45),
+                along(-12.0, double(std::max(f.width, f.height)) + 12.0);
             for (auto& v : t) {
                 double e = edge(rng), a = along(rng);
                 int side = (i / 7) % 4;
-                v = side == 0 ? at_screen(e, a) : side == 1 ? at_screen(f.width - e, a) : side == 2 ? at_screen(a, e) : at_screen(a, f.height - e);
+                v = side == 0   ? at_screen(e, a)
+                    : side == 1 ? at_screen(f.width - e, a)
+                    : side == 2 ? at_screen(a, e)
+                                : at_screen(a, f.height - e);
             }
             out.push_back(t);
             continue;
@@ -92,16 +97,25 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t see
                 float w = uw(rng);
                 v = ClsClipVert{u(rng) * w, u(rng) * w, uz(rng) * w, w};
             }
-            if (i % 3 == 0) t[0].z = -1.5f * t[0].w;
-            else if (i % 3 == 1) t[1] = ClsClipVert{t[1].x, t[1].y, 0.5f, -0.7f};
-            else t[2].z = 1.3f * t[2].w;
+            if (i % 3 == 0)
+                t[0].z = -1.5f * t[0].w;
+            else if (i % 3 == 1)
+                t[1] = ClsClipVert{t[1].x, t[1].y, 0.5f, -0.7f};
+            else
+                t[2].z = 1.3f * t[2].w;
         } else {
             // Degenerate (collinear), zero-area after snapping, wholly outside, NaN/Inf.
             float x = u(rng), y = u(rng);
-            if (i % 4 == 0) t = {ClsClipVert{x, y, 0, 1}, ClsClipVert{x + 0.2f, y + 0.1f, 0, 1}, ClsClipVert{x + 0.4f, y + 0.2f, 0, 1}};
-            else if (i % 4 == 1) t = {ClsClipVert{x, y, 0, 1}, ClsClipVert{x + 0.3f, y, 0, 1}, ClsClipVert{x + 0.1f, y + 1e-6f, 0, 1}};
-            else if (i % 4 == 2) t = {ClsClipVert{3, y, 0, 1}, ClsClipVert{4, y + 1, 0, 1}, ClsClipVert{3.5f, y - 1, 0, 1}};
-            else t = {ClsClipVert{x, y, 0, 1}, ClsClipVert{i % 8 == 3 ? NAN : INFINITY, y, 0, 1}, ClsClipVert{x, y + 0.3f, 0, 1}};
+            if (i % 4 == 0)
+                t = {ClsClipVert{x, y, 0, 1}, ClsClipVert{x + 0.2f, y + 0.1f, 0, 1},
+                     ClsClipVert{x + 0.4f, y + 0.2f, 0, 1}};
+            else if (i % 4 == 1)
+                t = {ClsClipVert{x, y, 0, 1}, ClsClipVert{x + 0.3f, y, 0, 1}, ClsClipVert{x + 0.1f, y + 1e-6f, 0, 1}};
+            else if (i % 4 == 2)
+                t = {ClsClipVert{3, y, 0, 1}, ClsClipVert{4, y + 1, 0, 1}, ClsClipVert{3.5f, y - 1, 0, 1}};
+            else
+                t = {ClsClipVert{x, y, 0, 1}, ClsClipVert{i % 8 == 3 ? NAN : INFINITY, y, 0, 1},
+                     ClsClipVert{x, y + 0.3f, 0, 1}};
         }
         out.push_back(t);
     }
@@ -132,11 +146,13 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     }
     const uint32_t extra_capacity = CLS_MAX_SUBTRIS * n;
     cl::Buffer tri_buf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, n * sizeof(ClsTriangleIn), in.data());
-    cl::Buffer vert_buf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, verts.size() * sizeof(ClsVertexOut), verts.data());
+    cl::Buffer vert_buf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, verts.size() * sizeof(ClsVertexOut),
+                        verts.data());
     // Poison the setup records so that an unwritten field cannot match by chance.
     std::vector<ClsSetupTri> setup(n + extra_capacity);
     std::memset(setup.data(), 0xA5, setup.size() * sizeof(ClsSetupTri));
-    cl::Buffer setup_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, setup.size() * sizeof(ClsSetupTri), setup.data());
+    cl::Buffer setup_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, setup.size() * sizeof(ClsSetupTri),
+                         setup.data());
     std::vector<unsigned char> outcome(n, 0xFF);
     cl::Buffer outcome_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, n, outcome.data());
     ClsStats stats{};
@@ -160,7 +176,8 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
         ClsSetupTri pieces[CLS_MAX_SUBTRIS];
         int count, split, back;
         int category = cls_setup_triangle(tris[t].data(), t, &f, pieces, &count, &split, &back);
-        unsigned expect = unsigned(category) | unsigned(count) << 3 | unsigned(category == CLS_SETUP_DRAWN && split) << 6;
+        unsigned expect =
+            unsigned(category) | unsigned(count) << 3 | unsigned(category == CLS_SETUP_DRAWN && split) << 6;
         if (outcome[t] != expect) {
             ++outcome_mismatch;
             UNSCOPED_INFO("triangle " << t << ": outcome " << int(outcome[t]) << ", shared code " << expect);
@@ -174,8 +191,9 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
             (split ? counts.clipped : counts.direct)++;
         } else {
             not_empty += setup[t].min_x <= setup[t].max_x && setup[t].min_y <= setup[t].max_y;
-            (category == CLS_SETUP_DRAWN || category == CLS_SETUP_DEGENERATE || category == CLS_SETUP_OUTSIDE ? counts.empty
-                                                                                                           : counts.culled)++;
+            (category == CLS_SETUP_DRAWN || category == CLS_SETUP_DEGENERATE || category == CLS_SETUP_OUTSIDE
+                 ? counts.empty
+                 : counts.culled)++;
         }
     }
     CHECK(outcome_mismatch == 0);
@@ -239,7 +257,8 @@ TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[re
         for (int j = 0; j <= nz; ++j) {
             for (int i = 0; i <= nx; ++i) {
                 glm::vec3 p(-30.0f + 60.0f * i / nx, 0.0f, 5.0f - 45.0f * j / nz);
-                if (jitter && i > 0 && i < nx && j > 0 && j < nz) p += glm::vec3(std::rand() % 100 - 50, 0, std::rand() % 100 - 50) * 0.005f;
+                if (jitter && i > 0 && i < nx && j > 0 && j < nz)
+                    p += glm::vec3(std::rand() % 100 - 50, 0, std::rand() % 100 - 50) * 0.005f;
                 m.positions.push_back(p);
                 m.normals.emplace_back(0, 1, 0);
             }
@@ -345,7 +364,8 @@ TEST_CASE("triangles with NaN/Inf vertices or zero area are culled and counted, 
     CHECK(d.ok());
 }
 
-TEST_CASE("a triangle reaching 10^7 pixels off screen is clipped to the guard band and fills the view", "[cl][overflow]") {
+TEST_CASE("a triangle reaching 10^7 pixels off screen is clipped to the guard band and fills the view",
+          "[cl][overflow]") {
     // Snapped coordinates only fit 32 bits within 2^23 pixels: without the guard band
     // the huge triangle would wrap around.
     Scene s;
@@ -355,7 +375,7 @@ TEST_CASE("a triangle reaching 10^7 pixels off screen is clipped to the guard ba
     s.lights = {test::sun()};
     Mesh m;
     m.positions = {glm::vec3(-1e5f, -1e5f, 0.0f), glm::vec3(3e5f, -1e5f, 0.0f), glm::vec3(-1e5f, 3e5f, 0.0f),
-                   glm::vec3(0.1f, 0.1f, 0.2f), glm::vec3(0.3f, 0.1f, 0.2f), glm::vec3(0.1f, 0.3f, 0.2f)};
+                   glm::vec3(0.1f, 0.1f, 0.2f),   glm::vec3(0.3f, 0.1f, 0.2f),  glm::vec3(0.1f, 0.3f, 0.2f)};
     m.normals.assign(6, glm::vec3(0.0f, 0.0f, 1.0f));
     m.triangles = {glm::uvec3(0, 1, 2), glm::uvec3(3, 4, 5)};
     s.objects = {test::object(m, test::shiny({0.5f, 0.5f, 0.9f}))};

@@ -160,11 +160,11 @@ TEST_CASE("spotlight: inside, outside, on the cutoff, exponent", "[ref][lighting
         glm::vec3 n = glm::normalize(-p);  // facing the light, so n.L = 1
         return light_ref(p, n, m, {light}, frame()).r;
     };
-    CHECK(at(glm::vec3(0, 0, -1), l) == Approx(1.0));        // on the axis
-    CHECK(at(glm::vec3(0.5f, 0, -1), l) == Approx(1.0));     // inside, exponent 0
-    CHECK(at(glm::vec3(1.0f, 0, -1), l) == Approx(1.0));     // exactly on the cutoff: inside
-    CHECK(at(glm::vec3(1.01f, 0, -1), l) == 0.0f);          // just outside
-    CHECK(at(glm::vec3(0, 0, 1), l) == 0.0f);               // behind the light
+    CHECK(at(glm::vec3(0, 0, -1), l) == Approx(1.0));     // on the axis
+    CHECK(at(glm::vec3(0.5f, 0, -1), l) == Approx(1.0));  // inside, exponent 0
+    CHECK(at(glm::vec3(1.0f, 0, -1), l) == Approx(1.0));  // exactly on the cutoff: inside
+    CHECK(at(glm::vec3(1.01f, 0, -1), l) == 0.0f);        // just outside
+    CHECK(at(glm::vec3(0, 0, 1), l) == 0.0f);             // behind the light
     l.spot_exponent = 2.0f;
     CHECK(at(glm::vec3(0.5f, 0, -1), l) == Approx(0.8).margin(1e-5));  // cos^2 = 1 / 1.25
     CHECK(at(glm::vec3(1.0f, 0, -1), l) == Approx(0.5).margin(1e-5));  // cos^2(45)
@@ -257,6 +257,7 @@ TEST_CASE("object ids, eye distance, normals and barycentrics match the referenc
         }
         CHECK(covered == a.stats.pixels_covered);
     }
-    std::printf("extras vs reference: eye distance %.3g (relative), eye normal %.3g, world normal %.3g, barycentric %.3g\n",
-                measured[0], measured[1], measured[2], measured[3]);
+    std::printf(
+        "extras vs reference: eye distance %.3g (relative), eye normal %.3g, world normal %.3g, barycentric %.3g\n",
+        measured[0], measured[1], measured[2], measured[3]);
 }

@@ -33,8 +33,10 @@ void write_ppm(const fs::path& p) { write(p, std::string("P6\n2 2\n255\n") + "\x
 std::string obj_quad(const fs::path& d, const std::string& map, bool uvs = true) {
     write(d / "quad.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd " + map + "\n");
     std::string faces = uvs ? "f 1/1/1 2/2/1 3/3/1 4/4/1\n" : "f 1//1 2//1 3//1 4//1\n";
-    write(d / "quad.obj", "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-                          "vn 0 0 1\nusemtl skin\n" + faces);
+    write(d / "quad.obj",
+          "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+          "vn 0 0 1\nusemtl skin\n" +
+              faces);
     return (d / "quad.obj").string();
 }
 
@@ -126,12 +128,15 @@ TEST_CASE("glTF alpha modes: MASK with its cutoff (default 0.5), BLEND opaque wi
         write(d / name, R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "t.bin", "byteLength": 36}],
             "bufferViews": [{"buffer": 0, "byteLength": 36}],
             "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]}],
-            "materials": [)" + material + R"(],
+            "materials": [)" +
+                            material + R"(],
             "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
             "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})");
         return (d / name).string();
     };
-    CHECK(load_mesh(gltf("mask.gltf", R"({"alphaMode": "MASK", "alphaCutoff": 0.25})")).parts[0].material.alpha_cutoff == 0.25f);
+    CHECK(
+        load_mesh(gltf("mask.gltf", R"({"alphaMode": "MASK", "alphaCutoff": 0.25})")).parts[0].material.alpha_cutoff ==
+        0.25f);
     CHECK(load_mesh(gltf("default.gltf", R"({"alphaMode": "MASK"})")).parts[0].material.alpha_cutoff == 0.5f);
     CHECK(load_mesh(gltf("opaque.gltf", R"({"alphaMode": "OPAQUE"})")).parts[0].material.alpha_cutoff < 0.0f);
     Mesh blend = load_mesh(gltf("blend.gltf", R"({"name": "glass", "alphaMode": "BLEND"})"));
@@ -146,11 +151,11 @@ TEST_CASE("the textured test models load with their textures", "[textures][scene
         int parts_textured, width, height;
     };
     const Model models[] = {
-        {"glTF2/BoxTextured-glTF/BoxTextured.gltf", 1, 211, 211},            // a PNG next to it
-        {"glTF2/BoxTextured-glTF-Binary/BoxTextured.glb", 1, 211, 211},      // embedded
-        {"glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf", 1, 211, 211},   // a data URI
-        {"Collada/duck.dae", 1, 512, 512},                                   // duckCM.tga
-        {"glTF/CesiumMilkTruck/CesiumMilkTruck.gltf", 3, 2048, 2048},        // glTF 1.0
+        {"glTF2/BoxTextured-glTF/BoxTextured.gltf", 1, 211, 211},           // a PNG next to it
+        {"glTF2/BoxTextured-glTF-Binary/BoxTextured.glb", 1, 211, 211},     // embedded
+        {"glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf", 1, 211, 211},  // a data URI
+        {"Collada/duck.dae", 1, 512, 512},                                  // duckCM.tga
+        {"glTF/CesiumMilkTruck/CesiumMilkTruck.gltf", 3, 2048, 2048},       // glTF 1.0
     };
     for (const Model& model : models) {
         INFO(model.file);

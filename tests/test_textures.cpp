@@ -68,7 +68,9 @@ glm::vec4 pixel(const Frame& f, int x, int y) {
     return glm::vec4(f.colour.at(x, y, 0), f.colour.at(x, y, 1), f.colour.at(x, y, 2), f.colour.at(x, y, 3));
 }
 
-bool close(glm::vec4 a, glm::vec4 b, float eps = 2e-4f) { return glm::all(glm::lessThanEqual(glm::abs(a - b), glm::vec4(eps))); }
+bool close(glm::vec4 a, glm::vec4 b, float eps = 2e-4f) {
+    return glm::all(glm::lessThanEqual(glm::abs(a - b), glm::vec4(eps)));
+}
 
 }  // namespace
 
@@ -146,7 +148,8 @@ TEST_CASE("wrap modes: repeat, clamp to edge, mirrored repeat over (s, t) in [-1
                           {Wrap::MirroredRepeat, {1, 0, 0, 1, 1, 0}}};
     for (const Case& k : cases) {
         Scene s = scene_of(sp);
-        auto t = texture(2, 2, [&](int i, int j) { return c[i][j]; }, k.wrap);
+        auto t = texture(
+            2, 2, [&](int i, int j) { return c[i][j]; }, k.wrap);
         s.objects.push_back(test::object(quad(sp, 8, 8, 14, 14, {-1.0f, -1.0f}, {2.0f, 2.0f}), unlit(t)));
         Frame f = render_ref(s);
         for (int y = 8; y < 14; ++y) {
@@ -163,7 +166,8 @@ TEST_CASE("alpha mask: holes in colour, depth and ids, what is behind shows thro
     Scene s = scene_of(sp);
     // Front quad (z = 0.5) over the whole image, alpha 0 then 1 across (2 x 1 texels,
     // clamped): alpha = 2 s - 1/2 between s = 1/4 and 3/4, below 0.5 left of x = 32.
-    auto t = texture(2, 1, [](int i, int) { return glm::vec4(1.0f, 0.0f, 0.0f, float(i)); }, Wrap::ClampToEdge);
+    auto t = texture(
+        2, 1, [](int i, int) { return glm::vec4(1.0f, 0.0f, 0.0f, float(i)); }, Wrap::ClampToEdge);
     Material front = unlit(t);
     front.alpha_cutoff = 0.5f;
     s.objects.push_back(test::object(quad(sp, -8, -8, 72, 72, {-0.1f, 0.0f}, {1.1f, 1.0f}, 0.5), front));
@@ -251,7 +255,8 @@ TEST_CASE("mip chain: box-filtered levels down to 1 x 1, laid out in SceneBuffer
     // Two objects sharing one 4 x 4 texture, one without: one table entry, 16 + 4 + 1 texels.
     test::ScreenPlane sp;
     Scene s = scene_of(sp);
-    auto shared = texture(4, 4, [](int, int) { return glm::vec4(0.5f); }, Wrap::MirroredRepeat);
+    auto shared = texture(
+        4, 4, [](int, int) { return glm::vec4(0.5f); }, Wrap::MirroredRepeat);
     s.objects.push_back(test::object(quad(sp, 0, 0, 8, 8, {0, 0}, {1, 1}), unlit(shared)));
     s.objects.push_back(test::object(quad(sp, 8, 0, 16, 8, {0, 0}, {1, 1}), unlit(shared)));
     s.objects.push_back(test::object(quad(sp, 16, 0, 24, 8, {0, 0}, {1, 1})));

@@ -314,8 +314,10 @@ void check_closed_form(Renderer& r, const char* which) {
             worst = std::max(worst, case_worst);
         }
     }
-    std::printf("closed-form lighting (%s): max colour difference %.3g, max normal difference %.3g, max depth difference %.3g\n",
-                which, worst, worst_normal, worst_depth);
+    std::printf(
+        "closed-form lighting (%s): max colour difference %.3g, max normal difference %.3g, max depth difference "
+        "%.3g\n",
+        which, worst, worst_normal, worst_depth);
 }
 
 Outputs outputs() {

@@ -42,9 +42,11 @@ std::string format_frame(const std::string& pattern, size_t frame) {
         bool zero = j < pattern.size() && pattern[j] == '0';
         if (zero) ++j;
         size_t width = 0;
-        while (j < pattern.size() && std::isdigit((unsigned char)pattern[j])) width = width * 10 + size_t(pattern[j++] - '0');
+        while (j < pattern.size() && std::isdigit((unsigned char)pattern[j]))
+            width = width * 10 + size_t(pattern[j++] - '0');
         if (j >= pattern.size() || pattern[j] != 'd' || width > 32) {
-            throw InputError("output pattern \"" + pattern + "\": only %d, %Nd or %0Nd may follow a '%' (%% for a '%')");
+            throw InputError("output pattern \"" + pattern +
+                             "\": only %d, %Nd or %0Nd may follow a '%' (%% for a '%')");
         }
         std::string digits = std::to_string(frame);
         if (digits.size() < width) digits.insert(0, width - digits.size(), zero ? '0' : ' ');
@@ -146,7 +148,8 @@ BatchPlan load_batch(const std::string& jobs_path, const std::string& outdir) {
     if (doc.is_object())
         for (auto it = doc.begin(); it != doc.end(); ++it)
             if (it.key() != "jobs") bad(jobs_path, it.key(), "unknown key; allowed: jobs");
-    if (!doc.is_object() || !doc.contains("jobs") || !doc["jobs"].is_array()) bad(jobs_path, "jobs", "expected a list of jobs");
+    if (!doc.is_object() || !doc.contains("jobs") || !doc["jobs"].is_array())
+        bad(jobs_path, "jobs", "expected a list of jobs");
     fs::path base = fs::path(jobs_path).parent_path();
     BatchPlan plan;
     for (size_t i = 0; i < doc["jobs"].size(); ++i) {
@@ -155,11 +158,14 @@ BatchPlan load_batch(const std::string& jobs_path, const std::string& outdir) {
         if (!j.is_object()) bad(jobs_path, p, "expected an object");
         for (auto it = j.begin(); it != j.end(); ++it) {
             static const std::set<std::string> keys = {"scene", "output", "depth", "frames", "orbit"};
-            if (!keys.count(it.key())) bad(jobs_path, p + "." + it.key(), "unknown key; allowed: scene, output, depth, frames, orbit");
+            if (!keys.count(it.key()))
+                bad(jobs_path, p + "." + it.key(), "unknown key; allowed: scene, output, depth, frames, orbit");
         }
         if (!j.contains("scene") || !j["scene"].is_string()) bad(jobs_path, p + ".scene", "expected a scene file name");
-        if (!j.contains("output") || !j["output"].is_string()) bad(jobs_path, p + ".output", "expected an output pattern such as \"views/%04d.png\"");
-        if (j.contains("frames") == j.contains("orbit")) bad(jobs_path, p, "give either \"frames\" (a list of cameras) or \"orbit\"");
+        if (!j.contains("output") || !j["output"].is_string())
+            bad(jobs_path, p + ".output", "expected an output pattern such as \"views/%04d.png\"");
+        if (j.contains("frames") == j.contains("orbit"))
+            bad(jobs_path, p, "give either \"frames\" (a list of cameras) or \"orbit\"");
         BatchJob job;
         fs::path scene = j["scene"].get<std::string>();
         job.scene_path = (scene.is_relative() ? base / scene : scene).string();
@@ -175,15 +181,17 @@ BatchPlan load_batch(const std::string& jobs_path, const std::string& outdir) {
             const json& fr = j["frames"];
             if (!fr.is_array() || fr.empty()) bad(jobs_path, p + ".frames", "expected a non-empty list of cameras");
             for (size_t k = 0; k < fr.size(); ++k)
-                job.cameras.push_back(camera_at(fr[k], job.scene.camera, jobs_path, p + ".frames[" + std::to_string(k) + "]"));
+                job.cameras.push_back(
+                    camera_at(fr[k], job.scene.camera, jobs_path, p + ".frames[" + std::to_string(k) + "]"));
         } else {
             const json& o = j["orbit"];
-            if (!o.is_object() || !o.contains("frames") || !o["frames"].is_number_integer() || o["frames"].get<long>() < 1 ||
-                o["frames"].get<long>() > 10000000) {
+            if (!o.is_object() || !o.contains("frames") || !o["frames"].is_number_integer() ||
+                o["frames"].get<long>() < 1 || o["frames"].get<long>() > 10000000) {
                 bad(jobs_path, p + ".orbit.frames", "expected a whole number of frames, 1..10000000");
             }
             for (auto it = o.begin(); it != o.end(); ++it)
-                if (it.key() != "frames" && it.key() != "degrees") bad(jobs_path, p + ".orbit." + it.key(), "unknown key; allowed: frames, degrees");
+                if (it.key() != "frames" && it.key() != "degrees")
+                    bad(jobs_path, p + ".orbit." + it.key(), "unknown key; allowed: frames, degrees");
             double degrees = 360.0;
             if (o.contains("degrees")) {
                 if (!o["degrees"].is_number() || !std::isfinite(o["degrees"].get<double>())) {
@@ -244,7 +252,8 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
     for (const std::string& d : dirs) remove_stale_temporaries(d);
     for (const BatchFrame* f : todo) {
         fs::create_directories(fs::path(f->output).parent_path().empty() ? "." : fs::path(f->output).parent_path());
-        if (!f->depth.empty()) fs::create_directories(fs::path(f->depth).parent_path().empty() ? "." : fs::path(f->depth).parent_path());
+        if (!f->depth.empty())
+            fs::create_directories(fs::path(f->depth).parent_path().empty() ? "." : fs::path(f->depth).parent_path());
     }
 
     // Workers (one per device) take chunks of consecutive frames of one job.
@@ -272,7 +281,8 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
                     const BatchFrame& f = *todo[from + k];
                     const bool blank = frames[k].stats.pixels_covered == 0;
                     if (blank && options.strict) {
-                        throw InputError(f.output + ": the frame covers no pixel (every triangle is culled, clipped or "
+                        throw InputError(f.output +
+                                         ": the frame covers no pixel (every triangle is culled, clipped or "
                                          "off screen)");
                     }
                     // The frame's outputs all or none.
@@ -286,7 +296,8 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
                     ++summary.rendered;
                     summary.rendered_frames.push_back(f.index);
                     summary.triangles += frames[k].stats.triangles_in;
-                    summary.pixels += uint64_t(plan.jobs[f.job].scene.image.width) * plan.jobs[f.job].scene.image.height;
+                    summary.pixels +=
+                        uint64_t(plan.jobs[f.job].scene.image.width) * plan.jobs[f.job].scene.image.height;
                     if (options.progress) {
                         double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                         options.progress(BatchProgress{summary.rendered, todo.size(), s});

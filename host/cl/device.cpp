@@ -40,7 +40,10 @@ DeviceInfo describe_device(const cl::Device& d, int platform, int index) {
     info.platform_name = cl::Platform(d.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>();
     info.name = d.getInfo<CL_DEVICE_NAME>();
     cl_device_type t = d.getInfo<CL_DEVICE_TYPE>();
-    info.type = (t & CL_DEVICE_TYPE_GPU) ? "GPU" : (t & CL_DEVICE_TYPE_CPU) ? "CPU" : (t & CL_DEVICE_TYPE_ACCELERATOR) ? "accelerator" : "other";
+    info.type = (t & CL_DEVICE_TYPE_GPU)           ? "GPU"
+                : (t & CL_DEVICE_TYPE_CPU)         ? "CPU"
+                : (t & CL_DEVICE_TYPE_ACCELERATOR) ? "accelerator"
+                                                   : "other";
     info.version = d.getInfo<CL_DEVICE_VERSION>();
     info.opencl_c_version = d.getInfo<CL_DEVICE_OPENCL_C_VERSION>();
     info.driver = d.getInfo<CL_DRIVER_VERSION>();
@@ -58,7 +61,8 @@ std::vector<DeviceInfo> list_devices() {
         std::vector<DeviceInfo> out;
         auto platforms = all_devices();
         for (size_t p = 0; p < platforms.size(); ++p) {
-            for (size_t d = 0; d < platforms[p].size(); ++d) out.push_back(describe_device(platforms[p][d], int(p), int(d)));
+            for (size_t d = 0; d < platforms[p].size(); ++d)
+                out.push_back(describe_device(platforms[p][d], int(p), int(d)));
         }
         return out;
     } catch (const cl::Error& e) {
@@ -85,7 +89,8 @@ cl::Device select_device(const std::string& requested) {
         std::smatch m;
         if (spec.empty()) {
             // Default: a GPU if there is one, else a CPU device, else anything.
-            for (cl_device_type t : {cl_device_type(CL_DEVICE_TYPE_GPU), cl_device_type(CL_DEVICE_TYPE_CPU), cl_device_type(CL_DEVICE_TYPE_ALL)}) {
+            for (cl_device_type t : {cl_device_type(CL_DEVICE_TYPE_GPU), cl_device_type(CL_DEVICE_TYPE_CPU),
+                                     cl_device_type(CL_DEVICE_TYPE_ALL)}) {
                 if (const cl::Device* d = first_of(t)) return *d;
             }
             throw DeviceError("no OpenCL device found (is an OpenCL driver such as pocl-opencl-icd installed?)");
@@ -105,7 +110,8 @@ cl::Device select_device(const std::string& requested) {
     } catch (const cl::Error& e) {
         throw cl_failure(e.what(), e.err());
     }
-    throw InputError("device \"" + spec + "\" is not one of cpu, gpu, reference, or P:D (platform:device, see `clshade devices`)");
+    throw InputError("device \"" + spec +
+                     "\" is not one of cpu, gpu, reference, or P:D (platform:device, see `clshade devices`)");
 }
 
 }  // namespace clshade

@@ -47,10 +47,10 @@ struct Global {
 // The OpenCL C spelling of a host type, as CL_KERNEL_ARG_TYPE_NAME reports it.
 template <typename T>
 struct ClTypeName;
-#define CLSHADE_CL_TYPE_NAME(T, name)                                   \
-    template <>                                                         \
-    struct ClTypeName<T> {                                              \
-        static constexpr const char* value = name;                      \
+#define CLSHADE_CL_TYPE_NAME(T, name)              \
+    template <>                                    \
+    struct ClTypeName<T> {                         \
+        static constexpr const char* value = name; \
     }
 CLSHADE_CL_TYPE_NAME(cl_uint, "uint");
 CLSHADE_CL_TYPE_NAME(cl_uchar, "uchar");
@@ -91,8 +91,8 @@ struct Queue {
     cl::Context context;
     cl::Device device;
     cl::CommandQueue queue;
-    size_t local_size = 64;          // for 1-D kernels over items, clamped to each kernel
-    StageEvents* events = nullptr;   // the view being enqueued (null: not recorded)
+    size_t local_size = 64;         // for 1-D kernels over items, clamped to each kernel
+    StageEvents* events = nullptr;  // the view being enqueued (null: not recorded)
 };
 
 // Checks that `kernel`'s argument `index` is `name` of `type` (empty when the program
@@ -112,8 +112,11 @@ template <typename... Args>
 class Kernel {
   public:
     using Names = std::array<const char*, sizeof...(Args)>;
-    Kernel(const cl::Program& program, const cl::Device& device, const char* stage, const char* name, const Names& names)
-        : kernel_(program, name), stage_(stage), max_local_(kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device)) {
+    Kernel(const cl::Program& program, const cl::Device& device, const char* stage, const char* name,
+           const Names& names)
+        : kernel_(program, name),
+          stage_(stage),
+          max_local_(kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device)) {
         check_kernel_arg_count(kernel_, cl_uint(sizeof...(Args)));
         check(names, std::index_sequence_for<Args...>{});
     }
@@ -127,8 +130,8 @@ class Kernel {
         cl_uint i = 0;
         (ClArg<Args>::set(kernel_, i++, args), ...);
         cl::Event event;
-        q.queue.enqueueNDRangeKernel(kernel_, cl::NullRange, cl::NDRange(round_up(n, local)), cl::NDRange(local), nullptr,
-                                     &event);
+        q.queue.enqueueNDRangeKernel(kernel_, cl::NullRange, cl::NDRange(round_up(n, local)), cl::NDRange(local),
+                                     nullptr, &event);
         if (q.events) q.events->emplace_back(stage_, event);
     }
 
@@ -137,7 +140,8 @@ class Kernel {
   private:
     template <size_t... I>
     void check(const Names& names, std::index_sequence<I...>) {
-        (check_kernel_arg(kernel_, cl_uint(I), names[I], ClArg<Args>::type(), ClArg<Args>::global, ClArg<Args>::is_const),
+        (check_kernel_arg(kernel_, cl_uint(I), names[I], ClArg<Args>::type(), ClArg<Args>::global,
+                          ClArg<Args>::is_const),
          ...);
     }
     size_t local_size(const Queue& q) const { return std::max<size_t>(1, std::min(q.local_size, max_local_)); }

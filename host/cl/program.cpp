@@ -24,17 +24,39 @@ struct ErrorName {
 };
 
 const ErrorName kErrorNames[] = {
-    {0, "CL_SUCCESS"}, {-1, "CL_DEVICE_NOT_FOUND"}, {-2, "CL_DEVICE_NOT_AVAILABLE"},
-    {-3, "CL_COMPILER_NOT_AVAILABLE"}, {-4, "CL_MEM_OBJECT_ALLOCATION_FAILURE"}, {-5, "CL_OUT_OF_RESOURCES"},
-    {-6, "CL_OUT_OF_HOST_MEMORY"}, {-7, "CL_PROFILING_INFO_NOT_AVAILABLE"}, {-11, "CL_BUILD_PROGRAM_FAILURE"},
-    {-30, "CL_INVALID_VALUE"}, {-32, "CL_INVALID_PLATFORM"}, {-33, "CL_INVALID_DEVICE"}, {-34, "CL_INVALID_CONTEXT"},
-    {-36, "CL_INVALID_COMMAND_QUEUE"}, {-38, "CL_INVALID_MEM_OBJECT"}, {-43, "CL_INVALID_BUILD_OPTIONS"},
-    {-44, "CL_INVALID_PROGRAM"}, {-45, "CL_INVALID_PROGRAM_EXECUTABLE"}, {-46, "CL_INVALID_KERNEL_NAME"},
-    {-48, "CL_INVALID_KERNEL"}, {-49, "CL_INVALID_ARG_INDEX"}, {-50, "CL_INVALID_ARG_VALUE"},
-    {-51, "CL_INVALID_ARG_SIZE"}, {-52, "CL_INVALID_KERNEL_ARGS"}, {-53, "CL_INVALID_WORK_DIMENSION"},
-    {-54, "CL_INVALID_WORK_GROUP_SIZE"}, {-55, "CL_INVALID_WORK_ITEM_SIZE"}, {-56, "CL_INVALID_GLOBAL_OFFSET"},
-    {-58, "CL_INVALID_EVENT"}, {-59, "CL_INVALID_OPERATION"}, {-61, "CL_INVALID_BUFFER_SIZE"},
-    {-63, "CL_INVALID_GLOBAL_WORK_SIZE"}, {-1001, "CL_PLATFORM_NOT_FOUND_KHR"},
+    {0, "CL_SUCCESS"},
+    {-1, "CL_DEVICE_NOT_FOUND"},
+    {-2, "CL_DEVICE_NOT_AVAILABLE"},
+    {-3, "CL_COMPILER_NOT_AVAILABLE"},
+    {-4, "CL_MEM_OBJECT_ALLOCATION_FAILURE"},
+    {-5, "CL_OUT_OF_RESOURCES"},
+    {-6, "CL_OUT_OF_HOST_MEMORY"},
+    {-7, "CL_PROFILING_INFO_NOT_AVAILABLE"},
+    {-11, "CL_BUILD_PROGRAM_FAILURE"},
+    {-30, "CL_INVALID_VALUE"},
+    {-32, "CL_INVALID_PLATFORM"},
+    {-33, "CL_INVALID_DEVICE"},
+    {-34, "CL_INVALID_CONTEXT"},
+    {-36, "CL_INVALID_COMMAND_QUEUE"},
+    {-38, "CL_INVALID_MEM_OBJECT"},
+    {-43, "CL_INVALID_BUILD_OPTIONS"},
+    {-44, "CL_INVALID_PROGRAM"},
+    {-45, "CL_INVALID_PROGRAM_EXECUTABLE"},
+    {-46, "CL_INVALID_KERNEL_NAME"},
+    {-48, "CL_INVALID_KERNEL"},
+    {-49, "CL_INVALID_ARG_INDEX"},
+    {-50, "CL_INVALID_ARG_VALUE"},
+    {-51, "CL_INVALID_ARG_SIZE"},
+    {-52, "CL_INVALID_KERNEL_ARGS"},
+    {-53, "CL_INVALID_WORK_DIMENSION"},
+    {-54, "CL_INVALID_WORK_GROUP_SIZE"},
+    {-55, "CL_INVALID_WORK_ITEM_SIZE"},
+    {-56, "CL_INVALID_GLOBAL_OFFSET"},
+    {-58, "CL_INVALID_EVENT"},
+    {-59, "CL_INVALID_OPERATION"},
+    {-61, "CL_INVALID_BUFFER_SIZE"},
+    {-63, "CL_INVALID_GLOBAL_WORK_SIZE"},
+    {-1001, "CL_PLATFORM_NOT_FOUND_KHR"},
 };
 
 }  // namespace
@@ -61,10 +83,12 @@ ProgramSource program_source(const cl::Device& device, int lanes, int raster_row
     std::smatch m;
     if (!std::regex_search(cver, m, std::regex(R"(OpenCL C (\d+)\.(\d+))")) ||
         std::stoi(m[1]) * 10 + std::stoi(m[2]) < 12) {
-        throw DeviceError("device \"" + device.getInfo<CL_DEVICE_NAME>() + "\" offers \"" + cver + "\"; clshade needs OpenCL C 1.2");
+        throw DeviceError("device \"" + device.getInfo<CL_DEVICE_NAME>() + "\" offers \"" + cver +
+                          "\"; clshade needs OpenCL C 1.2");
     }
     // Argument info: the host checks every kernel's signature against its own (kernel.hpp).
-    std::string options = "-cl-std=CL1.2 -cl-kernel-arg-info -DCLS_LANES=" + std::to_string(lanes) + " -DCLS_RASTER_ROWS=" + std::to_string(raster_rows);
+    std::string options = "-cl-std=CL1.2 -cl-kernel-arg-info -DCLS_LANES=" + std::to_string(lanes) +
+                          " -DCLS_RASTER_ROWS=" + std::to_string(raster_rows);
     if (device.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) {
         options += " -cl-fp32-correctly-rounded-divide-sqrt";
     }
@@ -92,8 +116,8 @@ cl::Program build(const cl::Context& context, const cl::Device& device, const Pr
     } catch (const cl::BuildError& e) {
         std::string log;
         for (const auto& entry : e.getBuildLog()) log += entry.second;
-        throw KernelBuildError("building " + origin + " for \"" + device.getInfo<CL_DEVICE_NAME>() + "\" with \"" + options +
-                                   "\" failed:\n" + log,
+        throw KernelBuildError("building " + origin + " for \"" + device.getInfo<CL_DEVICE_NAME>() + "\" with \"" +
+                                   options + "\" failed:\n" + log,
                                options, log);
     } catch (const cl::Error& e) {
         std::string log = program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device);

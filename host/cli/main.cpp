@@ -27,7 +27,8 @@ void print_stats(const clshade::RenderStats& s) {
     for (const auto& [stage, ms] : s.stage_ms) std::printf("stage %-8s %10.3f ms\n", stage.c_str(), ms);
     std::printf("triangles in:        %llu\n", (unsigned long long)s.triangles_in);
     std::printf("  drawn:             %llu (%llu cut by clipping; %llu pieces after clipping)\n",
-                (unsigned long long)s.drawn, (unsigned long long)s.clipped_split, (unsigned long long)s.setup_triangles);
+                (unsigned long long)s.drawn, (unsigned long long)s.clipped_split,
+                (unsigned long long)s.setup_triangles);
     std::printf("  clipped away:      %llu\n", (unsigned long long)s.clipped_out);
     std::printf("  culled (facing):   %llu\n", (unsigned long long)s.culled_facing);
     std::printf("  culled (degenerate or no pixel centre): %llu\n", (unsigned long long)s.culled_degenerate);
@@ -45,17 +46,19 @@ void warn(bool strict, const std::string& what) {
 int cmd_devices() {
     auto devices = clshade::list_devices();
     if (devices.empty()) {
-        std::printf("no OpenCL devices (install an OpenCL driver, e.g. pocl-opencl-icd); --device reference still works\n");
+        std::printf(
+            "no OpenCL devices (install an OpenCL driver, e.g. pocl-opencl-icd); --device reference still works\n");
         return 0;
     }
     for (const auto& d : devices) {
         std::printf("%d:%d  %s [%s]\n", d.platform, d.device, d.name.c_str(), d.type.c_str());
         std::printf("     platform: %s; %s; %s; driver %s\n", d.platform_name.c_str(), d.version.c_str(),
                     d.opencl_c_version.c_str(), d.driver.c_str());
-        std::printf("     compute units: %u; global memory: %llu MiB; local memory: %llu KiB; max work-group: %zu; "
-                    "64-bit atomics: %s\n",
-                    d.compute_units, (unsigned long long)(d.global_memory >> 20), (unsigned long long)(d.local_memory >> 10),
-                    d.max_work_group_size, d.int64_atomics ? "yes" : "no");
+        std::printf(
+            "     compute units: %u; global memory: %llu MiB; local memory: %llu KiB; max work-group: %zu; "
+            "64-bit atomics: %s\n",
+            d.compute_units, (unsigned long long)(d.global_memory >> 20), (unsigned long long)(d.local_memory >> 10),
+            d.max_work_group_size, d.int64_atomics ? "yes" : "no");
     }
     return 0;
 }
@@ -78,7 +81,8 @@ struct BatchArgs {
 std::vector<std::string> device_list(const std::string& spec) {
     std::vector<std::string> out;
     if (spec == "all") {
-        for (const auto& d : clshade::list_devices()) out.push_back(std::to_string(d.platform) + ":" + std::to_string(d.device));
+        for (const auto& d : clshade::list_devices())
+            out.push_back(std::to_string(d.platform) + ":" + std::to_string(d.device));
         if (out.empty()) throw clshade::DeviceError("--device all: no OpenCL devices");
         return out;
     }
@@ -115,7 +119,8 @@ int run_plan(const clshade::BatchPlan& plan, const std::string& device, bool for
     o.views_per_call = size_t(views);
     if (!shard.empty()) {
         std::smatch m;
-        if (!std::regex_match(shard, m, std::regex(R"((\d+)/(\d+))")) || std::stoul(m[2]) == 0 || std::stoul(m[1]) >= std::stoul(m[2])) {
+        if (!std::regex_match(shard, m, std::regex(R"((\d+)/(\d+))")) || std::stoul(m[2]) == 0 ||
+            std::stoul(m[1]) >= std::stoul(m[2])) {
             throw clshade::InputError("--shard \"" + shard + "\": expected K/N with 0 <= K < N");
         }
         o.shard = std::stoul(m[1]);
@@ -124,16 +129,20 @@ int run_plan(const clshade::BatchPlan& plan, const std::string& device, bool for
     o.progress = show_progress;
     clshade::BatchSummary s = clshade::run_batch(plan, o);
     double per_frame = s.rendered ? 1000.0 * s.seconds / s.rendered : 0.0;
-    std::printf("batch: %zu frames in all, %zu in this shard, %zu already there (skipped), %zu rendered in %.2f s "
-                "(%.1f ms per frame, %.2f Mtriangles/s, %.2f Mpixels/s)\n",
-                s.total, s.in_shard, s.skipped, s.rendered, s.seconds, per_frame,
-                s.seconds > 0 ? s.triangles / s.seconds * 1e-6 : 0.0, s.seconds > 0 ? s.pixels / s.seconds * 1e-6 : 0.0);
+    std::printf(
+        "batch: %zu frames in all, %zu in this shard, %zu already there (skipped), %zu rendered in %.2f s "
+        "(%.1f ms per frame, %.2f Mtriangles/s, %.2f Mpixels/s)\n",
+        s.total, s.in_shard, s.skipped, s.rendered, s.seconds, per_frame,
+        s.seconds > 0 ? s.triangles / s.seconds * 1e-6 : 0.0, s.seconds > 0 ? s.pixels / s.seconds * 1e-6 : 0.0);
     if (!s.blank_frames.empty()) {
         std::string list;
-        for (size_t i = 0; i < s.blank_frames.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(s.blank_frames[i]);
+        for (size_t i = 0; i < s.blank_frames.size() && i < 10; ++i)
+            list += (i ? ", " : "") + std::to_string(s.blank_frames[i]);
         if (s.blank_frames.size() > 10) list += ", ...";
-        std::fprintf(stderr, "clshade: warning: %zu frame(s) cover no pixel (every triangle culled, clipped or off "
-                             "screen): %s\n", s.blank_frames.size(), list.c_str());
+        std::fprintf(stderr,
+                     "clshade: warning: %zu frame(s) cover no pixel (every triangle culled, clipped or off "
+                     "screen): %s\n",
+                     s.blank_frames.size(), list.c_str());
     }
     return 0;
 }
@@ -154,8 +163,9 @@ glm::vec3 point(const std::vector<float>& v, const char* what) {
 clshade::Scene load_input(const RenderArgs& a) {
     const bool model = !clshade::is_scene_file(a.scene);
     if (!model && (!a.up.empty() || !a.normals.empty())) {
-        throw clshade::InputError("--up and --normals are for model files; a scene file gives \"up\" and \"normals\" "
-                                  "per object");
+        throw clshade::InputError(
+            "--up and --normals are for model files; a scene file gives \"up\" and \"normals\" "
+            "per object");
     }
     clshade::MeshOptions mesh;
     if (!a.up.empty()) mesh.up = clshade::parse_up_axis(a.up);
@@ -178,7 +188,8 @@ clshade::Scene load_input(const RenderArgs& a) {
 int cmd_render(const RenderArgs& a) {
     // Check the output names before any work, so a typo costs nothing.
     clshade::check_image_path(a.output, "-o");
-    if (a.orbit > 0 && (a.frames > 0 || a.stats)) throw clshade::InputError("--orbit does not go with --frames or --stats");
+    if (a.orbit > 0 && (a.frames > 0 || a.stats))
+        throw clshade::InputError("--orbit does not go with --frames or --stats");
     if (!a.depth.empty()) clshade::check_image_path(a.depth, "--depth", true);
     clshade::Scene scene = load_input(a);
     for (const std::string& w : scene.warnings) warn(a.strict, w);
@@ -216,7 +227,8 @@ int cmd_render(const RenderArgs& a) {
         std::sort(sorted.begin(), sorted.end());
         size_t n = sorted.size();
         double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
-        std::printf("ms_per_frame=%.3f min_ms=%.3f max_ms=%.3f frames=%d\n", median, sorted.front(), sorted.back(), a.frames);
+        std::printf("ms_per_frame=%.3f min_ms=%.3f max_ms=%.3f frames=%d\n", median, sorted.front(), sorted.back(),
+                    a.frames);
     }
     if (frame.stats.pixels_covered == 0) {
         warn(a.strict, a.scene + ": the render covers no pixel (every triangle is culled, clipped or off screen)");
@@ -238,26 +250,38 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     RenderArgs ra;
     CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
-    render->add_option("scene", ra.scene, "scene file (.json, see docs/scene-format.md) or a model file (.glb, .gltf, "
-                                          ".obj, .fbx, .dae, .ply, .stl, ...: rendered with the default scene)")
+    render
+        ->add_option("scene", ra.scene,
+                     "scene file (.json, see docs/scene-format.md) or a model file (.glb, .gltf, "
+                     ".obj, .fbx, .dae, .ply, .stl, ...: rendered with the default scene)")
         ->required();
     render->add_option("-o,--output", ra.output, "output image: .png .jpg .tif (8-bit) or .exr (float)")->required();
     render->add_option("--depth", ra.depth, "also write window depth as a one-channel float .exr");
-    render->add_option("--device", ra.device, "cpu, gpu, P:D (see `clshade devices`) or reference; default: "
-                                              "$CLSHADE_DEVICE, else a GPU, else the CPU device");
-    render->add_option("--shading", ra.shading, "override the shading of the scene and of every object")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
+    render->add_option("--device", ra.device,
+                       "cpu, gpu, P:D (see `clshade devices`) or reference; default: "
+                       "$CLSHADE_DEVICE, else a GPU, else the CPU device");
+    render->add_option("--shading", ra.shading, "override the shading of the scene and of every object")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     render->add_option("--width", ra.width, "override image.width")->check(CLI::Range(1, clshade::kMaxImageSize));
     render->add_option("--height", ra.height, "override image.height")->check(CLI::Range(1, clshade::kMaxImageSize));
-    render->add_option("--frames", ra.frames, "after the first (warm-up) frame, time N more and print "
-                                              "ms_per_frame=<median> min_ms= max_ms= frames=")->check(CLI::Range(1, 1000000));
-    render->add_option("--orbit", ra.orbit, "render N frames turning the camera once around its target; -o and "
-                                            "--depth are then patterns such as frames/%04d.png")->check(CLI::Range(1, 10000000));
-    render->add_option("--up", ra.up, "model files: the file's up axis, turned to +Y (default: the file's own, else +y)")
+    render
+        ->add_option("--frames", ra.frames,
+                     "after the first (warm-up) frame, time N more and print "
+                     "ms_per_frame=<median> min_ms= max_ms= frames=")
+        ->check(CLI::Range(1, 1000000));
+    render
+        ->add_option("--orbit", ra.orbit,
+                     "render N frames turning the camera once around its target; -o and "
+                     "--depth are then patterns such as frames/%04d.png")
+        ->check(CLI::Range(1, 10000000));
+    render
+        ->add_option("--up", ra.up, "model files: the file's up axis, turned to +Y (default: the file's own, else +y)")
         ->check(CLI::IsMember({"+x", "-x", "+y", "-y", "+z", "-z"}));
     render->add_option("--normals", ra.normals, "model files: auto (the file's, else smooth), file, smooth or flat")
         ->check(CLI::IsMember({"auto", "file", "smooth", "flat"}));
-    render->add_option("--azimuth", ra.azimuth, "frame the camera from this azimuth, degrees about +Y from +Z towards "
-                                                "+X (default 35)");
+    render->add_option("--azimuth", ra.azimuth,
+                       "frame the camera from this azimuth, degrees about +Y from +Z towards "
+                       "+X (default 35)");
     render->add_option("--elevation", ra.elevation, "frame the camera from this elevation, degrees (default 25)");
     render->add_option("--fovy", ra.fovy, "the framed camera's vertical field of view, degrees (default 45)");
     render->add_option("--eye", ra.eye, "the framed camera's eye, X,Y,Z")->delimiter(',')->expected(3);
@@ -265,25 +289,30 @@ int main(int argc, char** argv) {
         ->delimiter(',')
         ->expected(3);
     render->add_flag("--stats", ra.stats, "print per-stage device times and triangle/fragment counts");
-    render->add_flag("--strict", ra.strict, "treat every warning (culled triangles, a render that covers no pixel) "
-                                            "as an error");
+    render->add_flag("--strict", ra.strict,
+                     "treat every warning (culled triangles, a render that covers no pixel) "
+                     "as an error");
     CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
     BatchArgs ba;
     CLI::App* batch = app.add_subcommand("batch", "render the frames of a jobs file (docs/batch-format.md)");
     batch->add_option("jobs", ba.jobs, "jobs file (JSON)")->required();
     batch->add_option("-o,--output", ba.outdir, "folder the output patterns are relative to")->required();
-    batch->add_option("--device", ba.device, "cpu, gpu, P:D, a comma-separated list of them, or all (frames are "
-                                             "split among the devices)");
-    batch->add_flag("--force", ba.force, "render frames whose outputs exist too (default: skip them, so an "
-                                         "interrupted batch resumes)");
+    batch->add_option("--device", ba.device,
+                      "cpu, gpu, P:D, a comma-separated list of them, or all (frames are "
+                      "split among the devices)");
+    batch->add_flag("--force", ba.force,
+                    "render frames whose outputs exist too (default: skip them, so an "
+                    "interrupted batch resumes)");
     batch->add_option("--shard", ba.shard, "K/N: render only the frames with index % N == K (0 <= K < N)");
-    batch->add_flag("--strict", ba.strict, "treat every warning (culled triangles, a frame that covers no pixel) as "
-                                           "an error");
+    batch->add_flag("--strict", ba.strict,
+                    "treat every warning (culled triangles, a frame that covers no pixel) as "
+                    "an error");
     batch->add_option("--views", ba.views, "views per render call (default 8)")->check(CLI::Range(1, 4096));
 
     if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "render" && std::string(argv[1]) != "devices" &&
         std::string(argv[1]) != "batch") {
-        std::fprintf(stderr, "clshade: error: unknown command \"%s\"; use render, batch or devices (see --help)\n", argv[1]);
+        std::fprintf(stderr, "clshade: error: unknown command \"%s\"; use render, batch or devices (see --help)\n",
+                     argv[1]);
         return kExitBadInput;
     }
     try {

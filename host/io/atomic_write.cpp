@@ -101,8 +101,8 @@ void write_and_sync(const std::string& tmp, const std::string& target, const std
             int err = n < 0 ? errno : EIO;
             close(fd);
             unlink(tmp.c_str());
-            fail(target, "cannot write " + std::to_string(bytes.size()) + " bytes (" + std::to_string(done) + " written)",
-                 err);
+            fail(target,
+                 "cannot write " + std::to_string(bytes.size()) + " bytes (" + std::to_string(done) + " written)", err);
         }
         done += size_t(n);
     }

@@ -81,7 +81,8 @@ void check_image_path(const std::string& path, const std::string& what, bool exr
     if (exr_only) throw InputError(what + " \"" + path + "\": this output is a one-channel float EXR; use .exr");
     std::string list;
     for (const Format& f : kFormats) list += std::string(list.empty() ? "" : ", ") + f.extension;
-    throw InputError(what + " \"" + path + "\": unknown image extension \"" + lower_extension(path) + "\"; use " + list);
+    throw InputError(what + " \"" + path + "\": unknown image extension \"" + lower_extension(path) + "\"; use " +
+                     list);
 }
 
 unsigned char to_8bit(float c) {

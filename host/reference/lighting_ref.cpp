@@ -24,8 +24,8 @@ glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m
     return light_split_ref(p, n, m, lights, f).colour;
 }
 
-RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
-                       const ClsView& f) {
+RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m,
+                       const std::vector<ClsLight>& lights, const ClsView& f) {
     // Emission and the material's ambient times the global ambient. The sum and its two
     // parts are accumulated apart, so that the sum does not depend on the parts.
     glm::vec3 colour = rgb(m.emission) + rgb(m.ambient) * rgb(f.global_ambient);

@@ -27,8 +27,8 @@ struct RefLit {
 struct RefVertex {
     ClsClipVert clip;
     glm::vec3 eye_pos, eye_normal;
-    glm::vec4 colour;  // the vertex colour
-    glm::vec2 uv;      // texture coordinates
+    glm::vec4 colour;    // the vertex colour
+    glm::vec2 uv;        // texture coordinates
     RefLit front, back;  // gouraud: lit with the normal, and (two_side) with its negation
 };
 
@@ -44,8 +44,8 @@ struct RefSetup {
 };
 
 struct RefVisibility {
-    std::vector<float> depth;     // window depth, 1 where uncovered
-    std::vector<uint32_t> tri;    // CLS_NO_TRIANGLE where uncovered
+    std::vector<float> depth;   // window depth, 1 where uncovered
+    std::vector<uint32_t> tri;  // CLS_NO_TRIANGLE where uncovered
     uint64_t fragments = 0;
 };
 
@@ -53,8 +53,8 @@ struct RefVisibility {
 glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
                     const ClsView& f);
 // The same, with its primary and secondary parts (colour is light_ref's, bit for bit).
-RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
-                       const ClsView& f);
+RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m,
+                       const std::vector<ClsLight>& lights, const ClsView& f);
 
 // Texturing (texture_ref.cpp). The level of detail lambda = log2(rho) of OpenGL 2.1
 // section 3.8.8 at pixel centre (sx, sy) for triangle (a, b, c) (eye space) with texture
@@ -78,12 +78,12 @@ RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& piece
                          const std::function<bool(uint32_t, int, int)>& discard = nullptr);
 // The colour of triangle `id`'s fragment at pixel (x, y): lit, textured (GL_MODULATE,
 // separate specular) where its material has a texture.
-glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
-                       uint32_t id, int x, int y);
+glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v,
+                       const RefSetup& s, uint32_t id, int x, int y);
 // Does the alpha test drop that fragment (its material's alpha_cutoff >= 0 and the
 // fragment's alpha below it)?
-bool alpha_discard_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
-                       uint32_t id, int x, int y);
+bool alpha_discard_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v,
+                       const RefSetup& s, uint32_t id, int x, int y);
 Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis);
 // The optional extras (object, eye distance, normals, barycentrics) that `want` asks for.

@@ -50,7 +50,9 @@ class ReferenceRenderer final : public Renderer {
         for (const ClsMaterial& m : buffers_.materials) alpha_test |= m.alpha_cutoff >= 0.0f;
         std::function<bool(uint32_t, int, int)> discard;
         if (alpha_test) {
-            discard = [&](uint32_t tri, int x, int y) { return alpha_discard_ref(fs, buffers_, verts, setup, tri, x, y); };
+            discard = [&](uint32_t tri, int x, int y) {
+                return alpha_discard_ref(fs, buffers_, verts, setup, tri, x, y);
+            };
         }
         RefVisibility vis = raster_ref(fs.params, setup.pieces, discard);
         lap("raster");

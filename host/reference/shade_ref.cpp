@@ -25,8 +25,8 @@ glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsView& f, d
 
 }  // namespace
 
-glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
-                       uint32_t id, int x, int y) {
+glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v,
+                       const RefSetup& s, uint32_t id, int x, int y) {
     const ClsView& f = fs.params;
     const ClsTriangleIn& t = b.triangles[id];
     const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
@@ -41,14 +41,17 @@ glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std:
         lit = s.triangles[id].flat;
     } else if (shading == CLS_SHADE_GOURAUD) {
         // The clamped sum and (for texturing) its two parts, each interpolated.
-        const RefLit &la = flip ? va->back : va->front, &lb = flip ? vb->back : vb->front, &lc = flip ? vc->back : vc->front;
+        const RefLit &la = flip ? va->back : va->front, &lb = flip ? vb->back : vb->front,
+                     &lc = flip ? vc->back : vc->front;
         lit.colour = glm::vec4(w.x * glm::dvec4(la.colour) + w.y * glm::dvec4(lb.colour) + w.z * glm::dvec4(lc.colour));
-        lit.primary = glm::vec4(w.x * glm::dvec4(la.primary) + w.y * glm::dvec4(lb.primary) + w.z * glm::dvec4(lc.primary));
+        lit.primary =
+            glm::vec4(w.x * glm::dvec4(la.primary) + w.y * glm::dvec4(lb.primary) + w.z * glm::dvec4(lc.primary));
         lit.secondary =
             glm::vec3(w.x * glm::dvec3(la.secondary) + w.y * glm::dvec3(lb.secondary) + w.z * glm::dvec3(lc.secondary));
     } else {
         glm::dvec3 p = w.x * glm::dvec3(va->eye_pos) + w.y * glm::dvec3(vb->eye_pos) + w.z * glm::dvec3(vc->eye_pos);
-        glm::dvec3 n = w.x * glm::dvec3(va->eye_normal) + w.y * glm::dvec3(vb->eye_normal) + w.z * glm::dvec3(vc->eye_normal);
+        glm::dvec3 n =
+            w.x * glm::dvec3(va->eye_normal) + w.y * glm::dvec3(vb->eye_normal) + w.z * glm::dvec3(vc->eye_normal);
         if (glm::length(n) > 0.0) n = glm::normalize(n);
         if (flip) n = -n;
         glm::dvec4 colour = w.x * glm::dvec4(va->colour) + w.y * glm::dvec4(vb->colour) + w.z * glm::dvec4(vc->colour);
@@ -67,8 +70,8 @@ glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std:
                      texel.a * lit.primary.a);
 }
 
-bool alpha_discard_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
-                       uint32_t id, int x, int y) {
+bool alpha_discard_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v,
+                       const RefSetup& s, uint32_t id, int x, int y) {
     const float cutoff = b.materials[fs.objects[b.triangles[id].object].material].alpha_cutoff;
     return cutoff >= 0.0f && fragment_ref(fs, b, v, s, id, x, y).a < cutoff;
 }
@@ -105,8 +108,10 @@ void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector
             const ClsTriangleIn& t = b.triangles[id];
             const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
             glm::dvec3 bw = ray_barycentrics(eye_from_clip, f, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
-            glm::dvec3 p = bw.x * glm::dvec3(va->eye_pos) + bw.y * glm::dvec3(vb->eye_pos) + bw.z * glm::dvec3(vc->eye_pos);
-            glm::dvec3 n = bw.x * glm::dvec3(va->eye_normal) + bw.y * glm::dvec3(vb->eye_normal) + bw.z * glm::dvec3(vc->eye_normal);
+            glm::dvec3 p =
+                bw.x * glm::dvec3(va->eye_pos) + bw.y * glm::dvec3(vb->eye_pos) + bw.z * glm::dvec3(vc->eye_pos);
+            glm::dvec3 n = bw.x * glm::dvec3(va->eye_normal) + bw.y * glm::dvec3(vb->eye_normal) +
+                           bw.z * glm::dvec3(vc->eye_normal);
             if (glm::length(n) > 0.0) n = glm::normalize(n);
             if (f.two_side && s.triangles[id].back) n = -n;
             glm::dvec3 nw = fs.world_from_eye * n;

@@ -21,7 +21,8 @@ int64_t wrap(int64_t i, int64_t size, uint32_t mode) {
 // GL_LINEAR on one level: the 2x2 texels about (s * w - 1/2, t * h - 1/2), weighted by
 // the fractions.
 glm::dvec4 bilinear(const SceneBuffers& b, const ClsTexture& t, uint32_t level, glm::dvec2 st) {
-    const int64_t w = std::max<int64_t>(1, int64_t(t.width) >> level), h = std::max<int64_t>(1, int64_t(t.height) >> level);
+    const int64_t w = std::max<int64_t>(1, int64_t(t.width) >> level),
+                  h = std::max<int64_t>(1, int64_t(t.height) >> level);
     // Far outside [0, 1] float has no fraction left; the bound keeps the indices in range.
     if (!std::isfinite(st.x) || !std::isfinite(st.y)) st = glm::dvec2(0.0);
     const double u = std::clamp(st.x, -1e9, 1e9) * double(w) - 0.5, v = std::clamp(st.y, -1e9, 1e9) * double(h) - 0.5;

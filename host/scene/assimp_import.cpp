@@ -35,12 +35,18 @@ glm::mat4 to_glm(const aiMatrix4x4& m) {
 // The rotation that turns `up` to +Y (a right-handed turn of 90 or 180 degrees).
 glm::mat4 up_to_y(UpAxis up) {
     switch (up) {
-        case UpAxis::PosX: return glm::mat4(0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);   // (x,y,z) -> (-y, x, z)
-        case UpAxis::NegX: return glm::mat4(0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);   // (x,y,z) -> (y, -x, z)
-        case UpAxis::NegY: return glm::mat4(1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);  // (x,y,z) -> (x, -y, -z)
-        case UpAxis::PosZ: return glm::mat4(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1);   // (x,y,z) -> (x, z, -y)
-        case UpAxis::NegZ: return glm::mat4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);   // (x,y,z) -> (x, -z, y)
-        default: return glm::mat4(1.0f);
+        case UpAxis::PosX:
+            return glm::mat4(0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);  // (x,y,z) -> (-y, x, z)
+        case UpAxis::NegX:
+            return glm::mat4(0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1);  // (x,y,z) -> (y, -x, z)
+        case UpAxis::NegY:
+            return glm::mat4(1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);  // (x,y,z) -> (x, -y, -z)
+        case UpAxis::PosZ:
+            return glm::mat4(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1);  // (x,y,z) -> (x, z, -y)
+        case UpAxis::NegZ:
+            return glm::mat4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);  // (x,y,z) -> (x, -z, y)
+        default:
+            return glm::mat4(1.0f);
     }
 }
 
@@ -50,7 +56,8 @@ UpAxis file_up_axis(const aiScene* scene, const std::string& path) {
     int axis = -1, sign = 1;
     if (scene->mMetaData && scene->mMetaData->Get("UpAxis", axis)) {
         scene->mMetaData->Get("UpAxisSign", sign);
-        const UpAxis pos[3] = {UpAxis::PosX, UpAxis::PosY, UpAxis::PosZ}, neg[3] = {UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ};
+        const UpAxis pos[3] = {UpAxis::PosX, UpAxis::PosY, UpAxis::PosZ},
+                     neg[3] = {UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ};
         if (axis >= 0 && axis < 3) return sign < 0 ? neg[axis] : pos[axis];
     }
     return lower_extension(path) == ".blend" ? UpAxis::PosZ : UpAxis::PosY;
@@ -116,7 +123,9 @@ Material file_material(const aiScene* scene, unsigned index, bool ply) {
 
 Wrap wrap_of(int mode) {
     // assimp's decal (transparent outside [0, 1]) is clamped to the edge.
-    return mode == aiTextureMapMode_Wrap ? Wrap::Repeat : mode == aiTextureMapMode_Mirror ? Wrap::MirroredRepeat : Wrap::ClampToEdge;
+    return mode == aiTextureMapMode_Wrap     ? Wrap::Repeat
+           : mode == aiTextureMapMode_Mirror ? Wrap::MirroredRepeat
+                                             : Wrap::ClampToEdge;
 }
 
 // The base colour (glTF) or diffuse texture of material `index` as the file names it;
@@ -130,7 +139,8 @@ TextureRef texture_ref(const aiScene* scene, unsigned index, std::vector<Embedde
     if (a->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) r.material = std::string(name.C_Str()).substr(0, 256);
     aiString mode;
     r.blend = a->Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "BLEND";
-    aiTextureType type = a->GetTextureCount(aiTextureType_BASE_COLOR) ? aiTextureType_BASE_COLOR : aiTextureType_DIFFUSE;
+    aiTextureType type =
+        a->GetTextureCount(aiTextureType_BASE_COLOR) ? aiTextureType_BASE_COLOR : aiTextureType_DIFFUSE;
     aiString path;
     if (a->GetTexture(type, 0, &path) != AI_SUCCESS || path.length == 0) return r;
     r.path = std::string(path.C_Str(), std::min<size_t>(path.length, 4096));
@@ -145,7 +155,8 @@ TextureRef texture_ref(const aiScene* scene, unsigned index, std::vector<Embedde
         if (at != seen.end()) return r;
         // Compressed (mHeight 0: mWidth bytes) or raw BGRA texels, within the texture limits.
         const uint64_t bytes = t->mHeight == 0 ? uint64_t(t->mWidth) : uint64_t(t->mWidth) * t->mHeight * 4;
-        if (bytes > kMaxTextureTexels * 16 || (t->mHeight && (t->mWidth > kMaxTextureSize || t->mHeight > kMaxTextureSize))) {
+        if (bytes > kMaxTextureTexels * 16 ||
+            (t->mHeight && (t->mWidth > kMaxTextureSize || t->mHeight > kMaxTextureSize))) {
             r.embedded = kEmbeddedTooLarge;  // not sent; the parent warns
             return r;
         }
@@ -166,8 +177,8 @@ struct Flattener {
     bool file_normals_usable;  // false for STL: its facet normals are recomputed
     bool ply;                  // a PLY file (whose reader makes up an unnamed material)
     ImportedMesh out;
-    bool any_colours = false;  // some part so far had vertex colours
-    bool any_uvs = false;      // some part so far had texture coordinates
+    bool any_colours = false;            // some part so far had vertex colours
+    bool any_uvs = false;                // some part so far had texture coordinates
     std::vector<const aiTexture*> seen;  // the embedded images in out.embedded
 
     void append_node(const aiNode* node, const glm::mat4& parent, int depth) {
@@ -185,7 +196,8 @@ struct Flattener {
 
     void append_part(const aiMesh* am, const glm::mat4& world, const glm::mat3& normal_matrix, bool mirrored) {
         const bool own_normals = am->HasNormals() && options.normals != Normals::Smooth &&
-                                 options.normals != Normals::Flat && (file_normals_usable || options.normals == Normals::File);
+                                 options.normals != Normals::Flat &&
+                                 (file_normals_usable || options.normals == Normals::File);
         Mesh part;
         const bool colours = am->HasVertexColors(0), uvs = am->HasTextureCoords(0);
         for (unsigned i = 0; i < am->mNumVertices; ++i) {
@@ -214,12 +226,15 @@ struct Flattener {
                                      std::to_string(am->mNumVertices));
                 }
             }
-            if (mirrored) part.triangles.emplace_back(face.mIndices[0], face.mIndices[2], face.mIndices[1]);
-            else part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
+            if (mirrored)
+                part.triangles.emplace_back(face.mIndices[0], face.mIndices[2], face.mIndices[1]);
+            else
+                part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
         }
         if (!own_normals) compute_crease_normals(part, options.normals == Normals::Flat ? 0.0f : options.crease_angle);
         Mesh& m = out.mesh;
-        if (m.positions.size() + part.positions.size() >= 0xFFFFFFFFull) throw InputError("more than 2^32 - 2 vertices");
+        if (m.positions.size() + part.positions.size() >= 0xFFFFFFFFull)
+            throw InputError("more than 2^32 - 2 vertices");
         uint32_t base = uint32_t(m.positions.size());
         m.parts.push_back(
             MeshPart{base, uint32_t(part.positions.size()), file_material(scene, am->mMaterialIndex, ply), colours});
@@ -300,7 +315,8 @@ ImportedMesh import_mesh(const std::string& path, const fs::path& root, const Me
         std::string why = importer.GetErrorString();
         throw InputError("cannot read mesh" + (why.empty() ? std::string() : ": " + why));
     }
-    Flattener flat{scene, options, lower_extension(path) != ".stl", lower_extension(path) == ".ply", {}, false, false, {}};
+    Flattener flat{scene, options, lower_extension(path) != ".stl", lower_extension(path) == ".ply", {}, false,
+                   false, {}};
     flat.append_node(scene->mRootNode, up_to_y(options.up.value_or(file_up_axis(scene, path))), 0);
     return std::move(flat.out);
 }

@@ -64,7 +64,8 @@ Camera frame_camera(const Scene& scene, const Framing& f) {
     c.fovy = f.fovy;
     c.far = float(distance + r);
     c.near = float(std::max(distance - r, 1e-4 * (distance + r)));
-    if (glm::length(c.target - c.eye) == 0.0f) throw InputError("eye: equals the target; the view direction is undefined");
+    if (glm::length(c.target - c.eye) == 0.0f)
+        throw InputError("eye: equals the target; the view direction is undefined");
     if (glm::length(glm::cross(c.target - c.eye, c.up)) == 0.0f) {
         throw InputError("eye: straight above or below the target; the up axis (+Y) is parallel to the view direction");
     }
@@ -80,8 +81,8 @@ std::vector<Light> default_lights() {
         l.specular = glm::vec4(glm::vec3(specular), 1.0f);
         return l;
     };
-    return {light({-0.5f, 0.6f, 1.0f}, 0.75f, 0.5f),   // key: upper left, in front
-            light({0.7f, 0.1f, 0.5f}, 0.3f, 0.0f),     // fill: right, low
+    return {light({-0.5f, 0.6f, 1.0f}, 0.75f, 0.5f),    // key: upper left, in front
+            light({0.7f, 0.1f, 0.5f}, 0.3f, 0.0f),      // fill: right, low
             light({0.2f, 0.4f, -1.0f}, 0.35f, 0.25f)};  // rim: from behind
 }
 

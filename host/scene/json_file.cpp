@@ -17,7 +17,6 @@ namespace clshade {
 
 using nlohmann::json;
 
-
 std::string quote(const std::string& value) {
     constexpr size_t kShown = 64;
     if (value.size() <= kShown) return "\"" + value + "\"";

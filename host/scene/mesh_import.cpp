@@ -55,9 +55,22 @@ struct PartRecord {
     uint32_t path_bytes, name_bytes;  // the lengths of its texture path and material name in the text
 
     static PartRecord of(const MeshPart& p, const TextureRef& t) {
-        PartRecord r{p.first_vertex, p.vertex_count, {}, {}, {}, {}, p.material.shininess, p.vertex_colours,
-                     p.material.alpha_cutoff, t.embedded, uint32_t(t.wrap_s), uint32_t(t.wrap_t), t.blend, t.has_uvs,
-                     uint32_t(t.path.size()), uint32_t(t.material.size())};
+        PartRecord r{p.first_vertex,
+                     p.vertex_count,
+                     {},
+                     {},
+                     {},
+                     {},
+                     p.material.shininess,
+                     p.vertex_colours,
+                     p.material.alpha_cutoff,
+                     t.embedded,
+                     uint32_t(t.wrap_s),
+                     uint32_t(t.wrap_t),
+                     t.blend,
+                     t.has_uvs,
+                     uint32_t(t.path.size()),
+                     uint32_t(t.material.size())};
         for (int c = 0; c < 4; ++c) {
             r.emission[c] = p.material.emission[c];
             r.ambient[c] = p.material.ambient[c];
@@ -118,7 +131,8 @@ bool transfer_all(Byte* p, size_t bytes, Step step) {
 }
 
 bool write_all(int fd, const void* data, size_t bytes) {
-    return transfer_all(static_cast<const char*>(data), bytes, [&](const char* p, size_t n) { return write(fd, p, n); });
+    return transfer_all(static_cast<const char*>(data), bytes,
+                        [&](const char* p, size_t n) { return write(fd, p, n); });
 }
 
 [[noreturn]] void child_main(int fd, const std::string& path, const fs::path& root, const MeshOptions& options,
@@ -152,15 +166,15 @@ bool write_all(int fd, const void* data, size_t bytes) {
         uint64_t embedded_bytes = 0;
         for (const EmbeddedImage& e : im.embedded) embedded_bytes += e.bytes.size();
         if (embedded_bytes > kMaxEmbeddedBytes) throw InputError("the embedded textures have more than 1 GiB");
-        Header h{'M', m.positions.size(), m.triangles.size(), m.parts.size(), m.colours.size(), m.uvs.size(), text.size(),
-                 im.embedded.size()};
-        bool ok = write_all(fd, &h, sizeof h) &&
-                  write_all(fd, m.positions.data(), m.positions.size() * sizeof(glm::vec3)) &&
-                  write_all(fd, m.normals.data(), m.normals.size() * sizeof(glm::vec3)) &&
-                  write_all(fd, m.colours.data(), m.colours.size() * sizeof(glm::vec4)) &&
-                  write_all(fd, m.uvs.data(), m.uvs.size() * sizeof(glm::vec2)) &&
-                  write_all(fd, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3)) &&
-                  write_all(fd, parts.data(), parts.size() * sizeof(PartRecord)) && write_all(fd, text.data(), text.size());
+        Header h{'M',          m.positions.size(), m.triangles.size(), m.parts.size(), m.colours.size(),
+                 m.uvs.size(), text.size(),        im.embedded.size()};
+        bool ok =
+            write_all(fd, &h, sizeof h) && write_all(fd, m.positions.data(), m.positions.size() * sizeof(glm::vec3)) &&
+            write_all(fd, m.normals.data(), m.normals.size() * sizeof(glm::vec3)) &&
+            write_all(fd, m.colours.data(), m.colours.size() * sizeof(glm::vec4)) &&
+            write_all(fd, m.uvs.data(), m.uvs.size() * sizeof(glm::vec2)) &&
+            write_all(fd, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3)) &&
+            write_all(fd, parts.data(), parts.size() * sizeof(PartRecord)) && write_all(fd, text.data(), text.size());
         for (const EmbeddedImage& e : im.embedded) {
             EmbeddedRecord r{e.width, e.height, {}, e.bytes.size()};
             std::memcpy(r.hint, e.hint.data(), std::min(e.hint.size(), sizeof r.hint - 1));
@@ -185,8 +199,9 @@ class PipeReader {
     // false at end of file, on a read error or when the deadline passes (timed_out()).
     bool read(void* data, size_t bytes) {
         return transfer_all(static_cast<char*>(data), bytes, [&](char* p, size_t n) -> ssize_t {
-            int ms = int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ - std::chrono::steady_clock::now())
-                             .count());
+            int ms =
+                int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ - std::chrono::steady_clock::now())
+                        .count());
             if (ms <= 0) {
                 timed_out_ = true;
                 return 0;
@@ -251,12 +266,15 @@ void precheck(const std::string& path) {
 
 Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     if (!(options.crease_angle >= 0.0f && options.crease_angle <= 180.0f)) {
-        throw InputError("crease_angle: " + std::to_string(options.crease_angle) + " is out of range; allowed: [0, 180] degrees");
+        throw InputError("crease_angle: " + std::to_string(options.crease_angle) +
+                         " is out of range; allowed: [0, 180] degrees");
     }
-    if (path.size() > 4096) throw InputError("a mesh path of " + std::to_string(path.size()) + " characters is too long");
+    if (path.size() > 4096)
+        throw InputError("a mesh path of " + std::to_string(path.size()) + " characters is too long");
     std::error_code ec;
     fs::file_status st = fs::status(path, ec);
-    if (ec && ec != std::errc::no_such_file_or_directory) throw InputError(path + ": cannot open mesh file: " + ec.message());
+    if (ec && ec != std::errc::no_such_file_or_directory)
+        throw InputError(path + ": cannot open mesh file: " + ec.message());
     if (!fs::exists(st)) throw InputError(path + ": mesh file not found");
     if (!fs::is_regular_file(st)) throw InputError(path + ": mesh file is not a regular file");
     const uint64_t bytes = fs::file_size(path, ec);
@@ -270,7 +288,8 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     with_prefix(path, [&] { precheck(path); });
 
     int fds[2];
-    if (pipe2(fds, O_CLOEXEC) != 0) throw Error(path + ": cannot start the mesh importer: pipe: " + std::strerror(errno));
+    if (pipe2(fds, O_CLOEXEC) != 0)
+        throw Error(path + ": cannot start the mesh importer: pipe: " + std::strerror(errno));
     const double seconds = import_seconds(bytes);
     const rlim_t memory = import_memory();
     pid_t pid = fork();
@@ -287,8 +306,9 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     close(fds[1]);
 
     // Read the answer, then reap the child (killed first if it overran).
-    PipeReader in(fds[0], std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                                   std::chrono::duration<double>(seconds)));
+    PipeReader in(fds[0],
+                  std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                         std::chrono::duration<double>(seconds)));
     Header h{};
     ImportedMesh imported;
     Mesh& mesh = imported.mesh;
@@ -296,8 +316,8 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     bool complete = in.read(&h, sizeof h);
     std::vector<PartRecord> parts;
     if (complete && h.tag == 'M' && h.vertices < 0xFFFFFFFFull && h.triangles <= uint64_t(1) << 34 &&
-        h.parts <= h.vertices + 1 && (h.colours == 0 || h.colours == h.vertices) && (h.uvs == 0 || h.uvs == h.vertices) &&
-        h.text <= h.parts * (4096 + 256) && h.embedded <= h.parts) {
+        h.parts <= h.vertices + 1 && (h.colours == 0 || h.colours == h.vertices) &&
+        (h.uvs == 0 || h.uvs == h.vertices) && h.text <= h.parts * (4096 + 256) && h.embedded <= h.parts) {
         complete = read_vector(in, mesh.positions, h.vertices) && read_vector(in, mesh.normals, h.vertices) &&
                    read_vector(in, mesh.colours, h.colours) && read_vector(in, mesh.uvs, h.uvs) &&
                    read_vector(in, mesh.triangles, h.triangles) && read_vector(in, parts, h.parts);
@@ -324,8 +344,7 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     close(fds[0]);
     if (timed_out) kill(pid, SIGKILL);
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
 
     if (timed_out) {
         throw InputError(path + ": the mesh importer did not finish within " + std::to_string(int(seconds)) +
@@ -350,7 +369,8 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
         next += r.vertex_count;
         mesh.parts.push_back(r.part());
         imported.textures.emplace_back();
-        if (!r.texture(text, at, imported.textures.back()) || r.embedded < kEmbeddedTooLarge || r.embedded >= int64_t(h.embedded)) {
+        if (!r.texture(text, at, imported.textures.back()) || r.embedded < kEmbeddedTooLarge ||
+            r.embedded >= int64_t(h.embedded)) {
             throw InputError(path + ": the mesh importer failed on this file (bad parts)");
         }
         if (r.vertex_colours && mesh.colours.empty()) {
@@ -359,7 +379,8 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     }
     if (next != mesh.positions.size()) throw InputError(path + ": the mesh importer failed on this file (bad parts)");
     mesh.source = path;
-    if (mesh.triangles.empty()) throw InputError(path + ": mesh has no triangles (it is empty or holds only points or lines)");
+    if (mesh.triangles.empty())
+        throw InputError(path + ": mesh has no triangles (it is empty or holds only points or lines)");
     attach_textures(imported, path, root);
     return std::move(imported.mesh);
 }

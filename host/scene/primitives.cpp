@@ -63,13 +63,15 @@ void check_tessellation(const std::string& what, int a, int min_a, int b, int mi
 }  // namespace
 
 Mesh make_sphere(float radius, int segments, int rings) {
-    check_tessellation("sphere segments x rings", segments, 3, rings, 2, uint64_t(segments) * (2 * uint64_t(rings) - 2));
+    check_tessellation("sphere segments x rings", segments, 3, rings, 2,
+                       uint64_t(segments) * (2 * uint64_t(rings) - 2));
     // Ring i at polar angle pi*i/rings from +Y; segment j at azimuth 2*pi*j/segments
     // from +Z towards +X. The seam column j = segments repeats j = 0.
     const std::string source = "sphere(segments=" + std::to_string(segments) + ", rings=" + std::to_string(rings) + ")";
     return grid_mesh(source, rings, segments, true, [&](int i, int j) {
         double theta = kPi * i / rings, phi = 2.0 * kPi * j / segments;
-        glm::vec3 n(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)), float(std::sin(theta) * std::cos(phi)));
+        glm::vec3 n(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)),
+                    float(std::sin(theta) * std::cos(phi)));
         return std::make_pair(radius * n, n);
     });
 }
@@ -82,19 +84,22 @@ Mesh make_torus(float major_radius, float minor_radius, int segments, int rings)
     return grid_mesh(source, segments, rings, false, [&](int i, int j) {
         double u = 2.0 * kPi * i / segments, v = 2.0 * kPi * j / rings;
         double r = major_radius + minor_radius * std::cos(v);
-        return std::make_pair(glm::vec3(float(r * std::sin(u)), float(minor_radius * std::sin(v)), float(r * std::cos(u))),
-                              glm::vec3(float(std::cos(v) * std::sin(u)), float(std::sin(v)), float(std::cos(v) * std::cos(u))));
+        return std::make_pair(
+            glm::vec3(float(r * std::sin(u)), float(minor_radius * std::sin(v)), float(r * std::cos(u))),
+            glm::vec3(float(std::cos(v) * std::sin(u)), float(std::sin(v)), float(std::cos(v) * std::cos(u))));
     });
 }
 
 Mesh make_plane(float size_x, float size_z, int divisions_x, int divisions_z) {
-    check_tessellation("plane divisions", divisions_x, 1, divisions_z, 1, 2 * uint64_t(divisions_x) * uint64_t(divisions_z));
+    check_tessellation("plane divisions", divisions_x, 1, divisions_z, 1,
+                       2 * uint64_t(divisions_x) * uint64_t(divisions_z));
     // In y = 0 facing +Y; vertex (j, i) at x = -size_x/2 + size_x*i/divisions_x,
     // z = -size_z/2 + size_z*j/divisions_z, index j * (divisions_x + 1) + i.
-    const std::string source = "plane(divisions=" + std::to_string(divisions_x) + "x" + std::to_string(divisions_z) + ")";
+    const std::string source =
+        "plane(divisions=" + std::to_string(divisions_x) + "x" + std::to_string(divisions_z) + ")";
     return grid_mesh(source, divisions_z, divisions_x, false, [&](int j, int i) {
         return std::make_pair(glm::vec3(float(-0.5 * size_x + double(size_x) * i / divisions_x), 0.0f,
-                                         float(-0.5 * size_z + double(size_z) * j / divisions_z)),
+                                        float(-0.5 * size_z + double(size_z) * j / divisions_z)),
                               glm::vec3(0.0f, 1.0f, 0.0f));
     });
 }

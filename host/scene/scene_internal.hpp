@@ -63,12 +63,12 @@ constexpr int32_t kEmbeddedTooLarge = -2;
 // A part's base colour texture as the file names it: the child finds it, the parent
 // reads it (texture.cpp).
 struct TextureRef {
-    std::string path;          // as the file spells it; "" for none
-    int32_t embedded = -1;     // an image in ImportedMesh::embedded, -1 a file, kEmbeddedTooLarge
+    std::string path;       // as the file spells it; "" for none
+    int32_t embedded = -1;  // an image in ImportedMesh::embedded, -1 a file, kEmbeddedTooLarge
     Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
-    bool blend = false;        // glTF's alpha mode BLEND (rendered opaque)
-    bool has_uvs = false;      // the part has texture coordinates
-    std::string material;      // the material's name, for messages
+    bool blend = false;    // glTF's alpha mode BLEND (rendered opaque)
+    bool has_uvs = false;  // the part has texture coordinates
+    std::string material;  // the material's name, for messages
 };
 // An image embedded in the model file (GLB, FBX): a compressed file (height 0, `hint`
 // its format) or width x height raw BGRA8 texels, top row first.

@@ -41,8 +41,10 @@ void parse_camera(const Node& n, Camera& c, std::optional<Framing>* framing = nu
         *framing = f;
         return;
     }
-    if (framing) n.expect_object({"frame", "eye", "target", "up", "fovy", "near", "far"});
-    else n.expect_object({"eye", "target", "up", "fovy", "near", "far"});
+    if (framing)
+        n.expect_object({"frame", "eye", "target", "up", "fovy", "near", "far"});
+    else
+        n.expect_object({"eye", "target", "up", "fovy", "near", "far"});
     optional(n, "eye", c.eye, [&](const Node& v) { return v.vec<3>(c.eye, 3); });
     optional(n, "target", c.target, [&](const Node& v) { return v.vec<3>(c.target, 3); });
     optional(n, "up", c.up, [&](const Node& v) { return v.vec<3>(c.up, 3); });
@@ -96,10 +98,14 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     if (root.has("shading")) s.shading = shading_value(root["shading"]);
     if (root.has("cull")) {
         std::string v = root["cull"].string();
-        if (v == "none") s.cull = Cull::None;
-        else if (v == "back") s.cull = Cull::Back;
-        else if (v == "front") s.cull = Cull::Front;
-        else root["cull"].fail(quote(v) + " is not a cull mode; allowed: none, back, front");
+        if (v == "none")
+            s.cull = Cull::None;
+        else if (v == "back")
+            s.cull = Cull::Back;
+        else if (v == "front")
+            s.cull = Cull::Front;
+        else
+            root["cull"].fail(quote(v) + " is not a cull mode; allowed: none, back, front");
     }
     if (root.has("light_model")) {
         Node lm = root["light_model"];

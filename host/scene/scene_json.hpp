@@ -19,14 +19,19 @@
 namespace clshade {
 
 inline std::string type_name(const nlohmann::json& j) {
-    return j.is_number() ? "a number" : j.is_string() ? "a string" : j.is_boolean() ? "a boolean"
-         : j.is_array() ? "an array" : j.is_object() ? "an object" : "null";
+    return j.is_number()    ? "a number"
+           : j.is_string()  ? "a string"
+           : j.is_boolean() ? "a boolean"
+           : j.is_array()   ? "an array"
+           : j.is_object()  ? "an object"
+                            : "null";
 }
 
 // A JSON value with its path, for messages.
 class Node {
   public:
-    Node(const nlohmann::json& j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {}
+    Node(const nlohmann::json& j, std::string path, const std::string& file)
+        : j_(j), path_(std::move(path)), file_(file) {}
 
     // "file: path", the prefix of this value's messages.
     std::string where() const { return file_ + ": " + (path_.empty() ? std::string("(top level)") : path_); }

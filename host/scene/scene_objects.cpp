@@ -112,7 +112,8 @@ std::shared_ptr<const Mesh> parse_mesh(const Node& o, const std::string& base_di
     if (o.has("normals")) options.normals = named(o["normals"], parse_normals);
     if (o.has("crease_angle")) {
         double a = o["crease_angle"].number();
-        if (!(a >= 0.0 && a <= 180.0)) o["crease_angle"].fail(o["crease_angle"].raw().dump() + " is out of range; allowed: [0, 180] degrees");
+        if (!(a >= 0.0 && a <= 180.0))
+            o["crease_angle"].fail(o["crease_angle"].raw().dump() + " is out of range; allowed: [0, 180] degrees");
         options.crease_angle = float(a);
     }
     std::string rel = n.string();

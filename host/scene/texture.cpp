@@ -41,10 +41,13 @@ MipChain build_mip_chain(const Texture& t) {
         const uint64_t src = c.offset.back();
         c.offset.push_back(c.texels.size());
         c.size.push_back(to);
-        auto at = [&](int i, int j) { return c.texels[src + uint64_t(std::min(j, from.y - 1)) * from.x + std::min(i, from.x - 1)]; };
+        auto at = [&](int i, int j) {
+            return c.texels[src + uint64_t(std::min(j, from.y - 1)) * from.x + std::min(i, from.x - 1)];
+        };
         for (int j = 0; j < to.y; ++j) {
             for (int i = 0; i < to.x; ++i) {
-                glm::vec4 sum = (at(2 * i, 2 * j) + at(2 * i + 1, 2 * j)) + (at(2 * i, 2 * j + 1) + at(2 * i + 1, 2 * j + 1));
+                glm::vec4 sum =
+                    (at(2 * i, 2 * j) + at(2 * i + 1, 2 * j)) + (at(2 * i, 2 * j + 1) + at(2 * i + 1, 2 * j + 1));
                 c.texels.push_back(sum * 0.25f);
             }
         }
@@ -82,8 +85,9 @@ std::shared_ptr<Texture> decode(const std::string& name, OIIO::Filesystem::IOPro
         return nullptr;
     }
     if (w > kMaxTextureSize || h > kMaxTextureSize || uint64_t(w) * uint64_t(h) > kMaxTextureTexels) {
-        why = "it is " + std::to_string(w) + " x " + std::to_string(h) + " texels; at most " + std::to_string(kMaxTextureSize) +
-              " on a side and " + std::to_string(kMaxTextureTexels) + " texels (256 MiB as float RGBA) are read";
+        why = "it is " + std::to_string(w) + " x " + std::to_string(h) + " texels; at most " +
+              std::to_string(kMaxTextureSize) + " on a side and " + std::to_string(kMaxTextureTexels) +
+              " texels (256 MiB as float RGBA) are read";
         return nullptr;
     }
     const int channels = std::min(n, 4);
@@ -151,7 +155,8 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
     for (size_t k = 0; k < mesh.parts.size() && k < im.textures.size(); ++k) {
         const TextureRef& r = im.textures[k];
         const std::string material = "material " + quote(r.material);
-        if (r.blend && blend.find(quote(r.material)) == std::string::npos) blend += (blend.empty() ? "" : ", ") + quote(r.material);
+        if (r.blend && blend.find(quote(r.material)) == std::string::npos)
+            blend += (blend.empty() ? "" : ", ") + quote(r.material);
         if (r.path.empty()) continue;
         if (!r.has_uvs) {
             mesh.warnings.push_back(model + ": " + material + " has the texture " + quote(r.path) +
@@ -159,8 +164,9 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
             continue;
         }
         if (r.embedded == kEmbeddedTooLarge) {
-            mesh.warnings.push_back(model + ": " + material + ": its embedded texture " + quote(r.path) + " is larger than " +
-                                    std::to_string(kMaxTextureSize) + " texels on a side or 256 MiB and is not read; "
+            mesh.warnings.push_back(model + ": " + material + ": its embedded texture " + quote(r.path) +
+                                    " is larger than " + std::to_string(kMaxTextureSize) +
+                                    " texels on a side or 256 MiB and is not read; "
                                     "it renders untextured");
             continue;
         }
@@ -187,9 +193,12 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
                 t = decode_embedded(im.embedded[size_t(r.embedded)], why);
             } else {
                 std::error_code ec;
-                if (!fs::exists(file, ec)) why = "no such file";
-                else if (!fs::is_regular_file(file, ec)) why = "not a regular file";
-                else t = decode(file, nullptr, why);
+                if (!fs::exists(file, ec))
+                    why = "no such file";
+                else if (!fs::is_regular_file(file, ec))
+                    why = "not a regular file";
+                else
+                    t = decode(file, nullptr, why);
             }
             if (t) {
                 t->wrap_s = r.wrap_s;

@@ -46,11 +46,12 @@ void check_texture(const Material& m, const std::string& path) {
                                    std::to_string(kMaxTextureTexels) + " texels");
     }
     if (t.texels.size() != size_t(t.width) * size_t(t.height)) {
-        bad(path + ".texture", t.source + ": " + std::to_string(t.texels.size()) + " texels for " + std::to_string(t.width) +
-                                   " x " + std::to_string(t.height));
+        bad(path + ".texture", t.source + ": " + std::to_string(t.texels.size()) + " texels for " +
+                                   std::to_string(t.width) + " x " + std::to_string(t.height));
     }
     for (Wrap w : {t.wrap_s, t.wrap_t})
-        if (w != Wrap::Repeat && w != Wrap::ClampToEdge && w != Wrap::MirroredRepeat) bad(path + ".texture", "bad wrap mode");
+        if (w != Wrap::Repeat && w != Wrap::ClampToEdge && w != Wrap::MirroredRepeat)
+            bad(path + ".texture", "bad wrap mode");
 }
 
 void check_mesh(const Mesh& m, const std::string& path) {
@@ -63,14 +64,17 @@ void check_mesh(const Mesh& m, const std::string& path) {
         bad(path, m.source + ": " + std::to_string(m.colours.size()) + " vertex colours for " +
                       std::to_string(m.positions.size()) + " positions");
     }
-    for (size_t v = 0; v < m.colours.size(); ++v) finite(m.colours[v], path + ": " + m.source + ": vertex colour " + std::to_string(v));
+    for (size_t v = 0; v < m.colours.size(); ++v)
+        finite(m.colours[v], path + ": " + m.source + ": vertex colour " + std::to_string(v));
     if (!m.uvs.empty() && m.uvs.size() != m.positions.size()) {
         bad(path, m.source + ": " + std::to_string(m.uvs.size()) + " texture coordinates for " +
                       std::to_string(m.positions.size()) + " positions");
     }
-    for (size_t v = 0; v < m.uvs.size(); ++v) finite(m.uvs[v], path + ": " + m.source + ": texture coordinate " + std::to_string(v));
+    for (size_t v = 0; v < m.uvs.size(); ++v)
+        finite(m.uvs[v], path + ": " + m.source + ": texture coordinate " + std::to_string(v));
     for (const MeshPart& p : m.parts) {
-        if (p.vertex_colours && m.colours.empty()) bad(path, m.source + ": a part has vertex colours but the mesh has none");
+        if (p.vertex_colours && m.colours.empty())
+            bad(path, m.source + ": a part has vertex colours but the mesh has none");
         check_texture(p.material, path + ": " + m.source + ": a part's material");
     }
     for (size_t t = 0; t < m.triangles.size(); ++t) {
@@ -93,9 +97,12 @@ MeshCensus mesh_census(const Mesh& m) {
         glm::vec3 a = m.positions[t.x], b = m.positions[t.y], d = m.positions[t.z];
         bool ok = true;
         for (int i = 0; i < 3; ++i) ok &= std::isfinite(a[i]) && std::isfinite(b[i]) && std::isfinite(d[i]);
-        if (!ok) ++c.nonfinite;
-        else if (glm::cross(b - a, d - a) == glm::vec3(0.0f)) ++c.zero_area;
-        else ++c.drawable;
+        if (!ok)
+            ++c.nonfinite;
+        else if (glm::cross(b - a, d - a) == glm::vec3(0.0f))
+            ++c.zero_area;
+        else
+            ++c.drawable;
     }
     return c;
 }
@@ -117,7 +124,8 @@ void validate_camera(const Camera& c, const std::string& path) {
     finite(c.eye, path + ".eye");
     finite(c.target, path + ".target");
     finite(c.up, path + ".up");
-    if (!(c.fovy > 0.0f && c.fovy < 180.0f)) bad(path + ".fovy", num(c.fovy) + " is out of range; allowed: (0, 180) degrees");
+    if (!(c.fovy > 0.0f && c.fovy < 180.0f))
+        bad(path + ".fovy", num(c.fovy) + " is out of range; allowed: (0, 180) degrees");
     if (!(c.near > 0.0f)) bad(path + ".near", num(c.near) + " is out of range; allowed: > 0");
     if (!(c.far > c.near) || !std::isfinite(c.far)) {
         bad(path + ".far", num(c.far) + " must be finite and greater than near (" + num(c.near) + ")");
@@ -136,14 +144,17 @@ void validate_light(const Light& l, const std::string& path) {
     finite(l.specular, p + "specular");
     finite(l.attenuation, p + "attenuation");
     for (int k = 0; k < 3; ++k) {
-        if (!(l.attenuation[k] >= 0.0f)) bad(p + "attenuation", "component " + std::to_string(k) + " is " + num(l.attenuation[k]) + "; allowed: >= 0");
+        if (!(l.attenuation[k] >= 0.0f))
+            bad(p + "attenuation",
+                "component " + std::to_string(k) + " is " + num(l.attenuation[k]) + "; allowed: >= 0");
     }
     if (l.attenuation == glm::vec3(0.0f)) bad(p + "attenuation", "all three are 0; at least one must be > 0");
     finite(l.spot_direction, p + "spot_direction");
     if (!((l.spot_cutoff >= 0.0f && l.spot_cutoff <= 90.0f) || l.spot_cutoff == 180.0f)) {
         bad(p + "spot_cutoff", num(l.spot_cutoff) + " is out of range; allowed: [0, 90] or exactly 180");
     }
-    if (l.spot_cutoff != 180.0f && glm::length(l.spot_direction) == 0.0f) bad(p + "spot_direction", "is zero for a spotlight");
+    if (l.spot_cutoff != 180.0f && glm::length(l.spot_direction) == 0.0f)
+        bad(p + "spot_direction", "is zero for a spotlight");
     range(l.spot_exponent, 0, 128, p + "spot_exponent");
 }
 
@@ -169,7 +180,8 @@ void validate_scene(const Scene& s) {
     range(s.image.height, 1, kMaxImageSize, "image.height");
     finite(s.image.background, "image.background");
     if (s.image.samples != 1) {
-        bad("image.samples", std::to_string(s.image.samples) + " is not supported; only 1 (anti-aliasing is not implemented yet)");
+        bad("image.samples",
+            std::to_string(s.image.samples) + " is not supported; only 1 (anti-aliasing is not implemented yet)");
     }
     validate_camera(s.camera, "camera");
     finite(s.light_model.ambient, "light_model.ambient");
@@ -216,9 +228,12 @@ Normals parse_normals(const std::string& s) {
 
 const char* to_string(Shading s) {
     switch (s) {
-        case Shading::Flat: return "flat";
-        case Shading::Gouraud: return "gouraud";
-        default: return "phong";
+        case Shading::Flat:
+            return "flat";
+        case Shading::Gouraud:
+            return "gouraud";
+        default:
+            return "phong";
     }
 }
 

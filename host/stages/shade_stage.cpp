@@ -20,8 +20,8 @@ void ShadeStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, Vi
     const size_t pixels = size_t(view.width) * view.height;
     triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.vertices, scene.objects, scene.materials,
                scene.lights, a.pieces, a.visible, a.tri_shade);
-    pixels_(q, items(pixels, lanes_), view, a.triangle, scene.materials, scene.lights, a.tri_shade, cl_uint(want.colour),
-            a.colour, cl_uint(want.colour8), a.colour8);
+    pixels_(q, items(pixels, lanes_), view, a.triangle, scene.materials, scene.lights, a.tri_shade,
+            cl_uint(want.colour), a.colour, cl_uint(want.colour8), a.colour8);
     const cl_uint extras = (want.object ? CLS_EXTRA_OBJECT : 0u) | (want.eye_distance ? CLS_EXTRA_DISTANCE : 0u) |
                            (want.normal_eye ? CLS_EXTRA_NORMAL_EYE : 0u) |
                            (want.normal_world ? CLS_EXTRA_NORMAL_WORLD : 0u) |
@@ -33,8 +33,8 @@ void ShadeStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, Vi
         const glm::dvec3& col = world_from_eye[c];
         world[c] = cls_make_float4(float(col.x), float(col.y), float(col.z), 0.0f);
     }
-    extras_(q, pixels, view, a.triangle, scene.triangles, a.vertices, scene.objects, extras, world[0], world[1], world[2],
-            a.object, a.eye_distance, a.normal_eye, a.normal_world, a.barycentric);
+    extras_(q, pixels, view, a.triangle, scene.triangles, a.vertices, scene.objects, extras, world[0], world[1],
+            world[2], a.object, a.eye_distance, a.normal_eye, a.normal_world, a.barycentric);
 }
 
 }  // namespace clshade

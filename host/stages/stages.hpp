@@ -62,8 +62,8 @@ class BinStage {
     Kernel<cl_uint, Global<const cl_uint>, Global<cl_uint>> scan_blocks_;
     Kernel<cl_uint, Global<cl_uint>, Global<cl_uint>> scan_block_sums_;
     Kernel<cl_uint, Global<const cl_uint>, Global<const cl_uint>, Global<cl_uint>> scan_apply_;
-    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const ClsSetupTri>, Global<const cl_uint>,
-           Global<cl_uint>, cl_uint, Global<cl_uint>>
+    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const ClsSetupTri>, Global<const cl_uint>, Global<cl_uint>,
+           cl_uint, Global<cl_uint>>
         scatter_;
     DeviceArray<cl_uint> block_sums_, total_;
 };
@@ -95,8 +95,8 @@ class ShadeStage {
            Global<const ClsMaterial>, Global<const ClsLight>, Global<const ClsSetupTri>, Global<const cl_uint>,
            Global<ClsTriShade>>
         triangles_;
-    Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>,
-           Global<const ClsTriShade>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
+    Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>, Global<const ClsTriShade>,
+           cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
         pixels_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>,
            Global<const ClsObject>, cl_uint, cls_float4, cls_float4, cls_float4, Global<cl_uint>, Global<cl_float>,

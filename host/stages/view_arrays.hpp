@@ -35,20 +35,20 @@ struct Capacities {
 };
 
 struct ViewArrays {
-    DeviceArray<ClsVertexOut> vertices;   // vertex -> setup, shade
-    DeviceArray<ClsSetupTri> pieces;      // setup -> bin, raster, shade: slot t, then the extra region
-    DeviceArray<cl_uchar> outcome;        // setup_triangles -> setup_stats: one byte per triangle
-    DeviceArray<ClsStats> stats;          // setup's counters -> bin (the piece count), read back
-    DeviceArray<cl_uint> tile_counts;     // bin: pieces per tile
-    DeviceArray<cl_uint> tile_start;      // bin: each tile's segment of tile_pieces
-    DeviceArray<cl_uint> tile_fill;       // bin_scatter's cursor per tile
-    DeviceArray<cl_uint> tile_pieces;     // bin -> raster: piece indices, tile by tile
-    DeviceArray<cl_float> depth;          // raster: window depth per pixel
-    DeviceArray<cl_uint> triangle;        // raster -> shade: the visible triangle per pixel
-    DeviceArray<cl_uint> tile_stats;      // raster: fragments and covered pixels per tile
-    DeviceArray<cl_uint> visible;         // raster -> shade_triangles: owns a pixel
-    DeviceArray<ClsTriShade> tri_shade;   // shade_triangles -> shade_pixels
-    DeviceArray<cls_float4> colour;       // the outputs asked for (others stay at 16 bytes)
+    DeviceArray<ClsVertexOut> vertices;  // vertex -> setup, shade
+    DeviceArray<ClsSetupTri> pieces;     // setup -> bin, raster, shade: slot t, then the extra region
+    DeviceArray<cl_uchar> outcome;       // setup_triangles -> setup_stats: one byte per triangle
+    DeviceArray<ClsStats> stats;         // setup's counters -> bin (the piece count), read back
+    DeviceArray<cl_uint> tile_counts;    // bin: pieces per tile
+    DeviceArray<cl_uint> tile_start;     // bin: each tile's segment of tile_pieces
+    DeviceArray<cl_uint> tile_fill;      // bin_scatter's cursor per tile
+    DeviceArray<cl_uint> tile_pieces;    // bin -> raster: piece indices, tile by tile
+    DeviceArray<cl_float> depth;         // raster: window depth per pixel
+    DeviceArray<cl_uint> triangle;       // raster -> shade: the visible triangle per pixel
+    DeviceArray<cl_uint> tile_stats;     // raster: fragments and covered pixels per tile
+    DeviceArray<cl_uint> visible;        // raster -> shade_triangles: owns a pixel
+    DeviceArray<ClsTriShade> tri_shade;  // shade_triangles -> shade_pixels
+    DeviceArray<cls_float4> colour;      // the outputs asked for (others stay at 16 bytes)
     DeviceArray<cl_uchar4> colour8;
     DeviceArray<cl_uint> object;
     DeviceArray<cl_float> eye_distance;

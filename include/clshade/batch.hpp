@@ -16,8 +16,8 @@ namespace clshade {
 struct BatchJob {
     std::string scene_path;
     Scene scene;
-    std::vector<Camera> cameras;        // one frame each
-    std::string output, depth;          // frame-number patterns ("%04d"); depth may be empty
+    std::vector<Camera> cameras;  // one frame each
+    std::string output, depth;    // frame-number patterns ("%04d"); depth may be empty
 };
 
 // One frame: its global index (jobs in order, then frames in order), its job, and the
@@ -51,20 +51,20 @@ struct BatchProgress {
 };
 
 struct BatchOptions {
-    std::vector<std::string> devices{""};  // one renderer (and thread) per entry; "" = default
-    bool force = false;                    // render frames whose outputs exist
-    size_t shard = 0, shards = 1;          // render frames with index % shards == shard
-    size_t views_per_call = 8;             // views per render_batch call
-    bool strict = false;                   // a frame that covers no pixel is an InputError
+    std::vector<std::string> devices{""};                // one renderer (and thread) per entry; "" = default
+    bool force = false;                                  // render frames whose outputs exist
+    size_t shard = 0, shards = 1;                        // render frames with index % shards == shard
+    size_t views_per_call = 8;                           // views per render_batch call
+    bool strict = false;                                 // a frame that covers no pixel is an InputError
     std::function<void(const BatchProgress&)> progress;  // called after each written frame
 };
 
 struct BatchSummary {
     size_t total = 0, in_shard = 0, skipped = 0, rendered = 0;
     double seconds = 0.0;
-    uint64_t triangles = 0, pixels = 0;  // triangles in and pixels written, all rendered frames
-    std::vector<size_t> rendered_frames; // the global indices rendered, in order
-    std::vector<size_t> blank_frames;    // those of them that cover no pixel, in order
+    uint64_t triangles = 0, pixels = 0;   // triangles in and pixels written, all rendered frames
+    std::vector<size_t> rendered_frames;  // the global indices rendered, in order
+    std::vector<size_t> blank_frames;     // those of them that cover no pixel, in order
 };
 
 // Render the plan's frames of this shard whose outputs are missing (all with force).

@@ -31,10 +31,10 @@ std::vector<DeviceInfo> list_devices();
 
 // What render() returns; each output costs a copy from the device.
 struct Outputs {
-    bool colour = true;     // Frame::colour, RGBA float
-    bool colour8 = false;   // Frame::colour8, RGBA 8-bit (a quarter of the bytes)
-    bool depth = true;      // Frame::depth
-    bool triangle = true;   // Frame::triangle
+    bool colour = true;         // Frame::colour, RGBA float
+    bool colour8 = false;       // Frame::colour8, RGBA 8-bit (a quarter of the bytes)
+    bool depth = true;          // Frame::depth
+    bool triangle = true;       // Frame::triangle
     bool object = false;        // Frame::object
     bool eye_distance = false;  // Frame::eye_distance
     bool normal_eye = false;    // Frame::normal_eye
@@ -80,9 +80,9 @@ struct RenderStats {
 };
 
 struct Frame {
-    Image colour;    // RGBA float, clamped to [0,1]
-    Image8 colour8;  // RGBA 8-bit: to_8bit(colour)
-    Image depth;   // one channel, window depth in [0,1], 1 where uncovered
+    Image colour;                    // RGBA float, clamped to [0,1]
+    Image8 colour8;                  // RGBA 8-bit: to_8bit(colour)
+    Image depth;                     // one channel, window depth in [0,1], 1 where uncovered
     std::vector<uint32_t> triangle;  // per pixel: scene-order triangle index, or 0xFFFFFFFF
     std::vector<uint32_t> object;    // per pixel: object index, or 0xFFFFFFFF (exact, 32 bits)
     // Where a triangle covers the pixel centre (0 elsewhere): the distance from the eye

@@ -20,9 +20,9 @@ enum class Cull { None, Back, Front };
 constexpr int kMaxImageSize = 16384;
 
 struct ImageSettings {
-    int width = 640, height = 480;      // 1..kMaxImageSize
-    glm::vec4 background{0, 0, 0, 1};   // colour of uncovered pixels
-    int samples = 1;                    // only 1 is supported
+    int width = 640, height = 480;     // 1..kMaxImageSize
+    glm::vec4 background{0, 0, 0, 1};  // colour of uncovered pixels
+    int samples = 1;                   // only 1 is supported
 };
 
 // gluLookAt(eye, target, up) then gluPerspective(fovy, width / height, near, far).
@@ -45,13 +45,13 @@ enum class LightSpace { World, Eye };
 
 // An OpenGL light, in world or eye space.
 struct Light {
-    LightSpace space = LightSpace::World;   // the space of position and spot_direction
-    glm::vec4 position{1, 1, 1, 0};         // w == 0: directional (towards the light)
+    LightSpace space = LightSpace::World;  // the space of position and spot_direction
+    glm::vec4 position{1, 1, 1, 0};        // w == 0: directional (towards the light)
     glm::vec4 ambient{0, 0, 0, 1}, diffuse{1, 1, 1, 1}, specular{1, 1, 1, 1};
-    glm::vec3 attenuation{1, 0, 0};         // constant, linear, quadratic; >= 0, not all 0
-    glm::vec3 spot_direction{0, 0, -1};     // world space
-    float spot_cutoff = 180.0f;             // degrees, [0, 90] or 180
-    float spot_exponent = 0.0f;             // [0, 128]
+    glm::vec3 attenuation{1, 0, 0};      // constant, linear, quadratic; >= 0, not all 0
+    glm::vec3 spot_direction{0, 0, -1};  // world space
+    float spot_cutoff = 180.0f;          // degrees, [0, 90] or 180
+    float spot_exponent = 0.0f;          // [0, 128]
 };
 
 // Texture wrap modes (OpenGL 2.1 section 3.8.7): GL_REPEAT, GL_CLAMP_TO_EDGE,
@@ -66,10 +66,10 @@ constexpr uint64_t kMaxTextureTexels = uint64_t(1) << 24;
 // function), float, row-major, row 0 the image's bottom row (t = 0, OpenGL's
 // glTexImage2D order); greyscale is spread to RGB, a missing alpha is 1.
 struct Texture {
-    int width = 0, height = 0;          // 1..kMaxTextureSize, at most kMaxTextureTexels texels
-    std::vector<glm::vec4> texels;      // width * height
+    int width = 0, height = 0;      // 1..kMaxTextureSize, at most kMaxTextureTexels texels
+    std::vector<glm::vec4> texels;  // width * height
     Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
-    std::string source;                 // file name (or "<model>: embedded texture N"), for messages
+    std::string source;  // file name (or "<model>: embedded texture N"), for messages
 };
 
 struct Material {
@@ -109,7 +109,7 @@ struct Mesh {
     // Model files: the sub-meshes, in vertex order, covering every vertex; a triangle
     // uses the vertices of one part. Empty: one part, no material of the file's.
     std::vector<MeshPart> parts;
-    std::string source;              // file name or primitive description, for messages
+    std::string source;  // file name or primitive description, for messages
     // Non-fatal findings of the import (a texture that cannot be read, ...), each naming
     // the file; the scene loaders add them to Scene::warnings.
     std::vector<std::string> warnings;
@@ -166,7 +166,7 @@ enum class UpAxis { PosX, NegX, PosY, NegY, PosZ, NegZ };
 enum class Normals { Auto, File, Smooth, Flat };
 
 struct MeshOptions {
-    std::optional<UpAxis> up;    // empty: the file's own (FBX, Collada), +Z for .blend, else +Y
+    std::optional<UpAxis> up;  // empty: the file's own (FBX, Collada), +Z for .blend, else +Y
     Normals normals = Normals::Auto;
     float crease_angle = 60.0f;  // degrees, [0, 180], for generated normals
 };
@@ -178,13 +178,12 @@ constexpr uint64_t kMaxMeshFileBytes = uint64_t(4) << 30;
 // file's material in OpenGL's terms, its vertex colours (colour set 0), texture
 // coordinates (UV set 0) and base colour texture (read in this process with
 // OpenImageIO; one that cannot be read is a warning in Mesh::warnings). Normals
-// follow MeshOptions::normals (the file's, else smooth with the crease angle). The importer runs in a child process with
-// bounded time (CLSHADE_IMPORT_TIMEOUT seconds, default 30 s + 1 s per MiB) and address
-// space (CLSHADE_IMPORT_MEMORY_MB, default the physical memory), so a file that crashes
-// or hangs it is an InputError like any other bad file. Files the model refers to are
-// read only from inside its own folder tree (after symlinks). A node transform that
-// mirrors (negative determinant) reverses its triangles' winding, so that front faces
-// stay front faces. Throws InputError.
+// follow MeshOptions::normals (the file's, else smooth with the crease angle). The importer runs in a child process
+// with bounded time (CLSHADE_IMPORT_TIMEOUT seconds, default 30 s + 1 s per MiB) and address space
+// (CLSHADE_IMPORT_MEMORY_MB, default the physical memory), so a file that crashes or hangs it is an InputError like any
+// other bad file. Files the model refers to are read only from inside its own folder tree (after symlinks). A node
+// transform that mirrors (negative determinant) reverses its triangles' winding, so that front faces stay front faces.
+// Throws InputError.
 Mesh load_mesh(const std::string& path, const MeshOptions& options = {});
 // The most triangles a built-in primitive may have. A triangle takes about 300 bytes on
 // its way through the pipeline (mesh, buffers, setup and shading records), so 2^25 of
@@ -205,7 +204,7 @@ void compute_smooth_normals(Mesh& mesh);
 void compute_crease_normals(Mesh& mesh, float crease_degrees);
 
 // Names: "+x", "-x", "+y", "-y", "+z", "-z"; "auto", "file", "smooth", "flat".
-UpAxis parse_up_axis(const std::string& s);    // throws InputError
+UpAxis parse_up_axis(const std::string& s);   // throws InputError
 Normals parse_normals(const std::string& s);  // throws InputError
 
 // An axis-aligned box (empty, min > max, until a point is added) and the bounding

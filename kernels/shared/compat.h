@@ -35,9 +35,7 @@ struct alignas(16) cls_float4 {
 #define CLS_GLOBAL
 #define CLS_CONST
 #define CLS_STATIC_ASSERT(cond, msg) static_assert(cond, msg)
-static inline cls_float4 cls_make_float4(float x, float y, float z, float w) {
-    return cls_float4{x, y, z, w};
-}
+static inline cls_float4 cls_make_float4(float x, float y, float z, float w) { return cls_float4{x, y, z, w}; }
 #define cls_rint(x) std::rint(x)
 #define cls_isfinite(x) std::isfinite(x)
 #define cls_fabs(x) std::fabs(x)

@@ -28,10 +28,14 @@ typedef struct ClsClipVert {
 /* clip = clip_from_object * (x, y, z, 1), column by column. */
 CLS_FUNC ClsClipVert cls_clip_position(CLS_GLOBAL const ClsObject* o, float x, float y, float z) {
     ClsClipVert c;
-    c.x = ((o->clip_from_object[0].x * x + o->clip_from_object[1].x * y) + o->clip_from_object[2].x * z) + o->clip_from_object[3].x;
-    c.y = ((o->clip_from_object[0].y * x + o->clip_from_object[1].y * y) + o->clip_from_object[2].y * z) + o->clip_from_object[3].y;
-    c.z = ((o->clip_from_object[0].z * x + o->clip_from_object[1].z * y) + o->clip_from_object[2].z * z) + o->clip_from_object[3].z;
-    c.w = ((o->clip_from_object[0].w * x + o->clip_from_object[1].w * y) + o->clip_from_object[2].w * z) + o->clip_from_object[3].w;
+    c.x = ((o->clip_from_object[0].x * x + o->clip_from_object[1].x * y) + o->clip_from_object[2].x * z) +
+          o->clip_from_object[3].x;
+    c.y = ((o->clip_from_object[0].y * x + o->clip_from_object[1].y * y) + o->clip_from_object[2].y * z) +
+          o->clip_from_object[3].y;
+    c.z = ((o->clip_from_object[0].z * x + o->clip_from_object[1].z * y) + o->clip_from_object[2].z * z) +
+          o->clip_from_object[3].z;
+    c.w = ((o->clip_from_object[0].w * x + o->clip_from_object[1].w * y) + o->clip_from_object[2].w * z) +
+          o->clip_from_object[3].w;
     return c;
 }
 
@@ -39,12 +43,18 @@ CLS_FUNC ClsClipVert cls_clip_position(CLS_GLOBAL const ClsObject* o, float x, f
 #define CLS_CLIP_PLANES 6
 CLS_FUNC float cls_plane_distance(ClsClipVert v, int p, float gx, float gy) {
     switch (p) {
-        case 0: return v.z + v.w;
-        case 1: return v.w - v.z;
-        case 2: return gx * v.w - v.x;
-        case 3: return gx * v.w + v.x;
-        case 4: return gy * v.w - v.y;
-        default: return gy * v.w + v.y;
+        case 0:
+            return v.z + v.w;
+        case 1:
+            return v.w - v.z;
+        case 2:
+            return gx * v.w - v.x;
+        case 3:
+            return gx * v.w + v.x;
+        case 4:
+            return gy * v.w - v.y;
+        default:
+            return gy * v.w + v.y;
     }
 }
 
@@ -115,9 +125,7 @@ CLS_FUNC void cls_project(ClsClipVert v, float half_w, float half_h, float* sx, 
 }
 
 /* Snap a screen coordinate to the fixed-point grid (round half to even). */
-CLS_FUNC int32_t cls_snap(float s) {
-    return (int32_t)cls_rint(s * (float)CLS_SUBPIXEL);
-}
+CLS_FUNC int32_t cls_snap(float s) { return (int32_t)cls_rint(s * (float)CLS_SUBPIXEL); }
 
 /* Edge function of edge a->b at point p, in fixed-point units squared; with the
  * triangle counter-clockwise on screen (positive area) the inside is positive. */
@@ -135,9 +143,7 @@ CLS_FUNC int32_t cls_fill_bias(int32_t ax, int32_t ay, int32_t bx, int32_t by) {
 }
 
 /* Fixed-point position of the centre of pixel column (or row) p. */
-CLS_FUNC int64_t cls_pixel_centre(int32_t p) {
-    return (int64_t)p * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
-}
+CLS_FUNC int64_t cls_pixel_centre(int32_t p) { return (int64_t)p * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; }
 
 /* Does the setup triangle cover the centre of pixel (px, py)? */
 CLS_FUNC int cls_covers(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py) {
@@ -170,8 +176,8 @@ CLS_FUNC void cls_pixel_span(int32_t a, int32_t b, int32_t size, int32_t* lo, in
 
 /* Build the screen triangle from three projected vertices. Returns 0 when it is
  * degenerate after snapping, or covers no pixel centre of the viewport. */
-CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* sz, uint32_t tri,
-                                int32_t width, int32_t height, ClsSetupTri* out) {
+CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* sz, uint32_t tri, int32_t width,
+                                int32_t height, ClsSetupTri* out) {
     /* A vertex the fixed-point grid cannot hold (NaN, or beyond CLS_SCREEN_LIMIT) =>
      * nothing to cover (snapping it would overflow). */
     for (int i = 0; i < 3; ++i) {
@@ -314,8 +320,8 @@ CLS_FUNC int cls_setup_clipped(const ClsClipVert* c, uint32_t tri, const ClsView
  * the category (CLS_SETUP_*); *count gets the number of pieces, *split whether
  * clipping was needed, *back whether it is clockwise in window space. The kernels run
  * the same steps, with a direct path for triangles that need no clipping. */
-CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsView* f,
-                                ClsSetupTri* out, int* count, int* split, int* back) {
+CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsView* f, ClsSetupTri* out, int* count,
+                                int* split, int* back) {
     *count = 0;
     int category = cls_setup_classify(c, f, back, split);
     if (category != CLS_SETUP_DRAWN) {

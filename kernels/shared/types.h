@@ -50,14 +50,14 @@
 
 /* One mesh vertex in object space, as uploaded. */
 typedef struct ClsVertexIn {
-    float px, py, pz;   /* position, object space */
-    uint32_t object;    /* index into the object table (the part of a scene object it is in) */
-    float nx, ny, nz;   /* normal, object space, unit length */
+    float px, py, pz; /* position, object space */
+    uint32_t object;  /* index into the object table (the part of a scene object it is in) */
+    float nx, ny, nz; /* normal, object space, unit length */
     float pad;
-    cls_float4 colour;  /* RGBA: the ambient and diffuse colour where the object entry has
-                           colour_material (else unused, white) */
-    float u, v;         /* texture coordinates (UV set 0; 0 where the mesh has none);
-                           v = 0 is the image's bottom row */
+    cls_float4 colour; /* RGBA: the ambient and diffuse colour where the object entry has
+                          colour_material (else unused, white) */
+    float u, v;        /* texture coordinates (UV set 0; 0 where the mesh has none);
+                          v = 0 is the image's bottom row */
     float pad2[2];
 } ClsVertexIn;
 
@@ -106,7 +106,7 @@ typedef struct ClsTexture {
 
 /* An OpenGL light, already in eye space. */
 typedef struct ClsLight {
-    cls_float4 position;       /* eye space, homogeneous: w == 0 is directional */
+    cls_float4 position; /* eye space, homogeneous: w == 0 is directional */
     cls_float4 ambient, diffuse, specular;
     cls_float4 spot_direction; /* eye space, unit length (w unused) */
     float k0, k1, k2;          /* constant, linear, quadratic attenuation, >= 0 */
@@ -118,18 +118,18 @@ typedef struct ClsLight {
 
 /* The one parameter struct, passed by value to every stage. */
 typedef struct ClsView {
-    uint32_t width, height;     /* pixels, 1..CLS_MAX_IMAGE_SIZE */
-    uint32_t tiles_x, tiles_y;  /* ceil(size / CLS_TILE_SIZE) */
+    uint32_t width, height;    /* pixels, 1..CLS_MAX_IMAGE_SIZE */
+    uint32_t tiles_x, tiles_y; /* ceil(size / CLS_TILE_SIZE) */
     uint32_t num_vertices, num_triangles, num_lights;
     uint32_t pad1;
-    uint32_t cull;              /* CLS_CULL_* */
-    uint32_t two_side;          /* 0/1: back faces lit with the negated normal */
-    uint32_t local_viewer;      /* 0/1: V = normalize(-p) instead of (0,0,1) */
+    uint32_t cull;         /* CLS_CULL_* */
+    uint32_t two_side;     /* 0/1: back faces lit with the negated normal */
+    uint32_t local_viewer; /* 0/1: V = normalize(-p) instead of (0,0,1) */
     uint32_t pad0;
-    float half_w, half_h;       /* width / 2, height / 2 */
-    float guard_x, guard_y;     /* guard-band half-extent in NDC units (>= 1) */
-    cls_float4 global_ambient;  /* light_model.ambient */
-    cls_float4 background;      /* colour of uncovered pixels */
+    float half_w, half_h;      /* width / 2, height / 2 */
+    float guard_x, guard_y;    /* guard-band half-extent in NDC units (>= 1) */
+    cls_float4 global_ambient; /* light_model.ambient */
+    cls_float4 background;     /* colour of uncovered pixels */
 } ClsView;
 
 /* A vertex after the vertex stage. */
@@ -155,19 +155,19 @@ typedef struct ClsVertexOut {
  * which is perspective-correct interpolation of the vertex values (the colours and
  * normals already those of the side that faces the viewer). */
 typedef struct ClsTriShade {
-    cls_float4 w_plane;  /* xyz: the plane of w; w: the shading tag (material, mode: shade.cl), as bits */
+    cls_float4 w_plane; /* xyz: the plane of w; w: the shading tag (material, mode: shade.cl), as bits */
     cls_float4 a[10];
 } ClsTriShade;
 
 /* A screen-space triangle ready to rasterize: one piece of a clipped triangle. */
 typedef struct ClsSetupTri {
-    int32_t x[3], y[3];        /* fixed-point screen position, counter-clockwise on screen */
-    int32_t bias[3];           /* fill rule: 0 for top-left edges, -1 otherwise; edge k = k->k+1 */
+    int32_t x[3], y[3];                 /* fixed-point screen position, counter-clockwise on screen */
+    int32_t bias[3];                    /* fill rule: 0 for top-left edges, -1 otherwise; edge k = k->k+1 */
     int32_t min_x, min_y, max_x, max_y; /* pixels whose centre may be covered, inside the viewport */
-    float z0, dzdx, dzdy;      /* window depth at vertex 0 and its slope per fixed unit */
-    uint32_t tri;              /* original triangle index: scene order, the depth tie-break */
-    float zmin;                /* least vertex depth: no pixel of the piece is nearer (by far
-                                  more than rounding) than zmin - CLS_ZMIN_MARGIN */
+    float z0, dzdx, dzdy;               /* window depth at vertex 0 and its slope per fixed unit */
+    uint32_t tri;                       /* original triangle index: scene order, the depth tie-break */
+    float zmin;                         /* least vertex depth: no pixel of the piece is nearer (by far
+                                           more than rounding) than zmin - CLS_ZMIN_MARGIN */
 } ClsSetupTri;
 
 /* Counters written by the kernels with 32-bit atomics (all start at 0). */

@@ -12,18 +12,17 @@
 #include "json_mutator.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-    fuzz::write_file("scene.json",
-                     R"({ "image": { "width": 16, "height": 12 }, "lights": [ {} ],)"
-                     R"( "objects": [ { "mesh": { "primitive": "cube" } } ] })");
+    fuzz::write_file("scene.json", R"({ "image": { "width": 16, "height": 12 }, "lights": [ {} ],)"
+                                   R"( "objects": [ { "mesh": { "primitive": "cube" } } ] })");
     return 0;
 }
 
 // JSON-aware mutations (json_mutator.hpp) with the format's words (as in jobs.dict).
 extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned seed) {
     static const std::vector<std::string> words = {
-        "degrees", "depth", "eye", "fovy", "frames", "jobs", "orbit", "output", "scene", "target", "up", "near",
-        "far", "scene.json", "%d", "%04d", "%%", "%4d", "%s", "%n", "%x", "%*d", "%-5d", "%.3d", "../",
-        "/dev/null"};
+        "degrees", "depth", "eye",  "fovy", "frames",     "jobs", "orbit", "output",   "scene",
+        "target",  "up",    "near", "far",  "scene.json", "%d",   "%04d",  "%%",       "%4d",
+        "%s",      "%n",    "%x",   "%*d",  "%-5d",       "%.3d", "../",   "/dev/null"};
     return fuzz::mutate_json(data, size, max_size, seed, words);
 }
 

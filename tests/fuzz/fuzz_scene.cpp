@@ -22,13 +22,15 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 // JSON-aware mutations (json_mutator.hpp) with the format's words (as in scene.dict).
 extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned seed) {
     static const std::vector<std::string> words = {
-        "ambient", "attenuation", "back", "background", "camera", "cull", "diffuse", "emission", "eye", "far",
-        "flat", "fovy", "front", "gouraud", "height", "image", "light_model", "lights", "local_viewer", "material",
-        "matrix", "mesh", "near", "none", "objects", "phong", "position", "primitive", "rotate", "samples",
-        "scale", "shading", "shininess", "specular", "spot_cutoff", "spot_direction", "spot_exponent", "target",
-        "transform", "translate", "two_side", "up", "width", "sphere", "torus", "plane", "cube", "radius",
-        "segments", "rings", "major_radius", "minor_radius", "size", "divisions", "tri.obj", "quad.ply", "true",
-        "false", "null"};
+        "ambient",        "attenuation",   "back",         "background", "camera",       "cull",     "diffuse",
+        "emission",       "eye",           "far",          "flat",       "fovy",         "front",    "gouraud",
+        "height",         "image",         "light_model",  "lights",     "local_viewer", "material", "matrix",
+        "mesh",           "near",          "none",         "objects",    "phong",        "position", "primitive",
+        "rotate",         "samples",       "scale",        "shading",    "shininess",    "specular", "spot_cutoff",
+        "spot_direction", "spot_exponent", "target",       "transform",  "translate",    "two_side", "up",
+        "width",          "sphere",        "torus",        "plane",      "cube",         "radius",   "segments",
+        "rings",          "major_radius",  "minor_radius", "size",       "divisions",    "tri.obj",  "quad.ply",
+        "true",           "false",         "null"};
     return fuzz::mutate_json(data, size, max_size, seed, words);
 }
 

@@ -38,48 +38,57 @@ inline size_t mutate_json(uint8_t* data, size_t size, size_t max_size, unsigned 
     nlohmann::json& v = *values[rng() % values.size()];
     // Not 10000000, the jobs format's frame limit: a plan of that many frames takes over the
     // 10 s hang limit to build under the sanitizers (reported; by design for now).
-    static const double numbers[] = {0, -0.0, 1, -1, 0.5, 2, 3, 4, 16, 90, 128, 179.9, 180, 181, 1e-6, 1e-45,
-                                     3.4e38, 1e300, -1e300, 16384, 16385, 65536, 65537, 1e9, 4294967296.0};
+    static const double numbers[] = {0,      -0.0,  1,     -1,    0.5,   2,    3,           4,      16,
+                                     90,     128,   179.9, 180,   181,   1e-6, 1e-45,       3.4e38, 1e300,
+                                     -1e300, 16384, 16385, 65536, 65537, 1e9,  4294967296.0};
     const std::string& word = words[rng() % words.size()];
     switch (rng() % 9) {
-    case 0: {
-        double d = numbers[rng() % (sizeof numbers / sizeof numbers[0])];
-        if (std::abs(d) < 1e18 && d == std::floor(d)) v = int64_t(d);
-        else v = d;
-        break;
-    }
-    case 1:
-        if (v.is_number()) v = v.get<double>() * (rng() % 2 ? 2.0 : 0.5) + (rng() % 2 ? 1 : -1);
-        else v = int64_t(rng() % 100);
-        break;
-    case 2: v = word; break;
-    case 3: {
-        static const char* const literals[] = {"null", "true", "false", "[]", "{}", "\"\"", "[0, 0, 0]",
-                                               "[1, 1, 1, 0]"};
-        v = nlohmann::json::parse(literals[rng() % 8]);
-        break;
-    }
-    case 4:  // delete an element or a key
-        if (v.is_array() && !v.empty()) v.erase(rng() % v.size());
-        else if (v.is_object() && !v.empty()) v.erase(std::next(v.begin(), long(rng() % v.size())).key());
-        break;
-    case 5:  // duplicate an element
-        if (v.is_array() && !v.empty()) {
-            nlohmann::json copy = v[rng() % v.size()];
-            v.push_back(std::move(copy));
+        case 0: {
+            double d = numbers[rng() % (sizeof numbers / sizeof numbers[0])];
+            if (std::abs(d) < 1e18 && d == std::floor(d))
+                v = int64_t(d);
+            else
+                v = d;
+            break;
         }
-        break;
-    case 6:  // add a key
-        if (v.is_object()) {
+        case 1:
+            if (v.is_number())
+                v = v.get<double>() * (rng() % 2 ? 2.0 : 0.5) + (rng() % 2 ? 1 : -1);
+            else
+                v = int64_t(rng() % 100);
+            break;
+        case 2:
+            v = word;
+            break;
+        case 3: {
+            static const char* const literals[] = {"null", "true", "false",     "[]",
+                                                   "{}",   "\"\"", "[0, 0, 0]", "[1, 1, 1, 0]"};
+            v = nlohmann::json::parse(literals[rng() % 8]);
+            break;
+        }
+        case 4:  // delete an element or a key
+            if (v.is_array() && !v.empty())
+                v.erase(rng() % v.size());
+            else if (v.is_object() && !v.empty())
+                v.erase(std::next(v.begin(), long(rng() % v.size())).key());
+            break;
+        case 5:  // duplicate an element
+            if (v.is_array() && !v.empty()) {
+                nlohmann::json copy = v[rng() % v.size()];
+                v.push_back(std::move(copy));
+            }
+            break;
+        case 6:  // add a key
+            if (v.is_object()) {
+                nlohmann::json copy = *values[rng() % values.size()];
+                v[word] = std::move(copy);
+            }
+            break;
+        default: {  // copy one value over another
             nlohmann::json copy = *values[rng() % values.size()];
-            v[word] = std::move(copy);
+            v = std::move(copy);
+            break;
         }
-        break;
-    default: {  // copy one value over another
-        nlohmann::json copy = *values[rng() % values.size()];
-        v = std::move(copy);
-        break;
-    }
     }
     std::string out = doc.dump(rng() % 4 == 0 ? 1 : -1);
     if (out.size() > max_size) return LLVMFuzzerMutate(data, size, max_size);
