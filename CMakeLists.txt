@@ -113,7 +113,7 @@ if(CLSHADE_BUILD_PYTHON)
   find_package(Python3 COMPONENTS Interpreter Development)
   find_package(pybind11 CONFIG)
   if(Python3_FOUND AND pybind11_FOUND)
-    pybind11_add_module(_clshade python/clshade_py.cpp)
+    pybind11_add_module(_clshade python/clshade_py.cpp python/py_scene.cpp)
     target_link_libraries(_clshade PRIVATE clshade)
     # build/python/clshade is an importable package: the module beside __init__.py.
     set_target_properties(_clshade PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/clshade)

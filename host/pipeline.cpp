@@ -46,6 +46,7 @@ class ClRenderer final : public Renderer {
             }
             write(scene_arrays_.materials, buffers_.materials, CL_TRUE);
         });
+        uploaded_ = true;
     }
 
     Frame render() override { return render(scene_.camera); }
@@ -56,6 +57,7 @@ class ClRenderer final : public Renderer {
 
     std::vector<RenderStats> render_to_device(const std::vector<View>& views,
                                               const std::vector<DeviceTargets>& targets) override {
+        if (!uploaded_) throw InputError(kNothingUploaded);
         if (targets.size() != views.size()) {
             throw InputError("render_to_device: " + std::to_string(targets.size()) + " targets for " +
                              std::to_string(views.size()) + " views");
@@ -85,6 +87,7 @@ class ClRenderer final : public Renderer {
     // dropped without get(), or outlive the renderer, and a redraw after an overflow
     // always uses the scene the batch was enqueued with.
     std::future<std::vector<Frame>> render_async(const std::vector<View>& views) override {
+        if (!uploaded_) throw InputError(kNothingUploaded);
         // Batches whose futures are gone: finish them now, so that they do not pile up.
         for (auto it = in_flight_.begin(); it != in_flight_.end();) {
             std::shared_ptr<Batch> b = *it++;
@@ -344,6 +347,7 @@ class ClRenderer final : public Renderer {
     bool profiling_;
     std::string name_;
     Scene scene_;
+    bool uploaded_ = false;
     SceneBuffers buffers_;
     SceneArrays scene_arrays_;
     ViewArrays arrays_;

@@ -31,6 +31,9 @@ struct PreparedView {
     glm::dmat3 world_from_eye{1.0};  // the view's rotation, inverted (world-space normals)
 };
 
+// What rendering before upload() throws (an InputError), on every renderer.
+constexpr const char* kNothingUploaded = "render: no scene uploaded; call upload(scene) first";
+
 SceneBuffers flatten_scene(const Scene& scene);
 // The object table's materials: per scene object its own material, or (file_materials)
 // one per part of its mesh; scene_object, if given, receives each entry's scene object,

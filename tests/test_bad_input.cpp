@@ -173,3 +173,14 @@ TEST_CASE("bad triangles inside a good mesh: one warning, the rest renders", "[c
     CHECK(r.output.find("0 triangle(s) with NaN/Inf vertices and 2 of zero area") != std::string::npos);
     CHECK(r.output.find("culled (degenerate or no pixel centre): 2") != std::string::npos);
 }
+
+TEST_CASE("rendering before upload is an error on every renderer, not a black frame", "[cl][ref][bad-input]") {
+    auto cl = test::cl_renderer();
+    REQUIRE_CL(cl);
+    auto ref = clshade::open_reference_renderer();
+    for (clshade::Renderer* r : {cl.get(), ref.get()}) {
+        INFO(r->device_name());
+        CHECK_THROWS_WITH(r->render(), Catch::Contains("no scene uploaded"));
+        CHECK_THROWS_AS(r->render_batch({clshade::View{}}), clshade::InputError);
+    }
+}

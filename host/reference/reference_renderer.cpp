@@ -2,6 +2,7 @@
 // reference stages in pipeline order, timed on the host.
 #include <chrono>
 
+#include "clshade/errors.hpp"
 #include "reference/reference.hpp"
 
 namespace clshade {
@@ -17,6 +18,7 @@ class ReferenceRenderer final : public Renderer {
         validate_scene(scene);
         scene_ = scene;
         buffers_ = flatten_scene(scene_);
+        uploaded_ = true;
     }
 
     Frame render() override { return render(scene_.camera); }
@@ -31,6 +33,7 @@ class ReferenceRenderer final : public Renderer {
 
   private:
     Frame render_view(const View& view) {
+        if (!uploaded_) throw InputError(kNothingUploaded);
         Frame out;
         RenderStats& st = out.stats;
         st.device = device_name();
@@ -85,6 +88,7 @@ class ReferenceRenderer final : public Renderer {
 
     Outputs outputs_;
     Scene scene_;
+    bool uploaded_ = false;
     SceneBuffers buffers_;
 };
 

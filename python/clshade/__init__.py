@@ -6,5 +6,5 @@
     renderer.upload(scene)
     frame = renderer.render()          # dict of numpy arrays: colour (H, W, 4), depth, triangle
 """
-from ._clshade import (Camera, DeviceError, InputError, Renderer, Scene, orbit_cameras,  # noqa: F401
-                       write_image)
+from ._clshade import (Camera, DeviceError, InputError, Light, Material, Renderer, Scene,  # noqa: F401
+                       orbit_cameras, read_image, write_image)

@@ -170,3 +170,68 @@ def test_vertex_colours_from_numpy():
         assert np.abs(f["colour"][covered] - [0.24, 0.6, 0.3, 0.5]).max() < 1e-6
     with pytest.raises(ValueError, match="colours"):
         scene.add_mesh(positions, triangles, colours=np.zeros((3, 3), dtype=np.float32))
+
+
+def test_keyword_classes_validate_where_the_value_is_given():
+    cam = clshade.Camera(eye=(0, 0, 4), target=(0, 0, 0), fovy=40)
+    assert cam.fovy == 40 and "Camera(eye=(0, 0, 4)" in repr(cam)
+    with pytest.raises(clshade.InputError, match="camera.target: equals camera.eye"):
+        clshade.Camera(eye=(1, 2, 3), target=(1, 2, 3))
+    with pytest.raises(clshade.InputError, match=r"camera.fovy: 180 is out of range"):
+        cam.fovy = 180
+    assert cam.fovy == 40  # a refused value leaves the object as it was
+    light = clshade.Light(position=(0, 0, 1, 0), spot_cutoff=30, spot_direction=(0, 0, -1), space="eye")
+    assert light.space == "eye" and light.spot_cutoff == 30
+    with pytest.raises(clshade.InputError, match="light.spot_cutoff: 95 is out of range"):
+        clshade.Light(position=(0, 0, 1, 0), spot_cutoff=95)
+    with pytest.raises(clshade.InputError, match="light.attenuation: all three are 0"):
+        light.attenuation = (0, 0, 0)
+    with pytest.raises(clshade.InputError, match="light space"):
+        clshade.Light(space="camera")
+    mat = clshade.Material(diffuse=(1, 0, 0), alpha=0.5, shininess=20)
+    assert mat.diffuse == (1, 0, 0, 0.5)
+    with pytest.raises(clshade.InputError, match="material.shininess: 200 is out of range"):
+        clshade.Material(shininess=200)
+    with pytest.raises(ValueError, match="emission"):
+        clshade.Material(emission=(1, 2))
+
+
+def test_scene_keywords_reach_the_render():
+    # A red quad (own Material, flat) turned by the transform helpers, a blue background,
+    # back faces culled; a second light added by keywords; lights read back.
+    scene = head_on_scene(32, 32)
+    scene.background = (0, 0, 1, 1)
+    scene.cull = "back"
+    scene.ambient = (0, 0, 0, 1)
+    scene.add_light(position=(0, 0, 1, 0), diffuse=(0, 0, 0), specular=(0, 0, 0))
+    assert len(scene.lights) == 2 and scene.lights[1].diffuse == (0, 0, 0, 1)
+    red = clshade.Material(ambient=(0, 0, 0), diffuse=(1, 0, 0))
+    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, material=red, shading="flat", scale=(0.5, 0.5, 1))
+    r = clshade.Renderer("reference")
+    r.upload(scene)
+    f = r.render()
+    covered = f["triangle"] != 0xFFFFFFFF
+    assert 0 < covered.sum() < 32 * 32 // 2  # the half-size quad
+    assert np.allclose(f["colour"][covered], (1, 0, 0, 1))
+    assert np.allclose(f["colour"][~covered], (0, 0, 1, 1))
+    # Turned away by 180 degrees about y: back-facing, culled.
+    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, material=red, rotate=(180, 0, 1, 0), translate=(0, 0, 0.5))
+    r.upload(scene)
+    assert (r.render()["triangle"] != 0xFFFFFFFF).sum() == covered.sum()
+    with pytest.raises(clshade.InputError, match="not both"):
+        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, translate=(1, 0, 0), transform=np.eye(4))
+    with pytest.raises(clshade.InputError, match="cull"):
+        scene.cull = "sideways"
+
+
+def test_render_before_upload_and_read_image(tmp_path):
+    with pytest.raises(clshade.InputError, match="no scene uploaded"):
+        clshade.Renderer("reference").render()
+    img = np.zeros((4, 6, 4), dtype=np.float32)
+    img[..., 0] = 1.0
+    img[..., 3] = 1.0
+    path = str(tmp_path / "red.png")
+    clshade.write_image(path, img)
+    back = clshade.read_image(path)
+    assert back.shape == (4, 6, 4) and back.dtype == np.float32
+    assert np.array_equal(back, img)

@@ -1,0 +1,369 @@
+// py_scene.cpp: clshade.Camera, Light, Material and Scene. Every value is checked where
+// it is received, with the scene file's rules and messages (validate_camera,
+// validate_light, validate_material), so a bad value fails at the call that gives it.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "py_convert.hpp"
+
+using namespace clshade;
+
+namespace clshade_py {
+namespace {
+
+// A value of T changed by `set`, kept only if it passes `check` (which throws).
+template <typename T, typename Set, typename Check>
+void checked_set(T& value, Set set, Check check) {
+    T copy = value;
+    set(copy);
+    check(copy);
+    value = copy;
+}
+
+// A read-write vector property of T, checked after every assignment.
+template <int N, typename T, typename Check>
+void vector_property(py::class_<T>& c, const char* name, glm::vec<N, float> T::*field, Check check, const char* doc) {
+    c.def_property(
+        name, [field](const T& t) { return tuple(t.*field); },
+        [field, name, check](T& t, const py::object& v) {
+            checked_set(
+                t,
+                [&](T& x) {
+                    if constexpr (N == 3)
+                        x.*field = vec3(v, name);
+                    else
+                        x.*field = colour(v, name);
+                },
+                check);
+        },
+        doc);
+}
+
+template <typename T, typename Check>
+void float_property(py::class_<T>& c, const char* name, float T::*field, Check check, const char* doc) {
+    c.def_property(
+        name, [field](const T& t) { return t.*field; },
+        [field, check](T& t, float v) {
+            checked_set(
+                t, [&](T& x) { x.*field = v; }, check);
+        },
+        doc);
+}
+
+std::string repr3(const glm::vec3& v) {
+    std::ostringstream s;
+    s << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+    return s.str();
+}
+
+std::string repr4(const glm::vec4& v) {
+    std::ostringstream s;
+    s << "(" << v.x << ", " << v.y << ", " << v.z << ", " << v.w << ")";
+    return s.str();
+}
+
+Cull parse_cull(const std::string& s) {
+    if (s == "none") return Cull::None;
+    if (s == "back") return Cull::Back;
+    if (s == "front") return Cull::Front;
+    throw InputError("cull: \"" + s + "\" is not a cull mode; allowed: none, back, front");
+}
+
+// An RGB(A) colour whose components are all finite.
+glm::vec4 finite_colour(const py::object& v, const char* what) {
+    glm::vec4 c = colour(v, what);
+    for (int k = 0; k < 4; ++k) {
+        if (!std::isfinite(c[k])) {
+            throw InputError(std::string(what) + ": component " + std::to_string(k) + " is not a finite number");
+        }
+    }
+    return c;
+}
+
+const char* cull_name(Cull c) { return c == Cull::Back ? "back" : c == Cull::Front ? "front" : "none"; }
+
+void check_camera(const Camera& c) { validate_camera(c, "camera"); }
+void check_light(const Light& l) { validate_light(l, "light"); }
+void check_material(const Material& m) { validate_material(m, "material"); }
+
+void bind_camera(py::module_& m) {
+    py::class_<Camera> c(m, "Camera", "A gluLookAt camera with a gluPerspective projection.");
+    c.def(py::init([](const py::object& eye, const py::object& target, const py::object& up, float fovy, float near,
+                      float far) {
+              Camera k;
+              k.eye = vec3(eye, "eye");
+              k.target = vec3(target, "target");
+              k.up = vec3(up, "up");
+              k.fovy = fovy;
+              k.near = near;
+              k.far = far;
+              check_camera(k);
+              return k;
+          }),
+          py::arg("eye") = tuple(Camera{}.eye), py::arg("target") = tuple(Camera{}.target),
+          py::arg("up") = tuple(Camera{}.up), py::arg("fovy") = Camera{}.fovy, py::arg("near") = Camera{}.near,
+          py::arg("far") = Camera{}.far);
+    vector_property<3>(c, "eye", &Camera::eye, check_camera, "The eye point, world space.");
+    vector_property<3>(c, "target", &Camera::target, check_camera, "The point looked at.");
+    vector_property<3>(c, "up", &Camera::up, check_camera, "The up direction (not parallel to the view).");
+    float_property(c, "fovy", &Camera::fovy, check_camera, "Vertical field of view, degrees, (0, 180).");
+    float_property(c, "near", &Camera::near, check_camera, "Near plane distance, > 0.");
+    float_property(c, "far", &Camera::far, check_camera, "Far plane distance, > near.");
+    c.def("__repr__", [](const Camera& k) {
+        std::ostringstream s;
+        s << "Camera(eye=" << repr3(k.eye) << ", target=" << repr3(k.target) << ", up=" << repr3(k.up)
+          << ", fovy=" << k.fovy << ", near=" << k.near << ", far=" << k.far << ")";
+        return s.str();
+    });
+}
+
+void bind_light(py::module_& m) {
+    py::class_<Light> c(m, "Light", "An OpenGL light (glLight), in world or eye space.");
+    const Light d;
+    c.def(py::init([](const py::object& position, const py::object& ambient, const py::object& diffuse,
+                      const py::object& specular, const py::object& attenuation, const py::object& spot_direction,
+                      float spot_cutoff, float spot_exponent, const std::string& space) {
+              Light l;
+              std::vector<float> p = numbers(position, 4, 4, "position (w = 0: directional)");
+              l.position = glm::vec4(p[0], p[1], p[2], p[3]);
+              l.ambient = colour(ambient, "ambient");
+              l.diffuse = colour(diffuse, "diffuse");
+              l.specular = colour(specular, "specular");
+              l.attenuation = vec3(attenuation, "attenuation");
+              l.spot_direction = vec3(spot_direction, "spot_direction");
+              l.spot_cutoff = spot_cutoff;
+              l.spot_exponent = spot_exponent;
+              if (space == "eye")
+                  l.space = LightSpace::Eye;
+              else if (space != "world")
+                  throw InputError("space: \"" + space + "\" is not a light space; allowed: world, eye");
+              check_light(l);
+              return l;
+          }),
+          py::arg("position") = tuple(d.position), py::arg("ambient") = tuple(d.ambient),
+          py::arg("diffuse") = tuple(d.diffuse), py::arg("specular") = tuple(d.specular),
+          py::arg("attenuation") = tuple(d.attenuation), py::arg("spot_direction") = tuple(d.spot_direction),
+          py::arg("spot_cutoff") = d.spot_cutoff, py::arg("spot_exponent") = d.spot_exponent,
+          py::arg("space") = "world",
+          "position: (x, y, z, w), w = 0 directional (towards the light); space \"eye\" fixes the light to the "
+          "viewer (glLight with an identity modelview). docs/scene-format.md has every field's range.");
+    vector_property<4>(c, "position", &Light::position, check_light, "(x, y, z, w); w = 0: directional.");
+    vector_property<4>(c, "ambient", &Light::ambient, check_light, "RGBA.");
+    vector_property<4>(c, "diffuse", &Light::diffuse, check_light, "RGBA.");
+    vector_property<4>(c, "specular", &Light::specular, check_light, "RGBA.");
+    vector_property<3>(c, "attenuation", &Light::attenuation, check_light, "Constant, linear, quadratic; >= 0.");
+    vector_property<3>(c, "spot_direction", &Light::spot_direction, check_light, "The spot's axis.");
+    float_property(c, "spot_cutoff", &Light::spot_cutoff, check_light, "Degrees, [0, 90] or 180 (no spot).");
+    float_property(c, "spot_exponent", &Light::spot_exponent, check_light, "[0, 128].");
+    c.def_property_readonly(
+        "space", [](const Light& l) { return l.space == LightSpace::Eye ? "eye" : "world"; }, "\"world\" or \"eye\".");
+    c.def("__repr__", [](const Light& l) {
+        std::ostringstream s;
+        s << "Light(position=" << repr4(l.position) << ", diffuse=" << repr4(l.diffuse)
+          << ", specular=" << repr4(l.specular) << ", spot_cutoff=" << l.spot_cutoff << ", space='"
+          << (l.space == LightSpace::Eye ? "eye" : "world") << "')";
+        return s.str();
+    });
+}
+
+void bind_material(py::module_& m) {
+    py::class_<Material> c(m, "Material", "An OpenGL material (glMaterial), front and back.");
+    const Material d;
+    c.def(py::init([](const py::object& emission, const py::object& ambient, const py::object& diffuse,
+                      const py::object& specular, float shininess, std::optional<float> alpha) {
+              Material k;
+              k.emission = colour(emission, "emission");
+              k.ambient = colour(ambient, "ambient");
+              k.diffuse = colour(diffuse, "diffuse");
+              k.specular = colour(specular, "specular");
+              k.shininess = shininess;
+              if (alpha) k.diffuse.a = *alpha;
+              check_material(k);
+              return k;
+          }),
+          py::arg("emission") = tuple(d.emission), py::arg("ambient") = tuple(d.ambient),
+          py::arg("diffuse") = tuple(d.diffuse), py::arg("specular") = tuple(d.specular),
+          py::arg("shininess") = d.shininess, py::arg("alpha") = py::none(),
+          "Colours are RGB or RGBA; alpha (if given) sets the diffuse alpha, which is the output alpha.");
+    vector_property<4>(c, "emission", &Material::emission, check_material, "RGBA.");
+    vector_property<4>(c, "ambient", &Material::ambient, check_material, "RGBA.");
+    vector_property<4>(c, "diffuse", &Material::diffuse, check_material, "RGBA; its alpha is the output alpha.");
+    vector_property<4>(c, "specular", &Material::specular, check_material, "RGBA.");
+    float_property(c, "shininess", &Material::shininess, check_material, "[0, 128].");
+    c.def("__repr__", [](const Material& k) {
+        std::ostringstream s;
+        s << "Material(emission=" << repr4(k.emission) << ", ambient=" << repr4(k.ambient)
+          << ", diffuse=" << repr4(k.diffuse) << ", specular=" << repr4(k.specular) << ", shininess=" << k.shininess
+          << ")";
+        return s.str();
+    });
+}
+
+}  // namespace
+
+void bind_scene(py::module_& m) {
+    bind_camera(m);
+    bind_light(m);
+    bind_material(m);
+    py::class_<Scene>(m, "Scene")
+        .def(py::init<>())
+        .def_static("load", &load_scene, py::arg("path"), "Load a scene file (docs/scene-format.md).")
+        .def_property(
+            "width", [](const Scene& s) { return s.image.width; }, [](Scene& s, int v) { s.image.width = v; })
+        .def_property(
+            "height", [](const Scene& s) { return s.image.height; }, [](Scene& s, int v) { s.image.height = v; })
+        .def_property(
+            "shading", [](const Scene& s) { return std::string(to_string(s.shading)); },
+            [](Scene& s, const std::string& v) { s.shading = parse_shading(v); })
+        .def_readwrite("camera", &Scene::camera)
+        .def(
+            "add_light", [](Scene& s, const Light& l) { s.lights.push_back(l); }, py::arg("light"), "Add a Light.")
+        .def(
+            "add_light",
+            [](Scene& s, const py::object& position, const py::kwargs& fields) {
+                py::object light = py::module_::import("clshade").attr("Light");
+                s.lights.push_back(light(position, **fields).cast<Light>());
+            },
+            py::arg("position"),
+            "Add a light from Light's keywords (position, ambient, diffuse, specular, attenuation, "
+            "spot_direction, spot_cutoff, spot_exponent, space).")
+        .def_property_readonly(
+            "lights", [](const Scene& s) { return s.lights; }, "The lights (copies; add with add_light).")
+        .def_property(
+            "background", [](const Scene& s) { return tuple(s.image.background); },
+            [](Scene& s, const py::object& v) { s.image.background = finite_colour(v, "background"); },
+            "RGBA of the pixels no triangle covers.")
+        .def_property(
+            "cull", [](const Scene& s) { return cull_name(s.cull); },
+            [](Scene& s, const std::string& v) { s.cull = parse_cull(v); }, "\"none\", \"back\" or \"front\".")
+        .def_property(
+            "ambient", [](const Scene& s) { return tuple(s.light_model.ambient); },
+            [](Scene& s, const py::object& v) { s.light_model.ambient = finite_colour(v, "ambient"); },
+            "The light model's global ambient (GL_LIGHT_MODEL_AMBIENT).")
+        .def_property(
+            "local_viewer", [](const Scene& s) { return s.light_model.local_viewer; },
+            [](Scene& s, bool v) { s.light_model.local_viewer = v; }, "GL_LIGHT_MODEL_LOCAL_VIEWER.")
+        .def_property(
+            "two_side", [](const Scene& s) { return s.light_model.two_side; },
+            [](Scene& s, bool v) { s.light_model.two_side = v; }, "GL_LIGHT_MODEL_TWO_SIDE.")
+        .def_static(
+            "model",
+            [](const std::string& path, const std::string& up, const std::string& normals) {
+                MeshOptions o;
+                if (!up.empty()) o.up = parse_up_axis(up);
+                if (!normals.empty()) o.normals = parse_normals(normals);
+                return model_scene(path, o);
+            },
+            py::arg("path"), py::arg("up") = "", py::arg("normals") = "",
+            "The default scene of a model file: framed camera, eye-space key/fill/rim lights (docs/scene-format.md).")
+        .def(
+            "bounds",
+            [](const Scene& s) {
+                Bounds b = scene_bounds(s);
+                if (b.empty()) throw py::value_error("the scene has no finite vertex");
+                return py::make_tuple(py::make_tuple(b.min.x, b.min.y, b.min.z),
+                                      py::make_tuple(b.max.x, b.max.y, b.max.z), b.radius);
+            },
+            "(min, max, radius): the world-space bounding box and the sphere about its centre.")
+        .def(
+            "frame",
+            [](Scene& s, float azimuth, float elevation, float fovy) {
+                Framing f;
+                f.azimuth = azimuth;
+                f.elevation = elevation;
+                f.fovy = fovy;
+                s.camera = frame_camera(s, f);
+                return s.camera;
+            },
+            py::arg("azimuth") = 35.0f, py::arg("elevation") = 25.0f, py::arg("fovy") = 45.0f,
+            "Frame the camera on the objects (as camera.frame in a scene file); returns the camera.")
+        .def(
+            "add_mesh",
+            [](Scene& s, py::array_t<float, py::array::c_style | py::array::forcecast> positions,
+               py::array_t<uint32_t, py::array::c_style | py::array::forcecast> triangles, py::object normals,
+               const py::object& diffuse, const py::object& specular, float shininess, py::object transform,
+               py::object colours, std::optional<Material> material, const std::string& shading,
+               const py::object& translate, const py::object& rotate, const py::object& scale) {
+                if (positions.ndim() != 2 || positions.shape(1) != 3)
+                    throw py::value_error("positions: expected an (N, 3) array");
+                if (triangles.ndim() != 2 || triangles.shape(1) != 3)
+                    throw py::value_error("triangles: expected an (M, 3) array");
+                auto mesh = std::make_shared<Mesh>();
+                mesh->source = "numpy mesh";
+                for (py::ssize_t i = 0; i < positions.shape(0); ++i)
+                    mesh->positions.emplace_back(positions.at(i, 0), positions.at(i, 1), positions.at(i, 2));
+                for (py::ssize_t i = 0; i < triangles.shape(0); ++i)
+                    mesh->triangles.emplace_back(triangles.at(i, 0), triangles.at(i, 1), triangles.at(i, 2));
+                if (normals.is_none()) {
+                    compute_smooth_normals(*mesh);
+                } else {
+                    FloatArray n = float_array(normals, "normals");
+                    if (n.ndim() != 2 || n.shape(0) != positions.shape(0) || n.shape(1) != 3) {
+                        throw py::value_error("normals: expected an (N, 3) array like positions");
+                    }
+                    for (py::ssize_t i = 0; i < n.shape(0); ++i)
+                        mesh->normals.emplace_back(n.at(i, 0), n.at(i, 1), n.at(i, 2));
+                }
+                Object o;
+                if (material) {
+                    o.material = *material;
+                } else {
+                    o.material.diffuse = colour(diffuse, "diffuse");
+                    o.material.specular = colour(specular, "specular");
+                    o.material.shininess = shininess;
+                    check_material(o.material);
+                }
+                if (!shading.empty()) o.shading = parse_shading(shading);
+                if (!colours.is_none()) {
+                    // Vertex colours: one part with the object's material, its ambient
+                    // and diffuse replaced per vertex (as a model file's would be).
+                    FloatArray c = float_array(colours, "colours");
+                    if (c.ndim() != 2 || c.shape(0) != positions.shape(0) || (c.shape(1) != 3 && c.shape(1) != 4)) {
+                        throw py::value_error("colours: expected an (N, 3) or (N, 4) array like positions");
+                    }
+                    for (py::ssize_t i = 0; i < c.shape(0); ++i) {
+                        mesh->colours.emplace_back(c.at(i, 0), c.at(i, 1), c.at(i, 2),
+                                                   c.shape(1) == 4 ? c.at(i, 3) : 1.0f);
+                    }
+                    mesh->parts = {MeshPart{0, uint32_t(mesh->positions.size()), o.material, true}};
+                    o.file_materials = true;
+                }
+                o.mesh = mesh;
+                const bool helpers = !translate.is_none() || !rotate.is_none() || !scale.is_none();
+                if (helpers && !transform.is_none()) {
+                    throw InputError("transform: give either transform or translate/rotate/scale, not both");
+                }
+                if (helpers) {
+                    std::vector<float> r = rotate.is_none() ? std::vector<float>{0, 0, 0, 1}
+                                                            : numbers(rotate, 4, 4, "rotate (degrees, axis x, y, z)");
+                    o.world_from_object = make_transform(
+                        translate.is_none() ? glm::vec3(0.0f) : vec3(translate, "translate"),
+                        glm::vec4(r[0], r[1], r[2], r[3]), scale.is_none() ? glm::vec3(1.0f) : vec3(scale, "scale"));
+                }
+                if (!transform.is_none()) {
+                    FloatArray t = float_array(transform, "transform");
+                    if (t.ndim() != 2 || t.shape(0) != 4 || t.shape(1) != 4)
+                        throw py::value_error("transform: expected a 4x4 array");
+                    for (int r = 0; r < 4; ++r)
+                        for (int c = 0; c < 4; ++c) o.world_from_object[c][r] = t.at(r, c);  // numpy is row-major
+                }
+                s.objects.push_back(o);
+            },
+            py::arg("positions"), py::arg("triangles"), py::arg("normals") = py::none(),
+            py::arg("diffuse") = py::make_tuple(0.8, 0.8, 0.8, 1.0), py::arg("specular") = py::make_tuple(0, 0, 0),
+            py::arg("shininess") = 0.0f, py::arg("transform") = py::none(), py::arg("colours") = py::none(),
+            py::arg("material") = py::none(), py::arg("shading") = "", py::arg("translate") = py::none(),
+            py::arg("rotate") = py::none(), py::arg("scale") = py::none(),
+            "Add an object from (N, 3) float positions and (M, 3) integer triangles (counter-clockwise = front); "
+            "colours, an (N, 3) or (N, 4) array, replace the material's ambient and diffuse per vertex "
+            "(glColorMaterial(GL_AMBIENT_AND_DIFFUSE)); material (a Material) replaces diffuse/specular/shininess; "
+            "shading (flat, gouraud, phong) overrides the scene's; translate, rotate (degrees, axis) and scale "
+            "make the transform as in a scene file (T * R * S), or transform gives the 4x4 matrix.");
+}
+
+}  // namespace clshade_py
