@@ -54,24 +54,25 @@ void check_texture(const Material& m, const std::string& path) {
             bad(path + ".texture", "bad wrap mode");
 }
 
+// An optional per-vertex attribute: none, or one finite value per position.
+template <typename V>
+void check_per_vertex(const Mesh& m, const std::vector<V>& values, const std::string& what, const std::string& path) {
+    if (!values.empty() && values.size() != m.positions.size()) {
+        bad(path, m.source + ": " + std::to_string(values.size()) + " " + what + "s for " +
+                      std::to_string(m.positions.size()) + " positions");
+    }
+    for (size_t v = 0; v < values.size(); ++v)
+        finite(values[v], path + ": " + m.source + ": " + what + " " + std::to_string(v));
+}
+
 void check_mesh(const Mesh& m, const std::string& path) {
     if (m.triangles.empty()) bad(path, m.source + " has no triangles (it is empty or holds only points or lines)");
     if (m.normals.size() != m.positions.size()) {
         bad(path, m.source + ": " + std::to_string(m.normals.size()) + " normals for " +
                       std::to_string(m.positions.size()) + " positions");
     }
-    if (!m.colours.empty() && m.colours.size() != m.positions.size()) {
-        bad(path, m.source + ": " + std::to_string(m.colours.size()) + " vertex colours for " +
-                      std::to_string(m.positions.size()) + " positions");
-    }
-    for (size_t v = 0; v < m.colours.size(); ++v)
-        finite(m.colours[v], path + ": " + m.source + ": vertex colour " + std::to_string(v));
-    if (!m.uvs.empty() && m.uvs.size() != m.positions.size()) {
-        bad(path, m.source + ": " + std::to_string(m.uvs.size()) + " texture coordinates for " +
-                      std::to_string(m.positions.size()) + " positions");
-    }
-    for (size_t v = 0; v < m.uvs.size(); ++v)
-        finite(m.uvs[v], path + ": " + m.source + ": texture coordinate " + std::to_string(v));
+    check_per_vertex(m, m.colours, "vertex colour", path);
+    check_per_vertex(m, m.uvs, "texture coordinate", path);
     for (const MeshPart& p : m.parts) {
         if (p.vertex_colours && m.colours.empty())
             bad(path, m.source + ": a part has vertex colours but the mesh has none");
