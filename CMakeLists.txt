@@ -73,6 +73,7 @@ add_library(clshade_objects OBJECT
   host/reference/reference_renderer.cpp
   host/batch/batch.cpp
   host/targets.cpp
+  host/version.cpp
   ${CMAKE_BINARY_DIR}/kernels_embedded.cpp)
 set_target_properties(clshade_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(clshade_objects PRIVATE
@@ -81,6 +82,7 @@ target_link_libraries(clshade_objects PRIVATE OpenCL::OpenCL glm::glm PkgConfig:
 # The shared position path must round the same on host and device: no fma contraction.
 target_compile_options(clshade_objects PRIVATE -Wall -Wextra -ffp-contract=off)
 target_compile_definitions(clshade_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
+set_source_files_properties(host/version.cpp PROPERTIES COMPILE_DEFINITIONS CLSHADE_VERSION="${PROJECT_VERSION}")
 
 include(GNUInstallDirs)
 add_library(clshade STATIC $<TARGET_OBJECTS:clshade_objects>)

@@ -135,6 +135,7 @@ PYBIND11_MODULE(_clshade, m) {
             return orbit_cameras(c, n, degrees);
         },
         py::arg("camera"), py::arg("n"), py::arg("degrees") = 360.0);
+    m.def("version", &version, "The library's version, \"MAJOR.MINOR.PATCH\".");
     m.def(
         "read_image", [](const std::string& path) { return image(read_image(path)); }, py::arg("path"),
         "Read an image file as float32: (H, W, C), or (H, W) for one channel; 8-bit files scaled to [0, 1].");

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "helpers.hpp"
@@ -214,4 +215,17 @@ TEST_CASE("bad jobs files are bad input", "[cli][batch][bad-input]") {
         CHECK(r.output.find(c.expected) != std::string::npos);
         CHECK_FALSE(fs::exists(d / "out"));
     }
+}
+
+TEST_CASE("clshade --version and clshade::version() say the project's version", "[cli][api]") {
+    const std::string v = clshade::version();
+    // MAJOR.MINOR.PATCH, the same as the Python package's (pyproject.toml).
+    REQUIRE(std::count(v.begin(), v.end(), '.') == 2);
+    std::ifstream pyproject(std::string(CLSHADE_SOURCE_DIR) + "/pyproject.toml");
+    std::stringstream text;
+    text << pyproject.rdbuf();
+    CHECK(text.str().find("version = \"" + v + "\"") != std::string::npos);
+    test::CliRun r = test::run_cli("--version");
+    CHECK(r.code == 0);
+    CHECK(r.output == "clshade " + v + "\n");
 }

@@ -247,6 +247,7 @@ int cmd_render(const RenderArgs& a) {
 
 int main(int argc, char** argv) {
     CLI::App app{"clshade: OpenGL-style Blinn-Phong shading on OpenCL devices"};
+    app.set_version_flag("--version", std::string("clshade ") + clshade::version());
     app.require_subcommand(1);
     RenderArgs ra;
     CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
@@ -318,6 +319,8 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         app.exit(e);

@@ -235,3 +235,9 @@ def test_render_before_upload_and_read_image(tmp_path):
     back = clshade.read_image(path)
     assert back.shape == (4, 6, 4) and back.dtype == np.float32
     assert np.array_equal(back, img)
+
+
+def test_version():
+    assert clshade.__version__ == clshade.version()
+    with open(os.path.join(EXAMPLES, "..", "pyproject.toml")) as f:
+        assert f'version = "{clshade.__version__}"' in f.read()
