@@ -83,6 +83,9 @@ PYBIND11_MODULE(_clshade, m) {
     m.doc() = "clshade: OpenGL fixed-function (Blinn-Phong) shading on OpenCL devices";
     py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
     py::register_exception<DeviceError>(m, "DeviceError", PyExc_RuntimeError);
+    m.attr("Warning") = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+        "clshade.Warning", "A non-fatal finding while loading: culled triangles, a texture that cannot be used.",
+        PyExc_UserWarning, nullptr));
 
     bind_scene(m);
 

@@ -87,6 +87,24 @@ glm::vec4 finite_colour(const py::object& v, const char* what) {
 
 const char* cull_name(Cull c) { return c == Cull::Back ? "back" : c == Cull::Front ? "front" : "none"; }
 
+// The scene's warnings (culled triangles, unusable textures) through Python's warnings
+// module, as clshade.Warning; a filter that makes them errors raises here.
+Scene warned(Scene s) {
+    py::object category = py::module_::import("clshade._clshade").attr("Warning");
+    for (const std::string& w : s.warnings) {
+        if (PyErr_WarnEx(category.ptr(), w.c_str(), 2) != 0) throw py::error_already_set();
+    }
+    return s;
+}
+
+int image_side(int v, const char* what) {
+    if (v < 1 || v > kMaxImageSize) {
+        throw InputError(std::string(what) + ": " + std::to_string(v) + " is out of range; allowed: [1, " +
+                         std::to_string(kMaxImageSize) + "]");
+    }
+    return v;
+}
+
 void check_camera(const Camera& c) { validate_camera(c, "camera"); }
 void check_light(const Light& l) { validate_light(l, "light"); }
 void check_material(const Material& m) { validate_material(m, "material"); }
@@ -212,11 +230,15 @@ void bind_scene(py::module_& m) {
     bind_material(m);
     py::class_<Scene>(m, "Scene")
         .def(py::init<>())
-        .def_static("load", &load_scene, py::arg("path"), "Load a scene file (docs/scene-format.md).")
+        .def_static(
+            "load", [](const std::string& path) { return warned(load_scene(path)); }, py::arg("path"),
+            "Load a scene file (docs/scene-format.md); its warnings go to Python's warnings (clshade.Warning).")
         .def_property(
-            "width", [](const Scene& s) { return s.image.width; }, [](Scene& s, int v) { s.image.width = v; })
+            "width", [](const Scene& s) { return s.image.width; },
+            [](Scene& s, int v) { s.image.width = image_side(v, "width"); })
         .def_property(
-            "height", [](const Scene& s) { return s.image.height; }, [](Scene& s, int v) { s.image.height = v; })
+            "height", [](const Scene& s) { return s.image.height; },
+            [](Scene& s, int v) { s.image.height = image_side(v, "height"); })
         .def_property(
             "shading", [](const Scene& s) { return std::string(to_string(s.shading)); },
             [](Scene& s, const std::string& v) { s.shading = parse_shading(v); })
@@ -257,7 +279,7 @@ void bind_scene(py::module_& m) {
                 MeshOptions o;
                 if (!up.empty()) o.up = parse_up_axis(up);
                 if (!normals.empty()) o.normals = parse_normals(normals);
-                return model_scene(path, o);
+                return warned(model_scene(path, o));
             },
             py::arg("path"), py::arg("up") = "", py::arg("normals") = "",
             "The default scene of a model file: framed camera, eye-space key/fill/rim lights (docs/scene-format.md).")

@@ -7,6 +7,6 @@
     frame = renderer.render()          # dict of numpy arrays: colour (H, W, 4), depth, triangle
 """
 from ._clshade import (Camera, DeviceError, InputError, Light, Material, Renderer, Scene,  # noqa: F401
-                       orbit_cameras, read_image, version, write_image)
+                       Warning, orbit_cameras, read_image, version, write_image)
 
 __version__ = version()

@@ -1,5 +1,6 @@
 """The Python module against the C++ reference: arrays, meshes from numpy, batches."""
 import os
+import warnings
 
 import numpy as np
 import pytest
@@ -241,3 +242,23 @@ def test_version():
     assert clshade.__version__ == clshade.version()
     with open(os.path.join(EXAMPLES, "..", "pyproject.toml")) as f:
         assert f'version = "{clshade.__version__}"' in f.read()
+
+
+def test_load_warnings_reach_the_warnings_module(tmp_path):
+    # A mesh file with one zero-area triangle: loading warns (clshade.Warning) and
+    # renders the rest; a filter that makes warnings errors raises at the load.
+    mesh = tmp_path / "tri.obj"
+    mesh.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\n")
+    scene_file = tmp_path / "scene.json"
+    scene_file.write_text('{"objects": [{"mesh": "tri.obj"}]}')
+    with pytest.warns(clshade.Warning, match="1 of zero area will be culled"):
+        clshade.Scene.load(str(scene_file))
+    with pytest.warns(clshade.Warning, match="zero area"):
+        clshade.Scene.model(str(mesh))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", clshade.Warning)
+        with pytest.raises(clshade.Warning):
+            clshade.Scene.load(str(scene_file))
+    scene = clshade.Scene()
+    with pytest.raises(clshade.InputError, match=r"width: 0 is out of range; allowed: \[1, 16384\]"):
+        scene.width = 0
