@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <optional>
 
 #include <clshade/clshade.hpp>
@@ -77,6 +78,38 @@ Outputs outputs_from(const std::vector<std::string>& names) {
     return o;
 }
 
+py::list frame_list(const std::vector<Frame>& frames) {
+    py::list out;
+    for (const Frame& f : frames) out.append(frame_dict(f));
+    return out;
+}
+
+// Views for render_batch / render_async: the cameras, each with its own object poses.
+std::vector<View> views_from(const std::vector<Camera>& cameras, const py::object& object_transforms) {
+    std::vector<View> views;
+    for (const Camera& c : cameras) views.push_back(View{c, {}});
+    if (object_transforms.is_none()) return views;
+    py::sequence per_view = object_transforms.cast<py::sequence>();
+    if (py::len(per_view) != cameras.size()) {
+        throw py::value_error("object_transforms: " + std::to_string(py::len(per_view)) + " entries for " +
+                              std::to_string(cameras.size()) + " cameras");
+    }
+    for (size_t v = 0; v < views.size(); ++v) {
+        if (per_view[v].is_none()) continue;
+        py::sequence poses = per_view[v].cast<py::sequence>();
+        for (size_t o = 0; o < py::len(poses); ++o) {
+            views[v].world_from_object.push_back(
+                mat4_from(poses[o], "object_transforms[" + std::to_string(v) + "][" + std::to_string(o) + "]"));
+        }
+    }
+    return views;
+}
+
+// render_async's result: the future, kept until result() takes it.
+struct PendingFrames {
+    std::future<std::vector<Frame>> future;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_clshade, m) {
@@ -115,19 +148,41 @@ PYBIND11_MODULE(_clshade, m) {
             py::arg("camera") = py::none(), "Render the uploaded scene; returns a dict of numpy arrays.")
         .def(
             "render_batch",
-            [](Renderer& r, const std::vector<Camera>& cameras) {
-                std::vector<View> views;
-                for (const Camera& c : cameras) views.push_back(View{c, {}});
+            [](Renderer& r, const std::vector<Camera>& cameras, const py::object& object_transforms) {
+                std::vector<View> views = views_from(cameras, object_transforms);
                 std::vector<Frame> frames;
                 {
                     py::gil_scoped_release release;
                     frames = r.render_batch(views);
                 }
-                py::list out;
-                for (const Frame& f : frames) out.append(frame_dict(f));
-                return out;
+                return frame_list(frames);
             },
-            py::arg("cameras"), "Render many cameras in one call; returns a list of dicts.");
+            py::arg("cameras"), py::arg("object_transforms") = py::none(),
+            "Render many cameras in one call; returns a list of dicts. object_transforms, if given, has one "
+            "entry per camera: a list of 4x4 world-from-object matrices, one per object (that view's poses), "
+            "or None for the scene's.")
+        .def(
+            "render_async",
+            [](Renderer& r, const std::vector<Camera>& cameras, const py::object& object_transforms) {
+                return PendingFrames{r.render_async(views_from(cameras, object_transforms))};
+            },
+            py::arg("cameras"), py::arg("object_transforms") = py::none(), py::keep_alive<0, 1>(),
+            "render_batch without waiting: returns an object whose result() waits for the list of dicts "
+            "(the device works meanwhile).");
+
+    py::class_<PendingFrames>(m, "PendingFrames", "The frames of a render_async call.")
+        .def(
+            "result",
+            [](PendingFrames& p) {
+                if (!p.future.valid()) throw InputError("result: already taken");
+                std::vector<Frame> frames;
+                {
+                    py::gil_scoped_release release;
+                    frames = p.future.get();
+                }
+                return frame_list(frames);
+            },
+            "Wait for the frames (a list of dicts, as render_batch returns); once only.");
 
     m.def(
         "orbit_cameras",

@@ -6,6 +6,8 @@
 #include <pybind11/pybind11.h>
 
 #include <string>
+
+#include <glm/glm.hpp>
 #include <vector>
 
 #include <clshade/clshade.hpp>
@@ -56,6 +58,16 @@ inline glm::vec3 vec3(const py::object& s, const char* what) {
 inline glm::vec4 colour(const py::object& s, const char* what) {
     std::vector<float> v = numbers(s, 3, 4, what);
     return glm::vec4(v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f);
+}
+
+// A 4x4 numpy matrix (row-major, as numpy writes it) as a glm column-major one.
+inline glm::mat4 mat4_from(const py::handle& a, const std::string& what) {
+    FloatArray t = float_array(py::reinterpret_borrow<py::object>(a), what.c_str());
+    if (t.ndim() != 2 || t.shape(0) != 4 || t.shape(1) != 4) throw py::value_error(what + ": expected a 4x4 array");
+    glm::mat4 m;
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) m[c][r] = t.at(r, c);
+    return m;
 }
 
 // Python's (x, y, z[, w]) for a vector.

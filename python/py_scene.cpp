@@ -367,13 +367,7 @@ void bind_scene(py::module_& m) {
                         translate.is_none() ? glm::vec3(0.0f) : vec3(translate, "translate"),
                         glm::vec4(r[0], r[1], r[2], r[3]), scale.is_none() ? glm::vec3(1.0f) : vec3(scale, "scale"));
                 }
-                if (!transform.is_none()) {
-                    FloatArray t = float_array(transform, "transform");
-                    if (t.ndim() != 2 || t.shape(0) != 4 || t.shape(1) != 4)
-                        throw py::value_error("transform: expected a 4x4 array");
-                    for (int r = 0; r < 4; ++r)
-                        for (int c = 0; c < 4; ++c) o.world_from_object[c][r] = t.at(r, c);  // numpy is row-major
-                }
+                if (!transform.is_none()) o.world_from_object = mat4_from(transform, "transform");
                 s.objects.push_back(o);
             },
             py::arg("positions"), py::arg("triangles"), py::arg("normals") = py::none(),

@@ -262,3 +262,27 @@ def test_load_warnings_reach_the_warnings_module(tmp_path):
     scene = clshade.Scene()
     with pytest.raises(clshade.InputError, match=r"width: 0 is out of range; allowed: \[1, 16384\]"):
         scene.width = 0
+
+
+def test_render_async_and_per_view_object_transforms():
+    scene = head_on_scene(32, 32)
+    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, scale=(0.25, 0.25, 1))
+    r = clshade.Renderer("cpu")
+    r.upload(scene)
+    cams = [scene.camera, scene.camera]
+    moved = np.eye(4, dtype=np.float32)
+    moved[0, 3] = 10.0  # translate x by 10: out of view
+    batch = r.render_batch(cams, object_transforms=[None, [moved]])
+    assert batch[0]["pixels_covered"] > 0 and batch[1]["pixels_covered"] == 0
+    pending = r.render_async(cams, object_transforms=[None, [moved]])
+    frames = pending.result()
+    for a, b in zip(frames, batch):
+        assert np.array_equal(a["colour"], b["colour"]) and np.array_equal(a["triangle"], b["triangle"])
+    with pytest.raises(clshade.InputError, match="already taken"):
+        pending.result()
+    with pytest.raises(ValueError, match="1 entries for 2 cameras"):
+        r.render_batch(cams, object_transforms=[None])
+    with pytest.raises(clshade.InputError, match="transforms for"):
+        r.render_batch(cams, object_transforms=[None, [moved, moved]])
+    with pytest.raises(ValueError, match=r"object_transforms\[1\]\[0\]: expected a 4x4 array"):
+        r.render_batch(cams, object_transforms=[None, [np.eye(3)]])
