@@ -197,10 +197,13 @@ PYBIND11_MODULE(_clshade, m) {
     m.def(
         "read_image", [](const std::string& path) { return image(read_image(path)); }, py::arg("path"),
         "Read an image file as float32: (H, W, C), or (H, W) for one channel; 8-bit files scaled to [0, 1].");
-    m.def("write_image", [](const std::string& path, py::array_t<float, py::array::c_style | py::array::forcecast> a) {
-        if (a.ndim() != 3) throw py::value_error("expected an (H, W, C) float array");
-        Image img(int(a.shape(1)), int(a.shape(0)), int(a.shape(2)));
-        std::copy(a.data(), a.data() + a.size(), img.pixels.begin());
-        write_image(path, img);
-    });
+    m.def(
+        "write_image",
+        [](const std::string& path, py::array_t<float, py::array::c_style | py::array::forcecast> a) {
+            if (a.ndim() != 3) throw py::value_error("expected an (H, W, C) float array");
+            Image img(int(a.shape(1)), int(a.shape(0)), int(a.shape(2)));
+            std::copy(a.data(), a.data() + a.size(), img.pixels.begin());
+            write_image(path, img);
+        },
+        py::arg("path"), py::arg("image"), "Write an (H, W, C) float image; the extension picks the format.");
 }

@@ -54,8 +54,13 @@ add_test(NAME installed_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/consumer-test)
 set_tests_properties(installed_package_consumer PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" TIMEOUT 600)
 
-# The Python module, with pytest.
+# The Python module, with pytest; its type stub against the module (mypy's stubtest), and
+# the examples under mypy --strict.
 if(TARGET _clshade)
   add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q ${CMAKE_SOURCE_DIR}/python/tests)
   set_tests_properties(python_module PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV};PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  add_test(NAME python_types COMMAND bash -c
+    "${Python3_EXECUTABLE} -m mypy.stubtest clshade._clshade --allowlist ${CMAKE_SOURCE_DIR}/python/stubtest-allowlist.txt && ${Python3_EXECUTABLE} -m mypy --strict ${CMAKE_SOURCE_DIR}/examples/*.py")
+  set_tests_properties(python_types PROPERTIES ENVIRONMENT
+    "${CLSHADE_TEST_ENV};PYTHONPATH=${CMAKE_BINARY_DIR}/python;MYPYPATH=${CMAKE_BINARY_DIR}/python")
 endif()

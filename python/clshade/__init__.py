@@ -10,3 +10,5 @@ from ._clshade import (Camera, DeviceError, InputError, Light, Material, Rendere
                        Warning, orbit_cameras, read_image, version, write_image)
 
 __version__ = version()
+__all__ = ["Camera", "DeviceError", "InputError", "Light", "Material", "Renderer", "Scene", "Warning",
+           "orbit_cameras", "read_image", "version", "write_image"]

@@ -1,0 +1,96 @@
+"""Type stub of clshade's compiled module (python/clshade_py.cpp, python/py_scene.cpp)."""
+from typing import Any, Dict, List, Optional, Sequence, Tuple, overload
+
+import numpy as np
+import numpy.typing as npt
+
+Vec3 = Tuple[float, float, float]
+Vec4 = Tuple[float, float, float, float]
+Colour = Sequence[float]  # RGB or RGBA
+Frame = Dict[str, Any]  # output name -> numpy array; pixels_covered, triangles_in -> int
+
+class InputError(ValueError): ...
+class DeviceError(RuntimeError): ...
+class Warning(UserWarning): ...
+
+class Camera:
+    eye: Vec3
+    target: Vec3
+    up: Vec3
+    fovy: float
+    near: float
+    far: float
+    def __init__(self, eye: Sequence[float] = ..., target: Sequence[float] = ..., up: Sequence[float] = ...,
+                 fovy: float = ..., near: float = ..., far: float = ...) -> None: ...
+
+class Light:
+    position: Vec4
+    ambient: Vec4
+    diffuse: Vec4
+    specular: Vec4
+    attenuation: Vec3
+    spot_direction: Vec3
+    spot_cutoff: float
+    spot_exponent: float
+    @property
+    def space(self) -> str: ...
+    def __init__(self, position: Sequence[float] = ..., ambient: Colour = ..., diffuse: Colour = ...,
+                 specular: Colour = ..., attenuation: Sequence[float] = ..., spot_direction: Sequence[float] = ...,
+                 spot_cutoff: float = ..., spot_exponent: float = ..., space: str = ...) -> None: ...
+
+class Material:
+    emission: Vec4
+    ambient: Vec4
+    diffuse: Vec4
+    specular: Vec4
+    shininess: float
+    def __init__(self, emission: Colour = ..., ambient: Colour = ..., diffuse: Colour = ..., specular: Colour = ...,
+                 shininess: float = ..., alpha: Optional[float] = ...) -> None: ...
+
+class Scene:
+    width: int
+    height: int
+    shading: str
+    camera: Camera
+    background: Vec4
+    cull: str
+    ambient: Vec4
+    local_viewer: bool
+    two_side: bool
+    def __init__(self) -> None: ...
+    @staticmethod
+    def load(path: str) -> Scene: ...
+    @staticmethod
+    def model(path: str, up: str = ..., normals: str = ...) -> Scene: ...
+    @property
+    def lights(self) -> List[Light]: ...
+    @overload
+    def add_light(self, light: Light) -> None: ...
+    @overload
+    def add_light(self, position: Sequence[float], **fields: Any) -> None: ...
+    def add_mesh(self, positions: npt.ArrayLike, triangles: npt.ArrayLike, normals: Optional[npt.ArrayLike] = ...,
+                 diffuse: Colour = ..., specular: Colour = ..., shininess: float = ...,
+                 transform: Optional[npt.ArrayLike] = ..., colours: Optional[npt.ArrayLike] = ...,
+                 material: Optional[Material] = ..., shading: str = ..., translate: Optional[Sequence[float]] = ...,
+                 rotate: Optional[Sequence[float]] = ..., scale: Optional[Sequence[float]] = ...) -> None: ...
+    def bounds(self) -> Tuple[Vec3, Vec3, float]: ...
+    def frame(self, azimuth: float = ..., elevation: float = ..., fovy: float = ...) -> Camera: ...
+
+class PendingFrames:
+    def result(self) -> List[Frame]: ...
+
+class Renderer:
+    def __init__(self, device: str = ..., outputs: List[str] = ...) -> None: ...
+    @property
+    def device(self) -> str: ...
+    def upload(self, scene: Scene) -> None: ...
+    def render(self, camera: Optional[Camera] = ...) -> Frame: ...
+    def render_batch(self, cameras: List[Camera],
+                     object_transforms: Optional[Sequence[Optional[Sequence[npt.ArrayLike]]]] = ...) -> List[Frame]: ...
+    def render_async(self, cameras: List[Camera],
+                     object_transforms: Optional[Sequence[Optional[Sequence[npt.ArrayLike]]]] = ...) -> PendingFrames: ...
+
+def orbit_cameras(camera: Camera, n: int, degrees: float = ...) -> List[Camera]: ...
+def read_image(path: str) -> npt.NDArray[np.float32]: ...
+def write_image(path: str, image: npt.ArrayLike) -> None: ...
+def version() -> str: ...
