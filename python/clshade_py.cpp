@@ -19,39 +19,45 @@ using namespace clshade_py;
 
 namespace {
 
-py::array_t<float> image(const Image& img) {
-    if (img.pixels.empty()) return py::array_t<float>();
-    std::vector<py::ssize_t> shape = {img.height, img.width};
-    if (img.channels > 1) shape.push_back(img.channels);
-    py::array_t<float> a(shape);
-    std::copy(img.pixels.begin(), img.pixels.end(), a.mutable_data());
-    return a;
+// A numpy array over the vector's memory, without a copy: the vector moves into a
+// capsule that the array owns. shape is (height, width[, channels]).
+template <typename T>
+py::array_t<T> adopt(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
+    auto* owned = new std::vector<T>(std::move(v));
+    py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+    return py::array_t<T>(shape, owned->data(), free_when_done);
 }
 
-py::dict frame_dict(const Frame& f) {
+template <typename T>
+std::vector<py::ssize_t> image_shape(const T& img) {
+    std::vector<py::ssize_t> shape = {img.height, img.width};
+    if (img.channels > 1) shape.push_back(img.channels);
+    return shape;
+}
+
+py::array_t<float> image(Image&& img) {
+    if (img.pixels.empty()) return py::array_t<float>();
+    std::vector<py::ssize_t> shape = image_shape(img);
+    return adopt(std::move(img.pixels), shape);
+}
+
+// The frame's outputs as numpy arrays that take over its memory (no copy), and its
+// counts; `f` is left without pixels.
+py::dict frame_dict(Frame&& f) {
     py::dict d;
-    if (!f.colour.pixels.empty()) d["colour"] = image(f.colour);
-    if (!f.colour8.pixels.empty()) {
-        py::array_t<uint8_t> a({f.colour8.height, f.colour8.width, 4});
-        std::copy(f.colour8.pixels.begin(), f.colour8.pixels.end(), a.mutable_data());
-        d["colour8"] = a;
-    }
-    if (!f.depth.pixels.empty()) d["depth"] = image(f.depth);
-    auto ids = [&](const std::vector<uint32_t>& v, int w, int h) {
-        py::array_t<uint32_t> a({h, w});
-        std::copy(v.begin(), v.end(), a.mutable_data());
-        return a;
-    };
     int w = 0, h = 0;
     for (const Image* i : {&f.colour, &f.depth, &f.eye_distance})
         if (i->width) w = i->width, h = i->height;
     if (!w && f.colour8.width) w = f.colour8.width, h = f.colour8.height;
-    if (!f.triangle.empty()) d["triangle"] = ids(f.triangle, w, h);
-    if (!f.object.empty()) d["object"] = ids(f.object, w, h);
-    if (!f.eye_distance.pixels.empty()) d["eye_distance"] = image(f.eye_distance);
-    if (!f.normal_eye.pixels.empty()) d["normal_eye"] = image(f.normal_eye);
-    if (!f.normal_world.pixels.empty()) d["normal_world"] = image(f.normal_world);
-    if (!f.barycentric.pixels.empty()) d["barycentric"] = image(f.barycentric);
+    if (!f.colour.pixels.empty()) d["colour"] = image(std::move(f.colour));
+    if (!f.colour8.pixels.empty()) d["colour8"] = adopt(std::move(f.colour8.pixels), image_shape(f.colour8));
+    if (!f.depth.pixels.empty()) d["depth"] = image(std::move(f.depth));
+    if (!f.triangle.empty()) d["triangle"] = adopt(std::move(f.triangle), {h, w});
+    if (!f.object.empty()) d["object"] = adopt(std::move(f.object), {h, w});
+    if (!f.eye_distance.pixels.empty()) d["eye_distance"] = image(std::move(f.eye_distance));
+    if (!f.normal_eye.pixels.empty()) d["normal_eye"] = image(std::move(f.normal_eye));
+    if (!f.normal_world.pixels.empty()) d["normal_world"] = image(std::move(f.normal_world));
+    if (!f.barycentric.pixels.empty()) d["barycentric"] = image(std::move(f.barycentric));
     d["pixels_covered"] = f.stats.pixels_covered;
     d["triangles_in"] = f.stats.triangles_in;
     return d;
@@ -78,9 +84,9 @@ Outputs outputs_from(const std::vector<std::string>& names) {
     return o;
 }
 
-py::list frame_list(const std::vector<Frame>& frames) {
+py::list frame_list(std::vector<Frame>& frames) {
     py::list out;
-    for (const Frame& f : frames) out.append(frame_dict(f));
+    for (Frame& f : frames) out.append(frame_dict(std::move(f)));
     return out;
 }
 
@@ -143,7 +149,7 @@ PYBIND11_MODULE(_clshade, m) {
                     py::gil_scoped_release release;
                     f = camera ? r.render(*camera) : r.render();
                 }
-                return frame_dict(f);
+                return frame_dict(std::move(f));
             },
             py::arg("camera") = py::none(), "Render the uploaded scene; returns a dict of numpy arrays.")
         .def(

@@ -286,3 +286,18 @@ def test_render_async_and_per_view_object_transforms():
         r.render_batch(cams, object_transforms=[None, [moved, moved]])
     with pytest.raises(ValueError, match=r"object_transforms\[1\]\[0\]: expected a 4x4 array"):
         r.render_batch(cams, object_transforms=[None, [np.eye(3)]])
+
+
+def test_outputs_are_handed_over_without_a_copy():
+    scene = head_on_scene(16, 8)
+    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES)
+    r = clshade.Renderer("cpu", outputs=["colour", "colour8", "depth", "triangle", "normal_eye"])
+    r.upload(scene)
+    f = r.render()
+    for name in ("colour", "colour8", "depth", "triangle", "normal_eye"):
+        a = f[name]
+        assert not a.flags.owndata and a.base is not None, name  # the frame's own memory
+        assert a.flags.c_contiguous and a.flags.writeable, name
+    colour = f.pop("colour")
+    del f, r  # the array keeps its memory alive
+    assert colour.shape == (8, 16, 4) and np.isfinite(colour).all()
