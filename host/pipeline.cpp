@@ -321,6 +321,7 @@ class ClRenderer final : public Renderer {
             s.fragments += p.per_tile[2 * t];
             s.pixels_covered += p.per_tile[2 * t + 1];
         }
+        s.stage_times = profiling_;
         if (profiling_) {
             std::map<std::string, double> ms;
             std::vector<std::string> order;

@@ -58,6 +58,13 @@ py::dict frame_dict(Frame&& f) {
     if (!f.normal_eye.pixels.empty()) d["normal_eye"] = image(std::move(f.normal_eye));
     if (!f.normal_world.pixels.empty()) d["normal_world"] = image(std::move(f.normal_world));
     if (!f.barycentric.pixels.empty()) d["barycentric"] = image(std::move(f.barycentric));
+    if (f.stats.stage_times) {
+        py::dict ms;
+        for (const auto& [stage, t] : f.stats.stage_ms) ms[py::str(stage)] = t;
+        d["stage_ms"] = ms;
+    } else {
+        d["stage_ms"] = py::none();  // a caller's queue without profiling
+    }
     d["pixels_covered"] = f.stats.pixels_covered;
     d["triangles_in"] = f.stats.triangles_in;
     return d;

@@ -131,7 +131,10 @@ TEST_CASE("a renderer on the caller's own context and queue gives the same image
         own->upload(s);
         Frame a = byo->render(), b = own->render();
         CHECK(test::identical(a, b));
-        CHECK(a.stats.stage_ms.empty());  // the caller's queue has no profiling
+        CHECK(a.stats.stage_ms.empty());  // the caller's queue has no profiling, and says so
+        CHECK_FALSE(a.stats.stage_times);
+        CHECK(b.stats.stage_times);  // the fixture's queue has profiling
+        CHECK(b.stats.stage_ms.size() == 5);
     }
     // The caller's objects are still usable after the renderer is gone.
     CHECK(clFinish(q) == CL_SUCCESS);

@@ -24,6 +24,7 @@ constexpr int kExitDevice = 3;
 
 void print_stats(const clshade::RenderStats& s) {
     std::printf("device: %s\n", s.device.c_str());
+    if (!s.stage_times) std::printf("stage times: not measured (a queue without profiling)\n");
     for (const auto& [stage, ms] : s.stage_ms) std::printf("stage %-8s %10.3f ms\n", stage.c_str(), ms);
     std::printf("triangles in:        %llu\n", (unsigned long long)s.triangles_in);
     std::printf("  drawn:             %llu (%llu cut by clipping; %llu pieces after clipping)\n",

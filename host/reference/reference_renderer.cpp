@@ -37,6 +37,7 @@ class ReferenceRenderer final : public Renderer {
         Frame out;
         RenderStats& st = out.stats;
         st.device = device_name();
+        st.stage_times = true;  // host time per stage
         auto clock = std::chrono::steady_clock::now();
         auto lap = [&](const char* stage) {
             auto now = std::chrono::steady_clock::now();

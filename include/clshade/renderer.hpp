@@ -77,6 +77,9 @@ struct RenderStats {
                                   // skips triangles wholly behind a tile first; the reference not)
     uint64_t pixels_covered = 0;  // pixels with a triangle after the depth test
     std::vector<std::pair<std::string, double>> stage_ms;  // device time per stage
+    // stage_ms was measured: false on a caller's queue without CL_QUEUE_PROFILING_ENABLE
+    // (then stage_ms is empty, not zero).
+    bool stage_times = false;
 };
 
 struct Frame {

@@ -7,7 +7,7 @@ import numpy.typing as npt
 Vec3 = Tuple[float, float, float]
 Vec4 = Tuple[float, float, float, float]
 Colour = Sequence[float]  # RGB or RGBA
-Frame = Dict[str, Any]  # output name -> numpy array; pixels_covered, triangles_in -> int
+Frame = Dict[str, Any]  # output name -> numpy array; pixels_covered, triangles_in -> int; stage_ms
 
 class InputError(ValueError): ...
 class DeviceError(RuntimeError): ...

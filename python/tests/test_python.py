@@ -301,3 +301,14 @@ def test_outputs_are_handed_over_without_a_copy():
     colour = f.pop("colour")
     del f, r  # the array keeps its memory alive
     assert colour.shape == (8, 16, 4) and np.isfinite(colour).all()
+
+
+def test_stage_times():
+    scene = head_on_scene(16, 8)
+    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES)
+    for device in ("cpu", "reference"):
+        r = clshade.Renderer(device)
+        r.upload(scene)
+        ms = r.render()["stage_ms"]
+        assert set(ms) == {"vertex", "setup", "bin", "raster", "shade"} or device == "reference", ms
+        assert all(t >= 0 for t in ms.values())
