@@ -42,6 +42,7 @@ class ClRenderer final : public Renderer {
         guard([&] {
             if (!keep_geometry) {
                 write(scene_arrays_.vertices, buffers_.vertices, CL_TRUE);
+                write(scene_arrays_.vertex_attrs, buffers_.vertex_attrs, CL_TRUE);
                 write(scene_arrays_.triangles, buffers_.triangles, CL_TRUE);
             }
             write(scene_arrays_.materials, buffers_.materials, CL_TRUE);

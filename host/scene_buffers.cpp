@@ -75,8 +75,8 @@ SceneBuffers flatten_scene(const Scene& scene) {
             const glm::vec3 &p = mesh.positions[i], &n = mesh.normals[i];
             const glm::vec4 c = mesh.colours.empty() ? glm::vec4(1.0f) : mesh.colours[i];
             const glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
-            b.vertices.push_back(
-                ClsVertexIn{p.x, p.y, p.z, vertex_entry[i], n.x, n.y, n.z, 0.0f, f4(c), uv.x, uv.y, {0, 0}});
+            b.vertices.push_back(ClsVertexIn{p.x, p.y, p.z, vertex_entry[i], n.x, n.y, n.z, 0.0f});
+            b.vertex_attrs.push_back(ClsVertexAttr{f4(c), uv.x, uv.y, {0, 0}});
         }
         for (const glm::uvec3& t : mesh.triangles) {
             uint32_t e = t.x < vertex_entry.size() ? vertex_entry[t.x] : entry;

@@ -15,12 +15,13 @@ namespace clshade {
 
 struct SceneBuffers {
     std::vector<ClsVertexIn> vertices;
-    std::vector<ClsTriangleIn> triangles;   // scene order: object order, then mesh order
-    std::vector<ClsMaterial> materials;     // one per entry of the object table
-    std::vector<uint32_t> scene_object;     // per entry of the object table: its scene object
-    std::vector<uint32_t> colour_material;  // per entry: 1 if its vertex colours replace ambient and diffuse
-    std::vector<ClsTexture> textures;       // the materials' textures (ClsMaterial.texture), each once
-    std::vector<cls_float4> texels;         // their mip chains (ClsTexture.offset)
+    std::vector<ClsVertexAttr> vertex_attrs;  // per vertex, beside `vertices`
+    std::vector<ClsTriangleIn> triangles;     // scene order: object order, then mesh order
+    std::vector<ClsMaterial> materials;       // one per entry of the object table
+    std::vector<uint32_t> scene_object;       // per entry of the object table: its scene object
+    std::vector<uint32_t> colour_material;    // per entry: 1 if its vertex colours replace ambient and diffuse
+    std::vector<ClsTexture> textures;         // the materials' textures (ClsMaterial.texture), each once
+    std::vector<cls_float4> texels;           // their mip chains (ClsTexture.offset)
 };
 
 struct PreparedView {

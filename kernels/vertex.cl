@@ -6,9 +6,9 @@
 #include "shared/coverage.h"
 #include "lighting.h"
 
-__kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsObject* objects,
-                               __global const ClsMaterial* materials, __global const ClsLight* lights,
-                               __global ClsVertexOut* vout) {
+__kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsVertexAttr* vattr,
+                               __global const ClsObject* objects, __global const ClsMaterial* materials,
+                               __global const ClsLight* lights, __global ClsVertexOut* vout) {
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_vertices) return;
     float light_in[6][CLS_LANES]; /* eye position and normal per lane */
@@ -35,10 +35,10 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
         r->clip = (float4)(c.x, c.y, c.z, c.w);
         r->eye_pos = (float4)(p, 1.0f);
         r->eye_normal = (float4)(n, 0.0f);
-        if (o->colour_material) r->colour = v.colour;
+        if (o->colour_material) r->colour = vattr[i].colour;
         if (o->shading == CLS_SHADE_GOURAUD) {
             cls_set_light_in(light_in, l, p, n);
-            if (o->colour_material) cls_colour_lanes_set(&colours, l, v.colour);
+            if (o->colour_material) cls_colour_lanes_set(&colours, l, vattr[i].colour);
             material[l] = (int)o->material;
             any_gouraud = 1;
         }

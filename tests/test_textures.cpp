@@ -277,6 +277,6 @@ TEST_CASE("mip chain: box-filtered levels down to 1 x 1, laid out in SceneBuffer
     CHECK(b.textures[0].offset[2] == 20);
     CHECK(b.textures[0].wrap_s == CLS_WRAP_MIRRORED_REPEAT);
     CHECK(b.texels.size() == 21);
-    CHECK(b.vertices[2].u == 1.0f);
-    CHECK(b.vertices[2].v == 1.0f);
+    CHECK(b.vertex_attrs[2].u == 1.0f);
+    CHECK(b.vertex_attrs[2].v == 1.0f);
 }

@@ -59,6 +59,7 @@ CLSHADE_CL_TYPE_NAME(cls_float4, "float4");
 CLSHADE_CL_TYPE_NAME(cl_uchar4, "uchar4");
 CLSHADE_CL_TYPE_NAME(ClsView, "ClsView");
 CLSHADE_CL_TYPE_NAME(ClsVertexIn, "ClsVertexIn");
+CLSHADE_CL_TYPE_NAME(ClsVertexAttr, "ClsVertexAttr");
 CLSHADE_CL_TYPE_NAME(ClsTriangleIn, "ClsTriangleIn");
 CLSHADE_CL_TYPE_NAME(ClsObject, "ClsObject");
 CLSHADE_CL_TYPE_NAME(ClsMaterial, "ClsMaterial");

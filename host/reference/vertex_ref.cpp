@@ -24,8 +24,9 @@ std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b)
         r.eye_pos = glm::vec3(mat(o.eye_from_object) * glm::vec4(v.px, v.py, v.pz, 1.0f));
         glm::vec3 n = glm::mat3(mat(o.normal_from_object)) * glm::vec3(v.nx, v.ny, v.nz);
         r.eye_normal = glm::length(n) > 0.0f ? glm::normalize(n) : n;
-        r.colour = glm::vec4(v.colour.x, v.colour.y, v.colour.z, v.colour.w);
-        r.uv = glm::vec2(v.u, v.v);
+        const ClsVertexAttr& a = b.vertex_attrs[i];
+        r.colour = glm::vec4(a.colour.x, a.colour.y, a.colour.z, a.colour.w);
+        r.uv = glm::vec2(a.u, a.v);
         // Gouraud: light the vertex (and its back side for two-sided lighting).
         if (o.shading == CLS_SHADE_GOURAUD) {
             const ClsMaterial m = material_ref(o, b, r.colour);

@@ -27,8 +27,8 @@ class VertexStage {
 
   private:
     size_t lanes_;
-    Kernel<ClsView, Global<const ClsVertexIn>, Global<const ClsObject>, Global<const ClsMaterial>,
-           Global<const ClsLight>, Global<ClsVertexOut>>
+    Kernel<ClsView, Global<const ClsVertexIn>, Global<const ClsVertexAttr>, Global<const ClsObject>,
+           Global<const ClsMaterial>, Global<const ClsLight>, Global<ClsVertexOut>>
         transform_;
 };
 

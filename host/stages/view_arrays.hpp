@@ -11,6 +11,7 @@ namespace clshade {
 
 struct SceneArrays {
     DeviceArray<ClsVertexIn> vertices;
+    DeviceArray<ClsVertexAttr> vertex_attrs;  // beside vertices: colour, UV
     DeviceArray<ClsTriangleIn> triangles;
     DeviceArray<ClsMaterial> materials;
     DeviceArray<ClsObject> objects;  // per view: its matrices

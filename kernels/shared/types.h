@@ -54,12 +54,17 @@ typedef struct ClsVertexIn {
     uint32_t object;  /* index into the object table (the part of a scene object it is in) */
     float nx, ny, nz; /* normal, object space, unit length */
     float pad;
+} ClsVertexIn;
+
+/* A vertex's further attributes, a second stream beside ClsVertexIn (same index), read
+ * only for the objects that use them, so that other scenes do not pay for them. */
+typedef struct ClsVertexAttr {
     cls_float4 colour; /* RGBA: the ambient and diffuse colour where the object entry has
                           colour_material (else unused, white) */
     float u, v;        /* texture coordinates (UV set 0; 0 where the mesh has none);
                           v = 0 is the image's bottom row */
-    float pad2[2];
-} ClsVertexIn;
+    float pad[2];
+} ClsVertexAttr;
 
 /* One triangle: three vertex indices (counter-clockwise = front) and its entry in the
  * object table. The triangle's index in the buffer is its scene order (object order,
@@ -184,7 +189,8 @@ typedef struct ClsStats {
     uint32_t pad[3];
 } ClsStats;
 
-CLS_STATIC_ASSERT(sizeof(ClsVertexIn) == 64, "ClsVertexIn layout");
+CLS_STATIC_ASSERT(sizeof(ClsVertexIn) == 32, "ClsVertexIn layout");
+CLS_STATIC_ASSERT(sizeof(ClsVertexAttr) == 32, "ClsVertexAttr layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriangleIn) == 16, "ClsTriangleIn layout");
 CLS_STATIC_ASSERT(sizeof(ClsObject) == 208, "ClsObject layout");
 CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
@@ -198,8 +204,7 @@ CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
 CLS_STATIC_ASSERT(CLS_TAG_PHONG_COLOURED <= CLS_TAG_MODE_MASK, "shading modes fit the tag");
 CLS_STATIC_ASSERT(CLS_MAX_SUBTRIS <= CLS_OUTCOME_COUNT_MASK, "piece counts fit the outcome byte");
 #ifndef __OPENCL_VERSION__
-static_assert(offsetof(ClsVertexIn, colour) == 32, "ClsVertexIn layout");
-static_assert(offsetof(ClsVertexIn, u) == 48, "ClsVertexIn layout");
+static_assert(offsetof(ClsVertexAttr, u) == 16, "ClsVertexAttr layout");
 static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");
 static_assert(offsetof(ClsMaterial, texture) == 68, "ClsMaterial layout");
 static_assert(offsetof(ClsMaterial, alpha_cutoff) == 72, "ClsMaterial layout");
