@@ -1,6 +1,6 @@
 // test_bin.cpp [cl]: the bin stage (kernels/bin.cl) at its capacities, and the
-// measure-and-redraw paths of host/pipeline.cpp around it, shown to run. A view whose
-// (tile, piece) pairs outgrow the pair list guessed from the scene, and one whose
+// measure-and-redraw paths around it (host/stages/view_arrays.cpp, host/pipeline.cpp),
+// shown to run. A view whose (tile, piece) pairs outgrow the pair list guessed from the scene, and one whose
 // clipped triangles' extra pieces (binned after the per-triangle slots) outgrow the
 // initial extra region (1024), are drawn again with room; each scene is built so that
 // the first attempt cannot fit (checked from the reference's own setup), and the final
@@ -13,12 +13,11 @@
 #include "helpers.hpp"
 #include "reference/reference.hpp"
 #include "scenes.hpp"
+#include "stages/view_arrays.hpp"
 
 using namespace clshade;
 
 namespace {
-
-constexpr uint32_t kInitialExtraCapacity = 1024;  // pipeline.cpp's extra_capacity_ start
 
 // What the reference's setup says the view needs: pieces beyond one per triangle, and
 // (tile, piece) pairs.
@@ -61,7 +60,8 @@ void render_twice(Renderer& cl, const Frame& expect, const std::function<void(co
 TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn again and matches", "[cl][overflow]") {
     Scene s = test::many_pairs_scene();
     Need n = need(s);
-    // The first attempt cannot fit: pipeline.cpp guesses max(4 * triangles + tiles, 1024).
+    // The first attempt cannot fit: Capacities::guess_pairs (view_arrays.cpp) guesses
+    // max(4 * triangles + tiles, 1024).
     INFO(n.pairs << " pairs for " << n.triangles << " triangles over " << n.tiles << " tiles");
     REQUIRE(n.pairs > std::max<uint64_t>(4 * n.triangles + n.tiles, 1024) * 2);
     auto cl = test::cl_renderer();
@@ -87,7 +87,7 @@ TEST_CASE("a view with more clipped pieces than the extra region holds is drawn 
     Scene s = test::many_extra_pieces_scene(1600);
     Need n = need(s);
     INFO(n.extra << " extra pieces");
-    REQUIRE(n.extra > kInitialExtraCapacity + 256);
+    REQUIRE(n.extra > clshade::Capacities::kInitialExtraPieces + 256);
     auto cl = test::cl_renderer();
     REQUIRE_CL(cl);
     auto ref = open_renderer("reference");
