@@ -30,11 +30,17 @@ class ClRenderer final : public Renderer {
         validate_scene(scene);
         drain();  // outstanding batches first: their redraws need the scene they were enqueued with
         // The same meshes again: only the materials go to the device (lights, transforms
-        // and the camera go with every render anyway).
+        // and the camera go with every render anyway), and the textures if they changed
+        // (compared while both scenes hold theirs).
         bool keep_geometry = same_meshes(scene_, scene);
+        std::vector<const Texture*> before, after;
+        flatten_materials(scene_, nullptr, &before);
+        std::vector<ClsMaterial> materials = flatten_materials(scene, nullptr, &after);
+        const bool keep_textures = keep_geometry && before == after;
         scene_ = scene;
         if (keep_geometry) {
-            buffers_.materials = flatten_materials(scene_);
+            buffers_.materials = std::move(materials);
+            if (!keep_textures) flatten_textures(after, buffers_);
         } else {
             buffers_ = flatten_scene(scene_);
             room_.pairs = 0;
@@ -44,6 +50,10 @@ class ClRenderer final : public Renderer {
                 write(scene_arrays_.vertices, buffers_.vertices, CL_TRUE);
                 write(scene_arrays_.vertex_attrs, buffers_.vertex_attrs, CL_TRUE);
                 write(scene_arrays_.triangles, buffers_.triangles, CL_TRUE);
+            }
+            if (!keep_textures) {
+                write(scene_arrays_.textures, buffers_.textures, CL_TRUE);
+                write(scene_arrays_.texels, buffers_.texels, CL_TRUE);
             }
             write(scene_arrays_.materials, buffers_.materials, CL_TRUE);
         });
@@ -241,12 +251,12 @@ class ClRenderer final : public Renderer {
         // Per-view inputs, from memory that lives until the view is finished.
         write(scene_arrays_.objects, p.view.objects, CL_FALSE);
         write(scene_arrays_.lights, p.view.lights, CL_FALSE);
-        arrays_.reserve(q_.context, view, p.room, p.want);
+        arrays_.reserve(q_.context, view, p.room, p.want, p.view.textured_gouraud);
 
         vertex_.run(q_, view, scene_arrays_, arrays_);
         setup_.run(q_, view, scene_arrays_, arrays_, p.room);
         bin_.run(q_, view, arrays_, p.room);
-        raster_.run(q_, view, arrays_, p.room);
+        raster_.run(q_, view, scene_arrays_, arrays_, p.room);
         shade_.run(q_, view, scene_arrays_, arrays_, p.want, p.view.world_from_eye);
 
         q_.events = nullptr;

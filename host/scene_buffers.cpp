@@ -47,11 +47,17 @@ ClsTexture add_texture(const Texture& t, std::vector<cls_float4>& texels) {
 
 }  // namespace
 
+void flatten_textures(const std::vector<const Texture*>& table, SceneBuffers& b) {
+    b.textures.clear();
+    b.texels.clear();
+    for (const Texture* t : table) b.textures.push_back(add_texture(*t, b.texels));
+}
+
 SceneBuffers flatten_scene(const Scene& scene) {
     SceneBuffers b;
     std::vector<const Texture*> textures;
     b.materials = flatten_materials(scene, &b.scene_object, &textures);
-    for (const Texture* t : textures) b.textures.push_back(add_texture(*t, b.texels));
+    flatten_textures(textures, b);
     uint32_t entry = 0;  // the object table's first entry of the current object
     for (const Object& object : scene.objects) {
         const Mesh& mesh = *object.mesh;
@@ -146,6 +152,7 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
         obj.shading = mode == Shading::Flat      ? CLS_SHADE_FLAT
                       : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD
                                                  : CLS_SHADE_PHONG;
+        fs.textured_gouraud |= obj.shading == CLS_SHADE_GOURAUD && buffers.materials[e].texture >= 0;
         fs.objects.push_back(obj);
     }
     for (const Light& l : scene.lights) {
@@ -179,6 +186,7 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
     f.cull = scene.cull == Cull::Back ? CLS_CULL_BACK : scene.cull == Cull::Front ? CLS_CULL_FRONT : CLS_CULL_NONE;
     f.two_side = scene.light_model.two_side;
     f.local_viewer = scene.light_model.local_viewer;
+    for (const ClsMaterial& m : buffers.materials) f.alpha_test |= m.alpha_cutoff >= 0.0f;
     f.half_w = 0.5f * float(w);
     f.half_h = 0.5f * float(h);
     // Guard band: |screen coordinate| stays within 2^CLS_GUARD_LOG2 pixels.

@@ -30,6 +30,7 @@ struct PreparedView {
     std::vector<ClsLight> lights;
     glm::dmat4 clip_from_eye{1.0};   // the projection, for the reference's own math
     glm::dmat3 world_from_eye{1.0};  // the view's rotation, inverted (world-space normals)
+    bool textured_gouraud = false;   // some object is drawn gouraud with a texture
 };
 
 // What rendering before upload() throws (an InputError), on every renderer.
@@ -42,6 +43,8 @@ SceneBuffers flatten_scene(const Scene& scene);
 // also for a texture on a mesh without texture coordinates).
 std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint32_t>* scene_object = nullptr,
                                            std::vector<const Texture*>* textures = nullptr);
+// The texture table's mip chains into b.textures and b.texels (replacing theirs).
+void flatten_textures(const std::vector<const Texture*>& table, SceneBuffers& b);
 // The same mesh objects in the same order, drawn by the same parts (then only
 // materials, lights, transforms and the camera can differ, and the geometry on the
 // device can stay).

@@ -41,4 +41,20 @@ CLS_ALWAYS_INLINE void cls_clip_rows_n(float clip[12][CLS_LANES], floatN* x, flo
     }
 }
 
+/* The perspective-correct interpolation basis of the triangle with clip-space vertices
+ * c[0..3), at screen points q = (sx - ox, sy - oy, 1) (pixels, relative to an origin on
+ * the triangle): vertex i's barycentric is dot(b[i], q) / dot(b[0] + b[1] + b[2], q),
+ * with b_i = c_j x c_k over clip (x, y, w) and the viewport folded in. shade_triangles
+ * computes the same on vectors (setup_shading_n). */
+CLS_ALWAYS_INLINE void cls_bary_basis(const ClsClipVert* c, float ox, float oy, ClsView f, float3* b) {
+    float X0 = ox / f.half_w - 1.0f, Y0 = 1.0f - oy / f.half_h;
+    for (int i = 0; i < 3; ++i) {
+        int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
+        float rx = c[j].y * c[k].w - c[j].w * c[k].y;
+        float ry = c[j].w * c[k].x - c[j].x * c[k].w;
+        float rz = c[j].x * c[k].y - c[j].y * c[k].x;
+        b[i] = (float3)(rx / f.half_w, -ry / f.half_h, rx * X0 + ry * Y0 + rz);
+    }
+}
+
 #endif /* CLSHADE_COMMON_H */

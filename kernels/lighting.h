@@ -1,5 +1,6 @@
-/* lighting.h (kernels only): OpenGL 2.1's lighting equation (section 2.14.1), single
- * colour, no separate specular, evaluated in eye space:
+/* lighting.h (kernels only): OpenGL 2.1's lighting equation (section 2.14.1), the
+ * single colour (and, for textured materials, its primary and secondary parts apart:
+ * GL_SEPARATE_SPECULAR_COLOR), evaluated in eye space:
  *   c = e + a_m*a_global + sum_i att_i*spot_i*[a_m*a_li + max(n.L,0)*d_m*d_li
  *                                             + f_i*max(n.h,0)^s*s_m*s_li]
  * on floatN vectors, one point per lane (per vertex for gouraud, per triangle for
@@ -103,16 +104,27 @@ CLS_ALWAYS_INLINE floatN cls_powr_n(floatN x, floatN y) {
     return select(r, (floatN)(1.0f), y == 0.0f);
 }
 
-/* The lit colour at eye-space points p with unit normals n, every lane, clamped. */
+/* The lighting's result on every lane: the clamped sum (r, g, b) and, when asked for,
+ * its two parts for texturing (GL_SEPARATE_SPECULAR_COLOR): the primary (emission,
+ * ambient and diffuse terms) and the secondary (the specular terms), each clamped. The
+ * sum is accumulated apart from the parts, so it does not depend on whether they are. */
+typedef struct ClsLitN {
+    floatN r, g, b, pr, pg, pb, sr, sg, sb;
+} ClsLitN;
+
+/* The lit colour at eye-space points p with unit normals n, every lane; with `split`
+ * its parts too. */
 CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, floatN ny, floatN nz,
-                                   const ClsMaterialN* m, __global const ClsLight* lights, ClsView f, floatN* out_r,
-                                   floatN* out_g, floatN* out_b) {
+                                   const ClsMaterialN* m, __global const ClsLight* lights, ClsView f, int split,
+                                   ClsLitN* out) {
     floatN ar = m->ar, ag = m->ag, ab = m->ab, dr = m->dr, dg = m->dg, db = m->db;
     floatN sr = m->sr, sg = m->sg, sb = m->sb, shin = m->shininess;
     /* Emission and the global ambient. */
     floatN cr = m->er + ar * f.global_ambient.x;
     floatN cg = m->eg + ag * f.global_ambient.y;
     floatN cb = m->eb + ab * f.global_ambient.z;
+    floatN qr = cr, qg = cg, qb = cb; /* the primary part */
+    floatN tr = (floatN)(0.0f), tg = (floatN)(0.0f), tb = (floatN)(0.0f); /* the secondary */
     /* V: towards the eye, or (0,0,1) for an infinite viewer. */
     floatN vx = (floatN)(0.0f), vy = (floatN)(0.0f), vz = (floatN)(1.0f);
     if (f.local_viewer) {
@@ -163,13 +175,24 @@ CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, f
             floatN ndoth = fmax((nx * hx + ny * hy + nz * hz) * rsqrt(hx * hx + hy * hy + hz * hz), 0.0f);
             spec = select((floatN)(0.0f), cls_powr_n(ndoth, shin), front);
         }
-        cr += att * (ar * l->ambient.x + diff * dr * l->diffuse.x + spec * sr * l->specular.x);
-        cg += att * (ag * l->ambient.y + diff * dg * l->diffuse.y + spec * sg * l->specular.y);
-        cb += att * (ab * l->ambient.z + diff * db * l->diffuse.z + spec * sb * l->specular.z);
+        /* The ambient and diffuse terms, the specular term. */
+        floatN kr = ar * l->ambient.x + diff * dr * l->diffuse.x, hr = spec * sr * l->specular.x;
+        floatN kg = ag * l->ambient.y + diff * dg * l->diffuse.y, hg = spec * sg * l->specular.y;
+        floatN kb = ab * l->ambient.z + diff * db * l->diffuse.z, hb = spec * sb * l->specular.z;
+        cr += att * (kr + hr);
+        cg += att * (kg + hg);
+        cb += att * (kb + hb);
+        if (split) {
+            qr += att * kr, qg += att * kg, qb += att * kb;
+            tr += att * hr, tg += att * hg, tb += att * hb;
+        }
     }
-    *out_r = clamp(cr, 0.0f, 1.0f);
-    *out_g = clamp(cg, 0.0f, 1.0f);
-    *out_b = clamp(cb, 0.0f, 1.0f);
+    out->r = clamp(cr, 0.0f, 1.0f);
+    out->g = clamp(cg, 0.0f, 1.0f);
+    out->b = clamp(cb, 0.0f, 1.0f);
+    if (!split) return;
+    out->pr = clamp(qr, 0.0f, 1.0f), out->pg = clamp(qg, 0.0f, 1.0f), out->pb = clamp(qb, 0.0f, 1.0f);
+    out->sr = clamp(tr, 0.0f, 1.0f), out->sg = clamp(tg, 0.0f, 1.0f), out->sb = clamp(tb, 0.0f, 1.0f);
 }
 
 /* glColorMaterial(GL_AMBIENT_AND_DIFFUSE) on vectors: where `use`, the colour (r, g, b)
@@ -208,25 +231,36 @@ CLS_ALWAYS_INLINE void cls_set_light_in(float in[6][CLS_LANES], int l, float3 p,
 /* cls_light_n on the rows in[] (cls_set_light_in), into colour[l] for every lane l with
  * a material (material[l] >= 0, m gathered from them), with the vertex colours of
  * `colours` where they apply: RGBA, the alpha being the material's diffuse alpha (the
- * colour's where it applies), clamped like the colour. */
+ * colour's where it applies), clamped like the colour. With `secondary`, lanes whose
+ * material has a texture get the primary part in colour[l] and the secondary in
+ * secondary[l] (w 0). */
 CLS_ALWAYS_INLINE void cls_light_lanes(float in[6][CLS_LANES], const int* material, ClsMaterialN m,
                                        const ClsColourLanes* colours, __global const ClsMaterial* materials,
-                                       __global const ClsLight* lights, ClsView f, float4* colour) {
+                                       __global const ClsLight* lights, ClsView f, float4* colour, float4* secondary) {
     if (colours->any) {
         cls_colour_material_n(&m, vloadN(0, colours->rgba[0]), vloadN(0, colours->rgba[1]), vloadN(0, colours->rgba[2]),
                               vloadN(0, colours->use));
     }
-    floatN r, g, b;
+    ClsLitN lit;
     cls_light_n(vloadN(0, in[0]), vloadN(0, in[1]), vloadN(0, in[2]), vloadN(0, in[3]), vloadN(0, in[4]),
-                vloadN(0, in[5]), &m, lights, f, &r, &g, &b);
-    float rgb[3][CLS_LANES];
-    vstoreN(r, 0, rgb[0]);
-    vstoreN(g, 0, rgb[1]);
-    vstoreN(b, 0, rgb[2]);
+                vloadN(0, in[5]), &m, lights, f, secondary != 0, &lit);
+    float rgb[9][CLS_LANES];
+    vstoreN(lit.r, 0, rgb[0]);
+    vstoreN(lit.g, 0, rgb[1]);
+    vstoreN(lit.b, 0, rgb[2]);
+    if (secondary) {
+        vstoreN(lit.pr, 0, rgb[3]), vstoreN(lit.pg, 0, rgb[4]), vstoreN(lit.pb, 0, rgb[5]);
+        vstoreN(lit.sr, 0, rgb[6]), vstoreN(lit.sg, 0, rgb[7]), vstoreN(lit.sb, 0, rgb[8]);
+    }
     for (int l = 0; l < CLS_LANES; ++l) {
         if (material[l] < 0) continue;
-        float alpha = colours->use[l] ? colours->rgba[3][l] : materials[material[l]].diffuse.w;
-        colour[l] = (float4)(rgb[0][l], rgb[1][l], rgb[2][l], clamp(alpha, 0.0f, 1.0f));
+        float alpha = clamp(colours->use[l] ? colours->rgba[3][l] : materials[material[l]].diffuse.w, 0.0f, 1.0f);
+        if (secondary && materials[material[l]].texture >= 0) {
+            colour[l] = (float4)(rgb[3][l], rgb[4][l], rgb[5][l], alpha);
+            secondary[l] = (float4)(rgb[6][l], rgb[7][l], rgb[8][l], 0.0f);
+        } else {
+            colour[l] = (float4)(rgb[0][l], rgb[1][l], rgb[2][l], alpha);
+        }
     }
 }
 

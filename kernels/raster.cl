@@ -7,9 +7,13 @@
  * scene), which equals OpenGL's in-order LESS test whatever order the tile's list is in.
  * Out: vis_depth (cleared to 1), vis_tri (CLS_NO_TRIANGLE where uncovered), per tile
  * the covered samples that were depth-tested and the covered pixels, and a
- * visible flag per triangle that owns a pixel (for shade_triangles). */
+ * visible flag per triangle that owns a pixel (for shade_triangles).
+ * Alpha test (scenes with f.alpha_test): a fragment of a triangle whose material has an
+ * alpha cutoff, and whose alpha (texel alpha x the material's or the interpolated
+ * vertex colour's, as shade_pixels computes it) is below the cutoff, is discarded
+ * before the depth test: it leaves no depth, id or colour. */
 #include "shared/coverage.h"
-#include "lanes.h"
+#include "texture.h"
 
 #ifndef CLS_RASTER_ROWS
 #define CLS_RASTER_ROWS 1
@@ -34,6 +38,8 @@
         z = select(z, (floatN)(1.0f), z > 1.0f);                                                                     \
         intN pass =                                                                                                  \
             (cov) & ((z < best_z[r]) | ((z == best_z[r]) & (best_tri[r] > tri) & (best_tri[r] != CLS_NO_TRIANGLE))); \
+        if (masked && CLS_ANY(pass)) pass = alpha_test_row(&alpha, centre_x, (float)(y0 + (r)) + 0.5f, pass, textures, \
+                                                           texels);                                                  \
         best_z[r] = select(best_z[r], z, pass);                                                                      \
         best_tri[r] = select(best_tri[r], (uintN)(tri), pass);                                                       \
     } while (0)
@@ -52,10 +58,90 @@
         }                                                                              \
     } while (0)
 
+/* An alpha-tested triangle's fragment alpha at screen points q = (sx - ox, sy - oy, 1):
+ * fixed, or A.q / W.q (interpolated vertex colour alphas), times the texel alpha at
+ * (S.q, T.q) / W.q where it has a texture. */
+typedef struct AlphaTest {
+    float cutoff, ox, oy, fixed; /* fixed: the alpha where it is not interpolated (else < 0) */
+    float4 W, A, S, T;
+    int texture; /* -1: none */
+    float width, height;
+} AlphaTest;
+
+/* Does triangle `tri` have an alpha test? If so, *at gets its planes (origin: the
+ * piece's first vertex, fixed-point (x0, y0)). Alphas as shade_pixels has them: the
+ * material's diffuse alpha, or with colour_material the vertex colours' (flat: their
+ * mean; gouraud: each clamped), clamped. */
+CLS_ALWAYS_INLINE int alpha_test_setup(uint tri, int x0, int y0, ClsView f, __global const ClsTriangleIn* tris,
+                                       __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                                       __global const ClsObject* objects, __global const ClsMaterial* materials,
+                                       __global const ClsTexture* textures, AlphaTest* at) {
+    ClsTriangleIn t = tris[tri];
+    __global const ClsObject* o = &objects[t.object];
+    __global const ClsMaterial* m = &materials[o->material];
+    if (!(m->alpha_cutoff >= 0.0f)) return 0;
+    at->cutoff = m->alpha_cutoff;
+    at->ox = (float)x0 * (1.0f / CLS_SUBPIXEL);
+    at->oy = (float)y0 * (1.0f / CLS_SUBPIXEL);
+    ClsClipVert c[3];
+    cls_load_clip(verts, t, c);
+    float3 b[3];
+    cls_bary_basis(c, at->ox, at->oy, f, b);
+    float3 w = b[0] + b[1] + b[2];
+    at->W = (float4)(w, 0.0f);
+    uint vi[3] = {t.v0, t.v1, t.v2};
+    at->fixed = clamp(m->diffuse.w, 0.0f, 1.0f);
+    if (o->colour_material) {
+        float4 c0 = vattr[vi[0]].colour, c1 = vattr[vi[1]].colour, c2 = vattr[vi[2]].colour;
+        if (o->shading == CLS_SHADE_FLAT) {
+            at->fixed = clamp(((c0 + c1 + c2) / 3.0f).w, 0.0f, 1.0f);
+        } else {
+            float a0 = c0.w, a1 = c1.w, a2 = c2.w;
+            if (o->shading == CLS_SHADE_GOURAUD)
+                a0 = clamp(a0, 0.0f, 1.0f), a1 = clamp(a1, 0.0f, 1.0f), a2 = clamp(a2, 0.0f, 1.0f);
+            at->A = (float4)(a0 * b[0] + a1 * b[1] + a2 * b[2], 0.0f);
+            at->fixed = -1.0f;
+        }
+    }
+    at->texture = m->texture;
+    if (m->texture >= 0) {
+        at->S = (float4)(vattr[vi[0]].u * b[0] + vattr[vi[1]].u * b[1] + vattr[vi[2]].u * b[2], 0.0f);
+        at->T = (float4)(vattr[vi[0]].v * b[0] + vattr[vi[1]].v * b[1] + vattr[vi[2]].v * b[2], 0.0f);
+        at->width = (float)textures[m->texture].width;
+        at->height = (float)textures[m->texture].height;
+    }
+    return 1;
+}
+
+/* The lanes of `pass` (a row at pixel-centre y, columns at centre_x) whose fragment's
+ * alpha is at least the cutoff. */
+CLS_ALWAYS_INLINE intN alpha_test_row(const AlphaTest* at, floatN centre_x, float centre_y, intN pass,
+                                      __global const ClsTexture* textures, __global const float4* texels) {
+    floatN qx = centre_x - at->ox, qy = (floatN)(centre_y - at->oy);
+    floatN inv_w = 1.0f / (at->W.x * qx + at->W.y * qy + at->W.z);
+    floatN alpha = (floatN)(at->fixed);
+    if (at->fixed < 0.0f) alpha = clamp((at->A.x * qx + at->A.y * qy + at->A.z) * inv_w, 0.0f, 1.0f);
+    if (at->texture >= 0) {
+        floatN s, t, lambda;
+        cls_texcoords_n(at->S, at->T, at->W, qx, qy, inv_w, at->width, at->height, &s, &t, &lambda);
+        int texture[CLS_LANES], lanes[CLS_LANES];
+        vstoreN(pass, 0, lanes);
+        for (int l = 0; l < CLS_LANES; ++l) texture[l] = lanes[l] ? at->texture : -1;
+        float texel[4][CLS_LANES];
+        cls_sample_lanes(textures, texels, texture, s, t, lambda, texel);
+        alpha = vloadN(0, texel[3]) * alpha;
+    }
+    return pass & (alpha >= at->cutoff);
+}
+
 __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
                            __global const uint* tile_tris, __global const uint* tile_start,
-                           __global const uint* tile_counts, __global float* vis_depth, __global uint* vis_tri,
-                           __global uint* tile_stats, __global uint* visible) {
+                           __global const uint* tile_counts, __global const ClsTriangleIn* tris,
+                           __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                           __global const ClsObject* objects, __global const ClsMaterial* materials,
+                           __global const ClsTexture* textures, __global const float4* texels,
+                           __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats,
+                           __global uint* visible) {
     __local uint fragments, covered_pixels;
     uint tile = get_group_id(0);
     uint lid = get_local_id(0);
@@ -68,6 +154,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
     int y0 = (int)(tile / f.tiles_x) * CLS_TILE_SIZE + first / CLS_TILE_SIZE;
     intN px = (intN)(x0) + CLS_LANE_IDS;
     longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; /* fixed-point pixel centres */
+    floatN centre_x = convert_floatN(px) + 0.5f;                     /* the same in pixels */
     floatN best_z[CLS_RASTER_ROWS];
     uintN best_tri[CLS_RASTER_ROWS];
     /* Pixels outside the image start at depth 0: nothing passes LESS there, so they
@@ -99,6 +186,9 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
         /* Window depth: the shared cls_depth_at(), same order of operations. */
         floatN zx = t->z0 + t->dzdx * convert_floatN(convert_intN(cx) - t->x[0]);
         uint tri = t->tri;
+        AlphaTest alpha;
+        int masked = f.alpha_test &&
+                     alpha_test_setup(tri, t->x[0], t->y[0], f, tris, verts, vattr, objects, materials, textures, &alpha);
         long cy0 = (long)(y0 + r0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
         long ex[3], ey[3];
         long extent = 0;

@@ -4,70 +4,92 @@
  * the visibility buffer and each covered pixel's ClsTriShade record (attribute planes,
  * see types.h), and write the colour: the triangle's flat colour, the interpolated
  * vertex colours (gouraud), or the lighting equation at the interpolated eye-space
- * position with the interpolated, renormalised normal (phong). Each run of equal ids
+ * position with the interpolated, renormalised normal (phong); where the material has
+ * a texture, the texel (texture.h) times the primary part plus the secondary
+ * (GL_MODULATE, GL_SEPARATE_SPECULAR_COLOR). Each run of equal ids
  * in the block reads its record once and evaluates its planes on all lanes; lighting
  * and the 8-bit conversion then run on all lanes at once. Uncovered pixels get the
  * background. The colour is written as float RGBA and/or as 8-bit RGBA
  * (round(clamp(c, 0, 1) * 255), halves up).
  * shade_extras: the optional per-pixel outputs besides colour (one work-item per pixel). */
 #include "shared/coverage.h"
-#include "lighting.h"
+#include "texture.h"
 
-/* The shading tag (types.h): material index and shading mode in one uint, carried as
- * the bits of ClsTriShade.w_plane.w. */
-CLS_ALWAYS_INLINE uint cls_shade_tag(uint material, uint mode) { return material << CLS_TAG_MODE_BITS | mode; }
+/* The shading tag (types.h): material index, shading mode and the textured bit in one
+ * uint, carried as the bits of ClsTriShade.w_plane.w. */
+CLS_ALWAYS_INLINE uint cls_shade_tag(uint material, uint mode) { return material << CLS_TAG_MATERIAL_SHIFT | mode; }
 CLS_ALWAYS_INLINE uint cls_tag_mode(uint tag) { return tag & CLS_TAG_MODE_MASK; }
-CLS_ALWAYS_INLINE uint cls_tag_material(uint tag) { return tag >> CLS_TAG_MODE_BITS; }
+CLS_ALWAYS_INLINE uint cls_tag_material(uint tag) { return tag >> CLS_TAG_MATERIAL_SHIFT; }
+
+/* How many of a record's planes a[0..] its mode has (types.h), textured ones besides
+ * their (s, t) planes a[10], a[11]. */
+CLS_ALWAYS_INLINE int cls_mode_planes(uint mode, int textured) {
+    if (mode == CLS_SHADE_GOURAUD) return textured ? 7 : 4;
+    if (mode == CLS_SHADE_PHONG) return 6;
+    if (mode == CLS_TAG_PHONG_COLOURED) return 10;
+    return 0;
+}
+#define CLS_PLANE_S 10
 
 /* What shading needs of the drawn triangles among CLS_LANES: ClsTriShade's attribute
  * planes (types.h), on vectors. Perspective-correct barycentrics are lambda_i ~ b_i . q
  * with b_i = (c_j x c_k) over clip (x, y, w), the viewport folded in and screen
  * coordinates taken relative to an origin on the triangle (the first piece's first
  * vertex) so that the constant terms stay small; an attribute's plane is
- * sum_i value_i * b_i, and w's is sum_i b_i. */
+ * sum_i value_i * b_i, and w's is sum_i b_i. (cls_bary_basis is the scalar form.) */
 CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], const int* drawn, const int* back,
                                        float origin[2][CLS_LANES], ClsView f, __global const ClsTriangleIn* tris,
-                                       __global const ClsVertexOut* verts, __global const ClsObject* objects,
-                                       __global ClsTriShade* shade) {
+                                       __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                                       __global const float4* secondary, __global const ClsObject* objects,
+                                       __global const ClsMaterial* materials, __global ClsTriShade* shade) {
     /* Gather the drawn lanes' vertex values: eye position and normal (phong, normals of
      * the side facing the viewer; with colour_material the vertex colours too) or the
-     * facing side's colours (gouraud): value a of vertex i in row 3 * a + i. */
-    float attrs[30][CLS_LANES];
+     * facing side's colours (gouraud; textured: the primary part, then the secondary),
+     * and the texture coordinates of textured ones: value a of vertex i in row 3 * a + i. */
+    float attrs[36][CLS_LANES];
     uint tag[CLS_LANES];
-    int any_planes = 0, any_coloured = 0;
-    CLS_FILL_ROWS(attrs, 30, 0.0f);
+    int num_attrs = 0;
+    CLS_FILL_ROWS(attrs, 36, 0.0f);
     for (int l = 0; l < CLS_LANES; ++l) {
         tag[l] = 0;
         if (!drawn[l]) continue;
         ClsTriangleIn tri = tris[base + (uint)l];
         __global const ClsObject* o = &objects[tri.object];
-        const int coloured = o->shading == CLS_SHADE_PHONG && o->colour_material;
-        tag[l] = cls_shade_tag(o->material, coloured ? CLS_TAG_PHONG_COLOURED : o->shading);
-        any_coloured |= coloured;
-        /* Flat triangles need only their tag (and the colour flat lighting writes). */
-        if (o->shading == CLS_SHADE_FLAT) {
+        const int textured = materials[o->material].texture >= 0;
+        const uint mode = o->shading == CLS_SHADE_PHONG && o->colour_material ? CLS_TAG_PHONG_COLOURED : o->shading;
+        tag[l] = cls_shade_tag(o->material, mode | (textured ? CLS_TAG_TEXTURED : 0u));
+        /* Untextured flat triangles need only their tag (and the colour flat lighting writes). */
+        if (mode == CLS_SHADE_FLAT && !textured) {
             shade[base + (uint)l].w_plane = (float4)(0.0f, 0.0f, 1.0f, as_float(tag[l]));
             continue;
         }
-        any_planes = 1;
-        __global const ClsVertexOut* v[3] = {&verts[tri.v0], &verts[tri.v1], &verts[tri.v2]};
+        num_attrs = max(num_attrs, textured ? CLS_PLANE_S + 2 : cls_mode_planes(mode, 0));
+        uint vi[3] = {tri.v0, tri.v1, tri.v2};
         int flip = f.two_side && back[l];
         for (int i = 0; i < 3; ++i) {
-            float4 p = v[i]->eye_pos, n = v[i]->eye_normal;
-            if (o->shading == CLS_SHADE_GOURAUD) {
-                p = flip ? v[i]->colour_back : v[i]->colour_front;
-                n = (float4)(p.w, 0.0f, 0.0f, 0.0f);
+            __global const ClsVertexOut* v = &verts[vi[i]];
+            if (textured) {
+                attrs[3 * CLS_PLANE_S + i][l] = vattr[vi[i]].u;
+                attrs[3 * (CLS_PLANE_S + 1) + i][l] = vattr[vi[i]].v;
+            }
+            if (mode == CLS_SHADE_FLAT) continue;
+            float4 p = v->eye_pos, n = v->eye_normal;
+            if (mode == CLS_SHADE_GOURAUD) {
+                p = flip ? v->colour_back : v->colour_front;
+                n = textured ? secondary[2 * vi[i] + (uint)flip] : (float4)(0.0f);
+                n = (float4)(p.w, n.x, n.y, n.z);
             } else if (flip) {
                 n = -n;
             }
             attrs[3 * 0 + i][l] = p.x, attrs[3 * 1 + i][l] = p.y, attrs[3 * 2 + i][l] = p.z;
             attrs[3 * 3 + i][l] = n.x, attrs[3 * 4 + i][l] = n.y, attrs[3 * 5 + i][l] = n.z;
-            if (!coloured) continue;
-            float4 c = v[i]->colour;
+            if (mode == CLS_SHADE_GOURAUD) attrs[3 * 6 + i][l] = n.w;
+            if (mode != CLS_TAG_PHONG_COLOURED) continue;
+            float4 c = v->colour;
             attrs[3 * 6 + i][l] = c.x, attrs[3 * 7 + i][l] = c.y, attrs[3 * 8 + i][l] = c.z, attrs[3 * 9 + i][l] = c.w;
         }
     }
-    if (!any_planes) return;
+    if (!num_attrs) return;
     floatN cx[3], cy[3], cz[3], cw[3];
     cls_clip_rows_n(clip, cx, cy, cz, cw);
     floatN ox = vloadN(0, origin[0]), oy = vloadN(0, origin[1]);
@@ -84,11 +106,10 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         bz[i] = rx * X0 + ry * Y0 + rz;
     }
     /* The planes' coefficients, three rows per plane: w's, then each attribute's. */
-    float planes[33][CLS_LANES];
+    float planes[3 + 36][CLS_LANES];
     vstoreN(bx[0] + bx[1] + bx[2], 0, planes[0]);
     vstoreN(by[0] + by[1] + by[2], 0, planes[1]);
     vstoreN(bz[0] + bz[1] + bz[2], 0, planes[2]);
-    const int num_attrs = any_coloured ? 10 : 6;
     for (int a = 0; a < num_attrs; ++a) {
         floatN v0 = vloadN(0, attrs[3 * a]), v1 = vloadN(0, attrs[3 * a + 1]), v2 = vloadN(0, attrs[3 * a + 2]);
         vstoreN(v0 * bx[0] + v1 * bx[1] + v2 * bx[2], 0, planes[3 + 3 * a]);
@@ -96,27 +117,29 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         vstoreN(v0 * bz[0] + v1 * bz[1] + v2 * bz[2], 0, planes[5 + 3 * a]);
     }
     for (int l = 0; l < CLS_LANES; ++l) {
-        if (!drawn[l] || cls_tag_mode(tag[l]) == CLS_SHADE_FLAT) continue;
+        const uint mode = cls_tag_mode(tag[l]);
+        const int textured = (tag[l] & CLS_TAG_TEXTURED) != 0;
+        if (!drawn[l] || (mode == CLS_SHADE_FLAT && !textured)) continue;
         __global ClsTriShade* s = &shade[base + (uint)l];
         s->w_plane = (float4)(planes[0][l], planes[1][l], planes[2][l], as_float(tag[l]));
+        /* a[0] and a[1] carry the origin (flat textured: only the origin). */
         s->a[0] = (float4)(planes[3][l], planes[4][l], planes[5][l], origin[0][l]);
         s->a[1] = (float4)(planes[6][l], planes[7][l], planes[8][l], origin[1][l]);
-        s->a[2] = (float4)(planes[9][l], planes[10][l], planes[11][l], 0.0f);
-        s->a[3] = (float4)(planes[12][l], planes[13][l], planes[14][l], 0.0f);
-        if (cls_tag_mode(tag[l]) == CLS_SHADE_GOURAUD) continue;
-        s->a[4] = (float4)(planes[15][l], planes[16][l], planes[17][l], 0.0f);
-        s->a[5] = (float4)(planes[18][l], planes[19][l], planes[20][l], 0.0f);
-        if (cls_tag_mode(tag[l]) != CLS_TAG_PHONG_COLOURED) continue;
-        for (int k = 6; k < 10; ++k)
+        for (int k = 2; k < cls_mode_planes(mode, textured); ++k)
+            s->a[k] = (float4)(planes[3 * k + 3][l], planes[3 * k + 4][l], planes[3 * k + 5][l], 0.0f);
+        if (!textured) continue;
+        for (int k = CLS_PLANE_S; k < CLS_PLANE_S + 2; ++k)
             s->a[k] = (float4)(planes[3 * k + 3][l], planes[3 * k + 4][l], planes[3 * k + 5][l], 0.0f);
     }
 }
 
 /* The visible triangles' shading data, CLS_LANES triangles per work-item: flat ones
  * lit once at the eye-space centroid with the geometric normal of the counter-clockwise
- * winding (negated for back faces under two-sided lighting), the others' attribute
- * planes. Triangles the raster left without a pixel are skipped. */
+ * winding (negated for back faces under two-sided lighting; textured: the lighting's
+ * two parts), the others' attribute planes. Triangles the raster left without a pixel
+ * are skipped. */
 __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+                              __global const ClsVertexAttr* vattr, __global const float4* secondary,
                               __global const ClsObject* objects, __global const ClsMaterial* materials,
                               __global const ClsLight* lights, __global const ClsSetupTri* setup,
                               __global const uint* visible, __global ClsTriShade* shade) {
@@ -126,7 +149,7 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
      * eye-space point and normal. */
     float clip[12][CLS_LANES], origin[2][CLS_LANES], light_in[6][CLS_LANES];
     int drawn[CLS_LANES], back[CLS_LANES], material[CLS_LANES];
-    int any = 0, any_flat = 0;
+    int any = 0, any_flat = 0, any_flat_textured = 0;
     ClsColourLanes colours;
     CLS_FILL_ROWS(clip, 12, 1.0f);
     CLS_FILL_ROWS(origin, 2, 0.0f);
@@ -163,15 +186,24 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
         }
         material[l] = (int)o->material;
         any_flat = 1;
+        any_flat_textured |= materials[o->material].texture >= 0;
     }
     if (!any) return;
-    setup_shading_n(base, clip, drawn, back, origin, f, tris, verts, objects, shade);
+    setup_shading_n(base, clip, drawn, back, origin, f, tris, verts, vattr, secondary, objects, materials, shade);
     if (!any_flat) return;
     ClsMaterialN m = cls_material_n(materials, material);
-    float4 colour[CLS_LANES];
-    cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour);
-    for (int l = 0; l < CLS_LANES; ++l)
-        if (material[l] >= 0) shade[base + (uint)l].a[0] = colour[l];
+    float4 colour[CLS_LANES], specular[CLS_LANES];
+    cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour, any_flat_textured ? specular : 0);
+    for (int l = 0; l < CLS_LANES; ++l) {
+        if (material[l] < 0) continue;
+        __global ClsTriShade* s = &shade[base + (uint)l];
+        if (materials[material[l]].texture >= 0) {
+            s->a[2] = colour[l];
+            s->a[3] = specular[l];
+        } else {
+            s->a[0] = colour[l];
+        }
+    }
 }
 
 /* Where mask `mine` is set, (x, y, z) take the values (vx, vy, vz). */
@@ -184,7 +216,8 @@ CLS_ALWAYS_INLINE void select3_n(floatN* x, floatN* y, floatN* z, floatN vx, flo
 CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f)); }
 
 __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global const ClsMaterial* materials,
-                           __global const ClsLight* lights, __global const ClsTriShade* tri_shade, uint write_float,
+                           __global const ClsLight* lights, __global const ClsTriShade* tri_shade,
+                           __global const ClsTexture* textures, __global const float4* texels, uint write_float,
                            __global float4* colour, uint write_8bit, __global uchar4* colour8) {
     uint pixels = f.width * f.height;
     uint base = get_global_id(0) * CLS_LANES;
@@ -207,22 +240,28 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
 
     /* One pass per run of equal ids (a triangle usually covers several neighbouring
      * pixels): its record is read once and its planes evaluated on every lane, kept
-     * where the lane belongs to it. */
+     * where the lane belongs to it. Textured lanes keep the primary colour in (r, g, b,
+     * a) and the secondary in (sr, sg, sb) until the texel modulates them. */
     floatN r = (floatN)(f.background.x), g = (floatN)(f.background.y), b = (floatN)(f.background.z);
     floatN a = (floatN)(f.background.w);
     floatN px = (floatN)(0.0f), py = (floatN)(0.0f), pz = (floatN)(-1.0f);
     floatN nx = (floatN)(0.0f), ny = (floatN)(0.0f), nz = (floatN)(1.0f);
     floatN vr = (floatN)(0.0f), vg = (floatN)(0.0f), vb = (floatN)(0.0f); /* vertex colours (coloured phong) */
-    intN phong = (intN)(0), coloured = (intN)(0), material = (intN)(-1);
-    int any_phong = 0, any_coloured = 0;
+    floatN sr = (floatN)(0.0f), sg = (floatN)(0.0f), sb = (floatN)(0.0f); /* secondary (textured) */
+    floatN ts = (floatN)(0.0f), tt = (floatN)(0.0f), lod = (floatN)(0.0f); /* texture coordinates, LOD */
+    intN phong = (intN)(0), coloured = (intN)(0), textured = (intN)(0), material = (intN)(-1);
+    int texture[CLS_LANES];
+    int any_phong = 0, any_coloured = 0, any_textured = 0, any_textured_phong = 0;
+    for (int l = 0; l < CLS_LANES; ++l) texture[l] = -1;
     for (int l = 0; l < CLS_LANES; ++l) {
         uint id = ids[l];
         if (id == CLS_NO_TRIANGLE || (l > 0 && id == ids[l - 1])) continue;
         intN mine = idv == id;
         __global const ClsTriShade* s = &tri_shade[id];
         float4 wp = s->w_plane;
-        uint tag = as_uint(wp.w), mode = cls_tag_mode(tag);
-        if (mode == CLS_SHADE_FLAT) {
+        uint tag = as_uint(wp.w), mode = cls_tag_mode(tag), m = cls_tag_material(tag);
+        const int tex = (tag & CLS_TAG_TEXTURED) ? materials[m].texture : -1;
+        if (mode == CLS_SHADE_FLAT && tex < 0) {
             float4 c = s->a[0];
             select3_n(&r, &g, &b, (floatN)(c.x), (floatN)(c.y), (floatN)(c.z), mine);
             a = select(a, (floatN)(c.w), mine);
@@ -230,9 +269,27 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
         }
         /* Perspective-correct interpolation: value = plane . q / (w plane . q), q relative
          * to the planes' origin. */
-        float4 a0 = s->a[0], a1 = s->a[1], a2 = s->a[2], a3 = s->a[3];
+        float4 a0 = s->a[0], a1 = s->a[1];
         floatN qx = qx0 - a0.w, qy = qy0 - a1.w;
         floatN inv_w = 1.0f / (wp.x * qx + wp.y * qy + wp.z);
+        if (tex >= 0) {
+            floatN s_, t_, lambda;
+            cls_texcoords_n(s->a[CLS_PLANE_S], s->a[CLS_PLANE_S + 1], wp, qx, qy, inv_w, (float)textures[tex].width,
+                            (float)textures[tex].height, &s_, &t_, &lambda);
+            ts = select(ts, s_, mine), tt = select(tt, t_, mine), lod = select(lod, lambda, mine);
+            textured |= mine;
+            any_textured = 1;
+            for (int k = l; k < CLS_LANES; ++k)
+                if (ids[k] == id) texture[k] = tex;
+        }
+        if (mode == CLS_SHADE_FLAT) {
+            float4 c = s->a[2], c2 = s->a[3];
+            select3_n(&r, &g, &b, (floatN)(c.x), (floatN)(c.y), (floatN)(c.z), mine);
+            a = select(a, (floatN)(c.w), mine);
+            select3_n(&sr, &sg, &sb, (floatN)(c2.x), (floatN)(c2.y), (floatN)(c2.z), mine);
+            continue;
+        }
+        float4 a2 = s->a[2], a3 = s->a[3];
         floatN v0 = (a0.x * qx + a0.y * qy + a0.z) * inv_w;
         floatN v1 = (a1.x * qx + a1.y * qy + a1.z) * inv_w;
         floatN v2 = (a2.x * qx + a2.y * qy + a2.z) * inv_w;
@@ -240,12 +297,18 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
         if (mode == CLS_SHADE_GOURAUD) {
             select3_n(&r, &g, &b, v0, v1, v2, mine);
             a = select(a, v3, mine);
+            if (tex < 0) continue;
+            floatN c[3];
+            for (int k = 0; k < 3; ++k) {
+                float4 ak = s->a[4 + k];
+                c[k] = (ak.x * qx + ak.y * qy + ak.z) * inv_w;
+            }
+            select3_n(&sr, &sg, &sb, c[0], c[1], c[2], mine);
             continue;
         }
         float4 a4 = s->a[4], a5 = s->a[5];
         floatN v4 = (a4.x * qx + a4.y * qy + a4.z) * inv_w;
         floatN v5 = (a5.x * qx + a5.y * qy + a5.z) * inv_w;
-        uint m = cls_tag_material(tag);
         select3_n(&px, &py, &pz, v0, v1, v2, mine);
         select3_n(&nx, &ny, &nz, v3, v4, v5, mine);
         floatN alpha = (floatN)(clamp(materials[m].diffuse.w, 0.0f, 1.0f));
@@ -264,19 +327,37 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
         material = select(material, (intN)((int)m), mine);
         phong |= mine;
         any_phong = 1;
+        any_textured_phong |= tex >= 0;
     }
-    /* Phong lanes: light the interpolated position with the renormalised normal. */
+    /* Phong lanes: light the interpolated position with the renormalised normal
+     * (textured ones: the lighting's two parts). */
     if (any_phong) {
         cls_normalize_n(&nx, &ny, &nz);
         int mat[CLS_LANES];
         vstoreN(material, 0, mat);
         ClsMaterialN m = cls_material_n(materials, mat);
         if (any_coloured) cls_colour_material_n(&m, vr, vg, vb, coloured);
-        floatN lr, lg, lb;
-        cls_light_n(px, py, pz, nx, ny, nz, &m, lights, f, &lr, &lg, &lb);
-        r = select(r, lr, phong);
-        g = select(g, lg, phong);
-        b = select(b, lb, phong);
+        ClsLitN lit;
+        cls_light_n(px, py, pz, nx, ny, nz, &m, lights, f, any_textured_phong, &lit);
+        r = select(r, lit.r, phong);
+        g = select(g, lit.g, phong);
+        b = select(b, lit.b, phong);
+        if (any_textured_phong) {
+            intN split = phong & textured;
+            select3_n(&r, &g, &b, lit.pr, lit.pg, lit.pb, split);
+            select3_n(&sr, &sg, &sb, lit.sr, lit.sg, lit.sb, split);
+        }
+    }
+    /* GL_MODULATE with the separate specular colour: texel x primary + secondary, alpha
+     * texel alpha x primary alpha. */
+    if (any_textured) {
+        float T[4][CLS_LANES];
+        cls_sample_lanes(textures, texels, texture, ts, tt, lod, T);
+        floatN tr = clamp(vloadN(0, T[0]) * r + sr, 0.0f, 1.0f);
+        floatN tg = clamp(vloadN(0, T[1]) * g + sg, 0.0f, 1.0f);
+        floatN tb = clamp(vloadN(0, T[2]) * b + sb, 0.0f, 1.0f);
+        select3_n(&r, &g, &b, tr, tg, tb, textured);
+        a = select(a, vloadN(0, T[3]) * a, textured);
     }
 
     /* Write float and/or 8-bit colour (packed RGBA, one vector store when the block is

@@ -1,19 +1,23 @@
 /* vertex.cl: stage 1. One work-item per CLS_LANES vertices: object -> clip space (the
  * shared position path), eye-space position and unit normal, and for gouraud objects
  * the lit colour (and, with two_side, the colour lit with the negated normal), the
- * lighting running on all lanes at once.
- * In: ClsVertexIn[], ClsObject[], ClsMaterial[], ClsLight[]. Out: ClsVertexOut[]. */
+ * lighting running on all lanes at once. A textured gouraud object's vertices get the
+ * lighting's primary part as their colour and its secondary in secondary[2 i + side]
+ * (side 1: the back), an array only such scenes have room in.
+ * In: ClsVertexIn[], ClsVertexAttr[], ClsObject[], ClsMaterial[], ClsLight[].
+ * Out: ClsVertexOut[], secondary[]. */
 #include "shared/coverage.h"
 #include "lighting.h"
 
 __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsVertexAttr* vattr,
                                __global const ClsObject* objects, __global const ClsMaterial* materials,
-                               __global const ClsLight* lights, __global ClsVertexOut* vout) {
+                               __global const ClsLight* lights, __global ClsVertexOut* vout,
+                               __global float4* secondary) {
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_vertices) return;
     float light_in[6][CLS_LANES]; /* eye position and normal per lane */
     int material[CLS_LANES];
-    int any_gouraud = 0;
+    int any_gouraud = 0, any_textured = 0;
     ClsColourLanes colours;
     CLS_FILL_ROWS(light_in, 6, 0.0f);
     cls_colour_lanes_none(&colours);
@@ -41,6 +45,7 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
             if (o->colour_material) cls_colour_lanes_set(&colours, l, vattr[i].colour);
             material[l] = (int)o->material;
             any_gouraud = 1;
+            any_textured |= materials[o->material].texture >= 0;
         }
     }
     /* Gouraud lights every vertex; two-sided lighting needs the back colour too. */
@@ -50,14 +55,16 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
         /* The back side: the negated normal. */
         if (side)
             for (int k = 3; k < 6; ++k) vstoreN(-vloadN(0, light_in[k]), 0, light_in[k]);
-        float4 colour[CLS_LANES];
-        cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour);
+        float4 colour[CLS_LANES], specular[CLS_LANES];
+        cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour, any_textured ? specular : 0);
         for (int l = 0; l < CLS_LANES; ++l) {
             if (material[l] < 0) continue;
+            uint i = base + (uint)l;
             if (side)
-                vout[base + (uint)l].colour_back = colour[l];
+                vout[i].colour_back = colour[l];
             else
-                vout[base + (uint)l].colour_front = colour[l];
+                vout[i].colour_front = colour[l];
+            if (any_textured && materials[material[l]].texture >= 0) secondary[2 * i + (uint)side] = specular[l];
         }
     }
 }

@@ -63,6 +63,7 @@ CLSHADE_CL_TYPE_NAME(ClsVertexAttr, "ClsVertexAttr");
 CLSHADE_CL_TYPE_NAME(ClsTriangleIn, "ClsTriangleIn");
 CLSHADE_CL_TYPE_NAME(ClsObject, "ClsObject");
 CLSHADE_CL_TYPE_NAME(ClsMaterial, "ClsMaterial");
+CLSHADE_CL_TYPE_NAME(ClsTexture, "ClsTexture");
 CLSHADE_CL_TYPE_NAME(ClsLight, "ClsLight");
 CLSHADE_CL_TYPE_NAME(ClsVertexOut, "ClsVertexOut");
 CLSHADE_CL_TYPE_NAME(ClsTriShade, "ClsTriShade");

@@ -50,10 +50,8 @@ class ReferenceRenderer final : public Renderer {
         RefSetup setup = setup_ref(fs, buffers_, verts);
         lap("setup");
         // The alpha test only where some material has one.
-        bool alpha_test = false;
-        for (const ClsMaterial& m : buffers_.materials) alpha_test |= m.alpha_cutoff >= 0.0f;
         std::function<bool(uint32_t, int, int)> discard;
-        if (alpha_test) {
+        if (fs.params.alpha_test) {
             discard = [&](uint32_t tri, int x, int y) {
                 return alpha_discard_ref(fs, buffers_, verts, setup, tri, x, y);
             };

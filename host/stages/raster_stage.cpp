@@ -8,19 +8,21 @@ namespace clshade {
 RasterStage::RasterStage(const ProgramInfo& p)
     : local_(CLS_TILE_PIXELS / size_t(p.lanes * p.raster_rows)),
       tiles_(*p.program, p.device, "raster", "raster_tiles",
-             {"f", "setup", "pair_capacity", "tile_tris", "tile_start", "tile_counts", "vis_depth", "vis_tri",
-              "tile_stats", "visible"}) {
+             {"f", "setup", "pair_capacity", "tile_tris", "tile_start", "tile_counts", "tris", "verts", "vattr",
+              "objects", "materials", "textures", "texels", "vis_depth", "vis_tri", "tile_stats", "visible"}) {
     if (local_ > tiles_.max_local_size()) {
         throw DeviceError("raster_tiles needs work-groups of " + std::to_string(local_) + " but the device allows " +
                           std::to_string(tiles_.max_local_size()) + "; use more lanes");
     }
 }
 
-void RasterStage::run(Queue& q, const ClsView& view, ViewArrays& a, const Capacities& room) {
+void RasterStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a,
+                      const Capacities& room) {
     const size_t tiles = size_t(view.tiles_x) * view.tiles_y;
     fill_zero(q, a.visible, view.num_triangles);
     tiles_.launch(q, tiles * local_, local_, view, a.pieces, room.pairs, a.tile_pieces, a.tile_start, a.tile_counts,
-                  a.depth, a.triangle, a.tile_stats, a.visible);
+                  scene.triangles, a.vertices, scene.vertex_attrs, scene.objects, scene.materials, scene.textures,
+                  scene.texels, a.depth, a.triangle, a.tile_stats, a.visible);
 }
 
 }  // namespace clshade

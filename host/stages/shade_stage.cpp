@@ -8,9 +8,11 @@ namespace clshade {
 ShadeStage::ShadeStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
       triangles_(*p.program, p.device, "shade", "shade_triangles",
-                 {"f", "tris", "verts", "objects", "materials", "lights", "setup", "visible", "shade"}),
+                 {"f", "tris", "verts", "vattr", "secondary", "objects", "materials", "lights", "setup", "visible",
+                  "shade"}),
       pixels_(*p.program, p.device, "shade", "shade_pixels",
-              {"f", "vis_tri", "materials", "lights", "tri_shade", "write_float", "colour", "write_8bit", "colour8"}),
+              {"f", "vis_tri", "materials", "lights", "tri_shade", "textures", "texels", "write_float", "colour",
+               "write_8bit", "colour8"}),
       extras_(*p.program, p.device, "shade", "shade_extras",
               {"f", "vis_tri", "tris", "verts", "objects", "wanted", "world_x", "world_y", "world_z", "object",
                "eye_distance", "normal_eye", "normal_world", "bary"}) {}
@@ -18,10 +20,10 @@ ShadeStage::ShadeStage(const ProgramInfo& p)
 void ShadeStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want,
                      const glm::dmat3& world_from_eye) {
     const size_t pixels = size_t(view.width) * view.height;
-    triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.vertices, scene.objects, scene.materials,
-               scene.lights, a.pieces, a.visible, a.tri_shade);
-    pixels_(q, items(pixels, lanes_), view, a.triangle, scene.materials, scene.lights, a.tri_shade,
-            cl_uint(want.colour), a.colour, cl_uint(want.colour8), a.colour8);
+    triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.vertices, scene.vertex_attrs, a.secondary,
+               scene.objects, scene.materials, scene.lights, a.pieces, a.visible, a.tri_shade);
+    pixels_(q, items(pixels, lanes_), view, a.triangle, scene.materials, scene.lights, a.tri_shade, scene.textures,
+            scene.texels, cl_uint(want.colour), a.colour, cl_uint(want.colour8), a.colour8);
     const cl_uint extras = (want.object ? CLS_EXTRA_OBJECT : 0u) | (want.eye_distance ? CLS_EXTRA_DISTANCE : 0u) |
                            (want.normal_eye ? CLS_EXTRA_NORMAL_EYE : 0u) |
                            (want.normal_world ? CLS_EXTRA_NORMAL_WORLD : 0u) |

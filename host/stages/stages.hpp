@@ -28,7 +28,7 @@ class VertexStage {
   private:
     size_t lanes_;
     Kernel<ClsView, Global<const ClsVertexIn>, Global<const ClsVertexAttr>, Global<const ClsObject>,
-           Global<const ClsMaterial>, Global<const ClsLight>, Global<ClsVertexOut>>
+           Global<const ClsMaterial>, Global<const ClsLight>, Global<ClsVertexOut>, Global<cls_float4>>
         transform_;
 };
 
@@ -68,16 +68,19 @@ class BinStage {
     DeviceArray<cl_uint> block_sums_, total_;
 };
 
-// 4. One work-group per tile: coverage, depth test, the visible triangle per pixel.
+// 4. One work-group per tile: coverage, the alpha test, depth test, the visible
+//    triangle per pixel.
 class RasterStage {
   public:
     explicit RasterStage(const ProgramInfo& p);
-    void run(Queue& q, const ClsView& view, ViewArrays& a, const Capacities& room);
+    void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room);
 
   private:
     size_t local_;  // work-items per tile
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint>, Global<const cl_uint>,
-           Global<const cl_uint>, Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uint>>
+           Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
+           Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
+           Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uint>>
         tiles_;
 };
 
@@ -91,12 +94,12 @@ class ShadeStage {
 
   private:
     size_t lanes_;
-    Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsObject>,
-           Global<const ClsMaterial>, Global<const ClsLight>, Global<const ClsSetupTri>, Global<const cl_uint>,
-           Global<ClsTriShade>>
+    Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
+           Global<const cls_float4>, Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsLight>,
+           Global<const ClsSetupTri>, Global<const cl_uint>, Global<ClsTriShade>>
         triangles_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>, Global<const ClsTriShade>,
-           cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
+           Global<const ClsTexture>, Global<const cls_float4>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
         pixels_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>,
            Global<const ClsObject>, cl_uint, cls_float4, cls_float4, cls_float4, Global<cl_uint>, Global<cl_float>,

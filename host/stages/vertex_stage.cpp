@@ -6,11 +6,11 @@ namespace clshade {
 VertexStage::VertexStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
       transform_(*p.program, p.device, "vertex", "vertex_transform",
-                 {"f", "vin", "vattr", "objects", "materials", "lights", "vout"}) {}
+                 {"f", "vin", "vattr", "objects", "materials", "lights", "vout", "secondary"}) {}
 
 void VertexStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a) {
     transform_(q, items(view.num_vertices, lanes_), view, scene.vertices, scene.vertex_attrs, scene.objects,
-               scene.materials, scene.lights, a.vertices);
+               scene.materials, scene.lights, a.vertices, a.secondary);
 }
 
 }  // namespace clshade

@@ -25,10 +25,12 @@ bool Capacities::fit(const Capacities& used, uint32_t extra_pieces_needed, uint3
     return ok;
 }
 
-void ViewArrays::reserve(const cl::Context& c, const ClsView& view, const Capacities& room, const Outputs& want) {
+void ViewArrays::reserve(const cl::Context& c, const ClsView& view, const Capacities& room, const Outputs& want,
+                         bool textured_gouraud) {
     const size_t pixels = size_t(view.width) * view.height, tiles = size_t(view.tiles_x) * view.tiles_y;
     const size_t triangles = view.num_triangles;
     vertices.reserve(c, view.num_vertices);
+    secondary.reserve(c, textured_gouraud ? size_t(view.num_vertices) * 2 : 0);
     pieces.reserve(c, triangles + room.extra_pieces);
     outcome.reserve(c, triangles);
     stats.reserve(c, 1);

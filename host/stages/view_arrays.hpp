@@ -14,7 +14,9 @@ struct SceneArrays {
     DeviceArray<ClsVertexAttr> vertex_attrs;  // beside vertices: colour, UV
     DeviceArray<ClsTriangleIn> triangles;
     DeviceArray<ClsMaterial> materials;
-    DeviceArray<ClsObject> objects;  // per view: its matrices
+    DeviceArray<ClsTexture> textures;  // the materials' textures (ClsMaterial.texture)
+    DeviceArray<cls_float4> texels;    // their mip chains (ClsTexture.offset)
+    DeviceArray<ClsObject> objects;    // per view: its matrices
     DeviceArray<ClsLight> lights;    // per view: in its eye space
 };
 
@@ -36,7 +38,8 @@ struct Capacities {
 };
 
 struct ViewArrays {
-    DeviceArray<ClsVertexOut> vertices;  // vertex -> setup, shade
+    DeviceArray<ClsVertexOut> vertices;  // vertex -> setup, raster (alpha test), shade
+    DeviceArray<cls_float4> secondary;   // vertex -> shade_triangles: textured gouraud vertices' specular part
     DeviceArray<ClsSetupTri> pieces;     // setup -> bin, raster, shade: slot t, then the extra region
     DeviceArray<cl_uchar> outcome;       // setup_triangles -> setup_stats: one byte per triangle
     DeviceArray<ClsStats> stats;         // setup's counters -> bin (the piece count), read back
@@ -55,7 +58,10 @@ struct ViewArrays {
     DeviceArray<cl_float> eye_distance;
     DeviceArray<cls_float4> normal_eye, normal_world, barycentric;
 
-    void reserve(const cl::Context& context, const ClsView& view, const Capacities& room, const Outputs& want);
+    // textured_gouraud: some object is drawn gouraud with a texture (`secondary` then
+    // has two entries per vertex, front and back).
+    void reserve(const cl::Context& context, const ClsView& view, const Capacities& room, const Outputs& want,
+                 bool textured_gouraud);
 };
 
 }  // namespace clshade

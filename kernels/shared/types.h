@@ -23,9 +23,12 @@
 #define CLS_TAG_PHONG_COLOURED 3u
 
 /* The shading tag of a drawn triangle (ClsTriShade.w_plane.w): its material index
- * shifted past CLS_TAG_MODE_BITS bits of shading mode. */
-#define CLS_TAG_MODE_BITS 2
-#define CLS_TAG_MODE_MASK ((1u << CLS_TAG_MODE_BITS) - 1u)
+ * shifted past CLS_TAG_MATERIAL_SHIFT bits: the shading mode (CLS_TAG_MODE_MASK) and
+ * CLS_TAG_TEXTURED, set when the material has a texture (the record then has the
+ * texture coordinates' planes, and flat and gouraud records the lighting's two parts). */
+#define CLS_TAG_MODE_MASK 3u
+#define CLS_TAG_TEXTURED 4u
+#define CLS_TAG_MATERIAL_SHIFT 3
 
 /* Bits of shade_extras' `wanted`: which optional per-pixel outputs to write. */
 #define CLS_EXTRA_OBJECT 1u
@@ -126,7 +129,7 @@ typedef struct ClsView {
     uint32_t width, height;    /* pixels, 1..CLS_MAX_IMAGE_SIZE */
     uint32_t tiles_x, tiles_y; /* ceil(size / CLS_TILE_SIZE) */
     uint32_t num_vertices, num_triangles, num_lights;
-    uint32_t pad1;
+    uint32_t alpha_test; /* 0/1: some material has an alpha test (ClsMaterial.alpha_cutoff >= 0) */
     uint32_t cull;         /* CLS_CULL_* */
     uint32_t two_side;     /* 0/1: back faces lit with the negated normal */
     uint32_t local_viewer; /* 0/1: V = normalize(-p) instead of (0,0,1) */
@@ -142,7 +145,8 @@ typedef struct ClsVertexOut {
     cls_float4 clip;         /* clip-space position */
     cls_float4 eye_pos;      /* eye-space position (w = 1) */
     cls_float4 eye_normal;   /* eye-space unit normal (w = 0) */
-    cls_float4 colour_front; /* gouraud: lit with the normal, clamped */
+    cls_float4 colour_front; /* gouraud: lit with the normal, clamped (textured: the primary
+                                part, the secondary in the vertex stage's `secondary` array) */
     cls_float4 colour_back;  /* gouraud and two_side: lit with the negated normal */
     cls_float4 colour;       /* the vertex colour (colour_material objects) */
 } ClsVertexOut;
@@ -150,18 +154,19 @@ typedef struct ClsVertexOut {
 /* Per drawn triangle, written by shade_triangles, read by shade_pixels: attribute planes, so that a
  * pixel needs this one record (and its material) and no vertex. At screen point
  * q = (sx - a[0].w, sy - a[1].w, 1) (relative to an origin on the triangle, for
- * precision), with w = dot(w_plane.xyz, q) (proportional to 1/clip w):
- *   flat:    colour = a[0]
- *   gouraud: rgba_k = dot(a[k].xyz, q) / w             (k = 0..3)
- *   phong:   eye position_k = dot(a[k].xyz, q) / w     (k = 0..2)
- *            normal_k ~ dot(a[3 + k].xyz, q) / w        (k = 0..2, renormalised)
- *            and with CLS_TAG_PHONG_COLOURED the vertex colour's
- *            rgba_k = dot(a[6 + k].xyz, q) / w           (k = 0..3)
+ * precision), with w = dot(w_plane.xyz, q) (proportional to 1/clip w), a plane's value
+ * is value_k = dot(a[k].xyz, q) / w:
+ *   flat:    colour = a[0]; textured: primary = a[2], secondary = a[3].xyz
+ *   gouraud: rgba = value_0..3 (textured: the primary part; the secondary's rgb =
+ *            value_4..6)
+ *   phong:   eye position = value_0..2, normal ~ value_3..5 (renormalised), and with
+ *            CLS_TAG_PHONG_COLOURED the vertex colour's rgba = value_6..9
+ *   textured (any mode): texture coordinates (s, t) = value_10, value_11
  * which is perspective-correct interpolation of the vertex values (the colours and
  * normals already those of the side that faces the viewer). */
 typedef struct ClsTriShade {
     cls_float4 w_plane; /* xyz: the plane of w; w: the shading tag (material, mode: shade.cl), as bits */
-    cls_float4 a[10];
+    cls_float4 a[12];
 } ClsTriShade;
 
 /* A screen-space triangle ready to rasterize: one piece of a clipped triangle. */
@@ -198,10 +203,12 @@ CLS_STATIC_ASSERT(sizeof(ClsTexture) == 96, "ClsTexture layout");
 CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
 CLS_STATIC_ASSERT(sizeof(ClsView) == 96, "ClsView layout");
 CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 96, "ClsVertexOut layout");
-CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 176, "ClsTriShade layout");
+CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 208, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
 CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
 CLS_STATIC_ASSERT(CLS_TAG_PHONG_COLOURED <= CLS_TAG_MODE_MASK, "shading modes fit the tag");
+CLS_STATIC_ASSERT(CLS_TAG_TEXTURED == CLS_TAG_MODE_MASK + 1u && CLS_TAG_TEXTURED < (1u << CLS_TAG_MATERIAL_SHIFT),
+                  "the textured bit fits the tag");
 CLS_STATIC_ASSERT(CLS_MAX_SUBTRIS <= CLS_OUTCOME_COUNT_MASK, "piece counts fit the outcome byte");
 #ifndef __OPENCL_VERSION__
 static_assert(offsetof(ClsVertexAttr, u) == 16, "ClsVertexAttr layout");
