@@ -123,7 +123,7 @@ CLS_ALWAYS_INLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, f
     floatN cr = m->er + ar * f.global_ambient.x;
     floatN cg = m->eg + ag * f.global_ambient.y;
     floatN cb = m->eb + ab * f.global_ambient.z;
-    floatN qr = cr, qg = cg, qb = cb; /* the primary part */
+    floatN qr = cr, qg = cg, qb = cb;                                     /* the primary part */
     floatN tr = (floatN)(0.0f), tg = (floatN)(0.0f), tb = (floatN)(0.0f); /* the secondary */
     /* V: towards the eye, or (0,0,1) for an infinite viewer. */
     floatN vx = (floatN)(0.0f), vy = (floatN)(0.0f), vz = (floatN)(1.0f);

@@ -38,8 +38,8 @@
         z = select(z, (floatN)(1.0f), z > 1.0f);                                                                     \
         intN pass =                                                                                                  \
             (cov) & ((z < best_z[r]) | ((z == best_z[r]) & (best_tri[r] > tri) & (best_tri[r] != CLS_NO_TRIANGLE))); \
-        if (masked && CLS_ANY(pass)) pass = alpha_test_row(&alpha, centre_x, (float)(y0 + (r)) + 0.5f, pass, textures, \
-                                                           texels);                                                  \
+        if (masked && CLS_ANY(pass))                                                                                 \
+            pass = alpha_test_row(&alpha, centre_x, (float)(y0 + (r)) + 0.5f, pass, textures, texels);               \
         best_z[r] = select(best_z[r], z, pass);                                                                      \
         best_tri[r] = select(best_tri[r], (uintN)(tri), pass);                                                       \
     } while (0)
@@ -154,7 +154,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
     int y0 = (int)(tile / f.tiles_x) * CLS_TILE_SIZE + first / CLS_TILE_SIZE;
     intN px = (intN)(x0) + CLS_LANE_IDS;
     longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; /* fixed-point pixel centres */
-    floatN centre_x = convert_floatN(px) + 0.5f;                     /* the same in pixels */
+    floatN centre_x = convert_floatN(px) + 0.5f;                    /* the same in pixels */
     floatN best_z[CLS_RASTER_ROWS];
     uintN best_tri[CLS_RASTER_ROWS];
     /* Pixels outside the image start at depth 0: nothing passes LESS there, so they
@@ -187,8 +187,8 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
         floatN zx = t->z0 + t->dzdx * convert_floatN(convert_intN(cx) - t->x[0]);
         uint tri = t->tri;
         AlphaTest alpha;
-        int masked = f.alpha_test &&
-                     alpha_test_setup(tri, t->x[0], t->y[0], f, tris, verts, vattr, objects, materials, textures, &alpha);
+        int masked = f.alpha_test && alpha_test_setup(tri, t->x[0], t->y[0], f, tris, verts, vattr, objects, materials,
+                                                      textures, &alpha);
         long cy0 = (long)(y0 + r0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
         long ex[3], ey[3];
         long extent = 0;

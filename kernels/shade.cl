@@ -246,8 +246,8 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
     floatN a = (floatN)(f.background.w);
     floatN px = (floatN)(0.0f), py = (floatN)(0.0f), pz = (floatN)(-1.0f);
     floatN nx = (floatN)(0.0f), ny = (floatN)(0.0f), nz = (floatN)(1.0f);
-    floatN vr = (floatN)(0.0f), vg = (floatN)(0.0f), vb = (floatN)(0.0f); /* vertex colours (coloured phong) */
-    floatN sr = (floatN)(0.0f), sg = (floatN)(0.0f), sb = (floatN)(0.0f); /* secondary (textured) */
+    floatN vr = (floatN)(0.0f), vg = (floatN)(0.0f), vb = (floatN)(0.0f);  /* vertex colours (coloured phong) */
+    floatN sr = (floatN)(0.0f), sg = (floatN)(0.0f), sb = (floatN)(0.0f);  /* secondary (textured) */
     floatN ts = (floatN)(0.0f), tt = (floatN)(0.0f), lod = (floatN)(0.0f); /* texture coordinates, LOD */
     intN phong = (intN)(0), coloured = (intN)(0), textured = (intN)(0), material = (intN)(-1);
     int texture[CLS_LANES];

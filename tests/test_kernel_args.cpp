@@ -53,12 +53,12 @@ TEST_CASE("a kernel whose signature drifted from the host's is refused when the 
     SECTION("renamed") {
         EditedKernels k("uint write_float,", "uint write_floats,", "#define write_float write_floats\n");
         CHECK(open_error() ==
-              "kernel shade_pixels argument 5 is `uint write_floats`; the host passes `uint write_float`");
+              "kernel shade_pixels argument 7 is `uint write_floats`; the host passes `uint write_float`");
     }
     SECTION("retyped") {
         EditedKernels k("uint write_float,", "int write_float,");
         CHECK(open_error() ==
-              "kernel shade_pixels argument 5 is `int write_float`; the host passes `uint write_float`");
+              "kernel shade_pixels argument 7 is `int write_float`; the host passes `uint write_float`");
     }
     SECTION("no longer const") {
         EditedKernels k("__global const ClsTriShade* tri_shade", "__global ClsTriShade* tri_shade");
@@ -68,7 +68,7 @@ TEST_CASE("a kernel whose signature drifted from the host's is refused when the 
     }
     SECTION("one argument more") {
         EditedKernels k("uint write_float,", "uint write_float, uint unused,");
-        CHECK(open_error() == "kernel shade_pixels takes 10 arguments; the host passes 9");
+        CHECK(open_error() == "kernel shade_pixels takes 12 arguments; the host passes 11");
     }
 }
 

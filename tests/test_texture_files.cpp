@@ -3,6 +3,7 @@
 // and a texture on a mesh without texture coordinates are warnings, naming the file and
 // the material, and the part renders untextured; glTF's alpha modes; the textured
 // models of assimp-testmodels (files next to the model and embedded).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -177,6 +178,30 @@ TEST_CASE("the textured test models load with their textures", "[textures][scene
     Mesh box = load_mesh(kModels + "/glTF2/BoxTextured-glTF/BoxTextured.gltf");
     CHECK(box.parts[0].material.texture->wrap_s == Wrap::MirroredRepeat);
     CHECK(box.parts[0].material.texture->wrap_t == Wrap::ClampToEdge);
+}
+
+TEST_CASE("textured models: the kernels match the reference in every shading mode", "[cl][ref][textures]") {
+    RenderOptions opt;
+    opt.outputs = Outputs::none();
+    opt.outputs.colour = opt.outputs.depth = opt.outputs.triangle = true;
+    auto cl = test::cl_renderer(opt);
+    REQUIRE_CL(cl);
+    auto ref = open_reference_renderer(opt.outputs);
+    for (const char* file : {"glTF/CesiumMilkTruck/CesiumMilkTruck.gltf", "Collada/duck.dae",
+                             "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"}) {
+        Scene s = model_scene(kModels + "/" + file);
+        for (Shading mode : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+            INFO(file << ", " << to_string(mode));
+            s.shading = mode;
+            cl->upload(s);
+            ref->upload(s);
+            Frame a = cl->render(), b = ref->render();
+            test::Diff d = test::compare(a, b, test::kTexturedColourTolerance);
+            INFO(d.describe());
+            CHECK(d.ok());
+            CHECK(d.pixels - size_t(std::count(a.triangle.begin(), a.triangle.end(), 0xFFFFFFFFu)) > d.pixels / 10);
+        }
+    }
 }
 
 TEST_CASE("vertices split at creases keep their texture coordinates", "[textures][scene]") {

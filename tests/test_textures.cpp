@@ -1,4 +1,4 @@
-// test_textures.cpp: texturing in the reference, in closed form: a quad seen head-on
+// test_textures.cpp: texturing in closed form, on the reference and the kernels: a quad seen head-on
 // whose level of detail is exactly 0, exactly 1 and between (values blended by hand);
 // the three wrap modes; alpha-mask holes in colour, depth and ids; GL_MODULATE with the
 // separate specular colour; the box-filtered mip chain and its layout in SceneBuffers.
@@ -58,10 +58,24 @@ Scene scene_of(const test::ScreenPlane& sp) {
     return s;
 }
 
-Frame render_ref(const Scene& s) {
-    auto r = open_reference_renderer(Outputs::all());
-    r->upload(s);
-    return r->render();
+// The scene rendered by the reference and by the kernels (every output), each to be
+// held to the closed form.
+std::vector<std::pair<std::string, Frame>> render_both(const Scene& s) {
+    std::vector<std::pair<std::string, Frame>> frames;
+    auto ref = open_reference_renderer(Outputs::all());
+    ref->upload(s);
+    frames.emplace_back("reference", ref->render());
+    RenderOptions options;
+    options.outputs = Outputs::all();
+    auto cl = test::cl_renderer(options);
+    if (!cl) {
+        if (!test::allow_no_opencl()) FAIL("no OpenCL CPU device: the kernels' half of this test cannot run");
+        WARN("SKIPPED (CLSHADE_TESTS_ALLOW_NO_OPENCL=1): the kernels' half of this test");
+        return frames;
+    }
+    cl->upload(s);
+    frames.emplace_back("kernels", cl->render());
+    return frames;
 }
 
 glm::vec4 pixel(const Frame& f, int x, int y) {
@@ -74,26 +88,28 @@ bool close(glm::vec4 a, glm::vec4 b, float eps = 2e-4f) {
 
 }  // namespace
 
-TEST_CASE("textured quad at level of detail 0: GL_LINEAR between texels", "[ref][textures]") {
+TEST_CASE("textured quad at level of detail 0: GL_LINEAR between texels", "[cl][ref][textures]") {
     test::ScreenPlane sp;  // 64 x 64
     Scene s = scene_of(sp);
     // 64 texels over 64 pixels, shifted a quarter texel: u - 1/2 = x + 1/4 at pixel x.
     auto t = texture(64, 64, [](int i, int j) { return glm::vec4(float(i % 2), float(j % 3) / 2.0f, 0.25f, 1.0f); });
     const float d = 0.25f / 64.0f;
     s.objects.push_back(test::object(quad(sp, 0, 0, 64, 64, {d, 0.0f}, {1.0f + d, 1.0f}), unlit(t)));
-    Frame f = render_ref(s);
-    for (int y = 4; y < 60; y += 7) {
-        for (int x = 4; x < 60; x += 5) {
-            // s: 3/4 of texel x, 1/4 of texel x + 1; t: texel row 63 - y exactly.
-            const float r = 0.75f * float(x % 2) + 0.25f * float((x + 1) % 2);
-            const float g = float((63 - y) % 3) / 2.0f;
-            INFO("pixel " << x << ", " << y);
-            CHECK(close(pixel(f, x, y), glm::vec4(r, g, 0.25f, 1.0f)));
+    for (const auto& [device, f] : render_both(s)) {
+        INFO(device);
+        for (int y = 4; y < 60; y += 7) {
+            for (int x = 4; x < 60; x += 5) {
+                // s: 3/4 of texel x, 1/4 of texel x + 1; t: texel row 63 - y exactly.
+                const float r = 0.75f * float(x % 2) + 0.25f * float((x + 1) % 2);
+                const float g = float((63 - y) % 3) / 2.0f;
+                INFO("pixel " << x << ", " << y);
+                CHECK(close(pixel(f, x, y), glm::vec4(r, g, 0.25f, 1.0f)));
+            }
         }
     }
 }
 
-TEST_CASE("textured quad at level of detail 1: level 1's box-filtered texels", "[ref][textures]") {
+TEST_CASE("textured quad at level of detail 1: level 1's box-filtered texels", "[cl][ref][textures]") {
     test::ScreenPlane sp;
     Scene s = scene_of(sp);
     // 128 texels over 64 pixels: lambda = 1. Level 1 texel i: r = mean of (2i % 4, (2i + 1) % 4) / 3:
@@ -101,18 +117,21 @@ TEST_CASE("textured quad at level of detail 1: level 1's box-filtered texels", "
     auto t = texture(128, 128, [](int i, int j) { return glm::vec4(float(i % 4) / 3.0f, float(j % 2), 0.0f, 1.0f); });
     const float d = 0.25f / 64.0f;  // a quarter of a level-1 texel
     s.objects.push_back(test::object(quad(sp, 0, 0, 64, 64, {d, 0.0f}, {1.0f + d, 1.0f}), unlit(t)));
-    Frame f = render_ref(s);
-    for (int y = 4; y < 60; y += 9) {
-        for (int x = 4; x < 60; x += 3) {
-            // 3/4 of level-1 texel x, 1/4 of x + 1: 0.75/6 + 0.25*5/6 = 1/3 (x even), 0.75*5/6 + 0.25/6 = 2/3 (odd).
-            const float r = x % 2 == 0 ? 1.0f / 3.0f : 2.0f / 3.0f;
-            INFO("pixel " << x << ", " << y);
-            CHECK(close(pixel(f, x, y), glm::vec4(r, 0.5f, 0.0f, 1.0f)));
+    for (const auto& [device, f] : render_both(s)) {
+        INFO(device);
+        for (int y = 4; y < 60; y += 9) {
+            for (int x = 4; x < 60; x += 3) {
+                // 3/4 of level-1 texel x, 1/4 of x + 1: 0.75/6 + 0.25*5/6 = 1/3 (x even), 0.75*5/6 + 0.25/6 = 2/3
+                // (odd).
+                const float r = x % 2 == 0 ? 1.0f / 3.0f : 2.0f / 3.0f;
+                INFO("pixel " << x << ", " << y);
+                CHECK(close(pixel(f, x, y), glm::vec4(r, 0.5f, 0.0f, 1.0f)));
+            }
         }
     }
 }
 
-TEST_CASE("textured quad between levels: GL_LINEAR_MIPMAP_LINEAR", "[ref][textures]") {
+TEST_CASE("textured quad between levels: GL_LINEAR_MIPMAP_LINEAR", "[cl][ref][textures]") {
     test::ScreenPlane sp;
     Scene s = scene_of(sp);
     // 96 texels over 64 pixels: rho = 1.5, lambda = log2(1.5) = 0.5849625007211562.
@@ -121,19 +140,21 @@ TEST_CASE("textured quad between levels: GL_LINEAR_MIPMAP_LINEAR", "[ref][textur
     // 0.25, 0.25, 0.75, 0.75. Level 1 (48 wide): every texel the mean of 0 and 1, 0.5.
     auto t = texture(96, 96, [](int i, int) { return glm::vec4(float(i % 2), 0.5f, 0.0f, 1.0f); });
     s.objects.push_back(test::object(quad(sp, 0, 0, 64, 64, {0.0f, 0.0f}, {1.0f, 1.0f}), unlit(t)));
-    Frame f = render_ref(s);
-    const float lambda = 0.5849625007211562f;
-    for (int y = 4; y < 60; y += 11) {
-        for (int x = 4; x < 60; ++x) {
-            const float r0 = x % 4 < 2 ? 0.25f : 0.75f;
-            const float r = (1.0f - lambda) * r0 + lambda * 0.5f;
-            INFO("pixel " << x << ", " << y);
-            CHECK(close(pixel(f, x, y), glm::vec4(r, 0.5f, 0.0f, 1.0f)));
+    for (const auto& [device, f] : render_both(s)) {
+        INFO(device);
+        const float lambda = 0.5849625007211562f;
+        for (int y = 4; y < 60; y += 11) {
+            for (int x = 4; x < 60; ++x) {
+                const float r0 = x % 4 < 2 ? 0.25f : 0.75f;
+                const float r = (1.0f - lambda) * r0 + lambda * 0.5f;
+                INFO("pixel " << x << ", " << y);
+                CHECK(close(pixel(f, x, y), glm::vec4(r, 0.5f, 0.0f, 1.0f)));
+            }
         }
     }
 }
 
-TEST_CASE("wrap modes: repeat, clamp to edge, mirrored repeat over (s, t) in [-1, 2]", "[ref][textures]") {
+TEST_CASE("wrap modes: repeat, clamp to edge, mirrored repeat over (s, t) in [-1, 2]", "[cl][ref][textures]") {
     test::ScreenPlane sp;
     // A 2x2 texture, one texel per pixel: screen 8..14 carries s -1..2, so pixel
     // x = 8..13 samples texel index i = x - 10 exactly (u - 1/2 = 2 s - 1/2); rows
@@ -151,59 +172,97 @@ TEST_CASE("wrap modes: repeat, clamp to edge, mirrored repeat over (s, t) in [-1
         auto t = texture(
             2, 2, [&](int i, int j) { return c[i][j]; }, k.wrap);
         s.objects.push_back(test::object(quad(sp, 8, 8, 14, 14, {-1.0f, -1.0f}, {2.0f, 2.0f}), unlit(t)));
-        Frame f = render_ref(s);
-        for (int y = 8; y < 14; ++y) {
-            for (int x = 8; x < 14; ++x) {
-                INFO("wrap " << int(k.wrap) << ", pixel " << x << ", " << y);
-                CHECK(close(pixel(f, x, y), c[k.index[x - 8]][k.index[13 - y]]));
+        for (const auto& [device, f] : render_both(s)) {
+            INFO(device);
+            for (int y = 8; y < 14; ++y) {
+                for (int x = 8; x < 14; ++x) {
+                    INFO("wrap " << int(k.wrap) << ", pixel " << x << ", " << y);
+                    CHECK(close(pixel(f, x, y), c[k.index[x - 8]][k.index[13 - y]]));
+                }
             }
         }
     }
 }
 
-TEST_CASE("alpha mask: holes in colour, depth and ids, what is behind shows through", "[ref][textures]") {
+TEST_CASE("alpha mask: holes in colour, depth and ids, what is behind shows through", "[cl][ref][textures]") {
     test::ScreenPlane sp;
-    Scene s = scene_of(sp);
-    // Front quad (z = 0.5) over the whole image, alpha 0 then 1 across (2 x 1 texels,
-    // clamped): alpha = 2 s - 1/2 between s = 1/4 and 3/4, below 0.5 left of x = 32.
-    auto t = texture(
-        2, 1, [](int i, int) { return glm::vec4(1.0f, 0.0f, 0.0f, float(i)); }, Wrap::ClampToEdge);
-    Material front = unlit(t);
-    front.alpha_cutoff = 0.5f;
-    s.objects.push_back(test::object(quad(sp, -8, -8, 72, 72, {-0.1f, 0.0f}, {1.1f, 1.0f}, 0.5), front));
-    // Behind it (z = 0), the lower half only: green.
-    Material back;
-    back.emission = glm::vec4(0, 1, 0, 1);
-    back.ambient = back.diffuse = glm::vec4(0, 0, 0, 1);
-    s.objects.push_back(test::object(quad(sp, 0, 32, 64, 64, {0, 0}, {1, 1}), back));
-    Frame f = render_ref(s);
-    for (int y = 2; y < 64; y += 6) {
-        for (int x = 0; x < 64; x += 3) {
-            // x_s of the front quad: s = -0.1 + 1.2 (x + 1/2 + 8) / 80; alpha = 2 s - 1/2, clamped.
-            const double st = -0.1 + 1.2 * (x + 0.5 + 8.0) / 80.0;
-            const double alpha = std::clamp(2.0 * st - 0.5, 0.0, 1.0);
-            if (std::abs(alpha - 0.5) < 0.02) continue;
-            INFO("pixel " << x << ", " << y << ", alpha " << alpha);
-            const size_t i = size_t(y) * 64 + x;
-            if (alpha >= 0.5) {
-                CHECK(close(pixel(f, x, y), glm::vec4(1, 0, 0, float(alpha)), 1e-3f));
-                CHECK(f.object[i] == 0);
-                CHECK(f.depth.pixels[i] < 1.0f);
-            } else if (y >= 32) {
-                CHECK(close(pixel(f, x, y), glm::vec4(0, 1, 0, 1)));
-                CHECK(f.object[i] == 1);
-                CHECK(f.triangle[i] >= 2);  // the back quad's triangles
-            } else {
-                CHECK(close(pixel(f, x, y), glm::vec4(0, 0, 0, 1)));  // the background
-                CHECK(f.depth.pixels[i] == 1.0f);
-                CHECK(f.triangle[i] == CLS_NO_TRIANGLE);
-                CHECK(f.object[i] == CLS_NO_TRIANGLE);
+    for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        Scene s = scene_of(sp);
+        s.shading = shading;
+        // Front quad (z = 0.5) over the whole image, alpha 0 then 1 across (2 x 1 texels,
+        // clamped): alpha = 2 s - 1/2 between s = 1/4 and 3/4, below 0.5 left of x = 32.
+        auto t = texture(
+            2, 1, [](int i, int) { return glm::vec4(1.0f, 0.0f, 0.0f, float(i)); }, Wrap::ClampToEdge);
+        Material front = unlit(t);
+        front.alpha_cutoff = 0.5f;
+        s.objects.push_back(test::object(quad(sp, -8, -8, 72, 72, {-0.1f, 0.0f}, {1.1f, 1.0f}, 0.5), front));
+        // Behind it (z = 0), the lower half only: green.
+        Material back;
+        back.emission = glm::vec4(0, 1, 0, 1);
+        back.ambient = back.diffuse = glm::vec4(0, 0, 0, 1);
+        s.objects.push_back(test::object(quad(sp, 0, 32, 64, 64, {0, 0}, {1, 1}), back));
+        for (const auto& [device, f] : render_both(s)) {
+            INFO(device << ", shading " << to_string(shading));
+            for (int y = 2; y < 64; y += 6) {
+                for (int x = 0; x < 64; x += 3) {
+                    // x_s of the front quad: s = -0.1 + 1.2 (x + 1/2 + 8) / 80; alpha = 2 s - 1/2, clamped.
+                    const double st = -0.1 + 1.2 * (x + 0.5 + 8.0) / 80.0;
+                    const double alpha = std::clamp(2.0 * st - 0.5, 0.0, 1.0);
+                    if (std::abs(alpha - 0.5) < 0.02) continue;
+                    INFO("pixel " << x << ", " << y << ", alpha " << alpha);
+                    const size_t i = size_t(y) * 64 + x;
+                    if (alpha >= 0.5) {
+                        CHECK(close(pixel(f, x, y), glm::vec4(1, 0, 0, float(alpha)), 1e-3f));
+                        CHECK(f.object[i] == 0);
+                        CHECK(f.depth.pixels[i] < 1.0f);
+                    } else if (y >= 32) {
+                        CHECK(close(pixel(f, x, y), glm::vec4(0, 1, 0, 1)));
+                        CHECK(f.object[i] == 1);
+                        CHECK(f.triangle[i] >= 2);  // the back quad's triangles
+                    } else {
+                        CHECK(close(pixel(f, x, y), glm::vec4(0, 0, 0, 1)));  // the background
+                        CHECK(f.depth.pixels[i] == 1.0f);
+                        CHECK(f.triangle[i] == CLS_NO_TRIANGLE);
+                        CHECK(f.object[i] == CLS_NO_TRIANGLE);
+                    }
+                }
             }
         }
     }
 }
 
-TEST_CASE("GL_MODULATE with the separate specular colour: texel x primary + secondary", "[ref][textures]") {
+TEST_CASE("alpha test without a texture: an alpha equal to the cutoff stays, one below is a hole",
+          "[cl][ref][textures]") {
+    test::ScreenPlane sp;
+    for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        Scene s = scene_of(sp);
+        s.shading = shading;
+        // Left: alpha exactly the cutoff (kept, as glTF's MASK and GL_GEQUAL keep it);
+        // right: one step of 8-bit alpha below it (discarded).
+        Material kept;
+        kept.emission = glm::vec4(1.0f);
+        kept.ambient = glm::vec4(0, 0, 0, 1);
+        kept.diffuse = glm::vec4(0, 0, 0, 0.5f);
+        kept.alpha_cutoff = 0.5f;
+        Material dropped = kept;
+        dropped.diffuse.a = 0.5f - 1.0f / 255.0f;
+        s.objects.push_back(test::object(quad(sp, 0, 0, 32, 64, {0, 0}, {1, 1}), kept));
+        s.objects.push_back(test::object(quad(sp, 32, 0, 64, 64, {0, 0}, {1, 1}), dropped));
+        for (const auto& [device, f] : render_both(s)) {
+            INFO(device << ", shading " << to_string(shading));
+            size_t left = 0, right = 0;
+            for (int y = 0; y < 64; ++y) {
+                for (int x = 0; x < 64; ++x)
+                    (x < 32 ? left : right) += f.triangle[size_t(y) * 64 + x] != CLS_NO_TRIANGLE;
+            }
+            CHECK(left == 32 * 64);
+            CHECK(right == 0);
+            CHECK(close(pixel(f, 10, 10), glm::vec4(1, 1, 1, 0.5f)));
+        }
+    }
+}
+
+TEST_CASE("GL_MODULATE with the separate specular colour: texel x primary + secondary", "[cl][ref][textures]") {
     test::ScreenPlane sp;
     for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
         Scene s = scene_of(sp);
@@ -223,11 +282,13 @@ TEST_CASE("GL_MODULATE with the separate specular colour: texel x primary + seco
         Material plain = m;
         plain.texture = nullptr;
         s.objects.push_back(test::object(quad(sp, 0, 0, 64, 32, {0, 0}, {1, 1}, 0.5), plain));
-        Frame f = render_ref(s);
-        INFO("shading " << to_string(shading));
-        // primary 0.5, secondary 0.6: 0.2 x 0.5 + 0.6 = 0.7; alpha 0.5 x 0.8 = 0.4.
-        CHECK(close(pixel(f, 20, 50), glm::vec4(0.7f, 0.7f, 0.7f, 0.4f)));
-        CHECK(close(pixel(f, 20, 10), glm::vec4(1.0f, 1.0f, 1.0f, 0.8f)));
+        for (const auto& [device, f] : render_both(s)) {
+            INFO(device);
+            INFO("shading " << to_string(shading));
+            // primary 0.5, secondary 0.6: 0.2 x 0.5 + 0.6 = 0.7; alpha 0.5 x 0.8 = 0.4.
+            CHECK(close(pixel(f, 20, 50), glm::vec4(0.7f, 0.7f, 0.7f, 0.4f)));
+            CHECK(close(pixel(f, 20, 10), glm::vec4(1.0f, 1.0f, 1.0f, 0.8f)));
+        }
     }
 }
 
@@ -279,4 +340,24 @@ TEST_CASE("mip chain: box-filtered levels down to 1 x 1, laid out in SceneBuffer
     CHECK(b.texels.size() == 21);
     CHECK(b.vertex_attrs[2].u == 1.0f);
     CHECK(b.vertex_attrs[2].v == 1.0f);
+}
+
+TEST_CASE("the same meshes uploaded again with another texture render the new one", "[cl][ref][textures]") {
+    test::ScreenPlane sp;
+    Scene s = scene_of(sp);
+    auto red = texture(2, 2, [](int, int) { return glm::vec4(1, 0, 0, 1); });
+    auto blue = texture(2, 2, [](int, int) { return glm::vec4(0, 0, 1, 1); });
+    s.objects.push_back(test::object(quad(sp, 0, 0, 64, 64, {0, 0}, {1, 1}), unlit(red)));
+    RenderOptions options;
+    options.outputs = Outputs::all();
+    auto cl = test::cl_renderer(options);
+    REQUIRE_CL(cl);
+    cl->upload(s);
+    CHECK(close(pixel(cl->render(), 20, 20), glm::vec4(1, 0, 0, 1)));
+    s.objects[0].material.texture = blue;  // the same mesh: only materials and textures go again
+    cl->upload(s);
+    CHECK(close(pixel(cl->render(), 20, 20), glm::vec4(0, 0, 1, 1)));
+    s.objects[0].material.texture = nullptr;
+    cl->upload(s);
+    CHECK(close(pixel(cl->render(), 20, 20), glm::vec4(1, 1, 1, 1)));
 }

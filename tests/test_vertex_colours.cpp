@@ -4,6 +4,7 @@
 // interpolated per pixel for Phong, the mean of the three for flat shading; alpha is
 // the colour's. Only with the file's material ("material": "file"); an object's own
 // material ignores them.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -165,4 +166,42 @@ TEST_CASE("an object's own material ignores the file's vertex colours", "[cl][re
     CHECK(std::fabs(c.r - grey) < 1e-6f);
     CHECK(std::fabs(c.g - grey) < 1e-6f);
     CHECK(c.a == 1.0f);
+}
+
+TEST_CASE("vertex-colour alpha under an alpha test: the kernels cut the reference's holes",
+          "[cl][ref][vertex-colours][textures]") {
+    // Alpha 1 at three corners, 0 at corner 1: with a cutoff of 0.6, Gouraud and Phong
+    // (alpha interpolated) cut the corner where alpha < 0.6 off triangle (0, 1, 2), 0.36
+    // of its area; flat shading keeps or drops whole triangles by their mean alpha (that
+    // triangle's 2/3 is under a cutoff of 0.7, the other's 1 is not).
+    const int rgba[4][4] = {{255, 255, 255, 255}, {255, 255, 255, 0}, {255, 255, 255, 255}, {255, 255, 255, 255}};
+    const std::string model = write_quad("alpha.ply", rgba);
+    clshade::RenderOptions opt;
+    opt.outputs = clshade::Outputs::none();
+    opt.outputs.colour = opt.outputs.depth = opt.outputs.triangle = true;
+    auto cl = test::cl_renderer(opt);
+    REQUIRE_CL(cl);
+    auto ref = clshade::open_reference_renderer(opt.outputs);
+    for (clshade::Shading mode : kModes) {
+        INFO("shading " << clshade::to_string(mode));
+        clshade::Scene s = head_on(model, mode);
+        auto mesh = std::make_shared<clshade::Mesh>(*s.objects[0].mesh);
+        mesh->parts[0].material.alpha_cutoff = mode == clshade::Shading::Flat ? 0.7f : 0.6f;
+        s.objects[0].mesh = mesh;
+        cl->upload(s);
+        ref->upload(s);
+        clshade::Frame a = cl->render(), b = ref->render();
+        test::Diff d = test::compare(a, b, kColourTolerance);
+        INFO(d.describe());
+        CHECK(d.ok());
+        const size_t covered = d.pixels - size_t(std::count(a.triangle.begin(), a.triangle.end(), 0xFFFFFFFFu));
+        const size_t quad = 34 * 34;  // about the pixels the quad covers
+        if (mode == clshade::Shading::Flat) {
+            CHECK(covered > quad * 4 / 10);  // one triangle of two
+            CHECK(covered < quad * 6 / 10);
+        } else {
+            CHECK(covered > quad * 75 / 100);  // 1 - 0.36 / 2 = 0.82
+            CHECK(covered < quad * 88 / 100);
+        }
+    }
 }

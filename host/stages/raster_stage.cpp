@@ -16,8 +16,7 @@ RasterStage::RasterStage(const ProgramInfo& p)
     }
 }
 
-void RasterStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a,
-                      const Capacities& room) {
+void RasterStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room) {
     const size_t tiles = size_t(view.tiles_x) * view.tiles_y;
     fill_zero(q, a.visible, view.num_triangles);
     tiles_.launch(q, tiles * local_, local_, view, a.pieces, room.pairs, a.tile_pieces, a.tile_start, a.tile_counts,

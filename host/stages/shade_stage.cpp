@@ -7,9 +7,9 @@ namespace clshade {
 
 ShadeStage::ShadeStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
-      triangles_(*p.program, p.device, "shade", "shade_triangles",
-                 {"f", "tris", "verts", "vattr", "secondary", "objects", "materials", "lights", "setup", "visible",
-                  "shade"}),
+      triangles_(
+          *p.program, p.device, "shade", "shade_triangles",
+          {"f", "tris", "verts", "vattr", "secondary", "objects", "materials", "lights", "setup", "visible", "shade"}),
       pixels_(*p.program, p.device, "shade", "shade_pixels",
               {"f", "vis_tri", "materials", "lights", "tri_shade", "textures", "texels", "write_float", "colour",
                "write_8bit", "colour8"}),

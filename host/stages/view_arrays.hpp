@@ -17,7 +17,7 @@ struct SceneArrays {
     DeviceArray<ClsTexture> textures;  // the materials' textures (ClsMaterial.texture)
     DeviceArray<cls_float4> texels;    // their mip chains (ClsTexture.offset)
     DeviceArray<ClsObject> objects;    // per view: its matrices
-    DeviceArray<ClsLight> lights;    // per view: in its eye space
+    DeviceArray<ClsLight> lights;      // per view: in its eye space
 };
 
 // The room of the two buffers whose need is known only after the view is drawn: the

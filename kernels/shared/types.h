@@ -129,7 +129,7 @@ typedef struct ClsView {
     uint32_t width, height;    /* pixels, 1..CLS_MAX_IMAGE_SIZE */
     uint32_t tiles_x, tiles_y; /* ceil(size / CLS_TILE_SIZE) */
     uint32_t num_vertices, num_triangles, num_lights;
-    uint32_t alpha_test; /* 0/1: some material has an alpha test (ClsMaterial.alpha_cutoff >= 0) */
+    uint32_t alpha_test;   /* 0/1: some material has an alpha test (ClsMaterial.alpha_cutoff >= 0) */
     uint32_t cull;         /* CLS_CULL_* */
     uint32_t two_side;     /* 0/1: back faces lit with the negated normal */
     uint32_t local_viewer; /* 0/1: V = normalize(-p) instead of (0,0,1) */
