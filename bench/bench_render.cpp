@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -104,6 +105,18 @@ int main(int argc, char** argv) {
         rows.push_back({"engine 1080p", [&] { return bench::engine_scene(W, H); }, s});
         rows.push_back({"sphere 1M 1080p", [&] { return bench::sphere_scene(W, H, 1000000); }, s});
         rows.push_back({"8 lights 1080p", [&] { return bench::lights_scene(W, H, 8); }, s});
+    }
+    const std::string models = "/usr/share/assimp/models/";
+    for (const char* model : {"glTF/CesiumMilkTruck/CesiumMilkTruck.gltf", "Collada/duck.dae"}) {
+        const std::string path = models + model, name = std::filesystem::path(path).stem().string();
+        for (Shading s : {Shading::Gouraud, Shading::Phong}) {
+            for (bool textured : {true, false}) {
+                // llvmpipe's harness does not texture, and the reference at 1080p is slow.
+                rows.push_back({name + (textured ? " textured" : " untextured") + " 1080p",
+                                [path, textured] { return bench::model_scene(path, 1920, 1080, textured); }, s, false,
+                                false});
+            }
+        }
     }
     if (!quick) {
         rows.push_back(

@@ -93,4 +93,19 @@ clshade::Scene lights_scene(int width, int height, int num_lights) {
     return s;
 }
 
+clshade::Scene model_scene(const std::string& path, int width, int height, bool textured) {
+    clshade::Scene s = clshade::model_scene(path);
+    s.image.width = width;
+    s.image.height = height;
+    s.camera = clshade::frame_camera(s);
+    if (!textured) {
+        for (clshade::Object& o : s.objects) {
+            auto mesh = std::make_shared<clshade::Mesh>(*o.mesh);
+            for (clshade::MeshPart& p : mesh->parts) p.material.texture = nullptr;
+            o.mesh = mesh;
+        }
+    }
+    return s;
+}
+
 }  // namespace bench

@@ -13,5 +13,9 @@ namespace bench {
 clshade::Scene engine_scene(int width, int height);                        // 3 lights
 clshade::Scene sphere_scene(int width, int height, int approx_triangles);  // 2 lights
 clshade::Scene lights_scene(int width, int height, int num_lights);        // directional, point, spot
+// A model file as `clshade render MODEL` draws it (its own materials, framed, the default
+// rig) at width x height; textured = false keeps the file's materials but drops their
+// textures.
+clshade::Scene model_scene(const std::string& path, int width, int height, bool textured);
 
 }  // namespace bench

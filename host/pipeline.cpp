@@ -26,6 +26,8 @@ class ClRenderer final : public Renderer {
 
     std::string device_name() const override { return name_; }
 
+    std::vector<std::string> upload_warnings() const override { return upload_warnings_; }
+
     void upload(const Scene& scene) override {
         validate_scene(scene);
         drain();  // outstanding batches first: their redraws need the scene they were enqueued with
@@ -45,6 +47,7 @@ class ClRenderer final : public Renderer {
             buffers_ = flatten_scene(scene_);
             room_.pairs = 0;
         }
+        if (!keep_textures) upload_warnings_ = fit_textures(buffers_, after, texture_memory_ / sizeof(cls_float4));
         guard([&] {
             if (!keep_geometry) {
                 write(scene_arrays_.vertices, buffers_.vertices, CL_TRUE);
@@ -143,6 +146,8 @@ class ClRenderer final : public Renderer {
           shade_(program_),
           outputs_(opt.outputs),
           profiling_((q_.queue.getInfo<CL_QUEUE_PROPERTIES>() & CL_QUEUE_PROFILING_ENABLE) != 0),
+          texture_memory_(opt.texture_memory ? opt.texture_memory
+                                             : uint64_t(q_.device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>())),
           name_(q_.device.getInfo<CL_DEVICE_NAME>() + " (" +
                 cl::Platform(q_.device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>() + ")") {}
 
@@ -357,6 +362,8 @@ class ClRenderer final : public Renderer {
     ShadeStage shade_;
     Outputs outputs_;
     bool profiling_;
+    uint64_t texture_memory_;  // bytes for the texel array
+    std::vector<std::string> upload_warnings_;
     std::string name_;
     Scene scene_;
     bool uploaded_ = false;

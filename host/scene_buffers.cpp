@@ -53,6 +53,59 @@ void flatten_textures(const std::vector<const Texture*>& table, SceneBuffers& b)
     for (const Texture* t : table) b.textures.push_back(add_texture(*t, b.texels));
 }
 
+std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const Texture*>& table, uint64_t max_texels) {
+    if (b.texels.size() <= max_texels) return {};
+    const size_t n = b.textures.size();
+    // The texels of texture i's chain from level d on.
+    auto chain_from = [&](size_t i, uint32_t d) {
+        const ClsTexture& t = b.textures[i];
+        return uint64_t(d + 1 < t.levels ? t.offset[t.levels - 1] + 1 - t.offset[d] : 1);
+    };
+    std::vector<uint32_t> dropped(n, 0);
+    uint64_t total = b.texels.size();
+    while (total > max_texels) {
+        size_t pick = n;
+        uint64_t largest = 0;
+        for (size_t i = 0; i < n; ++i) {
+            const ClsTexture& t = b.textures[i];
+            const uint64_t base = uint64_t(std::max(1u, t.width >> dropped[i])) * std::max(1u, t.height >> dropped[i]);
+            if (dropped[i] + 1 < t.levels && base > largest) largest = base, pick = i;
+        }
+        if (pick == n) {
+            throw DeviceError("the scene's " + std::to_string(n) + " textures do not fit the device's " +
+                              std::to_string(max_texels * sizeof(cls_float4)) + " bytes for textures even at 1 x 1");
+        }
+        total -= chain_from(pick, dropped[pick]) - chain_from(pick, dropped[pick] + 1);
+        ++dropped[pick];
+    }
+    std::vector<std::string> warnings;
+    std::vector<cls_float4> texels;
+    texels.reserve(total);
+    for (size_t i = 0; i < n; ++i) {
+        ClsTexture& t = b.textures[i];
+        const uint32_t d = dropped[i], first = t.offset[d];
+        const uint64_t count = chain_from(i, d);
+        if (d > 0) {
+            warnings.push_back(table[i]->source + ": texture downscaled from " + std::to_string(t.width) + " x " +
+                               std::to_string(t.height) + " to " + std::to_string(std::max(1u, t.width >> d)) + " x " +
+                               std::to_string(std::max(1u, t.height >> d)) + " to fit the device's " +
+                               std::to_string(max_texels * sizeof(cls_float4) >> 20) + " MiB for textures");
+        }
+        ClsTexture fitted{};
+        fitted.width = std::max(1u, t.width >> d);
+        fitted.height = std::max(1u, t.height >> d);
+        fitted.levels = t.levels - d;
+        fitted.wrap_s = t.wrap_s;
+        fitted.wrap_t = t.wrap_t;
+        for (uint32_t l = 0; l < fitted.levels; ++l)
+            fitted.offset[l] = uint32_t(texels.size() + t.offset[d + l] - first);
+        texels.insert(texels.end(), b.texels.begin() + first, b.texels.begin() + first + count);
+        t = fitted;
+    }
+    b.texels = std::move(texels);
+    return warnings;
+}
+
 SceneBuffers flatten_scene(const Scene& scene) {
     SceneBuffers b;
     std::vector<const Texture*> textures;

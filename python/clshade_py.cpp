@@ -136,16 +136,29 @@ PYBIND11_MODULE(_clshade, m) {
     bind_scene(m);
 
     py::class_<Renderer, std::unique_ptr<Renderer>>(m, "Renderer")
-        .def(py::init([](const std::string& device, const std::vector<std::string>& outputs) {
+        .def(py::init([](const std::string& device, const std::vector<std::string>& outputs, uint64_t texture_memory) {
                  RenderOptions o;
                  o.outputs = outputs_from(outputs);
+                 o.texture_memory = texture_memory;
                  return open_renderer(device, o);
              }),
              py::arg("device") = "", py::arg("outputs") = std::vector<std::string>{"colour", "depth", "triangle"},
+             py::arg("texture_memory") = 0,
              "device: cpu, gpu, P:D, reference or '' (default). outputs: any of colour, colour8, depth, triangle, "
-             "object, eye_distance, normal_eye, normal_world, barycentric.")
+             "object, eye_distance, normal_eye, normal_world, barycentric. texture_memory: bytes for the scene's "
+             "textures on the device (0: the largest buffer it allows); textures over it are downscaled, with a "
+             "clshade.Warning at upload.")
         .def_property_readonly("device", &Renderer::device_name)
-        .def("upload", &Renderer::upload, py::arg("scene"))
+        .def(
+            "upload",
+            [](Renderer& r, const Scene& scene) {
+                r.upload(scene);
+                // What the upload did not refuse (textures downscaled to fit the device).
+                py::object category = py::module_::import("clshade._clshade").attr("Warning");
+                for (const std::string& w : r.upload_warnings())
+                    if (PyErr_WarnEx(category.ptr(), w.c_str(), 1) != 0) throw py::error_already_set();
+            },
+            py::arg("scene"))
         .def(
             "render",
             // The camera is converted by pybind11 before the call, with the GIL held (a

@@ -109,6 +109,41 @@ void check_camera(const Camera& c) { validate_camera(c, "camera"); }
 void check_light(const Light& l) { validate_light(l, "light"); }
 void check_material(const Material& m) { validate_material(m, "material"); }
 
+// A texture from an (H, W, 3) or (H, W, 4) float array, row 0 the image's top (the
+// Texture's row 0 is its bottom: t = 0), wrapped by `wrap` on both axes.
+std::shared_ptr<const Texture> texture_from(const py::object& array, const std::string& wrap) {
+    FloatArray a = float_array(array, "texture");
+    if (a.ndim() != 3 || (a.shape(2) != 3 && a.shape(2) != 4) || a.shape(0) < 1 || a.shape(1) < 1)
+        throw py::value_error("texture: expected an (H, W, 3) or (H, W, 4) float array");
+    auto t = std::make_shared<Texture>();
+    if (a.shape(0) > kMaxTextureSize || a.shape(1) > kMaxTextureSize ||
+        uint64_t(a.shape(0)) * uint64_t(a.shape(1)) > kMaxTextureTexels) {
+        throw py::value_error("texture: " + std::to_string(a.shape(1)) + " x " + std::to_string(a.shape(0)) +
+                              " texels; at most " + std::to_string(kMaxTextureSize) + " on a side and " +
+                              std::to_string(kMaxTextureTexels) + " texels");
+    }
+    t->width = int(a.shape(1));
+    t->height = int(a.shape(0));
+    for (int y = 0; y < t->height; ++y) {
+        for (int x = 0; x < t->width; ++x) {
+            const py::ssize_t row = t->height - 1 - y;
+            t->texels.emplace_back(a.at(row, x, 0), a.at(row, x, 1), a.at(row, x, 2),
+                                   a.shape(2) == 4 ? a.at(row, x, 3) : 1.0f);
+        }
+    }
+    if (wrap == "repeat")
+        t->wrap_s = Wrap::Repeat;
+    else if (wrap == "clamp_to_edge")
+        t->wrap_s = Wrap::ClampToEdge;
+    else if (wrap == "mirrored_repeat")
+        t->wrap_s = Wrap::MirroredRepeat;
+    else
+        throw py::value_error("texture_wrap: \"" + wrap + "\" is not one of repeat, clamp_to_edge, mirrored_repeat");
+    t->wrap_t = t->wrap_s;
+    t->source = "numpy texture";
+    return t;
+}
+
 void bind_camera(py::module_& m) {
     py::class_<Camera> c(m, "Camera", "A gluLookAt camera with a gluPerspective projection.");
     c.def(py::init([](const py::object& eye, const py::object& target, const py::object& up, float fovy, float near,
@@ -310,7 +345,8 @@ void bind_scene(py::module_& m) {
                py::array_t<uint32_t, py::array::c_style | py::array::forcecast> triangles, py::object normals,
                const py::object& diffuse, const py::object& specular, float shininess, py::object transform,
                py::object colours, std::optional<Material> material, const std::string& shading,
-               const py::object& translate, const py::object& rotate, const py::object& scale) {
+               const py::object& translate, const py::object& rotate, const py::object& scale, py::object uvs,
+               py::object texture, const std::string& texture_wrap) {
                 if (positions.ndim() != 2 || positions.shape(1) != 3)
                     throw py::value_error("positions: expected an (N, 3) array");
                 if (triangles.ndim() != 2 || triangles.shape(1) != 3)
@@ -341,6 +377,16 @@ void bind_scene(py::module_& m) {
                     check_material(o.material);
                 }
                 if (!shading.empty()) o.shading = parse_shading(shading);
+                if (!uvs.is_none()) {
+                    FloatArray t = float_array(uvs, "uvs");
+                    if (t.ndim() != 2 || t.shape(0) != positions.shape(0) || t.shape(1) != 2)
+                        throw py::value_error("uvs: expected an (N, 2) array like positions");
+                    for (py::ssize_t i = 0; i < t.shape(0); ++i) mesh->uvs.emplace_back(t.at(i, 0), t.at(i, 1));
+                }
+                if (!texture.is_none()) {
+                    if (uvs.is_none()) throw py::value_error("texture: give uvs too (the mesh's texture coordinates)");
+                    o.material.texture = texture_from(texture, texture_wrap);
+                }
                 if (!colours.is_none()) {
                     // Vertex colours: one part with the object's material, its ambient
                     // and diffuse replaced per vertex (as a model file's would be).
@@ -374,12 +420,16 @@ void bind_scene(py::module_& m) {
             py::arg("diffuse") = py::make_tuple(0.8, 0.8, 0.8, 1.0), py::arg("specular") = py::make_tuple(0, 0, 0),
             py::arg("shininess") = 0.0f, py::arg("transform") = py::none(), py::arg("colours") = py::none(),
             py::arg("material") = py::none(), py::arg("shading") = "", py::arg("translate") = py::none(),
-            py::arg("rotate") = py::none(), py::arg("scale") = py::none(),
+            py::arg("rotate") = py::none(), py::arg("scale") = py::none(), py::arg("uvs") = py::none(),
+            py::arg("texture") = py::none(), py::arg("texture_wrap") = "repeat",
             "Add an object from (N, 3) float positions and (M, 3) integer triangles (counter-clockwise = front); "
             "colours, an (N, 3) or (N, 4) array, replace the material's ambient and diffuse per vertex "
             "(glColorMaterial(GL_AMBIENT_AND_DIFFUSE)); material (a Material) replaces diffuse/specular/shininess; "
             "shading (flat, gouraud, phong) overrides the scene's; translate, rotate (degrees, axis) and scale "
-            "make the transform as in a scene file (T * R * S), or transform gives the 4x4 matrix.");
+            "make the transform as in a scene file (T * R * S), or transform gives the 4x4 matrix; "
+            "uvs, an (N, 2) array, are texture coordinates (t = 0 at the image's bottom row) and texture, an "
+            "(H, W, 3) or (H, W, 4) float array with row 0 the image's top (as read_image gives it), the "
+            "material's texture, wrapped by texture_wrap (repeat, clamp_to_edge, mirrored_repeat).");
 }
 
 }  // namespace clshade_py

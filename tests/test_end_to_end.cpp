@@ -153,7 +153,11 @@ TEST_CASE("every example scene renders the same on the kernels and the reference
         cl->upload(s);
         ref->upload(s);
         Frame a = cl->render(), b = ref->render();
-        test::Diff d = test::compare(a, b, test::kColourTolerance, test::kDepthTolerance);
+        bool textured = false;
+        for (const Object& o : s.objects)
+            for (const MeshPart& p : o.mesh->parts) textured |= o.file_materials && p.material.texture != nullptr;
+        test::Diff d = test::compare(a, b, textured ? test::kTexturedColourTolerance : test::kColourTolerance,
+                                     test::kDepthTolerance);
         INFO(entry.path().filename().string() << ": " << d.describe());
         CHECK(d.ok());
         worst_colour = std::max(worst_colour, d.max_colour);

@@ -95,6 +95,24 @@ TEST_CASE("a missing or unreadable texture is a warning naming file and material
     CHECK(has_warning(wide.warnings, {(d / "wide.ppm").string(), "\"skin\"", "16385 x 1", "at most 16384"}));
 }
 
+TEST_CASE("a texture over the size limits is read downscaled, with a warning", "[textures][scene]") {
+    // 16386 x 4: halved to 8193 x 2, each texel the mean of a 2 x 2 block. Red alternates
+    // 0, 1 across (mean 1/2); green is 1 in the top two rows of the file, 0 below.
+    fs::path d = dir("downscale");
+    std::string ppm = "P6\n16386 4\n255\n";
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 16386; ++x) ppm += {char(x % 2 ? 255 : 0), char(y < 2 ? 255 : 0), char(0)};
+    write(d / "big.ppm", ppm);
+    Mesh m = load_mesh(obj_quad(d, "big.ppm"));
+    REQUIRE(m.parts[0].material.texture);
+    const Texture& t = *m.parts[0].material.texture;
+    CHECK(t.width == 8193);
+    CHECK(t.height == 2);
+    CHECK(t.texels[0] == glm::vec4(0.5f, 0.0f, 0.0f, 1.0f));     // row 0: the file's bottom rows
+    CHECK(t.texels[8193] == glm::vec4(0.5f, 1.0f, 0.0f, 1.0f));  // row 1: its top rows
+    CHECK(has_warning(m.warnings, {(d / "big.ppm").string(), "\"skin\"", "16386 x 4", "downscaled to 8193 x 2"}));
+}
+
 TEST_CASE("a texture outside the model's folder is not read", "[textures][scene]") {
     fs::path d = dir("confined");
     fs::create_directories(d / "model");

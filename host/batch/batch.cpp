@@ -318,6 +318,13 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
                     if (uploaded != job) {
                         renderer->upload(plan.jobs[job].scene);
                         uploaded = job;
+                        std::lock_guard<std::mutex> lock(mutex);
+                        for (const std::string& w : renderer->upload_warnings()) {
+                            if (options.strict) throw InputError(w + " (strict: warnings are errors)");
+                            if (std::find(summary.warnings.begin(), summary.warnings.end(), w) ==
+                                summary.warnings.end())
+                                summary.warnings.push_back(w);
+                        }
                     }
                     render_and_write(from, views);
                     from = to;

@@ -129,6 +129,7 @@ int run_plan(const clshade::BatchPlan& plan, const std::string& device, bool for
     }
     o.progress = show_progress;
     clshade::BatchSummary s = clshade::run_batch(plan, o);
+    for (const std::string& w : s.warnings) warn(false, w);  // (strict batches stopped at the first)
     double per_frame = s.rendered ? 1000.0 * s.seconds / s.rendered : 0.0;
     std::printf(
         "batch: %zu frames in all, %zu in this shard, %zu already there (skipped), %zu rendered in %.2f s "
@@ -215,6 +216,7 @@ int cmd_render(const RenderArgs& a) {
     options.outputs.triangle = false;
     auto renderer = clshade::open_renderer(a.device, options);
     renderer->upload(scene);
+    for (const std::string& w : renderer->upload_warnings()) warn(a.strict, w);
     clshade::Frame frame = renderer->render();
     if (a.frames > 0) {
         // The first render above was the warm-up; time N more with everything uploaded.

@@ -57,9 +57,10 @@ MipChain build_mip_chain(const Texture& t) {
 
 namespace {
 
-// The file image reader: null and `why` set if the image cannot be used.
+// The file image reader: null and `why` set if the image cannot be used; `downscaled`
+// set if it was too large and was read smaller.
 std::shared_ptr<Texture> decode(const std::string& name, OIIO::Filesystem::IOProxy* proxy, std::string& why,
-                                const std::string& format = "") {
+                                std::string& downscaled, const std::string& format = "") {
     // In memory: the format's reader, given the proxy before it opens (OpenImageIO 2.4's
     // ImageInput::open(name, config, proxy) and create(name) look for the file by name).
     std::unique_ptr<OIIO::ImageInput> in;
@@ -84,30 +85,56 @@ std::shared_ptr<Texture> decode(const std::string& name, OIIO::Filesystem::IOPro
         why = "not a 2D image";
         return nullptr;
     }
-    if (w > kMaxTextureSize || h > kMaxTextureSize || uint64_t(w) * uint64_t(h) > kMaxTextureTexels) {
-        why = "it is " + std::to_string(w) + " x " + std::to_string(h) + " texels; at most " +
-              std::to_string(kMaxTextureSize) + " on a side and " + std::to_string(kMaxTextureTexels) +
-              " texels (256 MiB as float RGBA) are read";
+    // Over the limits: read downscaled by the least power of two 2^k that fits, each
+    // texel the mean of a 2^k x 2^k block (the rows and columns past the last whole
+    // block dropped, as the mip chain's odd sides are), one scanline at a time.
+    int k = 0;
+    auto fits = [](int64_t a, int64_t b) {
+        return a <= kMaxTextureSize && b <= kMaxTextureSize && uint64_t(a) * uint64_t(b) <= kMaxTextureTexels;
+    };
+    while (!fits(int64_t(w) >> k, int64_t(h) >> k)) ++k;
+    const int out_w = w >> k, out_h = h >> k;
+    if (out_w < 1 || out_h < 1) {
+        why = "it is " + std::to_string(w) + " x " + std::to_string(h) +
+              " texels, too narrow to downscale to at most " + std::to_string(kMaxTextureSize) + " on a side";
         return nullptr;
     }
     const int channels = std::min(n, 4);
-    std::vector<float> data(size_t(w) * h * channels);
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data())) {
-        why = in->geterror();
-        if (why.empty()) why = "cannot decode it";
-        return nullptr;
+    std::vector<float> data(size_t(out_w) * out_h * channels);  // top row first, as in the file
+    if (k == 0) {
+        if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data())) {
+            why = in->geterror();
+            if (why.empty()) why = "cannot decode it";
+            return nullptr;
+        }
+    } else {
+        std::vector<float> row(size_t(w) * n);
+        const float scale = 1.0f / float(int64_t(1) << (2 * k));
+        for (int y = 0; y < (out_h << k); ++y) {
+            if (!in->read_scanline(y, 0, OIIO::TypeDesc::FLOAT, row.data())) {
+                why = in->geterror();
+                if (why.empty()) why = "cannot decode it";
+                return nullptr;
+            }
+            float* to = &data[size_t(y >> k) * out_w * channels];
+            for (int x = 0; x < (out_w << k); ++x)
+                for (int c = 0; c < channels; ++c) to[size_t(x >> k) * channels + c] += row[size_t(x) * n + c] * scale;
+        }
+        downscaled = "it is " + std::to_string(w) + " x " + std::to_string(h) + " texels, over the limits (" +
+                     std::to_string(kMaxTextureSize) + " on a side, " + std::to_string(kMaxTextureTexels) +
+                     " texels); read downscaled to " + std::to_string(out_w) + " x " + std::to_string(out_h);
     }
     auto t = std::make_shared<Texture>();
-    t->width = w;
-    t->height = h;
-    t->texels.resize(size_t(w) * h);
+    t->width = out_w;
+    t->height = out_h;
+    t->texels.resize(size_t(out_w) * out_h);
     // Files store the top row first; row 0 of a Texture is the bottom row (t = 0).
-    for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-            const float* p = &data[(size_t(h - 1 - y) * w + x) * channels];
+    for (int y = 0; y < out_h; ++y) {
+        for (int x = 0; x < out_w; ++x) {
+            const float* p = &data[(size_t(out_h - 1 - y) * out_w + x) * channels];
             glm::vec4 c = channels >= 3 ? glm::vec4(p[0], p[1], p[2], channels == 4 ? p[3] : 1.0f)
                                         : glm::vec4(p[0], p[0], p[0], channels == 2 ? p[1] : 1.0f);
-            t->texels[size_t(y) * w + x] = c;
+            t->texels[size_t(y) * out_w + x] = c;
         }
     }
     return t;
@@ -115,7 +142,7 @@ std::shared_ptr<Texture> decode(const std::string& name, OIIO::Filesystem::IOPro
 
 // An embedded image: a compressed file (its format from the hint or its first bytes)
 // or raw BGRA8 texels.
-std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& why) {
+std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& why, std::string& downscaled) {
     if (e.height != 0) {
         if (e.width < 1 || e.width > uint32_t(kMaxTextureSize) || e.height > uint32_t(kMaxTextureSize) ||
             uint64_t(e.width) * e.height > kMaxTextureTexels || e.bytes.size() != size_t(e.width) * e.height * 4) {
@@ -142,7 +169,7 @@ std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& wh
         if (!std::isalnum((unsigned char)c)) c = '_';
     OIIO::Filesystem::IOMemReader memory(e.bytes.data(), e.bytes.size());
     if (ext.empty()) ext = "png";
-    return decode("embedded." + ext, &memory, why, ext);
+    return decode("embedded." + ext, &memory, why, downscaled, ext);
 }
 
 }  // namespace
@@ -187,10 +214,10 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
         auto key = std::make_tuple(file, r.embedded, int(r.wrap_s), int(r.wrap_t));
         auto found = cache.find(key);
         if (found == cache.end()) {
-            std::string why;
+            std::string why, downscaled;
             std::shared_ptr<Texture> t;
             if (r.embedded >= 0) {
-                t = decode_embedded(im.embedded[size_t(r.embedded)], why);
+                t = decode_embedded(im.embedded[size_t(r.embedded)], why, downscaled);
             } else {
                 std::error_code ec;
                 if (!fs::exists(file, ec))
@@ -198,12 +225,17 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
                 else if (!fs::is_regular_file(file, ec))
                     why = "not a regular file";
                 else
-                    t = decode(file, nullptr, why);
+                    t = decode(file, nullptr, why, downscaled);
             }
             if (t) {
                 t->wrap_s = r.wrap_s;
                 t->wrap_t = r.wrap_t;
                 t->source = r.embedded >= 0 ? model + ": embedded texture " + quote(r.path) : file;
+                if (!downscaled.empty()) {
+                    mesh.warnings.push_back(model + ": " + material + ": its texture " +
+                                            (r.embedded >= 0 ? "(embedded) " + quote(r.path) : file) + ": " +
+                                            downscaled);
+                }
             } else {
                 mesh.warnings.push_back(model + ": " + material + ": cannot read its texture " +
                                         (r.embedded >= 0 ? "(embedded) " + quote(r.path) : file) + ": " + why +

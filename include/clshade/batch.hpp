@@ -65,6 +65,7 @@ struct BatchSummary {
     uint64_t triangles = 0, pixels = 0;   // triangles in and pixels written, all rendered frames
     std::vector<size_t> rendered_frames;  // the global indices rendered, in order
     std::vector<size_t> blank_frames;     // those of them that cover no pixel, in order
+    std::vector<std::string> warnings;    // the renderers' upload warnings (Renderer::upload_warnings), once each
 };
 
 // Render the plan's frames of this shard whose outputs are missing (all with force).

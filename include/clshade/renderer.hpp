@@ -62,6 +62,10 @@ struct RenderOptions {
     // 1 otherwise. Results do not depend on it.
     int lanes = 0;
     Outputs outputs;
+    // Device memory for the scene's textures (float RGBA mip chains), in bytes; 0 = the
+    // largest buffer the device allows. Textures that do not fit are downscaled (the
+    // largest first, a level at a time), each with an upload warning.
+    uint64_t texture_memory = 0;
 };
 
 // What one render did.
@@ -132,6 +136,9 @@ class Renderer {
     // the previous one sends only its materials: change lights, materials, transforms
     // or the camera that way without sending the geometry again.
     virtual void upload(const Scene& scene) = 0;
+    // What the last upload found but did not refuse: textures downscaled to fit the
+    // device (RenderOptions::texture_memory), one line each naming the texture.
+    virtual std::vector<std::string> upload_warnings() const { return {}; }
     // Render the uploaded scene from its own camera, or from `camera`.
     virtual Frame render() = 0;
     virtual Frame render(const Camera& camera) = 0;

@@ -173,6 +173,35 @@ def test_vertex_colours_from_numpy():
         scene.add_mesh(positions, triangles, colours=np.zeros((3, 3), dtype=np.float32))
 
 
+def test_texture_from_numpy():
+    # An unlit quad (emission 1): each pixel is its texel. A 2 x 2 texture, row 0 the
+    # image's top, clamped: each corner of the quad shows its own texel exactly, on the
+    # kernels and the reference.
+    scene = head_on_scene(48, 48)
+    image = np.array([[[1, 0, 0, 1], [0, 1, 0, 1]], [[0, 0, 1, 1], [1, 1, 1, 0.5]]], dtype=np.float32)
+    uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
+    unlit = clshade.Material(emission=(1, 1, 1), ambient=(0, 0, 0), diffuse=(0, 0, 0, 1))
+    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, material=unlit, uvs=uvs, texture=image,
+                   texture_wrap="clamp_to_edge")
+    for device in ("cpu", "reference"):
+        r = clshade.Renderer(device)
+        r.upload(scene)
+        f = r.render()
+        ys, xs = np.nonzero(f["triangle"] != 0xFFFFFFFF)
+        top, bottom, left, right = ys.min() + 1, ys.max() - 1, xs.min() + 1, xs.max() - 1
+        c = f["colour"]
+        assert np.abs(c[top, left] - image[0, 0]).max() < 1e-6, device
+        assert np.abs(c[top, right] - image[0, 1]).max() < 1e-6, device
+        assert np.abs(c[bottom, left] - image[1, 0]).max() < 1e-6, device
+        assert np.abs(c[bottom, right] - image[1, 1]).max() < 1e-6, device
+    with pytest.raises(ValueError, match="uvs too"):
+        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, texture=image)
+    with pytest.raises(ValueError, match="texture_wrap"):
+        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=uvs, texture=image, texture_wrap="wrap")
+    with pytest.raises(ValueError, match="uvs"):
+        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=uvs[:3])
+
+
 def test_keyword_classes_validate_where_the_value_is_given():
     cam = clshade.Camera(eye=(0, 0, 4), target=(0, 0, 0), fovy=40)
     assert cam.fovy == 40 and "Camera(eye=(0, 0, 4)" in repr(cam)
