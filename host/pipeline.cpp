@@ -261,8 +261,13 @@ class ClRenderer final : public Renderer {
         vertex_.run(q_, view, scene_arrays_, arrays_);
         setup_.run(q_, view, scene_arrays_, arrays_, p.room);
         bin_.run(q_, view, arrays_, p.room);
-        raster_.run(q_, view, scene_arrays_, arrays_, p.room);
-        shade_.run(q_, view, scene_arrays_, arrays_, p.want, p.view.world_from_eye);
+        raster_.run(q_, view, scene_arrays_, arrays_, p.room);  // the pixel centres
+        shade_.triangles(q_, view, scene_arrays_, arrays_);
+        if (view.samples == 1)
+            shade_.pixels(q_, view, scene_arrays_, arrays_, p.want);
+        else
+            raster_.run_samples(q_, view, scene_arrays_, arrays_, p.room, p.want);
+        shade_.extras(q_, view, scene_arrays_, arrays_, p.want, p.view.world_from_eye);
 
         q_.events = nullptr;
         read_back(p);
@@ -298,6 +303,13 @@ class ClRenderer final : public Renderer {
         if (want.triangle) read(arrays_.triangle, pixels, (out.triangle = std::vector<uint32_t>(pixels)).data());
         if (want.object) read(arrays_.object, pixels, (out.object = std::vector<uint32_t>(pixels)).data());
         if (want.eye_distance) read(arrays_.eye_distance, pixels, (out.eye_distance = Image(w, h, 1)).pixels.data());
+        if (want.coverage) read(arrays_.coverage, pixels, (out.coverage = Image(w, h, 1)).pixels.data());
+        if (want.sample_triangle) {
+            // One sample per pixel: the sample is the centre.
+            const size_t n = pixels * view.samples;
+            read(view.samples > 1 ? arrays_.sample_triangle : arrays_.triangle, n,
+                 (out.sample_triangle = std::vector<uint32_t>(n)).data());
+        }
         // Three-channel images from float4 buffers: read into staging, repacked by finish().
         const std::pair<bool, DeviceArray<cls_float4>*> three[3] = {{want.normal_eye, &arrays_.normal_eye},
                                                                     {want.normal_world, &arrays_.normal_world},

@@ -239,6 +239,7 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
     f.cull = scene.cull == Cull::Back ? CLS_CULL_BACK : scene.cull == Cull::Front ? CLS_CULL_FRONT : CLS_CULL_NONE;
     f.two_side = scene.light_model.two_side;
     f.local_viewer = scene.light_model.local_viewer;
+    f.samples = uint32_t(scene.image.samples);
     for (const ClsMaterial& m : buffers.materials) f.alpha_test |= m.alpha_cutoff >= 0.0f;
     f.half_w = 0.5f * float(w);
     f.half_h = 0.5f * float(h);

@@ -73,11 +73,13 @@ typedef float16 floatN;
 #error "CLS_LANES must be 1, 4, 8 or 16"
 #endif
 
-/* Whether any lane of a comparison mask is set. */
+/* Whether any (every) lane of a comparison mask is set. */
 #if CLS_LANES == 1
 #define CLS_ANY(mask) (mask)
+#define CLS_ALL(mask) (mask)
 #else
 #define CLS_ANY(mask) any(mask)
+#define CLS_ALL(mask) all(mask)
 #endif
 
 /* The largest lane of v (no NaNs), by halving. */

@@ -7,13 +7,15 @@
  * scene), which equals OpenGL's in-order LESS test whatever order the tile's list is in.
  * Out: vis_depth (cleared to 1), vis_tri (CLS_NO_TRIANGLE where uncovered), per tile
  * the covered samples that were depth-tested and the covered pixels, and a
- * visible flag per triangle that owns a pixel (for shade_triangles).
+ * visible flag per triangle that owns a pixel (for shade_triangles). With several
+ * samples per pixel, raster_samples (below) then rasterizes the samples and resolves
+ * the colour.
  * Alpha test (scenes with f.alpha_test): a fragment of a triangle whose material has an
  * alpha cutoff, and whose alpha (texel alpha x the material's or the interpolated
  * vertex colour's, as shade_pixels computes it) is below the cutoff, is discarded
  * before the depth test: it leaves no depth, id or colour. */
 #include "shared/coverage.h"
-#include "texture.h"
+#include "fragment.h"
 
 #ifndef CLS_RASTER_ROWS
 #define CLS_RASTER_ROWS 1
@@ -27,13 +29,13 @@
  * y take the 32-bit edge functions (see below). */
 #define CLS_EDGE32_EXTENT (1L << 14)
 
-/* Count row r's covered samples, then the depth test LESS (equal depth goes to the
- * earlier triangle) for them. */
+/* Count row r's covered samples, then the alpha test (at the pixel centre) and the
+ * depth test LESS (equal depth goes to the earlier triangle) for them. */
 #define CLS_DEPTH_TEST(r, cov)                                                                                       \
     do {                                                                                                             \
         covered += 1 & (cov);                                                                                        \
-        float dy = (float)((y0 + (r)) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - t->y[0]);                                  \
-        floatN z = zx + t->dzdy * dy;                                                                                \
+        float fy = (float)((y0 + (r)) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdy - t->y[0]);                            \
+        floatN z = zx + t->dzdy * fy;                                                                                \
         z = select(z, (floatN)(0.0f), z < 0.0f);                                                                     \
         z = select(z, (floatN)(1.0f), z > 1.0f);                                                                     \
         intN pass =                                                                                                  \
@@ -134,29 +136,29 @@ CLS_ALWAYS_INLINE intN alpha_test_row(const AlphaTest* at, floatN centre_x, floa
     return pass & (alpha >= at->cutoff);
 }
 
-__kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
-                           __global const uint* tile_tris, __global const uint* tile_start,
-                           __global const uint* tile_counts, __global const ClsTriangleIn* tris,
-                           __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
-                           __global const ClsObject* objects, __global const ClsMaterial* materials,
-                           __global const ClsTexture* textures, __global const float4* texels,
-                           __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats,
-                           __global uint* visible) {
-    __local uint fragments, covered_pixels;
-    uint tile = get_group_id(0);
-    uint lid = get_local_id(0);
-    if (lid == 0) fragments = covered_pixels = 0;
-    barrier(CLK_LOCAL_MEM_FENCE);
-
-    /* This work-item's block: rows y0 .. y0 + CLS_RASTER_ROWS - 1, columns x0 + lane. */
+/* Work-item lid's block of tile `tile`: rows y0 .. y0 + CLS_RASTER_ROWS - 1, columns
+ * x0 + lane. */
+CLS_ALWAYS_INLINE void block_origin(ClsView f, uint tile, uint lid, int* x0, int* y0) {
     int first = (int)lid * CLS_LANES * CLS_RASTER_ROWS;
-    int x0 = (int)(tile % f.tiles_x) * CLS_TILE_SIZE + first % CLS_TILE_SIZE;
-    int y0 = (int)(tile / f.tiles_x) * CLS_TILE_SIZE + first / CLS_TILE_SIZE;
+    *x0 = (int)(tile % f.tiles_x) * CLS_TILE_SIZE + first % CLS_TILE_SIZE;
+    *y0 = (int)(tile / f.tiles_x) * CLS_TILE_SIZE + first / CLS_TILE_SIZE;
+}
+
+/* One pass of the work-item's block (rows y0 .. y0 + CLS_RASTER_ROWS - 1, columns
+ * x0 + lane) over the tile's pieces begin .. end, every pixel sampled at (sdx, sdy)
+ * fixed-point units from its centre (a sample of the pattern; (0, 0): the centre):
+ * coverage by the shared integer edge functions and fill rule, the alpha test, window
+ * depth by the shared plane and the depth test. best_z and best_tri get each pixel's
+ * winner; returns the covered samples per lane. */
+CLS_ALWAYS_INLINE intN raster_pass(ClsView f, int x0, int y0, int sdx, int sdy, __global const ClsSetupTri* setup,
+                                   __global const uint* tile_tris, uint begin, uint end,
+                                   __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+                                   __global const ClsVertexAttr* vattr, __global const ClsObject* objects,
+                                   __global const ClsMaterial* materials, __global const ClsTexture* textures,
+                                   __global const float4* texels, floatN* best_z, uintN* best_tri) {
     intN px = (intN)(x0) + CLS_LANE_IDS;
-    longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; /* fixed-point pixel centres */
-    floatN centre_x = convert_floatN(px) + 0.5f;                    /* the same in pixels */
-    floatN best_z[CLS_RASTER_ROWS];
-    uintN best_tri[CLS_RASTER_ROWS];
+    longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdx; /* fixed-point sample positions */
+    floatN centre_x = convert_floatN(px) + 0.5f;                          /* pixel centres, in pixels */
     /* Pixels outside the image start at depth 0: nothing passes LESS there, so they
      * never hold the block's farthest depth up. */
     intN inside_x = px < (int)f.width;
@@ -170,8 +172,6 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
      * whose nearest vertex (less a margin for rounding) lies beyond it cannot win any
      * pixel of the block, and is skipped (hierarchical depth rejection). */
     float block_zmax = 1.0f;
-    /* (A list cut short by pair_capacity only happens in a frame that is drawn again.) */
-    uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
     for (uint k = begin; k < end; ++k) {
         if (((k - begin) & (CLS_ZMAX_REFRESH - 1u)) == CLS_ZMAX_REFRESH - 1u) {
             floatN m = best_z[0];
@@ -183,13 +183,13 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
         /* Only the rows and columns of the block inside the triangle's box. */
         int r0 = max(t->min_y - y0, 0), r1 = min(t->max_y - y0, CLS_RASTER_ROWS - 1);
         if (r0 > r1 || t->max_x < x0 || t->min_x > x0 + CLS_LANES - 1) continue;
-        /* Window depth: the shared cls_depth_at(), same order of operations. */
+        /* Window depth: the shared cls_depth_at_sample(), same order of operations. */
         floatN zx = t->z0 + t->dzdx * convert_floatN(convert_intN(cx) - t->x[0]);
         uint tri = t->tri;
         AlphaTest alpha;
         int masked = f.alpha_test && alpha_test_setup(tri, t->x[0], t->y[0], f, tris, verts, vattr, objects, materials,
                                                       textures, &alpha);
-        long cy0 = (long)(y0 + r0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2;
+        long cy0 = (long)(y0 + r0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdy;
         long ex[3], ey[3];
         long extent = 0;
         for (int e = 0; e < 3; ++e) {
@@ -208,7 +208,8 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
             int step[3];
             for (int e = 0; e < 3; ++e) {
                 long at_x0 = ex[e] * (cy0 - (long)t->y[e]) -
-                             ey[e] * ((long)x0 * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 - (long)t->x[e]) + (long)t->bias[e];
+                             ey[e] * ((long)x0 * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdx - (long)t->x[e]) +
+                             (long)t->bias[e];
                 edge[e] = (int)at_x0 - (int)ey[e] * CLS_SUBPIXEL * CLS_LANE_IDS;
                 step[e] = (int)ex[e] * CLS_SUBPIXEL;
             }
@@ -223,6 +224,32 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
             CLS_COVER_ROWS();
         }
     }
+
+    return covered;
+}
+
+__kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
+                           __global const uint* tile_tris, __global const uint* tile_start,
+                           __global const uint* tile_counts, __global const ClsTriangleIn* tris,
+                           __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                           __global const ClsObject* objects, __global const ClsMaterial* materials,
+                           __global const ClsTexture* textures, __global const float4* texels,
+                           __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats,
+                           __global uint* visible) {
+    __local uint fragments, covered_pixels;
+    uint tile = get_group_id(0);
+    uint lid = get_local_id(0);
+    if (lid == 0) fragments = covered_pixels = 0;
+    barrier(CLK_LOCAL_MEM_FENCE);
+
+    int x0, y0;
+    block_origin(f, tile, lid, &x0, &y0);
+    /* (A list cut short by pair_capacity only happens in a frame that is drawn again.) */
+    uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
+    floatN best_z[CLS_RASTER_ROWS];
+    uintN best_tri[CLS_RASTER_ROWS];
+    intN covered = raster_pass(f, x0, y0, 0, 0, setup, tile_tris, begin, end, tris, verts, vattr, objects, materials,
+                               textures, texels, best_z, best_tri);
 
     /* Write the pixels that lie inside the image; count fragments and covered pixels. */
     int counts[CLS_LANES];
@@ -258,5 +285,88 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
     if (lid == 0) {
         tile_stats[2 * tile] = fragments;
         tile_stats[2 * tile + 1] = covered_pixels;
+    }
+}
+
+/* Multisampling (f.samples > 1), after raster_tiles (the pixel centres: depth, ids and
+ * every output but colour) and shade_triangles (every drawn triangle's record): one
+ * pass of the block per sample of the pattern, each sample's winner kept on chip, then
+ * the resolve. Each (pixel, triangle) pair that owns a sample is shaded once, at the
+ * pixel centre (fragment.h; later samples of the same triangle reuse its colour), a
+ * sample no triangle owns is the background, and the pixel is the plain mean of its
+ * samples' colours in sample order, before the 8-bit conversion. Writes the colour
+ * (float and/or 8-bit), the coverage (the fraction of owned samples) and, if asked for,
+ * every sample's triangle (sample_tri[pixel * samples + s]). */
+__kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
+                             __global const uint* tile_tris, __global const uint* tile_start,
+                             __global const uint* tile_counts, __global const ClsTriangleIn* tris,
+                             __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                             __global const ClsObject* objects, __global const ClsMaterial* materials,
+                             __global const ClsTexture* textures, __global const float4* texels,
+                             __global const ClsLight* lights, __global const ClsTriShade* tri_shade, uint write_float,
+                             __global float4* colour, uint write_8bit, __global uchar4* colour8, uint write_coverage,
+                             __global float* coverage, uint write_samples, __global uint* sample_tri) {
+    uint tile = get_group_id(0);
+    int x0, y0;
+    block_origin(f, tile, get_local_id(0), &x0, &y0);
+    uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
+    const int n = (int)f.samples;
+    uint ids[CLS_MAX_SAMPLES][CLS_RASTER_ROWS][CLS_LANES];
+    for (int s = 0; s < n; ++s) {
+        floatN best_z[CLS_RASTER_ROWS];
+        uintN best_tri[CLS_RASTER_ROWS];
+        raster_pass(f, x0, y0, cls_sample_dx(n, s), cls_sample_dy(n, s), setup, tile_tris, begin, end, tris, verts,
+                    vattr, objects, materials, textures, texels, best_z, best_tri);
+        for (int r = 0; r < CLS_RASTER_ROWS; ++r) vstoreN(best_tri[r], 0, ids[s][r]);
+    }
+
+    float cx[CLS_LANES], cy[CLS_LANES];
+    for (int l = 0; l < CLS_LANES; ++l) cx[l] = (float)(x0 + l) + 0.5f;
+    const float inv_n = 1.0f / (float)n;
+    for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
+        int y = y0 + r;
+        if (y >= (int)f.height) break;
+        for (int l = 0; l < CLS_LANES; ++l) cy[l] = (float)y + 0.5f;
+        floatN layer[CLS_MAX_SAMPLES][4], sum[4] = {(floatN)(0.0f), (floatN)(0.0f), (floatN)(0.0f), (floatN)(0.0f)};
+        intN owned = (intN)(0);
+        for (int s = 0; s < n; ++s) {
+            uintN idv = vloadN(0, ids[s][r]);
+            owned += 1 & (idv != CLS_NO_TRIANGLE);
+            /* Lanes whose triangle an earlier sample of the pixel has: its colour. */
+            intN seen = (intN)(0);
+            floatN c[4] = {(floatN)(0.0f), (floatN)(0.0f), (floatN)(0.0f), (floatN)(0.0f)};
+            for (int t = 0; t < s; ++t) {
+                intN same = (idv == vloadN(0, ids[t][r])) & ~seen;
+                for (int k = 0; k < 4; ++k) c[k] = select(c[k], layer[t][k], same);
+                seen |= same;
+            }
+            if (!CLS_ALL(seen)) {
+                floatN shaded[4];
+                cls_shade_block(ids[s][r], cx, cy, f, materials, lights, tri_shade, textures, texels, shaded);
+                for (int k = 0; k < 4; ++k) c[k] = select(shaded[k], c[k], seen);
+            }
+            for (int k = 0; k < 4; ++k) {
+                layer[s][k] = c[k];
+                sum[k] += c[k];
+            }
+        }
+        for (int k = 0; k < 4; ++k) sum[k] *= inv_n;
+        /* The row's pixels inside the image. */
+        uint row = (uint)y * f.width + (uint)x0;
+        float C[4][CLS_LANES], cov[CLS_LANES];
+        uint packed[CLS_LANES];
+        for (int k = 0; k < 4; ++k) vstoreN(sum[k], 0, C[k]);
+        vstoreN(convert_floatN(owned) * inv_n, 0, cov);
+        vstoreN(cls_to_8bit_n(sum[0]) | (cls_to_8bit_n(sum[1]) << 8) | (cls_to_8bit_n(sum[2]) << 16) |
+                    (cls_to_8bit_n(sum[3]) << 24),
+                0, packed);
+        for (int l = 0; l < CLS_LANES && x0 + l < (int)f.width; ++l) {
+            uint p = row + (uint)l;
+            if (write_float) colour[p] = (float4)(C[0][l], C[1][l], C[2][l], C[3][l]);
+            if (write_8bit) ((__global uint*)colour8)[p] = packed[l];
+            if (write_coverage) coverage[p] = cov[l];
+            if (write_samples)
+                for (int s = 0; s < n; ++s) sample_tri[p * (uint)n + (uint)s] = ids[s][r][l];
+        }
     }
 }

@@ -122,8 +122,9 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
         vstoreN(X[k], 0, out->X[k]);
         vstoreN(Y[k], 0, out->Y[k]);
     }
-    intN minx = min(min(X[0], X[1]), X[2]), maxx = max(max(X[0], X[1]), X[2]);
-    intN miny = min(min(Y[0], Y[1]), Y[2]), maxy = max(max(Y[0], Y[1]), Y[2]);
+    const int margin = cls_box_margin(f.samples);
+    intN minx = min(min(X[0], X[1]), X[2]) - margin, maxx = max(max(X[0], X[1]), X[2]) + margin;
+    intN miny = min(min(Y[0], Y[1]), Y[2]) - margin, maxy = max(max(Y[0], Y[1]), Y[2]) + margin;
     const int centre = CLS_SUBPIXEL / 2;
     intN lo_x = select((minx - centre + CLS_SUBPIXEL - 1) >> CLS_SUBPIXEL_LOG2, (intN)(0), minx <= centre);
     intN lo_y = select((miny - centre + CLS_SUBPIXEL - 1) >> CLS_SUBPIXEL_LOG2, (intN)(0), miny <= centre);

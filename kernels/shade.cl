@@ -1,25 +1,14 @@
 /* shade.cl: stage 5.
  * shade_triangles: per visible triangle, what shading needs (ClsTriShade, types.h).
  * shade_pixels: one work-item per CLS_LANES consecutive pixels (row-major): read
- * the visibility buffer and each covered pixel's ClsTriShade record (attribute planes,
- * see types.h), and write the colour: the triangle's flat colour, the interpolated
- * vertex colours (gouraud), or the lighting equation at the interpolated eye-space
- * position with the interpolated, renormalised normal (phong); where the material has
- * a texture, the texel (texture.h) times the primary part plus the secondary
- * (GL_MODULATE, GL_SEPARATE_SPECULAR_COLOR). Each run of equal ids
- * in the block reads its record once and evaluates its planes on all lanes; lighting
- * and the 8-bit conversion then run on all lanes at once. Uncovered pixels get the
+ * the visibility buffer and write the colour of each covered pixel's triangle at the
+ * pixel centre (fragment.h: flat, gouraud, phong, textured); uncovered pixels get the
  * background. The colour is written as float RGBA and/or as 8-bit RGBA
- * (round(clamp(c, 0, 1) * 255), halves up).
+ * (round(clamp(c, 0, 1) * 255), halves up). (With several samples per pixel,
+ * raster_samples writes the colour instead.)
  * shade_extras: the optional per-pixel outputs besides colour (one work-item per pixel). */
 #include "shared/coverage.h"
-#include "texture.h"
-
-/* The shading tag (types.h): material index, shading mode and the textured bit in one
- * uint, carried as the bits of ClsTriShade.w_plane.w. */
-CLS_ALWAYS_INLINE uint cls_shade_tag(uint material, uint mode) { return material << CLS_TAG_MATERIAL_SHIFT | mode; }
-CLS_ALWAYS_INLINE uint cls_tag_mode(uint tag) { return tag & CLS_TAG_MODE_MASK; }
-CLS_ALWAYS_INLINE uint cls_tag_material(uint tag) { return tag >> CLS_TAG_MATERIAL_SHIFT; }
+#include "fragment.h"
 
 /* How many of a record's planes a[0..] its mode has (types.h), textured ones besides
  * their (s, t) planes a[10], a[11]. */
@@ -29,7 +18,6 @@ CLS_ALWAYS_INLINE int cls_mode_planes(uint mode, int textured) {
     if (mode == CLS_TAG_PHONG_COLOURED) return 10;
     return 0;
 }
-#define CLS_PLANE_S 10
 
 /* What shading needs of the drawn triangles among CLS_LANES: ClsTriShade's attribute
  * planes (types.h), on vectors. Perspective-correct barycentrics are lambda_i ~ b_i . q
@@ -137,12 +125,14 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
  * lit once at the eye-space centroid with the geometric normal of the counter-clockwise
  * winding (negated for back faces under two-sided lighting; textured: the lighting's
  * two parts), the others' attribute planes. Triangles the raster left without a pixel
- * are skipped. */
+ * are skipped; with every_drawn (several samples per pixel: shading comes before the
+ * samples' raster), every triangle setup drew is done. */
 __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
                               __global const ClsVertexAttr* vattr, __global const float4* secondary,
                               __global const ClsObject* objects, __global const ClsMaterial* materials,
                               __global const ClsLight* lights, __global const ClsSetupTri* setup,
-                              __global const uint* visible, __global ClsTriShade* shade) {
+                              __global const uint* visible, uint every_drawn, __global const uchar* outcome,
+                              __global ClsTriShade* shade) {
     uint base = get_global_id(0) * CLS_LANES;
     if (base >= f.num_triangles) return;
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
@@ -159,7 +149,8 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
         uint t = base + (uint)l;
         drawn[l] = back[l] = 0;
         material[l] = -1;
-        if (t >= f.num_triangles || !visible[t]) continue;
+        if (t >= f.num_triangles) continue;
+        if (every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) != CLS_SETUP_DRAWN : !visible[t]) continue;
         ClsTriangleIn tri = tris[t];
         ClsClipVert c[3];
         cls_gather_clip(verts, tri, l, clip, c);
@@ -206,15 +197,6 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
     }
 }
 
-/* Where mask `mine` is set, (x, y, z) take the values (vx, vy, vz). */
-CLS_ALWAYS_INLINE void select3_n(floatN* x, floatN* y, floatN* z, floatN vx, floatN vy, floatN vz, intN mine) {
-    *x = select(*x, vx, mine);
-    *y = select(*y, vy, mine);
-    *z = select(*z, vz, mine);
-}
-
-CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f)); }
-
 __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global const ClsMaterial* materials,
                            __global const ClsLight* lights, __global const ClsTriShade* tri_shade,
                            __global const ClsTexture* textures, __global const float4* texels, uint write_float,
@@ -235,130 +217,9 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
         cx[l] = (float)x + 0.5f;
         cy[l] = (float)y + 0.5f;
     }
-    uintN idv = vloadN(0, ids);
-    floatN qx0 = vloadN(0, cx), qy0 = vloadN(0, cy);
-
-    /* One pass per run of equal ids (a triangle usually covers several neighbouring
-     * pixels): its record is read once and its planes evaluated on every lane, kept
-     * where the lane belongs to it. Textured lanes keep the primary colour in (r, g, b,
-     * a) and the secondary in (sr, sg, sb) until the texel modulates them. */
-    floatN r = (floatN)(f.background.x), g = (floatN)(f.background.y), b = (floatN)(f.background.z);
-    floatN a = (floatN)(f.background.w);
-    floatN px = (floatN)(0.0f), py = (floatN)(0.0f), pz = (floatN)(-1.0f);
-    floatN nx = (floatN)(0.0f), ny = (floatN)(0.0f), nz = (floatN)(1.0f);
-    floatN vr = (floatN)(0.0f), vg = (floatN)(0.0f), vb = (floatN)(0.0f);  /* vertex colours (coloured phong) */
-    floatN sr = (floatN)(0.0f), sg = (floatN)(0.0f), sb = (floatN)(0.0f);  /* secondary (textured) */
-    floatN ts = (floatN)(0.0f), tt = (floatN)(0.0f), lod = (floatN)(0.0f); /* texture coordinates, LOD */
-    intN phong = (intN)(0), coloured = (intN)(0), textured = (intN)(0), material = (intN)(-1);
-    int texture[CLS_LANES];
-    int any_phong = 0, any_coloured = 0, any_textured = 0, any_textured_phong = 0;
-    for (int l = 0; l < CLS_LANES; ++l) texture[l] = -1;
-    for (int l = 0; l < CLS_LANES; ++l) {
-        uint id = ids[l];
-        if (id == CLS_NO_TRIANGLE || (l > 0 && id == ids[l - 1])) continue;
-        intN mine = idv == id;
-        __global const ClsTriShade* s = &tri_shade[id];
-        float4 wp = s->w_plane;
-        uint tag = as_uint(wp.w), mode = cls_tag_mode(tag), m = cls_tag_material(tag);
-        const int tex = (tag & CLS_TAG_TEXTURED) ? materials[m].texture : -1;
-        if (mode == CLS_SHADE_FLAT && tex < 0) {
-            float4 c = s->a[0];
-            select3_n(&r, &g, &b, (floatN)(c.x), (floatN)(c.y), (floatN)(c.z), mine);
-            a = select(a, (floatN)(c.w), mine);
-            continue;
-        }
-        /* Perspective-correct interpolation: value = plane . q / (w plane . q), q relative
-         * to the planes' origin. */
-        float4 a0 = s->a[0], a1 = s->a[1];
-        floatN qx = qx0 - a0.w, qy = qy0 - a1.w;
-        floatN inv_w = 1.0f / (wp.x * qx + wp.y * qy + wp.z);
-        if (tex >= 0) {
-            floatN s_, t_, lambda;
-            cls_texcoords_n(s->a[CLS_PLANE_S], s->a[CLS_PLANE_S + 1], wp, qx, qy, inv_w, (float)textures[tex].width,
-                            (float)textures[tex].height, &s_, &t_, &lambda);
-            ts = select(ts, s_, mine), tt = select(tt, t_, mine), lod = select(lod, lambda, mine);
-            textured |= mine;
-            any_textured = 1;
-            for (int k = l; k < CLS_LANES; ++k)
-                if (ids[k] == id) texture[k] = tex;
-        }
-        if (mode == CLS_SHADE_FLAT) {
-            float4 c = s->a[2], c2 = s->a[3];
-            select3_n(&r, &g, &b, (floatN)(c.x), (floatN)(c.y), (floatN)(c.z), mine);
-            a = select(a, (floatN)(c.w), mine);
-            select3_n(&sr, &sg, &sb, (floatN)(c2.x), (floatN)(c2.y), (floatN)(c2.z), mine);
-            continue;
-        }
-        float4 a2 = s->a[2], a3 = s->a[3];
-        floatN v0 = (a0.x * qx + a0.y * qy + a0.z) * inv_w;
-        floatN v1 = (a1.x * qx + a1.y * qy + a1.z) * inv_w;
-        floatN v2 = (a2.x * qx + a2.y * qy + a2.z) * inv_w;
-        floatN v3 = (a3.x * qx + a3.y * qy + a3.z) * inv_w;
-        if (mode == CLS_SHADE_GOURAUD) {
-            select3_n(&r, &g, &b, v0, v1, v2, mine);
-            a = select(a, v3, mine);
-            if (tex < 0) continue;
-            floatN c[3];
-            for (int k = 0; k < 3; ++k) {
-                float4 ak = s->a[4 + k];
-                c[k] = (ak.x * qx + ak.y * qy + ak.z) * inv_w;
-            }
-            select3_n(&sr, &sg, &sb, c[0], c[1], c[2], mine);
-            continue;
-        }
-        float4 a4 = s->a[4], a5 = s->a[5];
-        floatN v4 = (a4.x * qx + a4.y * qy + a4.z) * inv_w;
-        floatN v5 = (a5.x * qx + a5.y * qy + a5.z) * inv_w;
-        select3_n(&px, &py, &pz, v0, v1, v2, mine);
-        select3_n(&nx, &ny, &nz, v3, v4, v5, mine);
-        floatN alpha = (floatN)(clamp(materials[m].diffuse.w, 0.0f, 1.0f));
-        if (mode == CLS_TAG_PHONG_COLOURED) {
-            floatN c[4];
-            for (int k = 0; k < 4; ++k) {
-                float4 ak = s->a[6 + k];
-                c[k] = (ak.x * qx + ak.y * qy + ak.z) * inv_w;
-            }
-            select3_n(&vr, &vg, &vb, c[0], c[1], c[2], mine);
-            alpha = clamp(c[3], 0.0f, 1.0f);
-            coloured |= mine;
-            any_coloured = 1;
-        }
-        a = select(a, alpha, mine);
-        material = select(material, (intN)((int)m), mine);
-        phong |= mine;
-        any_phong = 1;
-        any_textured_phong |= tex >= 0;
-    }
-    /* Phong lanes: light the interpolated position with the renormalised normal
-     * (textured ones: the lighting's two parts). */
-    if (any_phong) {
-        cls_normalize_n(&nx, &ny, &nz);
-        int mat[CLS_LANES];
-        vstoreN(material, 0, mat);
-        ClsMaterialN m = cls_material_n(materials, mat);
-        if (any_coloured) cls_colour_material_n(&m, vr, vg, vb, coloured);
-        ClsLitN lit;
-        cls_light_n(px, py, pz, nx, ny, nz, &m, lights, f, any_textured_phong, &lit);
-        r = select(r, lit.r, phong);
-        g = select(g, lit.g, phong);
-        b = select(b, lit.b, phong);
-        if (any_textured_phong) {
-            intN split = phong & textured;
-            select3_n(&r, &g, &b, lit.pr, lit.pg, lit.pb, split);
-            select3_n(&sr, &sg, &sb, lit.sr, lit.sg, lit.sb, split);
-        }
-    }
-    /* GL_MODULATE with the separate specular colour: texel x primary + secondary, alpha
-     * texel alpha x primary alpha. */
-    if (any_textured) {
-        float T[4][CLS_LANES];
-        cls_sample_lanes(textures, texels, texture, ts, tt, lod, T);
-        floatN tr = clamp(vloadN(0, T[0]) * r + sr, 0.0f, 1.0f);
-        floatN tg = clamp(vloadN(0, T[1]) * g + sg, 0.0f, 1.0f);
-        floatN tb = clamp(vloadN(0, T[2]) * b + sb, 0.0f, 1.0f);
-        select3_n(&r, &g, &b, tr, tg, tb, textured);
-        a = select(a, vloadN(0, T[3]) * a, textured);
-    }
+    floatN c[4];
+    cls_shade_block(ids, cx, cy, f, materials, lights, tri_shade, textures, texels, c);
+    floatN r = c[0], g = c[1], b = c[2], a = c[3];
 
     /* Write float and/or 8-bit colour (packed RGBA, one vector store when the block is
      * whole). */
@@ -385,7 +246,8 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
 }
 
 /* The optional per-pixel outputs besides colour: object index, eye distance, normal in
- * eye and world space, perspective-correct barycentrics (one work-item per pixel;
+ * eye and world space, perspective-correct barycentrics, and at one sample per pixel the
+ * coverage (one work-item per pixel;
  * `wanted`: the CLS_EXTRA_* bits of those to write).
  * Barycentrics come from the clip-space vertices (lambda_i ~ (c_j x c_k) . (X, Y, 1)
  * over (x, y, w)), so they hold for clipped triangles too. */
@@ -393,7 +255,7 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
                            __global const ClsVertexOut* verts, __global const ClsObject* objects, uint wanted,
                            float4 world_x, float4 world_y, float4 world_z, __global uint* object,
                            __global float* eye_distance, __global float4* normal_eye, __global float4* normal_world,
-                           __global float4* bary) {
+                           __global float4* bary, __global float* coverage) {
     uint p = get_global_id(0);
     if (p >= f.width * f.height) return;
     uint id = vis_tri[p];
@@ -430,4 +292,5 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
     if (wanted & CLS_EXTRA_NORMAL_EYE) normal_eye[p] = ne;
     if (wanted & CLS_EXTRA_NORMAL_WORLD) normal_world[p] = nw;
     if (wanted & CLS_EXTRA_BARYCENTRIC) bary[p] = b;
+    if (wanted & CLS_EXTRA_COVERAGE) coverage[p] = id != CLS_NO_TRIANGLE ? 1.0f : 0.0f;
 }

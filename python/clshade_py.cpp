@@ -46,7 +46,7 @@ py::array_t<float> image(Image&& img) {
 py::dict frame_dict(Frame&& f) {
     py::dict d;
     int w = 0, h = 0;
-    for (const Image* i : {&f.colour, &f.depth, &f.eye_distance})
+    for (const Image* i : {&f.colour, &f.depth, &f.eye_distance, &f.coverage})
         if (i->width) w = i->width, h = i->height;
     if (!w && f.colour8.width) w = f.colour8.width, h = f.colour8.height;
     if (!f.colour.pixels.empty()) d["colour"] = image(std::move(f.colour));
@@ -58,6 +58,11 @@ py::dict frame_dict(Frame&& f) {
     if (!f.normal_eye.pixels.empty()) d["normal_eye"] = image(std::move(f.normal_eye));
     if (!f.normal_world.pixels.empty()) d["normal_world"] = image(std::move(f.normal_world));
     if (!f.barycentric.pixels.empty()) d["barycentric"] = image(std::move(f.barycentric));
+    if (!f.coverage.pixels.empty()) d["coverage"] = image(std::move(f.coverage));
+    if (!f.sample_triangle.empty()) {
+        const py::ssize_t n = py::ssize_t(f.sample_triangle.size()) / std::max<py::ssize_t>(1, py::ssize_t(w) * h);
+        d["sample_triangle"] = adopt(std::move(f.sample_triangle), {h, w, n});
+    }
     if (f.stats.stage_times) {
         py::dict ms;
         for (const auto& [stage, t] : f.stats.stage_ms) ms[py::str(stage)] = t;
@@ -81,6 +86,8 @@ Outputs outputs_from(const std::vector<std::string>& names) {
         {"normal_eye", &Outputs::normal_eye},
         {"normal_world", &Outputs::normal_world},
         {"barycentric", &Outputs::barycentric},
+        {"coverage", &Outputs::coverage},
+        {"sample_triangle", &Outputs::sample_triangle},
     };
     Outputs o = Outputs::none();
     for (const std::string& n : names) {
@@ -145,7 +152,8 @@ PYBIND11_MODULE(_clshade, m) {
              py::arg("device") = "", py::arg("outputs") = std::vector<std::string>{"colour", "depth", "triangle"},
              py::arg("texture_memory") = 0,
              "device: cpu, gpu, P:D, reference or '' (default). outputs: any of colour, colour8, depth, triangle, "
-             "object, eye_distance, normal_eye, normal_world, barycentric. texture_memory: bytes for the scene's "
+             "object, eye_distance, normal_eye, normal_world, barycentric, coverage, sample_triangle (H, W, samples). "
+             "texture_memory: bytes for the scene's "
              "textures on the device (0: the largest buffer it allows); textures over it are downscaled, with a "
              "clshade.Warning at upload.")
         .def_property_readonly("device", &Renderer::device_name)

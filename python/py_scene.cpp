@@ -275,6 +275,16 @@ void bind_scene(py::module_& m) {
             "height", [](const Scene& s) { return s.image.height; },
             [](Scene& s, int v) { s.image.height = image_side(v, "height"); })
         .def_property(
+            "samples", [](const Scene& s) { return s.image.samples; },
+            [](Scene& s, int v) {
+                if (v != 1 && v != 2 && v != 4 && v != 8 && v != 16) {
+                    throw InputError("samples: " + std::to_string(v) +
+                                     " is not a sample count; allowed: 1, 2, 4, 8, 16");
+                }
+                s.image.samples = v;
+            },
+            "Samples per pixel (image.samples): 1, 2, 4, 8 or 16.")
+        .def_property(
             "shading", [](const Scene& s) { return std::string(to_string(s.shading)); },
             [](Scene& s, const std::string& v) { s.shading = parse_shading(v); })
         .def_readwrite("camera", &Scene::camera)

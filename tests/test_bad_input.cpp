@@ -71,7 +71,7 @@ TEST_CASE("broken scenes: message, exit code 2, no output", "[cli][bad-input]") 
         {"fractional size", R"({"image": {"width": 64.5}})", "image.width: expected a whole number"},
         {"width 0", R"({"image": {"width": 0}})", "image.width: 0 is out of range"},
         {"height too big", R"({"image": {"height": 16385}})", "image.height: 16385 is out of range"},
-        {"samples", R"({"image": {"samples": 4}})", "image.samples: 4 is not supported"},
+        {"samples", R"({"image": {"samples": 3}})", "image.samples: 3 is not a sample count; allowed: 1, 2, 4, 8, 16"},
         {"fovy 0", R"({"camera": {"fovy": 0}})", "camera.fovy"},
         {"fovy 180", R"({"camera": {"fovy": 180}})", "camera.fovy"},
         {"near 0", R"({"camera": {"near": 0}})", "camera.near"},

@@ -65,10 +65,10 @@ int cmd_devices() {
 }
 
 struct RenderArgs {
-    std::string scene, output, depth, device, shading, up, normals;
+    std::string scene, output, depth, coverage, device, shading, up, normals;
     std::optional<float> azimuth, elevation, fovy;
     std::optional<std::vector<float>> eye, target;
-    int width = 0, height = 0, frames = 0, orbit = 0;
+    int width = 0, height = 0, samples = 0, frames = 0, orbit = 0;
     bool stats = false, strict = false;
 };
 
@@ -175,6 +175,7 @@ clshade::Scene load_input(const RenderArgs& a) {
     clshade::Scene scene = model ? clshade::model_scene(a.scene, mesh) : clshade::load_scene(a.scene);
     if (a.width) scene.image.width = a.width;
     if (a.height) scene.image.height = a.height;
+    if (a.samples) scene.image.samples = a.samples;
     if (model || a.azimuth || a.elevation || a.fovy || a.eye || a.target) {
         clshade::Framing f;
         f.azimuth = a.azimuth.value_or(f.azimuth);
@@ -193,6 +194,8 @@ int cmd_render(const RenderArgs& a) {
     if (a.orbit > 0 && (a.frames > 0 || a.stats))
         throw clshade::InputError("--orbit does not go with --frames or --stats");
     if (!a.depth.empty()) clshade::check_image_path(a.depth, "--depth", true);
+    if (!a.coverage.empty()) clshade::check_image_path(a.coverage, "--coverage", true);
+    if (a.orbit > 0 && !a.coverage.empty()) throw clshade::InputError("--orbit does not go with --coverage");
     clshade::Scene scene = load_input(a);
     for (const std::string& w : scene.warnings) warn(a.strict, w);
     if (!a.shading.empty()) {
@@ -213,6 +216,7 @@ int cmd_render(const RenderArgs& a) {
     options.outputs.colour = float_colour;
     options.outputs.colour8 = !float_colour;
     options.outputs.depth = !a.depth.empty();
+    options.outputs.coverage = !a.coverage.empty();
     options.outputs.triangle = false;
     auto renderer = clshade::open_renderer(a.device, options);
     renderer->upload(scene);
@@ -241,6 +245,7 @@ int cmd_render(const RenderArgs& a) {
     files.push_back(float_colour ? clshade::encode_image(a.output, frame.colour)
                                  : clshade::encode_image(a.output, frame.colour8));
     if (!a.depth.empty()) files.push_back(clshade::encode_image(a.depth, frame.depth));
+    if (!a.coverage.empty()) files.push_back(clshade::encode_image(a.coverage, frame.coverage));
     clshade::write_images(files);
     if (a.stats) print_stats(frame.stats);
     return 0;
@@ -261,6 +266,9 @@ int main(int argc, char** argv) {
         ->required();
     render->add_option("-o,--output", ra.output, "output image: .png .jpg .tif (8-bit) or .exr (float)")->required();
     render->add_option("--depth", ra.depth, "also write window depth as a one-channel float .exr");
+    render->add_option("--coverage", ra.coverage,
+                       "also write coverage (per pixel the fraction of samples a triangle owns: a matte) as a "
+                       "one-channel float .exr");
     render->add_option("--device", ra.device,
                        "cpu, gpu, P:D (see `clshade devices`) or reference; default: "
                        "$CLSHADE_DEVICE, else a GPU, else the CPU device");
@@ -268,6 +276,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     render->add_option("--width", ra.width, "override image.width")->check(CLI::Range(1, clshade::kMaxImageSize));
     render->add_option("--height", ra.height, "override image.height")->check(CLI::Range(1, clshade::kMaxImageSize));
+    render->add_option("--samples", ra.samples, "override image.samples: samples per pixel, 1, 2, 4, 8 or 16")
+        ->check(CLI::IsMember({1, 2, 4, 8, 16}));
     render
         ->add_option("--frames", ra.frames,
                      "after the first (warm-up) frame, time N more and print "

@@ -73,9 +73,11 @@ ClsMaterial material_ref(const ClsObject& o, const SceneBuffers& b, const glm::v
 std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b);
 RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v);
 // `discard(tri, x, y)`, if given, is the alpha test: the fragment of triangle `tri` at
-// pixel (x, y) is dropped before the depth test.
+// pixel (x, y) is dropped before the depth test. (dx, dy): where in the pixel to sample,
+// in fixed-point units from its centre (cls_sample_dx, cls_sample_dy).
 RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& pieces,
-                         const std::function<bool(uint32_t, int, int)>& discard = nullptr);
+                         const std::function<bool(uint32_t, int, int)>& discard = nullptr, int32_t dx = 0,
+                         int32_t dy = 0);
 // The colour of triangle `id`'s fragment at pixel (x, y): lit, textured (GL_MODULATE,
 // separate specular) where its material has a texture.
 glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v,
@@ -86,6 +88,11 @@ bool alpha_discard_ref(const PreparedView& fs, const SceneBuffers& b, const std:
                        const RefSetup& s, uint32_t id, int x, int y);
 Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis);
+// Several samples per pixel: the colour as the mean of the samples' colours (each
+// owning triangle's fragment at the pixel centre; the background where none), with
+// samples[s] each sample's visibility.
+Image resolve_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+                  const std::vector<RefVisibility>& samples);
 // The optional extras (object, eye distance, normals, barycentrics) that `want` asks for.
 void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis, const Outputs& want, Frame& out);

@@ -56,9 +56,14 @@ class ReferenceRenderer final : public Renderer {
                 return alpha_discard_ref(fs, buffers_, verts, setup, tri, x, y);
             };
         }
-        RefVisibility vis = raster_ref(fs.params, setup.pieces, discard);
+        RefVisibility vis = raster_ref(fs.params, setup.pieces, discard);  // the pixel centres
+        const int n = int(fs.params.samples);
+        std::vector<RefVisibility> samples;
+        for (int k = 0; n > 1 && k < n; ++k)
+            samples.push_back(raster_ref(fs.params, setup.pieces, discard, cls_sample_dx(n, k), cls_sample_dy(n, k)));
         lap("raster");
-        out.colour = shade_ref(fs, buffers_, verts, setup, vis);
+        out.colour =
+            n > 1 ? resolve_ref(fs, buffers_, verts, setup, samples) : shade_ref(fs, buffers_, verts, setup, vis);
         lap("shade");
 
         st.triangles_in = setup.triangles.size();
@@ -80,6 +85,21 @@ class ReferenceRenderer final : public Renderer {
         if (outputs_.depth) {
             out.depth = Image(int(fs.params.width), int(fs.params.height), 1);
             out.depth.pixels = std::move(vis.depth);
+        }
+        const size_t pixels = vis.tri.size();
+        if (outputs_.coverage) {
+            out.coverage = Image(int(fs.params.width), int(fs.params.height), 1);
+            for (size_t p = 0; p < pixels; ++p) {
+                int owned = 0;
+                for (const RefVisibility& sample : samples) owned += sample.tri[p] != CLS_NO_TRIANGLE;
+                out.coverage.pixels[p] = n > 1 ? float(owned) / float(n) : vis.tri[p] != CLS_NO_TRIANGLE ? 1.0f : 0.0f;
+            }
+        }
+        if (outputs_.sample_triangle) {
+            out.sample_triangle = n > 1 ? std::vector<uint32_t>(pixels * size_t(n)) : vis.tri;
+            for (int k = 0; n > 1 && k < n; ++k)
+                for (size_t p = 0; p < pixels; ++p)
+                    out.sample_triangle[p * size_t(n) + size_t(k)] = samples[size_t(k)].tri[p];
         }
         if (outputs_.triangle) out.triangle = std::move(vis.tri);
         return out;

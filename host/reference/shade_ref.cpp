@@ -2,6 +2,8 @@
 // plain way: the eye ray through the pixel centre meets the triangle's plane in eye
 // space, and the barycentrics of that point weight the vertex attributes; textured
 // materials modulate the lit colour by the texel (texture_ref.cpp).
+#include <algorithm>
+
 #include "reference/reference.hpp"
 
 namespace clshade {
@@ -86,6 +88,34 @@ Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector
             glm::vec4 c(f.background.x, f.background.y, f.background.z, f.background.w);
             if (id != CLS_NO_TRIANGLE) c = fragment_ref(fs, b, v, s, id, int(x), int(y));
             for (int k = 0; k < 4; ++k) out.at(int(x), int(y), k) = c[k];
+        }
+    }
+    return out;
+}
+
+Image resolve_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+                  const std::vector<RefVisibility>& samples) {
+    const ClsView& f = fs.params;
+    const glm::vec4 background(f.background.x, f.background.y, f.background.z, f.background.w);
+    Image out(int(f.width), int(f.height), 4);
+    for (uint32_t y = 0; y < f.height; ++y) {
+        for (uint32_t x = 0; x < f.width; ++x) {
+            const size_t p = size_t(y) * f.width + x;
+            // Each triangle's fragment once per pixel, at its centre.
+            std::vector<std::pair<uint32_t, glm::vec4>> shaded;
+            glm::vec4 sum(0.0f);
+            for (const RefVisibility& sample : samples) {
+                const uint32_t id = sample.tri[p];
+                glm::vec4 c = background;
+                if (id != CLS_NO_TRIANGLE) {
+                    auto at = std::find_if(shaded.begin(), shaded.end(), [&](const auto& e) { return e.first == id; });
+                    if (at == shaded.end())
+                        at = shaded.insert(shaded.end(), {id, fragment_ref(fs, b, v, s, id, int(x), int(y))});
+                    c = at->second;
+                }
+                sum += c;
+            }
+            for (int k = 0; k < 4; ++k) out.at(int(x), int(y), k) = sum[k] / float(samples.size());
         }
     }
     return out;

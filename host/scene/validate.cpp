@@ -180,10 +180,9 @@ void validate_scene(const Scene& s) {
     range(s.image.width, 1, kMaxImageSize, "image.width");
     range(s.image.height, 1, kMaxImageSize, "image.height");
     finite(s.image.background, "image.background");
-    if (s.image.samples != 1) {
-        bad("image.samples",
-            std::to_string(s.image.samples) + " is not supported; only 1 (anti-aliasing is not implemented yet)");
-    }
+    const int n = s.image.samples;
+    if (n != 1 && n != 2 && n != 4 && n != 8 && n != 16)
+        bad("image.samples", std::to_string(n) + " is not a sample count; allowed: 1, 2, 4, 8, 16");
     validate_camera(s.camera, "camera");
     finite(s.light_model.ambient, "light_model.ambient");
     for (size_t i = 0; i < s.lights.size(); ++i) validate_light(s.lights[i], "lights[" + std::to_string(i) + "]");

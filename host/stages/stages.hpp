@@ -74,6 +74,10 @@ class RasterStage {
   public:
     explicit RasterStage(const ProgramInfo& p);
     void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room);
+    // Several samples per pixel (after run and ShadeStage::triangles): the samples'
+    // passes and the resolve, into the colour outputs, coverage and sample_triangle.
+    void run_samples(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room,
+                     const Outputs& want);
 
   private:
     size_t local_;  // work-items per tile
@@ -82,28 +86,37 @@ class RasterStage {
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
            Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uint>>
         tiles_;
+    Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint>, Global<const cl_uint>,
+           Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
+           Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
+           Global<const ClsLight>, Global<const ClsTriShade>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>,
+           cl_uint, Global<cl_float>, cl_uint, Global<cl_uint>>
+        samples_;
 };
 
-// 5. The visible triangles' shading records, then colour per pixel, then the extra
-//    outputs asked for.
+// 5. The visible triangles' shading records (every drawn one's with several samples
+//    per pixel, before RasterStage::run_samples), then colour per pixel (one sample per
+//    pixel), then the extra outputs asked for.
 class ShadeStage {
   public:
     explicit ShadeStage(const ProgramInfo& p);
-    void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want,
-             const glm::dmat3& world_from_eye);
+    void triangles(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a);
+    void pixels(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want);
+    void extras(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want,
+                const glm::dmat3& world_from_eye);
 
   private:
     size_t lanes_;
     Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
            Global<const cls_float4>, Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsLight>,
-           Global<const ClsSetupTri>, Global<const cl_uint>, Global<ClsTriShade>>
+           Global<const ClsSetupTri>, Global<const cl_uint>, cl_uint, Global<const cl_uchar>, Global<ClsTriShade>>
         triangles_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>, Global<const ClsTriShade>,
            Global<const ClsTexture>, Global<const cls_float4>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
         pixels_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>,
            Global<const ClsObject>, cl_uint, cls_float4, cls_float4, cls_float4, Global<cl_uint>, Global<cl_float>,
-           Global<cls_float4>, Global<cls_float4>, Global<cls_float4>>
+           Global<cls_float4>, Global<cls_float4>, Global<cls_float4>, Global<cl_float>>
         extras_;
 };
 

@@ -50,6 +50,8 @@ void ViewArrays::reserve(const cl::Context& c, const ClsView& view, const Capaci
     normal_eye.reserve(c, want.normal_eye ? pixels : 0);
     normal_world.reserve(c, want.normal_world ? pixels : 0);
     barycentric.reserve(c, want.barycentric ? pixels : 0);
+    coverage.reserve(c, want.coverage ? pixels : 0);
+    sample_triangle.reserve(c, want.sample_triangle && view.samples > 1 ? pixels * view.samples : 0);
 }
 
 }  // namespace clshade

@@ -57,6 +57,8 @@ struct ViewArrays {
     DeviceArray<cl_uint> object;
     DeviceArray<cl_float> eye_distance;
     DeviceArray<cls_float4> normal_eye, normal_world, barycentric;
+    DeviceArray<cl_float> coverage;
+    DeviceArray<cl_uint> sample_triangle;  // pixels x samples (several samples per pixel only)
 
     // textured_gouraud: some object is drawn gouraud with a texture (`secondary` then
     // has two entries per vertex, front and back).

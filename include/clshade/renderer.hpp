@@ -31,15 +31,17 @@ std::vector<DeviceInfo> list_devices();
 
 // What render() returns; each output costs a copy from the device.
 struct Outputs {
-    bool colour = true;         // Frame::colour, RGBA float
-    bool colour8 = false;       // Frame::colour8, RGBA 8-bit (a quarter of the bytes)
-    bool depth = true;          // Frame::depth
-    bool triangle = true;       // Frame::triangle
-    bool object = false;        // Frame::object
-    bool eye_distance = false;  // Frame::eye_distance
-    bool normal_eye = false;    // Frame::normal_eye
-    bool normal_world = false;  // Frame::normal_world
-    bool barycentric = false;   // Frame::barycentric
+    bool colour = true;            // Frame::colour, RGBA float
+    bool colour8 = false;          // Frame::colour8, RGBA 8-bit (a quarter of the bytes)
+    bool depth = true;             // Frame::depth
+    bool triangle = true;          // Frame::triangle
+    bool object = false;           // Frame::object
+    bool eye_distance = false;     // Frame::eye_distance
+    bool normal_eye = false;       // Frame::normal_eye
+    bool normal_world = false;     // Frame::normal_world
+    bool barycentric = false;      // Frame::barycentric
+    bool coverage = false;         // Frame::coverage
+    bool sample_triangle = false;  // Frame::sample_triangle
 
     // Nothing (then set the fields wanted), or everything.
     static Outputs none() {
@@ -49,7 +51,8 @@ struct Outputs {
     }
     static Outputs all() {
         Outputs o;
-        o.colour8 = o.object = o.eye_distance = o.normal_eye = o.normal_world = o.barycentric = true;
+        o.colour8 = o.object = o.eye_distance = o.normal_eye = o.normal_world = o.barycentric = o.coverage =
+            o.sample_triangle = true;
         return o;
     }
 };
@@ -98,6 +101,13 @@ struct Frame {
     // perspective-correct barycentric weights of the triangle's vertices v0, v1, v2
     // (3 channels, summing to 1).
     Image eye_distance, normal_eye, normal_world, barycentric;
+    // One channel: the fraction of the pixel's samples that a triangle owns (1 or 0 at one
+    // sample per pixel): a matte. Every output above but colour is the pixel centre's,
+    // whatever the samples.
+    Image coverage;
+    // Per pixel, per sample (pixel * samples + s, in the pattern's order): the triangle
+    // that owns the sample, or 0xFFFFFFFF (at one sample: the same as `triangle`).
+    std::vector<uint32_t> sample_triangle;
     RenderStats stats;
 };
 

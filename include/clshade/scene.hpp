@@ -22,7 +22,7 @@ constexpr int kMaxImageSize = 16384;
 struct ImageSettings {
     int width = 640, height = 480;     // 1..kMaxImageSize
     glm::vec4 background{0, 0, 0, 1};  // colour of uncovered pixels
-    int samples = 1;                   // only 1 is supported
+    int samples = 1;                   // per pixel: 1, 2, 4, 8 or 16 (docs/scene-format.md, "samples")
 };
 
 // gluLookAt(eye, target, up) then gluPerspective(fovy, width / height, near, far).

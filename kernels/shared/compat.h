@@ -15,6 +15,7 @@ typedef float4 cls_float4;
 #define CLS_FUNC static inline __attribute__((always_inline))
 #define CLS_GLOBAL __global
 #define CLS_CONST __constant
+#define CLS_TABLE __constant
 #define CLS_STATIC_ASSERT(cond, msg)
 #define cls_make_float4(x, y, z, w) ((float4)((x), (y), (z), (w)))
 #define cls_rint(x) rint(x)
@@ -34,6 +35,7 @@ struct alignas(16) cls_float4 {
 #define CLS_FUNC static inline
 #define CLS_GLOBAL
 #define CLS_CONST
+#define CLS_TABLE static const
 #define CLS_STATIC_ASSERT(cond, msg) static_assert(cond, msg)
 static inline cls_float4 cls_make_float4(float x, float y, float z, float w) { return cls_float4{x, y, z, w}; }
 #define cls_rint(x) std::rint(x)

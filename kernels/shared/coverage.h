@@ -145,9 +145,26 @@ CLS_FUNC int32_t cls_fill_bias(int32_t ax, int32_t ay, int32_t bx, int32_t by) {
 /* Fixed-point position of the centre of pixel column (or row) p. */
 CLS_FUNC int64_t cls_pixel_centre(int32_t p) { return (int64_t)p * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; }
 
-/* Does the setup triangle cover the centre of pixel (px, py)? */
-CLS_FUNC int cls_covers(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py) {
-    int64_t cx = cls_pixel_centre(px), cy = cls_pixel_centre(py);
+/* Multisampling's sample positions: the Direct3D 11 standard patterns (Mesa's llvmpipe
+ * uses the same), in 1/16 pixel from the pixel centre, x right and y down; the pattern
+ * of n samples (1: the centre, 2, 4, 8, 16) is entries n - 1 .. 2 n - 2. They lie on the
+ * 1/CLS_SUBPIXEL grid, so a sample's coverage is decided exactly like a centre's. */
+CLS_TABLE int32_t cls_sample_pattern[2 * CLS_MAX_SAMPLES - 1][2] = {
+    {0, 0},                                                                      /* 1 */
+    {4, 4},   {-4, -4},                                                          /* 2 */
+    {-2, -6}, {6, -2},  {-6, 2},  {2, 6},                                        /* 4 */
+    {1, -3},  {-1, 3},  {5, 1},   {-3, -5}, {-5, 5},  {-7, -1}, {3, 7}, {7, -7}, /* 8 */
+    {1, 1},   {-1, -3}, {-3, 2},  {4, -1},  {-5, -2}, {2, 5},   {5, 3}, {3, -5}, /* 16 */
+    {-2, 6},  {0, -7},  {-4, -6}, {-6, 4},  {-8, 0},  {7, -4},  {6, 7}, {-7, -8}};
+
+/* Sample s of the n-sample pattern, in fixed-point units from the pixel centre. */
+CLS_FUNC int32_t cls_sample_dx(int n, int s) { return cls_sample_pattern[n - 1 + s][0] * (CLS_SUBPIXEL / 16); }
+CLS_FUNC int32_t cls_sample_dy(int n, int s) { return cls_sample_pattern[n - 1 + s][1] * (CLS_SUBPIXEL / 16); }
+
+/* Does the setup triangle cover the point (dx, dy) fixed-point units from the centre of
+ * pixel (px, py) (a sample; (0, 0): the centre)? */
+CLS_FUNC int cls_covers_sample(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py, int32_t dx, int32_t dy) {
+    int64_t cx = cls_pixel_centre(px) + dx, cy = cls_pixel_centre(py) + dy;
     for (int k = 0; k < 3; ++k) {
         int j = k == 2 ? 0 : k + 1;
         if (cls_edge(t->x[k], t->y[k], t->x[j], t->y[j], cx, cy) + t->bias[k] < 0) return 0;
@@ -155,13 +172,24 @@ CLS_FUNC int cls_covers(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py)
     return 1;
 }
 
-/* Window depth of the setup triangle at the centre of pixel (px, py), clamped to [0,1].
- * The raster kernel evaluates the same expression on vectors, in the same order. */
-CLS_FUNC float cls_depth_at(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py) {
-    float dx = (float)((int32_t)cls_pixel_centre(px) - t->x[0]);
-    float dy = (float)((int32_t)cls_pixel_centre(py) - t->y[0]);
-    float z = (t->z0 + t->dzdx * dx) + t->dzdy * dy;
+/* Does the setup triangle cover the centre of pixel (px, py)? */
+CLS_FUNC int cls_covers(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py) {
+    return cls_covers_sample(t, px, py, 0, 0);
+}
+
+/* Window depth of the setup triangle at the point (dx, dy) fixed-point units from the
+ * centre of pixel (px, py), clamped to [0,1]. The raster kernel evaluates the same
+ * expression on vectors, in the same order. */
+CLS_FUNC float cls_depth_at_sample(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py, int32_t dx, int32_t dy) {
+    float fx = (float)((int32_t)cls_pixel_centre(px) + dx - t->x[0]);
+    float fy = (float)((int32_t)cls_pixel_centre(py) + dy - t->y[0]);
+    float z = (t->z0 + t->dzdx * fx) + t->dzdy * fy;
     return z < 0.0f ? 0.0f : (z > 1.0f ? 1.0f : z);
+}
+
+/* The same at the pixel centre. */
+CLS_FUNC float cls_depth_at(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int32_t py) {
+    return cls_depth_at_sample(t, px, py, 0, 0);
 }
 
 /* Pixel range [lo, hi] whose centres lie in the fixed-point interval [a, b]. */
@@ -174,10 +202,16 @@ CLS_FUNC void cls_pixel_span(int32_t a, int32_t b, int32_t size, int32_t* lo, in
     if (*hi > size - 1) *hi = size - 1;
 }
 
+/* How far (fixed-point units) a pixel's samples reach past its centre: a triangle's
+ * pixel box is widened by it when there are several samples, so that it holds every
+ * pixel with a sample inside (the patterns reach -8/16 .. 7/16 pixel). */
+CLS_FUNC int32_t cls_box_margin(uint32_t samples) { return samples > 1 ? CLS_SUBPIXEL / 2 : 0; }
+
 /* Build the screen triangle from three projected vertices. Returns 0 when it is
- * degenerate after snapping, or covers no pixel centre of the viewport. */
+ * degenerate after snapping, or its box (widened by `margin`, cls_box_margin) holds no
+ * pixel of the viewport. */
 CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* sz, uint32_t tri, int32_t width,
-                                int32_t height, ClsSetupTri* out) {
+                                int32_t height, int32_t margin, ClsSetupTri* out) {
     /* A vertex the fixed-point grid cannot hold (NaN, or beyond CLS_SCREEN_LIMIT) =>
      * nothing to cover (snapping it would overflow). */
     for (int i = 0; i < 3; ++i) {
@@ -218,8 +252,8 @@ CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* s
     maxx = x2 > maxx ? x2 : maxx;
     miny = y2 < miny ? y2 : miny;
     maxy = y2 > maxy ? y2 : maxy;
-    cls_pixel_span(minx, maxx, width, &out->min_x, &out->max_x);
-    cls_pixel_span(miny, maxy, height, &out->min_y, &out->max_y);
+    cls_pixel_span(minx - margin, maxx + margin, width, &out->min_x, &out->max_x);
+    cls_pixel_span(miny - margin, maxy + margin, height, &out->min_y, &out->max_y);
     if (out->min_x > out->max_x || out->min_y > out->max_y) return 0;
     /* Depth plane through the snapped vertices: z = z0 + dzdx * dx + dzdy * dy. */
     float dx1 = (float)(x1 - x0), dy1 = (float)(y1 - y0);
@@ -276,7 +310,8 @@ CLS_FUNC int cls_setup_fan(const ClsClipVert* poly, int n, uint32_t tri, const C
     if (n == 3) {
         float sx[3], sy[3], sz[3];
         for (int i = 0; i < 3; ++i) cls_project(poly[i], f->half_w, f->half_h, &sx[i], &sy[i], &sz[i]);
-        return cls_make_setup_tri(sx, sy, sz, tri, (int32_t)f->width, (int32_t)f->height, out);
+        return cls_make_setup_tri(sx, sy, sz, tri, (int32_t)f->width, (int32_t)f->height, cls_box_margin(f->samples),
+                                  out);
     }
     float sx[CLS_CLIP_MAX_VERTS], sy[CLS_CLIP_MAX_VERTS], sz[CLS_CLIP_MAX_VERTS];
     for (int i = 0; i < n; ++i) cls_project(poly[i], f->half_w, f->half_h, &sx[i], &sy[i], &sz[i]);
@@ -285,7 +320,8 @@ CLS_FUNC int cls_setup_fan(const ClsClipVert* poly, int n, uint32_t tri, const C
         float px[3] = {sx[0], sx[i], sx[i + 1]};
         float py[3] = {sy[0], sy[i], sy[i + 1]};
         float pz[3] = {sz[0], sz[i], sz[i + 1]};
-        count += cls_make_setup_tri(px, py, pz, tri, (int32_t)f->width, (int32_t)f->height, &out[count]);
+        count += cls_make_setup_tri(px, py, pz, tri, (int32_t)f->width, (int32_t)f->height, cls_box_margin(f->samples),
+                                    &out[count]);
     }
     return count;
 }

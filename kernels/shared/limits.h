@@ -39,6 +39,9 @@
 /* Visibility-buffer value of a pixel no triangle covers. */
 #define CLS_NO_TRIANGLE 0xFFFFFFFFu
 
+/* Multisampling: 1, 2, 4, 8 or 16 samples per pixel (coverage.h has the positions). */
+#define CLS_MAX_SAMPLES 16
+
 /* Largest image side accepted by the scene format. */
 #define CLS_MAX_IMAGE_SIZE 16384
 

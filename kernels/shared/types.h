@@ -36,6 +36,7 @@
 #define CLS_EXTRA_NORMAL_EYE 4u
 #define CLS_EXTRA_NORMAL_WORLD 8u
 #define CLS_EXTRA_BARYCENTRIC 16u
+#define CLS_EXTRA_COVERAGE 32u /* one sample per pixel only (raster_samples writes it otherwise) */
 
 /* setup_triangles' outcome byte per triangle, added up by setup_stats: bits 0-2 the
  * category (CLS_SETUP_*), bits 3-5 the number of pieces (at most CLS_MAX_SUBTRIS),
@@ -129,11 +130,11 @@ typedef struct ClsView {
     uint32_t width, height;    /* pixels, 1..CLS_MAX_IMAGE_SIZE */
     uint32_t tiles_x, tiles_y; /* ceil(size / CLS_TILE_SIZE) */
     uint32_t num_vertices, num_triangles, num_lights;
-    uint32_t alpha_test;   /* 0/1: some material has an alpha test (ClsMaterial.alpha_cutoff >= 0) */
-    uint32_t cull;         /* CLS_CULL_* */
-    uint32_t two_side;     /* 0/1: back faces lit with the negated normal */
-    uint32_t local_viewer; /* 0/1: V = normalize(-p) instead of (0,0,1) */
-    uint32_t pad0;
+    uint32_t alpha_test;       /* 0/1: some material has an alpha test (ClsMaterial.alpha_cutoff >= 0) */
+    uint32_t cull;             /* CLS_CULL_* */
+    uint32_t two_side;         /* 0/1: back faces lit with the negated normal */
+    uint32_t local_viewer;     /* 0/1: V = normalize(-p) instead of (0,0,1) */
+    uint32_t samples;          /* per pixel: 1, 2, 4, 8 or 16 (coverage.h's patterns) */
     float half_w, half_h;      /* width / 2, height / 2 */
     float guard_x, guard_y;    /* guard-band half-extent in NDC units (>= 1) */
     cls_float4 global_ambient; /* light_model.ambient */

@@ -50,6 +50,7 @@ class Material:
 class Scene:
     width: int
     height: int
+    samples: int
     shading: str
     camera: Camera
     background: Vec4
