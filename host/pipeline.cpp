@@ -146,8 +146,9 @@ class ClRenderer final : public Renderer {
           shade_(program_),
           outputs_(opt.outputs),
           profiling_((q_.queue.getInfo<CL_QUEUE_PROPERTIES>() & CL_QUEUE_PROFILING_ENABLE) != 0),
-          texture_memory_(opt.texture_memory ? opt.texture_memory
-                                             : uint64_t(q_.device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>())),
+          global_memory_(q_.device.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>()),
+          max_buffer_(q_.device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>()),
+          texture_memory_(opt.texture_memory ? opt.texture_memory : max_buffer_),
           name_(q_.device.getInfo<CL_DEVICE_NAME>() + " (" +
                 cl::Platform(q_.device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>() + ")") {}
 
@@ -254,6 +255,7 @@ class ClRenderer final : public Renderer {
         room_.guess_pairs(view);
         p.room = room_;
         // Per-view inputs, from memory that lives until the view is finished.
+        check_memory(p);
         write(scene_arrays_.objects, p.view.objects, CL_FALSE);
         write(scene_arrays_.lights, p.view.lights, CL_FALSE);
         arrays_.reserve(q_.context, view, p.room, p.want, p.view.textured_gouraud);
@@ -271,6 +273,19 @@ class ClRenderer final : public Renderer {
 
         q_.events = nullptr;
         read_back(p);
+    }
+
+    // A view whose arrays cannot fit the device fails before anything is allocated, with
+    // the memory it needs.
+    void check_memory(const Pending& p) const {
+        const ClsView& view = p.view.params;
+        const DeviceMemory m = ViewArrays::need(view, p.room, p.want, p.view.textured_gouraud);
+        if (m.total <= global_memory_ && m.largest <= max_buffer_) return;
+        auto mib = [](uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; };
+        throw DeviceError("a " + std::to_string(view.width) + " x " + std::to_string(view.height) + " view at " +
+                          std::to_string(view.samples) + " sample(s) per pixel needs " + mib(m.total) +
+                          " of device memory (the largest buffer, " + m.largest_name + ", " + mib(m.largest) + "); " +
+                          name_ + " has " + mib(global_memory_) + ", at most " + mib(max_buffer_) + " per buffer");
     }
 
     // The counters, then the outputs: into the caller's device buffers, or into `out`.
@@ -374,7 +389,8 @@ class ClRenderer final : public Renderer {
     ShadeStage shade_;
     Outputs outputs_;
     bool profiling_;
-    uint64_t texture_memory_;  // bytes for the texel array
+    uint64_t global_memory_, max_buffer_;  // the device's memory, and its largest buffer
+    uint64_t texture_memory_;              // bytes for the texel array
     std::vector<std::string> upload_warnings_;
     std::string name_;
     Scene scene_;

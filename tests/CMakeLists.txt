@@ -22,6 +22,7 @@ add_executable(clshade_tests
   test_public_header.cpp
   test_kernel_args.cpp
   test_vertex_colours.cpp
+  test_multisample.cpp
   test_textures.cpp
   test_texture_files.cpp)
 target_include_directories(clshade_tests PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)

@@ -1,8 +1,9 @@
 // test_raster.cpp [ref][cl]: which pixels a triangle covers and which triangle keeps
 // them. The coverage rule: the top-left fill rule case by case, tilings that must cover
 // every pixel exactly once, sub-pixel triangles, and huge triangles far outside the
-// screen. The tables run on the shared coverage.h directly and through whole renderers,
-// the reference and the OpenCL kernels (coverage counts from triangle ids rendered in
+// screen; with several samples per pixel, the fill rule at every sample of every
+// pattern and the tilings (near-plane clipping too) at every sample. The tables run on the shared coverage.h directly
+// and through whole renderers, the reference and the OpenCL kernels (coverage counts from triangle ids rendered in
 // scene order and reversed, on coplanar geometry where every pixel is a depth tie).
 // Then determinism: the same scene gives bit-identical output on every run (depth ties
 // go to the earlier triangle), for every work-group size and every lane width.
@@ -17,8 +18,12 @@ using namespace clshade;
 
 namespace {
 
+// Samples per pixel of the coverage tables (1: the pixel centres).
+int g_samples = 1;
+
 ClsView frame(int w, int h) {
     ClsView f{};
+    f.samples = uint32_t(g_samples);
     f.width = uint32_t(w);
     f.height = uint32_t(h);
     f.half_w = 0.5f * w;
@@ -40,9 +45,10 @@ const char* name(Source s) {
 }
 
 struct Coverage {
-    std::vector<int> count;  // pieces covering each pixel centre (from a renderer: 0, 1, or 2 for "more")
-    int w = 0, h = 0;
-    int at(int x, int y) const { return count[size_t(y) * w + x]; }
+    std::vector<int>
+        count;  // pieces covering each sample (pixel * samples + s; from a renderer: 0, 1, or 2 for "more")
+    int w = 0, h = 0, n = 1;
+    int at(int x, int y, int s = 0) const { return count[(size_t(y) * w + x) * n + s]; }
 };
 
 // The renderer that the kernel source uses (set by the [cl] test cases below).
@@ -68,6 +74,7 @@ Scene screen_scene(const ClsView& f, const std::vector<std::array<ClsClipVert, 3
     Scene s;
     s.image.width = int(f.width);
     s.image.height = int(f.height);
+    s.image.samples = int(f.samples);
     s.camera = sp.camera();
     s.objects = {test::object(m)};
     return s;
@@ -82,7 +89,8 @@ Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<std::ar
     Coverage c;
     c.w = int(f.width);
     c.h = int(f.height);
-    c.count.assign(size_t(c.w) * c.h, 0);
+    c.n = int(f.samples);
+    c.count.assign(size_t(c.w) * c.h * c.n, 0);
     r.upload(screen_scene(f, tris, false));
     Frame forward = r.render();
     r.upload(screen_scene(f, tris, true));
@@ -98,16 +106,20 @@ Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<std::ar
         cls_setup_triangle(tris[t].data(), t, &f, pieces, &k, &split, &back);
         for (int i = 0; i < k; ++i)
             for (int y = pieces[i].min_y; y <= pieces[i].max_y; ++y)
-                for (int x = pieces[i].min_x; x <= pieces[i].max_x; ++x) {
-                    if (!cls_covers(&pieces[i], x, y)) continue;
-                    size_t p = size_t(y) * c.w + x;
-                    if (shared_first[p] == none) shared_first[p] = t;
-                    shared_last[p] = t;
-                }
+                for (int x = pieces[i].min_x; x <= pieces[i].max_x; ++x)
+                    for (int s = 0; s < c.n; ++s) {
+                        if (!cls_covers_sample(&pieces[i], x, y, cls_sample_dx(c.n, s), cls_sample_dy(c.n, s)))
+                            continue;
+                        size_t p = (size_t(y) * c.w + x) * c.n + s;
+                        if (shared_first[p] == none) shared_first[p] = t;
+                        shared_last[p] = t;
+                    }
     }
     size_t other_owner = 0;
+    REQUIRE(forward.sample_triangle.size() == c.count.size());
+    REQUIRE(backward.sample_triangle.size() == c.count.size());
     for (size_t p = 0; p < c.count.size(); ++p) {
-        uint32_t first = forward.triangle[p], last = backward.triangle[p];
+        uint32_t first = forward.sample_triangle[p], last = backward.sample_triangle[p];
         other_owner += first != shared_first[p] || (last == none ? none : n - 1 - last) != shared_last[p];
         REQUIRE((first == none) == (last == none));
         if (first == none) continue;
@@ -115,7 +127,7 @@ Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<std::ar
         REQUIRE(last < n);
         c.count[p] = first == n - 1 - last ? 1 : 2;
     }
-    INFO(other_owner << " pixels owned by another triangle than the shared rule says");
+    INFO(other_owner << " samples owned by another triangle than the shared rule says");
     CHECK(other_owner == 0);
     return c;
 }
@@ -123,7 +135,9 @@ Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<std::ar
 Coverage cover(Source source, const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris,
                int* drawn = nullptr) {
     if (source == Source::Reference) {
-        auto ref = open_renderer("reference");
+        RenderOptions o;
+        o.outputs.sample_triangle = true;
+        auto ref = open_renderer("reference", o);
         return cover_rendered(*ref, f, tris, drawn);
     }
     if (source == Source::Kernels) {
@@ -133,7 +147,8 @@ Coverage cover(Source source, const ClsView& f, const std::vector<std::array<Cls
     Coverage c;
     c.w = int(f.width);
     c.h = int(f.height);
-    c.count.assign(size_t(c.w) * c.h, 0);
+    c.n = int(f.samples);
+    c.count.assign(size_t(c.w) * c.h * c.n, 0);
     if (drawn) *drawn = 0;
     for (size_t t = 0; t < tris.size(); ++t) {
         ClsSetupTri pieces[CLS_MAX_SUBTRIS];
@@ -145,7 +160,10 @@ Coverage cover(Source source, const ClsView& f, const std::vector<std::array<Cls
             CHECK(p.min_x >= 0);
             CHECK(p.max_x < c.w);
             for (int y = p.min_y; y <= p.max_y; ++y)
-                for (int x = p.min_x; x <= p.max_x; ++x) c.count[size_t(y) * c.w + x] += cls_covers(&p, x, y);
+                for (int x = p.min_x; x <= p.max_x; ++x)
+                    for (int s = 0; s < c.n; ++s)
+                        c.count[(size_t(y) * c.w + x) * c.n + s] +=
+                            cls_covers_sample(&p, x, y, cls_sample_dx(c.n, s), cls_sample_dy(c.n, s));
         }
     }
     return c;
@@ -222,7 +240,7 @@ void fan_cases(Source src) {
         }
         INFO("centre (" << centre.x << ", " << centre.y << "): " << twice << " pixels hit twice, " << holes
                         << " holes");
-        CHECK(inside == 58 * 58);
+        CHECK(inside == size_t(58 * 58 * g_samples));
         CHECK(twice == 0);
         CHECK(holes == 0);
         CHECK(c.count == whole.count);
@@ -283,6 +301,53 @@ void subpixel_cases(Source src) {
     // Collapses to zero area on the 1/256 grid: culled.
     Coverage flat = cover(src, f, {screen_tri(f, 2.0, 2.0, 9.0, 2.0, 5.0, 2.0005)}, &drawn);
     CHECK(drawn == 0);
+}
+
+// every sample of the pattern (g_samples) exactly on a top, left, bottom and right edge
+// and on a vertex
+void sample_fill_rule_cases(Source src) {
+    INFO("coverage from " << name(src) << ", " << g_samples << " samples");
+    ClsView f = frame(8, 8);
+    for (int s = 0; s < g_samples; ++s) {
+        // The sample of pixel (3, 3), in pixels.
+        const double px = 3.5 + cls_sample_dx(g_samples, s) / double(CLS_SUBPIXEL);
+        const double py = 3.5 + cls_sample_dy(g_samples, s) / double(CLS_SUBPIXEL);
+        INFO("sample " << s << " at (" << px << ", " << py << ")");
+        // A horizontal edge through it, the triangle below (a top edge) or above (a bottom edge).
+        CHECK(cover(src, f, {screen_tri(f, px - 2, py, px + 2, py, px, py + 2)}).at(3, 3, s) == 1);
+        CHECK(cover(src, f, {screen_tri(f, px - 2, py, px + 2, py, px, py - 2)}).at(3, 3, s) == 0);
+        // A vertical edge through it, the triangle to the right (a left edge) or left (a right edge).
+        CHECK(cover(src, f, {screen_tri(f, px, py - 2, px, py + 2, px + 2, py)}).at(3, 3, s) == 1);
+        CHECK(cover(src, f, {screen_tri(f, px, py - 2, px, py + 2, px - 2, py)}).at(3, 3, s) == 0);
+        // A vertex on it: of the four triangles around it, exactly one has the sample.
+        const double d[5][2] = {{2, 0}, {0, 2}, {-2, 0}, {0, -2}, {2, 0}};
+        std::vector<std::array<ClsClipVert, 3>> fan;
+        for (int k = 0; k < 4; ++k)
+            fan.push_back(screen_tri(f, px, py, px + d[k][0], py + d[k][1], px + d[k + 1][0], py + d[k + 1][1]));
+        CHECK(cover(src, f, fan).at(3, 3, s) == 1);
+    }
+}
+
+// a quad through the near plane, as two triangles sharing a diagonal: every sample of
+// what is left of it exactly once (the shared rule only: the rendered tables put every
+// triangle on one plane in front of the camera)
+void near_clipped_cases() {
+    const Source src = Source::Shared;
+    INFO(g_samples << " samples");
+    ClsView f = frame(48, 40);
+    // w = 1 throughout; z from -2 (the bottom edge, in front of the near plane z = -w) to
+    // 0.5: the lower part is clipped away along y_ndc = -0.3.
+    const ClsClipVert a{-1.3f, -1.4f, -2.0f, 1.0f}, b{1.2f, -1.4f, -2.0f, 1.0f}, c{1.2f, 1.3f, 0.5f, 1.0f},
+        d{-1.3f, 1.3f, 0.5f, 1.0f};
+    int drawn = 0;
+    Coverage pair = cover(src, f, {{a, b, c}, {a, c, d}}, &drawn);
+    CHECK(drawn == 2);
+    size_t covered = 0, twice = 0;
+    for (int v : pair.count) covered += v > 0, twice += v > 1;
+    CHECK(twice == 0);
+    // About the visible part: 48 columns by the rows above y_ndc = -0.3 (26 of 40).
+    CHECK(covered > size_t(48 * 24 * g_samples));
+    CHECK(covered < size_t(48 * 28 * g_samples));
 }
 
 TEST_CASE("huge triangles far off screen are clipped to the guard band, never dropped", "[ref][coverage]") {
@@ -351,6 +416,7 @@ TEST_CASE("coverage tables: the OpenCL renderer, vector and one-lane builds", "[
     for (int lanes : {16, 1}) {
         RenderOptions o;
         o.lanes = lanes;
+        o.outputs.sample_triangle = true;
         auto cl = test::cl_renderer(o);
         REQUIRE_CL(cl);
         g_kernels = cl.get();
@@ -359,6 +425,41 @@ TEST_CASE("coverage tables: the OpenCL renderer, vector and one-lane builds", "[
         fan_cases(Source::Kernels);
         grid_cases(Source::Kernels);
         subpixel_cases(Source::Kernels);
+        g_kernels = nullptr;
+    }
+}
+
+TEST_CASE("coverage tables at every sample of every pattern: the shared rule and the reference",
+          "[ref][coverage][multisample]") {
+    for (int n : {2, 4, 8, 16}) {
+        g_samples = n;
+        for (Source src : {Source::Shared, Source::Reference}) {
+            sample_fill_rule_cases(src);
+            fan_cases(src);
+            grid_cases(src);
+        }
+        near_clipped_cases();
+    }
+    g_samples = 1;
+}
+
+TEST_CASE("coverage tables at every sample of every pattern: the OpenCL renderer, vector and one-lane builds",
+          "[cl][coverage][multisample]") {
+    for (int lanes : {16, 1}) {
+        RenderOptions o;
+        o.lanes = lanes;
+        o.outputs.sample_triangle = true;
+        auto cl = test::cl_renderer(o);
+        REQUIRE_CL(cl);
+        g_kernels = cl.get();
+        for (int n : {2, 4, 8, 16}) {
+            g_samples = n;
+            INFO(lanes << " lanes");
+            sample_fill_rule_cases(Source::Kernels);
+            fan_cases(Source::Kernels);
+            grid_cases(Source::Kernels);
+        }
+        g_samples = 1;
         g_kernels = nullptr;
     }
 }

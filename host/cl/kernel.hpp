@@ -22,6 +22,7 @@ namespace clshade {
 template <typename T>
 class DeviceArray {
   public:
+    using value_type = T;
     DeviceArray& reserve(const cl::Context& context, size_t count) {
         const size_t bytes = std::max<size_t>(count * sizeof(T), 16);
         if (bytes > bytes_) {

@@ -25,33 +25,50 @@ bool Capacities::fit(const Capacities& used, uint32_t extra_pieces_needed, uint3
     return ok;
 }
 
-void ViewArrays::reserve(const cl::Context& c, const ClsView& view, const Capacities& room, const Outputs& want,
-                         bool textured_gouraud) {
+template <typename F>
+void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs& want, bool textured_gouraud, F&& f) {
     const size_t pixels = size_t(view.width) * view.height, tiles = size_t(view.tiles_x) * view.tiles_y;
     const size_t triangles = view.num_triangles;
-    vertices.reserve(c, view.num_vertices);
-    secondary.reserve(c, textured_gouraud ? size_t(view.num_vertices) * 2 : 0);
-    pieces.reserve(c, triangles + room.extra_pieces);
-    outcome.reserve(c, triangles);
-    stats.reserve(c, 1);
-    tile_counts.reserve(c, tiles);
-    tile_start.reserve(c, tiles);
-    tile_fill.reserve(c, tiles);
-    tile_pieces.reserve(c, room.pairs);
-    depth.reserve(c, pixels);
-    triangle.reserve(c, pixels);
-    tile_stats.reserve(c, tiles * 2);
-    visible.reserve(c, triangles);
-    tri_shade.reserve(c, triangles);
-    colour.reserve(c, want.colour ? pixels : 0);
-    colour8.reserve(c, want.colour8 ? pixels : 0);
-    object.reserve(c, want.object ? pixels : 0);
-    eye_distance.reserve(c, want.eye_distance ? pixels : 0);
-    normal_eye.reserve(c, want.normal_eye ? pixels : 0);
-    normal_world.reserve(c, want.normal_world ? pixels : 0);
-    barycentric.reserve(c, want.barycentric ? pixels : 0);
-    coverage.reserve(c, want.coverage ? pixels : 0);
-    sample_triangle.reserve(c, want.sample_triangle && view.samples > 1 ? pixels * view.samples : 0);
+    f("vertices", vertices, view.num_vertices);
+    f("secondary", secondary, textured_gouraud ? size_t(view.num_vertices) * 2 : 0);
+    f("pieces", pieces, triangles + room.extra_pieces);
+    f("outcome", outcome, triangles);
+    f("stats", stats, 1);
+    f("tile_counts", tile_counts, tiles);
+    f("tile_start", tile_start, tiles);
+    f("tile_fill", tile_fill, tiles);
+    f("tile_pieces", tile_pieces, room.pairs);
+    f("depth", depth, pixels);
+    f("triangle", triangle, pixels);
+    f("tile_stats", tile_stats, tiles * 2);
+    f("visible", visible, triangles);
+    f("tri_shade", tri_shade, triangles);
+    f("colour", colour, want.colour ? pixels : 0);
+    f("colour8", colour8, want.colour8 ? pixels : 0);
+    f("object", object, want.object ? pixels : 0);
+    f("eye_distance", eye_distance, want.eye_distance ? pixels : 0);
+    f("normal_eye", normal_eye, want.normal_eye ? pixels : 0);
+    f("normal_world", normal_world, want.normal_world ? pixels : 0);
+    f("barycentric", barycentric, want.barycentric ? pixels : 0);
+    f("coverage", coverage, want.coverage ? pixels : 0);
+    f("sample_triangle", sample_triangle, want.sample_triangle && view.samples > 1 ? pixels * view.samples : 0);
+}
+
+void ViewArrays::reserve(const cl::Context& c, const ClsView& view, const Capacities& room, const Outputs& want,
+                         bool textured_gouraud) {
+    each(view, room, want, textured_gouraud, [&](const char*, auto& array, size_t count) { array.reserve(c, count); });
+}
+
+DeviceMemory ViewArrays::need(const ClsView& view, const Capacities& room, const Outputs& want, bool textured_gouraud) {
+    DeviceMemory m;
+    ViewArrays none;  // (nothing allocated)
+    none.each(view, room, want, textured_gouraud, [&](const char* name, auto& array, size_t count) {
+        using T = typename std::decay_t<decltype(array)>::value_type;
+        const uint64_t bytes = std::max<uint64_t>(uint64_t(count) * sizeof(T), 16);
+        m.total += bytes;
+        if (bytes > m.largest) m.largest = bytes, m.largest_name = name;
+    });
+    return m;
 }
 
 }  // namespace clshade

@@ -37,6 +37,12 @@ struct Capacities {
     bool fit(const Capacities& used, uint32_t extra_pieces_needed, uint32_t pairs_needed);
 };
 
+// The device memory a view's arrays take: in all, and the largest one buffer.
+struct DeviceMemory {
+    uint64_t total = 0, largest = 0;
+    std::string largest_name;
+};
+
 struct ViewArrays {
     DeviceArray<ClsVertexOut> vertices;  // vertex -> setup, raster (alpha test), shade
     DeviceArray<cls_float4> secondary;   // vertex -> shade_triangles: textured gouraud vertices' specular part
@@ -64,6 +70,13 @@ struct ViewArrays {
     // has two entries per vertex, front and back).
     void reserve(const cl::Context& context, const ClsView& view, const Capacities& room, const Outputs& want,
                  bool textured_gouraud);
+    // What reserve() holds room for (decided before anything is allocated).
+    static DeviceMemory need(const ClsView& view, const Capacities& room, const Outputs& want, bool textured_gouraud);
+
+  private:
+    // f(name, array, count) for every array, with the count of elements it needs.
+    template <typename F>
+    void each(const ClsView& view, const Capacities& room, const Outputs& want, bool textured_gouraud, F&& f);
 };
 
 }  // namespace clshade
