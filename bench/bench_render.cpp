@@ -106,6 +106,19 @@ int main(int argc, char** argv) {
         rows.push_back({"sphere 1M 1080p", [&] { return bench::sphere_scene(W, H, 1000000); }, s});
         rows.push_back({"8 lights 1080p", [&] { return bench::lights_scene(W, H, 8); }, s});
     }
+    // Multisampled: the three 1080p scenes at 4 samples (against llvmpipe's own 4x) and 16.
+    for (int n : {4, 16}) {
+        auto at = [n](clshade::Scene s) {
+            s.image.samples = n;
+            return s;
+        };
+        const std::string x = " 1080p " + std::to_string(n) + "x";
+        const bool gl = n == 4;
+        rows.push_back({"engine" + x, [=] { return at(bench::engine_scene(W, H)); }, Shading::Phong, gl, false});
+        rows.push_back(
+            {"sphere 1M" + x, [=] { return at(bench::sphere_scene(W, H, 1000000)); }, Shading::Phong, gl, false});
+        rows.push_back({"8 lights" + x, [=] { return at(bench::lights_scene(W, H, 8)); }, Shading::Phong, gl, false});
+    }
     const std::string models = "/usr/share/assimp/models/";
     for (const char* model : {"glTF/CesiumMilkTruck/CesiumMilkTruck.gltf", "Collada/duck.dae"}) {
         const std::string path = models + model, name = std::filesystem::path(path).stem().string();

@@ -122,6 +122,35 @@ struct GlHarness::Impl {
     clshade::PreparedView frame;
     std::vector<Buffers> meshes;
     GLuint phong = 0, flat = 0;
+    GLuint fbo = 0, colour_rb = 0, depth_rb = 0;  // multisampled: the framebuffer drawn into
+
+    // A multisampled framebuffer of `samples` samples (0: none, draw into OSMesa's).
+    void multisample(int samples) {
+        if (fbo) {
+            glDeleteFramebuffers(1, &fbo);
+            glDeleteRenderbuffers(1, &colour_rb);
+            glDeleteRenderbuffers(1, &depth_rb);
+            fbo = colour_rb = depth_rb = 0;
+        }
+        if (samples <= 1) return;
+        glGenRenderbuffers(1, &colour_rb);
+        glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
+        glGenRenderbuffers(1, &depth_rb);
+        glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
+        glGenFramebuffers(1, &fbo);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
+        GLint got = 0;
+        glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &got);
+        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE || got != samples) {
+            throw std::runtime_error("no " + std::to_string(samples) + "-sample framebuffer (got " +
+                                     std::to_string(got) + ")");
+        }
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    }
 
     void set_uniforms(GLuint p, const clshade::Scene& s, size_t object) {
         glUseProgram(p);
@@ -215,6 +244,7 @@ void GlHarness::upload(const clshade::Scene& s) {
         }
     }
     m.scene = s;
+    m.multisample(s.image.samples);
     clshade::SceneBuffers flat = clshade::flatten_scene(s);
     m.frame = clshade::prepare_view(s, s.camera, flat);
     std::string header = "#version 120\n#define MAXL " + std::to_string(std::max<size_t>(1, s.lights.size())) + "\n";
@@ -252,6 +282,7 @@ void GlHarness::upload(const clshade::Scene& s) {
 void GlHarness::render(clshade::Shading mode) {
     Impl& m = *impl_;
     const clshade::Scene& s = m.scene;
+    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
     glViewport(0, 0, m.width, m.height);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
@@ -300,6 +331,13 @@ void GlHarness::render(clshade::Shading mode) {
             glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.index);
             glDrawElements(GL_TRIANGLES, b.count, GL_UNSIGNED_INT, nullptr);
         }
+    }
+    if (m.fbo) {
+        // Resolve the samples into OSMesa's buffer (the mean, as clshade's resolve).
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+        glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
     }
     glFinish();
 }

@@ -17,7 +17,9 @@ class GlHarness {
     GlHarness();
     ~GlHarness();
     std::string renderer() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
-    // Upload the scene's meshes (once) and set its lights and materials.
+    // Upload the scene's meshes (once) and set its lights and materials; with
+    // image.samples > 1, frames are drawn into a multisampled framebuffer of that many
+    // samples (llvmpipe's own multisampling) and resolved into the image.
     void upload(const clshade::Scene& scene);
     // Draw one frame of the uploaded scene in `mode` and wait for it (glFinish).
     void render(clshade::Shading mode);

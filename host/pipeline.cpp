@@ -263,12 +263,15 @@ class ClRenderer final : public Renderer {
         vertex_.run(q_, view, scene_arrays_, arrays_);
         setup_.run(q_, view, scene_arrays_, arrays_, p.room);
         bin_.run(q_, view, arrays_, p.room);
-        raster_.run(q_, view, scene_arrays_, arrays_, p.room);  // the pixel centres
-        shade_.triangles(q_, view, scene_arrays_, arrays_);
-        if (view.samples == 1)
+        if (view.samples == 1) {
+            raster_.run(q_, view, scene_arrays_, arrays_, p.room);
+            shade_.triangles(q_, view, scene_arrays_, arrays_);
             shade_.pixels(q_, view, scene_arrays_, arrays_, p.want);
-        else
+        } else {
+            // Shading records first (every drawn triangle's), then the samples resolved.
+            shade_.triangles(q_, view, scene_arrays_, arrays_);
             raster_.run_samples(q_, view, scene_arrays_, arrays_, p.room, p.want);
+        }
         shade_.extras(q_, view, scene_arrays_, arrays_, p.want, p.view.world_from_eye);
 
         q_.events = nullptr;

@@ -29,29 +29,29 @@
  * y take the 32-bit edge functions (see below). */
 #define CLS_EDGE32_EXTENT (1L << 14)
 
-/* Count row r's covered samples, then the alpha test (at the pixel centre) and the
- * depth test LESS (equal depth goes to the earlier triangle) for them. */
-#define CLS_DEPTH_TEST(r, cov)                                                                                       \
-    do {                                                                                                             \
-        covered += 1 & (cov);                                                                                        \
-        float fy = (float)((y0 + (r)) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdy - t->y[0]);                            \
-        floatN z = zx + t->dzdy * fy;                                                                                \
-        z = select(z, (floatN)(0.0f), z < 0.0f);                                                                     \
-        z = select(z, (floatN)(1.0f), z > 1.0f);                                                                     \
-        intN pass =                                                                                                  \
-            (cov) & ((z < best_z[r]) | ((z == best_z[r]) & (best_tri[r] > tri) & (best_tri[r] != CLS_NO_TRIANGLE))); \
-        if (masked && CLS_ANY(pass))                                                                                 \
-            pass = alpha_test_row(&alpha, centre_x, (float)(y0 + (r)) + 0.5f, pass, textures, texels);               \
-        best_z[r] = select(best_z[r], z, pass);                                                                      \
-        best_tri[r] = select(best_tri[r], (uintN)(tri), pass);                                                       \
+/* Count row r's covered centres (the fragments), then the alpha test (at the pixel
+ * centre) and the depth test LESS (equal depth goes to the earlier triangle) for the
+ * covered samples. */
+#define CLS_DEPTH_TEST(r, cov)                                                                           \
+    do {                                                                                                 \
+        if (s == n) covered += 1 & (cov);                                                                \
+        float fy = (float)((y0 + (r)) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdy - t->y[0]);                \
+        floatN z = zx + t->dzdy * fy;                                                                    \
+        z = select(z, (floatN)(0.0f), z < 0.0f);                                                         \
+        z = select(z, (floatN)(1.0f), z > 1.0f);                                                         \
+        intN pass = (cov) & ((z < bz[r]) | ((z == bz[r]) & (bt[r] > tri) & (bt[r] != CLS_NO_TRIANGLE))); \
+        if (masked && CLS_ANY(pass))                                                                     \
+            pass = alpha_test_row(&alpha, centre_x, (float)(y0 + (r)) + 0.5f, pass, textures, texels);   \
+        bz[r] = select(bz[r], z, pass);                                                                  \
+        bt[r] = select(bt[r], (uintN)(tri), pass);                                                       \
     } while (0)
 
-/* Rows r0..r1: a sample is covered where all three edge values are >= 0 (32- or 64-bit
- * lanes, as a 32-bit mask); then the values step to the next row and the row's samples
- * take the depth test. */
+/* Rows rs0..rs1: a sample is covered where all three edge values are >= 0 (32- or
+ * 64-bit lanes, as a 32-bit mask); then the values step to the next row and the row's
+ * covered samples take the depth test. */
 #define CLS_COVER_ROWS()                                                               \
     do {                                                                               \
-        for (int r = r0; r <= r1; ++r) {                                               \
+        for (int r = rs0; r <= rs1; ++r) {                                             \
             intN cov = convert_intN((edge[0] >= 0) & (edge[1] >= 0) & (edge[2] >= 0)); \
             edge[0] += step[0];                                                        \
             edge[1] += step[1];                                                        \
@@ -145,26 +145,29 @@ CLS_ALWAYS_INLINE void block_origin(ClsView f, uint tile, uint lid, int* x0, int
 }
 
 /* One pass of the work-item's block (rows y0 .. y0 + CLS_RASTER_ROWS - 1, columns
- * x0 + lane) over the tile's pieces begin .. end, every pixel sampled at (sdx, sdy)
- * fixed-point units from its centre (a sample of the pattern; (0, 0): the centre):
- * coverage by the shared integer edge functions and fill rule, the alpha test, window
- * depth by the shared plane and the depth test. best_z and best_tri get each pixel's
- * winner; returns the covered samples per lane. */
-CLS_ALWAYS_INLINE intN raster_pass(ClsView f, int x0, int y0, int sdx, int sdy, __global const ClsSetupTri* setup,
+ * x0 + lane) over the tile's pieces begin .. end, every pixel sampled at the n samples
+ * of its pattern (n = 0: none) and at its centre (sample n): coverage by the shared
+ * integer edge functions and fill rule, the alpha test, window depth by the shared
+ * plane and the depth test. best_z and best_tri[s * CLS_RASTER_ROWS + r] get the winner
+ * of sample s in row r; returns the covered centres per lane. */
+CLS_ALWAYS_INLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const ClsSetupTri* setup,
                                    __global const uint* tile_tris, uint begin, uint end,
                                    __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
                                    __global const ClsVertexAttr* vattr, __global const ClsObject* objects,
                                    __global const ClsMaterial* materials, __global const ClsTexture* textures,
                                    __global const float4* texels, floatN* best_z, uintN* best_tri) {
     intN px = (intN)(x0) + CLS_LANE_IDS;
-    longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdx; /* fixed-point sample positions */
-    floatN centre_x = convert_floatN(px) + 0.5f;                          /* pixel centres, in pixels */
+    longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; /* fixed-point pixel centres */
+    floatN centre_x = convert_floatN(px) + 0.5f;                    /* the same in pixels */
     /* Pixels outside the image start at depth 0: nothing passes LESS there, so they
      * never hold the block's farthest depth up. */
     intN inside_x = px < (int)f.width;
     for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
-        best_z[r] = select((floatN)(0.0f), (floatN)(1.0f), inside_x & (intN)(y0 + r < (int)f.height ? -1 : 0));
-        best_tri[r] = (uintN)(CLS_NO_TRIANGLE);
+        floatN z = select((floatN)(0.0f), (floatN)(1.0f), inside_x & (intN)(y0 + r < (int)f.height ? -1 : 0));
+        for (int s = 0; s <= n; ++s) {
+            best_z[s * CLS_RASTER_ROWS + r] = z;
+            best_tri[s * CLS_RASTER_ROWS + r] = (uintN)(CLS_NO_TRIANGLE);
+        }
     }
     intN covered = (intN)(0);
 
@@ -175,7 +178,7 @@ CLS_ALWAYS_INLINE intN raster_pass(ClsView f, int x0, int y0, int sdx, int sdy, 
     for (uint k = begin; k < end; ++k) {
         if (((k - begin) & (CLS_ZMAX_REFRESH - 1u)) == CLS_ZMAX_REFRESH - 1u) {
             floatN m = best_z[0];
-            for (int r = 1; r < CLS_RASTER_ROWS; ++r) m = max(m, best_z[r]);
+            for (int r = 1; r < (n + 1) * CLS_RASTER_ROWS; ++r) m = max(m, best_z[r]);
             block_zmax = cls_hmax_n(m);
         }
         __global const ClsSetupTri* t = &setup[tile_tris[k]];
@@ -183,13 +186,10 @@ CLS_ALWAYS_INLINE intN raster_pass(ClsView f, int x0, int y0, int sdx, int sdy, 
         /* Only the rows and columns of the block inside the triangle's box. */
         int r0 = max(t->min_y - y0, 0), r1 = min(t->max_y - y0, CLS_RASTER_ROWS - 1);
         if (r0 > r1 || t->max_x < x0 || t->min_x > x0 + CLS_LANES - 1) continue;
-        /* Window depth: the shared cls_depth_at_sample(), same order of operations. */
-        floatN zx = t->z0 + t->dzdx * convert_floatN(convert_intN(cx) - t->x[0]);
         uint tri = t->tri;
         AlphaTest alpha;
         int masked = f.alpha_test && alpha_test_setup(tri, t->x[0], t->y[0], f, tris, verts, vattr, objects, materials,
                                                       textures, &alpha);
-        long cy0 = (long)(y0 + r0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdy;
         long ex[3], ey[3];
         long extent = 0;
         for (int e = 0; e < 3; ++e) {
@@ -199,58 +199,60 @@ CLS_ALWAYS_INLINE intN raster_pass(ClsView f, int x0, int y0, int sdx, int sdy, 
             long ax = ex[e] < 0 ? -ex[e] : ex[e], ay = ey[e] < 0 ? -ey[e] : ey[e];
             extent = max(extent, max(ax, ay));
         }
-        /* Edge functions (the shared cls_edge() + fill bias) at row r0, stepped row by
-         * row. A triangle under CLS_EDGE32_EXTENT across keeps every value of the block
-         * within 32 bits (|E| < 2 * 2^14 * (2^14 + 2^12), 2^12 being a tile's width in
-         * fixed units), so half-width vectors do. */
-        if (extent < CLS_EDGE32_EXTENT) {
-            intN edge[3];
-            int step[3];
-            for (int e = 0; e < 3; ++e) {
-                long at_x0 = ex[e] * (cy0 - (long)t->y[e]) -
-                             ey[e] * ((long)x0 * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdx - (long)t->x[e]) +
-                             (long)t->bias[e];
-                edge[e] = (int)at_x0 - (int)ey[e] * CLS_SUBPIXEL * CLS_LANE_IDS;
-                step[e] = (int)ex[e] * CLS_SUBPIXEL;
+        /* The piece's vertical extent (fixed point): a sample row outside it has nothing. */
+        const int ymin = min(min(t->y[0], t->y[1]), t->y[2]), ymax = max(max(t->y[0], t->y[1]), t->y[2]);
+        for (int s = 0; s <= n; ++s) {
+            /* Sample s: its offset, its rows' best, the depth plane at its columns (the
+             * shared cls_depth_at_sample(), same order of operations). */
+            const int sdx = s < n ? cls_sample_dx(n, s) : 0, sdy = s < n ? cls_sample_dy(n, s) : 0;
+            floatN* bz = best_z + s * CLS_RASTER_ROWS;
+            uintN* bt = best_tri + s * CLS_RASTER_ROWS;
+            /* The rows whose sample lies within the piece's vertical extent. */
+            int lo, hi;
+            cls_pixel_span(ymin - sdy, ymax - sdy, (int)f.height, &lo, &hi);
+            const int rs0 = max(r0, lo - y0), rs1 = min(r1, hi - y0);
+            if (rs0 > rs1) continue;
+            floatN zx = t->z0 + t->dzdx * convert_floatN(convert_intN(cx) + sdx - t->x[0]);
+            long cy0 = (long)(y0 + rs0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdy;
+            /* Edge functions (the shared cls_edge() + fill bias) at row r0, stepped row by
+             * row. A triangle under CLS_EDGE32_EXTENT across keeps every value of the block
+             * within 32 bits (|E| < 2 * 2^14 * (2^14 + 2^12), 2^12 being a tile's width in
+             * fixed units), so half-width vectors do. */
+            if (extent < CLS_EDGE32_EXTENT) {
+                intN edge[3];
+                int step[3];
+                for (int e = 0; e < 3; ++e) {
+                    long at_x0 = ex[e] * (cy0 - (long)t->y[e]) -
+                                 ey[e] * ((long)x0 * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdx - (long)t->x[e]) +
+                                 (long)t->bias[e];
+                    edge[e] = (int)at_x0 - (int)ey[e] * CLS_SUBPIXEL * CLS_LANE_IDS;
+                    step[e] = (int)ex[e] * CLS_SUBPIXEL;
+                }
+                CLS_COVER_ROWS();
+            } else {
+                longN edge[3];
+                long step[3];
+                for (int e = 0; e < 3; ++e) {
+                    edge[e] = ex[e] * (cy0 - (long)t->y[e]) - ey[e] * (cx + sdx - (long)t->x[e]) + (long)t->bias[e];
+                    step[e] = ex[e] * CLS_SUBPIXEL;
+                }
+                CLS_COVER_ROWS();
             }
-            CLS_COVER_ROWS();
-        } else {
-            longN edge[3];
-            long step[3];
-            for (int e = 0; e < 3; ++e) {
-                edge[e] = ex[e] * (cy0 - (long)t->y[e]) - ey[e] * (cx - (long)t->x[e]) + (long)t->bias[e];
-                step[e] = ex[e] * CLS_SUBPIXEL;
-            }
-            CLS_COVER_ROWS();
         }
     }
 
     return covered;
 }
 
-__kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
-                           __global const uint* tile_tris, __global const uint* tile_start,
-                           __global const uint* tile_counts, __global const ClsTriangleIn* tris,
-                           __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
-                           __global const ClsObject* objects, __global const ClsMaterial* materials,
-                           __global const ClsTexture* textures, __global const float4* texels,
-                           __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats,
-                           __global uint* visible) {
-    __local uint fragments, covered_pixels;
-    uint tile = get_group_id(0);
-    uint lid = get_local_id(0);
-    if (lid == 0) fragments = covered_pixels = 0;
+/* The block's pixel centres (best_z, best_tri: one row each) that lie inside the
+ * image into vis_depth and vis_tri, each winner marked in `visible` (if given), and the
+ * tile's counters: fragments (covered centres) and covered pixels. Every work-item of
+ * the group calls it. */
+CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int y0, intN covered, const floatN* best_z,
+                                     const uintN* best_tri, __global float* vis_depth, __global uint* vis_tri,
+                                     __global uint* tile_stats, __global uint* visible, __local uint* group_counts) {
+    if (lid == 0) group_counts[0] = group_counts[1] = 0;
     barrier(CLK_LOCAL_MEM_FENCE);
-
-    int x0, y0;
-    block_origin(f, tile, lid, &x0, &y0);
-    /* (A list cut short by pair_capacity only happens in a frame that is drawn again.) */
-    uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
-    floatN best_z[CLS_RASTER_ROWS];
-    uintN best_tri[CLS_RASTER_ROWS];
-    intN covered = raster_pass(f, x0, y0, 0, 0, setup, tile_tris, begin, end, tris, verts, vattr, objects, materials,
-                               textures, texels, best_z, best_tri);
-
     /* Write the pixels that lie inside the image; count fragments and covered pixels. */
     int counts[CLS_LANES];
     vstoreN(covered, 0, counts);
@@ -276,25 +278,49 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
         for (int l = 0; l < CLS_LANES && x0 + l < (int)f.width; ++l) {
             pixels += ids[l] != CLS_NO_TRIANGLE;
             /* Mark the triangle visible (once per run of equal ids; every writer stores 1). */
-            if (ids[l] != CLS_NO_TRIANGLE && (l == 0 || ids[l] != ids[l - 1])) visible[ids[l]] = 1u;
+            if (visible && ids[l] != CLS_NO_TRIANGLE && (l == 0 || ids[l] != ids[l - 1])) visible[ids[l]] = 1u;
         }
     }
-    atomic_add(&fragments, frags);
-    atomic_add(&covered_pixels, pixels);
+    atomic_add(&group_counts[0], frags);
+    atomic_add(&group_counts[1], pixels);
     barrier(CLK_LOCAL_MEM_FENCE);
     if (lid == 0) {
-        tile_stats[2 * tile] = fragments;
-        tile_stats[2 * tile + 1] = covered_pixels;
+        tile_stats[2 * tile] = group_counts[0];
+        tile_stats[2 * tile + 1] = group_counts[1];
     }
 }
 
-/* Multisampling (f.samples > 1), after raster_tiles (the pixel centres: depth, ids and
- * every output but colour) and shade_triangles (every drawn triangle's record): one
- * pass of the block per sample of the pattern, each sample's winner kept on chip, then
- * the resolve. Each (pixel, triangle) pair that owns a sample is shaded once, at the
- * pixel centre (fragment.h; later samples of the same triangle reuse its colour), a
- * sample no triangle owns is the background, and the pixel is the plain mean of its
- * samples' colours in sample order, before the 8-bit conversion. Writes the colour
+__kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
+                           __global const uint* tile_tris, __global const uint* tile_start,
+                           __global const uint* tile_counts, __global const ClsTriangleIn* tris,
+                           __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                           __global const ClsObject* objects, __global const ClsMaterial* materials,
+                           __global const ClsTexture* textures, __global const float4* texels,
+                           __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats,
+                           __global uint* visible) {
+    uint tile = get_group_id(0);
+    uint lid = get_local_id(0);
+    int x0, y0;
+    block_origin(f, tile, lid, &x0, &y0);
+    /* (A list cut short by pair_capacity only happens in a frame that is drawn again.) */
+    uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
+    floatN best_z[CLS_RASTER_ROWS];
+    uintN best_tri[CLS_RASTER_ROWS];
+    intN covered = raster_pass(f, x0, y0, 0, setup, tile_tris, begin, end, tris, verts, vattr, objects, materials,
+                               textures, texels, best_z, best_tri);
+
+    __local uint counts[2]; /* the tile's fragments and covered pixels */
+    write_centres(f, tile, lid, x0, y0, covered, best_z, best_tri, vis_depth, vis_tri, tile_stats, visible, counts);
+}
+
+/* Multisampling (f.samples > 1), in place of raster_tiles and after shade_triangles
+ * (every drawn triangle's record): one pass of the block over the tile's pieces for
+ * every sample of the pattern and the pixel centre, each sample's winner kept on chip;
+ * the centres are written as raster_tiles writes them (depth, ids, the counters: every
+ * output but colour is the centre's), then the samples are resolved row by row. Each (pixel, triangle) pair
+ * that owns a sample is shaded once, at the pixel centre (fragment.h, the row's pairs
+ * CLS_LANES at a time), a sample no triangle owns is the background, and the pixel is
+ * the plain mean of its samples' colours in sample order, before the 8-bit conversion. Writes the colour
  * (float and/or 8-bit), the coverage (the fraction of owned samples) and, if asked for,
  * every sample's triangle (sample_tri[pixel * samples + s]). */
 __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
@@ -305,68 +331,85 @@ __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint 
                              __global const ClsTexture* textures, __global const float4* texels,
                              __global const ClsLight* lights, __global const ClsTriShade* tri_shade, uint write_float,
                              __global float4* colour, uint write_8bit, __global uchar4* colour8, uint write_coverage,
-                             __global float* coverage, uint write_samples, __global uint* sample_tri) {
+                             __global float* coverage, uint write_samples, __global uint* sample_tri,
+                             __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats) {
     uint tile = get_group_id(0);
+    uint lid = get_local_id(0);
     int x0, y0;
-    block_origin(f, tile, get_local_id(0), &x0, &y0);
+    block_origin(f, tile, lid, &x0, &y0);
     uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
     const int n = (int)f.samples;
-    uint ids[CLS_MAX_SAMPLES][CLS_RASTER_ROWS][CLS_LANES];
-    for (int s = 0; s < n; ++s) {
-        floatN best_z[CLS_RASTER_ROWS];
-        uintN best_tri[CLS_RASTER_ROWS];
-        raster_pass(f, x0, y0, cls_sample_dx(n, s), cls_sample_dy(n, s), setup, tile_tris, begin, end, tris, verts,
-                    vattr, objects, materials, textures, texels, best_z, best_tri);
-        for (int r = 0; r < CLS_RASTER_ROWS; ++r) vstoreN(best_tri[r], 0, ids[s][r]);
-    }
+    floatN best_z[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
+    uintN best_tri[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
+    intN covered = raster_pass(f, x0, y0, n, setup, tile_tris, begin, end, tris, verts, vattr, objects, materials,
+                               textures, texels, best_z, best_tri);
+    __local uint counts[2];
+    write_centres(f, tile, lid, x0, y0, covered, best_z + n * CLS_RASTER_ROWS, best_tri + n * CLS_RASTER_ROWS,
+                  vis_depth, vis_tri, tile_stats, 0, counts);
 
-    float cx[CLS_LANES], cy[CLS_LANES];
-    for (int l = 0; l < CLS_LANES; ++l) cx[l] = (float)(x0 + l) + 0.5f;
     const float inv_n = 1.0f / (float)n;
     for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
         int y = y0 + r;
         if (y >= (int)f.height) break;
-        for (int l = 0; l < CLS_LANES; ++l) cy[l] = (float)y + 0.5f;
-        floatN layer[CLS_MAX_SAMPLES][4], sum[4] = {(floatN)(0.0f), (floatN)(0.0f), (floatN)(0.0f), (floatN)(0.0f)};
-        intN owned = (intN)(0);
+        /* The row's (pixel, triangle) pairs, each once (CLS_NO_TRIANGLE: the
+         * background), sample by sample: pair_of[s][l] is sample s of pixel l's. */
+        uint ids[CLS_MAX_SAMPLES][CLS_LANES], pair_id[CLS_MAX_SAMPLES * CLS_LANES];
+        float pair_x[CLS_MAX_SAMPLES * CLS_LANES];
+        int pair_of[CLS_MAX_SAMPLES][CLS_LANES], pairs = 0;
         for (int s = 0; s < n; ++s) {
-            uintN idv = vloadN(0, ids[s][r]);
-            owned += 1 & (idv != CLS_NO_TRIANGLE);
-            /* Lanes whose triangle an earlier sample of the pixel has: its colour. */
-            intN seen = (intN)(0);
-            floatN c[4] = {(floatN)(0.0f), (floatN)(0.0f), (floatN)(0.0f), (floatN)(0.0f)};
-            for (int t = 0; t < s; ++t) {
-                intN same = (idv == vloadN(0, ids[t][r])) & ~seen;
-                for (int k = 0; k < 4; ++k) c[k] = select(c[k], layer[t][k], same);
-                seen |= same;
-            }
-            if (!CLS_ALL(seen)) {
-                floatN shaded[4];
-                cls_shade_block(ids[s][r], cx, cy, f, materials, lights, tri_shade, textures, texels, shaded);
-                for (int k = 0; k < 4; ++k) c[k] = select(shaded[k], c[k], seen);
-            }
-            for (int k = 0; k < 4; ++k) {
-                layer[s][k] = c[k];
-                sum[k] += c[k];
+            vstoreN(best_tri[s * CLS_RASTER_ROWS + r], 0, ids[s]);
+            for (int l = 0; l < CLS_LANES; ++l) {
+                int t = 0;
+                while (t < s && ids[t][l] != ids[s][l]) ++t;
+                if (t < s) {
+                    pair_of[s][l] = pair_of[t][l];
+                    continue;
+                }
+                pair_of[s][l] = pairs;
+                pair_id[pairs] = ids[s][l];
+                pair_x[pairs++] = (float)(x0 + l) + 0.5f;
             }
         }
-        for (int k = 0; k < 4; ++k) sum[k] *= inv_n;
+        /* Each pair shaded once at its pixel's centre, CLS_LANES pairs at a time. */
+        float pair_colour[4][CLS_MAX_SAMPLES * CLS_LANES], cy[CLS_LANES];
+        for (int l = 0; l < CLS_LANES; ++l) cy[l] = (float)y + 0.5f;
+        for (int first = 0; first < pairs; first += CLS_LANES) {
+            uint chunk[CLS_LANES];
+            float cx[CLS_LANES];
+            for (int l = 0; l < CLS_LANES; ++l) {
+                const int k = min(first + l, pairs - 1);
+                chunk[l] = first + l < pairs ? pair_id[k] : CLS_NO_TRIANGLE;
+                cx[l] = pair_x[k];
+            }
+            floatN c[4];
+            cls_shade_block(chunk, cx, cy, f, materials, lights, tri_shade, textures, texels, c);
+            for (int k = 0; k < 4; ++k) vstoreN(c[k], 0, &pair_colour[k][first]);
+        }
+        /* The mean of each pixel's samples, in sample order; the owned fraction. */
+        float C[4][CLS_LANES], cov[CLS_LANES];
+        for (int l = 0; l < CLS_LANES; ++l) {
+            float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+            int owned = 0;
+            for (int s = 0; s < n; ++s) {
+                for (int k = 0; k < 4; ++k) sum[k] += pair_colour[k][pair_of[s][l]];
+                owned += ids[s][l] != CLS_NO_TRIANGLE;
+            }
+            for (int k = 0; k < 4; ++k) C[k][l] = sum[k] * inv_n;
+            cov[l] = (float)owned * inv_n;
+        }
+        uint packed[CLS_LANES];
+        vstoreN(cls_to_8bit_n(vloadN(0, C[0])) | (cls_to_8bit_n(vloadN(0, C[1])) << 8) |
+                    (cls_to_8bit_n(vloadN(0, C[2])) << 16) | (cls_to_8bit_n(vloadN(0, C[3])) << 24),
+                0, packed);
         /* The row's pixels inside the image. */
         uint row = (uint)y * f.width + (uint)x0;
-        float C[4][CLS_LANES], cov[CLS_LANES];
-        uint packed[CLS_LANES];
-        for (int k = 0; k < 4; ++k) vstoreN(sum[k], 0, C[k]);
-        vstoreN(convert_floatN(owned) * inv_n, 0, cov);
-        vstoreN(cls_to_8bit_n(sum[0]) | (cls_to_8bit_n(sum[1]) << 8) | (cls_to_8bit_n(sum[2]) << 16) |
-                    (cls_to_8bit_n(sum[3]) << 24),
-                0, packed);
         for (int l = 0; l < CLS_LANES && x0 + l < (int)f.width; ++l) {
             uint p = row + (uint)l;
             if (write_float) colour[p] = (float4)(C[0][l], C[1][l], C[2][l], C[3][l]);
             if (write_8bit) ((__global uint*)colour8)[p] = packed[l];
             if (write_coverage) coverage[p] = cov[l];
             if (write_samples)
-                for (int s = 0; s < n; ++s) sample_tri[p * (uint)n + (uint)s] = ids[s][r][l];
+                for (int s = 0; s < n; ++s) sample_tri[p * (uint)n + (uint)s] = ids[s][l];
         }
     }
 }

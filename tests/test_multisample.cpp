@@ -76,7 +76,8 @@ TEST_CASE("sample patterns: the Direct3D 11 standard positions, on the fixed-poi
     }
 }
 
-TEST_CASE("resolve in closed form: an edge that splits a pixel's samples 2/2 gives the mean", "[cl][ref][multisample]") {
+TEST_CASE("resolve in closed form: an edge that splits a pixel's samples 2/2 gives the mean",
+          "[cl][ref][multisample]") {
     // A vertical edge through the centres of column 7 (x = 7.5): of the 4x pattern's
     // samples, x offsets -2, 6, -6, 2 sixteenths, two lie left and two right.
     const glm::vec4 red(1, 0, 0, 1), blue(0, 0, 1, 0.5f);
@@ -221,5 +222,5 @@ TEST_CASE("16384 x 16384 at 16 samples: the memory is decided before anything is
     }
     cl->upload(s);
     CHECK_THROWS_WITH(cl->render(), Catch::Contains("16384 x 16384 view at 16 sample(s) per pixel needs") &&
-                                         Catch::Contains("the largest buffer, sample_triangle, 16384 MiB"));
+                                        Catch::Contains("the largest buffer, sample_triangle, 16384 MiB"));
 }

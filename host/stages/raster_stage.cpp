@@ -14,7 +14,8 @@ RasterStage::RasterStage(const ProgramInfo& p)
                {"f",       "setup",          "pair_capacity", "tile_tris",     "tile_start", "tile_counts",
                 "tris",    "verts",          "vattr",         "objects",       "materials",  "textures",
                 "texels",  "lights",         "tri_shade",     "write_float",   "colour",     "write_8bit",
-                "colour8", "write_coverage", "coverage",      "write_samples", "sample_tri"}) {
+                "colour8", "write_coverage", "coverage",      "write_samples", "sample_tri", "vis_depth",
+                "vis_tri", "tile_stats"}) {
     if (local_ > tiles_.max_local_size()) {
         throw DeviceError("raster_tiles needs work-groups of " + std::to_string(local_) + " but the device allows " +
                           std::to_string(tiles_.max_local_size()) + "; use more lanes");
@@ -35,7 +36,8 @@ void RasterStage::run_samples(Queue& q, const ClsView& view, const SceneArrays& 
     samples_.launch(q, tiles * local_, local_, view, a.pieces, room.pairs, a.tile_pieces, a.tile_start, a.tile_counts,
                     scene.triangles, a.vertices, scene.vertex_attrs, scene.objects, scene.materials, scene.textures,
                     scene.texels, scene.lights, a.tri_shade, cl_uint(want.colour), a.colour, cl_uint(want.colour8),
-                    a.colour8, cl_uint(want.coverage), a.coverage, cl_uint(want.sample_triangle), a.sample_triangle);
+                    a.colour8, cl_uint(want.coverage), a.coverage, cl_uint(want.sample_triangle), a.sample_triangle,
+                    a.depth, a.triangle, a.tile_stats);
 }
 
 }  // namespace clshade

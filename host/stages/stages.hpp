@@ -74,8 +74,9 @@ class RasterStage {
   public:
     explicit RasterStage(const ProgramInfo& p);
     void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room);
-    // Several samples per pixel (after run and ShadeStage::triangles): the samples'
-    // passes and the resolve, into the colour outputs, coverage and sample_triangle.
+    // Several samples per pixel (in place of run, after ShadeStage::triangles): the
+    // centres as run has them, the samples, and the resolve into the colour outputs,
+    // coverage and sample_triangle.
     void run_samples(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room,
                      const Outputs& want);
 
@@ -90,7 +91,7 @@ class RasterStage {
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
            Global<const ClsLight>, Global<const ClsTriShade>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>,
-           cl_uint, Global<cl_float>, cl_uint, Global<cl_uint>>
+           cl_uint, Global<cl_float>, cl_uint, Global<cl_uint>, Global<cl_float>, Global<cl_uint>, Global<cl_uint>>
         samples_;
 };
 
