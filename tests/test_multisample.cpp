@@ -5,6 +5,7 @@
 // view at 16 samples needs, decided before anything is allocated. (The fill rule and the
 // tilings at every sample: test_raster.cpp.)
 #include <algorithm>
+#include <filesystem>
 
 #include "helpers.hpp"
 #include "scene_buffers.hpp"
@@ -223,4 +224,32 @@ TEST_CASE("16384 x 16384 at 16 samples: the memory is decided before anything is
     cl->upload(s);
     CHECK_THROWS_WITH(cl->render(), Catch::Contains("16384 x 16384 view at 16 sample(s) per pixel needs") &&
                                         Catch::Contains("the largest buffer, sample_triangle, 16384 MiB"));
+}
+
+TEST_CASE("the CLI: --samples, --coverage and their bad values", "[cl][multisample][cli]") {
+    const std::filesystem::path d = std::filesystem::path(CLSHADE_TEST_TMP) / "multisample-cli";
+    std::filesystem::create_directories(d);
+    const std::string scene = std::string(CLSHADE_SOURCE_DIR) + "/examples/showcase.json";
+    const std::string png = (d / "aa.png").string(), exr = (d / "coverage.exr").string();
+    test::CliRun ok = test::run_cli("render \"" + scene + "\" --width 96 --height 54 --samples 4 -o \"" + png +
+                                    "\" --coverage \"" + exr + "\"");
+    INFO(ok.output);
+    REQUIRE(ok.code == 0);
+    const Image coverage = read_image(exr);
+    REQUIRE(coverage.channels == 1);
+    size_t partial = 0;
+    for (float c : coverage.pixels) {
+        CHECK((c == 0.0f || c == 0.25f || c == 0.5f || c == 0.75f || c == 1.0f));
+        partial += c > 0.0f && c < 1.0f;
+    }
+    CHECK(partial > 0);  // the spheres' outlines
+    // A sample count that is not one, and a coverage file that cannot hold floats: exit 2, no file.
+    const std::string bad = (d / "bad.png").string();
+    test::CliRun three = test::run_cli("render \"" + scene + "\" --samples 3 -o \"" + bad + "\"");
+    CHECK(three.code == 2);
+    CHECK(three.output.find("--samples") != std::string::npos);
+    test::CliRun eight_bit = test::run_cli("render \"" + scene + "\" --coverage \"" + bad + "\" -o \"" + bad + "\"");
+    CHECK(eight_bit.code == 2);
+    CHECK(eight_bit.output.find("--coverage") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(bad));
 }

@@ -202,6 +202,32 @@ def test_texture_from_numpy():
         scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=uvs[:3])
 
 
+def test_multisampling_from_python():
+    # A quad edge-on to nothing: at 4 samples the colour along its outline blends with
+    # the background, coverage says by how much, every sample has its triangle, and the
+    # triangle ids stay the pixel centres' (as at one sample).
+    scene = head_on_scene(32, 32)
+    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, rotate=(20, 0, 0, 1))
+    outputs = ["colour", "triangle", "coverage", "sample_triangle"]
+    one = clshade.Renderer("cpu", outputs=outputs)
+    one.upload(scene)
+    centre = one.render()
+    assert scene.samples == 1
+    scene.samples = 4
+    for device in ("cpu", "reference"):
+        r = clshade.Renderer(device, outputs=outputs)
+        r.upload(scene)
+        f = r.render()
+        assert f["sample_triangle"].shape == (32, 32, 4)
+        assert set(np.unique(f["coverage"])) <= {0.0, 0.25, 0.5, 0.75, 1.0}
+        assert ((f["coverage"] > 0) & (f["coverage"] < 1)).sum() > 0
+        assert np.array_equal(f["triangle"], centre["triangle"])
+        owned = (f["sample_triangle"] != 0xFFFFFFFF).mean(axis=2)
+        assert np.array_equal(owned, f["coverage"])
+    with pytest.raises(clshade.InputError, match="samples: 3 is not a sample count"):
+        scene.samples = 3
+
+
 def test_keyword_classes_validate_where_the_value_is_given():
     cam = clshade.Camera(eye=(0, 0, 4), target=(0, 0, 0), fovy=40)
     assert cam.fovy == 40 and "Camera(eye=(0, 0, 4)" in repr(cam)
