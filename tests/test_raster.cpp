@@ -325,6 +325,13 @@ void sample_fill_rule_cases(Source src) {
         for (int k = 0; k < 4; ++k)
             fan.push_back(screen_tri(f, px, py, px + d[k][0], py + d[k][1], px + d[k + 1][0], py + d[k + 1][1]));
         CHECK(cover(src, f, fan).at(3, 3, s) == 1);
+        // A sliver around the sample alone, between pixel centres: drawn, and it has the sample.
+        if (cls_sample_dx(g_samples, s) == 0) continue;
+        int drawn = 0;
+        Coverage sliver =
+            cover(src, f, {screen_tri(f, px - 0.04, py - 1.5, px + 0.04, py - 1.5, px, py + 1.5)}, &drawn);
+        CHECK(drawn == 1);
+        CHECK(sliver.at(3, 3, s) == 1);
     }
 }
 
