@@ -113,6 +113,23 @@ TEST_CASE("a texture over the size limits is read downscaled, with a warning", "
     CHECK(has_warning(m.warnings, {(d / "big.ppm").string(), "\"skin\"", "16386 x 4", "downscaled to 8193 x 2"}));
 }
 
+TEST_CASE("a texture named in another case than its file is found, if only one matches", "[textures][scene]") {
+    // Old formats spell TEST.PNG for test.png (3DS/cube_with_diffuse_texture.3DS).
+    fs::path d = dir("case");
+    write_ppm(d / "skin.ppm");
+    Mesh m = load_mesh(obj_quad(d, "SKIN.PPM"));
+    REQUIRE(m.parts[0].material.texture);
+    CHECK(m.parts[0].material.texture->source == (d / "skin.ppm").string());
+    CHECK(m.warnings.empty());
+    // Two files that differ only in case: neither is guessed.
+    fs::path two = dir("case-two");
+    write_ppm(two / "skin.ppm");
+    write_ppm(two / "Skin.ppm");
+    Mesh ambiguous = load_mesh(obj_quad(two, "SKIN.PPM"));
+    CHECK(!ambiguous.parts[0].material.texture);
+    CHECK(has_warning(ambiguous.warnings, {"SKIN.PPM", "no such file"}));
+}
+
 TEST_CASE("a texture outside the model's folder is not read", "[textures][scene]") {
     fs::path d = dir("confined");
     fs::create_directories(d / "model");

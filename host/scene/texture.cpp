@@ -7,6 +7,7 @@
 #include "scene/texture.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <map>
 #include <tuple>
@@ -172,6 +173,29 @@ std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& wh
     return decode("embedded." + ext, &memory, why, downscaled, ext);
 }
 
+// A file the model names in another case than the folder has it (old formats spell
+// TEST.PNG for test.png): the one entry of its folder whose name matches it but for
+// case, if there is exactly one and it is inside the model's folder; else `file`.
+std::string same_name_any_case(const std::string& file, const fs::path& root) {
+    auto lower = [](std::string s) {
+        for (char& c : s) c = char(std::tolower((unsigned char)c));
+        return s;
+    };
+    const fs::path p(file);
+    const std::string want = lower(p.filename().string());
+    std::string found;
+    std::error_code ec;
+    int entries = 0;
+    for (fs::directory_iterator it(p.parent_path(), ec), end; !ec && it != end && entries < 100000;
+         it.increment(ec), ++entries) {
+        if (lower(it->path().filename().string()) != want) continue;
+        if (!found.empty()) return file;  // more than one: the file's own name decides
+        found = it->path().string();
+    }
+    std::string resolved;
+    return !found.empty() && confined(found, root, resolved) ? resolved : file;
+}
+
 }  // namespace
 
 void attach_textures(ImportedMesh& im, const std::string& model, const fs::path& root) {
@@ -220,6 +244,7 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
                 t = decode_embedded(im.embedded[size_t(r.embedded)], why, downscaled);
             } else {
                 std::error_code ec;
+                if (!fs::exists(file, ec)) file = same_name_any_case(file, root);
                 if (!fs::exists(file, ec))
                     why = "no such file";
                 else if (!fs::is_regular_file(file, ec))

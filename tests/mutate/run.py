@@ -39,6 +39,8 @@ GROUPS = [
     "[overflow]",
     "[async]",
     "[determinism]",
+    "[textures]",
+    "[multisample]",
     "[examples]",
     "[ref]",
 ]
