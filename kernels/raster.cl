@@ -317,12 +317,13 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
  * (every drawn triangle's record): one pass of the block over the tile's pieces for
  * every sample of the pattern and the pixel centre, each sample's winner kept on chip;
  * the centres are written as raster_tiles writes them (depth, ids, the counters: every
- * output but colour is the centre's), then the samples are resolved row by row. Each (pixel, triangle) pair
- * that owns a sample is shaded once, at the pixel centre (fragment.h, the row's pairs
- * CLS_LANES at a time), a sample no triangle owns is the background, and the pixel is
- * the plain mean of its samples' colours in sample order, before the 8-bit conversion. Writes the colour
- * (float and/or 8-bit), the coverage (the fraction of owned samples) and, if asked for,
- * every sample's triangle (sample_tri[pixel * samples + s]). */
+ * output but colour is the centre's), then the samples are resolved row by row. Each
+ * (pixel, triangle) pair that owns a sample is shaded once, at the pixel centre
+ * (fragment.h, the row's pairs CLS_LANES at a time), a sample no triangle owns is the
+ * background, and the pixel is the plain mean of its samples' colours in sample order,
+ * before the 8-bit conversion. Writes the colour (float and/or 8-bit), the coverage (the
+ * fraction of owned samples) and, if asked for, every sample's triangle
+ * (sample_tri[pixel * samples + s]). */
 __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
                              __global const uint* tile_tris, __global const uint* tile_start,
                              __global const uint* tile_counts, __global const ClsTriangleIn* tris,

@@ -108,7 +108,12 @@ TEST_CASE("resolve in closed form: an edge that splits a pixel's samples 2/2 giv
     // Half the samples over the background: coverage 1/2, colour the mean with it.
     Scene half = two_colours(7.5, red, blue);
     half.objects.pop_back();
-    Frame f = render_with(*cl, half, 4);
+    Frame f = render_with(*cl, half, 4), centres = render_with(*cl, half, 1);
+    // The counters are the centres' too: column 7's centres lie on the quad's right edge
+    // (not covered), its samples left of them are.
+    CHECK(f.stats.fragments == centres.stats.fragments);
+    CHECK(f.stats.pixels_covered == centres.stats.pixels_covered);
+    CHECK(f.stats.pixels_covered == 7 * 16);
     CHECK(f.coverage.at(7, 5, 0) == 0.5f);
     CHECK(f.coverage.at(3, 5, 0) == 1.0f);
     CHECK(f.coverage.at(11, 5, 0) == 0.0f);

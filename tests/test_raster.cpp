@@ -419,7 +419,9 @@ TEST_CASE("coverage tables: the shared rule and the reference renderer", "[ref][
     }
 }
 
-TEST_CASE("coverage tables: the OpenCL renderer, vector and one-lane builds", "[cl][coverage]") {
+// `tables()` with g_kernels the OpenCL renderer, in its vector and one-lane builds.
+template <typename F>
+void on_kernels(F&& tables) {
     for (int lanes : {16, 1}) {
         RenderOptions o;
         o.lanes = lanes;
@@ -428,12 +430,18 @@ TEST_CASE("coverage tables: the OpenCL renderer, vector and one-lane builds", "[
         REQUIRE_CL(cl);
         g_kernels = cl.get();
         INFO(lanes << " lanes");
+        tables();
+        g_kernels = nullptr;
+    }
+}
+
+TEST_CASE("coverage tables: the OpenCL renderer, vector and one-lane builds", "[cl][coverage]") {
+    on_kernels([] {
         fill_rule_cases(Source::Kernels);
         fan_cases(Source::Kernels);
         grid_cases(Source::Kernels);
         subpixel_cases(Source::Kernels);
-        g_kernels = nullptr;
-    }
+    });
 }
 
 TEST_CASE("coverage tables at every sample of every pattern: the shared rule and the reference",
@@ -452,23 +460,15 @@ TEST_CASE("coverage tables at every sample of every pattern: the shared rule and
 
 TEST_CASE("coverage tables at every sample of every pattern: the OpenCL renderer, vector and one-lane builds",
           "[cl][coverage][multisample]") {
-    for (int lanes : {16, 1}) {
-        RenderOptions o;
-        o.lanes = lanes;
-        o.outputs.sample_triangle = true;
-        auto cl = test::cl_renderer(o);
-        REQUIRE_CL(cl);
-        g_kernels = cl.get();
+    on_kernels([] {
         for (int n : {2, 4, 8, 16}) {
             g_samples = n;
-            INFO(lanes << " lanes");
             sample_fill_rule_cases(Source::Kernels);
             fan_cases(Source::Kernels);
             grid_cases(Source::Kernels);
         }
         g_samples = 1;
-        g_kernels = nullptr;
-    }
+    });
 }
 
 TEST_CASE("the same scene twice is bit-identical", "[cl][determinism]") {

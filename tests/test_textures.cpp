@@ -401,3 +401,43 @@ TEST_CASE("textures over the device's texture memory are downscaled a level at a
     auto none = test::cl_renderer(options);
     CHECK_THROWS_WITH(none->upload(s), Catch::Contains("textures do not fit the device's 16 bytes"));
 }
+
+TEST_CASE("two-sided lighting on a textured back face: each side's own two parts", "[cl][ref][textures]") {
+    // A back-facing quad whose stored normal faces away: lit with the negated normal,
+    // head-on, so its secondary (specular) part is the back side's, not the front's 0.
+    test::ScreenPlane sp;
+    Scene s = scene_of(sp);
+    s.light_model.two_side = true;
+    Light l;
+    l.position = glm::vec4(0, 0, 1, 0);
+    l.diffuse = l.specular = glm::vec4(1.0f);
+    s.lights = {l};
+    Material m;
+    m.ambient = glm::vec4(0, 0, 0, 1);
+    m.diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+    m.specular = glm::vec4(0.4f, 0.4f, 0.4f, 1.0f);
+    m.shininess = 8.0f;
+    m.texture = texture(4, 4, [](int i, int j) { return glm::vec4(0.25f * float(i), 0.25f * float(j), 0.5f, 1.0f); });
+    Mesh back = quad(sp, 4, 4, 60, 60, {0, 0}, {1, 1});
+    back.triangles = {{0, 2, 1}, {0, 3, 2}};  // clockwise on screen: back faces
+    back.normals.assign(4, glm::vec3(0, 0, -1));
+    s.objects.push_back(test::object(back, m));
+    RenderOptions options;
+    options.outputs = Outputs::all();
+    auto cl = test::cl_renderer(options);
+    REQUIRE_CL(cl);
+    auto ref = open_reference_renderer(options.outputs);
+    for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        INFO("shading " << to_string(shading));
+        s.shading = shading;
+        cl->upload(s);
+        ref->upload(s);
+        const Frame a = cl->render(), b = ref->render();
+        test::Diff d = test::compare(a, b, test::kTexturedColourTolerance);
+        INFO(d.describe());
+        CHECK(d.ok());
+        // primary 0.5 (head-on diffuse), secondary 0.4: texel x 0.5 + 0.4 at the quad's centre.
+        const glm::vec4 c = pixel(a, 32, 32);
+        CHECK(c.b == Approx(0.5f * 0.5f + 0.4f).margin(1e-3));
+    }
+}
