@@ -207,11 +207,15 @@ CLS_ALWAYS_INLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global co
             const int sdx = s < n ? cls_sample_dx(n, s) : 0, sdy = s < n ? cls_sample_dy(n, s) : 0;
             floatN* bz = best_z + s * CLS_RASTER_ROWS;
             uintN* bt = best_tri + s * CLS_RASTER_ROWS;
-            /* The rows whose sample lies within the piece's vertical extent. */
-            int lo, hi;
-            cls_pixel_span(ymin - sdy, ymax - sdy, (int)f.height, &lo, &hi);
-            const int rs0 = max(r0, lo - y0), rs1 = min(r1, hi - y0);
-            if (rs0 > rs1) continue;
+            /* With samples, the rows whose sample lies within the piece's vertical extent (the
+             * widened box holds more). */
+            int rs0 = r0, rs1 = r1;
+            if (n > 0) {
+                int lo, hi;
+                cls_pixel_span(ymin - sdy, ymax - sdy, (int)f.height, &lo, &hi);
+                rs0 = max(r0, lo - y0), rs1 = min(r1, hi - y0);
+                if (rs0 > rs1) continue;
+            }
             floatN zx = t->z0 + t->dzdx * convert_floatN(convert_intN(cx) + sdx - t->x[0]);
             long cy0 = (long)(y0 + rs0) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdy;
             /* Edge functions (the shared cls_edge() + fill bias) at row r0, stepped row by

@@ -22,14 +22,16 @@ CLS_ALWAYS_INLINE float cls_wrap_coord(float s, uint mode) {
     return s - floor(s);
 }
 
-/* A texel index wrapped into [0, size). */
+/* A texel index of a coordinate in one period (cls_wrap_coord: i in [-1, size] for
+ * repeat, [-1, 2 size] for mirrored repeat) wrapped into [0, size): one step back into
+ * the period is all it takes, so no division. */
 CLS_ALWAYS_INLINE int cls_wrap_index(int i, int size, uint mode) {
     if (mode == CLS_WRAP_CLAMP_TO_EDGE) return clamp(i, 0, size - 1);
     if (mode == CLS_WRAP_MIRRORED_REPEAT) {
-        int m = (i % (2 * size) + 2 * size) % (2 * size);
+        int m = i < 0 ? i + 2 * size : (i >= 2 * size ? i - 2 * size : i);
         return m < size ? m : 2 * size - 1 - m;
     }
-    return (i % size + size) % size;
+    return i < 0 ? i + size : (i >= size ? i - size : i);
 }
 
 /* GL_LINEAR on one level: the 2x2 texels about (s * w - 1/2, t * h - 1/2), weighted by
