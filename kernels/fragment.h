@@ -4,7 +4,8 @@
  * eye-space position with the interpolated, renormalised normal (phong); where the
  * material has a texture, the texel (texture.h) times the primary part plus the
  * secondary (GL_MODULATE, GL_SEPARATE_SPECULAR_COLOR). shade_pixels runs it once per
- * block of pixels (their centres' triangles), raster_samples once per sample layer. */
+ * block of pixels (their centres' triangles), raster_samples once per CLS_LANES of a
+ * row's (pixel, triangle) pairs. */
 #ifndef CLSHADE_FRAGMENT_H
 #define CLSHADE_FRAGMENT_H
 
