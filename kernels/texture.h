@@ -11,58 +11,66 @@
 
 #include "lighting.h"
 
+/* Per lane, a texture's wrap mode on one axis (CLS_WRAP_*). Sampling runs on vectors,
+ * every lane with its own texture, level and coordinates; only the texel fetches are
+ * one lane at a time. */
+
 /* A texture coordinate brought into one period of its wrap mode, which selects the
  * same texels with small numbers (exactly: s - floor(s) is exact in float): repeat
  * [0, 1], mirrored repeat [0, 2], clamp to edge [-1, 2] (beyond it every texel index
  * clamps alike). A coordinate that is not finite samples at 0. */
-CLS_ALWAYS_INLINE float cls_wrap_coord(float s, uint mode) {
-    if (!isfinite(s)) return 0.0f;
-    if (mode == CLS_WRAP_CLAMP_TO_EDGE) return clamp(s, -1.0f, 2.0f);
-    if (mode == CLS_WRAP_MIRRORED_REPEAT) return s - 2.0f * floor(s * 0.5f);
-    return s - floor(s);
+CLS_ALWAYS_INLINE floatN cls_wrap_coord_n(floatN s, intN mode) {
+    s = select((floatN)(0.0f), s, isfinite(s));
+    floatN r = s - floor(s);
+    r = select(r, s - 2.0f * floor(s * 0.5f), mode == (int)CLS_WRAP_MIRRORED_REPEAT);
+    return select(r, clamp(s, -1.0f, 2.0f), mode == (int)CLS_WRAP_CLAMP_TO_EDGE);
 }
 
-/* A texel index of a coordinate in one period (cls_wrap_coord: i in [-1, size] for
+/* A texel index of a coordinate in one period (cls_wrap_coord_n: i in [-1, size] for
  * repeat, [-1, 2 size] for mirrored repeat) wrapped into [0, size): one step back into
  * the period is all it takes, so no division. */
-CLS_ALWAYS_INLINE int cls_wrap_index(int i, int size, uint mode) {
-    if (mode == CLS_WRAP_CLAMP_TO_EDGE) return clamp(i, 0, size - 1);
-    if (mode == CLS_WRAP_MIRRORED_REPEAT) {
-        int m = i < 0 ? i + 2 * size : (i >= 2 * size ? i - 2 * size : i);
-        return m < size ? m : 2 * size - 1 - m;
+CLS_ALWAYS_INLINE intN cls_wrap_index_n(intN i, intN size, intN mode) {
+    intN repeat = select(select(i, i - size, i >= size), i + size, i < 0);
+    intN m = select(select(i, i - 2 * size, i >= 2 * size), i + 2 * size, i < 0);
+    intN mirrored = select(2 * size - 1 - m, m, m < size);
+    intN r = select(repeat, mirrored, mode == (int)CLS_WRAP_MIRRORED_REPEAT);
+    return select(r, clamp(i, (intN)(0), size - 1), mode == (int)CLS_WRAP_CLAMP_TO_EDGE);
+}
+
+/* The lanes' textures, as vectors (a lane without one: texture 0's, its result unused). */
+typedef struct ClsTexturesN {
+    intN width, height, levels, wrap_s, wrap_t;
+} ClsTexturesN;
+
+/* GL_LINEAR on level `level` of each lane's texture (offset: the level's first texel):
+ * the 2x2 texels about (s * w - 1/2, t * h - 1/2), weighted by the fractions, into
+ * out[4] (RGBA). */
+CLS_ALWAYS_INLINE void cls_bilinear_n(const ClsTexturesN* tex, __global const float4* texels, intN level, intN offset,
+                                      floatN s, floatN t, floatN* out) {
+    intN w = max((intN)(1), tex->width >> level), h = max((intN)(1), tex->height >> level);
+    floatN u = cls_wrap_coord_n(s, tex->wrap_s) * convert_floatN(w) - 0.5f;
+    floatN v = cls_wrap_coord_n(t, tex->wrap_t) * convert_floatN(h) - 0.5f;
+    floatN fi = floor(u), fj = floor(v);
+    floatN alpha = u - fi, beta = v - fj;
+    intN i0 = cls_wrap_index_n(convert_intN(fi), w, tex->wrap_s),
+         i1 = cls_wrap_index_n(convert_intN(fi) + 1, w, tex->wrap_s);
+    intN j0 = cls_wrap_index_n(convert_intN(fj), h, tex->wrap_t),
+         j1 = cls_wrap_index_n(convert_intN(fj) + 1, h, tex->wrap_t);
+    int at[4][CLS_LANES];
+    vstoreN(offset + j0 * w + i0, 0, at[0]);
+    vstoreN(offset + j0 * w + i1, 0, at[1]);
+    vstoreN(offset + j1 * w + i0, 0, at[2]);
+    vstoreN(offset + j1 * w + i1, 0, at[3]);
+    float c[4][4][CLS_LANES]; /* corner, channel, lane */
+    for (int k = 0; k < 4; ++k)
+        for (int l = 0; l < CLS_LANES; ++l) {
+            float4 texel = texels[at[k][l]];
+            c[k][0][l] = texel.x, c[k][1][l] = texel.y, c[k][2][l] = texel.z, c[k][3][l] = texel.w;
+        }
+    for (int ch = 0; ch < 4; ++ch) {
+        out[ch] = (1.0f - alpha) * (1.0f - beta) * vloadN(0, c[0][ch]) + alpha * (1.0f - beta) * vloadN(0, c[1][ch]) +
+                  (1.0f - alpha) * beta * vloadN(0, c[2][ch]) + alpha * beta * vloadN(0, c[3][ch]);
     }
-    return i < 0 ? i + size : (i >= size ? i - size : i);
-}
-
-/* GL_LINEAR on one level: the 2x2 texels about (s * w - 1/2, t * h - 1/2), weighted by
- * the fractions. */
-CLS_ALWAYS_INLINE float4 cls_bilinear(__global const ClsTexture* tex, __global const float4* texels, uint level,
-                                      float s, float t) {
-    int w = max(1, (int)(tex->width >> level)), h = max(1, (int)(tex->height >> level));
-    float u = cls_wrap_coord(s, tex->wrap_s) * (float)w - 0.5f;
-    float v = cls_wrap_coord(t, tex->wrap_t) * (float)h - 0.5f;
-    float fi = floor(u), fj = floor(v);
-    float alpha = u - fi, beta = v - fj;
-    int i0 = cls_wrap_index((int)fi, w, tex->wrap_s), i1 = cls_wrap_index((int)fi + 1, w, tex->wrap_s);
-    int j0 = cls_wrap_index((int)fj, h, tex->wrap_t), j1 = cls_wrap_index((int)fj + 1, h, tex->wrap_t);
-    __global const float4* level_texels = texels + tex->offset[level];
-    float4 c00 = level_texels[j0 * w + i0], c10 = level_texels[j0 * w + i1];
-    float4 c01 = level_texels[j1 * w + i0], c11 = level_texels[j1 * w + i1];
-    return (1.0f - alpha) * (1.0f - beta) * c00 + alpha * (1.0f - beta) * c10 + (1.0f - alpha) * beta * c01 +
-           alpha * beta * c11;
-}
-
-/* The texel value at (s, t) with level of detail lambda: GL_LINEAR at level 0 for
- * lambda <= 0 (or NaN), else GL_LINEAR_MIPMAP_LINEAR between levels floor(lambda) and
- * the next (the last level from lambda >= its index on). */
-CLS_ALWAYS_INLINE float4 cls_sample(__global const ClsTexture* tex, __global const float4* texels, float s, float t,
-                                    float lambda) {
-    if (!(lambda > 0.0f)) return cls_bilinear(tex, texels, 0, s, t);
-    uint last = tex->levels - 1;
-    if (lambda >= (float)last) return cls_bilinear(tex, texels, last, s, t);
-    uint d1 = (uint)floor(lambda);
-    float frac = lambda - (float)d1;
-    return (1.0f - frac) * cls_bilinear(tex, texels, d1, s, t) + frac * cls_bilinear(tex, texels, d1 + 1, s, t);
 }
 
 /* The texture coordinates (s, t) at screen points q = (qx, qy, 1) from their planes S
@@ -81,17 +89,55 @@ CLS_ALWAYS_INLINE void cls_texcoords_n(float4 S, float4 T, float4 W, floatN qx, 
 }
 
 /* The texels of the lanes with texture[l] >= 0 at their (s, t, lambda), in out[c][l]
- * (c: RGBA; other lanes 0). */
+ * (c: RGBA; other lanes 0): GL_LINEAR at level 0 for lambda <= 0 (or NaN), else
+ * GL_LINEAR_MIPMAP_LINEAR between levels floor(lambda) and the next (the last level
+ * from lambda >= its index on). */
 CLS_ALWAYS_INLINE void cls_sample_lanes(__global const ClsTexture* textures, __global const float4* texels,
                                         const int* texture, floatN s, floatN t, floatN lambda,
                                         float out[4][CLS_LANES]) {
-    float S[CLS_LANES], T[CLS_LANES], L[CLS_LANES];
-    vstoreN(s, 0, S);
-    vstoreN(t, 0, T);
-    vstoreN(lambda, 0, L);
+    int some = 0;
+    for (int l = 0; l < CLS_LANES; ++l) some |= texture[l] >= 0;
+    if (!some) {
+        CLS_FILL_ROWS(out, 4, 0.0f);
+        return;
+    }
+    /* Each lane's texture, and its two levels: d0 = floor(lambda) and d0 + 1 blended
+     * by the fraction, or one level (fraction 0) when magnified or at the last. */
+    int param[5][CLS_LANES];
+    float lam[CLS_LANES];
+    vstoreN(lambda, 0, lam);
+    int level[2][CLS_LANES], offset[2][CLS_LANES];
+    float frac[CLS_LANES];
     for (int l = 0; l < CLS_LANES; ++l) {
-        float4 c = texture[l] >= 0 ? cls_sample(&textures[texture[l]], texels, S[l], T[l], L[l]) : (float4)(0.0f);
-        out[0][l] = c.x, out[1][l] = c.y, out[2][l] = c.z, out[3][l] = c.w;
+        __global const ClsTexture* tx = &textures[texture[l] >= 0 ? texture[l] : 0];
+        param[0][l] = (int)tx->width, param[1][l] = (int)tx->height, param[2][l] = (int)tx->levels;
+        param[3][l] = (int)tx->wrap_s, param[4][l] = (int)tx->wrap_t;
+        const int last = (int)tx->levels - 1;
+        int d0 = 0;
+        float f = 0.0f;
+        if (!(lam[l] > 0.0f)) {
+            d0 = 0;
+        } else if (lam[l] >= (float)last) {
+            d0 = last;
+        } else {
+            d0 = (int)floor(lam[l]);
+            f = lam[l] - (float)d0;
+        }
+        level[0][l] = d0, level[1][l] = min(d0 + 1, last), frac[l] = f;
+        offset[0][l] = (int)tx->offset[level[0][l]], offset[1][l] = (int)tx->offset[level[1][l]];
+    }
+    ClsTexturesN tex;
+    tex.width = vloadN(0, param[0]), tex.height = vloadN(0, param[1]), tex.levels = vloadN(0, param[2]);
+    tex.wrap_s = vloadN(0, param[3]), tex.wrap_t = vloadN(0, param[4]);
+    floatN a[4], b[4];
+    cls_bilinear_n(&tex, texels, vloadN(0, level[0]), vloadN(0, offset[0]), s, t, a);
+    floatN fr = vloadN(0, frac);
+    intN blend = fr > 0.0f;
+    if (CLS_ANY(blend)) cls_bilinear_n(&tex, texels, vloadN(0, level[1]), vloadN(0, offset[1]), s, t, b);
+    intN used = vloadN(0, texture) >= 0;
+    for (int ch = 0; ch < 4; ++ch) {
+        floatN c = CLS_ANY(blend) ? select(a[ch], (1.0f - fr) * a[ch] + fr * b[ch], blend) : a[ch];
+        vstoreN(select((floatN)(0.0f), c, used), 0, out[ch]);
     }
 }
 

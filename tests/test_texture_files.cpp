@@ -237,6 +237,20 @@ TEST_CASE("textured models: the kernels match the reference in every shading mod
             CHECK(d.pixels - size_t(std::count(a.triangle.begin(), a.triangle.end(), 0xFFFFFFFFu)) > d.pixels / 10);
         }
     }
+    // The sampler on other lane widths (one lane: the GPU build): the same pixels, to the
+    // last bit of a colour (another build of the kernels, test_raster.cpp).
+    Scene duck = model_scene(kModels + "/Collada/duck.dae");
+    cl->upload(duck);
+    const Frame wide = cl->render();
+    for (int lanes : {1, 4}) {
+        RenderOptions narrow = opt;
+        narrow.lanes = lanes;
+        auto r = test::cl_renderer(narrow);
+        r->upload(duck);
+        test::Diff d = test::compare(wide, r->render(), 2e-7f);
+        INFO(lanes << " lanes: " << d.describe());
+        CHECK(d.ok());
+    }
 }
 
 TEST_CASE("vertices split at creases keep their texture coordinates", "[textures][scene]") {
