@@ -143,8 +143,9 @@ class Renderer {
     virtual std::string device_name() const = 0;
     // Validate the scene and upload it; replaces any previous scene. Uploading a scene
     // whose objects have the same meshes (the same shared_ptrs, in the same order) as
-    // the previous one sends only its materials: change lights, materials, transforms
-    // or the camera that way without sending the geometry again.
+    // the previous one sends only its materials (and its textures, if they changed):
+    // change lights, materials, transforms or the camera that way without sending the
+    // geometry again.
     virtual void upload(const Scene& scene) = 0;
     // What the last upload found but did not refuse: textures downscaled to fit the
     // device (RenderOptions::texture_memory), one line each naming the texture.
