@@ -49,6 +49,14 @@ Material unlit(std::shared_ptr<const Texture> t) {
     return m;
 }
 
+// A white directional light along the view: n.L = n.h = 1 on a quad facing the camera.
+Light head_on_light() {
+    Light l;
+    l.position = glm::vec4(0, 0, 1, 0);
+    l.diffuse = l.specular = glm::vec4(1.0f);
+    return l;
+}
+
 Scene scene_of(const test::ScreenPlane& sp) {
     Scene s;
     s.image.width = sp.width;
@@ -267,10 +275,7 @@ TEST_CASE("GL_MODULATE with the separate specular colour: texel x primary + seco
     for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
         Scene s = scene_of(sp);
         s.shading = shading;
-        Light l;
-        l.position = glm::vec4(0, 0, 1, 0);  // head-on: n.L = n.h = 1 everywhere on the quad
-        l.diffuse = l.specular = glm::vec4(1.0f);
-        s.lights = {l};
+        s.lights = {head_on_light()};
         Material m;
         m.ambient = glm::vec4(0, 0, 0, 1);
         m.diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 0.8f);
@@ -408,10 +413,7 @@ TEST_CASE("two-sided lighting on a textured back face: each side's own two parts
     test::ScreenPlane sp;
     Scene s = scene_of(sp);
     s.light_model.two_side = true;
-    Light l;
-    l.position = glm::vec4(0, 0, 1, 0);
-    l.diffuse = l.specular = glm::vec4(1.0f);
-    s.lights = {l};
+    s.lights = {head_on_light()};
     Material m;
     m.ambient = glm::vec4(0, 0, 0, 1);
     m.diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);

@@ -69,6 +69,26 @@ glm::vec4 pixel(const clshade::Frame& f, int x, int y) {
 
 constexpr clshade::Shading kModes[] = {clshade::Shading::Flat, clshade::Shading::Gouraud, clshade::Shading::Phong};
 
+// The outputs the kernels-against-reference tests compare: colour, depth, triangle ids.
+clshade::RenderOptions compared_outputs() {
+    clshade::RenderOptions opt;
+    opt.outputs = clshade::Outputs::none();
+    opt.outputs.colour = opt.outputs.depth = opt.outputs.triangle = true;
+    return opt;
+}
+
+// The scene on the kernels, held to the reference (colour within kColourTolerance, the
+// same triangle on every pixel); returns the kernels' frame.
+clshade::Frame checked_against_reference(clshade::Renderer& cl, clshade::Renderer& ref, const clshade::Scene& s) {
+    cl.upload(s);
+    ref.upload(s);
+    clshade::Frame a = cl.render(), b = ref.render();
+    test::Diff d = test::compare(a, b, kColourTolerance);
+    INFO(d.describe());
+    CHECK(d.ok());
+    return a;
+}
+
 }  // namespace
 
 TEST_CASE("vertex colours are read from the file, per part", "[ref][vertex-colours]") {
@@ -119,21 +139,13 @@ TEST_CASE("vertex colours: flat takes the mean, Gouraud and Phong interpolate, k
           "[cl][ref][vertex-colours]") {
     const int rgba[4][4] = {{255, 0, 0, 255}, {0, 255, 0, 255}, {0, 0, 255, 255}, {255, 255, 255, 51}};
     const std::string model = write_quad("corners.ply", rgba);
-    clshade::RenderOptions opt;
-    opt.outputs = clshade::Outputs::none();
-    opt.outputs.colour = opt.outputs.depth = opt.outputs.triangle = true;
+    const clshade::RenderOptions opt = compared_outputs();
     auto cl = test::cl_renderer(opt);
     REQUIRE_CL(cl);
     auto ref = clshade::open_reference_renderer(opt.outputs);
     for (clshade::Shading mode : kModes) {
         INFO("shading " << clshade::to_string(mode));
-        clshade::Scene s = head_on(model, mode);
-        cl->upload(s);
-        ref->upload(s);
-        clshade::Frame a = cl->render(), b = ref->render();
-        test::Diff d = test::compare(a, b, kColourTolerance);
-        INFO(d.describe());
-        CHECK(d.ok());
+        const clshade::Frame a = checked_against_reference(*cl, *ref, head_on(model, mode));
         // Triangle 0 (corners 0, 1, 2: red, green, blue): flat is 1.2 x their mean
         // everywhere on it. Gouraud lights and clamps each vertex (1.2 red -> 1) and
         // interpolates: the channels sum to 1. Phong interpolates, then lights: 1.2 x
@@ -176,9 +188,7 @@ TEST_CASE("vertex-colour alpha under an alpha test: the kernels cut the referenc
     // triangle's 2/3 is under a cutoff of 0.7, the other's 1 is not).
     const int rgba[4][4] = {{255, 255, 255, 255}, {255, 255, 255, 0}, {255, 255, 255, 255}, {255, 255, 255, 255}};
     const std::string model = write_quad("alpha.ply", rgba);
-    clshade::RenderOptions opt;
-    opt.outputs = clshade::Outputs::none();
-    opt.outputs.colour = opt.outputs.depth = opt.outputs.triangle = true;
+    const clshade::RenderOptions opt = compared_outputs();
     auto cl = test::cl_renderer(opt);
     REQUIRE_CL(cl);
     auto ref = clshade::open_reference_renderer(opt.outputs);
@@ -188,13 +198,9 @@ TEST_CASE("vertex-colour alpha under an alpha test: the kernels cut the referenc
         auto mesh = std::make_shared<clshade::Mesh>(*s.objects[0].mesh);
         mesh->parts[0].material.alpha_cutoff = mode == clshade::Shading::Flat ? 0.7f : 0.6f;
         s.objects[0].mesh = mesh;
-        cl->upload(s);
-        ref->upload(s);
-        clshade::Frame a = cl->render(), b = ref->render();
-        test::Diff d = test::compare(a, b, kColourTolerance);
-        INFO(d.describe());
-        CHECK(d.ok());
-        const size_t covered = d.pixels - size_t(std::count(a.triangle.begin(), a.triangle.end(), 0xFFFFFFFFu));
+        const clshade::Frame a = checked_against_reference(*cl, *ref, s);
+        const size_t covered =
+            a.triangle.size() - size_t(std::count(a.triangle.begin(), a.triangle.end(), 0xFFFFFFFFu));
         const size_t quad = 34 * 34;  // about the pixels the quad covers
         if (mode == clshade::Shading::Flat) {
             CHECK(covered > quad * 4 / 10);  // one triangle of two
