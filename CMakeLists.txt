@@ -46,6 +46,7 @@ add_library(clshade_objects OBJECT
   host/pipeline.cpp
   host/cl/device.cpp
   host/cl/program.cpp
+  host/cl/program_cache.cpp
   host/cl/kernel.cpp
   host/stages/view_arrays.cpp
   host/stages/vertex_stage.cpp

@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include "cl/cl.hpp"
+#include "cl/program_cache.hpp"
 #include "reference/reference.hpp"
 #include "scene_buffers.hpp"
 #include "stages/stages.hpp"
@@ -135,6 +136,12 @@ class ClRenderer final : public Renderer {
 
     ~ClRenderer() override { drain(); }
 
+    // clshade::warmup(): no binary until store_binary() (a driver may serialize a
+    // program once, so the first frames' binary would lack the later ones' kernels).
+    void hold_binary() { binary_asked_ = true; }
+    // Store the program's binary, whatever its origin.
+    bool store_binary() { return keep_program_binary(program_.program, true); }
+
   private:
     ClRenderer(Queue q, const RenderOptions& opt)
         : q_(std::move(q)),
@@ -242,6 +249,9 @@ class ClRenderer final : public Renderer {
             }
             frames.push_back(finish(p));
         }
+        // The first frames done: every kernel they needed has run, so the program's
+        // binary now holds those kernels compiled.
+        if (!binary_asked_) binary_asked_ = true, keep_program_binary(program_.program);
         return frames;
     }
 
@@ -403,7 +413,42 @@ class ClRenderer final : public Renderer {
     ViewArrays arrays_;
     Capacities room_;
     std::list<std::shared_ptr<Batch>> in_flight_;  // render_async() batches not yet collected, in order
+    bool binary_asked_ = false;                    // keep_program_binary() was called
 };
+
+// warmup()'s scene: a textured, alpha-tested cube in each shading mode under a point
+// light and a spot light, so that every kernel and every branch a scene can need runs.
+Scene warmup_scene() {
+    auto texture = std::make_shared<Texture>();
+    texture->width = texture->height = 4;
+    texture->source = "warmup texture";
+    for (int i = 0; i < 16; ++i) texture->texels.push_back(glm::vec4(i & 1, (i >> 1) & 1, 1, (i & 3) ? 1.0f : 0.0f));
+    auto cube = std::make_shared<Mesh>(make_cube(1.0f));
+    for (const glm::vec3& p : cube->positions) cube->uvs.emplace_back(p.x + p.z, p.y + p.z);
+    Scene scene;
+    scene.image.width = 64, scene.image.height = 48;
+    scene.camera.eye = {0, 1, 4};
+    Light point, spot;
+    point.position = {2, 2, 2, 1};
+    point.attenuation = {1, 0.1f, 0.01f};
+    spot.position = {0, 3, 3, 1};
+    spot.spot_direction = {0, -1, -1};
+    spot.spot_cutoff = 40, spot.spot_exponent = 8;
+    scene.lights = {point, spot};
+    const Shading modes[3] = {Shading::Flat, Shading::Gouraud, Shading::Phong};
+    for (int i = 0; i < 3; ++i) {
+        Object o;
+        o.mesh = cube;
+        o.world_from_object = make_transform({1.2f * (i - 1), 0, 0}, {30, 1, 1, 0});
+        o.material.specular = glm::vec4(0.5f);
+        o.material.shininess = 20;
+        o.material.texture = texture;
+        o.material.alpha_cutoff = 0.5f;
+        o.shading = modes[i];
+        scene.objects.push_back(o);
+    }
+    return scene;
+}
 
 }  // namespace
 
@@ -421,6 +466,22 @@ std::unique_ptr<Renderer> open_renderer(const std::string& device, const RenderO
     } catch (const cl::Error& e) {
         throw cl_failure(e.what(), e.err());
     }
+}
+
+WarmupResult warmup(const std::string& device, const RenderOptions& options) {
+    RenderOptions all = options;
+    all.outputs = Outputs::all();
+    std::unique_ptr<Renderer> renderer = open_renderer(device, all);
+    auto* cl = dynamic_cast<ClRenderer*>(renderer.get());
+    if (!cl) throw InputError("warmup: the reference renderer has no kernels to compile");
+    cl->hold_binary();
+    Scene scene = warmup_scene();
+    for (int samples : {1, 4}) {
+        scene.image.samples = samples;
+        cl->upload(scene);
+        cl->render();
+    }
+    return WarmupResult{cl->device_name(), program_cache_dir(), cl->store_binary()};
 }
 
 std::unique_ptr<Renderer> open_renderer(cl_context context, cl_device_id device, cl_command_queue queue,

@@ -21,6 +21,7 @@ add_executable(clshade_tests
   test_framing.cpp
   test_public_header.cpp
   test_kernel_args.cpp
+  test_program_cache.cpp
   test_vertex_colours.cpp
   test_multisample.cpp
   test_textures.cpp
@@ -38,7 +39,8 @@ add_dependencies(clshade_tests clshade_cli)
 # (The sanitizer build shares build/'s cache: the kernels are the same, and PoCL's
 # compiles are what makes ASan's slow unwinding slow.)
 set(CLSHADE_POCL_CACHE_DIR ${CMAKE_BINARY_DIR}/pocl-cache CACHE PATH "PoCL's kernel cache for the tests")
-set(CLSHADE_TEST_ENV "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CLSHADE_POCL_CACHE_DIR};CLSHADE_DEVICE=")
+set(CLSHADE_TEST_ENV
+    "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CLSHADE_POCL_CACHE_DIR};CLSHADE_CACHE_DIR=${CMAKE_BINARY_DIR}/clshade-cache;CLSHADE_DEVICE=")
 # --warn NoTests: a test name CTest cannot pass through to Catch (a ';' splits it) fails
 # instead of passing with nothing run.
 catch_discover_tests(clshade_tests EXTRA_ARGS --warn NoTests)

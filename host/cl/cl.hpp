@@ -33,9 +33,18 @@ DeviceInfo describe_device(const cl::Device& device, int platform, int index);
 // embedded at build time, or kernels/clshade.cl under $CLSHADE_KERNEL_DIR if set.
 cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows);
 // build_program, once per context, device, options and source: renderers opened on one
-// context share the program while any of them holds it.
+// context share the program while any of them holds it. A program built before (by this
+// or another process) is loaded from the program cache (cl/program_cache.hpp).
 std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, const cl::Device& device, int lanes,
                                                   int raster_rows);
+// Put a shared_program()'s binary in the program cache, once its kernels have run (PoCL
+// compiles each kernel for its work-group size at its first launch, and the binary
+// holds what was compiled by then). Only a program built from source is stored, once,
+// and not on PoCL (program.cpp says why); `again` stores it whatever came before
+// (clshade warmup, after every variant ran). Returns whether it was written now.
+bool keep_program_binary(const std::shared_ptr<const cl::Program>& program, bool again = false);
+// Was a shared_program() loaded from the program cache (for tests)?
+bool program_from_cache(const std::shared_ptr<const cl::Program>& program);
 
 // render_to_device: throws InputError if a target of view `view` (of `pixels` pixels)
 // is smaller than its output, DeviceError if it is not a buffer.

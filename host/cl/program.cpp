@@ -5,12 +5,14 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <tuple>
 #include <fstream>
 #include <sstream>
 #include <regex>
 
 #include "cl/cl.hpp"
+#include "cl/program_cache.hpp"
 
 namespace clshade {
 
@@ -107,7 +109,7 @@ ProgramSource program_source(const cl::Device& device, int lanes, int raster_row
     return ProgramSource{source, options, origin};
 }
 
-cl::Program build(const cl::Context& context, const cl::Device& device, const ProgramSource& src) {
+cl::Program build_from_source(const cl::Context& context, const cl::Device& device, const ProgramSource& src) {
     const std::string& options = src.options;
     const std::string& origin = src.origin;
     cl::Program program(context, src.text);
@@ -126,28 +128,94 @@ cl::Program build(const cl::Context& context, const cl::Device& device, const Pr
     return program;
 }
 
+// The program from the cache's binary, if there is one the driver takes.
+std::optional<cl::Program> build_from_binary(const cl::Context& context, const cl::Device& device,
+                                             const ProgramSource& src, const ProgramCacheEntry& entry) {
+    std::optional<std::vector<unsigned char>> binary = load_program_binary(entry);
+    if (!binary) return std::nullopt;
+    try {
+        std::vector<cl_int> status;
+        cl::Program program(context, {device}, cl::Program::Binaries{*binary}, &status);
+        program.build(std::vector<cl::Device>{device}, src.options.c_str());
+        return program;
+    } catch (const cl::Error&) {
+        return std::nullopt;  // refused (another driver build, a damaged binary): from source
+    }
+}
+
+// The cache's entry for a program (off when the kernels come from CLSHADE_KERNEL_DIR:
+// their includes are not part of the source hashed).
+ProgramCacheEntry cache_entry(const cl::Device& device, const ProgramSource& src) {
+    if (std::getenv("CLSHADE_KERNEL_DIR")) return {};
+    return program_cache_entry(device, src.text, src.options);
+}
+
 }  // namespace
 
 cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows) {
-    return build(context, device, program_source(device, lanes, raster_rows));
+    return build_from_source(context, device, program_source(device, lanes, raster_rows));
 }
+
+namespace {
+
+// The programs alive in this process. A program retains its context, so while an
+// entry's program is alive its context handle cannot be reused by another context; an
+// entry no renderer holds any more is dead, and rebuilt (or loaded) if asked for again.
+struct LiveProgram {
+    std::weak_ptr<const cl::Program> program;
+    ProgramCacheEntry entry;
+    bool from_cache = false;  // loaded from the cache's binary
+    bool kept = false;        // its binary is in the cache (it came from there, or was stored)
+    // Stored after its first frames without being asked. Not on PoCL: serializing its
+    // program compiles every kernel once more for any work-group size (measured: a cold
+    // first render 5.6 s -> 16.5 s); PoCL keeps its own kernel cache, and `clshade
+    // warmup` fills clshade's.
+    bool store_unasked = true;
+};
+using LiveKey = std::tuple<cl_context, cl_device_id, std::string, std::string>;
+std::mutex live_lock;
+std::map<LiveKey, LiveProgram> live;
+
+}  // namespace
 
 std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, const cl::Device& device, int lanes,
                                                   int raster_rows) {
-    // A program retains its context, so while an entry's program is alive its context
-    // handle cannot be reused by another context; an entry no renderer holds any more
-    // is dead, and rebuilt if asked for again.
-    using Key = std::tuple<cl_context, cl_device_id, std::string, std::string>;
-    static std::mutex lock;
-    static std::map<Key, std::weak_ptr<const cl::Program>> cache;
     ProgramSource src = program_source(device, lanes, raster_rows);
-    Key key{context(), device(), src.options, src.text};
-    std::lock_guard<std::mutex> hold(lock);
-    for (auto it = cache.begin(); it != cache.end();) it = it->second.expired() ? cache.erase(it) : std::next(it);
-    if (auto it = cache.find(key); it != cache.end()) return it->second.lock();
-    auto program = std::make_shared<const cl::Program>(build(context, device, src));
-    cache[key] = program;
+    LiveKey key{context(), device(), src.options, src.text};
+    std::lock_guard<std::mutex> hold(live_lock);
+    for (auto it = live.begin(); it != live.end();) it = it->second.program.expired() ? live.erase(it) : std::next(it);
+    if (auto it = live.find(key); it != live.end()) return it->second.program.lock();
+    LiveProgram entry{{}, cache_entry(device, src)};
+    const std::string platform = cl::Platform(device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>();
+    entry.store_unasked = platform.find("Portable Computing Language") == std::string::npos;
+    std::shared_ptr<const cl::Program> program;
+    if (std::optional<cl::Program> cached = build_from_binary(context, device, src, entry.entry)) {
+        program = std::make_shared<const cl::Program>(std::move(*cached));
+        entry.kept = entry.from_cache = true;
+    } else {
+        program = std::make_shared<const cl::Program>(build_from_source(context, device, src));
+    }
+    entry.program = program;
+    live[key] = std::move(entry);
     return program;
+}
+
+bool program_from_cache(const std::shared_ptr<const cl::Program>& program) {
+    std::lock_guard<std::mutex> hold(live_lock);
+    for (auto& [key, entry] : live)
+        if (entry.program.lock() == program) return entry.from_cache;
+    return false;
+}
+
+bool keep_program_binary(const std::shared_ptr<const cl::Program>& program, bool again) {
+    std::lock_guard<std::mutex> hold(live_lock);
+    for (auto& [key, entry] : live) {
+        if (entry.program.lock() != program) continue;
+        if (!again && (entry.kept || !entry.store_unasked)) return false;
+        entry.kept = store_program_binary(entry.entry, *program) || entry.kept;
+        return entry.kept;
+    }
+    return false;
 }
 
 }  // namespace clshade

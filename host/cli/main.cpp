@@ -44,6 +44,17 @@ void warn(bool strict, const std::string& what) {
     std::fprintf(stderr, "clshade: warning: %s\n", what.c_str());
 }
 
+int cmd_warmup(const std::string& device) {
+    const clshade::WarmupResult w = clshade::warmup(device);
+    if (w.cache_dir.empty()) {
+        std::fprintf(stderr, "clshade: warning: the program cache is off (CLSHADE_CACHE_DIR is empty)\n");
+        return 0;
+    }
+    if (!w.stored) throw clshade::Error("warmup: could not write the program cache in " + w.cache_dir);
+    std::printf("%s: kernels compiled and kept in %s\n", w.device.c_str(), w.cache_dir.c_str());
+    return 0;
+}
+
 int cmd_devices() {
     auto devices = clshade::list_devices();
     if (devices.empty()) {
@@ -323,9 +334,18 @@ int main(int argc, char** argv) {
                     "an error");
     batch->add_option("--views", ba.views, "views per render call (default 8)")->check(CLI::Range(1, 4096));
 
-    if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "render" && std::string(argv[1]) != "devices" &&
-        std::string(argv[1]) != "batch") {
-        std::fprintf(stderr, "clshade: error: unknown command \"%s\"; use render, batch or devices (see --help)\n",
+    std::string warm_device;
+    CLI::App* warm = app.add_subcommand("warmup",
+                                        "compile the kernels for a device and keep them in the program cache "
+                                        "($CLSHADE_CACHE_DIR, else ~/.cache/clshade), so that later processes start "
+                                        "without compiling");
+    warm->add_option("--device", warm_device, "cpu, gpu or P:D; default: as for render");
+
+    const std::string command = argc > 1 ? argv[1] : "";
+    if (argc > 1 && argv[1][0] != '-' && command != "render" && command != "devices" && command != "batch" &&
+        command != "warmup") {
+        std::fprintf(stderr,
+                     "clshade: error: unknown command \"%s\"; use render, batch, devices or warmup (see --help)\n",
                      argv[1]);
         return kExitBadInput;
     }
@@ -341,6 +361,7 @@ int main(int argc, char** argv) {
     }
     try {
         if (devices->parsed()) return cmd_devices();
+        if (warm->parsed()) return cmd_warmup(warm_device);
         if (batch->parsed()) return cmd_batch(ba);
         return cmd_render(ra);
     } catch (const clshade::InputError& e) {

@@ -193,4 +193,18 @@ std::unique_ptr<Renderer> open_renderer(const std::string& device = "", const Re
 std::unique_ptr<Renderer> open_reference_renderer(const Outputs& outputs = {});
 // Renderers on the caller's own OpenCL context and queue: clshade/interop.hpp.
 
+// Compiled programs are kept between processes (docs/library.md, "Start-up"): in
+// $CLSHADE_CACHE_DIR, else $XDG_CACHE_HOME/clshade, else ~/.cache/clshade (set
+// CLSHADE_CACHE_DIR empty to turn it off). warmup() fills that cache for a device: it
+// builds the program for `options` (lanes) or loads it, runs every kernel once on a
+// small built-in scene (every shading mode, textures, the alpha test, 1 and 4 samples,
+// every output), then stores the compiled program. Throws like open_renderer, and
+// InputError for "reference".
+struct WarmupResult {
+    std::string device;     // the device's description
+    std::string cache_dir;  // where the program went ("" when the cache is off)
+    bool stored = false;    // the program's binary was written
+};
+WarmupResult warmup(const std::string& device = "", const RenderOptions& options = {});
+
 }  // namespace clshade

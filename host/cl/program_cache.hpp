@@ -1,0 +1,44 @@
+// program_cache.hpp (internal): compiled programs kept between processes.
+//
+// A program built from source is kept as the driver's own binary
+// (clGetProgramInfo(CL_PROGRAM_BINARIES)) in the cache folder: $CLSHADE_CACHE_DIR, else
+// $XDG_CACHE_HOME/clshade, else ~/.cache/clshade; CLSHADE_CACHE_DIR set but empty turns
+// the cache off. An entry is named by a 128-bit hash of its identity (platform, device,
+// driver and device versions, build options, the kernel source) and holds the identity
+// itself, the binary's length and a checksum, so a colliding, truncated or foreign file
+// is a miss, never a wrong program. Entries are written whole or not at all (a
+// temporary renamed into place), so concurrent processes may fill one folder; the last
+// writer wins with an equal entry. A binary the driver refuses is rebuilt from source.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cl/cl.hpp"
+
+namespace clshade {
+
+// Where one program's binary is kept.
+struct ProgramCacheEntry {
+    std::string path;      // empty: the cache is off
+    std::string identity;  // what the binary was built from, one line per field
+};
+
+// The cache folder ("" when off).
+std::string program_cache_dir();
+
+// The entry for `source` built with `options` for `device`.
+ProgramCacheEntry program_cache_entry(const cl::Device& device, const std::string& source, const std::string& options);
+
+// The binary kept for `entry`, if there is a sound one.
+std::optional<std::vector<unsigned char>> load_program_binary(const ProgramCacheEntry& entry);
+
+// The bytes of an entry file holding `binary`.
+std::vector<unsigned char> program_cache_file(const ProgramCacheEntry& entry, const std::vector<unsigned char>& binary);
+
+// Keep `program`'s binary for `entry`. A failure to write is not an error (the next
+// process builds from source again); returns whether the entry was written.
+bool store_program_binary(const ProgramCacheEntry& entry, const cl::Program& program);
+
+}  // namespace clshade

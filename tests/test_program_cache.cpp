@@ -1,0 +1,194 @@
+// test_program_cache.cpp [cl]: compiled programs kept between processes
+// (host/cl/program_cache.hpp). warmup() stores the program; a renderer on a new
+// context loads it instead of compiling, and draws the same bits; an entry that is
+// truncated, of another identity or refused by the driver is never used; concurrent
+// writers leave one sound entry; a cache that is off or cannot be written costs nothing
+// but the compile.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "cl/cl.hpp"
+#include "cl/program_cache.hpp"
+#include "helpers.hpp"
+#include "scenes.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// CLSHADE_CACHE_DIR set to `dir` (emptied first; "" turns the cache off) while the
+// object lives.
+struct CacheDir {
+    fs::path dir;
+    std::string before;
+    bool had;
+    explicit CacheDir(const std::string& name) : dir(name.empty() ? "" : fs::path(CLSHADE_TEST_TMP) / name) {
+        const char* b = std::getenv("CLSHADE_CACHE_DIR");
+        had = b != nullptr;
+        before = b ? b : "";
+        if (!dir.empty()) fs::remove_all(dir);
+        setenv("CLSHADE_CACHE_DIR", dir.c_str(), 1);
+    }
+    ~CacheDir() {
+        if (had)
+            setenv("CLSHADE_CACHE_DIR", before.c_str(), 1);
+        else
+            unsetenv("CLSHADE_CACHE_DIR");
+    }
+    std::vector<fs::path> files() const {
+        std::vector<fs::path> out;
+        if (fs::exists(dir))
+            for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path());
+        return out;
+    }
+};
+
+// A program for the default CPU lanes on a context of its own (so the process's live
+// programs are not reused), and whether it came from the cache.
+struct FreshProgram {
+    cl::Device device = clshade::select_device("cpu");
+    cl::Context context{device};
+    std::shared_ptr<const cl::Program> program = clshade::shared_program(context, device, 16, 16);
+    bool from_cache() const { return clshade::program_from_cache(program); }
+};
+
+clshade::Frame render_on_new_context(const clshade::Scene& scene) {
+    auto r = clshade::open_renderer("cpu");
+    r->upload(scene);
+    return r->render();
+}
+
+std::vector<unsigned char> read_bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), {});
+}
+
+void write_bytes(const fs::path& p, const std::vector<unsigned char>& bytes) {
+    std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+}
+
+}  // namespace
+
+TEST_CASE("warmup stores the program, which a new context loads and draws the same bits with", "[cl][program-cache]") {
+    REQUIRE_CL(test::cl_renderer());
+    clshade::Scene scene = test::tricky_scene();
+    clshade::Frame compiled;
+    {
+        CacheDir off("");
+        compiled = render_on_new_context(scene);
+        CHECK_FALSE(FreshProgram().from_cache());
+    }
+    CacheDir cache("program-cache");
+    CHECK_FALSE(FreshProgram().from_cache());  // an empty cache: built from source
+    CHECK(cache.files().empty());              // and not stored unasked on PoCL
+    const clshade::WarmupResult w = clshade::warmup("cpu");
+    CHECK(w.stored);
+    CHECK(w.cache_dir == cache.dir.string());
+    CHECK(w.device.find("pthread") != std::string::npos);
+    REQUIRE(cache.files().size() == 1);
+    CHECK(cache.files()[0].extension() == ".clbin");
+    CHECK(FreshProgram().from_cache());
+    CHECK(test::identical(render_on_new_context(scene), compiled));
+}
+
+TEST_CASE("a cache entry that is damaged, foreign or refused is not used", "[cl][program-cache]") {
+    REQUIRE_CL(test::cl_renderer());
+    CacheDir cache("program-cache-damaged");
+    REQUIRE(clshade::warmup("cpu").stored);
+    const fs::path file = cache.files().at(0);
+    const std::vector<unsigned char> sound = read_bytes(file);
+    FreshProgram reference;
+    REQUIRE(reference.from_cache());
+    const std::vector<unsigned char> binary = reference.program->getInfo<CL_PROGRAM_BINARIES>().at(0);
+    const std::string source_identity = [&] {
+        std::string text(sound.begin(), sound.end());
+        size_t from = text.find('\n', text.find("identity ")) + 1;
+        return text.substr(from, text.find("binary ", from) - from);
+    }();
+    clshade::ProgramCacheEntry entry{file.string(), source_identity};
+
+    SECTION("truncated") {
+        write_bytes(file, std::vector<unsigned char>(sound.begin(), sound.end() - 100));
+        CHECK_FALSE(clshade::load_program_binary(entry));
+    }
+    SECTION("one byte of the binary changed") {
+        std::vector<unsigned char> bytes = sound;
+        bytes[bytes.size() - 1000] ^= 1;
+        write_bytes(file, bytes);
+        CHECK_FALSE(clshade::load_program_binary(entry));
+    }
+    SECTION("another identity under this name") {
+        write_bytes(file, clshade::program_cache_file({file.string(), source_identity + "driver 2\n"}, binary));
+        CHECK_FALSE(clshade::load_program_binary(entry));
+    }
+    SECTION("a sound entry whose binary the driver refuses") {
+        write_bytes(file, clshade::program_cache_file(entry, std::vector<unsigned char>(4096, 0x5a)));
+        CHECK(clshade::load_program_binary(entry));
+    }
+    FreshProgram p;
+    CHECK_FALSE(p.from_cache());  // built from source instead
+    auto r = clshade::open_renderer("cpu");
+    r->upload(test::tricky_scene());
+    CHECK(r->render().stats.pixels_covered > 0);
+}
+
+TEST_CASE("concurrent writers leave one sound entry and no temporaries", "[cl][program-cache]") {
+    REQUIRE_CL(test::cl_renderer());
+    CacheDir cache("program-cache-concurrent");
+    REQUIRE(clshade::warmup("cpu").stored);
+    const fs::path file = cache.files().at(0);
+    const std::vector<unsigned char> sound = read_bytes(file);
+    FreshProgram p;
+    REQUIRE(p.from_cache());
+    std::string text(sound.begin(), sound.end());
+    size_t from = text.find('\n', text.find("identity ")) + 1;
+    const clshade::ProgramCacheEntry entry{file.string(), text.substr(from, text.find("binary ", from) - from)};
+    std::vector<std::thread> writers;
+    std::atomic<int> written{0};
+    for (int i = 0; i < 4; ++i)
+        writers.emplace_back([&] {
+            for (int k = 0; k < 5; ++k) written += clshade::store_program_binary(entry, *p.program);
+        });
+    for (std::thread& t : writers) t.join();
+    CHECK(written == 20);
+    CHECK(cache.files() == std::vector<fs::path>{file});
+    CHECK(clshade::load_program_binary(entry));
+}
+
+TEST_CASE("a cache that is off or cannot be written only costs the compile", "[cl][program-cache]") {
+    REQUIRE_CL(test::cl_renderer());
+    SECTION("off") {
+        CacheDir off("");
+        CHECK(clshade::program_cache_dir().empty());
+        const clshade::WarmupResult w = clshade::warmup("cpu");
+        CHECK_FALSE(w.stored);
+        CHECK(w.cache_dir.empty());
+    }
+    SECTION("not writable") {
+        CacheDir cache("program-cache-file");
+        std::ofstream(cache.dir.string()) << "a file where the folder should be";
+        CHECK_FALSE(clshade::warmup("cpu").stored);
+        CHECK(fs::is_regular_file(cache.dir));
+        fs::remove(cache.dir);
+    }
+    SECTION("the reference has nothing to compile") {
+        CacheDir cache("program-cache-reference");
+        CHECK_THROWS_WITH(clshade::warmup("reference"), "warmup: the reference renderer has no kernels to compile");
+    }
+}
+
+TEST_CASE("clshade warmup fills the cache and says where", "[cl][program-cache][cli]") {
+    REQUIRE_CL(test::cl_renderer());
+    const fs::path dir = fs::path(CLSHADE_TEST_TMP) / "program-cache-cli";
+    fs::remove_all(dir);
+    test::CliRun r =
+        test::run_cli_in_shell("CLSHADE_CACHE_DIR='" + dir.string() + "' \"" CLSHADE_CLI "\" warmup --device cpu");
+    CHECK(r.code == 0);
+    CHECK(r.output.find("kernels compiled and kept in " + dir.string()) != std::string::npos);
+    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 1);
+    r = test::run_cli("warmup --device reference");
+    CHECK(r.code == 2);
+    CHECK(r.output == "clshade: error: warmup: the reference renderer has no kernels to compile\n");
+}
