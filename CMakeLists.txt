@@ -27,6 +27,7 @@ find_package(glm REQUIRED)
 # include directory, which is absent unless libopencv-dev is installed.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(PNG REQUIRED)
 find_package(assimp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -64,6 +65,7 @@ add_library(clshade_objects OBJECT
   host/scene/framing.cpp
   host/scene/texture.cpp
   host/io/image_io.cpp
+  host/io/image_codec.cpp
   host/io/atomic_write.cpp
   host/reference/lighting_ref.cpp
   host/reference/vertex_ref.cpp
@@ -79,13 +81,24 @@ add_library(clshade_objects OBJECT
 set_target_properties(clshade_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(clshade_objects PRIVATE
   ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
-target_link_libraries(clshade_objects PRIVATE OpenCL::OpenCL glm::glm PkgConfig::OIIO assimp::assimp nlohmann_json::nlohmann_json)
+target_link_libraries(clshade_objects PRIVATE OpenCL::OpenCL glm::glm PNG::PNG assimp::assimp nlohmann_json::nlohmann_json)
 # The shared position path must round the same on host and device: no fma contraction.
 target_compile_options(clshade_objects PRIVATE -Wall -Wextra -ffp-contract=off)
 target_compile_definitions(clshade_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
 set_source_files_properties(host/version.cpp PROPERTIES COMPILE_DEFINITIONS CLSHADE_VERSION="${PROJECT_VERSION}")
 
 include(GNUInstallDirs)
+# OpenImageIO in a module of its own, loaded on first use (host/io/oiio_module.hpp):
+# beside the library (or the executable) that uses it, else where it is installed,
+# else in this build tree.
+add_library(clshade_oiio MODULE host/io/oiio_module.cpp)
+target_include_directories(clshade_oiio PRIVATE ${CMAKE_SOURCE_DIR}/host)
+target_link_libraries(clshade_oiio PRIVATE PkgConfig::OIIO)
+target_compile_options(clshade_oiio PRIVATE -Wall -Wextra)
+set_target_properties(clshade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_source_files_properties(host/io/image_codec.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CLSHADE_MODULE_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\";CLSHADE_MODULE_BUILD_DIR=\"${CMAKE_BINARY_DIR}\"")
+add_dependencies(clshade_objects clshade_oiio)
 add_library(clshade STATIC $<TARGET_OBJECTS:clshade_objects>)
 add_library(clshade_shared SHARED $<TARGET_OBJECTS:clshade_objects>)
 set_target_properties(clshade PROPERTIES EXPORT_NAME clshade_static)
@@ -98,8 +111,8 @@ foreach(lib clshade clshade_shared)
   target_link_libraries(${lib} PUBLIC OpenCL::OpenCL glm::glm)
 endforeach()
 find_package(Threads REQUIRED)
-target_link_libraries(clshade PRIVATE PkgConfig::OIIO assimp::assimp Threads::Threads)
-target_link_libraries(clshade_shared PRIVATE PkgConfig::OIIO assimp::assimp Threads::Threads)
+target_link_libraries(clshade PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(clshade_shared PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
 # Internal users (tests, bench) also reach host/ and kernels/.
 target_include_directories(clshade INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/host> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/kernels>)
 
@@ -125,7 +138,7 @@ if(CLSHADE_BUILD_PYTHON)
       configure_file(python/clshade/${f} ${CMAKE_BINARY_DIR}/python/clshade/${f} COPYONLY)
     endforeach()
     if(SKBUILD)
-      install(TARGETS _clshade LIBRARY DESTINATION clshade)
+      install(TARGETS _clshade clshade_oiio LIBRARY DESTINATION clshade)
       install(FILES python/clshade/__init__.py python/clshade/_clshade.pyi python/clshade/py.typed DESTINATION clshade)
     endif()
   else()
@@ -153,6 +166,7 @@ install(DIRECTORY include/clshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS clshade clshade_shared EXPORT clshadeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS clshade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS clshade_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT clshadeTargets NAMESPACE clshade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
 configure_package_config_file(cmake/clshadeConfig.cmake.in ${CMAKE_BINARY_DIR}/clshadeConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ make cmake pkg-config ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers pocl-opencl-icd
-          libglm-dev libosmesa6-dev libopenimageio-dev libassimp-dev assimp-testmodels nlohmann-json3-dev libcli11-dev catch2
+          libglm-dev libosmesa6-dev libopenimageio-dev libpng-dev libassimp-dev assimp-testmodels nlohmann-json3-dev libcli11-dev catch2
           python3-dev python3-pybind11 python3-numpy python3-pytest mypy)
 missing=()
 for p in "${packages[@]}"; do

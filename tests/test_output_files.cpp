@@ -174,6 +174,44 @@ TEST_CASE("the same image gives the same bytes in every format", "[io]") {
     }
 }
 
+// Colour is stored as given whatever its alpha (straight, as OpenGL computed it), and
+// read back as stored: OpenImageIO's default, dividing colour by alpha on writing PNG,
+// TIFF and TGA and multiplying on reading, changed every pixel whose alpha is below 1.
+TEST_CASE("images of every channel count and alpha read back as written", "[io]") {
+    for (const char* ext : {".png", ".tif", ".tga", ".exr"}) {
+        for (int channels = 1; channels <= 4; ++channels) {
+            INFO(ext << ", " << channels << " channels");
+            clshade::Image img(37, 11, channels);  // odd sizes: no row padding assumed
+            for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float((i * 7919) % 256) / 255.0f;
+            const fs::path file = fresh("channels") / (std::string("a") + ext);
+            clshade::write_image(file.string(), img);
+            const clshade::Image back = clshade::read_image(file.string());
+            CHECK(back.width == 37);
+            CHECK(back.height == 11);
+            CHECK(back.channels == channels);
+            CHECK(clshade::to_8bit(back).pixels == clshade::to_8bit(img).pixels);
+        }
+    }
+    CHECK_THROWS_WITH(clshade::encode_image("a.png", clshade::Image(2, 2, 5)), "PNG holds 1 to 4 channels, not 5");
+}
+
+// OpenImageIO's ~260 libraries are loaded only when an image needs them (a read, or a
+// format other than PNG): a PNG render does not pay their 0.2 s.
+TEST_CASE("a PNG render does not load OpenImageIO, an EXR render does", "[cli][io]") {
+    REQUIRE_CL(test::cl_renderer());
+    const fs::path d = fresh("oiio-lazy");
+    const std::string scene = std::string(CLSHADE_SOURCE_DIR) + "/examples/shading_modes.json";
+    auto loads_oiio = [&](const std::string& out) {
+        test::CliRun r = test::run_cli_in_shell("LD_DEBUG=files \"" CLSHADE_CLI "\" render " + scene + " -o " +
+                                                (d / out).string() + " --width 64 --height 48");
+        REQUIRE(r.code == 0);
+        REQUIRE(fs::exists(d / out));
+        return r.output.find("libOpenImageIO.so") != std::string::npos;
+    };
+    CHECK_FALSE(loads_oiio("a.png"));
+    CHECK(loads_oiio("a.exr"));
+}
+
 TEST_CASE("upper-case extensions are the same formats", "[io]") {
     const clshade::Image img = test_image(16, 16);
     CHECK(clshade::is_image_path("x.PNG"));

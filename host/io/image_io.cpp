@@ -1,18 +1,17 @@
-// image_io.cpp: the only file that includes OpenImageIO. The format follows the file
-// extension; 8-bit formats get to_8bit(c) = round(clamp(c, 0, 1) * 255), float formats
-// (EXR, HDR) the floats. Images are encoded into memory (OpenImageIO's IOProxy), so an
-// encoder never meets a disk error (libjpeg would end the process on one); the bytes
-// then go to disk through write_files_atomically (temporary, fsync, rename).
+// image_io.cpp: image files. The format follows the file extension; 8-bit formats get
+// to_8bit(c) = round(clamp(c, 0, 1) * 255), float formats (EXR, HDR) the floats. Images
+// are encoded into memory (PNG by libpng, the others by the OpenImageIO module), then
+// go to disk through write_files_atomically (temporary, fsync, rename).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
-
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 
 #include "clshade/errors.hpp"
 #include "clshade/image.hpp"
 #include "io/atomic_write.hpp"
+#include "io/image_codec.hpp"
+#include "io/oiio_module.hpp"
 
 namespace clshade {
 namespace {
@@ -45,25 +44,22 @@ const Format& format_of(const std::string& path) {
     return *find_format(path);
 }
 
-// Encode `data` (width x height pixels of `type`, `stride` channels per pixel in
+// Encode `data` (width x height pixels, float or 8-bit, `stride` channels per pixel in
 // memory) in the format of path's extension.
-EncodedImage encode_pixels(const std::string& path, int width, int height, int stride, OIIO::TypeDesc type,
+EncodedImage encode_pixels(const std::string& path, int width, int height, int stride, bool is_float,
                            const void* data) {
     const Format& format = format_of(path);
     const int channels = format.alpha ? stride : std::min(stride, 3);
     EncodedImage out{path, {}};
-    auto writer = OIIO::ImageOutput::create(format.extension + 1);
-    if (!writer) throw Error(path + ": cannot create an image writer: " + OIIO::geterror());
-    OIIO::Filesystem::IOVecOutput memory(out.bytes);
-    writer->set_ioproxy(&memory);
-    OIIO::ImageSpec spec(width, height, channels, format.is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-    // An empty DateTime: OpenImageIO stamps TIFF and EXR files with the time of writing
-    // otherwise, and the same image must give the same bytes.
-    spec.attribute("DateTime", "");
-    const OIIO::stride_t xstride = OIIO::stride_t(stride) * OIIO::stride_t(type.size());
-    bool ok = writer->open(path, spec) && writer->write_image(type, data, xstride);
-    ok = writer->close() && ok;
-    if (!ok || out.bytes.empty()) throw Error(path + ": cannot encode the image: " + writer->geterror());
+    if (std::strcmp(format.extension, ".png") == 0) {
+        out.bytes = encode_png(width, height, channels, static_cast<const unsigned char*>(data));
+        return out;
+    }
+    std::string why;
+    if (!oiio_module().encode(format.extension + 1, path, width, height, channels, stride, is_float, data, out.bytes,
+                              why)) {
+        throw Error(path + ": cannot encode the image: " + why);
+    }
     return out;
 }
 
@@ -98,8 +94,7 @@ Image8 to_8bit(const Image& image) {
 
 EncodedImage encode_image(const std::string& path, const Image& image) {
     if (format_of(path).is_float) {
-        return encode_pixels(path, image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT,
-                             image.pixels.data());
+        return encode_pixels(path, image.width, image.height, image.channels, true, image.pixels.data());
     }
     return encode_image(path, to_8bit(image));
 }
@@ -110,7 +105,7 @@ EncodedImage encode_image(const std::string& path, const Image8& image) {
         for (size_t i = 0; i < image.pixels.size(); ++i) f.pixels[i] = image.pixels[i] / 255.0f;
         return encode_image(path, f);
     }
-    return encode_pixels(path, image.width, image.height, image.channels, OIIO::TypeDesc::UINT8, image.pixels.data());
+    return encode_pixels(path, image.width, image.height, image.channels, false, image.pixels.data());
 }
 
 void write_images(const std::vector<EncodedImage>& files) {
@@ -124,13 +119,10 @@ void write_image(const std::string& path, const Image& image) { write_images({en
 void write_image(const std::string& path, const Image8& image) { write_images({encode_image(path, image)}); }
 
 Image read_image(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    Image img(spec.width, spec.height, spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
-        throw InputError(path + ": cannot read image: " + in->geterror());
-    }
+    ImageFile in(path, nullptr, 0, "");
+    Image img(in.width, in.height, in.channels);
+    std::string why;
+    if (!in.read_image(in.channels, img.pixels.data(), why)) throw InputError(path + ": cannot read image: " + why);
     return img;
 }
 

@@ -1,6 +1,6 @@
 // texture.cpp: a model's textures, read in the caller's process after the import child
 // has named them (assimp_import.cpp): image files inside the model's folder tree or the
-// images embedded in the file, decoded with OpenImageIO; and the box-filtered mip chain
+// images embedded in the file, decoded with OpenImageIO (its module, oiio_module.hpp); and the box-filtered mip chain
 // the renderers sample. A texture that cannot be used is a warning, and its part renders
 // untextured. A reference outside the model's folder tree is not read (a warning too,
 // so that a model with one stray path still renders).
@@ -12,10 +12,8 @@
 #include <map>
 #include <tuple>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include "clshade/errors.hpp"
+#include "io/oiio_module.hpp"
 #include "scene/scene_internal.hpp"
 
 namespace clshade {
@@ -60,29 +58,12 @@ namespace {
 
 // The file image reader: null and `why` set if the image cannot be used; `downscaled`
 // set if it was too large and was read smaller.
-std::shared_ptr<Texture> decode(const std::string& name, OIIO::Filesystem::IOProxy* proxy, std::string& why,
+std::shared_ptr<Texture> decode(const std::string& name, const std::string* bytes, std::string& why,
                                 std::string& downscaled, const std::string& format = "") {
-    // In memory: the format's reader, given the proxy before it opens (OpenImageIO 2.4's
-    // ImageInput::open(name, config, proxy) and create(name) look for the file by name).
-    std::unique_ptr<OIIO::ImageInput> in;
-    if (proxy) {
-        in = OIIO::ImageInput::create(format);
-        OIIO::ImageSpec opened;
-        if (in && !(in->set_ioproxy(proxy) && in->open(name, opened))) {
-            why = in->geterror();
-            in.reset();
-        }
-    } else {
-        in = OIIO::ImageInput::open(name);
-    }
-    if (!in) {
-        if (why.empty()) why = OIIO::geterror();
-        if (why.empty()) why = "not an image OpenImageIO reads";
-        return nullptr;
-    }
-    const OIIO::ImageSpec& spec = in->spec();
-    const int w = spec.width, h = spec.height, n = spec.nchannels;
-    if (w < 1 || h < 1 || n < 1 || spec.depth != 1) {
+    ImageFile in(name, bytes ? bytes->data() : nullptr, bytes ? bytes->size() : 0, format, &why);
+    if (!in) return nullptr;
+    const int w = in.width, h = in.height, n = in.channels;
+    if (w < 1 || h < 1 || n < 1 || in.depth != 1) {
         why = "not a 2D image";
         return nullptr;
     }
@@ -103,20 +84,12 @@ std::shared_ptr<Texture> decode(const std::string& name, OIIO::Filesystem::IOPro
     const int channels = std::min(n, 4);
     std::vector<float> data(size_t(out_w) * out_h * channels);  // top row first, as in the file
     if (k == 0) {
-        if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data())) {
-            why = in->geterror();
-            if (why.empty()) why = "cannot decode it";
-            return nullptr;
-        }
+        if (!in.read_image(channels, data.data(), why)) return nullptr;
     } else {
         std::vector<float> row(size_t(w) * n);
         const float scale = 1.0f / float(int64_t(1) << (2 * k));
         for (int y = 0; y < (out_h << k); ++y) {
-            if (!in->read_scanline(y, 0, OIIO::TypeDesc::FLOAT, row.data())) {
-                why = in->geterror();
-                if (why.empty()) why = "cannot decode it";
-                return nullptr;
-            }
+            if (!in.read_scanline(y, row.data(), why)) return nullptr;
             float* to = &data[size_t(y >> k) * out_w * channels];
             for (int x = 0; x < (out_w << k); ++x)
                 for (int c = 0; c < channels; ++c) to[size_t(x >> k) * channels + c] += row[size_t(x) * n + c] * scale;
@@ -168,9 +141,8 @@ std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& wh
     }
     for (char& c : ext)
         if (!std::isalnum((unsigned char)c)) c = '_';
-    OIIO::Filesystem::IOMemReader memory(e.bytes.data(), e.bytes.size());
     if (ext.empty()) ext = "png";
-    return decode("embedded." + ext, &memory, why, downscaled, ext);
+    return decode("embedded." + ext, &e.bytes, why, downscaled, ext);
 }
 
 // A file the model names in another case than the folder has it (old formats spell

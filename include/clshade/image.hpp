@@ -1,7 +1,10 @@
-// image.hpp: host images and image files. Files go through OpenImageIO, the format
-// chosen by extension; 8-bit formats store round(clamp(c, 0, 1) * 255), EXR stores
-// float. Files are encoded in memory, written to a temporary name, flushed to disk and
-// renamed, so a failure never leaves a half-written file under the final name.
+// image.hpp: host images and image files, the format chosen by extension: PNG through
+// libpng, every other format and every read through OpenImageIO (loaded the first time
+// one is needed: a process that writes only PNG never pays its start-up). 8-bit formats
+// store round(clamp(c, 0, 1) * 255), EXR stores float; colour is stored straight, as
+// given, whatever its alpha, and read back as stored. Files are encoded in memory,
+// written to a temporary name, flushed to disk and renamed, so a failure never leaves a
+// half-written file under the final name.
 #pragma once
 
 #include <string>

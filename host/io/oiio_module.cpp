@@ -1,0 +1,105 @@
+// oiio_module.cpp: libclshade_oiio.so, the only file that includes OpenImageIO
+// (oiio_module.hpp says why it is a module of its own). Images are encoded into memory
+// (OpenImageIO's IOProxy), so an encoder never meets a disk error (libjpeg would end
+// the process on one).
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <memory>
+
+#include "io/oiio_module.hpp"
+
+namespace clshade {
+
+struct OiioReader {
+    std::unique_ptr<OIIO::Filesystem::IOMemReader> memory;
+    std::unique_ptr<OIIO::ImageInput> in;
+};
+
+namespace {
+
+std::string error_or(std::string why, const char* otherwise) { return why.empty() ? otherwise : why; }
+
+bool encode(const std::string& format, const std::string& name, int width, int height, int channels, int stride,
+            bool is_float, const void* data, std::vector<unsigned char>& out, std::string& why) {
+    auto writer = OIIO::ImageOutput::create(format);
+    if (!writer) {
+        why = error_or(OIIO::geterror(), "no writer for this format");
+        return false;
+    }
+    OIIO::Filesystem::IOVecOutput memory(out);
+    writer->set_ioproxy(&memory);
+    OIIO::ImageSpec spec(width, height, channels, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+    // An empty DateTime: OpenImageIO stamps TIFF and EXR files with the time of writing
+    // otherwise, and the same image must give the same bytes.
+    spec.attribute("DateTime", "");
+    // The channels as given: OpenImageIO would otherwise take colour as premultiplied by
+    // alpha and divide it out for the formats that store straight alpha (PNG, TIFF, TGA).
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+    const OIIO::TypeDesc type = is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
+    const OIIO::stride_t xstride = OIIO::stride_t(stride) * OIIO::stride_t(type.size());
+    bool ok = writer->open(name, spec) && writer->write_image(type, data, xstride);
+    ok = writer->close() && ok;
+    if (!ok || out.empty()) {
+        why = error_or(writer->geterror(), "the writer failed");
+        return false;
+    }
+    return true;
+}
+
+OiioReader* open(const std::string& name, const void* bytes, size_t size, const std::string& format,
+                 std::string& why) {
+    auto r = std::make_unique<OiioReader>();
+    // The channels as stored: OpenImageIO would otherwise premultiply colour by alpha in
+    // formats that store straight alpha (PNG, TGA); OpenGL's glTexImage2D takes them as
+    // stored, and read_image must give back what write_image wrote.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    if (bytes) {
+        // In memory: the format's reader, given the proxy before it opens (OpenImageIO
+        // 2.4's ImageInput::open(name, config, proxy) and create(name) look for the file
+        // by name).
+        r->memory = std::make_unique<OIIO::Filesystem::IOMemReader>(const_cast<void*>(bytes), size);
+        r->in = OIIO::ImageInput::create(format);
+        OIIO::ImageSpec opened;
+        if (r->in && !(r->in->set_ioproxy(r->memory.get()) && r->in->open(name, opened, config))) {
+            why = r->in->geterror();
+            r->in.reset();
+        }
+    } else {
+        r->in = OIIO::ImageInput::open(name, &config);
+    }
+    if (!r->in) {
+        if (why.empty()) why = error_or(OIIO::geterror(), "not an image OpenImageIO reads");
+        return nullptr;
+    }
+    return r.release();
+}
+
+void spec(const OiioReader* r, int& width, int& height, int& channels, int& depth) {
+    const OIIO::ImageSpec& s = r->in->spec();
+    width = s.width, height = s.height, channels = s.nchannels, depth = s.depth;
+}
+
+bool read_image(OiioReader* r, int channels, float* data, std::string& why) {
+    if (r->in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data)) return true;
+    why = error_or(r->in->geterror(), "cannot decode it");
+    return false;
+}
+
+bool read_scanline(OiioReader* r, int y, float* row, std::string& why) {
+    if (r->in->read_scanline(y, 0, OIIO::TypeDesc::FLOAT, row)) return true;
+    why = error_or(r->in->geterror(), "cannot decode it");
+    return false;
+}
+
+void close(OiioReader* r) { delete r; }
+
+const OiioModule kModule{kOiioModuleAbi, encode, open, spec, read_image, read_scanline, close};
+
+}  // namespace
+}  // namespace clshade
+
+extern "C" __attribute__((visibility("default"))) const clshade::OiioModule* clshade_oiio_module() {
+    return &clshade::kModule;
+}
