@@ -5,10 +5,14 @@
 // needed. Two small reads per view (the extra pieces and the pairs it needed) say
 // whether it fit; a view that did not is drawn again with room.
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
 #include <exception>
 #include <list>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <thread>
 
 #include "cl/cl.hpp"
 #include "cl/program_cache.hpp"
@@ -51,15 +55,15 @@ class ClRenderer final : public Renderer {
         if (!keep_textures) upload_warnings_ = fit_textures(buffers_, after, texture_memory_ / sizeof(cls_float4));
         guard([&] {
             if (!keep_geometry) {
-                write(scene_arrays_.vertices, buffers_.vertices, CL_TRUE);
-                write(scene_arrays_.vertex_attrs, buffers_.vertex_attrs, CL_TRUE);
-                write(scene_arrays_.triangles, buffers_.triangles, CL_TRUE);
+                write(q_, scene_arrays_.vertices, buffers_.vertices, CL_TRUE);
+                write(q_, scene_arrays_.vertex_attrs, buffers_.vertex_attrs, CL_TRUE);
+                write(q_, scene_arrays_.triangles, buffers_.triangles, CL_TRUE);
             }
             if (!keep_textures) {
-                write(scene_arrays_.textures, buffers_.textures, CL_TRUE);
-                write(scene_arrays_.texels, buffers_.texels, CL_TRUE);
+                write(q_, scene_arrays_.textures, buffers_.textures, CL_TRUE);
+                write(q_, scene_arrays_.texels, buffers_.texels, CL_TRUE);
             }
-            write(scene_arrays_.materials, buffers_.materials, CL_TRUE);
+            write(q_, scene_arrays_.materials, buffers_.materials, CL_TRUE);
         });
         uploaded_ = true;
     }
@@ -69,32 +73,6 @@ class ClRenderer final : public Renderer {
     Frame render(const Camera& camera) override { return render_batch({View{camera, {}}}).front(); }
 
     std::vector<Frame> render_batch(const std::vector<View>& views) override { return render_async(views).get(); }
-
-    std::vector<RenderStats> render_to_device(const std::vector<View>& views,
-                                              const std::vector<DeviceTargets>& targets) override {
-        if (!uploaded_) throw InputError(kNothingUploaded);
-        if (targets.size() != views.size()) {
-            throw InputError("render_to_device: " + std::to_string(targets.size()) + " targets for " +
-                             std::to_string(views.size()) + " views");
-        }
-        std::vector<Pending> pending(views.size());
-        std::vector<RenderStats> stats;
-        guard([&] {
-            for (size_t i = 0; i < views.size(); ++i) {
-                Pending& p = pending[i];
-                p.view = prepare_view(scene_, buffers_, views[i]);
-                check_device_targets(targets[i], size_t(p.view.params.width) * p.view.params.height, i);
-                p.want = Outputs::none();
-                p.want.colour = targets[i].colour != nullptr;
-                p.want.colour8 = targets[i].colour8 != nullptr;
-                p.read_outputs = false;
-                p.targets = &targets[i];
-                enqueue(p);
-            }
-            for (Frame& f : collect(pending)) stats.push_back(std::move(f.stats));
-        });
-        return stats;
-    }
 
     // The batch belongs to the renderer (in_flight_) until it is collected; the future
     // only refers to it. get() collects it if nothing has yet; upload() and the
@@ -116,8 +94,10 @@ class ClRenderer final : public Renderer {
         }
         in_flight_.push_back(batch);
         try {
+            std::lock_guard<std::mutex> hold(state_);
             guard([&] {
-                for (Pending& p : batch->pending) enqueue(p);
+                if (!batch->pending.empty()) batch->pending.front().wait = gate();
+                for (Pending& p : batch->pending) enqueue(p, q_);
                 q_.queue.flush();
             });
         } catch (...) {
@@ -134,7 +114,80 @@ class ClRenderer final : public Renderer {
         });
     }
 
-    ~ClRenderer() override { drain(); }
+    ~ClRenderer() override {
+        drain();
+        {
+            std::lock_guard<std::mutex> hold(worker_lock_);
+            worker_stop_ = true;
+        }
+        worker_cv_.notify_all();
+        if (worker_.joinable()) worker_.join();
+    }
+
+    // render_to_device (targets) and the event form of render_async (targets null):
+    // the batch is enqueued after `wait_for` and handed to the worker thread, which
+    // waits for it, draws again what outgrew the buffers and then completes `done`.
+    DeviceRender enqueue_chained(const std::vector<View>& views, const std::vector<DeviceTargets>* targets,
+                                 const std::vector<cl_event>& wait_for) {
+        if (!uploaded_) throw InputError(kNothingUploaded);
+        const char* call = targets ? "render_to_device" : "render_async";
+        if (targets && targets->size() != views.size()) {
+            throw InputError(std::string(call) + ": " + std::to_string(targets->size()) + " targets for " +
+                             std::to_string(views.size()) + " views");
+        }
+        auto b = std::make_shared<Chained>();
+        b->pending.resize(views.size());
+        if (targets) b->targets = *targets;
+        std::vector<cl::Event> wait;
+        guard([&] {
+            for (size_t i = 0; i < views.size(); ++i) {
+                Pending& p = b->pending[i];
+                p.view = prepare_view(scene_, buffers_, views[i]);
+                p.want = outputs_;
+                if (targets) {
+                    const DeviceTargets& t = b->targets[i];
+                    const ClsView& v = p.view.params;
+                    check_device_targets(t, q_.context(), size_t(v.width) * v.height, int(v.samples), i);
+                    p.want = wanted(t);
+                    p.read_outputs = false;
+                    p.targets = &t;
+                }
+            }
+            for (size_t i = 0; i < wait_for.size(); ++i) {
+                if (!wait_for[i]) throw InputError(std::string(call) + ": wait_for[" + std::to_string(i) + "] is null");
+                wait.emplace_back(wait_for[i], true);
+            }
+            for (const cl::Event& e : gate()) wait.push_back(e);
+            b->done = cl::UserEvent(q_.context);
+        });
+        {
+            std::lock_guard<std::mutex> hold(state_);
+            try {
+                guard([&] {
+                    if (!b->pending.empty()) b->pending.front().wait = wait;
+                    for (Pending& p : b->pending) enqueue(p, q_);
+                    q_.queue.enqueueMarkerWithWaitList(b->pending.empty() ? &wait : nullptr, &b->last);
+                    q_.queue.flush();
+                });
+            } catch (...) {
+                q_.queue.finish();  // what was enqueued, then nothing of the batch is left
+                b->done.setStatus(CL_INVALID_OPERATION);
+                throw;
+            }
+        }
+        gate_ = b->done;
+        DeviceRender out;
+        out.frames = b->frames.get_future();
+        clRetainEvent(b->done());
+        out.done = b->done();
+        {
+            std::lock_guard<std::mutex> hold(worker_lock_);
+            chained_.push_back(b);
+            if (!worker_.joinable()) worker_ = std::thread([this] { work(); });
+        }
+        worker_cv_.notify_all();
+        return out;
+    }
 
     // clshade::warmup(): no binary until store_binary() (a driver may serialize a
     // program once, so the first frames' binary would lack the later ones' kernels).
@@ -183,14 +236,14 @@ class ClRenderer final : public Renderer {
 
     // With CL_FALSE, `data` must stay alive until the queue has finished.
     template <typename T>
-    void write(DeviceArray<T>& to, const std::vector<T>& data, cl_bool blocking) {
-        to.reserve(q_.context, data.size());
-        if (!data.empty()) q_.queue.enqueueWriteBuffer(to.buffer(), blocking, 0, data.size() * sizeof(T), data.data());
+    static void write(Queue& q, DeviceArray<T>& to, const std::vector<T>& data, cl_bool blocking) {
+        to.reserve(q.context, data.size());
+        if (!data.empty()) q.queue.enqueueWriteBuffer(to.buffer(), blocking, 0, data.size() * sizeof(T), data.data());
     }
 
     template <typename T, typename H>
-    void read(const DeviceArray<T>& from, size_t count, H* to) {
-        q_.queue.enqueueReadBuffer(from.buffer(), CL_FALSE, 0, count * sizeof(T), to);
+    static void read(cl::CommandQueue& q, const DeviceArray<T>& from, size_t count, H* to) {
+        q.enqueueReadBuffer(from.buffer(), CL_FALSE, 0, count * sizeof(T), to);
     }
 
     // One view in flight: its inputs, the capacities it was enqueued with, and the host
@@ -207,6 +260,16 @@ class ClRenderer final : public Renderer {
         std::vector<uint32_t> per_tile;
         std::vector<std::vector<cls_float4>> staging;  // float4 extras before they become 3-channel images
         StageEvents events;
+        std::vector<cl::Event> wait;  // what its first command waits for (then cleared)
+    };
+
+    // A batch chained by events (enqueue_chained), the worker's until `done`.
+    struct Chained {
+        std::vector<Pending> pending;
+        std::vector<DeviceTargets> targets;  // Pending::targets point in here
+        cl::Event last;                      // the batch's last command
+        cl::UserEvent done;
+        std::promise<std::vector<Frame>> frames;
     };
 
     // A render_async() batch: owned by the renderer while in flight (the device reads
@@ -233,18 +296,91 @@ class ClRenderer final : public Renderer {
 
     // Collect every outstanding batch, in the order they were enqueued.
     void drain() {
+        wait_for_worker();
         while (!in_flight_.empty()) complete(*in_flight_.front());
+    }
+
+    // What later work waits for: the last chained batch's `done`, until it completed.
+    std::vector<cl::Event> gate() {
+        if (!gate_() || gate_.getInfo<CL_EVENT_COMMAND_EXECUTION_STATUS>() == CL_COMPLETE) return {};
+        return {gate_};
+    }
+
+    // Until the worker has finished every chained batch.
+    void wait_for_worker() {
+        std::unique_lock<std::mutex> hold(worker_lock_);
+        worker_cv_.wait(hold, [&] { return chained_.empty(); });
+    }
+
+    // The worker thread: each chained batch in order, once the device has finished it.
+    void work() {
+        for (;;) {
+            std::shared_ptr<Chained> b;
+            {
+                std::unique_lock<std::mutex> hold(worker_lock_);
+                worker_cv_.wait(hold, [&] { return worker_stop_ || !chained_.empty(); });
+                if (chained_.empty()) return;
+                b = chained_.front();
+            }
+            cl_int status = CL_COMPLETE;
+            try {
+                std::vector<Frame> frames;
+                guard([&] {
+                    b->last.wait();
+                    std::lock_guard<std::mutex> hold(state_);
+                    for (Pending& p : b->pending) {
+                        // Drawn again on the renderer's own queue: the caller's may hold
+                        // work that waits for `done`.
+                        while (!fits(p)) {
+                            enqueue(p, redraw_queue());
+                            redraw_queue().queue.finish();
+                        }
+                        frames.push_back(finish(p));
+                    }
+                });
+                b->frames.set_value(std::move(frames));
+            } catch (...) {
+                status = CL_OUT_OF_RESOURCES;  // a negative status: work waiting for `done` fails
+                b->frames.set_exception(std::current_exception());
+            }
+            b->done.setStatus(status);
+            {
+                std::lock_guard<std::mutex> hold(worker_lock_);
+                chained_.pop_front();
+            }
+            worker_cv_.notify_all();
+        }
+    }
+
+    Queue& redraw_queue() {
+        if (!redraw_) {
+            redraw_ = Queue{q_.context, q_.device,
+                            cl::CommandQueue(q_.context, q_.device, profiling_ ? CL_QUEUE_PROFILING_ENABLE : 0),
+                            q_.local_size};
+        }
+        return *redraw_;
+    }
+
+    // The outputs a view's device targets ask for.
+    static Outputs wanted(const DeviceTargets& t) {
+        Outputs o = Outputs::none();
+        o.colour8 = t.colour8, o.colour = t.colour, o.depth = t.depth, o.triangle = t.triangle;
+        o.object = t.object, o.eye_distance = t.eye_distance, o.normal_eye = t.normal_eye;
+        o.normal_world = t.normal_world, o.barycentric = t.barycentric, o.coverage = t.coverage;
+        o.sample_triangle = t.sample_triangle;
+        return o;
     }
 
     // Every view was enqueued back to back (the queue is in order, so the views reuse the
     // same device buffers): wait once, then take the frames.
     std::vector<Frame> collect(std::vector<Pending>& pending) {
+        wait_for_worker();  // then nothing else uses the buffers
         q_.queue.finish();
         std::vector<Frame> frames;
         for (Pending& p : pending) {
             // A view whose pieces or bins outgrew the buffers is drawn again with room.
             while (!fits(p)) {
-                enqueue(p);
+                enqueue(p, q_);
                 q_.queue.finish();
             }
             frames.push_back(finish(p));
@@ -257,35 +393,37 @@ class ClRenderer final : public Renderer {
 
     bool fits(const Pending& p) { return room_.fit(p.room, p.st.extra_pieces, p.pairs); }
 
-    // The stages, in launch order, then the read-back (nothing here waits).
-    void enqueue(Pending& p) {
+    // The stages on `q`, in launch order, then the read-back (nothing here waits).
+    void enqueue(Pending& p, Queue& q) {
         const ClsView& view = p.view.params;
         p.events.clear();
-        q_.events = &p.events;
+        q.events = &p.events;
         room_.guess_pairs(view);
         p.room = room_;
-        // Per-view inputs, from memory that lives until the view is finished.
         check_memory(p);
-        write(scene_arrays_.objects, p.view.objects, CL_FALSE);
-        write(scene_arrays_.lights, p.view.lights, CL_FALSE);
-        arrays_.reserve(q_.context, view, p.room, p.want, p.view.textured_gouraud);
+        if (!p.wait.empty()) q.queue.enqueueBarrierWithWaitList(&p.wait);
+        p.wait.clear();
+        // Per-view inputs, from memory that lives until the view is finished.
+        write(q, scene_arrays_.objects, p.view.objects, CL_FALSE);
+        write(q, scene_arrays_.lights, p.view.lights, CL_FALSE);
+        arrays_.reserve(q.context, view, p.room, p.want, p.view.textured_gouraud);
 
-        vertex_.run(q_, view, scene_arrays_, arrays_);
-        setup_.run(q_, view, scene_arrays_, arrays_, p.room);
-        bin_.run(q_, view, arrays_, p.room);
+        vertex_.run(q, view, scene_arrays_, arrays_);
+        setup_.run(q, view, scene_arrays_, arrays_, p.room);
+        bin_.run(q, view, arrays_, p.room);
         if (view.samples == 1) {
-            raster_.run(q_, view, scene_arrays_, arrays_, p.room);
-            shade_.triangles(q_, view, scene_arrays_, arrays_);
-            shade_.pixels(q_, view, scene_arrays_, arrays_, p.want);
+            raster_.run(q, view, scene_arrays_, arrays_, p.room);
+            shade_.triangles(q, view, scene_arrays_, arrays_);
+            shade_.pixels(q, view, scene_arrays_, arrays_, p.want);
         } else {
             // Shading records first (every drawn triangle's), then the samples resolved.
-            shade_.triangles(q_, view, scene_arrays_, arrays_);
-            raster_.run_samples(q_, view, scene_arrays_, arrays_, p.room, p.want);
+            shade_.triangles(q, view, scene_arrays_, arrays_);
+            raster_.run_samples(q, view, scene_arrays_, arrays_, p.room, p.want);
         }
-        shade_.extras(q_, view, scene_arrays_, arrays_, p.want, p.view.world_from_eye);
+        shade_.extras(q, view, scene_arrays_, arrays_, p.want, p.view.world_from_eye);
 
-        q_.events = nullptr;
-        read_back(p);
+        q.events = nullptr;
+        read_back(p, q.queue);
     }
 
     // A view whose arrays cannot fit the device fails before anything is allocated, with
@@ -302,40 +440,49 @@ class ClRenderer final : public Renderer {
     }
 
     // The counters, then the outputs: into the caller's device buffers, or into `out`.
-    void read_back(Pending& p) {
+    void read_back(Pending& p, cl::CommandQueue& q) {
         const ClsView& view = p.view.params;
         const size_t pixels = size_t(view.width) * view.height, tiles = size_t(view.tiles_x) * view.tiles_y;
         const int w = int(view.width), h = int(view.height);
         p.per_tile.resize(tiles * 2);
-        read(arrays_.stats, 1, &p.st);
-        read(bin_.pairs_needed(), 1, &p.pairs);
-        read(arrays_.tile_stats, tiles * 2, p.per_tile.data());
+        read(q, arrays_.stats, 1, &p.st);
+        read(q, bin_.pairs_needed(), 1, &p.pairs);
+        read(q, arrays_.tile_stats, tiles * 2, p.per_tile.data());
         if (p.targets) {
+            const DeviceTargets& t = *p.targets;
             auto copy = [&](cl_mem to, const cl::Buffer& from, size_t bytes) {
-                if (to) q_.queue.enqueueCopyBuffer(from, cl::Buffer(to, true), 0, 0, bytes);
+                if (to) q.enqueueCopyBuffer(from, cl::Buffer(to, true), 0, 0, bytes);
             };
-            copy(p.targets->colour8, arrays_.colour8.buffer(), pixels * 4);
-            copy(p.targets->colour, arrays_.colour.buffer(), pixels * 16);
-            copy(p.targets->depth, arrays_.depth.buffer(), pixels * 4);
-            copy(p.targets->triangle, arrays_.triangle.buffer(), pixels * 4);
+            copy(t.colour8, arrays_.colour8.buffer(), pixels * 4);
+            copy(t.colour, arrays_.colour.buffer(), pixels * 16);
+            copy(t.depth, arrays_.depth.buffer(), pixels * 4);
+            copy(t.triangle, arrays_.triangle.buffer(), pixels * 4);
+            copy(t.object, arrays_.object.buffer(), pixels * 4);
+            copy(t.eye_distance, arrays_.eye_distance.buffer(), pixels * 4);
+            copy(t.normal_eye, arrays_.normal_eye.buffer(), pixels * 16);
+            copy(t.normal_world, arrays_.normal_world.buffer(), pixels * 16);
+            copy(t.barycentric, arrays_.barycentric.buffer(), pixels * 16);
+            copy(t.coverage, arrays_.coverage.buffer(), pixels * 4);
+            copy(t.sample_triangle, (view.samples > 1 ? arrays_.sample_triangle : arrays_.triangle).buffer(),
+                 pixels * view.samples * 4);
         }
         if (!p.read_outputs) return;
         const Outputs& want = p.want;
         Frame& out = p.out;
-        if (want.colour) read(arrays_.colour, pixels, (out.colour = Image(w, h, 4)).pixels.data());
+        if (want.colour) read(q, arrays_.colour, pixels, (out.colour = Image(w, h, 4)).pixels.data());
         if (want.colour8) {
             out.colour8 = Image8{w, h, 4, std::vector<unsigned char>(pixels * 4)};
-            read(arrays_.colour8, pixels, out.colour8.pixels.data());
+            read(q, arrays_.colour8, pixels, out.colour8.pixels.data());
         }
-        if (want.depth) read(arrays_.depth, pixels, (out.depth = Image(w, h, 1)).pixels.data());
-        if (want.triangle) read(arrays_.triangle, pixels, (out.triangle = std::vector<uint32_t>(pixels)).data());
-        if (want.object) read(arrays_.object, pixels, (out.object = std::vector<uint32_t>(pixels)).data());
-        if (want.eye_distance) read(arrays_.eye_distance, pixels, (out.eye_distance = Image(w, h, 1)).pixels.data());
-        if (want.coverage) read(arrays_.coverage, pixels, (out.coverage = Image(w, h, 1)).pixels.data());
+        if (want.depth) read(q, arrays_.depth, pixels, (out.depth = Image(w, h, 1)).pixels.data());
+        if (want.triangle) read(q, arrays_.triangle, pixels, (out.triangle = std::vector<uint32_t>(pixels)).data());
+        if (want.object) read(q, arrays_.object, pixels, (out.object = std::vector<uint32_t>(pixels)).data());
+        if (want.eye_distance) read(q, arrays_.eye_distance, pixels, (out.eye_distance = Image(w, h, 1)).pixels.data());
+        if (want.coverage) read(q, arrays_.coverage, pixels, (out.coverage = Image(w, h, 1)).pixels.data());
         if (want.sample_triangle) {
             // One sample per pixel: the sample is the centre.
             const size_t n = pixels * view.samples;
-            read(view.samples > 1 ? arrays_.sample_triangle : arrays_.triangle, n,
+            read(q, view.samples > 1 ? arrays_.sample_triangle : arrays_.triangle, n,
                  (out.sample_triangle = std::vector<uint32_t>(n)).data());
         }
         // Three-channel images from float4 buffers: read into staging, repacked by finish().
@@ -344,7 +491,8 @@ class ClRenderer final : public Renderer {
                                                                     {want.barycentric, &arrays_.barycentric}};
         p.staging.assign(3, {});
         for (int k = 0; k < 3; ++k) {
-            if (three[k].first) read(*three[k].second, pixels, (p.staging[k] = std::vector<cls_float4>(pixels)).data());
+            if (three[k].first)
+                read(q, *three[k].second, pixels, (p.staging[k] = std::vector<cls_float4>(pixels)).data());
         }
     }
 
@@ -414,6 +562,16 @@ class ClRenderer final : public Renderer {
     Capacities room_;
     std::list<std::shared_ptr<Batch>> in_flight_;  // render_async() batches not yet collected, in order
     bool binary_asked_ = false;                    // keep_program_binary() was called
+    // Chained batches: the worker thread finishes them, in order, while the caller goes
+    // on. state_ guards the buffers and capacities between the caller's thread
+    // enqueuing and the worker drawing again; worker_lock_ guards chained_.
+    std::mutex state_, worker_lock_;
+    std::condition_variable worker_cv_;
+    std::deque<std::shared_ptr<Chained>> chained_;
+    bool worker_stop_ = false;
+    std::thread worker_;           // started by the first chained batch
+    std::optional<Queue> redraw_;  // the renderer's own queue, for the worker's redraws
+    cl::Event gate_;               // the last chained batch's `done`: later batches wait for it
 };
 
 // warmup()'s scene: a textured, alpha-tested cube in each shading mode under a point
@@ -484,8 +642,50 @@ WarmupResult warmup(const std::string& device, const RenderOptions& options) {
     return WarmupResult{cl->device_name(), program_cache_dir(), cl->store_binary()};
 }
 
+namespace {
+
+ClRenderer& chained_renderer(Renderer& r, const char* call) {
+    auto* cl = dynamic_cast<ClRenderer*>(&r);
+    if (!cl) throw InputError(std::string(call) + ": " + r.device_name() + " has no OpenCL device");
+    return *cl;
+}
+
+}  // namespace
+
+DeviceRender render_to_device(Renderer& renderer, const std::vector<View>& views,
+                              const std::vector<DeviceTargets>& targets, const std::vector<cl_event>& wait_for) {
+    return chained_renderer(renderer, "render_to_device").enqueue_chained(views, &targets, wait_for);
+}
+
+DeviceRender render_async(Renderer& renderer, const std::vector<View>& views, const std::vector<cl_event>& wait_for) {
+    return chained_renderer(renderer, "render_async").enqueue_chained(views, nullptr, wait_for);
+}
+
+DeviceRender::DeviceRender(DeviceRender&& other) noexcept : done(other.done), frames(std::move(other.frames)) {
+    other.done = nullptr;
+}
+
+DeviceRender& DeviceRender::operator=(DeviceRender&& other) noexcept {
+    if (this != &other) {
+        if (done) clReleaseEvent(done);
+        done = other.done;
+        other.done = nullptr;
+        frames = std::move(other.frames);
+    }
+    return *this;
+}
+
+DeviceRender::~DeviceRender() {
+    if (done) clReleaseEvent(done);
+}
+
 std::unique_ptr<Renderer> open_renderer(cl_context context, cl_device_id device, cl_command_queue queue,
                                         const RenderOptions& options) {
+    cl_command_queue_properties props = 0;
+    if (clGetCommandQueueInfo(queue, CL_QUEUE_PROPERTIES, sizeof props, &props, nullptr) == CL_SUCCESS &&
+        (props & CL_QUEUE_OUT_OF_ORDER_EXEC_MODE_ENABLE)) {
+        throw InputError("open_renderer: the queue executes out of order; clshade needs an in-order queue");
+    }
     try {
         // retainObject = true: the caller keeps its own references.
         return std::make_unique<ClRenderer>(cl::Context(context, true), cl::Device(device, true),

@@ -1,6 +1,6 @@
-// targets.cpp: the Renderer methods that put outputs where the caller wants them, for
-// every renderer: render_into() copies the finished frames into the caller's memory;
-// render_to_device() is only possible on an OpenCL renderer (which overrides it).
+// targets.cpp: outputs where the caller wants them: render_into() copies the finished
+// frames into the caller's memory (every renderer); device targets are checked here
+// (pipeline.cpp fills them).
 #include <cstring>
 
 #include "cl/cl.hpp"
@@ -36,12 +36,18 @@ std::vector<Frame> Renderer::render_into(const std::vector<View>& views, const s
     return frames;
 }
 
-void check_device_targets(const DeviceTargets& targets, size_t pixels, size_t view) {
+void check_device_targets(const DeviceTargets& targets, cl_context context, size_t pixels, int samples, size_t view) {
     auto check = [&](cl_mem m, size_t bytes, const char* what) {
         if (!m) return;
         size_t size = 0;
+        cl_context of = nullptr;
         cl_int err = clGetMemObjectInfo(m, CL_MEM_SIZE, sizeof size, &size, nullptr);
+        if (err == CL_SUCCESS) err = clGetMemObjectInfo(m, CL_MEM_CONTEXT, sizeof of, &of, nullptr);
         if (err != CL_SUCCESS) throw cl_failure(std::string("clGetMemObjectInfo(") + what + ")", err);
+        if (of != context) {
+            throw InputError(std::string("render_to_device: the ") + what + " buffer of view " + std::to_string(view) +
+                             " belongs to another OpenCL context than the renderer's");
+        }
         if (size < bytes) {
             throw InputError(std::string("render_to_device: the ") + what + " buffer of view " + std::to_string(view) +
                              " has " + std::to_string(size) + " bytes; it needs " + std::to_string(bytes));
@@ -51,10 +57,13 @@ void check_device_targets(const DeviceTargets& targets, size_t pixels, size_t vi
     check(targets.colour, pixels * 16, "colour");
     check(targets.depth, pixels * 4, "depth");
     check(targets.triangle, pixels * 4, "triangle");
-}
-
-std::vector<RenderStats> Renderer::render_to_device(const std::vector<View>&, const std::vector<DeviceTargets>&) {
-    throw InputError("render_to_device: " + device_name() + " has no OpenCL device");
+    check(targets.object, pixels * 4, "object");
+    check(targets.eye_distance, pixels * 4, "eye_distance");
+    check(targets.normal_eye, pixels * 16, "normal_eye");
+    check(targets.normal_world, pixels * 16, "normal_world");
+    check(targets.barycentric, pixels * 16, "barycentric");
+    check(targets.coverage, pixels * 4, "coverage");
+    check(targets.sample_triangle, pixels * size_t(samples) * 4, "sample_triangle");
 }
 
 }  // namespace clshade

@@ -20,6 +20,7 @@ add_executable(clshade_tests
   test_hostile_input.cpp
   test_framing.cpp
   test_public_header.cpp
+  test_interop.cpp
   test_kernel_args.cpp
   test_program_cache.cpp
   test_vertex_colours.cpp

@@ -211,8 +211,8 @@ TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the calle
         DeviceTargets dt;
         dt.colour8 = colour8;
         dt.triangle = tris;
-        std::vector<RenderStats> st = byo->render_to_device({View{s.camera, {}}}, {dt});
-        CHECK(st.at(0).pixels_covered == expect.stats.pixels_covered);
+        DeviceRender dr = render_to_device(*byo, {View{s.camera, {}}}, {dt});
+        CHECK(dr.frames.get().at(0).stats.pixels_covered == expect.stats.pixels_covered);
         std::vector<unsigned char> back(pixels * 4);
         std::vector<uint32_t> back_tri(pixels);
         REQUIRE(clEnqueueReadBuffer(q, colour8, CL_TRUE, 0, pixels * 4, back.data(), 0, nullptr, nullptr) ==
@@ -222,11 +222,11 @@ TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the calle
         CHECK(back == expect.colour8.pixels);
         CHECK(back_tri == expect.triangle);
         dt.triangle = small;  // too small: bad input, nothing written
-        CHECK_THROWS_AS(byo->render_to_device({View{s.camera, {}}}, {dt}), InputError);
+        CHECK_THROWS_AS(render_to_device(*byo, {View{s.camera, {}}}, {dt}), InputError);
     }
     auto ref = open_renderer("reference");
     ref->upload(s);
-    CHECK_THROWS_AS(ref->render_to_device({View{s.camera, {}}}, {DeviceTargets{}}), InputError);
+    CHECK_THROWS_AS(render_to_device(*ref, {View{s.camera, {}}}, {DeviceTargets{}}), InputError);
     clReleaseMemObject(small);
     clReleaseMemObject(tris);
     clReleaseMemObject(colour8);

@@ -46,8 +46,9 @@ bool keep_program_binary(const std::shared_ptr<const cl::Program>& program, bool
 // Was a shared_program() loaded from the program cache (for tests)?
 bool program_from_cache(const std::shared_ptr<const cl::Program>& program);
 
-// render_to_device: throws InputError if a target of view `view` (of `pixels` pixels)
-// is smaller than its output, DeviceError if it is not a buffer.
-void check_device_targets(const DeviceTargets& targets, size_t pixels, size_t view);
+// render_to_device: throws InputError if a target of view `view` (of `pixels` pixels at
+// `samples` samples) is smaller than its output, DeviceError if it is not a buffer.
+// A target of another context than `context` is an InputError too.
+void check_device_targets(const DeviceTargets& targets, cl_context context, size_t pixels, int samples, size_t view);
 
 }  // namespace clshade

@@ -47,8 +47,7 @@ bool encode(const std::string& format, const std::string& name, int width, int h
     return true;
 }
 
-OiioReader* open(const std::string& name, const void* bytes, size_t size, const std::string& format,
-                 std::string& why) {
+OiioReader* open(const std::string& name, const void* bytes, size_t size, const std::string& format, std::string& why) {
     auto r = std::make_unique<OiioReader>();
     // The channels as stored: OpenImageIO would otherwise premultiply colour by alpha in
     // formats that store straight alpha (PNG, TGA); OpenGL's glTexImage2D takes them as

@@ -1,6 +1,7 @@
 // interop.hpp: clshade with the caller's own OpenCL objects, for callers who bring their
-// own context and queue or keep results on the device. The only public header that
-// includes <CL/cl.h>; clshade.hpp does not include it.
+// own context and queue, keep results on the device, or chain their own kernels before
+// and after a render by events. The only public header that includes <CL/cl.h>;
+// clshade.hpp does not include it. docs/library.md has the whole contract.
 #pragma once
 
 #ifndef CL_TARGET_OPENCL_VERSION
@@ -8,24 +9,68 @@
 #endif
 #include <CL/cl.h>
 
+#include <future>
 #include <memory>
+#include <vector>
 
 #include "clshade/renderer.hpp"
 
 namespace clshade {
 
-// Buffers on the renderer's own context (see open_renderer below) that
-// Renderer::render_to_device() fills, so that results stay on the device: RGBA8 colour
-// (4 bytes per pixel), float RGBA colour (16), window depth (4), triangle ids (4). Null:
-// not wanted. The fill is a copy on the device; on devices that share host memory
-// (PoCL), targets made with CL_MEM_USE_HOST_PTR are the caller's own memory, and
-// mapping them is free.
+// Buffers on the renderer's context that render_to_device() fills, so that results stay
+// on the device; null: not wanted. Per pixel (row 0 at the top, as the Frame), in bytes:
+//   colour8 4 (RGBA8)       colour 16 (float RGBA)   depth 4 (float)
+//   triangle 4 (uint)       object 4 (uint)          eye_distance 4 (float)
+//   normal_eye, normal_world, barycentric 16 (float4: x, y, z, 0 - OpenCL C's float3
+//   and float4 arrays both have this layout)
+//   coverage 4 (float)      sample_triangle 4 per sample (uint, pixel * samples + s)
+// A buffer smaller than its output is an InputError naming it. The fill is a copy on the
+// device; on devices that share host memory (PoCL), targets made with
+// CL_MEM_USE_HOST_PTR are the caller's own memory, and mapping them is free.
 struct DeviceTargets {
-    cl_mem colour8 = nullptr, colour = nullptr, depth = nullptr, triangle = nullptr;
+    cl_mem colour8 = nullptr, colour = nullptr, depth = nullptr, triangle = nullptr, object = nullptr,
+           eye_distance = nullptr, normal_eye = nullptr, normal_world = nullptr, barycentric = nullptr,
+           coverage = nullptr, sample_triangle = nullptr;
 };
 
+// A render enqueued by render_to_device() or the event form of render_async().
+struct DeviceRender {
+    // Completes when every view is done: its targets filled (or, for render_async, its
+    // frames in host memory), after any view that outgrew the renderer's buffers was
+    // drawn again. A failed render completes it with a negative status, so that work
+    // waiting for it fails rather than reading a half-drawn image. Owned by this object
+    // (released by its destructor): clRetainEvent it to keep it longer.
+    cl_event done = nullptr;
+    // The frames, once `done` completed: the counters and stage times, and for
+    // render_async the host outputs. get() throws what failed.
+    std::future<std::vector<Frame>> frames;
+
+    DeviceRender() = default;
+    DeviceRender(DeviceRender&& other) noexcept;
+    DeviceRender& operator=(DeviceRender&& other) noexcept;
+    DeviceRender(const DeviceRender&) = delete;
+    DeviceRender& operator=(const DeviceRender&) = delete;
+    ~DeviceRender();
+};
+
+// Render views[i] into targets[i] on the device and return at once: the views start
+// when every event of `wait_for` has completed (the caller's kernel that wrote the data
+// they show, say), and `done` completes when they are finished, so the caller can chain
+// work on the device with no host wait. The renderer's own later work waits for `done`
+// too. Throws InputError (the reference renderer, a target too small, the counts
+// differing), DeviceError.
+DeviceRender render_to_device(Renderer& renderer, const std::vector<View>& views,
+                              const std::vector<DeviceTargets>& targets, const std::vector<cl_event>& wait_for = {});
+
+// Renderer::render_async() that starts after `wait_for` and gives back the event that
+// completes the views (the frames read back into host memory).
+DeviceRender render_async(Renderer& renderer, const std::vector<View>& views, const std::vector<cl_event>& wait_for);
+
 // Bring your own OpenCL: render on `queue` of `context` and `device`. clshade retains
-// them and leaves the queue as it found it (it only enqueues and finishes its work).
+// them and leaves the queue as it found it (it only enqueues its work; it may wait for
+// it). The queue must be in order (InputError otherwise). A view that outgrew the
+// renderer's buffers is drawn again on a queue of the renderer's own, on the same
+// context and device.
 std::unique_ptr<Renderer> open_renderer(cl_context context, cl_device_id device, cl_command_queue queue,
                                         const RenderOptions& options = {});
 

@@ -133,9 +133,6 @@ struct HostTargets {
     float* eye_distance = nullptr;
 };
 
-// The caller's OpenCL buffers for render_to_device(): clshade/interop.hpp.
-struct DeviceTargets;
-
 class Renderer {
   public:
     virtual ~Renderer() = default;
@@ -177,11 +174,8 @@ class Renderer {
     // render_batch with the outputs put into the caller's memory (targets[i] for view i);
     // the returned frames hold the outputs that have no target, and the counters.
     std::vector<Frame> render_into(const std::vector<View>& views, const std::vector<HostTargets>& targets);
-    // Render views[i] into targets[i] on the device, for work that goes on there; returns
-    // each view's counters once the buffers are filled. The OpenCL renderer only; the
-    // targets are declared in clshade/interop.hpp.
-    virtual std::vector<RenderStats> render_to_device(const std::vector<View>& views,
-                                                      const std::vector<DeviceTargets>& targets);
+    // Outputs that stay on the device, and renders chained to the caller's OpenCL work
+    // by events: clshade/interop.hpp (render_to_device, render_async with a wait list).
 };
 
 // Open a renderer: "cpu" (first OpenCL CPU device), "gpu" (first GPU), "P:D" (platform
