@@ -39,6 +39,7 @@ class ClRenderer final : public Renderer {
         // The same meshes again: only the materials go to the device (lights, transforms
         // and the camera go with every render anyway), and the textures if they changed
         // (compared while both scenes hold theirs).
+        device_geometry_.clear();  // the caller's device geometry ends here
         bool keep_geometry = same_meshes(scene_, scene);
         std::vector<const Texture*> before, after;
         flatten_materials(scene_, nullptr, &before);
@@ -91,6 +92,7 @@ class ClRenderer final : public Renderer {
         for (size_t i = 0; i < views.size(); ++i) {
             batch->pending[i].view = prepare_view(scene_, buffers_, views[i]);
             batch->pending[i].want = outputs_;
+            batch->pending[i].geometry = device_geometry_;
         }
         in_flight_.push_back(batch);
         try {
@@ -124,6 +126,44 @@ class ClRenderer final : public Renderer {
         if (worker_.joinable()) worker_.join();
     }
 
+    void bind_geometry(size_t object, const DeviceGeometry& g) {
+        if (!uploaded_) throw InputError(std::string("set_device_geometry: ") + kNothingUploaded);
+        if (object >= scene_.objects.size()) {
+            throw InputError("set_device_geometry: object " + std::to_string(object) + " of a scene with " +
+                             std::to_string(scene_.objects.size()) + " objects");
+        }
+        const cl_uint first = buffers_.first_vertex[object];
+        const cl_uint count = cl_uint(scene_.objects[object].mesh->positions.size());
+        auto checked = [&](cl_mem m, const char* what) {
+            size_t size = 0;
+            cl_context of = nullptr;
+            cl_int err = clGetMemObjectInfo(m, CL_MEM_SIZE, sizeof size, &size, nullptr);
+            if (err == CL_SUCCESS) err = clGetMemObjectInfo(m, CL_MEM_CONTEXT, sizeof of, &of, nullptr);
+            if (err != CL_SUCCESS) throw cl_failure(std::string("clGetMemObjectInfo(") + what + ")", err);
+            const std::string name =
+                std::string("set_device_geometry: object ") + std::to_string(object) + "'s " + what;
+            if (of != q_.context())
+                throw InputError(name + " buffer belongs to another OpenCL context than the renderer's");
+            if (size < size_t(count) * 16) {
+                throw InputError(name + " buffer has " + std::to_string(size) + " bytes; its " + std::to_string(count) +
+                                 " vertices need " + std::to_string(size_t(count) * 16) + " (a float4 each)");
+            }
+            return cl::Buffer(m, true);
+        };
+        DeviceGeometryRange bound{object, first, count, {}, {}};
+        if (g.positions) {
+            bound.positions = checked(g.positions, "positions");
+            if (g.normals) bound.normals = checked(g.normals, "normals");
+        } else if (g.normals) {
+            throw InputError("set_device_geometry: normals without positions");
+        }
+        std::lock_guard<std::mutex> hold(state_);
+        device_geometry_.erase(std::remove_if(device_geometry_.begin(), device_geometry_.end(),
+                                              [&](const DeviceGeometryRange& b) { return b.object == object; }),
+                               device_geometry_.end());
+        if (g.positions) device_geometry_.push_back(std::move(bound));
+    }
+
     // render_to_device (targets) and the event form of render_async (targets null):
     // the batch is enqueued after `wait_for` and handed to the worker thread, which
     // waits for it, draws again what outgrew the buffers and then completes `done`.
@@ -144,6 +184,7 @@ class ClRenderer final : public Renderer {
                 Pending& p = b->pending[i];
                 p.view = prepare_view(scene_, buffers_, views[i]);
                 p.want = outputs_;
+                p.geometry = device_geometry_;
                 if (targets) {
                     const DeviceTargets& t = b->targets[i];
                     const ClsView& v = p.view.params;
@@ -260,7 +301,8 @@ class ClRenderer final : public Renderer {
         std::vector<uint32_t> per_tile;
         std::vector<std::vector<cls_float4>> staging;  // float4 extras before they become 3-channel images
         StageEvents events;
-        std::vector<cl::Event> wait;  // what its first command waits for (then cleared)
+        std::vector<cl::Event> wait;                // what its first command waits for (then cleared)
+        std::vector<DeviceGeometryRange> geometry;  // the caller's device geometry when it was enqueued
     };
 
     // A batch chained by events (enqueue_chained), the worker's until `done`.
@@ -403,12 +445,13 @@ class ClRenderer final : public Renderer {
         check_memory(p);
         if (!p.wait.empty()) q.queue.enqueueBarrierWithWaitList(&p.wait);
         p.wait.clear();
+        if (!p.geometry.empty()) vertex_.gather(q, view, p.geometry, scene_arrays_, arrays_);
         // Per-view inputs, from memory that lives until the view is finished.
         write(q, scene_arrays_.objects, p.view.objects, CL_FALSE);
         write(q, scene_arrays_.lights, p.view.lights, CL_FALSE);
         arrays_.reserve(q.context, view, p.room, p.want, p.view.textured_gouraud);
 
-        vertex_.run(q, view, scene_arrays_, arrays_);
+        vertex_.run(q, view, scene_arrays_, arrays_, !p.geometry.empty());
         setup_.run(q, view, scene_arrays_, arrays_, p.room);
         bin_.run(q, view, arrays_, p.room);
         if (view.samples == 1) {
@@ -569,9 +612,10 @@ class ClRenderer final : public Renderer {
     std::condition_variable worker_cv_;
     std::deque<std::shared_ptr<Chained>> chained_;
     bool worker_stop_ = false;
-    std::thread worker_;           // started by the first chained batch
-    std::optional<Queue> redraw_;  // the renderer's own queue, for the worker's redraws
-    cl::Event gate_;               // the last chained batch's `done`: later batches wait for it
+    std::thread worker_;                                // started by the first chained batch
+    std::optional<Queue> redraw_;                       // the renderer's own queue, for the worker's redraws
+    cl::Event gate_;                                    // the last chained batch's `done`: later batches wait for it
+    std::vector<DeviceGeometryRange> device_geometry_;  // set_device_geometry's bindings, until upload()
 };
 
 // warmup()'s scene: a textured, alpha-tested cube in each shading mode under a point
@@ -659,6 +703,10 @@ DeviceRender render_to_device(Renderer& renderer, const std::vector<View>& views
 
 DeviceRender render_async(Renderer& renderer, const std::vector<View>& views, const std::vector<cl_event>& wait_for) {
     return chained_renderer(renderer, "render_async").enqueue_chained(views, nullptr, wait_for);
+}
+
+void set_device_geometry(Renderer& renderer, size_t object, const DeviceGeometry& geometry) {
+    chained_renderer(renderer, "set_device_geometry").bind_geometry(object, geometry);
 }
 
 DeviceRender::DeviceRender(DeviceRender&& other) noexcept : done(other.done), frames(std::move(other.frames)) {

@@ -130,6 +130,7 @@ SceneBuffers flatten_scene(const Scene& scene) {
             b.colour_material.push_back(0);
         }
         uint32_t base = uint32_t(b.vertices.size());
+        b.first_vertex.push_back(base);
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
             const glm::vec3 &p = mesh.positions[i], &n = mesh.normals[i];
             const glm::vec4 c = mesh.colours.empty() ? glm::vec4(1.0f) : mesh.colours[i];

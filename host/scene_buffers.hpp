@@ -16,6 +16,7 @@ namespace clshade {
 struct SceneBuffers {
     std::vector<ClsVertexIn> vertices;
     std::vector<ClsVertexAttr> vertex_attrs;  // per vertex, beside `vertices`
+    std::vector<uint32_t> first_vertex;       // per scene object: its first entry of `vertices`
     std::vector<ClsTriangleIn> triangles;     // scene order: object order, then mesh order
     std::vector<ClsMaterial> materials;       // one per entry of the object table
     std::vector<uint32_t> scene_object;       // per entry of the object table: its scene object

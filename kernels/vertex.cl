@@ -9,6 +9,26 @@
 #include "shared/coverage.h"
 #include "lighting.h"
 
+/* The caller's device geometry (clshade/interop.hpp, set_device_geometry): vertices
+ * first .. first + count - 1 take positions[i].xyz and, with with_normals,
+ * normals[i].xyz (float4 per vertex; w ignored). */
+__kernel void vertex_gather(uint first, uint count, __global const float4* positions, __global const float4* normals,
+                            uint with_normals, __global ClsVertexIn* vertices) {
+    uint i = get_global_id(0);
+    if (i >= count) return;
+    __global ClsVertexIn* v = &vertices[first + i];
+    float4 p = positions[i];
+    v->px = p.x;
+    v->py = p.y;
+    v->pz = p.z;
+    if (with_normals) {
+        float4 n = normals[i];
+        v->nx = n.x;
+        v->ny = n.y;
+        v->nz = n.z;
+    }
+}
+
 __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsVertexAttr* vattr,
                                __global const ClsObject* objects, __global const ClsMaterial* materials,
                                __global const ClsLight* lights, __global ClsVertexOut* vout,

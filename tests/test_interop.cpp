@@ -7,6 +7,7 @@
 // (A failed wait event is not tested: PoCL 3.1 aborts or hangs when a failed event
 // travels through a chain of commands, whoever's they are.)
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "helpers.hpp"
@@ -21,11 +22,15 @@ struct Caller : test::CallerOpenCL {
     cl_program program = nullptr;
     std::vector<cl_mem> buffers;
     Caller() {
-        // The caller's work after a render: inverts an RGBA8 image.
+        // The caller's work after a render (inverting an RGBA8 image) and before one
+        // (writing vertex positions).
         const char* src =
             "__kernel void invert(__global const uchar4* in, __global uchar4* out) {\n"
             "    size_t i = get_global_id(0);\n"
             "    out[i] = (uchar4)(255) - in[i];\n"
+            "}\n"
+            "__kernel void copy4(__global const float4* in, __global float4* out) {\n"
+            "    out[get_global_id(0)] = in[get_global_id(0)];\n"
             "}\n";
         cl_int err;
         program = clCreateProgramWithSource(context, 1, &src, nullptr, &err);
@@ -228,7 +233,8 @@ TEST_CASE("chained renders refuse bad requests before enqueuing anything", "[cl]
                       "renderer's");
     auto ref = open_renderer("reference");
     ref->upload(s);
-    CHECK_THROWS_WITH(render_async(*ref, {View{s.camera, {}}}, {}), "render_async: reference (C++) has no OpenCL device");
+    CHECK_THROWS_WITH(render_async(*ref, {View{s.camera, {}}}, {}),
+                      "render_async: reference (C++) has no OpenCL device");
     cl_int err;
     cl_command_queue ooo =
         clCreateCommandQueue(caller.context, caller.device, CL_QUEUE_OUT_OF_ORDER_EXEC_MODE_ENABLE, &err);
@@ -256,4 +262,106 @@ TEST_CASE("a renderer destroyed with a chained render outstanding finishes it fi
     CHECK(status(dr.done) == CL_COMPLETE);
     CHECK(dr.frames.get().size() == 1);
     CHECK(caller.read<unsigned char>(t.colour8, n * 4) == expect.colour8.pixels);
+}
+
+namespace {
+
+// Vertex positions and normals as the caller's float4 buffers hold them.
+std::vector<cl_float4> float4s(const std::vector<glm::vec3>& v) {
+    std::vector<cl_float4> out;
+    for (const glm::vec3& p : v) out.push_back(cl_float4{{p.x, p.y, p.z, 1.0f}});
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("geometry from the caller's device buffers renders as if uploaded", "[cl][interop]") {
+    REQUIRE_CL(test::cl_renderer());
+    Caller caller;
+    Scene s = test::tricky_scene();
+    REQUIRE(s.objects.size() >= 2);
+    const Mesh& mesh = *s.objects[0].mesh;
+    // The step of a simulation: every vertex moved, the normals turned.
+    Mesh moved = mesh;
+    for (size_t i = 0; i < moved.positions.size(); ++i) {
+        glm::vec3& p = moved.positions[i];
+        p += glm::vec3(0.25f, 0.1f * std::sin(p.x * 3.0f), 0.0f);
+        moved.normals[i] = glm::normalize(moved.normals[i] + glm::vec3(0.3f, 0.0f, 0.0f));
+    }
+    auto render_with = [&](const Mesh& m, bool normals_too) {
+        Scene e = s;
+        Mesh with = mesh;
+        with.positions = m.positions;
+        if (normals_too) with.normals = m.normals;
+        e.objects[0].mesh = std::make_shared<Mesh>(with);
+        auto r = test::cl_renderer();
+        r->upload(e);
+        return r->render();
+    };
+    const size_t n = mesh.positions.size();
+    cl_mem staging = caller.buffer(n * 16), positions = caller.buffer(n * 16), normals = caller.buffer(n * 16);
+    auto r = open_renderer(caller.context, caller.device, caller.queue);
+    r->upload(s);
+    const Frame uploaded = r->render();
+    for (bool normals_too : {false, true}) {
+        INFO((normals_too ? "positions and normals" : "positions"));
+        REQUIRE(clEnqueueWriteBuffer(caller.queue, staging, CL_TRUE, 0, n * 16, float4s(moved.positions).data(), 0,
+                                     nullptr, nullptr) == CL_SUCCESS);
+        REQUIRE(clEnqueueWriteBuffer(caller.queue, normals, CL_TRUE, 0, n * 16, float4s(moved.normals).data(), 0,
+                                     nullptr, nullptr) == CL_SUCCESS);
+        // The caller's kernel writes the positions; the render waits for it.
+        cl_int err;
+        cl_command_queue other = clCreateCommandQueue(caller.context, caller.device, 0, &err);
+        REQUIRE(err == CL_SUCCESS);
+        cl_kernel copy = clCreateKernel(caller.program, "copy4", &err);
+        REQUIRE(err == CL_SUCCESS);
+        clSetKernelArg(copy, 0, sizeof staging, &staging);
+        clSetKernelArg(copy, 1, sizeof positions, &positions);
+        cl_event wrote;
+        REQUIRE(clEnqueueNDRangeKernel(other, copy, 1, nullptr, &n, nullptr, 0, nullptr, &wrote) == CL_SUCCESS);
+        clFlush(other);
+        set_device_geometry(*r, 0, DeviceGeometry{positions, normals_too ? normals : nullptr});
+        DeviceRender dr = render_async(*r, {View{s.camera, {}}}, {wrote});
+        const Frame got = dr.frames.get().at(0);
+        CHECK(test::identical(got, render_with(moved, normals_too)));
+        CHECK_FALSE(test::identical(got, uploaded));
+        // The plain entry points read it too.
+        CHECK(test::identical(r->render(), got));
+        clReleaseEvent(wrote);
+        clReleaseKernel(copy);
+        clReleaseCommandQueue(other);
+    }
+    set_device_geometry(*r, 0, DeviceGeometry{});  // the uploaded geometry again
+    CHECK(test::identical(r->render(), uploaded));
+    set_device_geometry(*r, 0, DeviceGeometry{positions, nullptr});
+    r->upload(s);  // ends the binding
+    CHECK(test::identical(r->render(), uploaded));
+
+    SECTION("refused") {
+        cl_mem small = caller.buffer(n * 12);
+        CHECK_THROWS_WITH(set_device_geometry(*r, 0, DeviceGeometry{small, nullptr}),
+                          "set_device_geometry: object 0's positions buffer has " + std::to_string(n * 12) +
+                              " bytes; its " + std::to_string(n) + " vertices need " + std::to_string(n * 16) +
+                              " (a float4 each)");
+        CHECK_THROWS_WITH(set_device_geometry(*r, 0, DeviceGeometry{positions, small}),
+                          "set_device_geometry: object 0's normals buffer has " + std::to_string(n * 12) +
+                              " bytes; its " + std::to_string(n) + " vertices need " + std::to_string(n * 16) +
+                              " (a float4 each)");
+        CHECK_THROWS_WITH(set_device_geometry(*r, 0, DeviceGeometry{nullptr, normals}),
+                          "set_device_geometry: normals without positions");
+        CHECK_THROWS_WITH(set_device_geometry(*r, s.objects.size(), DeviceGeometry{positions, nullptr}),
+                          "set_device_geometry: object " + std::to_string(s.objects.size()) + " of a scene with " +
+                              std::to_string(s.objects.size()) + " objects");
+        auto other = open_renderer("cpu");
+        other->upload(s);
+        CHECK_THROWS_WITH(set_device_geometry(*other, 0, DeviceGeometry{positions, nullptr}),
+                          "set_device_geometry: object 0's positions buffer belongs to another OpenCL context than "
+                          "the renderer's");
+        auto fresh = open_renderer(caller.context, caller.device, caller.queue);
+        CHECK_THROWS_WITH(set_device_geometry(*fresh, 0, DeviceGeometry{positions, nullptr}),
+                          "set_device_geometry: render: no scene uploaded; call upload(scene) first");
+        auto ref = open_renderer("reference");
+        CHECK_THROWS_WITH(set_device_geometry(*ref, 0, DeviceGeometry{positions, nullptr}),
+                          "set_device_geometry: reference (C++) has no OpenCL device");
+    }
 }

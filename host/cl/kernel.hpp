@@ -42,6 +42,7 @@ class DeviceArray {
 template <typename T>
 struct Global {
     Global(const DeviceArray<std::remove_const_t<T>>& array) : buffer(array.buffer()) {}  // NOLINT: implicit by design
+    explicit Global(const cl::Buffer& b) : buffer(b) {}                                   // a buffer of the caller's
     const cl::Buffer& buffer;
 };
 

@@ -5,6 +5,8 @@
 // share a stem: vertex_stage.cpp ~ kernels/vertex.cl ~ reference/vertex_ref.cpp.
 #pragma once
 
+#include <optional>
+
 #include <glm/glm.hpp>
 
 #include "stages/view_arrays.hpp"
@@ -19,14 +21,28 @@ struct ProgramInfo {
     int raster_rows = 1;  // CLS_RASTER_ROWS: tile rows per raster work-item
 };
 
+// The vertices of one scene object that come from the caller's buffers
+// (set_device_geometry): positions, and normals if given, float4 per vertex.
+struct DeviceGeometryRange {
+    size_t object;
+    cl_uint first, count;  // its vertices in the scene's vertex array
+    cl::Buffer positions;
+    std::optional<cl::Buffer> normals;
+};
+
 // 1. Vertices to clip and eye space; Gouraud colours lit per vertex.
 class VertexStage {
   public:
     explicit VertexStage(const ProgramInfo& p);
-    void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a);
+    // From the scene's vertices, or (gathered) from a.gathered.
+    void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, bool gathered);
+    // The scene's vertices with the caller's device geometry in them, into a.gathered.
+    void gather(Queue& q, const ClsView& view, const std::vector<DeviceGeometryRange>& geometry,
+                const SceneArrays& scene, ViewArrays& a);
 
   private:
     size_t lanes_;
+    Kernel<cl_uint, cl_uint, Global<const cls_float4>, Global<const cls_float4>, cl_uint, Global<ClsVertexIn>> gather_;
     Kernel<ClsView, Global<const ClsVertexIn>, Global<const ClsVertexAttr>, Global<const ClsObject>,
            Global<const ClsMaterial>, Global<const ClsLight>, Global<ClsVertexOut>, Global<cls_float4>>
         transform_;

@@ -5,12 +5,26 @@ namespace clshade {
 
 VertexStage::VertexStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
+      gather_(*p.program, p.device, "vertex", "vertex_gather",
+              {"first", "count", "positions", "normals", "with_normals", "vertices"}),
       transform_(*p.program, p.device, "vertex", "vertex_transform",
                  {"f", "vin", "vattr", "objects", "materials", "lights", "vout", "secondary"}) {}
 
-void VertexStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a) {
-    transform_(q, items(view.num_vertices, lanes_), view, scene.vertices, scene.vertex_attrs, scene.objects,
-               scene.materials, scene.lights, a.vertices, a.secondary);
+void VertexStage::gather(Queue& q, const ClsView& view, const std::vector<DeviceGeometryRange>& geometry,
+                         const SceneArrays& scene, ViewArrays& a) {
+    a.gathered.reserve(q.context, view.num_vertices);
+    q.queue.enqueueCopyBuffer(scene.vertices.buffer(), a.gathered.buffer(), 0, 0,
+                              size_t(view.num_vertices) * sizeof(ClsVertexIn));
+    for (const DeviceGeometryRange& g : geometry) {
+        const cl::Buffer& normals = g.normals ? *g.normals : g.positions;
+        gather_(q, g.count, g.first, g.count, Global<const cls_float4>(g.positions), Global<const cls_float4>(normals),
+                g.normals ? 1u : 0u, a.gathered);
+    }
+}
+
+void VertexStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, bool gathered) {
+    transform_(q, items(view.num_vertices, lanes_), view, gathered ? a.gathered : scene.vertices, scene.vertex_attrs,
+               scene.objects, scene.materials, scene.lights, a.vertices, a.secondary);
 }
 
 }  // namespace clshade

@@ -45,6 +45,7 @@ struct DeviceMemory {
 
 struct ViewArrays {
     DeviceArray<ClsVertexOut> vertices;  // vertex -> setup, raster (alpha test), shade
+    DeviceArray<ClsVertexIn> gathered;   // the scene's vertices with the caller's device geometry (set_device_geometry)
     DeviceArray<cls_float4> secondary;   // vertex -> shade_triangles: textured gouraud vertices' specular part
     DeviceArray<ClsSetupTri> pieces;     // setup -> bin, raster, shade: slot t, then the extra region
     DeviceArray<cl_uchar> outcome;       // setup_triangles -> setup_stats: one byte per triangle

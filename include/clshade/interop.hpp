@@ -66,6 +66,25 @@ DeviceRender render_to_device(Renderer& renderer, const std::vector<View>& views
 // completes the views (the frames read back into host memory).
 DeviceRender render_async(Renderer& renderer, const std::vector<View>& views, const std::vector<cl_event>& wait_for);
 
+// One object's mesh read from the caller's device buffers, so that a simulation that
+// deforms a mesh on the device renders each step with no host copy. Before every view,
+// vertex i of the object's mesh (its index in Mesh::positions) takes positions[i].xyz
+// and, if normals is not null, normals[i].xyz (unit length; else the uploaded normals
+// stay); w is ignored. Both are float4 arrays (16 bytes per vertex, OpenCL C's float4
+// and float3 layout) of at least the mesh's vertex count, on the renderer's context.
+// The triangles, colours, texture coordinates and materials stay the uploaded ones.
+// The buffers are read on the device when a view starts (after its wait_for events) and
+// again if the view is drawn again, so they must hold the positions until its `done`.
+struct DeviceGeometry {
+    cl_mem positions = nullptr, normals = nullptr;
+};
+
+// Take scene object `object`'s geometry from `geometry` from now on (null positions:
+// the uploaded geometry again). upload() ends every such binding. Throws InputError
+// (nothing uploaded, no such object, a buffer too small or of another context, the
+// reference renderer).
+void set_device_geometry(Renderer& renderer, size_t object, const DeviceGeometry& geometry);
+
 // Bring your own OpenCL: render on `queue` of `context` and `device`. clshade retains
 // them and leaves the queue as it found it (it only enqueues its work; it may wait for
 // it). The queue must be in order (InputError otherwise). A view that outgrew the
