@@ -155,6 +155,8 @@ add_executable(clshade_minimal_example examples/minimal.cpp)
 target_link_libraries(clshade_minimal_example PRIVATE clshade)
 add_executable(clshade_batch_views_example examples/batch_views.cpp)
 target_link_libraries(clshade_batch_views_example PRIVATE clshade)
+add_executable(clshade_interop_example examples/interop_events.cpp)
+target_link_libraries(clshade_interop_example PRIVATE clshade)
 add_executable(clshade_contact_sheet examples/contact_sheet.cpp)
 target_link_libraries(clshade_contact_sheet PRIVATE clshade)
 

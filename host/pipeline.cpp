@@ -126,6 +126,8 @@ class ClRenderer final : public Renderer {
         if (worker_.joinable()) worker_.join();
     }
 
+    const cl::Context& context() const { return q_.context; }
+
     void bind_geometry(size_t object, const DeviceGeometry& g) {
         if (!uploaded_) throw InputError(std::string("set_device_geometry: ") + kNothingUploaded);
         if (object >= scene_.objects.size()) {
@@ -682,6 +684,17 @@ WarmupResult warmup(const std::string& device, const RenderOptions& options) {
         scene.image.samples = samples;
         cl->upload(scene);
         cl->render();
+    }
+    // And with device geometry (vertex_gather).
+    std::vector<cls_float4> positions;
+    for (const glm::vec3& p : scene.objects[0].mesh->positions) positions.push_back(cls_float4{p.x, p.y, p.z, 1});
+    try {
+        cl::Buffer buffer(cl->context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, positions.size() * sizeof(cls_float4),
+                          positions.data());
+        cl->bind_geometry(0, DeviceGeometry{buffer(), nullptr});
+        cl->render();
+    } catch (const cl::Error& e) {
+        throw cl_failure(e.what(), e.err());
     }
     return WarmupResult{cl->device_name(), program_cache_dir(), cl->store_binary()};
 }

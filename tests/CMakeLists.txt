@@ -58,6 +58,11 @@ add_test(NAME installed_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/consumer-test)
 set_tests_properties(installed_package_consumer PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" TIMEOUT 600)
 
+# The C++ example that chains the caller's kernels and renders by events runs whole.
+add_test(NAME interop_example COMMAND clshade_interop_example 6 ${CMAKE_BINARY_DIR}/interop_events.png)
+set_tests_properties(interop_example PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" PASS_REGULAR_EXPRESSION
+  "rendered 6 steps on .*interop_events.png")
+
 # The Python module, with pytest; its type stub against the module (mypy's stubtest), and
 # the examples under mypy --strict.
 if(TARGET _clshade)

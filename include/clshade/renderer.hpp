@@ -192,7 +192,7 @@ std::unique_ptr<Renderer> open_reference_renderer(const Outputs& outputs = {});
 // CLSHADE_CACHE_DIR empty to turn it off). warmup() fills that cache for a device: it
 // builds the program for `options` (lanes) or loads it, runs every kernel once on a
 // small built-in scene (every shading mode, textures, the alpha test, 1 and 4 samples,
-// every output), then stores the compiled program. Throws like open_renderer, and
+// every output, device geometry), then stores the compiled program. Throws like open_renderer, and
 // InputError for "reference".
 struct WarmupResult {
     std::string device;     // the device's description
