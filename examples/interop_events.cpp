@@ -121,7 +121,8 @@ int main(int argc, char** argv) {
                   "clEnqueueNDRangeKernel(wave)");
             if (summed) clReleaseEvent(summed);
             // 2. The render, after the step.
-            renders.push_back(clshade::render_to_device(*renderer, {clshade::View{scene.camera, {}}}, {target}, {moved}));
+            renders.push_back(
+                clshade::render_to_device(*renderer, {clshade::View{scene.camera, {}}}, {target}, {moved}));
             clReleaseEvent(moved);
             // 3. The caller's kernel on the frame, after the render.
             const cl_uint width = cl_uint(scene.image.width), first = cl_uint(step * scene.image.height);

@@ -31,6 +31,8 @@ class ClRenderer final : public Renderer {
 
     std::string device_name() const override { return name_; }
 
+    Outputs outputs() const override { return outputs_; }
+
     std::vector<std::string> upload_warnings() const override { return upload_warnings_; }
 
     void upload(const Scene& scene) override {

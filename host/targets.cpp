@@ -22,6 +22,27 @@ std::vector<Frame> Renderer::render_into(const std::vector<View>& views, const s
         throw InputError("render_into: " + std::to_string(targets.size()) + " targets for " +
                          std::to_string(views.size()) + " views");
     }
+    const Outputs made = outputs();
+    for (size_t i = 0; i < targets.size(); ++i) {
+        const HostTargets& t = targets[i];
+        const std::pair<bool, const char*> asked[] = {{t.colour8 && !made.colour8, "colour8"},
+                                                      {t.colour && !made.colour, "colour"},
+                                                      {t.depth && !made.depth, "depth"},
+                                                      {t.triangle && !made.triangle, "triangle"},
+                                                      {t.object && !made.object, "object"},
+                                                      {t.eye_distance && !made.eye_distance, "eye_distance"},
+                                                      {t.normal_eye && !made.normal_eye, "normal_eye"},
+                                                      {t.normal_world && !made.normal_world, "normal_world"},
+                                                      {t.barycentric && !made.barycentric, "barycentric"},
+                                                      {t.coverage && !made.coverage, "coverage"},
+                                                      {t.sample_triangle && !made.sample_triangle, "sample_triangle"}};
+        for (const auto& [missing, name] : asked) {
+            if (missing) {
+                throw InputError("render_into: targets[" + std::to_string(i) + "]." + name +
+                                 ": the renderer does not make this output (RenderOptions::outputs)");
+            }
+        }
+    }
     std::vector<Frame> frames = render_batch(views);
     for (size_t i = 0; i < frames.size(); ++i) {
         Frame& f = frames[i];
@@ -32,6 +53,11 @@ std::vector<Frame> Renderer::render_into(const std::vector<View>& views, const s
         move_into(f.triangle, t.triangle);
         move_into(f.object, t.object);
         move_into(f.eye_distance.pixels, t.eye_distance);
+        move_into(f.normal_eye.pixels, t.normal_eye);
+        move_into(f.normal_world.pixels, t.normal_world);
+        move_into(f.barycentric.pixels, t.barycentric);
+        move_into(f.coverage.pixels, t.coverage);
+        move_into(f.sample_triangle, t.sample_triangle);
     }
     return frames;
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <future>
 #include <optional>
+#include <tuple>
 
 #include <clshade/clshade.hpp>
 
@@ -125,6 +126,72 @@ std::vector<View> views_from(const std::vector<Camera>& cameras, const py::objec
     return views;
 }
 
+// render_into's targets: each output's dtype and channels (1: an (H, W) array).
+struct TargetKind {
+    const char* name;
+    py::dtype (*dtype)();
+    int channels;  // 0: the samples per pixel
+};
+template <typename T>
+py::dtype dtype_of() {
+    return py::dtype::of<T>();
+}
+const TargetKind kTargets[] = {
+    {"colour8", dtype_of<uint8_t>, 4},
+    {"colour", dtype_of<float>, 4},
+    {"depth", dtype_of<float>, 1},
+    {"triangle", dtype_of<uint32_t>, 1},
+    {"object", dtype_of<uint32_t>, 1},
+    {"eye_distance", dtype_of<float>, 1},
+    {"normal_eye", dtype_of<float>, 3},
+    {"normal_world", dtype_of<float>, 3},
+    {"barycentric", dtype_of<float>, 3},
+    {"coverage", dtype_of<float>, 1},
+    {"sample_triangle", dtype_of<uint32_t>, 0},
+};
+
+// The caller's arrays for one view, checked against the uploaded image: a C-contiguous,
+// writeable array of the output's dtype and shape each.
+HostTargets host_targets(const py::handle& entry, const ImageSettings& image, size_t view) {
+    const std::string where = "targets[" + std::to_string(view) + "]";
+    if (!py::isinstance<py::dict>(entry)) throw py::type_error(where + ": expected a dict of output name -> array");
+    HostTargets t;
+    void** slots[] = {reinterpret_cast<void**>(&t.colour8),        reinterpret_cast<void**>(&t.colour),
+                      reinterpret_cast<void**>(&t.depth),          reinterpret_cast<void**>(&t.triangle),
+                      reinterpret_cast<void**>(&t.object),         reinterpret_cast<void**>(&t.eye_distance),
+                      reinterpret_cast<void**>(&t.normal_eye),     reinterpret_cast<void**>(&t.normal_world),
+                      reinterpret_cast<void**>(&t.barycentric),    reinterpret_cast<void**>(&t.coverage),
+                      reinterpret_cast<void**>(&t.sample_triangle)};
+    for (const auto& [key, value] : entry.cast<py::dict>()) {
+        const std::string name = py::str(key);
+        auto kind =
+            std::find_if(std::begin(kTargets), std::end(kTargets), [&](const TargetKind& k) { return name == k.name; });
+        if (kind == std::end(kTargets)) throw py::value_error(where + ": unknown output \"" + name + "\"");
+        std::vector<py::ssize_t> shape = {image.height, image.width};
+        const int channels = kind->channels ? kind->channels : image.samples;
+        if (kind->channels != 1) shape.push_back(channels);
+        std::string shape_text;
+        for (py::ssize_t d : shape) shape_text += (shape_text.empty() ? "" : ", ") + std::to_string(d);
+        const std::string want =
+            "a C-contiguous, writeable " + std::string(py::str(kind->dtype())) + " array of shape (" + shape_text + ")";
+        if (!py::isinstance<py::array>(value)) throw py::type_error(where + "[\"" + name + "\"]: expected " + want);
+        py::array a = value.cast<py::array>();
+        std::string got_shape;
+        for (py::ssize_t i = 0; i < a.ndim(); ++i) got_shape += (i ? ", " : "") + std::to_string(a.shape(i));
+        const bool fits = a.dtype().attr("__eq__")(kind->dtype()).cast<bool>() &&
+                          a.ndim() == py::ssize_t(shape.size()) && std::equal(shape.begin(), shape.end(), a.shape()) &&
+                          (a.flags() & py::array::c_style) && a.writeable();
+        if (!fits) {
+            throw py::value_error(where + "[\"" + name + "\"]: expected " + want + "; got " +
+                                  std::string(py::str(a.dtype())) + " (" + got_shape + ")" +
+                                  (a.writeable() ? "" : ", read-only") +
+                                  ((a.flags() & py::array::c_style) ? "" : ", not C-contiguous"));
+        }
+        *slots[kind - std::begin(kTargets)] = a.mutable_data();
+    }
+    return t;
+}
+
 // render_async's result: the future, kept until result() takes it.
 struct PendingFrames {
     std::future<std::vector<Frame>> future;
@@ -142,7 +209,7 @@ PYBIND11_MODULE(_clshade, m) {
 
     bind_scene(m);
 
-    py::class_<Renderer, std::unique_ptr<Renderer>>(m, "Renderer")
+    py::class_<Renderer, std::unique_ptr<Renderer>>(m, "Renderer", py::dynamic_attr())
         .def(py::init([](const std::string& device, const std::vector<std::string>& outputs, uint64_t texture_memory) {
                  RenderOptions o;
                  o.outputs = outputs_from(outputs);
@@ -159,8 +226,10 @@ PYBIND11_MODULE(_clshade, m) {
         .def_property_readonly("device", &Renderer::device_name)
         .def(
             "upload",
-            [](Renderer& r, const Scene& scene) {
+            [](py::object self, const Scene& scene) {
+                Renderer& r = self.cast<Renderer&>();
                 r.upload(scene);
+                self.attr("_image") = py::make_tuple(scene.image.width, scene.image.height, scene.image.samples);
                 // What the upload did not refuse (textures downscaled to fit the device).
                 py::object category = py::module_::import("clshade._clshade").attr("Warning");
                 for (const std::string& w : r.upload_warnings())
@@ -204,6 +273,37 @@ PYBIND11_MODULE(_clshade, m) {
             "render_batch without waiting: returns an object whose result() waits for the list of dicts "
             "(the device works meanwhile).");
 
+    m.attr("Renderer").attr("render_into") = py::cpp_function(
+        [](py::object self, const std::vector<Camera>& cameras, const py::list& targets,
+           const py::object& object_transforms) {
+            Renderer& r = self.cast<Renderer&>();
+            std::vector<View> views = views_from(cameras, object_transforms);
+            // Nothing uploaded: the renderer's own error.
+            if (!py::hasattr(self, "_image")) r.render_into(views, std::vector<HostTargets>(views.size()));
+            auto [w, h, samples] = self.attr("_image").cast<std::tuple<int, int, int>>();
+            ImageSettings image;
+            image.width = w, image.height = h, image.samples = samples;
+            if (py::len(targets) != cameras.size()) {
+                throw py::value_error("targets: " + std::to_string(py::len(targets)) + " entries for " +
+                                      std::to_string(cameras.size()) + " cameras");
+            }
+            std::vector<HostTargets> host;
+            for (size_t i = 0; i < cameras.size(); ++i) host.push_back(host_targets(targets[i], image, i));
+            std::vector<Frame> frames;
+            {
+                py::gil_scoped_release release;  // `targets` keeps the arrays alive
+                frames = r.render_into(views, host);
+            }
+            return frame_list(frames);
+        },
+        py::name("render_into"), py::is_method(m.attr("Renderer")), py::arg("cameras"), py::arg("targets"),
+        py::arg("object_transforms") = py::none(),
+        "render_batch into the caller's numpy arrays: targets[i] is a dict of output name -> array for camera i, "
+        "each C-contiguous, writeable, of the output's dtype and shape (colour8 uint8 (H, W, 4), colour float32 "
+        "(H, W, 4), depth, eye_distance, coverage float32 (H, W), triangle, object uint32 (H, W), normal_eye, "
+        "normal_world, barycentric float32 (H, W, 3), sample_triangle uint32 (H, W, samples)). Returns the frames "
+        "as render_batch does, without the outputs that went into arrays.");
+
     py::class_<PendingFrames>(m, "PendingFrames", "The frames of a render_async call.")
         .def(
             "result",
@@ -228,6 +328,57 @@ PYBIND11_MODULE(_clshade, m) {
         },
         py::arg("camera"), py::arg("n"), py::arg("degrees") = 360.0);
     m.def("version", &version, "The library's version, \"MAJOR.MINOR.PATCH\".");
+    m.def(
+        "run_batch",
+        [](const std::string& jobs, const std::string& output_dir, const std::vector<std::string>& devices, bool force,
+           size_t shard, size_t shards, size_t views_per_call, bool strict, const py::object& progress) {
+            if (devices.empty()) throw py::value_error("devices: expected at least one device");
+            if (shards < 1 || shard >= shards) {
+                throw py::value_error("shard: expected 0 <= shard < shards, got " + std::to_string(shard) + " of " +
+                                      std::to_string(shards));
+            }
+            if (views_per_call < 1 || views_per_call > 4096)
+                throw py::value_error("views_per_call: expected 1..4096, got " + std::to_string(views_per_call));
+            if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+                throw py::type_error("progress: expected a callable (done, todo, seconds) or None");
+            BatchPlan plan = load_batch(jobs, output_dir);
+            BatchOptions o;
+            o.devices = devices;
+            o.force = force;
+            o.shard = shard, o.shards = shards;
+            o.views_per_call = views_per_call;
+            o.strict = strict;
+            if (!progress.is_none()) {
+                // From the batch's threads: with the GIL, and a raised exception (or
+                // Ctrl-C) stops the batch and comes out of run_batch.
+                o.progress = [&progress](const BatchProgress& p) {
+                    py::gil_scoped_acquire hold;
+                    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+                    progress(p.done, p.todo, p.seconds);
+                };
+            }
+            BatchSummary s;
+            {
+                py::gil_scoped_release release;
+                s = run_batch(plan, o);
+            }
+            py::object category = py::module_::import("clshade._clshade").attr("Warning");
+            for (const std::string& w : s.warnings)
+                if (PyErr_WarnEx(category.ptr(), w.c_str(), 1) != 0) throw py::error_already_set();
+            py::dict d;
+            d["total"] = s.total, d["in_shard"] = s.in_shard, d["skipped"] = s.skipped, d["rendered"] = s.rendered;
+            d["seconds"] = s.seconds, d["triangles"] = s.triangles, d["pixels"] = s.pixels;
+            d["rendered_frames"] = s.rendered_frames, d["blank_frames"] = s.blank_frames;
+            d["warnings"] = s.warnings;
+            return d;
+        },
+        py::arg("jobs"), py::arg("output_dir"), py::arg("devices") = std::vector<std::string>{""},
+        py::arg("force") = false, py::arg("shard") = 0, py::arg("shards") = 1, py::arg("views_per_call") = 8,
+        py::arg("strict") = false, py::arg("progress") = py::none(),
+        "Render the frames of a jobs file (docs/batch-format.md) into output_dir, as `clshade batch` does: "
+        "frames whose files exist are skipped unless force, frames with index % shards == shard only, one "
+        "renderer per entry of devices. progress(done, todo, seconds) is called after each written frame "
+        "(from the batch's threads); an exception it raises stops the batch. Returns the summary as a dict.");
     m.def(
         "read_image", [](const std::string& path) { return image(read_image(path)); }, py::arg("path"),
         "Read an image file as float32: (H, W, C), or (H, W) for one channel; 8-bit files scaled to [0, 1].");

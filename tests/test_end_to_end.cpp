@@ -168,6 +168,50 @@ TEST_CASE("every example scene renders the same on the kernels and the reference
     CHECK(n >= 5);
 }
 
+TEST_CASE("render_into fills every output's memory, on both renderers", "[cl][end-to-end]") {
+    REQUIRE_CL(test::device());
+    Scene s = test::tricky_scene();
+    s.image.samples = 4;
+    const size_t n = size_t(s.image.width) * s.image.height;
+    RenderOptions o;
+    o.outputs = Outputs::all();
+    std::unique_ptr<Renderer> renderers[2] = {test::cl_renderer(o), open_reference_renderer(o.outputs)};
+    for (auto& r : renderers) {
+        INFO(r->device_name());
+        r->upload(s);
+        const Frame expect = r->render();
+        std::vector<unsigned char> colour8(n * 4);
+        std::vector<float> colour(n * 4), depth(n), eye(n), ne(n * 3), nw(n * 3), bary(n * 3), coverage(n);
+        std::vector<uint32_t> tri(n), obj(n), samples(n * 4);
+        HostTargets t{colour8.data(), colour.data(), depth.data(), tri.data(),      obj.data(),    eye.data(),
+                      ne.data(),      nw.data(),     bary.data(),  coverage.data(), samples.data()};
+        const Frame f = r->render_into({View{s.camera, {}}}, {t}).at(0);
+        CHECK(colour8 == expect.colour8.pixels);
+        CHECK(colour == expect.colour.pixels);
+        CHECK(depth == expect.depth.pixels);
+        CHECK(tri == expect.triangle);
+        CHECK(obj == expect.object);
+        CHECK(eye == expect.eye_distance.pixels);
+        CHECK(ne == expect.normal_eye.pixels);
+        CHECK(nw == expect.normal_world.pixels);
+        CHECK(bary == expect.barycentric.pixels);
+        CHECK(coverage == expect.coverage.pixels);
+        CHECK(samples == expect.sample_triangle);
+        CHECK(f.colour.pixels.empty());
+        CHECK(f.sample_triangle.empty());
+        CHECK(f.stats.pixels_covered == expect.stats.pixels_covered);
+    }
+    // A target for an output the renderer does not make is refused, not left unwritten.
+    auto plain = test::cl_renderer();
+    plain->upload(s);
+    std::vector<float> normals(n * 3);
+    HostTargets t;
+    t.normal_world = normals.data();
+    CHECK_THROWS_WITH(plain->render_into({View{s.camera, {}}}, {t}),
+                      "render_into: targets[0].normal_world: the renderer does not make this output "
+                      "(RenderOptions::outputs)");
+}
+
 TEST_CASE("outputs into the caller's memory and into cl_mem buffers on the caller's context", "[cl][end-to-end]") {
     REQUIRE_CL(test::device());
     Scene s = test::scenes().front().scene;

@@ -12,6 +12,8 @@ class ReferenceRenderer final : public Renderer {
   public:
     explicit ReferenceRenderer(const Outputs& outputs) : outputs_(outputs) {}
 
+    Outputs outputs() const override { return outputs_; }
+
     std::string device_name() const override { return "reference (C++)"; }
 
     void upload(const Scene& scene) override {

@@ -122,8 +122,11 @@ struct View {
 // render concurrently on distinct threads (each owns its queue; renderers opened on the
 // caller's context must be given distinct queues). Scenes and meshes are never changed
 // by rendering: one Scene (and its shared meshes) may be uploaded to several renderers.
-// Memory of the caller's where render_into() puts a view's outputs (width * height
-// elements each; RGBA for the colours). A null pointer leaves that output in the Frame.
+// Memory of the caller's where render_into() puts a view's outputs, each laid out as the
+// Frame's: width * height elements, of 4 channels for the colours, 3 for the normals and
+// barycentrics, and `samples` for sample_triangle. A null pointer leaves that output in
+// the Frame; a target for an output the renderer does not make (RenderOptions::outputs)
+// is an InputError.
 struct HostTargets {
     unsigned char* colour8 = nullptr;
     float* colour = nullptr;
@@ -131,6 +134,9 @@ struct HostTargets {
     uint32_t* triangle = nullptr;
     uint32_t* object = nullptr;
     float* eye_distance = nullptr;
+    float *normal_eye = nullptr, *normal_world = nullptr, *barycentric = nullptr;
+    float* coverage = nullptr;
+    uint32_t* sample_triangle = nullptr;
 };
 
 class Renderer {
@@ -138,6 +144,8 @@ class Renderer {
     virtual ~Renderer() = default;
     // A short description of the device ("reference" for the C++ renderer).
     virtual std::string device_name() const = 0;
+    // The outputs it makes (RenderOptions::outputs).
+    virtual Outputs outputs() const = 0;
     // Validate the scene and upload it; replaces any previous scene. Uploading a scene
     // whose objects have the same meshes (the same shared_ptrs, in the same order) as
     // the previous one sends only its materials (and its textures, if they changed):

@@ -7,8 +7,8 @@
     frame = renderer.render()          # dict of numpy arrays: colour (H, W, 4), depth, triangle
 """
 from ._clshade import (Camera, DeviceError, InputError, Light, Material, Renderer, Scene,  # noqa: F401
-                       Warning, orbit_cameras, read_image, version, write_image)
+                       Warning, orbit_cameras, read_image, run_batch, version, write_image)
 
 __version__ = version()
 __all__ = ["Camera", "DeviceError", "InputError", "Light", "Material", "Renderer", "Scene", "Warning",
-           "orbit_cameras", "read_image", "version", "write_image"]
+           "orbit_cameras", "read_image", "run_batch", "version", "write_image"]
