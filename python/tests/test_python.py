@@ -446,3 +446,13 @@ def test_run_batch_with_a_progress_callback(tmp_path):
         clshade.run_batch(str(jobs), str(tmp_path), progress=3)
     with pytest.raises(clshade.InputError, match="no-such.json"):
         clshade.run_batch(str(tmp_path / "no-such.json"), str(tmp_path))
+
+
+def test_the_python_examples_run(tmp_path):
+    import subprocess
+    import sys
+    for script, args in [("compute_pipeline.py", ["pipeline.png", "1"]), ("turntable.py", []),
+                         ("edges.py", [])]:
+        run = subprocess.run([sys.executable, os.path.join(EXAMPLES, script)] + args, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, script + ": " + run.stderr
+    assert (tmp_path / "pipeline.png").exists()
