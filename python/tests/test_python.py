@@ -453,6 +453,8 @@ def test_the_python_examples_run(tmp_path):
     import sys
     for script, args in [("compute_pipeline.py", ["pipeline.png", "1"]), ("turntable.py", []),
                          ("edges.py", [])]:
-        run = subprocess.run([sys.executable, os.path.join(EXAMPLES, script)] + args, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(os.path.abspath(clshade.__file__))))
+        run = subprocess.run([sys.executable, os.path.join(EXAMPLES, script)] + args, cwd=tmp_path, env=env,
+                             capture_output=True, text=True, timeout=300)
         assert run.returncode == 0, script + ": " + run.stderr
     assert (tmp_path / "pipeline.png").exists()
