@@ -139,19 +139,11 @@ class ClRenderer final : public Renderer {
         const cl_uint first = buffers_.first_vertex[object];
         const cl_uint count = cl_uint(scene_.objects[object].mesh->positions.size());
         auto checked = [&](cl_mem m, const char* what) {
-            size_t size = 0;
-            cl_context of = nullptr;
-            cl_int err = clGetMemObjectInfo(m, CL_MEM_SIZE, sizeof size, &size, nullptr);
-            if (err == CL_SUCCESS) err = clGetMemObjectInfo(m, CL_MEM_CONTEXT, sizeof of, &of, nullptr);
-            if (err != CL_SUCCESS) throw cl_failure(std::string("clGetMemObjectInfo(") + what + ")", err);
-            const std::string name =
-                std::string("set_device_geometry: object ") + std::to_string(object) + "'s " + what;
-            if (of != q_.context())
-                throw InputError(name + " buffer belongs to another OpenCL context than the renderer's");
-            if (size < size_t(count) * 16) {
-                throw InputError(name + " buffer has " + std::to_string(size) + " bytes; its " + std::to_string(count) +
-                                 " vertices need " + std::to_string(size_t(count) * 16) + " (a float4 each)");
-            }
+            const size_t bytes = size_t(count) * 16;
+            check_caller_buffer(
+                m, q_.context(), bytes,
+                "set_device_geometry: object " + std::to_string(object) + "'s " + what + " buffer",
+                "its " + std::to_string(count) + " vertices need " + std::to_string(bytes) + " (a float4 each)");
             return cl::Buffer(m, true);
         };
         DeviceGeometryRange bound{object, first, count, {}, {}};
@@ -161,7 +153,6 @@ class ClRenderer final : public Renderer {
         } else if (g.normals) {
             throw InputError("set_device_geometry: normals without positions");
         }
-        std::lock_guard<std::mutex> hold(state_);
         device_geometry_.erase(std::remove_if(device_geometry_.begin(), device_geometry_.end(),
                                               [&](const DeviceGeometryRange& b) { return b.object == object; }),
                                device_geometry_.end());
@@ -193,6 +184,10 @@ class ClRenderer final : public Renderer {
                     const DeviceTargets& t = b->targets[i];
                     const ClsView& v = p.view.params;
                     check_device_targets(t, q_.context(), size_t(v.width) * v.height, int(v.samples), i);
+                    // Retained until the worker is done (a redraw writes them again).
+                    for (cl_mem m : {t.colour8, t.colour, t.depth, t.triangle, t.object, t.eye_distance, t.normal_eye,
+                                     t.normal_world, t.barycentric, t.coverage, t.sample_triangle})
+                        if (m) b->retained.emplace_back(m, true);
                     p.want = wanted(t);
                     p.read_outputs = false;
                     p.targets = &t;
@@ -204,9 +199,11 @@ class ClRenderer final : public Renderer {
             }
             for (const cl::Event& e : gate()) wait.push_back(e);
             b->done = cl::UserEvent(q_.context);
+            b->released = cl::UserEvent(q_.context);
         });
+        start_worker();
         {
-            std::lock_guard<std::mutex> hold(state_);
+            std::unique_lock<std::mutex> hold(state_);
             try {
                 guard([&] {
                     if (!b->pending.empty()) b->pending.front().wait = wait;
@@ -215,12 +212,19 @@ class ClRenderer final : public Renderer {
                     q_.queue.flush();
                 });
             } catch (...) {
-                q_.queue.finish();  // what was enqueued, then nothing of the batch is left
-                b->done.setStatus(CL_INVALID_OPERATION);
-                throw;
+                // Part of the batch may be queued, waiting for the caller's events (which
+                // the caller completes only after this call): the worker waits for it,
+                // then fails `done`, while this call throws.
+                b->failure = std::current_exception();
+                hold.unlock();
+                try {
+                    guard([&] { q_.queue.enqueueMarkerWithWaitList(nullptr, &b->last); });
+                } catch (...) {
+                    q_.queue.finish();  // the queue refuses even a marker: nothing is left
+                }
             }
         }
-        gate_ = b->done;
+        gate_ = b->released;
         DeviceRender out;
         out.frames = b->frames.get_future();
         clRetainEvent(b->done());
@@ -228,9 +232,9 @@ class ClRenderer final : public Renderer {
         {
             std::lock_guard<std::mutex> hold(worker_lock_);
             chained_.push_back(b);
-            if (!worker_.joinable()) worker_ = std::thread([this] { work(); });
         }
         worker_cv_.notify_all();
+        if (b->failure) std::rethrow_exception(b->failure);
         return out;
     }
 
@@ -313,8 +317,11 @@ class ClRenderer final : public Renderer {
     struct Chained {
         std::vector<Pending> pending;
         std::vector<DeviceTargets> targets;  // Pending::targets point in here
+        std::vector<cl::Buffer> retained;    // the targets, while the worker may write them
         cl::Event last;                      // the batch's last command
-        cl::UserEvent done;
+        cl::UserEvent done;                  // the caller's: fails if the batch failed
+        cl::UserEvent released;              // the renderer's: completes when the worker is done with it
+        std::exception_ptr failure;          // enqueuing it failed
         std::promise<std::vector<Frame>> frames;
     };
 
@@ -346,7 +353,7 @@ class ClRenderer final : public Renderer {
         while (!in_flight_.empty()) complete(*in_flight_.front());
     }
 
-    // What later work waits for: the last chained batch's `done`, until it completed.
+    // What later work waits for: the last chained batch's `released`, until it completed.
     std::vector<cl::Event> gate() {
         if (!gate_() || gate_.getInfo<CL_EVENT_COMMAND_EXECUTION_STATUS>() == CL_COMPLETE) return {};
         return {gate_};
@@ -356,6 +363,11 @@ class ClRenderer final : public Renderer {
     void wait_for_worker() {
         std::unique_lock<std::mutex> hold(worker_lock_);
         worker_cv_.wait(hold, [&] { return chained_.empty(); });
+    }
+
+    void start_worker() {
+        std::lock_guard<std::mutex> hold(worker_lock_);
+        if (!worker_.joinable()) worker_ = std::thread([this] { work(); });
     }
 
     // The worker thread: each chained batch in order, once the device has finished it.
@@ -373,6 +385,7 @@ class ClRenderer final : public Renderer {
                 std::vector<Frame> frames;
                 guard([&] {
                     b->last.wait();
+                    if (b->failure) std::rethrow_exception(b->failure);
                     std::lock_guard<std::mutex> hold(state_);
                     for (Pending& p : b->pending) {
                         // Drawn again on the renderer's own queue: the caller's may hold
@@ -389,7 +402,13 @@ class ClRenderer final : public Renderer {
                 status = CL_OUT_OF_RESOURCES;  // a negative status: work waiting for `done` fails
                 b->frames.set_exception(std::current_exception());
             }
-            b->done.setStatus(status);
+            // The buffers are free for later batches whatever happened (they wait for
+            // `released`, which never fails); then the caller's event.
+            for (cl::UserEvent* e : {&b->released, &b->done}) {
+                try {
+                    e->setStatus(e == &b->released ? CL_COMPLETE : status);
+                } catch (const cl::Error&) {}
+            }
             {
                 std::lock_guard<std::mutex> hold(worker_lock_);
                 chained_.pop_front();

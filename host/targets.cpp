@@ -62,22 +62,23 @@ std::vector<Frame> Renderer::render_into(const std::vector<View>& views, const s
     return frames;
 }
 
+void check_caller_buffer(cl_mem buffer, cl_context context, size_t bytes, const std::string& name,
+                         const std::string& needs) {
+    size_t size = 0;
+    cl_context of = nullptr;
+    cl_int err = clGetMemObjectInfo(buffer, CL_MEM_SIZE, sizeof size, &size, nullptr);
+    if (err == CL_SUCCESS) err = clGetMemObjectInfo(buffer, CL_MEM_CONTEXT, sizeof of, &of, nullptr);
+    if (err != CL_SUCCESS) throw cl_failure("clGetMemObjectInfo(" + name + ")", err);
+    if (of != context) throw InputError(name + " belongs to another OpenCL context than the renderer's");
+    if (size < bytes) throw InputError(name + " has " + std::to_string(size) + " bytes; " + needs);
+}
+
 void check_device_targets(const DeviceTargets& targets, cl_context context, size_t pixels, int samples, size_t view) {
     auto check = [&](cl_mem m, size_t bytes, const char* what) {
         if (!m) return;
-        size_t size = 0;
-        cl_context of = nullptr;
-        cl_int err = clGetMemObjectInfo(m, CL_MEM_SIZE, sizeof size, &size, nullptr);
-        if (err == CL_SUCCESS) err = clGetMemObjectInfo(m, CL_MEM_CONTEXT, sizeof of, &of, nullptr);
-        if (err != CL_SUCCESS) throw cl_failure(std::string("clGetMemObjectInfo(") + what + ")", err);
-        if (of != context) {
-            throw InputError(std::string("render_to_device: the ") + what + " buffer of view " + std::to_string(view) +
-                             " belongs to another OpenCL context than the renderer's");
-        }
-        if (size < bytes) {
-            throw InputError(std::string("render_to_device: the ") + what + " buffer of view " + std::to_string(view) +
-                             " has " + std::to_string(size) + " bytes; it needs " + std::to_string(bytes));
-        }
+        check_caller_buffer(m, context, bytes,
+                            std::string("render_to_device: the ") + what + " buffer of view " + std::to_string(view),
+                            "it needs " + std::to_string(bytes));
     };
     check(targets.colour8, pixels * 4, "colour8");
     check(targets.colour, pixels * 16, "colour");

@@ -5,10 +5,14 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstring>
+#include <functional>
 #include <future>
 #include <optional>
-#include <tuple>
+#include <thread>
 
 #include <clshade/clshade.hpp>
 
@@ -126,70 +130,89 @@ std::vector<View> views_from(const std::vector<Camera>& cameras, const py::objec
     return views;
 }
 
-// render_into's targets: each output's dtype and channels (1: an (H, W) array).
-struct TargetKind {
-    const char* name;
-    py::dtype (*dtype)();
-    int channels;  // 0: the samples per pixel
-};
-template <typename T>
-py::dtype dtype_of() {
-    return py::dtype::of<T>();
-}
-const TargetKind kTargets[] = {
-    {"colour8", dtype_of<uint8_t>, 4},
-    {"colour", dtype_of<float>, 4},
-    {"depth", dtype_of<float>, 1},
-    {"triangle", dtype_of<uint32_t>, 1},
-    {"object", dtype_of<uint32_t>, 1},
-    {"eye_distance", dtype_of<float>, 1},
-    {"normal_eye", dtype_of<float>, 3},
-    {"normal_world", dtype_of<float>, 3},
-    {"barycentric", dtype_of<float>, 3},
-    {"coverage", dtype_of<float>, 1},
-    {"sample_triangle", dtype_of<uint32_t>, 0},
+// One output of a frame as raw memory, for render_into: its bytes, numpy dtype and
+// shape; clear() drops it from the frame once it went into the caller's array.
+struct FrameOutput {
+    const void* data = nullptr;
+    size_t bytes = 0;
+    py::dtype dtype;
+    std::vector<py::ssize_t> shape;
+    std::function<void()> clear;
 };
 
-// The caller's arrays for one view, checked against the uploaded image: a C-contiguous,
-// writeable array of the output's dtype and shape each.
-HostTargets host_targets(const py::handle& entry, const ImageSettings& image, size_t view) {
-    const std::string where = "targets[" + std::to_string(view) + "]";
-    if (!py::isinstance<py::dict>(entry)) throw py::type_error(where + ": expected a dict of output name -> array");
-    HostTargets t;
-    void** slots[] = {reinterpret_cast<void**>(&t.colour8),        reinterpret_cast<void**>(&t.colour),
-                      reinterpret_cast<void**>(&t.depth),          reinterpret_cast<void**>(&t.triangle),
-                      reinterpret_cast<void**>(&t.object),         reinterpret_cast<void**>(&t.eye_distance),
-                      reinterpret_cast<void**>(&t.normal_eye),     reinterpret_cast<void**>(&t.normal_world),
-                      reinterpret_cast<void**>(&t.barycentric),    reinterpret_cast<void**>(&t.coverage),
-                      reinterpret_cast<void**>(&t.sample_triangle)};
-    for (const auto& [key, value] : entry.cast<py::dict>()) {
-        const std::string name = py::str(key);
-        auto kind =
-            std::find_if(std::begin(kTargets), std::end(kTargets), [&](const TargetKind& k) { return name == k.name; });
-        if (kind == std::end(kTargets)) throw py::value_error(where + ": unknown output \"" + name + "\"");
-        std::vector<py::ssize_t> shape = {image.height, image.width};
-        const int channels = kind->channels ? kind->channels : image.samples;
-        if (kind->channels != 1) shape.push_back(channels);
-        std::string shape_text;
-        for (py::ssize_t d : shape) shape_text += (shape_text.empty() ? "" : ", ") + std::to_string(d);
-        const std::string want =
-            "a C-contiguous, writeable " + std::string(py::str(kind->dtype())) + " array of shape (" + shape_text + ")";
-        if (!py::isinstance<py::array>(value)) throw py::type_error(where + "[\"" + name + "\"]: expected " + want);
-        py::array a = value.cast<py::array>();
-        std::string got_shape;
-        for (py::ssize_t i = 0; i < a.ndim(); ++i) got_shape += (i ? ", " : "") + std::to_string(a.shape(i));
-        const bool fits = a.dtype().attr("__eq__")(kind->dtype()).cast<bool>() &&
-                          a.ndim() == py::ssize_t(shape.size()) && std::equal(shape.begin(), shape.end(), a.shape()) &&
-                          (a.flags() & py::array::c_style) && a.writeable();
-        if (!fits) {
-            throw py::value_error(where + "[\"" + name + "\"]: expected " + want + "; got " +
-                                  std::string(py::str(a.dtype())) + " (" + got_shape + ")" +
-                                  (a.writeable() ? "" : ", read-only") +
-                                  ((a.flags() & py::array::c_style) ? "" : ", not C-contiguous"));
-        }
-        *slots[kind - std::begin(kTargets)] = a.mutable_data();
+template <typename T>
+FrameOutput output_of(std::vector<T>& v, std::vector<py::ssize_t> shape) {
+    return FrameOutput{v.data(), v.size() * sizeof(T), py::dtype::of<T>(), std::move(shape), [&v] { v = {}; }};
+}
+
+FrameOutput image_output(Image& img) { return output_of(img.pixels, image_shape(img)); }
+
+// The frame's output `name`, or no data (an unknown name: data null, shape empty).
+FrameOutput frame_output(Frame& f, const std::string& name, int width, int height) {
+    if (name == "colour") return image_output(f.colour);
+    if (name == "colour8") return output_of(f.colour8.pixels, image_shape(f.colour8));
+    if (name == "depth") return image_output(f.depth);
+    if (name == "triangle") return output_of(f.triangle, {height, width});
+    if (name == "object") return output_of(f.object, {height, width});
+    if (name == "eye_distance") return image_output(f.eye_distance);
+    if (name == "normal_eye") return image_output(f.normal_eye);
+    if (name == "normal_world") return image_output(f.normal_world);
+    if (name == "barycentric") return image_output(f.barycentric);
+    if (name == "coverage") return image_output(f.coverage);
+    if (name == "sample_triangle") {
+        const py::ssize_t n =
+            py::ssize_t(f.sample_triangle.size()) / std::max<py::ssize_t>(1, py::ssize_t(width) * height);
+        return output_of(f.sample_triangle, {height, width, n});
     }
-    return t;
+    return FrameOutput{};
+}
+
+std::string shape_text(const std::vector<py::ssize_t>& shape) {
+    std::string out;
+    for (py::ssize_t d : shape) out += (out.empty() ? "" : ", ") + std::to_string(d);
+    return "(" + out + ")";
+}
+
+// render_into: the frames of render_batch, each output with a target copied into the
+// caller's array (checked first, all of them, so that nothing is written on an error).
+py::list frames_into(std::vector<Frame>& frames, const py::list& targets) {
+    struct Copy {
+        FrameOutput from;
+        py::array to;
+    };
+    std::vector<Copy> copies;
+    for (size_t i = 0; i < frames.size(); ++i) {
+        const std::string where = "targets[" + std::to_string(i) + "]";
+        if (!py::isinstance<py::dict>(targets[i]))
+            throw py::type_error(where + ": expected a dict of output name -> array");
+        Frame& f = frames[i];
+        const int w = std::max({f.colour.width, f.colour8.width, f.depth.width, f.coverage.width});
+        const int h = std::max({f.colour.height, f.colour8.height, f.depth.height, f.coverage.height});
+        for (const auto& [key, value] : targets[i].cast<py::dict>()) {
+            const std::string name = py::str(key), at = where + "[\"" + name + "\"]";
+            FrameOutput from = frame_output(f, name, w, h);
+            if (from.shape.empty()) throw py::value_error(where + ": unknown output \"" + name + "\"");
+            if (from.bytes == 0)
+                throw InputError(at + ": the renderer does not make this output (Renderer(outputs=...))");
+            const std::string want = "a C-contiguous, writeable " + std::string(py::str(from.dtype)) +
+                                     " array of shape " + shape_text(from.shape);
+            if (!py::isinstance<py::array>(value)) throw py::type_error(at + ": expected " + want);
+            py::array a = value.cast<py::array>();
+            const std::vector<py::ssize_t> got(a.shape(), a.shape() + a.ndim());
+            const bool c_order = (a.flags() & py::array::c_style) != 0;
+            if (!a.dtype().attr("__eq__")(from.dtype).cast<bool>() || got != from.shape || !c_order || !a.writeable()) {
+                throw py::value_error(at + ": expected " + want + "; got " + std::string(py::str(a.dtype())) + " " +
+                                      shape_text(got) + (a.writeable() ? "" : ", read-only") +
+                                      (c_order ? "" : ", not C-contiguous"));
+            }
+            copies.push_back(Copy{std::move(from), std::move(a)});
+        }
+    }
+    for (Copy& c : copies) {
+        std::memcpy(c.to.mutable_data(), c.from.data, c.from.bytes);
+        c.from.clear();
+    }
+    return frame_list(frames);
 }
 
 // render_async's result: the future, kept until result() takes it.
@@ -209,7 +232,7 @@ PYBIND11_MODULE(_clshade, m) {
 
     bind_scene(m);
 
-    py::class_<Renderer, std::unique_ptr<Renderer>>(m, "Renderer", py::dynamic_attr())
+    py::class_<Renderer, std::unique_ptr<Renderer>>(m, "Renderer")
         .def(py::init([](const std::string& device, const std::vector<std::string>& outputs, uint64_t texture_memory) {
                  RenderOptions o;
                  o.outputs = outputs_from(outputs);
@@ -226,10 +249,8 @@ PYBIND11_MODULE(_clshade, m) {
         .def_property_readonly("device", &Renderer::device_name)
         .def(
             "upload",
-            [](py::object self, const Scene& scene) {
-                Renderer& r = self.cast<Renderer&>();
+            [](Renderer& r, const Scene& scene) {
                 r.upload(scene);
-                self.attr("_image") = py::make_tuple(scene.image.width, scene.image.height, scene.image.samples);
                 // What the upload did not refuse (textures downscaled to fit the device).
                 py::object category = py::module_::import("clshade._clshade").attr("Warning");
                 for (const std::string& w : r.upload_warnings())
@@ -274,35 +295,28 @@ PYBIND11_MODULE(_clshade, m) {
             "(the device works meanwhile).");
 
     m.attr("Renderer").attr("render_into") = py::cpp_function(
-        [](py::object self, const std::vector<Camera>& cameras, const py::list& targets,
+        [](Renderer& r, const std::vector<Camera>& cameras, const py::list& targets,
            const py::object& object_transforms) {
-            Renderer& r = self.cast<Renderer&>();
-            std::vector<View> views = views_from(cameras, object_transforms);
-            // Nothing uploaded: the renderer's own error.
-            if (!py::hasattr(self, "_image")) r.render_into(views, std::vector<HostTargets>(views.size()));
-            auto [w, h, samples] = self.attr("_image").cast<std::tuple<int, int, int>>();
-            ImageSettings image;
-            image.width = w, image.height = h, image.samples = samples;
             if (py::len(targets) != cameras.size()) {
                 throw py::value_error("targets: " + std::to_string(py::len(targets)) + " entries for " +
                                       std::to_string(cameras.size()) + " cameras");
             }
-            std::vector<HostTargets> host;
-            for (size_t i = 0; i < cameras.size(); ++i) host.push_back(host_targets(targets[i], image, i));
+            std::vector<View> views = views_from(cameras, object_transforms);
             std::vector<Frame> frames;
             {
-                py::gil_scoped_release release;  // `targets` keeps the arrays alive
-                frames = r.render_into(views, host);
+                py::gil_scoped_release release;
+                frames = r.render_batch(views);
             }
-            return frame_list(frames);
+            return frames_into(frames, targets);
         },
         py::name("render_into"), py::is_method(m.attr("Renderer")), py::arg("cameras"), py::arg("targets"),
         py::arg("object_transforms") = py::none(),
         "render_batch into the caller's numpy arrays: targets[i] is a dict of output name -> array for camera i, "
         "each C-contiguous, writeable, of the output's dtype and shape (colour8 uint8 (H, W, 4), colour float32 "
         "(H, W, 4), depth, eye_distance, coverage float32 (H, W), triangle, object uint32 (H, W), normal_eye, "
-        "normal_world, barycentric float32 (H, W, 3), sample_triangle uint32 (H, W, samples)). Returns the frames "
-        "as render_batch does, without the outputs that went into arrays.");
+        "normal_world, barycentric float32 (H, W, 3), sample_triangle uint32 (H, W, samples)); every target is "
+        "checked before any is written. Returns the frames as render_batch does, without the outputs that went "
+        "into arrays.");
 
     py::class_<PendingFrames>(m, "PendingFrames", "The frames of a render_async call.")
         .def(
@@ -348,20 +362,41 @@ PYBIND11_MODULE(_clshade, m) {
             o.shard = shard, o.shards = shards;
             o.views_per_call = views_per_call;
             o.strict = strict;
-            if (!progress.is_none()) {
-                // From the batch's threads: with the GIL, and a raised exception (or
-                // Ctrl-C) stops the batch and comes out of run_batch.
-                o.progress = [&progress](const BatchProgress& p) {
-                    py::gil_scoped_acquire hold;
-                    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-                    progress(p.done, p.todo, p.seconds);
-                };
-            }
+            // The batch runs on a thread of its own while this one, with the GIL, watches
+            // for Ctrl-C (Python's signal handlers run only on the main thread); the
+            // progress callback runs on the batch's threads with the GIL, and what it
+            // raises, or an interrupt, stops the batch at the next frame.
+            std::atomic<bool> interrupted{false};
+            o.progress = [&progress, &interrupted](const BatchProgress& p) {
+                if (interrupted) throw std::runtime_error("interrupted");
+                if (progress.is_none()) return;
+                py::gil_scoped_acquire hold;
+                progress(p.done, p.todo, p.seconds);
+            };
             BatchSummary s;
+            std::exception_ptr failure;
+            std::atomic<bool> finished{false};
+            std::thread runner([&] {
+                try {
+                    s = run_batch(plan, o);
+                } catch (...) {
+                    failure = std::current_exception();
+                }
+                finished = true;
+            });
+            while (!finished) {
+                {
+                    py::gil_scoped_release release;
+                    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                }
+                if (!interrupted && PyErr_CheckSignals() != 0) interrupted = true;  // the error stays set
+            }
             {
                 py::gil_scoped_release release;
-                s = run_batch(plan, o);
+                runner.join();
             }
+            if (interrupted) throw py::error_already_set();
+            if (failure) std::rethrow_exception(failure);
             py::object category = py::module_::import("clshade._clshade").attr("Warning");
             for (const std::string& w : s.warnings)
                 if (PyErr_WarnEx(category.ptr(), w.c_str(), 1) != 0) throw py::error_already_set();
@@ -378,7 +413,8 @@ PYBIND11_MODULE(_clshade, m) {
         "Render the frames of a jobs file (docs/batch-format.md) into output_dir, as `clshade batch` does: "
         "frames whose files exist are skipped unless force, frames with index % shards == shard only, one "
         "renderer per entry of devices. progress(done, todo, seconds) is called after each written frame "
-        "(from the batch's threads); an exception it raises stops the batch. Returns the summary as a dict.");
+        "(from the batch's threads); an exception it raises, or Ctrl-C, stops the batch and is raised here. "
+        "Returns the summary as a dict.");
     m.def(
         "read_image", [](const std::string& path) { return image(read_image(path)); }, py::arg("path"),
         "Read an image file as float32: (H, W, C), or (H, W) for one channel; 8-bit files scaled to [0, 1].");

@@ -365,3 +365,50 @@ TEST_CASE("geometry from the caller's device buffers renders as if uploaded", "[
                           "set_device_geometry: reference (C++) has no OpenCL device");
     }
 }
+
+TEST_CASE("a chained render that cannot be enqueued throws at once and leaves the renderer working", "[cl][interop]") {
+    REQUIRE_CL(test::cl_renderer());
+    Caller caller, stranger;  // two contexts
+    auto r = open_renderer(caller.context, caller.device, caller.queue);
+    Scene s = test::overflowing_scene(0.3f, 0.8f, 0.4f);
+    r->upload(s);
+    const Frame expect = render_8bit(s);
+    const size_t n = size_t(s.image.width) * s.image.height;
+    DeviceTargets t;
+    t.colour8 = caller.buffer(n * 4);
+    cl_int err;
+    // A batch still waiting for the caller (its gate closed): what is enqueued after it
+    // waits for it on the device.
+    cl_event gate = clCreateUserEvent(caller.context, &err);
+    DeviceRender first = render_to_device(*r, {View{s.camera, {}}}, {t}, {gate});
+    // An event of another context cannot be waited for: the call throws, without waiting
+    // for the first batch or for its own events.
+    cl_event foreign = clCreateUserEvent(stranger.context, &err);
+    CHECK_THROWS_AS(render_to_device(*r, {View{s.camera, {}}}, {t}, {foreign}), DeviceError);
+    REQUIRE(clSetUserEventStatus(gate, CL_COMPLETE) == CL_SUCCESS);
+    CHECK(first.frames.get().at(0).stats.pixels_covered == expect.stats.pixels_covered);
+    CHECK(status(first.done) == CL_COMPLETE);
+    CHECK(caller.read<unsigned char>(t.colour8, n * 4) == expect.colour8.pixels);
+    CHECK(test::identical(r->render(), expect));  // the failed batch does not hold later work
+    clSetUserEventStatus(foreign, CL_COMPLETE);
+    clReleaseEvent(foreign);
+    clReleaseEvent(gate);
+}
+
+TEST_CASE("targets released by the caller right after the call stay valid until done", "[cl][interop]") {
+    REQUIRE_CL(test::cl_renderer());
+    Caller caller;
+    auto r = open_renderer(caller.context, caller.device, caller.queue);
+    Scene s = test::overflowing_scene(0.7f, 0.2f, 0.6f);  // drawn twice: the redraw writes them again
+    r->upload(s);
+    const size_t n = size_t(s.image.width) * s.image.height;
+    cl_int err;
+    DeviceTargets t;
+    t.colour8 = clCreateBuffer(caller.context, CL_MEM_READ_WRITE, n * 4, nullptr, &err);
+    t.depth = clCreateBuffer(caller.context, CL_MEM_READ_WRITE, n * 4, nullptr, &err);
+    DeviceRender dr = render_to_device(*r, {View{s.camera, {}}}, {t});
+    clReleaseMemObject(t.colour8);  // the caller's only references
+    clReleaseMemObject(t.depth);
+    CHECK(dr.frames.get().at(0).stats.pixels_covered > 0);
+    CHECK(status(dr.done) == CL_COMPLETE);
+}

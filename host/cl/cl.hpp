@@ -48,6 +48,11 @@ bool program_from_cache(const std::shared_ptr<const cl::Program>& program);
 
 // render_to_device: throws InputError if a target of view `view` (of `pixels` pixels at
 // `samples` samples) is smaller than its output, DeviceError if it is not a buffer.
+// A caller's buffer: InputError "<name> belongs to another OpenCL context than the
+// renderer's" or "<name> has N bytes; <needs>" unless it is on `context` and holds
+// `bytes`; DeviceError if it is not a buffer.
+void check_caller_buffer(cl_mem buffer, cl_context context, size_t bytes, const std::string& name,
+                         const std::string& needs);
 // A target of another context than `context` is an InputError too.
 void check_device_targets(const DeviceTargets& targets, cl_context context, size_t pixels, int samples, size_t view);
 

@@ -63,6 +63,8 @@ ProgramCacheEntry program_cache_entry(const cl::Device& device, const std::strin
 
 std::optional<std::vector<unsigned char>> load_program_binary(const ProgramCacheEntry& entry) {
     if (entry.path.empty()) return std::nullopt;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(entry.path, ec)) return std::nullopt;  // not a FIFO, a folder, ...
     std::ifstream in(entry.path, std::ios::binary);
     if (!in) return std::nullopt;
     std::string magic(sizeof kMagic - 1, '\0'), word, checksum;
@@ -75,9 +77,9 @@ std::optional<std::vector<unsigned char>> load_program_binary(const ProgramCache
     std::string identity(identity_bytes, '\0');
     if (!in.read(identity.data(), identity.size()) || identity != entry.identity) return std::nullopt;
     if (!(in >> word >> binary_bytes >> checksum) || word != "binary" || in.get() != '\n') return std::nullopt;
-    const auto file_size = std::filesystem::file_size(entry.path);
+    const auto file_size = std::filesystem::file_size(entry.path, ec);
     const auto at = static_cast<uintmax_t>(in.tellg());
-    if (at > file_size || file_size - at != binary_bytes) return std::nullopt;
+    if (ec || at > file_size || file_size - at != binary_bytes) return std::nullopt;
     std::vector<unsigned char> binary(binary_bytes);
     if (!in.read(reinterpret_cast<char*>(binary.data()), binary.size())) return std::nullopt;
     if (hash128(std::string(binary.begin(), binary.end())) != checksum) return std::nullopt;

@@ -61,7 +61,11 @@ struct PngOut {
 
 void png_append(png_structp png, png_bytep data, png_size_t n) {
     auto* out = static_cast<PngOut*>(png_get_io_ptr(png));
-    out->bytes->insert(out->bytes->end(), data, data + n);
+    try {
+        out->bytes->insert(out->bytes->end(), data, data + n);
+    } catch (const std::bad_alloc&) {
+        png_error(png, "out of memory");  // no C++ exception through libpng's frames
+    }
 }
 
 void png_fail(png_structp png, png_const_charp message) {
@@ -73,22 +77,46 @@ void png_ignore(png_structp, png_const_charp) {}
 
 }  // namespace
 
-const OiioModule& oiio_module() {
+namespace {
+
+// The module, or null with the reason.
+const OiioModule* find_module(std::string& reason) {
     static std::once_flag once;
     static const OiioModule* module = nullptr;
     static std::string why;
     std::call_once(once, [] { module = load_module(why); });
     if (!module) {
-        throw Error(std::string("reading images, and writing them in formats other than PNG, needs clshade's "
-                                "OpenImageIO module ") +
-                    kOiioModuleFile + ", which could not be loaded:" + why);
+        reason = std::string(
+                     "reading images, and writing them in formats other than PNG, needs clshade's "
+                     "OpenImageIO module ") +
+                 kOiioModuleFile + ", which could not be loaded:" + why;
     }
-    return *module;
+    return module;
+}
+
+// A table that fails every call, for an ImageFile whose caller takes the reason.
+const OiioModule kNoModule{kOiioModuleAbi, nullptr, nullptr, nullptr, nullptr, nullptr, [](OiioReader*) {}};
+
+}  // namespace
+
+const OiioModule& oiio_module() {
+    std::string why;
+    if (const OiioModule* m = find_module(why)) return *m;
+    throw Error(why);
+}
+
+const OiioModule& ImageFile::module_or_why(std::string* why) {
+    std::string reason;
+    if (const OiioModule* m = find_module(reason)) return *m;
+    if (!why) throw Error(reason);
+    *why = reason;
+    return kNoModule;
 }
 
 ImageFile::ImageFile(const std::string& name, const void* bytes, size_t size, const std::string& format,
                      std::string* why)
-    : m_(oiio_module()) {
+    : m_(module_or_why(why)) {
+    if (&m_ == &kNoModule) return;  // no module: *why says so
     std::string error;
     reader_ = m_.open(name, bytes, size, format, error);
     if (!reader_) {

@@ -61,6 +61,7 @@ class ImageFile {
     bool read_scanline(int y, float* row, std::string& why);
 
   private:
+    static const OiioModule& module_or_why(std::string* why);
     const OiioModule& m_;
     OiioReader* reader_ = nullptr;
 };

@@ -410,9 +410,14 @@ def test_render_into_numpy_arrays_checked_for_shape_dtype_and_layout():
         r.render_into([scene.camera], [{"depth": [0.0] * 384}])
     with pytest.raises(ValueError, match="1 entries for 2 cameras"):
         r.render_into([scene.camera, scene.camera], [targets])
+    # Nothing is written when any target is wrong.
+    fresh = np.full((16, 24), 7.0, np.float32)
+    with pytest.raises(ValueError, match="colour8"):
+        r.render_into([scene.camera], [{"depth": fresh, "colour8": np.zeros((16, 24, 3), np.uint8)}])
+    assert (fresh == 7.0).all()
     plain = clshade.Renderer("cpu")
     plain.upload(scene)
-    with pytest.raises(clshade.InputError, match=r"targets\[0\].object: the renderer does not make this output"):
+    with pytest.raises(clshade.InputError, match=r'targets\[0\]\["object"\]: the renderer does not make this output'):
         plain.render_into([scene.camera], [{"object": np.zeros((16, 24), np.uint32)}])
 
 
@@ -432,6 +437,18 @@ def test_run_batch_with_a_progress_callback(tmp_path):
     assert clshade.run_batch(str(jobs), str(tmp_path / "out"), devices=["cpu"])["skipped"] == 5
     shard = clshade.run_batch(str(jobs), str(tmp_path / "out"), devices=["cpu"], force=True, shard=1, shards=2)
     assert shard["rendered_frames"] == [1, 3]
+
+    # Ctrl-C while the batch runs on its threads.
+    import signal
+    many = tmp_path / "many.json"
+    many.write_text(jobs.read_text().replace('"frames": 5', '"frames": 400'))
+
+    def interrupt(done, todo, seconds):
+        if done == 3:
+            os.kill(os.getpid(), signal.SIGINT)  # as Ctrl-C, handled by the main thread
+    with pytest.raises(KeyboardInterrupt):
+        clshade.run_batch(str(many), str(tmp_path / "many"), devices=["cpu"], views_per_call=1, progress=interrupt)
+    assert 3 <= len(os.listdir(tmp_path / "many" / "f")) < 400
 
     def stop(done, todo, seconds):
         raise KeyboardInterrupt("stop here")
