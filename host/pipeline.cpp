@@ -381,8 +381,9 @@ class ClRenderer final : public Renderer {
                 b = chained_.front();
             }
             cl_int status = CL_COMPLETE;
+            std::vector<Frame> frames;
+            std::exception_ptr error;
             try {
-                std::vector<Frame> frames;
                 guard([&] {
                     b->last.wait();
                     if (b->failure) std::rethrow_exception(b->failure);
@@ -397,18 +398,22 @@ class ClRenderer final : public Renderer {
                         frames.push_back(finish(p));
                     }
                 });
-                b->frames.set_value(std::move(frames));
             } catch (...) {
                 status = CL_OUT_OF_RESOURCES;  // a negative status: work waiting for `done` fails
-                b->frames.set_exception(std::current_exception());
+                error = std::current_exception();
             }
             // The buffers are free for later batches whatever happened (they wait for
-            // `released`, which never fails); then the caller's event.
+            // `released`, which never fails); then the caller's event, then the frames
+            // (so that frames.get() returning means `done` has completed).
             for (cl::UserEvent* e : {&b->released, &b->done}) {
                 try {
                     e->setStatus(e == &b->released ? CL_COMPLETE : status);
                 } catch (const cl::Error&) {}
             }
+            if (error)
+                b->frames.set_exception(error);
+            else
+                b->frames.set_value(std::move(frames));
             {
                 std::lock_guard<std::mutex> hold(worker_lock_);
                 chained_.pop_front();
