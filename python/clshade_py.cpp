@@ -224,15 +224,39 @@ struct PendingFrames {
 
 PYBIND11_MODULE(_clshade, m) {
     m.doc() = "clshade: OpenGL fixed-function (Blinn-Phong) shading on OpenCL devices";
-    py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
-    py::register_exception<DeviceError>(m, "DeviceError", PyExc_RuntimeError);
+    py::register_exception<InputError>(m, "InputError", PyExc_ValueError).doc() =
+        "Bad input: a scene, mesh, jobs file or value (the message names it and what is allowed).";
+    py::register_exception<DeviceError>(m, "DeviceError", PyExc_RuntimeError).doc() =
+        "An OpenCL or device failure (the message names the call and the error).";
     m.attr("Warning") = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
         "clshade.Warning", "A non-fatal finding while loading: culled triangles, a texture that cannot be used.",
         PyExc_UserWarning, nullptr));
 
     bind_scene(m);
 
-    py::class_<Renderer, std::unique_ptr<Renderer>>(m, "Renderer")
+    py::class_<Renderer, std::unique_ptr<Renderer>>(
+        m, "Renderer",
+        "A renderer on one OpenCL device (or the C++ reference): upload() a Scene once, then render it from any "
+        "camera. Used by one thread at a time.")
+        .def("__repr__",
+             [](const Renderer& r) {
+                 std::string outputs;
+                 const Outputs o = r.outputs();
+                 const std::pair<bool, const char*> all[] = {{o.colour, "colour"},
+                                                             {o.colour8, "colour8"},
+                                                             {o.depth, "depth"},
+                                                             {o.triangle, "triangle"},
+                                                             {o.object, "object"},
+                                                             {o.eye_distance, "eye_distance"},
+                                                             {o.normal_eye, "normal_eye"},
+                                                             {o.normal_world, "normal_world"},
+                                                             {o.barycentric, "barycentric"},
+                                                             {o.coverage, "coverage"},
+                                                             {o.sample_triangle, "sample_triangle"}};
+                 for (const auto& [on, name] : all)
+                     if (on) outputs += std::string(outputs.empty() ? "" : ", ") + "'" + name + "'";
+                 return "Renderer(device='" + r.device_name() + "', outputs=[" + outputs + "])";
+             })
         .def(py::init([](const std::string& device, const std::vector<std::string>& outputs, uint64_t texture_memory) {
                  RenderOptions o;
                  o.outputs = outputs_from(outputs);
@@ -246,7 +270,7 @@ PYBIND11_MODULE(_clshade, m) {
              "texture_memory: bytes for the scene's "
              "textures on the device (0: the largest buffer it allows); textures over it are downscaled, with a "
              "clshade.Warning at upload.")
-        .def_property_readonly("device", &Renderer::device_name)
+        .def_property_readonly("device", &Renderer::device_name, "The device's description.")
         .def(
             "upload",
             [](Renderer& r, const Scene& scene) {
@@ -256,7 +280,9 @@ PYBIND11_MODULE(_clshade, m) {
                 for (const std::string& w : r.upload_warnings())
                     if (PyErr_WarnEx(category.ptr(), w.c_str(), 1) != 0) throw py::error_already_set();
             },
-            py::arg("scene"))
+            py::arg("scene"),
+            "Validate the scene and send it to the device (replacing the last one); a scene with the same meshes "
+            "sends only its materials. Textures downscaled to fit are clshade.Warning.")
         .def(
             "render",
             // The camera is converted by pybind11 before the call, with the GIL held (a
@@ -340,7 +366,9 @@ PYBIND11_MODULE(_clshade, m) {
             if (!std::isfinite(degrees)) throw py::value_error("degrees: expected a finite number");
             return orbit_cameras(c, n, degrees);
         },
-        py::arg("camera"), py::arg("n"), py::arg("degrees") = 360.0);
+        py::arg("camera"), py::arg("n"), py::arg("degrees") = 360.0,
+        "n cameras turning camera's eye about its target around its up axis, by `degrees` in all (camera i at "
+        "degrees * i / n), as a jobs file's orbit.");
     m.def("version", &version, "The library's version, \"MAJOR.MINOR.PATCH\".");
     m.def(
         "run_batch",

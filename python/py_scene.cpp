@@ -263,17 +263,29 @@ void bind_scene(py::module_& m) {
     bind_camera(m);
     bind_light(m);
     bind_material(m);
-    py::class_<Scene>(m, "Scene")
+    py::class_<Scene>(m, "Scene",
+                      "A scene in OpenGL's fixed-function terms: image, camera, lights, objects (meshes with "
+                      "materials and transforms), light model. Scene() is the scene format's defaults, empty.")
         .def(py::init<>())
+        .def("__repr__",
+             [](const Scene& s) {
+                 size_t triangles = 0;
+                 for (const Object& o : s.objects) triangles += o.mesh ? o.mesh->triangles.size() : 0;
+                 return "Scene(width=" + std::to_string(s.image.width) + ", height=" + std::to_string(s.image.height) +
+                        ", samples=" + std::to_string(s.image.samples) + ", shading='" + to_string(s.shading) +
+                        "', lights=" + std::to_string(s.lights.size()) +
+                        ", objects=" + std::to_string(s.objects.size()) + ", triangles=" + std::to_string(triangles) +
+                        ")";
+             })
         .def_static(
             "load", [](const std::string& path) { return warned(load_scene(path)); }, py::arg("path"),
             "Load a scene file (docs/scene-format.md); its warnings go to Python's warnings (clshade.Warning).")
         .def_property(
             "width", [](const Scene& s) { return s.image.width; },
-            [](Scene& s, int v) { s.image.width = image_side(v, "width"); })
+            [](Scene& s, int v) { s.image.width = image_side(v, "width"); }, "Image width in pixels (image.width).")
         .def_property(
             "height", [](const Scene& s) { return s.image.height; },
-            [](Scene& s, int v) { s.image.height = image_side(v, "height"); })
+            [](Scene& s, int v) { s.image.height = image_side(v, "height"); }, "Image height in pixels (image.height).")
         .def_property(
             "samples", [](const Scene& s) { return s.image.samples; },
             [](Scene& s, int v) {
@@ -286,8 +298,9 @@ void bind_scene(py::module_& m) {
             "Samples per pixel (image.samples): 1, 2, 4, 8 or 16.")
         .def_property(
             "shading", [](const Scene& s) { return std::string(to_string(s.shading)); },
-            [](Scene& s, const std::string& v) { s.shading = parse_shading(v); })
-        .def_readwrite("camera", &Scene::camera)
+            [](Scene& s, const std::string& v) { s.shading = parse_shading(v); },
+            "The scene's shading: flat, gouraud or phong (objects may override it).")
+        .def_readwrite("camera", &Scene::camera, "The Camera render() uses when given none.")
         .def(
             "add_light", [](Scene& s, const Light& l) { s.lights.push_back(l); }, py::arg("light"), "Add a Light.")
         .def(

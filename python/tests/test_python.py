@@ -475,3 +475,25 @@ def test_the_python_examples_run(tmp_path):
                              capture_output=True, text=True, timeout=300)
         assert run.returncode == 0, script + ": " + run.stderr
     assert (tmp_path / "pipeline.png").exists()
+
+
+def test_every_public_name_has_a_docstring_and_the_classes_a_repr():
+    import inspect
+    def bare(name, value):
+        # pybind11 starts a function's docstring with its signature: more is needed.
+        doc = (getattr(value, "__doc__", "") or "").strip()
+        return not doc or (doc.startswith(name + "(") and len(doc.splitlines()) < 3)
+    undocumented = []
+    for name in clshade.__all__:
+        obj = getattr(clshade, name)
+        if bare(name, obj):
+            undocumented.append(name)
+        if inspect.isclass(obj) and not issubclass(obj, BaseException):
+            undocumented += [name + "." + m for m, v in vars(obj).items() if not m.startswith("_") and bare(m, v)]
+    assert undocumented == []
+    scene = head_on_scene(32, 24)
+    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES)
+    assert repr(scene) == "Scene(width=32, height=24, samples=1, shading='phong', lights=1, objects=1, triangles=2)"
+    r = clshade.Renderer("reference", outputs=["colour", "object"])
+    assert repr(r) == "Renderer(device='reference (C++)', outputs=['colour', 'object'])"
+    assert repr(clshade.Light()).startswith("Light(") and repr(clshade.Material()).startswith("Material(")
