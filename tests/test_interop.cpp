@@ -280,7 +280,8 @@ TEST_CASE("geometry from the caller's device buffers renders as if uploaded", "[
     Caller caller;
     Scene s = test::tricky_scene();
     REQUIRE(s.objects.size() >= 2);
-    const Mesh& mesh = *s.objects[0].mesh;
+    const size_t moving = s.objects.size() - 1;  // not the first: its vertices start past 0
+    const Mesh& mesh = *s.objects[moving].mesh;
     // The step of a simulation: every vertex moved, the normals turned.
     Mesh moved = mesh;
     for (size_t i = 0; i < moved.positions.size(); ++i) {
@@ -293,7 +294,7 @@ TEST_CASE("geometry from the caller's device buffers renders as if uploaded", "[
         Mesh with = mesh;
         with.positions = m.positions;
         if (normals_too) with.normals = m.normals;
-        e.objects[0].mesh = std::make_shared<Mesh>(with);
+        e.objects[moving].mesh = std::make_shared<Mesh>(with);
         auto r = test::cl_renderer();
         r->upload(e);
         return r->render();
@@ -320,7 +321,7 @@ TEST_CASE("geometry from the caller's device buffers renders as if uploaded", "[
         cl_event wrote;
         REQUIRE(clEnqueueNDRangeKernel(other, copy, 1, nullptr, &n, nullptr, 0, nullptr, &wrote) == CL_SUCCESS);
         clFlush(other);
-        set_device_geometry(*r, 0, DeviceGeometry{positions, normals_too ? normals : nullptr});
+        set_device_geometry(*r, moving, DeviceGeometry{positions, normals_too ? normals : nullptr});
         DeviceRender dr = render_async(*r, {View{s.camera, {}}}, {wrote});
         const Frame got = dr.frames.get().at(0);
         CHECK(test::identical(got, render_with(moved, normals_too)));
@@ -331,22 +332,22 @@ TEST_CASE("geometry from the caller's device buffers renders as if uploaded", "[
         clReleaseKernel(copy);
         clReleaseCommandQueue(other);
     }
-    set_device_geometry(*r, 0, DeviceGeometry{});  // the uploaded geometry again
+    set_device_geometry(*r, moving, DeviceGeometry{});  // the uploaded geometry again
     CHECK(test::identical(r->render(), uploaded));
-    set_device_geometry(*r, 0, DeviceGeometry{positions, nullptr});
+    set_device_geometry(*r, moving, DeviceGeometry{positions, nullptr});
     r->upload(s);  // ends the binding
     CHECK(test::identical(r->render(), uploaded));
 
     SECTION("refused") {
         cl_mem small = caller.buffer(n * 12);
-        CHECK_THROWS_WITH(set_device_geometry(*r, 0, DeviceGeometry{small, nullptr}),
-                          "set_device_geometry: object 0's positions buffer has " + std::to_string(n * 12) +
-                              " bytes; its " + std::to_string(n) + " vertices need " + std::to_string(n * 16) +
-                              " (a float4 each)");
-        CHECK_THROWS_WITH(set_device_geometry(*r, 0, DeviceGeometry{positions, small}),
-                          "set_device_geometry: object 0's normals buffer has " + std::to_string(n * 12) +
-                              " bytes; its " + std::to_string(n) + " vertices need " + std::to_string(n * 16) +
-                              " (a float4 each)");
+        CHECK_THROWS_WITH(set_device_geometry(*r, moving, DeviceGeometry{small, nullptr}),
+                          "set_device_geometry: object " + std::to_string(moving) + "'s positions buffer has " +
+                              std::to_string(n * 12) + " bytes; its " + std::to_string(n) + " vertices need " +
+                              std::to_string(n * 16) + " (a float4 each)");
+        CHECK_THROWS_WITH(set_device_geometry(*r, moving, DeviceGeometry{positions, small}),
+                          "set_device_geometry: object " + std::to_string(moving) + "'s normals buffer has " +
+                              std::to_string(n * 12) + " bytes; its " + std::to_string(n) + " vertices need " +
+                              std::to_string(n * 16) + " (a float4 each)");
         CHECK_THROWS_WITH(set_device_geometry(*r, 0, DeviceGeometry{nullptr, normals}),
                           "set_device_geometry: normals without positions");
         CHECK_THROWS_WITH(set_device_geometry(*r, s.objects.size(), DeviceGeometry{positions, nullptr}),
@@ -354,9 +355,10 @@ TEST_CASE("geometry from the caller's device buffers renders as if uploaded", "[
                               std::to_string(s.objects.size()) + " objects");
         auto other = open_renderer("cpu");
         other->upload(s);
-        CHECK_THROWS_WITH(set_device_geometry(*other, 0, DeviceGeometry{positions, nullptr}),
-                          "set_device_geometry: object 0's positions buffer belongs to another OpenCL context than "
-                          "the renderer's");
+        CHECK_THROWS_WITH(set_device_geometry(*other, moving, DeviceGeometry{positions, nullptr}),
+                          "set_device_geometry: object " + std::to_string(moving) +
+                              "'s positions buffer belongs to another OpenCL context than "
+                              "the renderer's");
         auto fresh = open_renderer(caller.context, caller.device, caller.queue);
         CHECK_THROWS_WITH(set_device_geometry(*fresh, 0, DeviceGeometry{positions, nullptr}),
                           "set_device_geometry: render: no scene uploaded; call upload(scene) first");

@@ -18,25 +18,29 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// CLSHADE_CACHE_DIR set to `dir` (emptied first; "" turns the cache off) while the
-// object lives.
-struct CacheDir {
-    fs::path dir;
-    std::string before;
+// An environment variable set (or, with null, unset) while the object lives.
+struct Env {
+    std::string name, before;
     bool had;
-    explicit CacheDir(const std::string& name) : dir(name.empty() ? "" : fs::path(CLSHADE_TEST_TMP) / name) {
-        const char* b = std::getenv("CLSHADE_CACHE_DIR");
+    Env(const char* n, const char* value) : name(n) {
+        const char* b = std::getenv(n);
         had = b != nullptr;
         before = b ? b : "";
-        if (!dir.empty()) fs::remove_all(dir);
-        setenv("CLSHADE_CACHE_DIR", dir.c_str(), 1);
+        value ? setenv(n, value, 1) : unsetenv(n);
     }
-    ~CacheDir() {
-        if (had)
-            setenv("CLSHADE_CACHE_DIR", before.c_str(), 1);
-        else
-            unsetenv("CLSHADE_CACHE_DIR");
-    }
+    ~Env() { had ? setenv(name.c_str(), before.c_str(), 1) : unsetenv(name.c_str()); }
+};
+
+// CLSHADE_CACHE_DIR set to `dir` (emptied first; "" turns the cache off) while the
+// object lives, and the kernels the embedded ones (the cache is off for
+// CLSHADE_KERNEL_DIR's, which tests/mutate/run.py sets).
+struct CacheDir {
+    fs::path dir;
+    Env kernels{"CLSHADE_KERNEL_DIR", nullptr};
+    Env cache;
+    explicit CacheDir(const std::string& name)
+        : dir(name.empty() ? "" : fs::path(CLSHADE_TEST_TMP) / name),
+          cache("CLSHADE_CACHE_DIR", (dir.empty() ? 0 : fs::remove_all(dir), dir.c_str())) {}
     std::vector<fs::path> files() const {
         std::vector<fs::path> out;
         if (fs::exists(dir))
@@ -120,6 +124,10 @@ TEST_CASE("a cache entry that is damaged, foreign or refused is not used", "[cl]
         CHECK_FALSE(clshade::load_program_binary(entry));
     }
     SECTION("another identity under this name") {
+        std::string other = source_identity;  // of the same length: one digit of the source hash
+        other[other.find("source ") + 7] ^= 1;
+        write_bytes(file, clshade::program_cache_file({file.string(), other}, binary));
+        CHECK_FALSE(clshade::load_program_binary(entry));
         write_bytes(file, clshade::program_cache_file({file.string(), source_identity + "driver 2\n"}, binary));
         CHECK_FALSE(clshade::load_program_binary(entry));
     }
@@ -183,8 +191,8 @@ TEST_CASE("clshade warmup fills the cache and says where", "[cl][program-cache][
     REQUIRE_CL(test::cl_renderer());
     const fs::path dir = fs::path(CLSHADE_TEST_TMP) / "program-cache-cli";
     fs::remove_all(dir);
-    test::CliRun r =
-        test::run_cli_in_shell("CLSHADE_CACHE_DIR='" + dir.string() + "' \"" CLSHADE_CLI "\" warmup --device cpu");
+    test::CliRun r = test::run_cli_in_shell("unset CLSHADE_KERNEL_DIR; CLSHADE_CACHE_DIR='" + dir.string() +
+                                            "' \"" CLSHADE_CLI "\" warmup --device cpu");
     CHECK(r.code == 0);
     CHECK(r.output.find("kernels compiled and kept in " + dir.string()) != std::string::npos);
     CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 1);

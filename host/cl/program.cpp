@@ -143,13 +143,6 @@ std::optional<cl::Program> build_from_binary(const cl::Context& context, const c
     }
 }
 
-// The cache's entry for a program (off when the kernels come from CLSHADE_KERNEL_DIR:
-// their includes are not part of the source hashed).
-ProgramCacheEntry cache_entry(const cl::Device& device, const ProgramSource& src) {
-    if (std::getenv("CLSHADE_KERNEL_DIR")) return {};
-    return program_cache_entry(device, src.text, src.options);
-}
-
 }  // namespace
 
 cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows) {
@@ -185,7 +178,7 @@ std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, co
     std::lock_guard<std::mutex> hold(live_lock);
     for (auto it = live.begin(); it != live.end();) it = it->second.program.expired() ? live.erase(it) : std::next(it);
     if (auto it = live.find(key); it != live.end()) return it->second.program.lock();
-    LiveProgram entry{{}, cache_entry(device, src)};
+    LiveProgram entry{{}, program_cache_entry(device, src.text, src.options)};
     const std::string platform = cl::Platform(device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>();
     entry.store_unasked = platform.find("Portable Computing Language") == std::string::npos;
     std::shared_ptr<const cl::Program> program;

@@ -40,6 +40,9 @@ std::string env(const char* name, bool* set = nullptr) {
 }  // namespace
 
 std::string program_cache_dir() {
+    // Kernels read from CLSHADE_KERNEL_DIR: their includes are not part of the source
+    // hashed, so nothing is cached.
+    if (std::getenv("CLSHADE_KERNEL_DIR")) return "";
     bool set = false;
     std::string dir = env("CLSHADE_CACHE_DIR", &set);
     if (set) return dir;

@@ -3,12 +3,11 @@
 // A program built from source is kept as the driver's own binary
 // (clGetProgramInfo(CL_PROGRAM_BINARIES)) in the cache folder: $CLSHADE_CACHE_DIR, else
 // $XDG_CACHE_HOME/clshade, else ~/.cache/clshade; CLSHADE_CACHE_DIR set but empty turns
-// the cache off. An entry is named by a 128-bit hash of its identity (platform, device,
-// driver and device versions, build options, the kernel source) and holds the identity
-// itself, the binary's length and a checksum, so a colliding, truncated or foreign file
-// is a miss, never a wrong program. Entries are written whole or not at all (a
-// temporary renamed into place), so concurrent processes may fill one folder; the last
-// writer wins with an equal entry. A binary the driver refuses is rebuilt from source.
+// the cache off, and so do kernels read from CLSHADE_KERNEL_DIR. An entry is named by a 128-bit hash of its identity
+// (platform, device, driver and device versions, build options, the kernel source) and holds the identity itself, the
+// binary's length and a checksum, so a colliding, truncated or foreign file is a miss, never a wrong program. Entries
+// are written whole or not at all (a temporary renamed into place), so concurrent processes may fill one folder; the
+// last writer wins with an equal entry. A binary the driver refuses is rebuilt from source.
 #pragma once
 
 #include <optional>
