@@ -73,6 +73,25 @@ void write_bytes(const fs::path& p, const std::vector<unsigned char>& bytes) {
     std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
 }
 
+// A cache that warmup() filled: its one entry, as read back, and a program loaded from it.
+struct Warmed {
+    CacheDir cache;
+    fs::path file;
+    std::vector<unsigned char> sound;
+    clshade::ProgramCacheEntry entry;
+    FreshProgram program;
+    explicit Warmed(const std::string& name) : cache(name), file(warm(cache)), sound(read_bytes(file)) {
+        REQUIRE(program.from_cache());
+        const std::string text(sound.begin(), sound.end());
+        const size_t from = text.find('\n', text.find("identity ")) + 1;
+        entry = {file.string(), text.substr(from, text.find("binary ", from) - from)};
+    }
+    static fs::path warm(const CacheDir& cache) {
+        REQUIRE(clshade::warmup("cpu").stored);
+        return cache.files().at(0);
+    }
+};
+
 }  // namespace
 
 TEST_CASE("warmup stores the program, which a new context loads and draws the same bits with", "[cl][program-cache]") {
@@ -99,19 +118,12 @@ TEST_CASE("warmup stores the program, which a new context loads and draws the sa
 
 TEST_CASE("a cache entry that is damaged, foreign or refused is not used", "[cl][program-cache]") {
     REQUIRE_CL(test::cl_renderer());
-    CacheDir cache("program-cache-damaged");
-    REQUIRE(clshade::warmup("cpu").stored);
-    const fs::path file = cache.files().at(0);
-    const std::vector<unsigned char> sound = read_bytes(file);
-    FreshProgram reference;
-    REQUIRE(reference.from_cache());
-    const std::vector<unsigned char> binary = reference.program->getInfo<CL_PROGRAM_BINARIES>().at(0);
-    const std::string source_identity = [&] {
-        std::string text(sound.begin(), sound.end());
-        size_t from = text.find('\n', text.find("identity ")) + 1;
-        return text.substr(from, text.find("binary ", from) - from);
-    }();
-    clshade::ProgramCacheEntry entry{file.string(), source_identity};
+    Warmed warmed("program-cache-damaged");
+    const fs::path& file = warmed.file;
+    const std::vector<unsigned char>& sound = warmed.sound;
+    const clshade::ProgramCacheEntry& entry = warmed.entry;
+    const std::string& source_identity = entry.identity;
+    const std::vector<unsigned char> binary = warmed.program.program->getInfo<CL_PROGRAM_BINARIES>().at(0);
 
     SECTION("truncated") {
         write_bytes(file, std::vector<unsigned char>(sound.begin(), sound.end() - 100));
@@ -144,15 +156,10 @@ TEST_CASE("a cache entry that is damaged, foreign or refused is not used", "[cl]
 
 TEST_CASE("concurrent writers leave one sound entry and no temporaries", "[cl][program-cache]") {
     REQUIRE_CL(test::cl_renderer());
-    CacheDir cache("program-cache-concurrent");
-    REQUIRE(clshade::warmup("cpu").stored);
-    const fs::path file = cache.files().at(0);
-    const std::vector<unsigned char> sound = read_bytes(file);
-    FreshProgram p;
-    REQUIRE(p.from_cache());
-    std::string text(sound.begin(), sound.end());
-    size_t from = text.find('\n', text.find("identity ")) + 1;
-    const clshade::ProgramCacheEntry entry{file.string(), text.substr(from, text.find("binary ", from) - from)};
+    Warmed warmed("program-cache-concurrent");
+    const fs::path& file = warmed.file;
+    const clshade::ProgramCacheEntry& entry = warmed.entry;
+    FreshProgram& p = warmed.program;
     std::vector<std::thread> writers;
     std::atomic<int> written{0};
     for (int i = 0; i < 4; ++i)
@@ -161,7 +168,7 @@ TEST_CASE("concurrent writers leave one sound entry and no temporaries", "[cl][p
         });
     for (std::thread& t : writers) t.join();
     CHECK(written == 20);
-    CHECK(cache.files() == std::vector<fs::path>{file});
+    CHECK(warmed.cache.files() == std::vector<fs::path>{file});
     CHECK(clshade::load_program_binary(entry));
 }
 
