@@ -5,6 +5,7 @@
 // needed. Two small reads per view (the extra pieces and the pairs it needed) say
 // whether it fit; a view that did not is drawn again with room.
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -397,6 +398,7 @@ class ClRenderer final : public Renderer {
                         }
                         frames.push_back(finish(p));
                     }
+                    if (!binary_asked_.exchange(true)) keep_program_binary(program_.program);
                 });
             } catch (...) {
                 status = CL_OUT_OF_RESOURCES;  // a negative status: work waiting for `done` fails
@@ -457,7 +459,7 @@ class ClRenderer final : public Renderer {
         }
         // The first frames done: every kernel they needed has run, so the program's
         // binary now holds those kernels compiled.
-        if (!binary_asked_) binary_asked_ = true, keep_program_binary(program_.program);
+        if (!binary_asked_.exchange(true)) keep_program_binary(program_.program);
         return frames;
     }
 
@@ -473,11 +475,11 @@ class ClRenderer final : public Renderer {
         check_memory(p);
         if (!p.wait.empty()) q.queue.enqueueBarrierWithWaitList(&p.wait);
         p.wait.clear();
-        if (!p.geometry.empty()) vertex_.gather(q, view, p.geometry, scene_arrays_, arrays_);
         // Per-view inputs, from memory that lives until the view is finished.
         write(q, scene_arrays_.objects, p.view.objects, CL_FALSE);
         write(q, scene_arrays_.lights, p.view.lights, CL_FALSE);
-        arrays_.reserve(q.context, view, p.room, p.want, p.view.textured_gouraud);
+        arrays_.reserve(q.context, view, p.room, p.want, needs(p));
+        if (!p.geometry.empty()) vertex_.gather(q, view, p.geometry, scene_arrays_, arrays_);
 
         vertex_.run(q, view, scene_arrays_, arrays_, !p.geometry.empty());
         setup_.run(q, view, scene_arrays_, arrays_, p.room);
@@ -497,11 +499,13 @@ class ClRenderer final : public Renderer {
         read_back(p, q.queue);
     }
 
+    static ViewNeeds needs(const Pending& p) { return ViewNeeds{p.view.textured_gouraud, !p.geometry.empty()}; }
+
     // A view whose arrays cannot fit the device fails before anything is allocated, with
     // the memory it needs.
     void check_memory(const Pending& p) const {
         const ClsView& view = p.view.params;
-        const DeviceMemory m = ViewArrays::need(view, p.room, p.want, p.view.textured_gouraud);
+        const DeviceMemory m = ViewArrays::need(view, p.room, p.want, needs(p));
         if (m.total <= global_memory_ && m.largest <= max_buffer_) return;
         auto mib = [](uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; };
         throw DeviceError("a " + std::to_string(view.width) + " x " + std::to_string(view.height) + " view at " +
@@ -632,7 +636,7 @@ class ClRenderer final : public Renderer {
     ViewArrays arrays_;
     Capacities room_;
     std::list<std::shared_ptr<Batch>> in_flight_;  // render_async() batches not yet collected, in order
-    bool binary_asked_ = false;                    // keep_program_binary() was called
+    std::atomic<bool> binary_asked_{false};        // keep_program_binary() was called (from either thread)
     // Chained batches: the worker thread finishes them, in order, while the caller goes
     // on. state_ guards the buffers and capacities between the caller's thread
     // enqueuing and the worker drawing again; worker_lock_ guards chained_.

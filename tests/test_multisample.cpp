@@ -204,15 +204,18 @@ TEST_CASE("16384 x 16384 at 16 samples: the memory is decided before anything is
     Outputs colour8 = Outputs::none();
     colour8.colour8 = true;
     // Samples stay on chip: the arrays grow with the pixels, a few bytes each.
-    const DeviceMemory fits = ViewArrays::need(view, room, colour8, false);
+    const DeviceMemory fits = ViewArrays::need(view, room, colour8, ViewNeeds{});
     const uint64_t pixels = uint64_t(kMaxImageSize) * kMaxImageSize;
     CHECK(fits.total < pixels * 16);
     CHECK(fits.largest == pixels * 4);  // depth, triangle ids, 8-bit colour: 1 GiB each
+    // Device geometry adds the copy of the vertices (32 bytes each; 16 when unused).
+    CHECK(ViewArrays::need(view, room, colour8, ViewNeeds{false, true}).total ==
+          fits.total + uint64_t(view.num_vertices) * sizeof(ClsVertexIn) - 16);
     // Every sample's triangle as an output is 16 GiB in one buffer: more than this
     // device's largest, so the render fails at once with the memory it needs.
     Outputs samples = colour8;
     samples.sample_triangle = true;
-    const DeviceMemory over = ViewArrays::need(view, room, samples, false);
+    const DeviceMemory over = ViewArrays::need(view, room, samples, ViewNeeds{});
     CHECK(over.largest == pixels * 16 * 4);
     CHECK(over.largest_name == "sample_triangle");
     RenderOptions o;

@@ -12,7 +12,6 @@ VertexStage::VertexStage(const ProgramInfo& p)
 
 void VertexStage::gather(Queue& q, const ClsView& view, const std::vector<DeviceGeometryRange>& geometry,
                          const SceneArrays& scene, ViewArrays& a) {
-    a.gathered.reserve(q.context, view.num_vertices);
     q.queue.enqueueCopyBuffer(scene.vertices.buffer(), a.gathered.buffer(), 0, 0,
                               size_t(view.num_vertices) * sizeof(ClsVertexIn));
     for (const DeviceGeometryRange& g : geometry) {

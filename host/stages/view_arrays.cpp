@@ -26,11 +26,12 @@ bool Capacities::fit(const Capacities& used, uint32_t extra_pieces_needed, uint3
 }
 
 template <typename F>
-void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs& want, bool textured_gouraud, F&& f) {
+void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs& want, const ViewNeeds& needs, F&& f) {
     const size_t pixels = size_t(view.width) * view.height, tiles = size_t(view.tiles_x) * view.tiles_y;
     const size_t triangles = view.num_triangles;
     f("vertices", vertices, view.num_vertices);
-    f("secondary", secondary, textured_gouraud ? size_t(view.num_vertices) * 2 : 0);
+    f("gathered", gathered, needs.gathered ? view.num_vertices : 0);
+    f("secondary", secondary, needs.textured_gouraud ? size_t(view.num_vertices) * 2 : 0);
     f("pieces", pieces, triangles + room.extra_pieces);
     f("outcome", outcome, triangles);
     f("stats", stats, 1);
@@ -55,14 +56,15 @@ void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs
 }
 
 void ViewArrays::reserve(const cl::Context& c, const ClsView& view, const Capacities& room, const Outputs& want,
-                         bool textured_gouraud) {
-    each(view, room, want, textured_gouraud, [&](const char*, auto& array, size_t count) { array.reserve(c, count); });
+                         const ViewNeeds& needs) {
+    each(view, room, want, needs, [&](const char*, auto& array, size_t count) { array.reserve(c, count); });
 }
 
-DeviceMemory ViewArrays::need(const ClsView& view, const Capacities& room, const Outputs& want, bool textured_gouraud) {
+DeviceMemory ViewArrays::need(const ClsView& view, const Capacities& room, const Outputs& want,
+                              const ViewNeeds& needs) {
     DeviceMemory m;
     ViewArrays none;  // (nothing allocated)
-    none.each(view, room, want, textured_gouraud, [&](const char* name, auto& array, size_t count) {
+    none.each(view, room, want, needs, [&](const char* name, auto& array, size_t count) {
         using T = typename std::decay_t<decltype(array)>::value_type;
         const uint64_t bytes = std::max<uint64_t>(uint64_t(count) * sizeof(T), 16);
         m.total += bytes;

@@ -43,6 +43,13 @@ struct DeviceMemory {
     std::string largest_name;
 };
 
+// What a view needs beyond its size and outputs.
+struct ViewNeeds {
+    bool textured_gouraud =
+        false;              // an object is drawn gouraud with a texture (`secondary`: front and back per vertex)
+    bool gathered = false;  // device geometry (set_device_geometry): the vertices copied (`gathered`)
+};
+
 struct ViewArrays {
     DeviceArray<ClsVertexOut> vertices;  // vertex -> setup, raster (alpha test), shade
     DeviceArray<ClsVertexIn> gathered;   // the scene's vertices with the caller's device geometry (set_device_geometry)
@@ -67,17 +74,15 @@ struct ViewArrays {
     DeviceArray<cl_float> coverage;
     DeviceArray<cl_uint> sample_triangle;  // pixels x samples (several samples per pixel only)
 
-    // textured_gouraud: some object is drawn gouraud with a texture (`secondary` then
-    // has two entries per vertex, front and back).
     void reserve(const cl::Context& context, const ClsView& view, const Capacities& room, const Outputs& want,
-                 bool textured_gouraud);
+                 const ViewNeeds& needs);
     // What reserve() holds room for (decided before anything is allocated).
-    static DeviceMemory need(const ClsView& view, const Capacities& room, const Outputs& want, bool textured_gouraud);
+    static DeviceMemory need(const ClsView& view, const Capacities& room, const Outputs& want, const ViewNeeds& needs);
 
   private:
     // f(name, array, count) for every array, with the count of elements it needs.
     template <typename F>
-    void each(const ClsView& view, const Capacities& room, const Outputs& want, bool textured_gouraud, F&& f);
+    void each(const ClsView& view, const Capacities& room, const Outputs& want, const ViewNeeds& needs, F&& f);
 };
 
 }  // namespace clshade
