@@ -93,18 +93,12 @@ class ClRenderer final : public Renderer {
         auto batch = std::make_shared<Batch>();
         batch->pending.resize(views.size());
         for (size_t i = 0; i < views.size(); ++i) {
-            batch->pending[i].view = prepare_view(scene_, buffers_, views[i]);
-            batch->pending[i].want = outputs_;
-            batch->pending[i].geometry = device_geometry_;
+            prepare(batch->pending[i], views[i]);
         }
         in_flight_.push_back(batch);
         try {
             std::lock_guard<std::mutex> hold(state_);
-            guard([&] {
-                if (!batch->pending.empty()) batch->pending.front().wait = gate();
-                for (Pending& p : batch->pending) enqueue(p, q_);
-                q_.queue.flush();
-            });
+            guard([&] { enqueue_all(batch->pending, gate()); });
         } catch (...) {
             // Nothing usable was enqueued: wait for what was, then forget the batch.
             q_.queue.finish();
@@ -178,9 +172,7 @@ class ClRenderer final : public Renderer {
         guard([&] {
             for (size_t i = 0; i < views.size(); ++i) {
                 Pending& p = b->pending[i];
-                p.view = prepare_view(scene_, buffers_, views[i]);
-                p.want = outputs_;
-                p.geometry = device_geometry_;
+                prepare(p, views[i]);
                 if (targets) {
                     const DeviceTargets& t = b->targets[i];
                     const ClsView& v = p.view.params;
@@ -207,8 +199,7 @@ class ClRenderer final : public Renderer {
             std::unique_lock<std::mutex> hold(state_);
             try {
                 guard([&] {
-                    if (!b->pending.empty()) b->pending.front().wait = wait;
-                    for (Pending& p : b->pending) enqueue(p, q_);
+                    enqueue_all(b->pending, wait);
                     q_.queue.enqueueMarkerWithWaitList(b->pending.empty() ? &wait : nullptr, &b->last);
                     q_.queue.flush();
                 });
@@ -464,6 +455,20 @@ class ClRenderer final : public Renderer {
     }
 
     bool fits(const Pending& p) { return room_.fit(p.room, p.st.extra_pieces, p.pairs); }
+
+    // A view's inputs, with the renderer's outputs and device geometry as they are now.
+    void prepare(Pending& p, const View& view) {
+        p.view = prepare_view(scene_, buffers_, view);
+        p.want = outputs_;
+        p.geometry = device_geometry_;
+    }
+
+    // A batch's views back to back on the renderer's queue, the first after `wait`.
+    void enqueue_all(std::vector<Pending>& pending, const std::vector<cl::Event>& wait) {
+        if (!pending.empty()) pending.front().wait = wait;
+        for (Pending& p : pending) enqueue(p, q_);
+        q_.queue.flush();
+    }
 
     // The stages on `q`, in launch order, then the read-back (nothing here waits).
     void enqueue(Pending& p, Queue& q) {
