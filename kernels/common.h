@@ -7,6 +7,12 @@
 
 #define CLS_ALWAYS_INLINE static inline __attribute__((always_inline))
 
+/* The large helpers (lighting, texture sampling, the fragment colour, the alpha test,
+ * the scalar setup) stay calls. PoCL compiles every kernel on its first launch, and
+ * inlined into each of their call sites they took over a third of a cold start's
+ * compile time, while a call per CLS_LANES pixels costs nothing measurable. */
+#define CLS_NOINLINE static __attribute__((noinline))
+
 /* The clip-space vertices of triangle t, as the shared setup rule takes them. */
 CLS_ALWAYS_INLINE void cls_load_clip(__global const ClsVertexOut* v, ClsTriangleIn t, ClsClipVert* c) {
     float4 p[3] = {v[t.v0].clip, v[t.v1].clip, v[t.v2].clip};

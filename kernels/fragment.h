@@ -33,10 +33,10 @@ CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(cla
  * the background) at screen points (cx[l], cy[l]) (pixels). Each run of equal ids reads
  * its record once and evaluates its planes on every lane, kept where the lane belongs
  * to it; lighting and texturing then run on all lanes at once. */
-CLS_ALWAYS_INLINE void cls_shade_block(const uint* ids, const float* cx, const float* cy, ClsView f,
-                                       __global const ClsMaterial* materials, __global const ClsLight* lights,
-                                       __global const ClsTriShade* tri_shade, __global const ClsTexture* textures,
-                                       __global const float4* texels, floatN* out) {
+CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float* cy, ClsView f,
+                                  __global const ClsMaterial* materials, __global const ClsLight* lights,
+                                  __global const ClsTriShade* tri_shade, __global const ClsTexture* textures,
+                                  __global const float4* texels, floatN* out) {
     uintN idv = vloadN(0, ids);
     floatN qx0 = vloadN(0, cx), qy0 = vloadN(0, cy);
 

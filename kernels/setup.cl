@@ -22,9 +22,9 @@ CLS_ALWAYS_INLINE void write_empty(__global ClsSetupTri* s) {
 
 /* The scalar setup of triangle t (classified already): its pieces go to slot t and,
  * past the first, to the extra region. Returns the category; *count the pieces. */
-CLS_ALWAYS_INLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int split, const ClsView* fp,
-                                   uint extra_capacity, __global ClsSetupTri* setup, __global ClsStats* stats,
-                                   int* count_out) {
+CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int split, const ClsView* fp,
+                              uint extra_capacity, __global ClsSetupTri* setup, __global ClsStats* stats,
+                              int* count_out) {
     ClsView f = *fp;
     int count = 0;
     if (category == CLS_SETUP_DRAWN && !split) {

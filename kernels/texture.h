@@ -45,8 +45,8 @@ typedef struct ClsTexturesN {
 /* GL_LINEAR on level `level` of each lane's texture (offset: the level's first texel):
  * the 2x2 texels about (s * w - 1/2, t * h - 1/2), weighted by the fractions, into
  * out[4] (RGBA). */
-CLS_ALWAYS_INLINE void cls_bilinear_n(const ClsTexturesN* tex, __global const float4* texels, intN level, intN offset,
-                                      floatN s, floatN t, floatN* out) {
+CLS_NOINLINE void cls_bilinear_n(const ClsTexturesN* tex, __global const float4* texels, intN level, intN offset,
+                                 floatN s, floatN t, floatN* out) {
     intN w = max((intN)(1), tex->width >> level), h = max((intN)(1), tex->height >> level);
     floatN u = cls_wrap_coord_n(s, tex->wrap_s) * convert_floatN(w) - 0.5f;
     floatN v = cls_wrap_coord_n(t, tex->wrap_t) * convert_floatN(h) - 0.5f;
@@ -92,9 +92,8 @@ CLS_ALWAYS_INLINE void cls_texcoords_n(float4 S, float4 T, float4 W, floatN qx, 
  * (c: RGBA; other lanes 0): GL_LINEAR at level 0 for lambda <= 0 (or NaN), else
  * GL_LINEAR_MIPMAP_LINEAR between levels floor(lambda) and the next (the last level
  * from lambda >= its index on). */
-CLS_ALWAYS_INLINE void cls_sample_lanes(__global const ClsTexture* textures, __global const float4* texels,
-                                        const int* texture, floatN s, floatN t, floatN lambda,
-                                        float out[4][CLS_LANES]) {
+CLS_NOINLINE void cls_sample_lanes(__global const ClsTexture* textures, __global const float4* texels,
+                                   const int* texture, floatN s, floatN t, floatN lambda, float out[4][CLS_LANES]) {
     int some = 0;
     for (int l = 0; l < CLS_LANES; ++l) some |= texture[l] >= 0;
     if (!some) {

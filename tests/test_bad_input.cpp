@@ -27,11 +27,14 @@ std::string write(const std::string& name, const std::string& text) {
     return p.string();
 }
 
-// Nothing named like the output, finished or temporary, exists in the folder.
+// Nothing named like the output, finished or temporary (".clshade-tmp-<...>.<final
+// name>"), exists in the folder. Only this output's temporaries count: another test
+// case may be writing its own image into the folder meanwhile.
 bool no_output(const std::string& stem) {
     for (const auto& e : fs::directory_iterator(dir())) {
         std::string name = e.path().filename().string();
-        if (name.rfind(stem, 0) == 0 || name.rfind(".clshade-tmp-", 0) == 0) return false;
+        if (name.rfind(stem, 0) == 0) return false;
+        if (name.rfind(".clshade-tmp-", 0) == 0 && name.find("." + stem) != std::string::npos) return false;
     }
     return true;
 }
