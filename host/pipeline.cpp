@@ -601,6 +601,7 @@ class ClRenderer final : public Renderer {
         s.clipped_split = st.clipped_split;
         s.drawn = st.drawn;
         s.setup_triangles = st.setup_tris;
+        s.tile_pairs = p.pairs;
         for (size_t t = 0; t * 2 < p.per_tile.size(); ++t) {
             s.fragments += p.per_tile[2 * t];
             s.pixels_covered += p.per_tile[2 * t + 1];

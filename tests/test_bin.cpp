@@ -70,8 +70,10 @@ TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn ag
     cl->upload(s);
     ref->upload(s);
     Frame expect = ref->render();
-    render_twice(*cl, expect,
-                 [&](const Frame& a) { CHECK(a.stats.pixels_covered == uint64_t(s.image.width) * s.image.height); });
+    render_twice(*cl, expect, [&](const Frame& a) {
+        CHECK(a.stats.pixels_covered == uint64_t(s.image.width) * s.image.height);
+        CHECK(a.stats.tile_pairs == n.pairs);
+    });
     // A batch of views, each overflowing in turn (a new renderer starts from the guess).
     auto fresh = test::cl_renderer();
     fresh->upload(s);

@@ -36,6 +36,7 @@ void print_stats(const clshade::RenderStats& s) {
     std::printf("  culled (NaN/Inf):  %llu\n", (unsigned long long)s.culled_nonfinite);
     std::printf("fragments:           %llu\n", (unsigned long long)s.fragments);
     std::printf("pixels covered:      %llu\n", (unsigned long long)s.pixels_covered);
+    if (s.tile_pairs) std::printf("tile pairs:          %llu\n", (unsigned long long)s.tile_pairs);
 }
 
 // A warning on stderr; with --strict, an error (bad input, exit 2).

@@ -83,6 +83,7 @@ struct RenderStats {
     uint64_t fragments = 0;       // covered pixel centres tested for depth (the OpenCL renderer
                                   // skips triangles wholly behind a tile first; the reference not)
     uint64_t pixels_covered = 0;  // pixels with a triangle after the depth test
+    uint64_t tile_pairs = 0;      // (16 x 16 tile, setup triangle) pairs binned (0 on the reference)
     std::vector<std::pair<std::string, double>> stage_ms;  // device time per stage
     // stage_ms was measured: false on a caller's queue without CL_QUEUE_PROFILING_ENABLE
     // (then stage_ms is empty, not zero).
