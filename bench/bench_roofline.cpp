@@ -223,8 +223,9 @@ int main(int argc, char** argv) {
         std::vector<Named> scenes = {{"engine", bench::engine_scene(w, h)},
                                      {"sphere 1M", bench::sphere_scene(w, h, 1000000)},
                                      {"8 lights", bench::lights_scene(w, h, 8)}};
-        std::printf("| scene | mode | stage | achieved ms | MB moved | M lane-ops | memory floor ms | "
-                    "arithmetic floor ms | ratio |\n|---|---|---|---:|---:|---:|---:|---:|---:|\n");
+        std::printf(
+            "| scene | mode | stage | achieved ms | MB moved | M lane-ops | memory floor ms | "
+            "arithmetic floor ms | ratio |\n|---|---|---|---:|---:|---:|---:|---:|---:|\n");
         const char* stages[] = {"vertex", "setup", "bin", "raster", "shade"};
         for (Named& n : scenes) {
             for (clshade::Shading mode : {clshade::Shading::Flat, clshade::Shading::Gouraud, clshade::Shading::Phong}) {
@@ -236,20 +237,21 @@ int main(int argc, char** argv) {
                     const double mem = work.bytes / machine.bytes_per_s * 1e3, ops = work.ops / machine.ops_per_s * 1e3;
                     floor_sum += std::max(mem, ops);
                     std::printf("| %s | %s | %s | %.2f | %.1f | %.1f | %.2f | %.2f | %.1fx |\n", n.name,
-                                clshade::to_string(mode), stage, m.stage_ms[stage], work.bytes * 1e-6,
-                                work.ops * 1e-6, mem, ops, m.stage_ms[stage] / std::max(mem, ops));
+                                clshade::to_string(mode), stage, m.stage_ms[stage], work.bytes * 1e-6, work.ops * 1e-6,
+                                mem, ops, m.stage_ms[stage] / std::max(mem, ops));
                 }
-                std::printf("| %s | %s | **all** | %.2f | | | | %.2f | %.1fx |\n", n.name,
-                            clshade::to_string(mode), m.frame_ms, floor_sum, m.frame_ms / floor_sum);
+                std::printf("| %s | %s | **all** | %.2f | | | | %.2f | %.1fx |\n", n.name, clshade::to_string(mode),
+                            m.frame_ms, floor_sum, m.frame_ms / floor_sum);
                 if (mode != clshade::Shading::Phong) continue;
                 // Raster's cost per fragment and per pair, each as if the other cost nothing.
                 const double raster_ns = m.stage_ms["raster"] * 1e6;
-                std::printf("| %s | counts | | %.0fk vertices, %.0fk triangles, %.0fk pairs, %.2fM fragments, "
-                            "%.2fM covered, %.0fk visible; raster %.1f ns per fragment or %.0f ns per pair "
-                            "| | | | | |\n",
-                            n.name, m.counts.vertices * 1e-3, m.counts.triangles * 1e-3, m.counts.pairs * 1e-3,
-                            m.counts.fragments * 1e-6, m.counts.covered * 1e-6, m.counts.visible * 1e-3,
-                            raster_ns / m.counts.fragments, raster_ns / m.counts.pairs);
+                std::printf(
+                    "| %s | counts | | %.0fk vertices, %.0fk triangles, %.0fk pairs, %.2fM fragments, "
+                    "%.2fM covered, %.0fk visible; raster %.1f ns per fragment or %.0f ns per pair "
+                    "| | | | | |\n",
+                    n.name, m.counts.vertices * 1e-3, m.counts.triangles * 1e-3, m.counts.pairs * 1e-3,
+                    m.counts.fragments * 1e-6, m.counts.covered * 1e-6, m.counts.visible * 1e-3,
+                    raster_ns / m.counts.fragments, raster_ns / m.counts.pairs);
             }
         }
 
@@ -257,14 +259,16 @@ int main(int argc, char** argv) {
         clshade::Scene one = bench::lights_scene(w, h, 1), eight = bench::lights_scene(w, h, 8);
         one.shading = eight.shading = clshade::Shading::Phong;
         Measured m1 = measure(*timed, *counting, one, frames), m8 = measure(*timed, *counting, eight, frames);
-        const double per_light = (m8.stage_ms["shade"] - m1.stage_ms["shade"]) / 7, fixed = m1.stage_ms["shade"] - per_light;
+        const double per_light = (m8.stage_ms["shade"] - m1.stage_ms["shade"]) / 7,
+                     fixed = m1.stage_ms["shade"] - per_light;
         Counts none = m1.counts;
         none.lights = 0;
         Work fixed_work = stage_work("shade", none);
         const double fixed_floor =
             std::max(fixed_work.bytes / machine.bytes_per_s, fixed_work.ops / machine.ops_per_s) * 1e3;
         const double light_floor = m1.counts.covered * kOpsPerLight / machine.ops_per_s * 1e3;
-        std::printf("\n| shade (phong, 8-light scene's geometry) | achieved ms | floor ms | ratio |\n|---|---:|---:|---:|\n");
+        std::printf(
+            "\n| shade (phong, 8-light scene's geometry) | achieved ms | floor ms | ratio |\n|---|---:|---:|---:|\n");
         std::printf("| fixed (ids in, records, planes, colour out) | %.2f | %.2f | %.1fx |\n", fixed, fixed_floor,
                     fixed / fixed_floor);
         std::printf("| per light | %.2f | %.2f | %.1fx |\n", per_light, light_floor, per_light / light_floor);
