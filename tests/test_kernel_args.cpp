@@ -3,6 +3,7 @@
 // drifted from the host's (a renamed, retyped or no longer const argument) is refused
 // with both spellings, not run with its arguments in the wrong places. And renderers
 // on one context share one built program.
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -70,6 +71,31 @@ TEST_CASE("a kernel whose signature drifted from the host's is refused when the 
         EditedKernels k("uint write_float,", "uint write_float, uint unused,");
         CHECK(open_error() == "kernel shade_pixels takes 12 arguments; the host passes 11");
     }
+}
+
+TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
+    REQUIRE_CL(test::cl_renderer());
+    cl::Device device = clshade::select_device("cpu");
+    cl::Context context(device);
+    cl::Program built = clshade::build_program(context, device, 16, 16);
+    // The same source and options, but with warnings (PoCL's are off: program.cpp), and a
+    // comment naming this run so that no driver cache has the build.
+    std::string options = built.getBuildInfo<CL_PROGRAM_BUILD_OPTIONS>(device);
+    if (size_t at = options.find(" -w"); at != std::string::npos) options.erase(at, 3);
+    const std::string stamp = std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+    cl::Program program(context, "/* build " + stamp + " */\n" + built.getInfo<CL_PROGRAM_SOURCE>());
+    program.build(std::vector<cl::Device>{device}, options.c_str());
+    // Every warning is a note of PoCL's on a float16 passed without AVX-512.
+    std::istringstream log(program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device));
+    int notes = 0;
+    for (std::string line; std::getline(log, line);) {
+        if (line.find("warning:") == std::string::npos) continue;
+        INFO(line);
+        CHECK(line.find("changes the ABI") != std::string::npos);
+        ++notes;
+    }
+    INFO(notes << " ABI notes");
+    SUCCEED();
 }
 
 TEST_CASE("renderers on one context share the built program", "[cl][kernel-args]") {

@@ -80,6 +80,11 @@ struct ProgramSource {
     std::string text, options, origin;
 };
 
+bool is_pocl(const cl::Device& device) {
+    const std::string platform = cl::Platform(device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>();
+    return platform.find("Portable Computing Language") != std::string::npos;
+}
+
 ProgramSource program_source(const cl::Device& device, int lanes, int raster_rows) {
     std::string cver = device.getInfo<CL_DEVICE_OPENCL_C_VERSION>();
     std::smatch m;
@@ -94,6 +99,11 @@ ProgramSource program_source(const cl::Device& device, int lanes, int raster_row
     if (device.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) {
         options += " -cl-fp32-correctly-rounded-divide-sqrt";
     }
+    // PoCL's clang notes every call that passes a float16 on a CPU without AVX-512
+    // ("changes the ABI": 328 warnings, printed on a cold start), and takes no -Wno-
+    // option. Caller and callee are compiled together for the same CPU, so the ABI
+    // cannot differ; tests/test_kernel_args.cpp builds without -w and finds no other.
+    if (is_pocl(device)) options += " -w";
     std::string source = kEmbeddedKernelSource, origin = "embedded kernels/clshade.cl";
     if (const char* dir = std::getenv("CLSHADE_KERNEL_DIR")) {
         // For debugging kernels without rebuilding: the stage files are read from disk
@@ -179,8 +189,7 @@ std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, co
     for (auto it = live.begin(); it != live.end();) it = it->second.program.expired() ? live.erase(it) : std::next(it);
     if (auto it = live.find(key); it != live.end()) return it->second.program.lock();
     LiveProgram entry{{}, program_cache_entry(device, src.text, src.options)};
-    const std::string platform = cl::Platform(device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>();
-    entry.store_unasked = platform.find("Portable Computing Language") == std::string::npos;
+    entry.store_unasked = !is_pocl(device);
     std::shared_ptr<const cl::Program> program;
     if (std::optional<cl::Program> cached = build_from_binary(context, device, src, entry.entry)) {
         program = std::make_shared<const cl::Program>(std::move(*cached));
