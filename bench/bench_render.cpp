@@ -21,6 +21,7 @@
 #include <clshade/clshade.hpp>
 
 #include "bench_scenes.hpp"
+#include "bench_util.hpp"
 #include "gl_harness.hpp"
 
 namespace {
@@ -29,12 +30,7 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-double median(std::vector<double> v) {
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using bench::median;
 
 // Peak resident memory since the last reset, in MiB (Linux: VmHWM, reset by clear_refs).
 void reset_peak_memory() { std::ofstream("/proc/self/clear_refs") << "5"; }

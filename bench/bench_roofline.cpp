@@ -21,14 +21,12 @@
 #include <clshade/clshade.hpp>
 
 #include "bench_scenes.hpp"
+#include "bench_util.hpp"
 #include "cl/cl.hpp"
 
 namespace {
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? NAN : v[v.size() / 2];
-}
+using bench::median;
 
 // ---- Probes ---------------------------------------------------------------------------
 
