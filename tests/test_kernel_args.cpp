@@ -78,15 +78,23 @@ TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
     cl::Device device = clshade::select_device("cpu");
     cl::Context context(device);
     cl::Program built = clshade::build_program(context, device, 16, 16);
-    // The same source and options, but with warnings (PoCL's are off: program.cpp), and a
-    // comment naming this run so that no driver cache has the build.
-    std::string options = built.getBuildInfo<CL_PROGRAM_BUILD_OPTIONS>(device);
-    if (size_t at = options.find(" -w"); at != std::string::npos) options.erase(at, 3);
+    // The same source, with a comment naming this run so that no driver cache has the
+    // build: with clshade's options (PoCL's warnings off: program.cpp) the log is empty
+    // of warnings, and with warnings on every one is a note of PoCL's on a float16
+    // passed without AVX-512.
     const std::string stamp = std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
-    cl::Program program(context, "/* build " + stamp + " */\n" + built.getInfo<CL_PROGRAM_SOURCE>());
-    program.build(std::vector<cl::Device>{device}, options.c_str());
-    // Every warning is a note of PoCL's on a float16 passed without AVX-512.
-    std::istringstream log(program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device));
+    const std::string source = built.getInfo<CL_PROGRAM_SOURCE>();
+    auto build_log = [&](const std::string& options, const char* run) {
+        cl::Program program(context, "/* build " + stamp + run + " */\n" + source);
+        program.build(std::vector<cl::Device>{device}, options.c_str());
+        return program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device);
+    };
+    std::string options = built.getBuildInfo<CL_PROGRAM_BUILD_OPTIONS>(device);
+    const std::string quiet = build_log(options, "quiet");
+    INFO(quiet);
+    CHECK(quiet.find("warning") == std::string::npos);
+    if (size_t at = options.find(" -w"); at != std::string::npos) options.erase(at, 3);
+    std::istringstream log(build_log(options, "loud"));
     int notes = 0;
     for (std::string line; std::getline(log, line);) {
         if (line.find("warning:") == std::string::npos) continue;

@@ -40,6 +40,7 @@ GROUPS = [
     "[async]",
     "[interop]",
     "[program-cache]",
+    "[kernel-args]",
     "[io]",
     "[determinism]",
     "[textures]",
