@@ -47,6 +47,11 @@ class ClRenderer final : public Renderer {
         std::vector<const Texture*> before, after;
         flatten_materials(scene_, nullptr, &before);
         std::vector<ClsMaterial> materials = flatten_materials(scene, nullptr, &after);
+        const bool textures = std::any_of(materials.begin(), materials.end(), [](const ClsMaterial& m) {
+            return m.texture >= 0 || m.alpha_cutoff >= 0.0f;
+        });
+        Pipeline* pipe = nullptr;
+        guard([&] { pipe = &pipeline(textures); });  // built (or loaded) when first needed
         const bool keep_textures = keep_geometry && before == after;
         scene_ = scene;
         if (keep_geometry) {
@@ -69,6 +74,7 @@ class ClRenderer final : public Renderer {
             }
             write(q_, scene_arrays_.materials, buffers_.materials, CL_TRUE);
         });
+        pipeline_ = pipe;
         uploaded_ = true;
     }
 
@@ -232,19 +238,23 @@ class ClRenderer final : public Renderer {
 
     // clshade::warmup(): no binary until store_binary() (a driver may serialize a
     // program once, so the first frames' binary would lack the later ones' kernels).
-    void hold_binary() { binary_asked_ = true; }
-    // Store the program's binary, whatever its origin.
-    bool store_binary() { return keep_program_binary(program_.program, true); }
+    void hold_binary() {
+        hold_binaries_ = true;
+        for (auto& p : pipelines_)
+            if (p) p->binary_asked = true;
+    }
+    // Store the binaries of the programs it built or loaded, whatever their origin.
+    bool store_binary() {
+        bool stored = true;
+        for (auto& p : pipelines_)
+            if (p) stored = keep_program_binary(p->program.program, true) && stored;
+        return stored;
+    }
 
   private:
     ClRenderer(Queue q, const RenderOptions& opt)
         : q_(std::move(q)),
-          program_(open_program(q_, opt.lanes)),
-          vertex_(program_),
-          setup_(program_),
-          bin_(program_),
-          raster_(program_),
-          shade_(program_),
+          variant_(program_variant(q_, opt.lanes)),
           outputs_(opt.outputs),
           profiling_((q_.queue.getInfo<CL_QUEUE_PROPERTIES>() & CL_QUEUE_PROFILING_ENABLE) != 0),
           global_memory_(q_.device.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>()),
@@ -253,8 +263,8 @@ class ClRenderer final : public Renderer {
           name_(q_.device.getInfo<CL_DEVICE_NAME>() + " (" +
                 cl::Platform(q_.device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>() + ")") {}
 
-    // The program for `lanes` (0: 16 on a CPU device, else 1), built once per context.
-    static ProgramInfo open_program(const Queue& q, int lanes) {
+    // The program variant for `lanes` (0: 16 on a CPU device, else 1); pipeline() builds it.
+    static ProgramInfo program_variant(const Queue& q, int lanes) {
         const bool cpu = (q.device.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) != 0;
         if (lanes == 0) lanes = cpu ? 16 : 1;
         if (lanes != 1 && lanes != 4 && lanes != 8 && lanes != 16) {
@@ -262,7 +272,38 @@ class ClRenderer final : public Renderer {
         }
         // With a full tile row of lanes, one work-item rasterizes the whole tile.
         const int raster_rows = lanes == CLS_TILE_SIZE ? CLS_TILE_SIZE : 1;
-        return ProgramInfo{shared_program(q.context, q.device, lanes, raster_rows), q.device, lanes, raster_rows};
+        return ProgramInfo{nullptr, q.device, lanes, raster_rows};
+    }
+
+    // The stages of one program variant, and whether its binary was offered to the cache.
+    struct Pipeline {
+        explicit Pipeline(const ProgramInfo& p) : program(p), vertex(p), setup(p), bin(p), raster(p), shade(p) {}
+        // After its first frames every kernel they needed has run, so the program's
+        // binary holds those kernels compiled.
+        void first_frames_done() {
+            if (!binary_asked.exchange(true)) keep_program_binary(program.program);
+        }
+        ProgramInfo program;
+        VertexStage vertex;
+        SetupStage setup;
+        BinStage bin;
+        RasterStage raster;
+        ShadeStage shade;
+        std::atomic<bool> binary_asked{false};  // set from either thread
+    };
+
+    // The stages for scenes with textures or the alpha test (CLS_TEXTURES), or for those
+    // without: the program is built (or loaded) the first time a scene needs it, so a
+    // renderer builds only the variants its scenes use. The signatures are checked then.
+    Pipeline& pipeline(bool textures) {
+        std::unique_ptr<Pipeline>& p = pipelines_[textures];
+        if (!p) {
+            ProgramInfo info = variant_;
+            info.program = shared_program(q_.context, q_.device, info.lanes, info.raster_rows, textures);
+            p = std::make_unique<Pipeline>(info);
+            p->binary_asked = hold_binaries_;
+        }
+        return *p;
     }
 
     // Turn OpenCL C++ exceptions into DeviceError naming the call.
@@ -291,6 +332,7 @@ class ClRenderer final : public Renderer {
     // memory its results are read into.
     struct Pending {
         PreparedView view;
+        Pipeline* pipe = nullptr;  // the stages of the scene it was enqueued with
         Outputs want;              // what the shade kernels write
         bool read_outputs = true;  // read them back into `out` (false: they go to device targets)
         const DeviceTargets* targets = nullptr;
@@ -388,8 +430,8 @@ class ClRenderer final : public Renderer {
                             redraw_queue().queue.finish();
                         }
                         frames.push_back(finish(p));
+                        p.pipe->first_frames_done();
                     }
-                    if (!binary_asked_.exchange(true)) keep_program_binary(program_.program);
                 });
             } catch (...) {
                 status = CL_OUT_OF_RESOURCES;  // a negative status: work waiting for `done` fails
@@ -447,10 +489,8 @@ class ClRenderer final : public Renderer {
                 q_.queue.finish();
             }
             frames.push_back(finish(p));
+            p.pipe->first_frames_done();
         }
-        // The first frames done: every kernel they needed has run, so the program's
-        // binary now holds those kernels compiled.
-        if (!binary_asked_.exchange(true)) keep_program_binary(program_.program);
         return frames;
     }
 
@@ -459,6 +499,7 @@ class ClRenderer final : public Renderer {
     // A view's inputs, with the renderer's outputs and device geometry as they are now.
     void prepare(Pending& p, const View& view) {
         p.view = prepare_view(scene_, buffers_, view);
+        p.pipe = pipeline_;
         p.want = outputs_;
         p.geometry = device_geometry_;
     }
@@ -484,21 +525,22 @@ class ClRenderer final : public Renderer {
         write(q, scene_arrays_.objects, p.view.objects, CL_FALSE);
         write(q, scene_arrays_.lights, p.view.lights, CL_FALSE);
         arrays_.reserve(q.context, view, p.room, p.want, needs(p));
-        if (!p.geometry.empty()) vertex_.gather(q, view, p.geometry, scene_arrays_, arrays_);
+        Pipeline& s = *p.pipe;
+        if (!p.geometry.empty()) s.vertex.gather(q, view, p.geometry, scene_arrays_, arrays_);
 
-        vertex_.run(q, view, scene_arrays_, arrays_, !p.geometry.empty());
-        setup_.run(q, view, scene_arrays_, arrays_, p.room);
-        bin_.run(q, view, arrays_, p.room);
+        s.vertex.run(q, view, scene_arrays_, arrays_, !p.geometry.empty());
+        s.setup.run(q, view, scene_arrays_, arrays_, p.room);
+        s.bin.run(q, view, arrays_, p.room);
         if (view.samples == 1) {
-            raster_.run(q, view, scene_arrays_, arrays_, p.room);
-            shade_.triangles(q, view, scene_arrays_, arrays_);
-            shade_.pixels(q, view, scene_arrays_, arrays_, p.want);
+            s.raster.run(q, view, scene_arrays_, arrays_, p.room);
+            s.shade.triangles(q, view, scene_arrays_, arrays_);
+            s.shade.pixels(q, view, scene_arrays_, arrays_, p.want);
         } else {
             // Shading records first (every drawn triangle's), then the samples resolved.
-            shade_.triangles(q, view, scene_arrays_, arrays_);
-            raster_.run_samples(q, view, scene_arrays_, arrays_, p.room, p.want);
+            s.shade.triangles(q, view, scene_arrays_, arrays_);
+            s.raster.run_samples(q, view, scene_arrays_, arrays_, p.room, p.want);
         }
-        shade_.extras(q, view, scene_arrays_, arrays_, p.want, p.view.world_from_eye);
+        s.shade.extras(q, view, scene_arrays_, arrays_, p.want, p.view.world_from_eye);
 
         q.events = nullptr;
         read_back(p, q.queue);
@@ -526,7 +568,7 @@ class ClRenderer final : public Renderer {
         const int w = int(view.width), h = int(view.height);
         p.per_tile.resize(tiles * 2);
         read(q, arrays_.stats, 1, &p.st);
-        read(q, bin_.pairs_needed(), 1, &p.pairs);
+        read(q, p.pipe->bin.pairs_needed(), 1, &p.pairs);
         read(q, arrays_.tile_stats, tiles * 2, p.per_tile.data());
         if (p.targets) {
             const DeviceTargets& t = *p.targets;
@@ -623,12 +665,10 @@ class ClRenderer final : public Renderer {
     }
 
     Queue q_;
-    ProgramInfo program_;
-    VertexStage vertex_;
-    SetupStage setup_;
-    BinStage bin_;
-    RasterStage raster_;
-    ShadeStage shade_;
+    ProgramInfo variant_;                     // lanes and raster rows; no program
+    std::unique_ptr<Pipeline> pipelines_[2];  // [CLS_TEXTURES], each once a scene needed it
+    Pipeline* pipeline_ = nullptr;            // the uploaded scene's
+    bool hold_binaries_ = false;              // warmup(): no binary until store_binary()
     Outputs outputs_;
     bool profiling_;
     uint64_t global_memory_, max_buffer_;  // the device's memory, and its largest buffer
@@ -642,7 +682,6 @@ class ClRenderer final : public Renderer {
     ViewArrays arrays_;
     Capacities room_;
     std::list<std::shared_ptr<Batch>> in_flight_;  // render_async() batches not yet collected, in order
-    std::atomic<bool> binary_asked_{false};        // keep_program_binary() was called (from either thread)
     // Chained batches: the worker thread finishes them, in order, while the caller goes
     // on. state_ guards the buffers and capacities between the caller's thread
     // enqueuing and the worker drawing again; worker_lock_ guards chained_.
@@ -656,9 +695,10 @@ class ClRenderer final : public Renderer {
     std::vector<DeviceGeometryRange> device_geometry_;  // set_device_geometry's bindings, until upload()
 };
 
-// warmup()'s scene: a textured, alpha-tested cube in each shading mode under a point
-// light and a spot light, so that every kernel and every branch a scene can need runs.
-Scene warmup_scene() {
+// warmup()'s scene: a cube in each shading mode under a point light and a spot light,
+// textured and alpha-tested (or, for the other program variant, neither), so that every
+// kernel and every branch a scene can need runs.
+Scene warmup_scene(bool textures) {
     auto texture = std::make_shared<Texture>();
     texture->width = texture->height = 4;
     texture->source = "warmup texture";
@@ -682,8 +722,10 @@ Scene warmup_scene() {
         o.world_from_object = make_transform({1.2f * (i - 1), 0, 0}, {30, 1, 1, 0});
         o.material.specular = glm::vec4(0.5f);
         o.material.shininess = 20;
-        o.material.texture = texture;
-        o.material.alpha_cutoff = 0.5f;
+        if (textures) {
+            o.material.texture = texture;
+            o.material.alpha_cutoff = 0.5f;
+        }
         o.shading = modes[i];
         scene.objects.push_back(o);
     }
@@ -715,22 +757,24 @@ WarmupResult warmup(const std::string& device, const RenderOptions& options) {
     auto* cl = dynamic_cast<ClRenderer*>(renderer.get());
     if (!cl) throw InputError("warmup: the reference renderer has no kernels to compile");
     cl->hold_binary();
-    Scene scene = warmup_scene();
-    for (int samples : {1, 4}) {
-        scene.image.samples = samples;
-        cl->upload(scene);
-        cl->render();
-    }
-    // And with device geometry (vertex_gather).
-    std::vector<cls_float4> positions;
-    for (const glm::vec3& p : scene.objects[0].mesh->positions) positions.push_back(cls_float4{p.x, p.y, p.z, 1});
-    try {
-        cl::Buffer buffer(cl->context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, positions.size() * sizeof(cls_float4),
-                          positions.data());
-        cl->bind_geometry(0, DeviceGeometry{buffer(), nullptr});
-        cl->render();
-    } catch (const cl::Error& e) {
-        throw cl_failure(e.what(), e.err());
+    for (bool textures : {true, false}) {  // both program variants
+        Scene scene = warmup_scene(textures);
+        for (int samples : {1, 4}) {
+            scene.image.samples = samples;
+            cl->upload(scene);
+            cl->render();
+        }
+        // And with device geometry (vertex_gather).
+        std::vector<cls_float4> positions;
+        for (const glm::vec3& p : scene.objects[0].mesh->positions) positions.push_back(cls_float4{p.x, p.y, p.z, 1});
+        try {
+            cl::Buffer buffer(cl->context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                              positions.size() * sizeof(cls_float4), positions.data());
+            cl->bind_geometry(0, DeviceGeometry{buffer(), nullptr});
+            cl->render();
+        } catch (const cl::Error& e) {
+            throw cl_failure(e.what(), e.err());
+        }
     }
     return WarmupResult{cl->device_name(), program_cache_dir(), cl->store_binary()};
 }

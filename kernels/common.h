@@ -5,6 +5,13 @@
 #include "shared/coverage.h"
 #include "lanes.h"
 
+/* CLS_TEXTURES 0: the program for scenes with neither a texture nor the alpha test (the
+ * host builds the variant a scene needs); their paths compile out, and with them about
+ * a tenth of a cold start's compile time. */
+#ifndef CLS_TEXTURES
+#define CLS_TEXTURES 1
+#endif
+
 #define CLS_ALWAYS_INLINE static inline __attribute__((always_inline))
 
 /* The large helpers (lighting, texture sampling, the fragment colour, the alpha test,
@@ -12,6 +19,10 @@
  * inlined into each of their call sites they took over a third of a cold start's
  * compile time, while a call per CLS_LANES pixels costs nothing measurable. */
 #define CLS_NOINLINE static __attribute__((noinline))
+/* For the same reason the large kernels' bodies are calls too (vertex_items(),
+ * setup_items(), raster_pass(), ...: the kernel passes its work-item's first index):
+ * PoCL makes three functions of each kernel (the kernel and its two work-group
+ * launchers) and inlines the kernel's code into each, compiling it three times. */
 
 /* The clip-space vertices of triangle t, as the shared setup rule takes them. */
 CLS_ALWAYS_INLINE void cls_load_clip(__global const ClsVertexOut* v, ClsTriangleIn t, ClsClipVert* c) {

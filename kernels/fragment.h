@@ -62,7 +62,7 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
         __global const ClsTriShade* s = &tri_shade[id];
         float4 wp = s->w_plane;
         uint tag = as_uint(wp.w), mode = cls_tag_mode(tag), m = cls_tag_material(tag);
-        const int tex = (tag & CLS_TAG_TEXTURED) ? materials[m].texture : -1;
+        int tex = (CLS_TEXTURES && (tag & CLS_TAG_TEXTURED)) ? materials[m].texture : -1;
         if (mode == CLS_SHADE_FLAT && tex < 0) {
             float4 c = s->a[0];
             select3_n(&r, &g, &b, (floatN)(c.x), (floatN)(c.y), (floatN)(c.z), mine);

@@ -116,6 +116,7 @@ typedef struct ClsLitN {
  * its parts too. */
 CLS_NOINLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, floatN ny, floatN nz, const ClsMaterialN* m,
                               __global const ClsLight* lights, ClsView f, int split, ClsLitN* out) {
+    split = CLS_TEXTURES && split;
     floatN ar = m->ar, ag = m->ag, ab = m->ab, dr = m->dr, dg = m->dg, db = m->db;
     floatN sr = m->sr, sg = m->sg, sb = m->sb, shin = m->shininess;
     /* Emission and the global ambient. */

@@ -124,7 +124,7 @@ CLS_NOINLINE intN alpha_test_row(const AlphaTest* at, floatN centre_x, float cen
     floatN inv_w = 1.0f / (at->W.x * qx + at->W.y * qy + at->W.z);
     floatN alpha = (floatN)(at->fixed);
     if (at->fixed < 0.0f) alpha = clamp((at->A.x * qx + at->A.y * qy + at->A.z) * inv_w, 0.0f, 1.0f);
-    if (at->texture >= 0) {
+    if (CLS_TEXTURES && at->texture >= 0) {
         floatN s, t, lambda;
         cls_texcoords_n(at->S, at->T, at->W, qx, qy, inv_w, at->width, at->height, &s, &t, &lambda);
         int texture[CLS_LANES], lanes[CLS_LANES];
@@ -151,12 +151,12 @@ CLS_ALWAYS_INLINE void block_origin(ClsView f, uint tile, uint lid, int* x0, int
  * integer edge functions and fill rule, the alpha test, window depth by the shared
  * plane and the depth test. best_z and best_tri[s * CLS_RASTER_ROWS + r] get the winner
  * of sample s in row r; returns the covered centres per lane. */
-CLS_ALWAYS_INLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const ClsSetupTri* setup,
-                                   __global const uint* tile_tris, uint begin, uint end,
-                                   __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                                   __global const ClsVertexAttr* vattr, __global const ClsObject* objects,
-                                   __global const ClsMaterial* materials, __global const ClsTexture* textures,
-                                   __global const float4* texels, floatN* best_z, uintN* best_tri) {
+CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const ClsSetupTri* setup,
+                              __global const uint* tile_tris, uint begin, uint end, __global const ClsTriangleIn* tris,
+                              __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                              __global const ClsObject* objects, __global const ClsMaterial* materials,
+                              __global const ClsTexture* textures, __global const float4* texels, floatN* best_z,
+                              uintN* best_tri) {
     intN px = (intN)(x0) + CLS_LANE_IDS;
     longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; /* fixed-point pixel centres */
     floatN centre_x = convert_floatN(px) + 0.5f;                    /* the same in pixels */
@@ -189,8 +189,9 @@ CLS_ALWAYS_INLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global co
         if (r0 > r1 || t->max_x < x0 || t->min_x > x0 + CLS_LANES - 1) continue;
         uint tri = t->tri;
         AlphaTest alpha;
-        int masked = f.alpha_test && alpha_test_setup(tri, t->x[0], t->y[0], f, tris, verts, vattr, objects, materials,
-                                                      textures, &alpha);
+        int masked =
+            CLS_TEXTURES && f.alpha_test &&
+            alpha_test_setup(tri, t->x[0], t->y[0], f, tris, verts, vattr, objects, materials, textures, &alpha);
         long ex[3], ey[3];
         long extent = 0;
         for (int e = 0; e < 3; ++e) {
@@ -318,41 +319,15 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
     write_centres(f, tile, lid, x0, y0, covered, best_z, best_tri, vis_depth, vis_tri, tile_stats, visible, counts);
 }
 
-/* Multisampling (f.samples > 1), in place of raster_tiles and after shade_triangles
- * (every drawn triangle's record): one pass of the block over the tile's pieces for
- * every sample of the pattern and the pixel centre, each sample's winner kept on chip;
- * the centres are written as raster_tiles writes them (depth, ids, the counters: every
- * output but colour is the centre's), then the samples are resolved row by row. Each
- * (pixel, triangle) pair that owns a sample is shaded once, at the pixel centre
- * (fragment.h, the row's pairs CLS_LANES at a time), a sample no triangle owns is the
- * background, and the pixel is the plain mean of its samples' colours in sample order,
- * before the 8-bit conversion. Writes the colour (float and/or 8-bit), the coverage (the
- * fraction of owned samples) and, if asked for, every sample's triangle
- * (sample_tri[pixel * samples + s]). */
-__kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
-                             __global const uint* tile_tris, __global const uint* tile_start,
-                             __global const uint* tile_counts, __global const ClsTriangleIn* tris,
-                             __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
-                             __global const ClsObject* objects, __global const ClsMaterial* materials,
-                             __global const ClsTexture* textures, __global const float4* texels,
-                             __global const ClsLight* lights, __global const ClsTriShade* tri_shade, uint write_float,
-                             __global float4* colour, uint write_8bit, __global uchar4* colour8, uint write_coverage,
-                             __global float* coverage, uint write_samples, __global uint* sample_tri,
-                             __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats) {
-    uint tile = get_group_id(0);
-    uint lid = get_local_id(0);
-    int x0, y0;
-    block_origin(f, tile, lid, &x0, &y0);
-    uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
+/* raster_samples' resolve: the block's rows of samples (best_tri) shaded and averaged
+ * into the outputs. */
+CLS_NOINLINE void resolve_samples(ClsView f, int x0, int y0, const uintN* best_tri,
+                                  __global const ClsMaterial* materials, __global const ClsTexture* textures,
+                                  __global const float4* texels, __global const ClsLight* lights,
+                                  __global const ClsTriShade* tri_shade, uint write_float, __global float4* colour,
+                                  uint write_8bit, __global uchar4* colour8, uint write_coverage,
+                                  __global float* coverage, uint write_samples, __global uint* sample_tri) {
     const int n = (int)f.samples;
-    floatN best_z[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
-    uintN best_tri[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
-    intN covered = raster_pass(f, x0, y0, n, setup, tile_tris, begin, end, tris, verts, vattr, objects, materials,
-                               textures, texels, best_z, best_tri);
-    __local uint counts[2];
-    write_centres(f, tile, lid, x0, y0, covered, best_z + n * CLS_RASTER_ROWS, best_tri + n * CLS_RASTER_ROWS,
-                  vis_depth, vis_tri, tile_stats, 0, counts);
-
     const float inv_n = 1.0f / (float)n;
     for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
         int y = y0 + r;
@@ -418,4 +393,42 @@ __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint 
                 for (int s = 0; s < n; ++s) sample_tri[p * (uint)n + (uint)s] = ids[s][l];
         }
     }
+}
+
+/* Multisampling (f.samples > 1), in place of raster_tiles and after shade_triangles
+ * (every drawn triangle's record): one pass of the block over the tile's pieces for
+ * every sample of the pattern and the pixel centre, each sample's winner kept on chip;
+ * the centres are written as raster_tiles writes them (depth, ids, the counters: every
+ * output but colour is the centre's), then the samples are resolved row by row. Each
+ * (pixel, triangle) pair that owns a sample is shaded once, at the pixel centre
+ * (fragment.h, the row's pairs CLS_LANES at a time), a sample no triangle owns is the
+ * background, and the pixel is the plain mean of its samples' colours in sample order,
+ * before the 8-bit conversion. Writes the colour (float and/or 8-bit), the coverage (the
+ * fraction of owned samples) and, if asked for, every sample's triangle
+ * (sample_tri[pixel * samples + s]). */
+__kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
+                             __global const uint* tile_tris, __global const uint* tile_start,
+                             __global const uint* tile_counts, __global const ClsTriangleIn* tris,
+                             __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                             __global const ClsObject* objects, __global const ClsMaterial* materials,
+                             __global const ClsTexture* textures, __global const float4* texels,
+                             __global const ClsLight* lights, __global const ClsTriShade* tri_shade, uint write_float,
+                             __global float4* colour, uint write_8bit, __global uchar4* colour8, uint write_coverage,
+                             __global float* coverage, uint write_samples, __global uint* sample_tri,
+                             __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats) {
+    uint tile = get_group_id(0);
+    uint lid = get_local_id(0);
+    int x0, y0;
+    block_origin(f, tile, lid, &x0, &y0);
+    uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
+    const int n = (int)f.samples;
+    floatN best_z[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
+    uintN best_tri[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
+    intN covered = raster_pass(f, x0, y0, n, setup, tile_tris, begin, end, tris, verts, vattr, objects, materials,
+                               textures, texels, best_z, best_tri);
+    __local uint counts[2];
+    write_centres(f, tile, lid, x0, y0, covered, best_z + n * CLS_RASTER_ROWS, best_tri + n * CLS_RASTER_ROWS,
+                  vis_depth, vis_tri, tile_stats, 0, counts);
+    resolve_samples(f, x0, y0, best_tri, materials, textures, texels, lights, tri_shade, write_float, colour,
+                    write_8bit, colour8, write_coverage, coverage, write_samples, sample_tri);
 }

@@ -148,10 +148,9 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
     vstoreN(select((intN)(CLS_SETUP_OUTSIDE), (intN)(CLS_SETUP_DEGENERATE), onscreen), 0, out->empty_category);
 }
 
-__kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                              uint extra_capacity, __global ClsSetupTri* setup, __global uchar* outcome,
-                              __global ClsStats* stats) {
-    uint base = get_global_id(0) * CLS_LANES;
+CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn* tris,
+                              __global const ClsVertexOut* verts, uint extra_capacity, __global ClsSetupTri* setup,
+                              __global uchar* outcome, __global ClsStats* stats) {
     if (base >= f.num_triangles) return;
     /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate). */
     float clip[12][CLS_LANES];
@@ -206,6 +205,12 @@ __kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
         outcome[t] = (uchar)(category | (count << CLS_OUTCOME_COUNT_SHIFT) |
                              ((category == CLS_SETUP_DRAWN && split) << CLS_OUTCOME_SPLIT_SHIFT));
     }
+}
+
+__kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+                              uint extra_capacity, __global ClsSetupTri* setup, __global uchar* outcome,
+                              __global ClsStats* stats) {
+    setup_items(get_global_id(0) * CLS_LANES, f, tris, verts, extra_capacity, setup, outcome, stats);
 }
 
 /* Add up setup_triangles' outcomes into ClsStats: one work-item per CLS_SCAN_BLOCK

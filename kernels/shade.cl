@@ -43,7 +43,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         if (!drawn[l]) continue;
         ClsTriangleIn tri = tris[base + (uint)l];
         __global const ClsObject* o = &objects[tri.object];
-        const int textured = materials[o->material].texture >= 0;
+        int textured = CLS_TEXTURES && materials[o->material].texture >= 0;
         const uint mode = o->shading == CLS_SHADE_PHONG && o->colour_material ? CLS_TAG_PHONG_COLOURED : o->shading;
         tag[l] = cls_shade_tag(o->material, mode | (textured ? CLS_TAG_TEXTURED : 0u));
         /* Untextured flat triangles need only their tag (and the colour flat lighting writes). */
@@ -127,13 +127,12 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
  * two parts), the others' attribute planes. Triangles the raster left without a pixel
  * are skipped; with every_drawn (several samples per pixel: shading comes before the
  * samples' raster), every triangle setup drew is done. */
-__kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                              __global const ClsVertexAttr* vattr, __global const float4* secondary,
-                              __global const ClsObject* objects, __global const ClsMaterial* materials,
-                              __global const ClsLight* lights, __global const ClsSetupTri* setup,
-                              __global const uint* visible, uint every_drawn, __global const uchar* outcome,
-                              __global ClsTriShade* shade) {
-    uint base = get_global_id(0) * CLS_LANES;
+CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsTriangleIn* tris,
+                                       __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                                       __global const float4* secondary, __global const ClsObject* objects,
+                                       __global const ClsMaterial* materials, __global const ClsLight* lights,
+                                       __global const ClsSetupTri* setup, __global const uint* visible,
+                                       uint every_drawn, __global const uchar* outcome, __global ClsTriShade* shade) {
     if (base >= f.num_triangles) return;
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
      * eye-space point and normal. */
@@ -177,7 +176,7 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
         }
         material[l] = (int)o->material;
         any_flat = 1;
-        any_flat_textured |= materials[o->material].texture >= 0;
+        any_flat_textured |= CLS_TEXTURES && materials[o->material].texture >= 0;
     }
     if (!any) return;
     setup_shading_n(base, clip, drawn, back, origin, f, tris, verts, vattr, secondary, objects, materials, shade);
@@ -188,7 +187,7 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
     for (int l = 0; l < CLS_LANES; ++l) {
         if (material[l] < 0) continue;
         __global ClsTriShade* s = &shade[base + (uint)l];
-        if (materials[material[l]].texture >= 0) {
+        if (CLS_TEXTURES && materials[material[l]].texture >= 0) {
             s->a[2] = colour[l];
             s->a[3] = specular[l];
         } else {
@@ -197,12 +196,22 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
     }
 }
 
-__kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global const ClsMaterial* materials,
-                           __global const ClsLight* lights, __global const ClsTriShade* tri_shade,
-                           __global const ClsTexture* textures, __global const float4* texels, uint write_float,
-                           __global float4* colour, uint write_8bit, __global uchar4* colour8) {
+__kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+                              __global const ClsVertexAttr* vattr, __global const float4* secondary,
+                              __global const ClsObject* objects, __global const ClsMaterial* materials,
+                              __global const ClsLight* lights, __global const ClsSetupTri* setup,
+                              __global const uint* visible, uint every_drawn, __global const uchar* outcome,
+                              __global ClsTriShade* shade) {
+    shade_triangle_items(get_global_id(0) * CLS_LANES, f, tris, verts, vattr, secondary, objects, materials, lights,
+                         setup, visible, every_drawn, outcome, shade);
+}
+
+CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* vis_tri,
+                                    __global const ClsMaterial* materials, __global const ClsLight* lights,
+                                    __global const ClsTriShade* tri_shade, __global const ClsTexture* textures,
+                                    __global const float4* texels, uint write_float, __global float4* colour,
+                                    uint write_8bit, __global uchar4* colour8) {
     uint pixels = f.width * f.height;
-    uint base = get_global_id(0) * CLS_LANES;
     if (base >= pixels) return;
     int whole = base + CLS_LANES <= pixels;
 
@@ -243,6 +252,14 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
         for (int l = 0; l < CLS_LANES && base + (uint)l < pixels; ++l)
             colour[base + (uint)l] = (float4)(C[0][l], C[1][l], C[2][l], C[3][l]);
     }
+}
+
+__kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global const ClsMaterial* materials,
+                           __global const ClsLight* lights, __global const ClsTriShade* tri_shade,
+                           __global const ClsTexture* textures, __global const float4* texels, uint write_float,
+                           __global float4* colour, uint write_8bit, __global uchar4* colour8) {
+    shade_pixel_items(get_global_id(0) * CLS_LANES, f, vis_tri, materials, lights, tri_shade, textures, texels,
+                      write_float, colour, write_8bit, colour8);
 }
 
 /* The optional per-pixel outputs besides colour: object index, eye distance, normal in

@@ -29,11 +29,10 @@ __kernel void vertex_gather(uint first, uint count, __global const float4* posit
     }
 }
 
-__kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsVertexAttr* vattr,
-                               __global const ClsObject* objects, __global const ClsMaterial* materials,
-                               __global const ClsLight* lights, __global ClsVertexOut* vout,
-                               __global float4* secondary) {
-    uint base = get_global_id(0) * CLS_LANES;
+CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn* vin,
+                               __global const ClsVertexAttr* vattr, __global const ClsObject* objects,
+                               __global const ClsMaterial* materials, __global const ClsLight* lights,
+                               __global ClsVertexOut* vout, __global float4* secondary) {
     if (base >= f.num_vertices) return;
     float light_in[6][CLS_LANES]; /* eye position and normal per lane */
     int material[CLS_LANES];
@@ -65,7 +64,7 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
             if (o->colour_material) cls_colour_lanes_set(&colours, l, vattr[i].colour);
             material[l] = (int)o->material;
             any_gouraud = 1;
-            any_textured |= materials[o->material].texture >= 0;
+            any_textured |= CLS_TEXTURES && materials[o->material].texture >= 0;
         }
     }
     /* Gouraud lights every vertex; two-sided lighting needs the back colour too. */
@@ -87,4 +86,11 @@ __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __glo
             if (any_textured && materials[material[l]].texture >= 0) secondary[2 * i + (uint)side] = specular[l];
         }
     }
+}
+
+__kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsVertexAttr* vattr,
+                               __global const ClsObject* objects, __global const ClsMaterial* materials,
+                               __global const ClsLight* lights, __global ClsVertexOut* vout,
+                               __global float4* secondary) {
+    vertex_items(get_global_id(0) * CLS_LANES, f, vin, vattr, objects, materials, lights, vout, secondary);
 }

@@ -1,8 +1,8 @@
 // test_kernel_args.cpp [cl]: the host's typed kernel argument lists (host/cl/kernel.hpp)
-// are checked against the program when a renderer opens: a kernel whose signature
-// drifted from the host's (a renamed, retyped or no longer const argument) is refused
-// with both spellings, not run with its arguments in the wrong places. And renderers
-// on one context share one built program.
+// are checked against the program when a renderer builds it (at its first upload): a
+// kernel whose signature drifted from the host's (a renamed, retyped or no longer const
+// argument) is refused with both spellings, not run with its arguments in the wrong
+// places. And renderers on one context share one built program.
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -11,13 +11,15 @@
 
 #include "cl/cl.hpp"
 #include "helpers.hpp"
+#include "scenes.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-// A copy of kernels/ with one exact fragment of shade.cl replaced (and `prelude` put
-// before it), read through CLSHADE_KERNEL_DIR while the object lives.
+// A copy of kernels/ with one exact fragment of shade_pixels' signature in shade.cl
+// replaced (and `prelude` put before the file), read through CLSHADE_KERNEL_DIR while
+// the object lives.
 struct EditedKernels {
     fs::path dir = fs::path(CLSHADE_TEST_TMP) / "edited-kernels";
     EditedKernels(const std::string& from, const std::string& to, const std::string& prelude = "") {
@@ -28,9 +30,11 @@ struct EditedKernels {
         std::stringstream ss;
         ss << in.rdbuf();
         std::string text = ss.str();
-        size_t at = text.find(from);
-        REQUIRE(at != std::string::npos);
-        REQUIRE(text.find(from, at + 1) == std::string::npos);
+        const size_t begin = text.find("__kernel void shade_pixels("), end = text.find(") {", begin);
+        REQUIRE(end != std::string::npos);
+        size_t at = text.find(from, begin);
+        REQUIRE(at < end);
+        REQUIRE(text.find(from, at + 1) > end);
         text.replace(at, from.size(), to);
         std::ofstream(dir / "shade.cl") << prelude << text;
         setenv("CLSHADE_KERNEL_DIR", dir.c_str(), 1);
@@ -38,9 +42,10 @@ struct EditedKernels {
     ~EditedKernels() { unsetenv("CLSHADE_KERNEL_DIR"); }
 };
 
+// The error of a renderer opened and given a scene (which builds its program).
 std::string open_error() {
     try {
-        clshade::open_renderer("cpu");
+        clshade::open_renderer("cpu")->upload(test::base_scene());
     } catch (const clshade::DeviceError& e) {
         return e.what();
     }
@@ -49,7 +54,8 @@ std::string open_error() {
 
 }  // namespace
 
-TEST_CASE("a kernel whose signature drifted from the host's is refused when the renderer opens", "[cl][kernel-args]") {
+TEST_CASE("a kernel whose signature drifted from the host's is refused when the program is built",
+          "[cl][kernel-args]") {
     REQUIRE_CL(test::cl_renderer());
     SECTION("renamed") {
         EditedKernels k("uint write_float,", "uint write_floats,", "#define write_float write_floats\n");
@@ -77,7 +83,9 @@ TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
     REQUIRE_CL(test::cl_renderer());
     cl::Device device = clshade::select_device("cpu");
     cl::Context context(device);
-    cl::Program built = clshade::build_program(context, device, 16, 16);
+    const bool textures = GENERATE(true, false);  // both program variants
+    INFO("CLS_TEXTURES " << textures);
+    cl::Program built = clshade::build_program(context, device, 16, 16, textures);
     // The same source, with a comment naming this run so that no driver cache has the
     // build: with clshade's options (PoCL's warnings off: program.cpp) the log is empty
     // of warnings, and with warnings on every one is a note of PoCL's on a float16

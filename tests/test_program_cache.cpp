@@ -4,6 +4,7 @@
 // truncated, of another identity or refused by the driver is never used; concurrent
 // writers leave one sound entry; a cache that is off or cannot be written costs nothing
 // but the compile.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -49,12 +50,14 @@ struct CacheDir {
     }
 };
 
-// A program for the default CPU lanes on a context of its own (so the process's live
-// programs are not reused), and whether it came from the cache.
+// A program for the default CPU lanes (with the texture paths, or without) on a context
+// of its own (so the process's live programs are not reused), and whether it came from
+// the cache.
 struct FreshProgram {
+    explicit FreshProgram(bool textures = true) : program(clshade::shared_program(context, device, 16, 16, textures)) {}
     cl::Device device = clshade::select_device("cpu");
     cl::Context context{device};
-    std::shared_ptr<const cl::Program> program = clshade::shared_program(context, device, 16, 16);
+    std::shared_ptr<const cl::Program> program;
     bool from_cache() const { return clshade::program_from_cache(program); }
 };
 
@@ -73,7 +76,8 @@ void write_bytes(const fs::path& p, const std::vector<unsigned char>& bytes) {
     std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
 }
 
-// A cache that warmup() filled: its one entry, as read back, and a program loaded from it.
+// A cache that warmup() filled: its entry for the program with textures, as read back,
+// and a program loaded from it.
 struct Warmed {
     CacheDir cache;
     fs::path file;
@@ -88,7 +92,12 @@ struct Warmed {
     }
     static fs::path warm(const CacheDir& cache) {
         REQUIRE(clshade::warmup("cpu").stored);
-        return cache.files().at(0);
+        for (const fs::path& f : cache.files()) {
+            const std::vector<unsigned char> bytes = read_bytes(f);
+            if (std::string(bytes.begin(), bytes.end()).find("-DCLS_TEXTURES=1") != std::string::npos) return f;
+        }
+        FAIL("no entry has the program with textures");
+        return {};
     }
 };
 
@@ -110,9 +119,10 @@ TEST_CASE("warmup stores the program, which a new context loads and draws the sa
     CHECK(w.stored);
     CHECK(w.cache_dir == cache.dir.string());
     CHECK(w.device.find("pthread") != std::string::npos);
-    REQUIRE(cache.files().size() == 1);
-    CHECK(cache.files()[0].extension() == ".clbin");
-    CHECK(FreshProgram().from_cache());
+    REQUIRE(cache.files().size() == 2);  // the program variants with and without textures
+    for (const fs::path& f : cache.files()) CHECK(f.extension() == ".clbin");
+    CHECK(FreshProgram(true).from_cache());
+    CHECK(FreshProgram(false).from_cache());
     CHECK(test::identical(render_on_new_context(scene), compiled));
 }
 
@@ -157,8 +167,13 @@ TEST_CASE("a cache entry that is damaged, foreign or refused is not used", "[cl]
 TEST_CASE("concurrent writers leave one sound entry and no temporaries", "[cl][program-cache]") {
     REQUIRE_CL(test::cl_renderer());
     Warmed warmed("program-cache-concurrent");
-    const fs::path& file = warmed.file;
     const clshade::ProgramCacheEntry& entry = warmed.entry;
+    auto sorted_files = [&] {
+        std::vector<fs::path> files = warmed.cache.files();
+        std::sort(files.begin(), files.end());
+        return files;
+    };
+    const std::vector<fs::path> before = sorted_files();  // warmup's two entries
     FreshProgram& p = warmed.program;
     std::vector<std::thread> writers;
     std::atomic<int> written{0};
@@ -168,7 +183,7 @@ TEST_CASE("concurrent writers leave one sound entry and no temporaries", "[cl][p
         });
     for (std::thread& t : writers) t.join();
     CHECK(written == 20);
-    CHECK(warmed.cache.files() == std::vector<fs::path>{file});
+    CHECK(sorted_files() == before);
     CHECK(clshade::load_program_binary(entry));
 }
 
@@ -202,7 +217,7 @@ TEST_CASE("clshade warmup fills the cache and says where", "[cl][program-cache][
                                             "' \"" CLSHADE_CLI "\" warmup --device cpu");
     CHECK(r.code == 0);
     CHECK(r.output.find("kernels compiled and kept in " + dir.string()) != std::string::npos);
-    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 1);
+    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 2);
     r = test::run_cli("warmup --device reference");
     CHECK(r.code == 2);
     CHECK(r.output == "clshade: error: warmup: the reference renderer has no kernels to compile\n");

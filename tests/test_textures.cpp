@@ -362,9 +362,18 @@ TEST_CASE("the same meshes uploaded again with another texture render the new on
     s.objects[0].material.texture = blue;  // the same mesh: only materials and textures go again
     cl->upload(s);
     CHECK(close(pixel(cl->render(), 20, 20), glm::vec4(0, 0, 1, 1)));
+    // Neither a texture nor the alpha test: the program without them (as a new
+    // renderer's), then back to the one with them.
     s.objects[0].material.texture = nullptr;
     cl->upload(s);
-    CHECK(close(pixel(cl->render(), 20, 20), glm::vec4(1, 1, 1, 1)));
+    const Frame plain = cl->render();
+    CHECK(close(pixel(plain, 20, 20), glm::vec4(1, 1, 1, 1)));
+    auto fresh = test::cl_renderer(options);
+    fresh->upload(s);
+    CHECK(test::identical(plain, fresh->render()));
+    s.objects[0].material.texture = red;
+    cl->upload(s);
+    CHECK(close(pixel(cl->render(), 20, 20), glm::vec4(1, 0, 0, 1)));
 }
 
 TEST_CASE("textures over the device's texture memory are downscaled a level at a time, with a warning",

@@ -81,7 +81,10 @@ struct RenderStats {
     uint64_t drawn = 0;          // triangles_in = drawn + culled_* + clipped_out
     uint64_t setup_triangles = 0;
     uint64_t fragments = 0;       // covered pixel centres tested for depth (the OpenCL renderer
-                                  // skips triangles wholly behind a tile first; the reference not)
+                                  // skips triangles wholly behind a tile first; the reference not;
+                                  // which it skips depends on the order of a tile's list, built
+                                  // with atomics, so this count may differ between runs: the
+                                  // image and every other counter do not)
     uint64_t pixels_covered = 0;  // pixels with a triangle after the depth test
     uint64_t tile_pairs = 0;      // (16 x 16 tile, setup triangle) pairs binned (0 on the reference)
     std::vector<std::pair<std::string, double>> stage_ms;  // device time per stage
@@ -151,7 +154,10 @@ class Renderer {
     // whose objects have the same meshes (the same shared_ptrs, in the same order) as
     // the previous one sends only its materials (and its textures, if they changed):
     // change lights, materials, transforms or the camera that way without sending the
-    // geometry again.
+    // geometry again. An OpenCL renderer builds (or loads) its program here, the first
+    // time a scene needs it: one variant for scenes with textures or the alpha test, one
+    // for scenes with neither (smaller: it compiles faster). A program that does not
+    // build throws KernelBuildError here.
     virtual void upload(const Scene& scene) = 0;
     // What the last upload found but did not refuse: textures downscaled to fit the
     // device (RenderOptions::texture_memory), one line each naming the texture.
@@ -199,14 +205,15 @@ std::unique_ptr<Renderer> open_reference_renderer(const Outputs& outputs = {});
 // Compiled programs are kept between processes (docs/library.md, "Start-up"): in
 // $CLSHADE_CACHE_DIR, else $XDG_CACHE_HOME/clshade, else ~/.cache/clshade (set
 // CLSHADE_CACHE_DIR empty to turn it off). warmup() fills that cache for a device: it
-// builds the program for `options` (lanes) or loads it, runs every kernel once on a
-// small built-in scene (every shading mode, textures, the alpha test, 1 and 4 samples,
-// every output, device geometry), then stores the compiled program. Throws like open_renderer, and
-// InputError for "reference".
+// builds the two programs for `options` (lanes; one for scenes with textures or the
+// alpha test, one for scenes with neither) or loads them, runs every kernel of each
+// once on a small built-in scene (every shading mode, 1 and 4 samples, every output,
+// device geometry; textured and alpha-tested for the first), then stores both compiled
+// programs. Throws like open_renderer, and InputError for "reference".
 struct WarmupResult {
     std::string device;     // the device's description
-    std::string cache_dir;  // where the program went ("" when the cache is off)
-    bool stored = false;    // the program's binary was written
+    std::string cache_dir;  // where the programs went ("" when the cache is off)
+    bool stored = false;    // both programs' binaries were written
 };
 WarmupResult warmup(const std::string& device = "", const RenderOptions& options = {});
 
