@@ -73,14 +73,34 @@ typedef float16 floatN;
 #error "CLS_LANES must be 1, 4, 8 or 16"
 #endif
 
-/* Whether any (every) lane of a comparison mask is set. */
+/* The lanes of a comparison mask (0 or -1 each) OR-ed together, by halves. */
+static inline __attribute__((always_inline)) int cls_or_lanes(intN m) {
 #if CLS_LANES == 1
-#define CLS_ANY(mask) (mask)
-#define CLS_ALL(mask) (mask)
+    return m;
 #else
-#define CLS_ANY(mask) any(mask)
-#define CLS_ALL(mask) all(mask)
+#if CLS_LANES == 16
+    int8 m8 = m.lo | m.hi;
+    int4 m4 = m8.lo | m8.hi;
+#elif CLS_LANES == 8
+    int4 m4 = m.lo | m.hi;
+#elif CLS_LANES == 4
+    int4 m4 = m;
 #endif
+    int2 m2 = m4.lo | m4.hi;
+    return m2.x | m2.y;
+#endif
+}
+
+/* Whether any lane of a comparison mask is set (as any() for masks): PoCL's any() on a
+ * vector tests its halves one after another with a branch each, 8 branches and 30
+ * instructions for 16 lanes in raster's innermost loop. */
+static inline __attribute__((always_inline)) int cls_any_n(intN m) { return cls_or_lanes(m) != 0; }
+
+/* A comparison mask as bits, lane l in bit l. */
+static inline __attribute__((always_inline)) uint cls_lane_bits(intN m) {
+    return (uint)cls_or_lanes(((intN)(1) << CLS_LANE_IDS) & m);
+}
+#define CLS_ANY(mask) cls_any_n(mask)
 
 /* The largest lane of v (no NaNs), by halving. */
 static inline __attribute__((always_inline)) float cls_hmax_n(floatN v) {

@@ -260,10 +260,7 @@ CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int
     if (lid == 0) group_counts[0] = group_counts[1] = 0;
     barrier(CLK_LOCAL_MEM_FENCE);
     /* Write the pixels that lie inside the image; count fragments and covered pixels. */
-    int counts[CLS_LANES];
-    vstoreN(covered, 0, counts);
-    uint frags = 0, pixels = 0;
-    for (int l = 0; l < CLS_LANES; ++l) frags += (uint)counts[l];
+    intN owned_lanes = (intN)(0);
     for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
         int y = y0 + r;
         if (y >= (int)f.height) break;
@@ -281,12 +278,25 @@ CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int
                 vis_tri[row + (uint)l] = ids[l];
             }
         }
-        for (int l = 0; l < CLS_LANES && x0 + l < (int)f.width; ++l) {
-            pixels += ids[l] != CLS_NO_TRIANGLE;
-            /* Mark the triangle visible (once per run of equal ids; every writer stores 1). */
-            if (visible && ids[l] != CLS_NO_TRIANGLE && (l == 0 || ids[l] != ids[l - 1])) visible[ids[l]] = 1u;
-        }
+        /* (Columns outside the image hold no triangle: they start at depth 0.) */
+        const intN owned = best_tri[r] != CLS_NO_TRIANGLE;
+        owned_lanes += owned & 1;
+        /* Mark each run of equal ids' triangle visible once (every writer stores 1): the
+         * lanes that own their pixel and differ from the lane before, as bits. */
+        if (!visible) continue;
+#if CLS_LANES == 1
+        uint first = owned != 0;
+#else
+        const uintN before = shuffle(best_tri[r], convert_uintN(max(CLS_LANE_IDS - 1, (intN)(0))));
+        uint first = cls_lane_bits(owned & ((best_tri[r] != before) | (CLS_LANE_IDS == 0)));
+#endif
+        for (; first; first &= first - 1u) visible[ids[31 - clz(first & (0u - first))]] = 1u;
     }
+    int counts[CLS_LANES], owned_counts[CLS_LANES];
+    vstoreN(covered, 0, counts);
+    vstoreN(owned_lanes, 0, owned_counts);
+    uint frags = 0, pixels = 0;
+    for (int l = 0; l < CLS_LANES; ++l) frags += (uint)counts[l], pixels += (uint)owned_counts[l];
     atomic_add(&group_counts[0], frags);
     atomic_add(&group_counts[1], pixels);
     barrier(CLK_LOCAL_MEM_FENCE);

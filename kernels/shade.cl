@@ -220,11 +220,17 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
     uint ids[CLS_LANES];
     float cx[CLS_LANES], cy[CLS_LANES];
     uint x = base % f.width, y = base / f.width;
-    for (int l = 0; l < CLS_LANES; ++l, ++x) {
-        if (x >= f.width) x = 0, ++y;
-        ids[l] = base + (uint)l < pixels ? vis_tri[base + (uint)l] : CLS_NO_TRIANGLE;
-        cx[l] = (float)x + 0.5f;
-        cy[l] = (float)y + 0.5f;
+    if (x + CLS_LANES <= f.width) { /* one row (every block when the width is a multiple of CLS_LANES) */
+        vstoreN(vloadN(0, vis_tri + base), 0, ids);
+        vstoreN(convert_floatN((intN)((int)x) + CLS_LANE_IDS) + 0.5f, 0, cx);
+        vstoreN((floatN)((float)y + 0.5f), 0, cy);
+    } else {
+        for (int l = 0; l < CLS_LANES; ++l, ++x) {
+            if (x >= f.width) x = 0, ++y;
+            ids[l] = base + (uint)l < pixels ? vis_tri[base + (uint)l] : CLS_NO_TRIANGLE;
+            cx[l] = (float)x + 0.5f;
+            cy[l] = (float)y + 0.5f;
+        }
     }
     floatN c[4];
     cls_shade_block(ids, cx, cy, f, materials, lights, tri_shade, textures, texels, c);

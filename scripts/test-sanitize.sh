@@ -2,8 +2,9 @@
 # test-sanitize.sh [CTEST ARGS...]: the whole test suite built with AddressSanitizer and
 # UndefinedBehaviorSanitizer (g++, RelWithDebInfo) in ./build-asan, the installed-package
 # consumer included (it builds and links with the same flags, from CXXFLAGS/LDFLAGS). The
-# Python module is left out of this build: loading an ASan library into an uninstrumented
-# python would need libasan preloaded. Any sanitizer report fails its test; leaks are
+# Python module is left out of this build (loading an ASan library into an
+# uninstrumented python would need libasan preloaded), and so is the bench (no test runs
+# it). Any sanitizer report fails its test; leaks are
 # reported except those tests/sanitizers/lsan.supp names (inside the OpenCL driver and
 # LLVM only). Runs scripts/setup.sh first for the packages.
 set -euo pipefail
@@ -16,7 +17,7 @@ flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=al
 # CMake takes these as its initial flags; tests/consumer/run.sh passes them on to its builds.
 export CXXFLAGS="$flags" LDFLAGS="-fsanitize=address,undefined,float-cast-overflow"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=g++ -DCMAKE_CXX_FLAGS="$flags" \
-      -DCLSHADE_BUILD_PYTHON=OFF -DCLSHADE_POCL_CACHE_DIR="$PWD/build/pocl-cache" >/dev/null
+      -DCLSHADE_BUILD_PYTHON=OFF -DCLSHADE_BUILD_BENCH=OFF -DCLSHADE_POCL_CACHE_DIR="$PWD/build/pocl-cache" >/dev/null
 cmake --build build-asan -j2
 
 # Every report ends the process with an error (ASan's default; UBSan's with
