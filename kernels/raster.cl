@@ -25,6 +25,14 @@
  * (a power of two). */
 #define CLS_ZMAX_REFRESH 16u
 
+/* On CPU devices raster_pass asks for the record of the piece this many places ahead in
+ * the tile's list (the records are scattered through memory, and waiting for each one
+ * took a fifth of raster_pass's time: 12-15% faster with this on the engine, distance 8
+ * against 4 and 16). GPUs keep their own ways of hiding it. */
+#if CLS_LANES > 1
+#define CLS_PREFETCH_AHEAD 8u
+#endif
+
 /* Triangles whose edges all span fewer fixed-point units than this (64 pixels) in x and
  * y take the 32-bit edge functions (see below). */
 #define CLS_EDGE32_EXTENT (1L << 14)
@@ -182,6 +190,9 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
             for (int r = 1; r < (n + 1) * CLS_RASTER_ROWS; ++r) m = max(m, best_z[r]);
             block_zmax = cls_hmax_n(m);
         }
+#ifdef CLS_PREFETCH_AHEAD
+        if (k + CLS_PREFETCH_AHEAD < end) __builtin_prefetch(&setup[tile_tris[k + CLS_PREFETCH_AHEAD]]);
+#endif
         __global const ClsSetupTri* t = &setup[tile_tris[k]];
         if (t->zmin - CLS_ZMIN_MARGIN > block_zmax) continue;
         /* Only the rows and columns of the block inside the triangle's box. */
