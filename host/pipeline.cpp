@@ -80,7 +80,8 @@ class ClRenderer final : public Renderer {
 
     Frame render() override { return render(scene_.camera); }
 
-    Frame render(const Camera& camera) override { return render_batch({View{camera, {}}}).front(); }
+    // Moved out of the batch: front() of the temporary would copy every output.
+    Frame render(const Camera& camera) override { return std::move(render_batch({View{camera, {}}}).front()); }
 
     std::vector<Frame> render_batch(const std::vector<View>& views) override { return render_async(views).get(); }
 
