@@ -2,7 +2,8 @@
  * scan_*: exclusive prefix sum of n uints in three deterministic passes (block sums,
  *   a scan of the block sums, then each block scanned with its offset); the total
  *   lands in total[0]. No atomics, so the result is the same on every run.
- * bin_count: each setup triangle adds 1 to the count of every tile it may touch.
+ * bin_count: each setup triangle adds 1 to the count of every tile it may touch (the
+ *   tile ranges setup wrote beside the pieces: cls_pack_tiles).
  * bin_scatter: each setup triangle writes its index into every such tile's segment
  *   [tile_start, tile_start + count). The segments are sized by the counts; the list
  *   as a whole has pair_capacity places, and a frame that needs more (the scan's total
@@ -52,15 +53,15 @@ CLS_ALWAYS_INLINE uint num_pieces(ClsView f, __global const ClsStats* stats, uin
 /* Each work-item bins CLS_BIN_RUN consecutive pieces. Consecutive small pieces
  * usually fall in the same tile, so runs of single-tile pieces take one atomic per run
  * instead of one per piece. */
-__kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats* stats,
-                        __global const ClsSetupTri* setup, __global uint* tile_counts) {
+__kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
+                        __global uint* tile_counts) {
     uint n = num_pieces(f, stats, extra_capacity);
     uint begin = get_global_id(0) * CLS_BIN_RUN;
     uint end = min(begin + CLS_BIN_RUN, n);
     uint run_tile = 0, run = 0;
     for (uint i = begin; i < end; ++i) {
         int tx0, ty0, tx1, ty1;
-        cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
+        cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);
         if (tx0 == tx1 && ty0 == ty1) {
             uint tile = (uint)ty0 * f.tiles_x + (uint)tx0;
             if (run && tile != run_tile) atomic_add(&tile_counts[run_tile], run), run = 0;
@@ -74,16 +75,16 @@ __kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats*
     if (run) atomic_add(&tile_counts[run_tile], run);
 }
 
-__kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStats* stats,
-                          __global const ClsSetupTri* setup, __global const uint* tile_start, __global uint* tile_fill,
-                          uint pair_capacity, __global uint* tile_tris) {
+__kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
+                          __global const uint* tile_start, __global uint* tile_fill, uint pair_capacity,
+                          __global uint* tile_tris) {
     uint n = num_pieces(f, stats, extra_capacity);
     uint begin = get_global_id(0) * CLS_BIN_RUN;
     uint end = min(begin + CLS_BIN_RUN, n);
     uint run_tile = 0, run = 0, run_first = 0;
     for (uint i = begin; i <= end; ++i) {
         int tx0 = 0, ty0 = 0, tx1 = -1, ty1 = -1;
-        if (i < end) cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
+        if (i < end) cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);
         int single = i < end && tx0 == tx1 && ty0 == ty1;
         uint tile = single ? (uint)ty0 * f.tiles_x + (uint)tx0 : 0;
         /* Flush the run when it ends: one atomic reserves its places. */

@@ -24,6 +24,23 @@
  * PoCL makes three functions of each kernel (the kernel and its two work-group
  * launchers) and inlines the kernel's code into each, compiling it three times. */
 
+/* The tiles a piece's pixel box touches (cls_tile_range), as setup writes them for the
+ * binning kernels beside the piece, so that binning reads 8 bytes a piece rather than
+ * its 80-byte record: x = tx0 | tx1 << 16, y = ty0 | ty1 << 16 (a tile coordinate is
+ * below CLS_MAX_IMAGE_SIZE >> CLS_TILE_LOG2). A piece's box is never empty (setup makes
+ * no such piece); a slot without a piece gets tx0 = ty0 = 1, tx1 = ty1 = 0. */
+CLS_ALWAYS_INLINE uint2 cls_pack_tiles(const ClsSetupTri* p) {
+    return (uint2)((uint)(p->min_x >> CLS_TILE_LOG2) | (uint)(p->max_x >> CLS_TILE_LOG2) << 16,
+                   (uint)(p->min_y >> CLS_TILE_LOG2) | (uint)(p->max_y >> CLS_TILE_LOG2) << 16);
+}
+
+CLS_ALWAYS_INLINE void cls_unpack_tiles(uint2 p, int* tx0, int* ty0, int* tx1, int* ty1) {
+    *tx0 = (int)(p.x & 0xFFFFu);
+    *tx1 = (int)(p.x >> 16);
+    *ty0 = (int)(p.y & 0xFFFFu);
+    *ty1 = (int)(p.y >> 16);
+}
+
 /* The clip-space vertices of triangle t, as the shared setup rule takes them. */
 CLS_ALWAYS_INLINE void cls_load_clip(__global const ClsVertexOut* v, ClsTriangleIn t, ClsClipVert* c) {
     float4 p[3] = {v[t.v0].clip, v[t.v1].clip, v[t.v2].clip};

@@ -3,28 +3,34 @@
  *   degenerate, facing), clip against near/far and the guard band where needed (the
  *   common unclipped case on vectors, the rest through the shared scalar code), and
  *   write the screen pieces: the first at slot t of the setup buffer (an empty box when
- *   there is none), the rest of a clipped triangle's appended after the num_triangles
- *   slots with an atomic counter (the raster's result does not depend on the pieces'
- *   order). If more are needed than there is room for, the counter says how many, and
- *   the host grows the buffer and runs the frame again. Also writes one outcome byte
- *   per triangle.
- * setup_stats: adds the outcome bytes up into ClsStats (a global atomic per triangle
- *   would serialize both cores on one cache line). */
+ *   there is none) and its tile range at slot t of `tiles`, the rest of a clipped triangle's appended after the
+ * num_triangles slots with an atomic counter (the raster's result does not depend on the pieces' order). If more are
+ * needed than there is room for, the counter says how many, and the host grows the buffer and runs the frame again.
+ * Also writes one outcome byte per triangle. setup_stats: adds the outcome bytes up into ClsStats (a global atomic per
+ * triangle would serialize both cores on one cache line). */
 #include "common.h"
 
-/* Slot t holds no piece: an empty pixel box. */
-CLS_ALWAYS_INLINE void write_empty(__global ClsSetupTri* s) {
+/* Slot `slot` holds the piece, and `tiles` its tile range (cls_pack_tiles). */
+CLS_ALWAYS_INLINE void put_piece(__global ClsSetupTri* setup, __global uint2* tiles, uint slot, const ClsSetupTri* p) {
+    setup[slot] = *p;
+    tiles[slot] = cls_pack_tiles(p);
+}
+
+/* Slot `slot` holds no piece: an empty pixel box, no tiles. */
+CLS_ALWAYS_INLINE void put_empty(__global ClsSetupTri* setup, __global uint2* tiles, uint slot) {
+    __global ClsSetupTri* s = &setup[slot];
     s->min_x = 1;
     s->max_x = 0;
     s->min_y = 1;
     s->max_y = 0;
+    tiles[slot] = (uint2)(1u, 1u);
 }
 
 /* The scalar setup of triangle t (classified already): its pieces go to slot t and,
  * past the first, to the extra region. Returns the category; *count the pieces. */
 CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int split, const ClsView* fp,
-                              uint extra_capacity, __global ClsSetupTri* setup, __global ClsStats* stats,
-                              int* count_out) {
+                              uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
+                              __global ClsStats* stats, int* count_out) {
     ClsView f = *fp;
     int count = 0;
     if (category == CLS_SETUP_DRAWN && !split) {
@@ -32,7 +38,7 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
         ClsSetupTri piece;
         count = cls_setup_fan(c, 3, t, &f, &piece);
         if (count)
-            setup[t] = piece;
+            put_piece(setup, tiles, t, &piece);
         else
             category = cls_empty_category(c, 3, &f);
     } else if (category == CLS_SETUP_DRAWN) {
@@ -41,15 +47,15 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
         int n;
         count = cls_setup_clipped(c, t, &f, poly, &n, pieces);
         if (count) {
-            setup[t] = pieces[0];
+            put_piece(setup, tiles, t, &pieces[0]);
             uint at = count > 1 ? atomic_add(&stats->extra_pieces, (uint)(count - 1)) : 0;
             for (int k = 1; k < count; ++k)
-                if (at + k - 1 < extra_capacity) setup[f.num_triangles + at + k - 1] = pieces[k];
+                if (at + k - 1 < extra_capacity) put_piece(setup, tiles, f.num_triangles + at + k - 1, &pieces[k]);
         } else {
             category = n ? cls_empty_category(poly, n, &f) : CLS_SETUP_OUTSIDE;
         }
     }
-    if (count == 0) write_empty(&setup[t]);
+    if (count == 0) put_empty(setup, tiles, t);
 
     *count_out = count;
     return category;
@@ -150,7 +156,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
 
 CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn* tris,
                               __global const ClsVertexOut* verts, uint extra_capacity, __global ClsSetupTri* setup,
-                              __global uchar* outcome, __global ClsStats* stats) {
+                              __global uint2* tiles, __global uchar* outcome, __global ClsStats* stats) {
     if (base >= f.num_triangles) return;
     /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate). */
     float clip[12][CLS_LANES];
@@ -190,16 +196,16 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
                 piece.dzdy = d.dzdy[l];
                 piece.tri = t;
                 piece.zmin = d.zmin[l];
-                setup[t] = piece;
+                put_piece(setup, tiles, t, &piece);
                 count = 1;
                 category = CLS_SETUP_DRAWN;
             } else {
-                write_empty(&setup[t]);
+                put_empty(setup, tiles, t);
                 category = d.empty_category[l];
             }
         } else {
             category = cls_setup_classify(c, &f, &back, &split);
-            category = setup_pieces(t, c, category, split, &f, extra_capacity, setup, stats, &count);
+            category = setup_pieces(t, c, category, split, &f, extra_capacity, setup, tiles, stats, &count);
         }
         /* One byte per triangle for the counters (layout: types.h). */
         outcome[t] = (uchar)(category | (count << CLS_OUTCOME_COUNT_SHIFT) |
@@ -208,9 +214,9 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
 }
 
 __kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                              uint extra_capacity, __global ClsSetupTri* setup, __global uchar* outcome,
-                              __global ClsStats* stats) {
-    setup_items(get_global_id(0) * CLS_LANES, f, tris, verts, extra_capacity, setup, outcome, stats);
+                              uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
+                              __global uchar* outcome, __global ClsStats* stats) {
+    setup_items(get_global_id(0) * CLS_LANES, f, tris, verts, extra_capacity, setup, tiles, outcome, stats);
 }
 
 /* Add up setup_triangles' outcomes into ClsStats: one work-item per CLS_SCAN_BLOCK

@@ -153,6 +153,9 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     std::memset(setup.data(), 0xA5, setup.size() * sizeof(ClsSetupTri));
     cl::Buffer setup_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, setup.size() * sizeof(ClsSetupTri),
                          setup.data());
+    std::vector<cl_uint2> tiles(setup.size());
+    std::memset(tiles.data(), 0xA5, tiles.size() * sizeof(cl_uint2));
+    cl::Buffer tiles_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, tiles.size() * sizeof(cl_uint2), tiles.data());
     std::vector<unsigned char> outcome(n, 0xFF);
     cl::Buffer outcome_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, n, outcome.data());
     ClsStats stats{};
@@ -163,10 +166,12 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     kernel.setArg(a++, vert_buf);
     kernel.setArg(a++, extra_capacity);
     kernel.setArg(a++, setup_buf);
+    kernel.setArg(a++, tiles_buf);
     kernel.setArg(a++, outcome_buf);
     kernel.setArg(a++, stats_buf);
     queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(n), cl::NullRange);
     queue.enqueueReadBuffer(setup_buf, CL_TRUE, 0, setup.size() * sizeof(ClsSetupTri), setup.data());
+    queue.enqueueReadBuffer(tiles_buf, CL_TRUE, 0, tiles.size() * sizeof(cl_uint2), tiles.data());
     queue.enqueueReadBuffer(outcome_buf, CL_TRUE, 0, n, outcome.data());
     queue.enqueueReadBuffer(stats_buf, CL_TRUE, 0, sizeof stats, &stats);
 
@@ -206,6 +211,23 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     size_t extra_mismatch = 0;
     for (size_t i = 0; i < extra_got.size(); ++i) extra_mismatch += !same_bits(extra_got[i], extra_expected[i]);
     CHECK(extra_mismatch == 0);
+
+    // Beside every slot written, the tiles its box touches (the binning kernels read
+    // these, not the records): tx0 | tx1 << 16, ty0 | ty1 << 16, none for an empty box.
+    size_t tiles_mismatch = 0;
+    for (size_t i = 0; i < n + stats.extra_pieces; ++i) {
+        int32_t tx0, ty0, tx1, ty1;
+        cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
+        const int32_t gx0 = int32_t(tiles[i].s[0] & 0xFFFF), gx1 = int32_t(tiles[i].s[0] >> 16);
+        const int32_t gy0 = int32_t(tiles[i].s[1] & 0xFFFF), gy1 = int32_t(tiles[i].s[1] >> 16);
+        const bool empty = tx1 < tx0 || ty1 < ty0, got_empty = gx1 < gx0 || gy1 < gy0;
+        if (empty != got_empty || (!empty && (gx0 != tx0 || gx1 != tx1 || gy0 != ty0 || gy1 != ty1))) {
+            if (++tiles_mismatch <= 4)
+                UNSCOPED_INFO("slot " << i << ": tiles " << gx0 << ".." << gx1 << " x " << gy0 << ".." << gy1
+                                      << ", its box's " << tx0 << ".." << tx1 << " x " << ty0 << ".." << ty1);
+        }
+    }
+    CHECK(tiles_mismatch == 0);
 }
 
 }  // namespace

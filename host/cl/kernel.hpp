@@ -59,6 +59,7 @@ CLSHADE_CL_TYPE_NAME(cl_uchar, "uchar");
 CLSHADE_CL_TYPE_NAME(cl_float, "float");
 CLSHADE_CL_TYPE_NAME(cls_float4, "float4");
 CLSHADE_CL_TYPE_NAME(cl_uchar4, "uchar4");
+CLSHADE_CL_TYPE_NAME(cl_uint2, "uint2");
 CLSHADE_CL_TYPE_NAME(ClsView, "ClsView");
 CLSHADE_CL_TYPE_NAME(ClsVertexIn, "ClsVertexIn");
 CLSHADE_CL_TYPE_NAME(ClsVertexAttr, "ClsVertexAttr");

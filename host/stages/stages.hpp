@@ -58,7 +58,7 @@ class SetupStage {
   private:
     size_t lanes_;
     Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, cl_uint, Global<ClsSetupTri>,
-           Global<cl_uchar>, Global<ClsStats>>
+           Global<cl_uint2>, Global<cl_uchar>, Global<ClsStats>>
         triangles_;
     Kernel<ClsView, Global<const cl_uchar>, Global<ClsStats>> stats_;
 };
@@ -74,11 +74,11 @@ class BinStage {
   private:
     void scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uint>& out, cl_uint n);
 
-    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const ClsSetupTri>, Global<cl_uint>> count_;
+    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, Global<cl_uint>> count_;
     Kernel<cl_uint, Global<const cl_uint>, Global<cl_uint>> scan_blocks_;
     Kernel<cl_uint, Global<cl_uint>, Global<cl_uint>> scan_block_sums_;
     Kernel<cl_uint, Global<const cl_uint>, Global<const cl_uint>, Global<cl_uint>> scan_apply_;
-    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const ClsSetupTri>, Global<const cl_uint>, Global<cl_uint>,
+    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, Global<const cl_uint>, Global<cl_uint>,
            cl_uint, Global<cl_uint>>
         scatter_;
     DeviceArray<cl_uint> block_sums_, total_;

@@ -33,6 +33,7 @@ void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs
     f("gathered", gathered, needs.gathered ? view.num_vertices : 0);
     f("secondary", secondary, needs.textured_gouraud ? size_t(view.num_vertices) * 2 : 0);
     f("pieces", pieces, triangles + room.extra_pieces);
+    f("piece_tiles", piece_tiles, triangles + room.extra_pieces);
     f("outcome", outcome, triangles);
     f("stats", stats, 1);
     f("tile_counts", tile_counts, tiles);

@@ -55,6 +55,7 @@ struct ViewArrays {
     DeviceArray<ClsVertexIn> gathered;   // the scene's vertices with the caller's device geometry (set_device_geometry)
     DeviceArray<cls_float4> secondary;   // vertex -> shade_triangles: textured gouraud vertices' specular part
     DeviceArray<ClsSetupTri> pieces;     // setup -> bin, raster, shade: slot t, then the extra region
+    DeviceArray<cl_uint2> piece_tiles;   // setup -> bin: each piece's tile range (common.h, cls_pack_tiles)
     DeviceArray<cl_uchar> outcome;       // setup_triangles -> setup_stats: one byte per triangle
     DeviceArray<ClsStats> stats;         // setup's counters -> bin (the piece count), read back
     DeviceArray<cl_uint> tile_counts;    // bin: pieces per tile
