@@ -533,7 +533,7 @@ class ClRenderer final : public Renderer {
         s.setup.run(q, view, scene_arrays_, arrays_, p.room);
         s.bin.run(q, view, arrays_, p.room);
         if (view.samples == 1) {
-            s.raster.run(q, view, scene_arrays_, arrays_, p.room);
+            s.raster.run(q, view, scene_arrays_, arrays_, p.room, p.want);
             s.shade.triangles(q, view, scene_arrays_, arrays_);
             s.shade.pixels(q, view, scene_arrays_, arrays_, p.want);
         } else {

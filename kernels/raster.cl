@@ -5,11 +5,11 @@
  * shared integer edge functions and fill rule, window depth by the shared plane, and
  * the depth test LESS with ties going to the smaller triangle index (= earlier in the
  * scene), which equals OpenGL's in-order LESS test whatever order the tile's list is in.
- * Out: vis_depth (cleared to 1), vis_tri (CLS_NO_TRIANGLE where uncovered), per tile
- * the covered samples that were depth-tested and the covered pixels, and a
- * visible flag per triangle that owns a pixel (for shade_triangles). With several
- * samples per pixel, raster_samples (below) then rasterizes the samples and resolves
- * the colour.
+ * Out: vis_depth (cleared to 1; written only with write_depth, for the depth output),
+ * vis_tri (CLS_NO_TRIANGLE where uncovered), per tile the covered samples that were
+ * depth-tested and the covered pixels, and a visible flag per triangle that owns a
+ * pixel (for shade_triangles). With several samples per pixel, raster_samples (below)
+ * then rasterizes the samples and resolves the colour.
  * Alpha test (scenes with f.alpha_test): a fragment of a triangle whose material has an
  * alpha cutoff, and whose alpha (texel alpha x the material's or the interpolated
  * vertex colour's, as shade_pixels computes it) is below the cutoff, is discarded
@@ -266,8 +266,9 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
  * tile's counters: fragments (covered centres) and covered pixels. Every work-item of
  * the group calls it. */
 CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int y0, intN covered, const floatN* best_z,
-                                     const uintN* best_tri, __global float* vis_depth, __global uint* vis_tri,
-                                     __global uint* tile_stats, __global uint* visible, __local uint* group_counts) {
+                                     const uintN* best_tri, uint write_depth, __global float* vis_depth,
+                                     __global uint* vis_tri, __global uint* tile_stats, __global uint* visible,
+                                     __local uint* group_counts) {
     if (lid == 0) group_counts[0] = group_counts[1] = 0;
     barrier(CLK_LOCAL_MEM_FENCE);
     /* Write the pixels that lie inside the image; count fragments and covered pixels. */
@@ -279,13 +280,13 @@ CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int
         uint ids[CLS_LANES];
         vstoreN(best_tri[r], 0, ids);
         if (x0 + CLS_LANES <= (int)f.width) {
-            vstoreN(best_z[r], 0, vis_depth + row);
+            if (write_depth) vstoreN(best_z[r], 0, vis_depth + row);
             vstoreN(best_tri[r], 0, vis_tri + row);
         } else {
             float zs[CLS_LANES];
             vstoreN(best_z[r], 0, zs);
             for (int l = 0; x0 + l < (int)f.width; ++l) {
-                vis_depth[row + (uint)l] = zs[l];
+                if (write_depth) vis_depth[row + (uint)l] = zs[l];
                 vis_tri[row + (uint)l] = ids[l];
             }
         }
@@ -322,7 +323,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
                            __global const uint* tile_counts, __global const ClsTriangleIn* tris,
                            __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
                            __global const ClsObject* objects, __global const ClsMaterial* materials,
-                           __global const ClsTexture* textures, __global const float4* texels,
+                           __global const ClsTexture* textures, __global const float4* texels, uint write_depth,
                            __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats,
                            __global uint* visible) {
     uint tile = get_group_id(0);
@@ -337,7 +338,8 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
                                textures, texels, best_z, best_tri);
 
     __local uint counts[2]; /* the tile's fragments and covered pixels */
-    write_centres(f, tile, lid, x0, y0, covered, best_z, best_tri, vis_depth, vis_tri, tile_stats, visible, counts);
+    write_centres(f, tile, lid, x0, y0, covered, best_z, best_tri, write_depth, vis_depth, vis_tri, tile_stats, visible,
+                  counts);
 }
 
 /* raster_samples' resolve: the block's rows of samples (best_tri) shaded and averaged
@@ -435,7 +437,7 @@ __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint 
                              __global const ClsTexture* textures, __global const float4* texels,
                              __global const ClsLight* lights, __global const ClsTriShade* tri_shade, uint write_float,
                              __global float4* colour, uint write_8bit, __global uchar4* colour8, uint write_coverage,
-                             __global float* coverage, uint write_samples, __global uint* sample_tri,
+                             __global float* coverage, uint write_samples, __global uint* sample_tri, uint write_depth,
                              __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats) {
     uint tile = get_group_id(0);
     uint lid = get_local_id(0);
@@ -449,7 +451,7 @@ __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint 
                                textures, texels, best_z, best_tri);
     __local uint counts[2];
     write_centres(f, tile, lid, x0, y0, covered, best_z + n * CLS_RASTER_ROWS, best_tri + n * CLS_RASTER_ROWS,
-                  vis_depth, vis_tri, tile_stats, 0, counts);
+                  write_depth, vis_depth, vis_tri, tile_stats, 0, counts);
     resolve_samples(f, x0, y0, best_tri, materials, textures, texels, lights, tri_shade, write_float, colour,
                     write_8bit, colour8, write_coverage, coverage, write_samples, sample_tri);
 }

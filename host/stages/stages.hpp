@@ -85,11 +85,12 @@ class BinStage {
 };
 
 // 4. One work-group per tile: coverage, the alpha test, depth test, the visible
-//    triangle per pixel.
+//    triangle per pixel (and its depth, where the outputs ask for it).
 class RasterStage {
   public:
     explicit RasterStage(const ProgramInfo& p);
-    void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room);
+    void run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room,
+             const Outputs& want);
     // Several samples per pixel (in place of run, after ShadeStage::triangles): the
     // centres as run has them, the samples, and the resolve into the colour outputs,
     // coverage and sample_triangle.
@@ -101,13 +102,14 @@ class RasterStage {
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint>, Global<const cl_uint>,
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
-           Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uint>>
+           cl_uint, Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uint>>
         tiles_;
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint>, Global<const cl_uint>,
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
            Global<const ClsLight>, Global<const ClsTriShade>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>,
-           cl_uint, Global<cl_float>, cl_uint, Global<cl_uint>, Global<cl_float>, Global<cl_uint>, Global<cl_uint>>
+           cl_uint, Global<cl_float>, cl_uint, Global<cl_uint>, cl_uint, Global<cl_float>, Global<cl_uint>,
+           Global<cl_uint>>
         samples_;
 };
 

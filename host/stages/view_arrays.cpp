@@ -40,7 +40,7 @@ void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs
     f("tile_start", tile_start, tiles);
     f("tile_fill", tile_fill, tiles);
     f("tile_pieces", tile_pieces, room.pairs);
-    f("depth", depth, pixels);
+    f("depth", depth, want.depth ? pixels : 0);
     f("triangle", triangle, pixels);
     f("tile_stats", tile_stats, tiles * 2);
     f("visible", visible, triangles);

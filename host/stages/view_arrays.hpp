@@ -62,7 +62,7 @@ struct ViewArrays {
     DeviceArray<cl_uint> tile_start;     // bin: each tile's segment of tile_pieces
     DeviceArray<cl_uint> tile_fill;      // bin_scatter's cursor per tile
     DeviceArray<cl_uint> tile_pieces;    // bin -> raster: piece indices, tile by tile
-    DeviceArray<cl_float> depth;         // raster: window depth per pixel
+    DeviceArray<cl_float> depth;         // raster: window depth per pixel (when an output)
     DeviceArray<cl_uint> triangle;       // raster -> shade: the visible triangle per pixel
     DeviceArray<cl_uint> tile_stats;     // raster: fragments and covered pixels per tile
     DeviceArray<cl_uint> visible;        // raster -> shade_triangles: owns a pixel
