@@ -36,6 +36,15 @@ target_compile_definitions(clshade_tests PRIVATE
   CLSHADE_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 add_dependencies(clshade_tests clshade_cli)
 
+# Its own binary: it replaces the global operator new and delete to count allocations.
+add_executable(clshade_handover_tests main.cpp test_frame_handover.cpp)
+target_include_directories(clshade_handover_tests PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+target_link_libraries(clshade_handover_tests PRIVATE clshade Catch2::Catch2)
+target_compile_definitions(clshade_handover_tests PRIVATE
+  CLSHADE_CLI="$<TARGET_FILE:clshade_cli>"
+  CLSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  CLSHADE_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+
 # PoCL: its CPU device only, and its kernel cache inside the build tree.
 # (The sanitizer build shares build/'s cache: the kernels are the same, and PoCL's
 # compiles are what makes ASan's slow unwinding slow.)
@@ -45,11 +54,12 @@ set(CLSHADE_TEST_ENV
 # --warn NoTests: a test name CTest cannot pass through to Catch (a ';' splits it) fails
 # instead of passing with nothing run.
 catch_discover_tests(clshade_tests EXTRA_ARGS --warn NoTests)
+catch_discover_tests(clshade_handover_tests EXTRA_ARGS --warn NoTests)
 # The environment, set on the discovered tests by a file CTest reads after Catch's list:
 # catch_discover_tests(PROPERTIES ENVIRONMENT ...) would split the list and set only its
 # first entry.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/clshade_tests_env.cmake
-  "set_tests_properties(\${clshade_tests_TESTS} PROPERTIES ENVIRONMENT \"${CLSHADE_TEST_ENV}\")\n")
+  "set_tests_properties(\${clshade_tests_TESTS} \${clshade_handover_tests_TESTS} PROPERTIES ENVIRONMENT \"${CLSHADE_TEST_ENV}\")\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/clshade_tests_env.cmake)
 
 # The installed package works for a consumer (CMake package, static and shared, and
