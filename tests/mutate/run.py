@@ -49,6 +49,10 @@ GROUPS = [
     "[ref]",
 ]
 
+# Test binaries beside clshade_tests run whole after the groups (each has its own
+# reason to be apart: clshade_handover_tests replaces the global operator new).
+OTHER_BINARIES = ["clshade_handover_tests"]
+
 
 def load(path):
     cp = configparser.ConfigParser(interpolation=None, comment_prefixes=("#",), inline_comment_prefixes=None,
@@ -88,10 +92,13 @@ def run_groups(binary, kernel_dir, timeout, log):
                 "CLSHADE_DEVICE": "", "CLSHADE_KERNEL_DIR": kernel_dir})
     env.pop("CLSHADE_TESTS_ALLOW_NO_OPENCL", None)
     start = time.time()
-    for group in GROUPS:
+    runs = [(binary, group) for group in GROUPS]
+    runs += [(os.path.join(os.path.dirname(binary), other), other) for other in OTHER_BINARIES]
+    for exe, group in runs:
         try:
-            p = subprocess.run([binary, group, "--abort"], env=env, cwd=os.path.dirname(binary), capture_output=True,
-                               text=True, errors="replace", timeout=timeout)
+            p = subprocess.run([exe, "--abort"] + ([group] if exe == binary else []), env=env,
+                               cwd=os.path.dirname(binary), capture_output=True, text=True, errors="replace",
+                               timeout=timeout)
         except subprocess.TimeoutExpired as e:
             out = e.stdout or ""
             log.write("--- %s: timeout after %ds\n%s\n" % (group, timeout, out if isinstance(out, str) else ""))
@@ -120,10 +127,11 @@ def sync_source_copy():
 
 def build_copy(src, jobs, log):
     b = os.path.join(MUTATE_DIR, "build")
-    if not os.path.isfile(os.path.join(b, "CMakeCache.txt")):
-        subprocess.run(["cmake", "-S", src, "-B", b, "-DCMAKE_BUILD_TYPE=Release"], check=True, capture_output=True)
-    p = subprocess.run(["cmake", "--build", b, "-j%d" % jobs, "--target", "clshade_tests"], capture_output=True, text=True,
-                       errors="replace")
+    # Configured every time (quick when nothing changed), so that a target added since
+    # the last run exists before it is asked for.
+    subprocess.run(["cmake", "-S", src, "-B", b, "-DCMAKE_BUILD_TYPE=Release"], check=True, capture_output=True)
+    p = subprocess.run(["cmake", "--build", b, "-j%d" % jobs, "--target", "clshade_tests"] + OTHER_BINARIES,
+                       capture_output=True, text=True, errors="replace")
     if p.returncode != 0:
         log.write(p.stdout[-4000:] + p.stderr[-4000:])
     return p.returncode == 0, os.path.join(b, "tests", "clshade_tests")
