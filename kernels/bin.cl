@@ -2,15 +2,17 @@
  * scan_*: exclusive prefix sum of n uints in three deterministic passes (block sums,
  *   a scan of the block sums, then each block scanned with its offset); the total
  *   lands in total[0]. No atomics, so the result is the same on every run.
- * bin_count: each setup triangle adds 1 to the count of every tile it may touch (the
- *   tile ranges setup wrote beside the pieces: cls_pack_tiles).
- * bin_scatter: each setup triangle writes its index into every such tile's segment
- *   [tile_start, tile_start + count). The segments are sized by the counts; the list
- *   as a whole has pair_capacity places, and a frame that needs more (the scan's total
- *   says so) is drawn again with a longer list, so no pair is ever lost. The order
- *   inside a segment is not fixed (atomics); the raster resolves each pixel by the
- *   smallest (depth, triangle index), which is the same answer as OpenGL's in-order
- *   LESS test for any order, so output is exact. */
+ * Binning splits the pieces into `chunks` consecutive runs, one work-item each, and
+ * keeps a count per (chunk, tile), so that no two work-items ever write one place:
+ * bin_count: each chunk counts its pieces in every tile they may touch (the tile
+ *   ranges setup wrote beside the pieces: cls_pack_tiles).
+ * bin_offsets: per tile, the chunks' counts become starts within the tile's segment,
+ *   chunk after chunk, and their sum the tile's count, which the scan turns into the
+ *   segments [tile_start, tile_start + count).
+ * bin_scatter: each chunk writes its piece indices into those places, in order: a
+ *   tile's list is in piece order on every run. The list as a whole has pair_capacity
+ *   places, and a frame that needs more (the scan's total says so) is drawn again with
+ *   a longer list, so no pair is ever lost. */
 #include "common.h"
 
 __kernel void scan_blocks(uint n, __global const uint* in, __global uint* block_sums) {
@@ -50,59 +52,63 @@ CLS_ALWAYS_INLINE uint num_pieces(ClsView f, __global const ClsStats* stats, uin
     return f.num_triangles + min(stats->extra_pieces, extra_capacity);
 }
 
-/* Each work-item bins CLS_BIN_RUN consecutive pieces. Consecutive small pieces
- * usually fall in the same tile, so runs of single-tile pieces take one atomic per run
- * instead of one per piece. */
-__kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
-                        __global uint* tile_counts) {
+/* The pieces of chunk c: the piece count split into `chunks` consecutive runs. */
+CLS_ALWAYS_INLINE void chunk_range(ClsView f, __global const ClsStats* stats, uint extra_capacity, uint chunks, uint c,
+                                   uint* begin, uint* end) {
     uint n = num_pieces(f, stats, extra_capacity);
-    uint begin = get_global_id(0) * CLS_BIN_RUN;
-    uint end = min(begin + CLS_BIN_RUN, n);
-    uint run_tile = 0, run = 0;
+    uint span = (n + chunks - 1u) / chunks;
+    *begin = min(c * span, n);
+    *end = min(*begin + span, n);
+}
+
+/* Work-item c counts its chunk's pieces per tile in its own row of chunk_counts
+ * (chunks x tiles, zeroed): plain increments, no other work-item writes there. */
+__kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
+                        uint chunks, __global uint* chunk_counts) {
+    uint c = get_global_id(0);
+    if (c >= chunks) return;
+    uint begin, end;
+    chunk_range(f, stats, extra_capacity, chunks, c, &begin, &end);
+    __global uint* counts = chunk_counts + (size_t)c * f.tiles_x * f.tiles_y;
     for (uint i = begin; i < end; ++i) {
         int tx0, ty0, tx1, ty1;
         cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);
-        if (tx0 == tx1 && ty0 == ty1) {
-            uint tile = (uint)ty0 * f.tiles_x + (uint)tx0;
-            if (run && tile != run_tile) atomic_add(&tile_counts[run_tile], run), run = 0;
-            run_tile = tile;
-            ++run;
-            continue;
-        }
         for (int ty = ty0; ty <= ty1; ++ty)
-            for (int tx = tx0; tx <= tx1; ++tx) atomic_inc(&tile_counts[ty * f.tiles_x + tx]);
+            for (int tx = tx0; tx <= tx1; ++tx) ++counts[ty * f.tiles_x + tx];
     }
-    if (run) atomic_add(&tile_counts[run_tile], run);
 }
 
+/* Per tile: its chunks' counts become each chunk's start within the tile's segment
+ * (in chunk order), and their sum the tile's count. */
+__kernel void bin_offsets(uint num_tiles, uint chunks, __global uint* chunk_counts, __global uint* tile_counts) {
+    uint t = get_global_id(0);
+    if (t >= num_tiles) return;
+    uint sum = 0;
+    for (uint c = 0; c < chunks; ++c) {
+        uint v = chunk_counts[(size_t)c * num_tiles + t];
+        chunk_counts[(size_t)c * num_tiles + t] = sum;
+        sum += v;
+    }
+    tile_counts[t] = sum;
+}
+
+/* Work-item c writes its chunk's piece indices, in order, from its start in each
+ * tile's segment on: each tile's list comes out in piece order on every run. */
 __kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
-                          __global const uint* tile_start, __global uint* tile_fill, uint pair_capacity,
-                          __global uint* tile_tris) {
-    uint n = num_pieces(f, stats, extra_capacity);
-    uint begin = get_global_id(0) * CLS_BIN_RUN;
-    uint end = min(begin + CLS_BIN_RUN, n);
-    uint run_tile = 0, run = 0, run_first = 0;
-    for (uint i = begin; i <= end; ++i) {
-        int tx0 = 0, ty0 = 0, tx1 = -1, ty1 = -1;
-        if (i < end) cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);
-        int single = i < end && tx0 == tx1 && ty0 == ty1;
-        uint tile = single ? (uint)ty0 * f.tiles_x + (uint)tx0 : 0;
-        /* Flush the run when it ends: one atomic reserves its places. */
-        if (run && (!single || tile != run_tile)) {
-            uint at = tile_start[run_tile] + atomic_add(&tile_fill[run_tile], run);
-            for (uint k = 0; k < run && at + k < pair_capacity; ++k) tile_tris[at + k] = run_first + k;
-            run = 0;
-        }
-        if (single) {
-            if (!run) run_first = i;
-            run_tile = tile;
-            ++run;
-            continue;
-        }
+                          uint chunks, __global const uint* tile_start, __global uint* chunk_cursor,
+                          uint pair_capacity, __global uint* tile_tris) {
+    uint c = get_global_id(0);
+    if (c >= chunks) return;
+    uint begin, end;
+    chunk_range(f, stats, extra_capacity, chunks, c, &begin, &end);
+    __global uint* cursor = chunk_cursor + (size_t)c * f.tiles_x * f.tiles_y;
+    for (uint i = begin; i < end; ++i) {
+        int tx0, ty0, tx1, ty1;
+        cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);
         for (int ty = ty0; ty <= ty1; ++ty) {
             for (int tx = tx0; tx <= tx1; ++tx) {
                 uint t = ty * f.tiles_x + tx;
-                uint at = tile_start[t] + atomic_inc(&tile_fill[t]);
+                uint at = tile_start[t] + cursor[t]++;
                 if (at < pair_capacity) tile_tris[at] = i;
             }
         }

@@ -1,18 +1,25 @@
-// bin_stage.cpp: stage 3, kernels/bin.cl. Count the pieces per tile (CLS_BIN_RUN
-// pieces per work-item), scan the counts into segment starts, scatter the piece
-// indices into the segments. The scan's total is the number of (tile, piece) pairs
+// bin_stage.cpp: stage 3, kernels/bin.cl. Count the pieces per tile in consecutive
+// chunks of pieces (a count per chunk and tile: no atomics), turn them into each tile's
+// count and each chunk's place in it, scan the tile counts into segment starts, scatter
+// the piece indices into the segments. The scan's total is the number of (tile, piece) pairs
 // the view needed: past the capacity, pieces are dropped and the view drawn again.
+#include <algorithm>
+
 #include "stages/stages.hpp"
 
 namespace clshade {
 
 BinStage::BinStage(const ProgramInfo& p)
-    : count_(*p.program, p.device, "bin", "bin_count", {"f", "extra_capacity", "stats", "tiles", "tile_counts"}),
+    : max_chunks_(std::clamp<size_t>(size_t(kChunksPerComputeUnit) * p.device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>(),
+                                     1, kMaxChunks)),
+      count_(*p.program, p.device, "bin", "bin_count",
+             {"f", "extra_capacity", "stats", "tiles", "chunks", "chunk_counts"}),
+      offsets_(*p.program, p.device, "bin", "bin_offsets", {"num_tiles", "chunks", "chunk_counts", "tile_counts"}),
       scan_blocks_(*p.program, p.device, "bin", "scan_blocks", {"n", "in", "block_sums"}),
       scan_block_sums_(*p.program, p.device, "bin", "scan_block_sums", {"num_blocks", "block_sums", "total"}),
       scan_apply_(*p.program, p.device, "bin", "scan_apply", {"n", "in", "block_sums", "out"}),
       scatter_(*p.program, p.device, "bin", "bin_scatter",
-               {"f", "extra_capacity", "stats", "tiles", "tile_start", "tile_fill", "pair_capacity", "tile_tris"}) {}
+               {"f", "extra_capacity", "stats", "tiles", "chunks", "tile_start", "chunk_cursor", "pair_capacity", "tile_tris"}) {}
 
 // Exclusive scan of n uints from `in` into `out`, in blocks; the total lands in total_.
 void BinStage::scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uint>& out, cl_uint n) {
@@ -26,13 +33,18 @@ void BinStage::scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uin
 
 void BinStage::run(Queue& q, const ClsView& view, ViewArrays& a, const Capacities& room) {
     const size_t tiles = size_t(view.tiles_x) * view.tiles_y;
-    const size_t work = items(size_t(view.num_triangles) + room.extra_pieces, CLS_BIN_RUN);
-    fill_zero(q, a.tile_counts, tiles);
-    count_(q, work, view, room.extra_pieces, a.stats, a.piece_tiles, a.tile_counts);
+    const size_t pieces = size_t(view.num_triangles) + room.extra_pieces;
+    // Chunks enough to keep every compute unit busy, of at least kMinChunkPieces
+    // pieces, with at most kMaxChunkCells counters in all.
+    const size_t chunks = std::clamp<size_t>(std::min({max_chunks_, kMaxChunkCells / tiles, pieces / kMinChunkPieces}),
+                                             1, max_chunks_);
+    chunk_counts_.reserve(q.context, chunks * tiles);
+    fill_zero(q, chunk_counts_, chunks * tiles);
+    count_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, cl_uint(chunks), chunk_counts_);
+    offsets_(q, tiles, cl_uint(tiles), cl_uint(chunks), chunk_counts_, a.tile_counts);
     scan(q, a.tile_counts, a.tile_start, cl_uint(tiles));
-    fill_zero(q, a.tile_fill, tiles);
-    scatter_(q, work, view, room.extra_pieces, a.stats, a.piece_tiles, a.tile_start, a.tile_fill, room.pairs,
-             a.tile_pieces);
+    scatter_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, cl_uint(chunks), a.tile_start,
+                    chunk_counts_, room.pairs, a.tile_pieces);
 }
 
 }  // namespace clshade

@@ -63,8 +63,9 @@ class SetupStage {
     Kernel<ClsView, Global<const cl_uchar>, Global<ClsStats>> stats_;
 };
 
-// 3. Pieces sorted into per-tile lists: count, exclusive scan, scatter. Pieces past
-//    the pair capacity are dropped; pairs_needed() says how many there were.
+// 3. Pieces sorted into per-tile lists, in piece order: count per chunk of pieces and
+//    tile, exclusive scan, scatter. Pieces past the pair capacity are dropped;
+//    pairs_needed() says how many there were.
 class BinStage {
   public:
     explicit BinStage(const ProgramInfo& p);
@@ -74,14 +75,22 @@ class BinStage {
   private:
     void scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uint>& out, cl_uint n);
 
-    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, Global<cl_uint>> count_;
+    // Work-items of bin_count and bin_scatter, one chunk of pieces each: this many per
+    // compute unit at most, and kMaxChunks in all; a chunk has kMinChunkPieces pieces
+    // at least, and the (chunk, tile) counters are at most kMaxChunkCells (8 MB).
+    static constexpr size_t kChunksPerComputeUnit = 16, kMaxChunks = 1024, kMinChunkPieces = 256,
+                            kMaxChunkCells = size_t(1) << 21;
+    size_t max_chunks_;
+    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, cl_uint, Global<cl_uint>> count_;
+    Kernel<cl_uint, cl_uint, Global<cl_uint>, Global<cl_uint>> offsets_;
     Kernel<cl_uint, Global<const cl_uint>, Global<cl_uint>> scan_blocks_;
     Kernel<cl_uint, Global<cl_uint>, Global<cl_uint>> scan_block_sums_;
     Kernel<cl_uint, Global<const cl_uint>, Global<const cl_uint>, Global<cl_uint>> scan_apply_;
-    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, Global<const cl_uint>, Global<cl_uint>,
-           cl_uint, Global<cl_uint>>
+    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, cl_uint, Global<const cl_uint>,
+           Global<cl_uint>, cl_uint, Global<cl_uint>>
         scatter_;
     DeviceArray<cl_uint> block_sums_, total_;
+    DeviceArray<cl_uint> chunk_counts_;  // chunks x tiles: counts, then each chunk's cursor in each tile
 };
 
 // 4. One work-group per tile: coverage, the alpha test, depth test, the visible

@@ -38,7 +38,6 @@ void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs
     f("stats", stats, 1);
     f("tile_counts", tile_counts, tiles);
     f("tile_start", tile_start, tiles);
-    f("tile_fill", tile_fill, tiles);
     f("tile_pieces", tile_pieces, room.pairs);
     f("depth", depth, want.depth ? pixels : 0);
     f("triangle", triangle, pixels);

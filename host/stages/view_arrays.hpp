@@ -60,7 +60,6 @@ struct ViewArrays {
     DeviceArray<ClsStats> stats;         // setup's counters -> bin (the piece count), read back
     DeviceArray<cl_uint> tile_counts;    // bin: pieces per tile
     DeviceArray<cl_uint> tile_start;     // bin: each tile's segment of tile_pieces
-    DeviceArray<cl_uint> tile_fill;      // bin_scatter's cursor per tile
     DeviceArray<cl_uint> tile_pieces;    // bin -> raster: piece indices, tile by tile
     DeviceArray<cl_float> depth;         // raster: window depth per pixel (when an output)
     DeviceArray<cl_uint> triangle;       // raster -> shade: the visible triangle per pixel

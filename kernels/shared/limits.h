@@ -28,9 +28,6 @@
 #define CLS_SCAN_BLOCK_LOG2 10
 #define CLS_SCAN_BLOCK (1 << CLS_SCAN_BLOCK_LOG2)
 
-/* Binning: each work-item takes 2^5 consecutive pieces. */
-#define CLS_BIN_RUN_LOG2 5
-#define CLS_BIN_RUN (1 << CLS_BIN_RUN_LOG2)
 
 /* Margin under a piece's least vertex depth within which its interpolated depths may
  * fall by rounding (they are convex combinations of the vertex depths up to ~1e-7). */
