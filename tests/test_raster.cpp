@@ -477,6 +477,10 @@ TEST_CASE("the same scene twice is bit-identical", "[cl][determinism]") {
     cl->upload(test::tricky_scene());
     Frame a = cl->render(), b = cl->render();
     CHECK(test::identical(a, b));
+    // The tiles' lists are in piece order (nothing here is clipped), so even the work
+    // the raster did, which depends on that order, is the same.
+    CHECK(a.stats.fragments == b.stats.fragments);
+    CHECK(a.stats.clipped_split == 0);
     // Equal depth: the earlier object (the red sphere) keeps the pixel.
     size_t green = 0;
     for (size_t p = 0; p < a.triangle.size(); ++p) {
@@ -501,7 +505,9 @@ TEST_CASE("work-group size does not change a bit, lane width only the last bit o
             auto r = test::cl_renderer(o);
             r->upload(s);
             INFO("local size " << local << ", lanes " << lanes);
-            CHECK(test::identical(r->render(), expect));
+            Frame f = r->render();
+            CHECK(test::identical(f, expect));
+            CHECK(f.stats.fragments == expect.stats.fragments);
         }
         // Another lane width is another build of the kernels: PoCL's scalar and vector
         // math may round differently in the last bit, but coverage and depth are exact.

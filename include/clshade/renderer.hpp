@@ -82,9 +82,10 @@ struct RenderStats {
     uint64_t setup_triangles = 0;
     uint64_t fragments = 0;       // covered pixel centres tested for depth (the OpenCL renderer
                                   // skips triangles wholly behind a tile first; the reference not;
-                                  // which it skips depends on the order of a tile's list, built
-                                  // with atomics, so this count may differ between runs: the
-                                  // image and every other counter do not)
+                                  // which it skips depends on the order of a tile's list: piece
+                                  // order, where the pieces of clipped triangles are placed by an
+                                  // atomic, so with clipping this count may differ between runs:
+                                  // the image and every other counter do not)
     uint64_t pixels_covered = 0;  // pixels with a triangle after the depth test
     uint64_t tile_pairs = 0;      // (16 x 16 tile, setup triangle) pairs binned (0 on the reference)
     std::vector<std::pair<std::string, double>> stage_ms;  // device time per stage
