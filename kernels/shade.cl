@@ -233,7 +233,12 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
         }
     }
     floatN c[4];
-    cls_shade_block(ids, cx, cy, f, materials, lights, tri_shade, textures, texels, c);
+    if (cls_any_n(vloadN(0, ids) != (uintN)(CLS_NO_TRIANGLE))) {
+        cls_shade_block(ids, cx, cy, f, materials, lights, tri_shade, textures, texels, c);
+    } else { /* background only */
+        c[0] = (floatN)(f.background.x), c[1] = (floatN)(f.background.y);
+        c[2] = (floatN)(f.background.z), c[3] = (floatN)(f.background.w);
+    }
     floatN r = c[0], g = c[1], b = c[2], a = c[3];
 
     /* Write float and/or 8-bit colour (packed RGBA, one vector store when the block is
