@@ -258,6 +258,7 @@ class ClRenderer final : public Renderer {
           variant_(program_variant(q_, opt.lanes)),
           outputs_(opt.outputs),
           profiling_((q_.queue.getInfo<CL_QUEUE_PROPERTIES>() & CL_QUEUE_PROFILING_ENABLE) != 0),
+          host_unified_memory_(q_.device.getInfo<CL_DEVICE_HOST_UNIFIED_MEMORY>() == CL_TRUE),
           global_memory_(q_.device.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>()),
           max_buffer_(q_.device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>()),
           texture_memory_(opt.texture_memory ? opt.texture_memory : max_buffer_),
@@ -346,6 +347,11 @@ class ClRenderer final : public Renderer {
         StageEvents events;
         std::vector<cl::Event> wait;                // what its first command waits for (then cleared)
         std::vector<DeviceGeometryRange> geometry;  // the caller's device geometry when it was enqueued
+        // The 8-bit colour written straight into out.colour8 (direct_colour8), mapped
+        // for reading on map_queue once the view is drawn.
+        cl::Buffer colour8_host;
+        void* colour8_mapped = nullptr;
+        cl::CommandQueue map_queue;
     };
 
     // A batch chained by events (enqueue_chained), the worker's until `done`.
@@ -526,6 +532,8 @@ class ClRenderer final : public Renderer {
         write(q, scene_arrays_.objects, p.view.objects, CL_FALSE);
         write(q, scene_arrays_.lights, p.view.lights, CL_FALSE);
         arrays_.reserve(q.context, view, p.room, p.want, needs(p));
+        direct_colour8(p, q);
+        arrays_.colour8_host = p.colour8_host;
         Pipeline& s = *p.pipe;
         if (!p.geometry.empty()) s.vertex.gather(q, view, p.geometry, scene_arrays_, arrays_);
 
@@ -545,6 +553,29 @@ class ClRenderer final : public Renderer {
 
         q.events = nullptr;
         read_back(p, q.queue);
+        arrays_.colour8_host = cl::Buffer();  // (every view sets it; this drops the frame's buffer early)
+    }
+
+    // On a device that shares the host's memory, a frame read back to the host gets its
+    // 8-bit colour written by the kernels straight into its pixels: no read-back copy
+    // (8 MB a 1080p frame).
+    void direct_colour8(Pending& p, Queue& q) {
+        release_colour8(p);
+        if (!host_unified_memory_ || !p.want.colour8 || !p.read_outputs || p.targets) return;
+        const ClsView& view = p.view.params;
+        std::vector<unsigned char>& pixels = (p.out.colour8 = Image8{int(view.width), int(view.height), 4, {}}).pixels;
+        pixels.resize(size_t(view.width) * view.height * 4);
+        p.colour8_host = cl::Buffer(q.context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, pixels.size(), pixels.data());
+    }
+
+    // Once the view's map has completed, the frame's pixels hold what the kernels wrote
+    // (a mapping of a CL_MEM_USE_HOST_PTR buffer is its host memory: clEnqueueMapBuffer);
+    // the buffer goes.
+    void release_colour8(Pending& p) {
+        if (!p.colour8_host()) return;
+        if (p.colour8_mapped) p.map_queue.enqueueUnmapMemObject(p.colour8_host, p.colour8_mapped);
+        p.colour8_host = cl::Buffer();
+        p.colour8_mapped = nullptr;
     }
 
     static ViewNeeds needs(const Pending& p) { return ViewNeeds{p.view.textured_gouraud, !p.geometry.empty()}; }
@@ -576,7 +607,7 @@ class ClRenderer final : public Renderer {
             auto copy = [&](cl_mem to, const cl::Buffer& from, size_t bytes) {
                 if (to) q.enqueueCopyBuffer(from, cl::Buffer(to, true), 0, 0, bytes);
             };
-            copy(t.colour8, arrays_.colour8.buffer(), pixels * 4);
+            copy(t.colour8, arrays_.colour8_target(), pixels * 4);
             copy(t.colour, arrays_.colour.buffer(), pixels * 16);
             copy(t.depth, arrays_.depth.buffer(), pixels * 4);
             copy(t.triangle, arrays_.triangle.buffer(), pixels * 4);
@@ -593,7 +624,10 @@ class ClRenderer final : public Renderer {
         const Outputs& want = p.want;
         Frame& out = p.out;
         if (want.colour) read(q, arrays_.colour, pixels, (out.colour = Image(w, h, 4)).pixels.data());
-        if (want.colour8) {
+        if (p.colour8_host()) {
+            p.map_queue = q;
+            p.colour8_mapped = q.enqueueMapBuffer(p.colour8_host, CL_FALSE, CL_MAP_READ, 0, pixels * 4);
+        } else if (want.colour8) {
             out.colour8 = Image8{w, h, 4, std::vector<unsigned char>(pixels * 4)};
             read(q, arrays_.colour8, pixels, out.colour8.pixels.data());
         }
@@ -621,6 +655,7 @@ class ClRenderer final : public Renderer {
 
     // The finished view's frame, with its counters and stage times.
     Frame finish(Pending& p) {
+        release_colour8(p);
         Frame out = std::move(p.out);
         const int w = int(p.view.params.width), h = int(p.view.params.height);
         Image* three[3] = {&out.normal_eye, &out.normal_world, &out.barycentric};
@@ -672,6 +707,7 @@ class ClRenderer final : public Renderer {
     bool hold_binaries_ = false;              // warmup(): no binary until store_binary()
     Outputs outputs_;
     bool profiling_;
+    bool host_unified_memory_;  // the device's memory is the host's (direct_colour8)
     uint64_t global_memory_, max_buffer_;  // the device's memory, and its largest buffer
     uint64_t texture_memory_;              // bytes for the texel array
     std::vector<std::string> upload_warnings_;

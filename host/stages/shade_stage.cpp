@@ -29,7 +29,7 @@ void ShadeStage::triangles(Queue& q, const ClsView& view, const SceneArrays& sce
 void ShadeStage::pixels(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want) {
     pixels_(q, items(size_t(view.width) * view.height, lanes_), view, a.triangle, scene.materials, scene.lights,
             a.tri_shade, scene.textures, scene.texels, cl_uint(want.colour), a.colour, cl_uint(want.colour8),
-            a.colour8);
+            Global<cl_uchar4>(a.colour8_target()));
 }
 
 void ShadeStage::extras(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want,

@@ -68,6 +68,10 @@ struct ViewArrays {
     DeviceArray<ClsTriShade> tri_shade;  // shade_triangles -> shade_pixels
     DeviceArray<cls_float4> colour;      // the outputs asked for (others stay at 16 bytes)
     DeviceArray<cl_uchar4> colour8;
+    // Set for one view, where its 8-bit colour goes instead of colour8: the frame's own
+    // memory (a CL_MEM_USE_HOST_PTR buffer; the renderer decides, pipeline.cpp).
+    cl::Buffer colour8_host;
+    const cl::Buffer& colour8_target() const { return colour8_host() ? colour8_host : colour8.buffer(); }
     DeviceArray<cl_uint> object;
     DeviceArray<cl_float> eye_distance;
     DeviceArray<cls_float4> normal_eye, normal_world, barycentric;
