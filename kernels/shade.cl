@@ -9,6 +9,13 @@
  * shade_extras: the optional per-pixel outputs besides colour (one work-item per pixel). */
 #include "shared/coverage.h"
 #include "fragment.h"
+/* On CPU devices shade_pixels asks for the shading records of the block this many
+ * blocks ahead: the records are scattered by triangle index, and waiting for each one
+ * was a third of the shading pass (1M sphere, gouraud: shade_pixels 15.5 -> 9.1 ms;
+ * distance 4 against 2 and 8). Like the raster's, GPUs have their own ways. */
+#if CLS_LANES > 1
+#define CLS_SHADE_AHEAD 4
+#endif
 
 /* How many of a record's planes a[0..] its mode has (types.h), textured ones besides
  * their (s, t) planes a[10], a[11]. */
@@ -134,6 +141,14 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
                                        __global const ClsSetupTri* setup, __global const uint* visible,
                                        uint every_drawn, __global const uchar* outcome, __global ClsTriShade* shade) {
     if (base >= f.num_triangles) return;
+    /* Most blocks of a scene seen at a distance have no triangle to do. */
+    int todo = 0;
+    for (int l = 0; l < CLS_LANES; ++l) {
+        uint t = base + (uint)l;
+        todo |= t < f.num_triangles &&
+                (every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) == CLS_SETUP_DRAWN : visible[t] != 0u);
+    }
+    if (!todo) return;
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
      * eye-space point and normal. */
     float clip[12][CLS_LANES], origin[2][CLS_LANES], light_in[6][CLS_LANES];
@@ -206,6 +221,26 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
                          setup, visible, every_drawn, outcome, shade);
 }
 
+#ifdef CLS_SHADE_AHEAD
+/* The records of the triangles of the block at `first` on their way to the cache: the
+ * first 112 bytes of each (every mode's planes but the textured and coloured ones),
+ * which span at most three cache lines. */
+CLS_ALWAYS_INLINE void prefetch_records(uint first, uint pixels, __global const uint* vis_tri,
+                                        __global const ClsTriShade* tri_shade) {
+    uintN ids = first + CLS_LANES <= pixels ? vloadN(0, vis_tri + first) : (uintN)(CLS_NO_TRIANGLE);
+    if (!cls_any_n(ids != (uintN)(CLS_NO_TRIANGLE))) return;
+    uint id[CLS_LANES];
+    vstoreN(ids, 0, id);
+    for (int l = 0; l < CLS_LANES; ++l) {
+        if (id[l] == CLS_NO_TRIANGLE || (l > 0 && id[l] == id[l - 1])) continue;
+        __global const char* record = (__global const char*)&tri_shade[id[l]];
+        __builtin_prefetch(record);
+        __builtin_prefetch(record + 48);
+        __builtin_prefetch(record + 96);
+    }
+}
+#endif
+
 CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* vis_tri,
                                     __global const ClsMaterial* materials, __global const ClsLight* lights,
                                     __global const ClsTriShade* tri_shade, __global const ClsTexture* textures,
@@ -232,6 +267,9 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
             cy[l] = (float)y + 0.5f;
         }
     }
+#ifdef CLS_SHADE_AHEAD
+    prefetch_records(base + CLS_SHADE_AHEAD * CLS_LANES, pixels, vis_tri, tri_shade);
+#endif
     floatN c[4];
     if (cls_any_n(vloadN(0, ids) != (uintN)(CLS_NO_TRIANGLE))) {
         cls_shade_block(ids, cx, cy, f, materials, lights, tri_shade, textures, texels, c);
