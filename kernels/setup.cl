@@ -10,6 +10,14 @@
  * triangle would serialize both cores on one cache line). */
 #include "common.h"
 
+/* On CPU devices setup_triangles asks for the vertices of the triangles this many
+ * blocks ahead: a mesh's triangles name its vertices in no order the hardware can
+ * guess, and setup waited on them (engine 3.9 -> 3.2 ms, 1M sphere 26 -> 24; distance
+ * 4 against 2 and 8, alike). */
+#if CLS_LANES > 1
+#define CLS_SETUP_AHEAD 4u
+#endif
+
 /* Slot `slot` holds the piece, and `tiles` its tile range (cls_pack_tiles). */
 CLS_ALWAYS_INLINE void put_piece(__global ClsSetupTri* setup, __global uint2* tiles, uint slot, const ClsSetupTri* p) {
     setup[slot] = *p;
@@ -158,6 +166,14 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
                               __global const ClsVertexOut* verts, uint extra_capacity, __global ClsSetupTri* setup,
                               __global uint2* tiles, __global uchar* outcome, __global ClsStats* stats) {
     if (base >= f.num_triangles) return;
+#ifdef CLS_SETUP_AHEAD
+    for (uint t = base + CLS_SETUP_AHEAD * CLS_LANES, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
+        ClsTriangleIn ahead = tris[t];
+        __builtin_prefetch(&verts[ahead.v0].clip);
+        __builtin_prefetch(&verts[ahead.v1].clip);
+        __builtin_prefetch(&verts[ahead.v2].clip);
+    }
+#endif
     /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate). */
     float clip[12][CLS_LANES];
     CLS_FILL_ROWS(clip, 12, 1.0f);

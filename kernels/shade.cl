@@ -16,6 +16,11 @@
 #if CLS_LANES > 1
 #define CLS_SHADE_AHEAD 4
 #endif
+/* And shade_triangles for the vertices and pieces of the triangles 2 blocks ahead (8
+ * lights, gouraud: 5.8 -> 4.6 ms; engine 1.65 -> 1.25; distance 2 against 4). */
+#if CLS_LANES > 1
+#define CLS_SHADE_TRIANGLES_AHEAD 2u
+#endif
 
 /* How many of a record's planes a[0..] its mode has (types.h), textured ones besides
  * their (s, t) planes a[10], a[11]. */
@@ -128,6 +133,28 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
     }
 }
 
+#ifdef CLS_SHADE_TRIANGLES_AHEAD
+/* What shade_triangle_items will read of the triangles of the block at `first` that it
+ * has to do, on its way to the cache: the piece (its origin) and each vertex's first
+ * 64 bytes (clip position, eye position and normal, front colour), at most two cache
+ * lines of a 96-byte record. */
+CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const ClsTriangleIn* tris,
+                                          __global const ClsVertexOut* verts, __global const ClsSetupTri* setup,
+                                          __global const uint* visible, uint every_drawn,
+                                          __global const uchar* outcome) {
+    for (uint t = first, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
+        if (every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) != CLS_SETUP_DRAWN : visible[t] == 0u) continue;
+        ClsTriangleIn tri = tris[t];
+        __builtin_prefetch(&setup[t]);
+        uint vi[3] = {tri.v0, tri.v1, tri.v2};
+        for (int k = 0; k < 3; ++k) {
+            __builtin_prefetch(&verts[vi[k]]);
+            __builtin_prefetch((__global const char*)&verts[vi[k]] + 48);
+        }
+    }
+}
+#endif
+
 /* The visible triangles' shading data, CLS_LANES triangles per work-item: flat ones
  * lit once at the eye-space centroid with the geometric normal of the counter-clockwise
  * winding (negated for back faces under two-sided lighting; textured: the lighting's
@@ -148,6 +175,10 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         todo |= t < f.num_triangles &&
                 (every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) == CLS_SETUP_DRAWN : visible[t] != 0u);
     }
+#ifdef CLS_SHADE_TRIANGLES_AHEAD
+    prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, f, tris, verts, setup, visible, every_drawn,
+                       outcome);
+#endif
     if (!todo) return;
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
      * eye-space point and normal. */
