@@ -300,6 +300,10 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
     }
 #ifdef CLS_SHADE_AHEAD
     prefetch_records(base + CLS_SHADE_AHEAD * CLS_LANES, pixels, vis_tri, tri_shade);
+    /* And the ids 16 blocks (1 KB) ahead: a work-group's 4 KB of them, the other thread
+     * taking the next, is too short a stream for the hardware's prefetcher (engine
+     * gouraud shade_pixels 4.5 -> 3.6 ms; 8 blocks ahead: less). */
+    __builtin_prefetch(vis_tri + base + 16u * CLS_LANES);
 #endif
     floatN c[4];
     if (cls_any_n(vloadN(0, ids) != (uintN)(CLS_NO_TRIANGLE))) {
