@@ -707,7 +707,7 @@ class ClRenderer final : public Renderer {
     bool hold_binaries_ = false;              // warmup(): no binary until store_binary()
     Outputs outputs_;
     bool profiling_;
-    bool host_unified_memory_;  // the device's memory is the host's (direct_colour8)
+    bool host_unified_memory_;             // the device's memory is the host's (direct_colour8)
     uint64_t global_memory_, max_buffer_;  // the device's memory, and its largest buffer
     uint64_t texture_memory_;              // bytes for the texel array
     std::vector<std::string> upload_warnings_;

@@ -95,8 +95,8 @@ __kernel void bin_offsets(uint num_tiles, uint chunks, __global uint* chunk_coun
 /* Work-item c writes its chunk's piece indices, in order, from its start in each
  * tile's segment on: each tile's list comes out in piece order on every run. */
 __kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
-                          uint chunks, __global const uint* tile_start, __global uint* chunk_cursor,
-                          uint pair_capacity, __global uint* tile_tris) {
+                          uint chunks, __global const uint* tile_start, __global uint* chunk_cursor, uint pair_capacity,
+                          __global uint* tile_tris) {
     uint c = get_global_id(0);
     if (c >= chunks) return;
     uint begin, end;

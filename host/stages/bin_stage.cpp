@@ -10,8 +10,8 @@
 namespace clshade {
 
 BinStage::BinStage(const ProgramInfo& p)
-    : max_chunks_(std::clamp<size_t>(size_t(kChunksPerComputeUnit) * p.device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>(),
-                                     1, kMaxChunks)),
+    : max_chunks_(std::clamp<size_t>(size_t(kChunksPerComputeUnit) * p.device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>(), 1,
+                                     kMaxChunks)),
       count_(*p.program, p.device, "bin", "bin_count",
              {"f", "extra_capacity", "stats", "tiles", "chunks", "chunk_counts"}),
       offsets_(*p.program, p.device, "bin", "bin_offsets", {"num_tiles", "chunks", "chunk_counts", "tile_counts"}),
@@ -19,7 +19,8 @@ BinStage::BinStage(const ProgramInfo& p)
       scan_block_sums_(*p.program, p.device, "bin", "scan_block_sums", {"num_blocks", "block_sums", "total"}),
       scan_apply_(*p.program, p.device, "bin", "scan_apply", {"n", "in", "block_sums", "out"}),
       scatter_(*p.program, p.device, "bin", "bin_scatter",
-               {"f", "extra_capacity", "stats", "tiles", "chunks", "tile_start", "chunk_cursor", "pair_capacity", "tile_tris"}) {}
+               {"f", "extra_capacity", "stats", "tiles", "chunks", "tile_start", "chunk_cursor", "pair_capacity",
+                "tile_tris"}) {}
 
 // Exclusive scan of n uints from `in` into `out`, in blocks; the total lands in total_.
 void BinStage::scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uint>& out, cl_uint n) {
@@ -36,8 +37,8 @@ void BinStage::run(Queue& q, const ClsView& view, ViewArrays& a, const Capacitie
     const size_t pieces = size_t(view.num_triangles) + room.extra_pieces;
     // Chunks enough to keep every compute unit busy, of at least kMinChunkPieces
     // pieces, with at most kMaxChunkCells counters in all.
-    const size_t chunks = std::clamp<size_t>(std::min({max_chunks_, kMaxChunkCells / tiles, pieces / kMinChunkPieces}),
-                                             1, max_chunks_);
+    const size_t chunks =
+        std::clamp<size_t>(std::min({max_chunks_, kMaxChunkCells / tiles, pieces / kMinChunkPieces}), 1, max_chunks_);
     chunk_counts_.reserve(q.context, chunks * tiles);
     fill_zero(q, chunk_counts_, chunks * tiles);
     count_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, cl_uint(chunks), chunk_counts_);

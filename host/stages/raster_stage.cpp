@@ -38,8 +38,9 @@ void RasterStage::run_samples(Queue& q, const ClsView& view, const SceneArrays& 
     samples_.launch(q, tiles * local_, local_, view, a.pieces, room.pairs, a.tile_pieces, a.tile_start, a.tile_counts,
                     scene.triangles, a.vertices, scene.vertex_attrs, scene.objects, scene.materials, scene.textures,
                     scene.texels, scene.lights, a.tri_shade, cl_uint(want.colour), a.colour, cl_uint(want.colour8),
-                    Global<cl_uchar4>(a.colour8_target()), cl_uint(want.coverage), a.coverage, cl_uint(want.sample_triangle), a.sample_triangle,
-                    cl_uint(want.depth), a.depth, a.triangle, a.tile_stats);
+                    Global<cl_uchar4>(a.colour8_target()), cl_uint(want.coverage), a.coverage,
+                    cl_uint(want.sample_triangle), a.sample_triangle, cl_uint(want.depth), a.depth, a.triangle,
+                    a.tile_stats);
 }
 
 }  // namespace clshade

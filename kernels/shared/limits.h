@@ -28,7 +28,6 @@
 #define CLS_SCAN_BLOCK_LOG2 10
 #define CLS_SCAN_BLOCK (1 << CLS_SCAN_BLOCK_LOG2)
 
-
 /* Margin under a piece's least vertex depth within which its interpolated depths may
  * fall by rounding (they are convex combinations of the vertex depths up to ~1e-7). */
 #define CLS_ZMIN_MARGIN 1e-6f
