@@ -64,7 +64,11 @@ TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn ag
     // max(4 * triangles + tiles, 1024).
     INFO(n.pairs << " pairs for " << n.triangles << " triangles over " << n.tiles << " tiles");
     REQUIRE(n.pairs > std::max<uint64_t>(4 * n.triangles + n.tiles, 1024) * 2);
-    auto cl = test::cl_renderer();
+    // With the 8-bit colour too: on a device sharing the host's memory the kernels write
+    // it into the frame itself, which a redraw must leave holding the final image.
+    RenderOptions o;
+    o.outputs.colour8 = true;
+    auto cl = test::cl_renderer(o);
     REQUIRE_CL(cl);
     auto ref = open_renderer("reference");
     cl->upload(s);
@@ -73,9 +77,10 @@ TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn ag
     render_twice(*cl, expect, [&](const Frame& a) {
         CHECK(a.stats.pixels_covered == uint64_t(s.image.width) * s.image.height);
         CHECK(a.stats.tile_pairs == n.pairs);
+        CHECK(a.colour8.pixels == to_8bit(a.colour).pixels);
     });
     // A batch of views, each overflowing in turn (a new renderer starts from the guess).
-    auto fresh = test::cl_renderer();
+    auto fresh = test::cl_renderer(o);
     fresh->upload(s);
     Camera moved = s.camera;
     moved.eye = glm::vec3(0.3f, -0.2f, 4.0f);
@@ -83,6 +88,7 @@ TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn ag
     CHECK(test::compare(frames[0], expect, test::kColourTolerance).ok());
     CHECK(test::compare(frames[2], expect, test::kColourTolerance).ok());
     CHECK(test::compare(frames[1], ref->render(moved), test::kColourTolerance).ok());
+    for (const Frame& f : frames) CHECK(f.colour8.pixels == to_8bit(f.colour).pixels);
 }
 
 TEST_CASE("a view with more clipped pieces than the extra region holds is drawn again and matches", "[cl][overflow]") {
