@@ -1,5 +1,6 @@
 // bench_batch: throughput of many views of one real mesh (the 2CylinderEngine, 64 orbit
-// views at 640x480, 8-bit colour): render_batch, one render() call per view in the same
+// views at 640x480, 8-bit colour): render_batch, render_into (the same batch into the
+// caller's 64 images, kept from batch to batch), one render() call per view in the same
 // process, and one `clshade render` process per view (scene file, start-up, mesh load,
 // render, PNG), in the same run. Usage: clshade_bench_batch [CLSHADE_CLI] [--device SPEC]
 #include <chrono>
@@ -41,12 +42,19 @@ int main(int argc, char** argv) {
     r->upload(scene);
     r->render_batch({views.front()});  // warm-up
 
+    std::vector<std::vector<unsigned char>> images(n, std::vector<unsigned char>(640 * 480 * 4));
+    std::vector<clshade::HostTargets> targets(n);
+    for (size_t i = 0; i < n; ++i) targets[i].colour8 = images[i].data();
+
     // Alternate the in-process ways three times; take the best (least disturbed) of each.
-    double batch = 1e30, single = 1e30;
+    double batch = 1e30, into = 1e30, single = 1e30;
     for (int round = 0; round < 3; ++round) {
         auto t0 = Clock::now();
         std::vector<clshade::Frame> frames = r->render_batch(views);
         batch = std::min(batch, seconds_since(t0));
+        t0 = Clock::now();
+        r->render_into(views, targets);
+        into = std::min(into, seconds_since(t0));
         t0 = Clock::now();
         for (const auto& c : cams) r->render(c);
         single = std::min(single, seconds_since(t0));
@@ -80,6 +88,7 @@ int main(int argc, char** argv) {
     std::printf("device: %s\n64 views of the engine at 640x480, 8-bit colour\n", r->device_name().c_str());
     std::printf("render_batch (64 views, one call):   %7.1f frames/s  (%.1f ms per frame)\n", n / batch,
                 1e3 * batch / n);
+    std::printf("render_into (64 views, one call):    %7.1f frames/s  (%.1f ms per frame)\n", n / into, 1e3 * into / n);
     std::printf("render() per view, same process:     %7.1f frames/s  (%.1f ms per frame)\n", n / single,
                 1e3 * single / n);
     std::printf("clshade render, one process per view: %6.1f frames/s  (%.1f ms per frame, %zu processes timed)\n",

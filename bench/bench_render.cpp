@@ -2,8 +2,10 @@
 // rendering the same scenes side by side, rounds alternating so that machine noise
 // hits all of them. Prints a table and the clshade/llvmpipe ratio per row; writes CSV
 // and JSON. Usage: clshade_bench [--quick] [--device SPEC] [--csv F] [--json F] [--only TEXT]
-// (--only: rows whose "scene shading" name contains TEXT). clshade returns 8-bit colour
-// only, as llvmpipe does into its OSMesa buffer.
+// (--only: rows whose "scene shading" name contains TEXT). clshade makes 8-bit colour
+// only, and is timed rendering it into the caller's memory (render_into, one buffer kept
+// from frame to frame) as llvmpipe renders into its OSMesa buffer, and through render()
+// (a new frame each time).
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -53,7 +55,7 @@ struct Result {
     std::string name, shading;
     size_t triangles = 0, pixels = 0;
     bool accounted = false;  // triangles in = drawn + culled + clipped away
-    double cl_ms = NAN, ref_ms = NAN, gl_ms = NAN, peak_mib = NAN, agree = NAN;
+    double cl_ms = NAN, render_ms = NAN, ref_ms = NAN, gl_ms = NAN, peak_mib = NAN, agree = NAN;
     uint64_t covered = 0;
     std::vector<std::pair<std::string, double>> stages;
 };
@@ -190,14 +192,23 @@ int main(int argc, char** argv) {
                 use_gl = false;
             }
         }
-        std::vector<double> cl_ms, gl_ms, ref_ms;
+        std::vector<double> cl_ms, render_ms, gl_ms, ref_ms;
         std::map<std::string, std::vector<double>> stages;
+        std::vector<unsigned char> into(r.pixels * 4);
+        clshade::HostTargets target;
+        target.colour8 = into.data();
+        const std::vector<clshade::View> view = {clshade::View{scene.camera, {}}};
         for (int round = 0; round < rounds; ++round) {
             for (int i = 0; i < frames / rounds; ++i) {
                 auto t0 = Clock::now();
-                frame = cl->render();
+                frame = std::move(cl->render_into(view, {target}).front());
                 cl_ms.push_back(ms_since(t0));
                 for (auto& [stage, ms] : frame.stats.stage_ms) stages[stage].push_back(ms);
+            }
+            for (int i = 0; i < frames / rounds; ++i) {
+                auto t0 = Clock::now();
+                frame = cl->render();
+                render_ms.push_back(ms_since(t0));
             }
             if (use_gl) {
                 for (int i = 0; i < frames / rounds; ++i) {
@@ -217,6 +228,7 @@ int main(int argc, char** argv) {
             }
         }
         r.cl_ms = median(cl_ms);
+        r.render_ms = median(render_ms);
         r.gl_ms = median(gl_ms);
         r.ref_ms = median(ref_ms);
         for (auto& [stage, v] : stages) r.stages.emplace_back(stage, median(v));
@@ -227,8 +239,9 @@ int main(int argc, char** argv) {
             };
             return idx(a.first) < idx(b.first);
         });
-        std::printf("%-20s %-8s clshade %8.2f ms  llvmpipe %8.2f ms  ratio %5.2fx  reference %8.1f ms  | ",
-                    r.name.c_str(), r.shading.c_str(), r.cl_ms, r.gl_ms, r.gl_ms / r.cl_ms, r.ref_ms);
+        std::printf(
+            "%-20s %-8s clshade %8.2f ms  llvmpipe %8.2f ms  ratio %5.2fx  render() %8.2f ms  reference %8.1f ms  | ",
+            r.name.c_str(), r.shading.c_str(), r.cl_ms, r.gl_ms, r.gl_ms / r.cl_ms, r.render_ms, r.ref_ms);
         for (auto& [stage, ms] : r.stages) std::printf("%s %.2f ", stage.c_str(), ms);
         std::printf("| %.1f Mtri/s %.1f Mpix/s peak %.0f MiB agree %.3f%s\n", r.triangles / r.cl_ms / 1e3,
                     r.covered / r.cl_ms / 1e3, r.peak_mib, r.agree, r.accounted ? "" : " TRIANGLES NOT ACCOUNTED FOR");
@@ -240,7 +253,7 @@ int main(int argc, char** argv) {
     std::ofstream c(csv);
     c << "scene,shading,triangles,pixels,covered,clshade_ms,llvmpipe_ms,reference_ms,speedup_vs_llvmpipe,"
          "vertex_ms,setup_ms,bin_ms,raster_ms,shade_ms,mtri_per_s,mpix_per_s,peak_mib,agree_8_255,triangles_"
-         "accounted\n";
+         "accounted,render_ms\n";
     std::ostringstream j;
     j << "{\n  \"clshade_device\": \"" << cl->device_name() << "\",\n  \"llvmpipe\": \"" << gl_name
       << "\",\n  \"rows\": [\n";
@@ -250,9 +263,11 @@ int main(int argc, char** argv) {
         c << r.name << "," << r.shading << "," << r.triangles << "," << r.pixels << "," << r.covered << "," << r.cl_ms
           << "," << r.gl_ms << "," << r.ref_ms << "," << r.gl_ms / r.cl_ms << "," << st["vertex"] << "," << st["setup"]
           << "," << st["bin"] << "," << st["raster"] << "," << st["shade"] << "," << r.triangles / r.cl_ms / 1e3 << ","
-          << r.covered / r.cl_ms / 1e3 << "," << r.peak_mib << "," << r.agree << "," << r.accounted << "\n";
+          << r.covered / r.cl_ms / 1e3 << "," << r.peak_mib << "," << r.agree << "," << r.accounted << ","
+          << r.render_ms << "\n";
         j << "    {\"scene\": \"" << r.name << "\", \"shading\": \"" << r.shading
           << "\", \"triangles\": " << r.triangles << ", \"pixels\": " << r.pixels << ", \"clshade_ms\": " << r.cl_ms
+          << ", \"render_ms\": " << r.render_ms
           << ", \"llvmpipe_ms\": " << (std::isnan(r.gl_ms) ? std::string("null") : std::to_string(r.gl_ms))
           << ", \"reference_ms\": " << (std::isnan(r.ref_ms) ? std::string("null") : std::to_string(r.ref_ms))
           << ", \"stages_ms\": {";

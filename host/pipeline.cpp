@@ -91,6 +91,17 @@ class ClRenderer final : public Renderer {
     // dropped without get(), or outlive the renderer, and a redraw after an overflow
     // always uses the scene the batch was enqueued with.
     std::future<std::vector<Frame>> render_async(const std::vector<View>& views) override {
+        return start_batch(views, nullptr);
+    }
+
+    // render_into: the outputs with a target are read (and on a device that shares the
+    // host's memory, the 8-bit colour written by the kernels) straight into it.
+    std::vector<Frame> render_batch_into(const std::vector<View>& views, const std::vector<HostTargets>& targets) {
+        return start_batch(views, &targets).get();
+    }
+
+    // render_async, with each view's host targets if given (render_into).
+    std::future<std::vector<Frame>> start_batch(const std::vector<View>& views, const std::vector<HostTargets>* host) {
         if (!uploaded_) throw InputError(kNothingUploaded);
         // Batches whose futures are gone: finish them now, so that they do not pile up.
         for (auto it = in_flight_.begin(); it != in_flight_.end();) {
@@ -101,6 +112,7 @@ class ClRenderer final : public Renderer {
         batch->pending.resize(views.size());
         for (size_t i = 0; i < views.size(); ++i) {
             prepare(batch->pending[i], views[i]);
+            if (host) batch->pending[i].host = (*host)[i];
         }
         in_flight_.push_back(batch);
         try {
@@ -338,6 +350,7 @@ class ClRenderer final : public Renderer {
         Outputs want;              // what the shade kernels write
         bool read_outputs = true;  // read them back into `out` (false: they go to device targets)
         const DeviceTargets* targets = nullptr;
+        HostTargets host;  // the caller's memory for outputs (render_into); null: into `out`
         Capacities room;
         Frame out;
         ClsStats st{};
@@ -347,8 +360,8 @@ class ClRenderer final : public Renderer {
         StageEvents events;
         std::vector<cl::Event> wait;                // what its first command waits for (then cleared)
         std::vector<DeviceGeometryRange> geometry;  // the caller's device geometry when it was enqueued
-        // The 8-bit colour written straight into out.colour8 (direct_colour8), mapped
-        // for reading on map_queue once the view is drawn.
+        // The 8-bit colour written straight into host.colour8 or out.colour8
+        // (direct_colour8), mapped for reading on map_queue once the view is drawn.
         cl::Buffer colour8_host;
         void* colour8_mapped = nullptr;
         cl::CommandQueue map_queue;
@@ -557,15 +570,32 @@ class ClRenderer final : public Renderer {
     }
 
     // On a device that shares the host's memory, a frame read back to the host gets its
-    // 8-bit colour written by the kernels straight into its pixels: no read-back copy
-    // (8 MB a 1080p frame).
+    // 8-bit colour written by the kernels straight into its pixels, or into the caller's
+    // memory: no read-back copy (8 MB a 1080p frame).
     void direct_colour8(Pending& p, Queue& q) {
         release_colour8(p);
         if (!host_unified_memory_ || !p.want.colour8 || !p.read_outputs || p.targets) return;
         const ClsView& view = p.view.params;
-        std::vector<unsigned char>& pixels = (p.out.colour8 = Image8{int(view.width), int(view.height), 4, {}}).pixels;
-        pixels.resize(size_t(view.width) * view.height * 4);
-        p.colour8_host = cl::Buffer(q.context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, pixels.size(), pixels.data());
+        const size_t bytes = size_t(view.width) * view.height * 4;
+        p.colour8_host = cl::Buffer(q.context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, bytes,
+                                    place(p.host.colour8, p.out.colour8, int(view.width), int(view.height), 4));
+    }
+
+    // Where an output of w x h x `channels` elements goes: the caller's memory if given
+    // (the frame's image keeps its size and no pixels), else the frame's image.
+    template <typename I, typename T>
+    static T* place(T* target, I& image, int w, int h, int channels) {
+        image.width = w, image.height = h, image.channels = channels;
+        return place(target, image.pixels, size_t(w) * h * channels);
+    }
+    template <typename T>
+    static T* place(T* target, std::vector<T>& pixels, size_t n) {
+        if (target) {
+            pixels = {};
+            return target;
+        }
+        pixels.assign(n, T());
+        return pixels.data();
     }
 
     // Once the view's map has completed, the frame's pixels hold what the kernels wrote
@@ -622,25 +652,25 @@ class ClRenderer final : public Renderer {
         }
         if (!p.read_outputs) return;
         const Outputs& want = p.want;
+        const HostTargets& to = p.host;
         Frame& out = p.out;
-        if (want.colour) read(q, arrays_.colour, pixels, (out.colour = Image(w, h, 4)).pixels.data());
+        if (want.colour) read(q, arrays_.colour, pixels, place(to.colour, out.colour, w, h, 4));
         if (p.colour8_host()) {
             p.map_queue = q;
             p.colour8_mapped = q.enqueueMapBuffer(p.colour8_host, CL_FALSE, CL_MAP_READ, 0, pixels * 4);
         } else if (want.colour8) {
-            out.colour8 = Image8{w, h, 4, std::vector<unsigned char>(pixels * 4)};
-            read(q, arrays_.colour8, pixels, out.colour8.pixels.data());
+            read(q, arrays_.colour8, pixels, place(to.colour8, out.colour8, w, h, 4));
         }
-        if (want.depth) read(q, arrays_.depth, pixels, (out.depth = Image(w, h, 1)).pixels.data());
-        if (want.triangle) read(q, arrays_.triangle, pixels, (out.triangle = std::vector<uint32_t>(pixels)).data());
-        if (want.object) read(q, arrays_.object, pixels, (out.object = std::vector<uint32_t>(pixels)).data());
-        if (want.eye_distance) read(q, arrays_.eye_distance, pixels, (out.eye_distance = Image(w, h, 1)).pixels.data());
-        if (want.coverage) read(q, arrays_.coverage, pixels, (out.coverage = Image(w, h, 1)).pixels.data());
+        if (want.depth) read(q, arrays_.depth, pixels, place(to.depth, out.depth, w, h, 1));
+        if (want.triangle) read(q, arrays_.triangle, pixels, place(to.triangle, out.triangle, pixels));
+        if (want.object) read(q, arrays_.object, pixels, place(to.object, out.object, pixels));
+        if (want.eye_distance) read(q, arrays_.eye_distance, pixels, place(to.eye_distance, out.eye_distance, w, h, 1));
+        if (want.coverage) read(q, arrays_.coverage, pixels, place(to.coverage, out.coverage, w, h, 1));
         if (want.sample_triangle) {
             // One sample per pixel: the sample is the centre.
             const size_t n = pixels * view.samples;
             read(q, view.samples > 1 ? arrays_.sample_triangle : arrays_.triangle, n,
-                 (out.sample_triangle = std::vector<uint32_t>(n)).data());
+                 place(to.sample_triangle, out.sample_triangle, n));
         }
         // Three-channel images from float4 buffers: read into staging, repacked by finish().
         const std::pair<bool, DeviceArray<cls_float4>*> three[3] = {{want.normal_eye, &arrays_.normal_eye},
@@ -659,13 +689,13 @@ class ClRenderer final : public Renderer {
         Frame out = std::move(p.out);
         const int w = int(p.view.params.width), h = int(p.view.params.height);
         Image* three[3] = {&out.normal_eye, &out.normal_world, &out.barycentric};
+        float* targets[3] = {p.host.normal_eye, p.host.normal_world, p.host.barycentric};
         for (int k = 0; k < 3; ++k) {
             if (p.staging.size() <= size_t(k) || p.staging[k].empty()) continue;
-            *three[k] = Image(w, h, 3);
-            for (size_t i = 0; i < p.staging[k].size(); ++i) {
-                const cls_float4& v = p.staging[k][i];
-                float* to = &three[k]->pixels[i * 3];
+            float* to = place(targets[k], *three[k], w, h, 3);
+            for (const cls_float4& v : p.staging[k]) {
                 to[0] = v.x, to[1] = v.y, to[2] = v.z;
+                to += 3;
             }
         }
         const ClsStats& st = p.st;
@@ -825,6 +855,12 @@ ClRenderer& chained_renderer(Renderer& r, const char* call) {
 }
 
 }  // namespace
+
+std::vector<Frame> render_batch_into(Renderer& renderer, const std::vector<View>& views,
+                                     const std::vector<HostTargets>& targets) {
+    if (auto* cl = dynamic_cast<ClRenderer*>(&renderer)) return cl->render_batch_into(views, targets);
+    return renderer.render_batch(views);
+}
 
 DeviceRender render_to_device(Renderer& renderer, const std::vector<View>& views,
                               const std::vector<DeviceTargets>& targets, const std::vector<cl_event>& wait_for) {

@@ -1,6 +1,7 @@
-// targets.cpp: outputs where the caller wants them: render_into() copies the finished
-// frames into the caller's memory (every renderer); device targets are checked here
-// (pipeline.cpp fills them).
+// targets.cpp: outputs where the caller wants them: render_into() checks the targets,
+// and copies into them what the renderer left in the frames (the OpenCL renderer puts
+// every output with a target straight into it: pipeline.cpp); device targets are
+// checked here (pipeline.cpp fills them).
 #include <cstring>
 
 #include "cl/cl.hpp"
@@ -43,7 +44,7 @@ std::vector<Frame> Renderer::render_into(const std::vector<View>& views, const s
             }
         }
     }
-    std::vector<Frame> frames = render_batch(views);
+    std::vector<Frame> frames = render_batch_into(*this, views, targets);
     for (size_t i = 0; i < frames.size(); ++i) {
         Frame& f = frames[i];
         const HostTargets& t = targets[i];

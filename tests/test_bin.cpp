@@ -89,6 +89,30 @@ TEST_CASE("a view with more (tile, piece) pairs than the first guess is drawn ag
     CHECK(test::compare(frames[2], expect, test::kColourTolerance).ok());
     CHECK(test::compare(frames[1], ref->render(moved), test::kColourTolerance).ok());
     for (const Frame& f : frames) CHECK(f.colour8.pixels == to_8bit(f.colour).pixels);
+
+    // The same batch into the caller's memory (render_into: on a device sharing the
+    // host's memory the kernels write the 8-bit colour there), each view overflowing in
+    // turn, one target at an odd address: the redraws leave the final images there.
+    auto into = test::cl_renderer(o);
+    into->upload(s);
+    const size_t pixels = size_t(s.image.width) * s.image.height;
+    std::vector<std::vector<unsigned char>> rgba(3, std::vector<unsigned char>(pixels * 4 + 1, 7));
+    std::vector<std::vector<float>> colour(3, std::vector<float>(pixels * 4));
+    std::vector<HostTargets> targets(3);
+    for (size_t i = 0; i < 3; ++i) {
+        targets[i].colour8 = rgba[i].data() + (i == 1);
+        targets[i].colour = colour[i].data();
+    }
+    std::vector<Frame> put = into->render_into({View{s.camera, {}}, View{moved, {}}, View{s.camera, {}}}, targets);
+    for (size_t i = 0; i < 3; ++i) {
+        INFO("view " << i);
+        CHECK(std::equal(frames[i].colour8.pixels.begin(), frames[i].colour8.pixels.end(), targets[i].colour8));
+        CHECK(colour[i] == frames[i].colour.pixels);
+        CHECK(rgba[i][i == 1 ? 0 : pixels * 4] == 7);  // the byte beside the target is untouched
+        CHECK(put[i].colour8.pixels.empty());
+        CHECK((put[i].colour8.width == s.image.width && put[i].colour8.height == s.image.height));
+        CHECK(put[i].stats.tile_pairs == frames[i].stats.tile_pairs);
+    }
 }
 
 TEST_CASE("a view with more clipped pieces than the extra region holds is drawn again and matches", "[cl][overflow]") {

@@ -58,5 +58,9 @@ void check_caller_buffer(cl_mem buffer, cl_context context, size_t bytes, const 
                          const std::string& needs);
 // A target of another context than `context` is an InputError too.
 void check_device_targets(const DeviceTargets& targets, cl_context context, size_t pixels, int samples, size_t view);
+// render_into's batch: an OpenCL renderer puts the outputs that have a target straight
+// into it (the frames keep their sizes and no pixels); any other renders the batch.
+std::vector<Frame> render_batch_into(Renderer& renderer, const std::vector<View>& views,
+                                     const std::vector<HostTargets>& targets);
 
 }  // namespace clshade

@@ -188,7 +188,13 @@ class Renderer {
         return done.get_future();
     }
     // render_batch with the outputs put into the caller's memory (targets[i] for view i);
-    // the returned frames hold the outputs that have no target, and the counters.
+    // the returned frames hold the outputs that have no target, and the counters (an
+    // output with a target keeps its size in the frame, and no pixels). The OpenCL
+    // renderer reads each output straight into its target, and on a device that shares
+    // the host's memory (PoCL's CPU device) its kernels write the 8-bit colour there
+    // themselves: a target kept from frame to frame costs no allocation and no copy (the
+    // fastest way to draw many frames to the host). The memory must stay untouched until
+    // the call returns; any alignment will do.
     std::vector<Frame> render_into(const std::vector<View>& views, const std::vector<HostTargets>& targets);
     // Outputs that stay on the device, and renders chained to the caller's OpenCL work
     // by events: clshade/interop.hpp (render_to_device, render_async with a wait list).
