@@ -62,14 +62,17 @@ CLS_ALWAYS_INLINE void chunk_range(ClsView f, __global const ClsStats* stats, ui
 }
 
 /* Work-item c counts its chunk's pieces per tile in its own row of chunk_counts
- * (chunks x tiles, zeroed): plain increments, no other work-item writes there. */
+ * (chunks x tiles), which it first clears: plain increments, no other work-item
+ * writes there. */
 __kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
                         uint chunks, __global uint* chunk_counts) {
     uint c = get_global_id(0);
     if (c >= chunks) return;
     uint begin, end;
     chunk_range(f, stats, extra_capacity, chunks, c, &begin, &end);
-    __global uint* counts = chunk_counts + (size_t)c * f.tiles_x * f.tiles_y;
+    const uint num_tiles = f.tiles_x * f.tiles_y;
+    __global uint* counts = chunk_counts + (size_t)c * num_tiles;
+    for (uint t = 0; t < num_tiles; ++t) counts[t] = 0u;
     for (uint i = begin; i < end; ++i) {
         int tx0, ty0, tx1, ty1;
         cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);

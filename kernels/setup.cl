@@ -236,8 +236,9 @@ __kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
 }
 
 /* Add up setup_triangles' outcomes into ClsStats: one work-item per CLS_SCAN_BLOCK
- * triangles, a private histogram, one atomic per counter per block. */
-__kernel void setup_stats(ClsView f, __global const uchar* outcome, __global ClsStats* stats) {
+ * triangles, a private histogram, one atomic per counter per block. It also clears the
+ * triangles' visible flags, which the raster then sets (no fill of its own). */
+__kernel void setup_stats(ClsView f, __global const uchar* outcome, __global ClsStats* stats, __global uint* visible) {
     uint begin = get_global_id(0) * CLS_SCAN_BLOCK;
     if (begin >= f.num_triangles) return;
     uint end = min(begin + CLS_SCAN_BLOCK, f.num_triangles);
@@ -248,6 +249,7 @@ __kernel void setup_stats(ClsView f, __global const uchar* outcome, __global Cls
         by_category[o & CLS_OUTCOME_CATEGORY_MASK]++;
         pieces += (o >> CLS_OUTCOME_COUNT_SHIFT) & CLS_OUTCOME_COUNT_MASK;
         split += o >> CLS_OUTCOME_SPLIT_SHIFT;
+        visible[t] = 0u;
     }
     atomic_add(&stats->triangles_in, end - begin);
     atomic_add(&stats->drawn, by_category[CLS_SETUP_DRAWN]);

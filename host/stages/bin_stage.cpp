@@ -40,7 +40,6 @@ void BinStage::run(Queue& q, const ClsView& view, ViewArrays& a, const Capacitie
     const size_t chunks =
         std::clamp<size_t>(std::min({max_chunks_, kMaxChunkCells / tiles, pieces / kMinChunkPieces}), 1, max_chunks_);
     chunk_counts_.reserve(q.context, chunks * tiles);
-    fill_zero(q, chunk_counts_, chunks * tiles);
     count_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, cl_uint(chunks), chunk_counts_);
     offsets_(q, tiles, cl_uint(tiles), cl_uint(chunks), chunk_counts_, a.tile_counts);
     scan(q, a.tile_counts, a.tile_start, cl_uint(tiles));

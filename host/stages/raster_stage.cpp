@@ -26,7 +26,6 @@ RasterStage::RasterStage(const ProgramInfo& p)
 void RasterStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room,
                       const Outputs& want) {
     const size_t tiles = size_t(view.tiles_x) * view.tiles_y;
-    fill_zero(q, a.visible, view.num_triangles);
     tiles_.launch(q, tiles * local_, local_, view, a.pieces, room.pairs, a.tile_pieces, a.tile_start, a.tile_counts,
                   scene.triangles, a.vertices, scene.vertex_attrs, scene.objects, scene.materials, scene.textures,
                   scene.texels, cl_uint(want.depth), a.depth, a.triangle, a.tile_stats, a.visible);

@@ -60,7 +60,7 @@ class SetupStage {
     Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, cl_uint, Global<ClsSetupTri>,
            Global<cl_uint2>, Global<cl_uchar>, Global<ClsStats>>
         triangles_;
-    Kernel<ClsView, Global<const cl_uchar>, Global<ClsStats>> stats_;
+    Kernel<ClsView, Global<const cl_uchar>, Global<ClsStats>, Global<cl_uint>> stats_;
 };
 
 // 3. Pieces sorted into per-tile lists, in piece order: count per chunk of pieces and
