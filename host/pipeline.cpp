@@ -590,10 +590,7 @@ class ClRenderer final : public Renderer {
     }
     template <typename T>
     static T* place(T* target, std::vector<T>& pixels, size_t n) {
-        if (target) {
-            pixels = {};
-            return target;
-        }
+        if (target) return target;
         pixels.assign(n, T());
         return pixels.data();
     }
