@@ -10,8 +10,9 @@
 namespace clshade {
 
 BinStage::BinStage(const ProgramInfo& p)
-    : max_chunks_(std::clamp<size_t>(size_t(kChunksPerComputeUnit) * p.device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>(), 1,
-                                     kMaxChunks)),
+    : max_chunks_(std::clamp<size_t>((p.lanes > 1 ? kChunksPerVectorUnit : kChunksPerComputeUnit) *
+                                         p.device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>(),
+                                     1, kMaxChunks)),
       count_(*p.program, p.device, "bin", "bin_count",
              {"f", "extra_capacity", "stats", "tiles", "chunks", "chunk_counts"}),
       offsets_(*p.program, p.device, "bin", "bin_offsets", {"num_tiles", "chunks", "chunk_counts", "tile_counts"}),

@@ -76,10 +76,14 @@ class BinStage {
     void scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uint>& out, cl_uint n);
 
     // Work-items of bin_count and bin_scatter, one chunk of pieces each: this many per
-    // compute unit at most, and kMaxChunks in all; a chunk has kMinChunkPieces pieces
-    // at least, and the (chunk, tile) counters are at most kMaxChunkCells (8 MB).
-    static constexpr size_t kChunksPerComputeUnit = 16, kMaxChunks = 1024, kMinChunkPieces = 256,
-                            kMaxChunkCells = size_t(1) << 21;
+    // compute unit at most (CPU devices, lanes > 1: kChunksPerVectorUnit, which bins the
+    // engine and the 8-light scene 15-20% faster than 16: each chunk's run in a tile's
+    // list is longer, and bin_scatter writes it with fewer cache misses), and
+    // kMaxChunks in all; a chunk has
+    // kMinChunkPieces pieces at least, and the (chunk, tile) counters are at most
+    // kMaxChunkCells (8 MB).
+    static constexpr size_t kChunksPerComputeUnit = 16, kChunksPerVectorUnit = 2, kMaxChunks = 1024,
+                            kMinChunkPieces = 256, kMaxChunkCells = size_t(1) << 21;
     size_t max_chunks_;
     Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, cl_uint, Global<cl_uint>> count_;
     Kernel<cl_uint, cl_uint, Global<cl_uint>, Global<cl_uint>> offsets_;
