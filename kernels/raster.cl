@@ -191,7 +191,12 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
             block_zmax = cls_hmax_n(m);
         }
 #ifdef CLS_PREFETCH_AHEAD
-        if (k + CLS_PREFETCH_AHEAD < end) __builtin_prefetch(&setup[tile_tris[k + CLS_PREFETCH_AHEAD]]);
+        if (k + CLS_PREFETCH_AHEAD < end) {
+            /* Both cache lines of the 72-byte record (zmin, read first, is in the second). */
+            __global const char* ahead = (__global const char*)&setup[tile_tris[k + CLS_PREFETCH_AHEAD]];
+            __builtin_prefetch(ahead);
+            __builtin_prefetch(ahead + sizeof(ClsSetupTri) - 1);
+        }
 #endif
         __global const ClsSetupTri* t = &setup[tile_tris[k]];
         if (t->zmin - CLS_ZMIN_MARGIN > block_zmax) continue;
