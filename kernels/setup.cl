@@ -13,7 +13,9 @@
 /* On CPU devices setup_triangles asks for the vertices of the triangles this many
  * blocks ahead: a mesh's triangles name its vertices in no order the hardware can
  * guess, and setup waited on them (engine 3.9 -> 3.2 ms, 1M sphere 26 -> 24; distance
- * 4 against 2 and 8, alike). */
+ * 4 against 2 and 8, alike). And for the pieces' slots of that block, to be written:
+ * the store of each piece waited for its line (engine 3.5 -> 2.8 ms, 8 lights 4.8 ->
+ * 3.9). */
 #if CLS_LANES > 1
 #define CLS_SETUP_AHEAD 4u
 #endif
@@ -173,6 +175,8 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
         __builtin_prefetch(&verts[ahead.v1].clip);
         __builtin_prefetch(&verts[ahead.v2].clip);
     }
+    __global const char* slots = (__global const char*)&setup[base + CLS_SETUP_AHEAD * CLS_LANES];
+    for (uint b = 0; b < CLS_LANES * sizeof(ClsSetupTri); b += 64u) __builtin_prefetch(slots + b, 1);
 #endif
     /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate). */
     float clip[12][CLS_LANES];
