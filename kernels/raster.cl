@@ -337,6 +337,14 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
     block_origin(f, tile, lid, &x0, &y0);
     /* (A list cut short by pair_capacity only happens in a frame that is drawn again.) */
     uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
+#ifdef CLS_PREFETCH_AHEAD
+    /* The rows of ids (and depths) the block writes at the end, asked for writing now. */
+    for (int r = 0; r < CLS_RASTER_ROWS && y0 + r < (int)f.height; ++r) {
+        uint row = (uint)(y0 + r) * f.width + (uint)x0;
+        __builtin_prefetch(vis_tri + row, 1);
+        if (write_depth) __builtin_prefetch(vis_depth + row, 1);
+    }
+#endif
     floatN best_z[CLS_RASTER_ROWS];
     uintN best_tri[CLS_RASTER_ROWS];
     intN covered = raster_pass(f, x0, y0, 0, setup, tile_tris, begin, end, tris, verts, vattr, objects, materials,

@@ -137,14 +137,19 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
 /* What shade_triangle_items will read of the triangles of the block at `first` that it
  * has to do, on its way to the cache: the piece (its origin) and each vertex's first
  * 64 bytes (clip position, eye position and normal, front colour), at most two cache
- * lines of a 96-byte record. */
+ * lines of a 96-byte record; and for writing, the first 112 bytes of the triangle's
+ * record (every mode's planes but the textured and coloured ones). */
 CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const ClsTriangleIn* tris,
                                           __global const ClsVertexOut* verts, __global const ClsSetupTri* setup,
-                                          __global const uint* visible, uint every_drawn,
-                                          __global const uchar* outcome) {
+                                          __global const uint* visible, uint every_drawn, __global const uchar* outcome,
+                                          __global const ClsTriShade* shade) {
     for (uint t = first, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
         if (every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) != CLS_SETUP_DRAWN : visible[t] == 0u) continue;
         ClsTriangleIn tri = tris[t];
+        __global const char* record = (__global const char*)&shade[t];
+        __builtin_prefetch(record, 1);
+        __builtin_prefetch(record + 56, 1);
+        __builtin_prefetch(record + 111, 1);
         __builtin_prefetch(&setup[t]);
         uint vi[3] = {tri.v0, tri.v1, tri.v2};
         for (int k = 0; k < 3; ++k) {
@@ -177,7 +182,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
     }
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
     prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, f, tris, verts, setup, visible, every_drawn,
-                       outcome);
+                       outcome, shade);
 #endif
     if (!todo) return;
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
@@ -304,6 +309,8 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
      * taking the next, is too short a stream for the hardware's prefetcher (engine
      * gouraud shade_pixels 4.5 -> 3.6 ms; 8 blocks ahead: less). */
     __builtin_prefetch(vis_tri + base + 16u * CLS_LANES);
+    /* And the colour it will write there, for writing. */
+    if (write_8bit) __builtin_prefetch(colour8 + base + 16u * CLS_LANES, 1);
 #endif
     floatN c[4];
     if (cls_any_n(vloadN(0, ids) != (uintN)(CLS_NO_TRIANGLE))) {

@@ -34,6 +34,12 @@ CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn*
                                __global const ClsMaterial* materials, __global const ClsLight* lights,
                                __global ClsVertexOut* vout, __global float4* secondary) {
     if (base >= f.num_vertices) return;
+#if CLS_LANES > 1
+    /* On CPU devices: the records of the block 4 blocks ahead, asked for writing (each
+     * store waited for its line). */
+    __global const char* ahead = (__global const char*)&vout[base + 4u * CLS_LANES];
+    for (uint b = 0; b < CLS_LANES * sizeof(ClsVertexOut); b += 64u) __builtin_prefetch(ahead + b, 1);
+#endif
     float light_in[6][CLS_LANES]; /* eye position and normal per lane */
     int material[CLS_LANES];
     int any_gouraud = 0, any_textured = 0;
