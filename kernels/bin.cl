@@ -95,11 +95,13 @@ __kernel void bin_offsets(uint num_tiles, uint chunks, __global uint* chunk_coun
     tile_counts[t] = sum;
 }
 
-/* Work-item c writes its chunk's piece indices, in order, from its start in each
- * tile's segment on: each tile's list comes out in piece order on every run. */
+/* Work-item c writes its chunk's pieces, in order, from its start in each tile's
+ * segment on: each tile's list comes out in piece order on every run. An entry is the
+ * piece's index and its zmin (as bits), so that the raster's depth rejection needs no
+ * look at a rejected piece's record. */
 __kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
-                          uint chunks, __global const uint* tile_start, __global uint* chunk_cursor, uint pair_capacity,
-                          __global uint* tile_tris) {
+                          __global const float* zmins, uint chunks, __global const uint* tile_start,
+                          __global uint* chunk_cursor, uint pair_capacity, __global uint2* tile_tris) {
     uint c = get_global_id(0);
     if (c >= chunks) return;
     uint begin, end;
@@ -108,11 +110,13 @@ __kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStat
     for (uint i = begin; i < end; ++i) {
         int tx0, ty0, tx1, ty1;
         cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);
+        if (tx1 < tx0 || ty1 < ty0) continue; /* no piece (its zmin was never written) */
+        const uint2 entry = (uint2)(i, as_uint(zmins[i]));
         for (int ty = ty0; ty <= ty1; ++ty) {
             for (int tx = tx0; tx <= tx1; ++tx) {
                 uint t = ty * f.tiles_x + tx;
                 uint at = tile_start[t] + cursor[t]++;
-                if (at < pair_capacity) tile_tris[at] = i;
+                if (at < pair_capacity) tile_tris[at] = entry;
             }
         }
     }

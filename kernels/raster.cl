@@ -160,7 +160,7 @@ CLS_ALWAYS_INLINE void block_origin(ClsView f, uint tile, uint lid, int* x0, int
  * plane and the depth test. best_z and best_tri[s * CLS_RASTER_ROWS + r] get the winner
  * of sample s in row r; returns the covered centres per lane. */
 CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const ClsSetupTri* setup,
-                              __global const uint* tile_tris, uint begin, uint end, __global const ClsTriangleIn* tris,
+                              __global const uint2* tile_tris, uint begin, uint end, __global const ClsTriangleIn* tris,
                               __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
                               __global const ClsObject* objects, __global const ClsMaterial* materials,
                               __global const ClsTexture* textures, __global const float4* texels, floatN* best_z,
@@ -191,15 +191,22 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
             block_zmax = cls_hmax_n(m);
         }
 #ifdef CLS_PREFETCH_AHEAD
+        /* Both cache lines of the 72-byte record, unless the piece is rejected already
+         * (block_zmax only falls). */
         if (k + CLS_PREFETCH_AHEAD < end) {
-            /* Both cache lines of the 72-byte record (zmin, read first, is in the second). */
-            __global const char* ahead = (__global const char*)&setup[tile_tris[k + CLS_PREFETCH_AHEAD]];
-            __builtin_prefetch(ahead);
-            __builtin_prefetch(ahead + sizeof(ClsSetupTri) - 1);
+            const uint2 ahead = tile_tris[k + CLS_PREFETCH_AHEAD];
+            if (!(as_float(ahead.y) - CLS_ZMIN_MARGIN > block_zmax)) {
+                __global const char* record = (__global const char*)&setup[ahead.x];
+                __builtin_prefetch(record);
+                __builtin_prefetch(record + sizeof(ClsSetupTri) - 1);
+            }
         }
 #endif
-        __global const ClsSetupTri* t = &setup[tile_tris[k]];
-        if (t->zmin - CLS_ZMIN_MARGIN > block_zmax) continue;
+        /* The list has each piece's zmin beside its index: a rejected piece's record is
+         * never read. */
+        const uint2 entry = tile_tris[k];
+        if (as_float(entry.y) - CLS_ZMIN_MARGIN > block_zmax) continue;
+        __global const ClsSetupTri* t = &setup[entry.x];
         /* Only the rows and columns of the block inside the triangle's box. */
         int r0 = max(t->min_y - y0, 0), r1 = min(t->max_y - y0, CLS_RASTER_ROWS - 1);
         if (r0 > r1 || t->max_x < x0 || t->min_x > x0 + CLS_LANES - 1) continue;
@@ -324,7 +331,7 @@ CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int
 }
 
 __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
-                           __global const uint* tile_tris, __global const uint* tile_start,
+                           __global const uint2* tile_tris, __global const uint* tile_start,
                            __global const uint* tile_counts, __global const ClsTriangleIn* tris,
                            __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
                            __global const ClsObject* objects, __global const ClsMaterial* materials,
@@ -443,7 +450,7 @@ CLS_NOINLINE void resolve_samples(ClsView f, int x0, int y0, const uintN* best_t
  * fraction of owned samples) and, if asked for, every sample's triangle
  * (sample_tri[pixel * samples + s]). */
 __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
-                             __global const uint* tile_tris, __global const uint* tile_start,
+                             __global const uint2* tile_tris, __global const uint* tile_start,
                              __global const uint* tile_counts, __global const ClsTriangleIn* tris,
                              __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
                              __global const ClsObject* objects, __global const ClsMaterial* materials,

@@ -3,11 +3,11 @@
  *   degenerate, facing), clip against near/far and the guard band where needed (the
  *   common unclipped case on vectors, the rest through the shared scalar code), and
  *   write the screen pieces: the first at slot t of the setup buffer (an empty box when
- *   there is none) and its tile range at slot t of `tiles`, the rest of a clipped triangle's appended after the
- * num_triangles slots with an atomic counter (the raster's result does not depend on the pieces' order). If more are
- * needed than there is room for, the counter says how many, and the host grows the buffer and runs the frame again.
- * Also writes one outcome byte per triangle. setup_stats: adds the outcome bytes up into ClsStats (a global atomic per
- * triangle would serialize both cores on one cache line). */
+ *   there is none) and its tile range and zmin at slot t of `tiles` and `zmins`, the rest of a clipped triangle's
+ * appended after the num_triangles slots with an atomic counter (the raster's result does not depend on the pieces'
+ * order). If more are needed than there is room for, the counter says how many, and the host grows the buffer and runs
+ * the frame again. Also writes one outcome byte per triangle. setup_stats: adds the outcome bytes up into ClsStats (a
+ * global atomic per triangle would serialize both cores on one cache line). */
 #include "common.h"
 
 /* On CPU devices setup_triangles asks for the vertices of the triangles this many
@@ -20,10 +20,13 @@
 #define CLS_SETUP_AHEAD 4u
 #endif
 
-/* Slot `slot` holds the piece, and `tiles` its tile range (cls_pack_tiles). */
-CLS_ALWAYS_INLINE void put_piece(__global ClsSetupTri* setup, __global uint2* tiles, uint slot, const ClsSetupTri* p) {
+/* Slot `slot` holds the piece, `tiles` its tile range (cls_pack_tiles) and `zmins` its
+ * zmin (which binning puts beside the piece in each tile's list). */
+CLS_ALWAYS_INLINE void put_piece(__global ClsSetupTri* setup, __global uint2* tiles, __global float* zmins, uint slot,
+                                 const ClsSetupTri* p) {
     setup[slot] = *p;
     tiles[slot] = cls_pack_tiles(p);
+    zmins[slot] = p->zmin;
 }
 
 /* Slot `slot` holds no piece: an empty pixel box, no tiles. */
@@ -40,7 +43,7 @@ CLS_ALWAYS_INLINE void put_empty(__global ClsSetupTri* setup, __global uint2* ti
  * past the first, to the extra region. Returns the category; *count the pieces. */
 CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int split, const ClsView* fp,
                               uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
-                              __global ClsStats* stats, int* count_out) {
+                              __global float* zmins, __global ClsStats* stats, int* count_out) {
     ClsView f = *fp;
     int count = 0;
     if (category == CLS_SETUP_DRAWN && !split) {
@@ -48,7 +51,7 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
         ClsSetupTri piece;
         count = cls_setup_fan(c, 3, t, &f, &piece);
         if (count)
-            put_piece(setup, tiles, t, &piece);
+            put_piece(setup, tiles, zmins, t, &piece);
         else
             category = cls_empty_category(c, 3, &f);
     } else if (category == CLS_SETUP_DRAWN) {
@@ -57,10 +60,11 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
         int n;
         count = cls_setup_clipped(c, t, &f, poly, &n, pieces);
         if (count) {
-            put_piece(setup, tiles, t, &pieces[0]);
+            put_piece(setup, tiles, zmins, t, &pieces[0]);
             uint at = count > 1 ? atomic_add(&stats->extra_pieces, (uint)(count - 1)) : 0;
             for (int k = 1; k < count; ++k)
-                if (at + k - 1 < extra_capacity) put_piece(setup, tiles, f.num_triangles + at + k - 1, &pieces[k]);
+                if (at + k - 1 < extra_capacity)
+                    put_piece(setup, tiles, zmins, f.num_triangles + at + k - 1, &pieces[k]);
         } else {
             category = n ? cls_empty_category(poly, n, &f) : CLS_SETUP_OUTSIDE;
         }
@@ -166,7 +170,8 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
 
 CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn* tris,
                               __global const ClsVertexOut* verts, uint extra_capacity, __global ClsSetupTri* setup,
-                              __global uint2* tiles, __global uchar* outcome, __global ClsStats* stats) {
+                              __global uint2* tiles, __global float* zmins, __global uchar* outcome,
+                              __global ClsStats* stats) {
     if (base >= f.num_triangles) return;
 #ifdef CLS_SETUP_AHEAD
     for (uint t = base + CLS_SETUP_AHEAD * CLS_LANES, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
@@ -216,7 +221,7 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
                 piece.dzdy = d.dzdy[l];
                 piece.tri = t;
                 piece.zmin = d.zmin[l];
-                put_piece(setup, tiles, t, &piece);
+                put_piece(setup, tiles, zmins, t, &piece);
                 count = 1;
                 category = CLS_SETUP_DRAWN;
             } else {
@@ -225,7 +230,7 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
             }
         } else {
             category = cls_setup_classify(c, &f, &back, &split);
-            category = setup_pieces(t, c, category, split, &f, extra_capacity, setup, tiles, stats, &count);
+            category = setup_pieces(t, c, category, split, &f, extra_capacity, setup, tiles, zmins, stats, &count);
         }
         /* One byte per triangle for the counters (layout: types.h). */
         outcome[t] = (uchar)(category | (count << CLS_OUTCOME_COUNT_SHIFT) |
@@ -235,8 +240,8 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
 
 __kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
                               uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
-                              __global uchar* outcome, __global ClsStats* stats) {
-    setup_items(get_global_id(0) * CLS_LANES, f, tris, verts, extra_capacity, setup, tiles, outcome, stats);
+                              __global float* zmins, __global uchar* outcome, __global ClsStats* stats) {
+    setup_items(get_global_id(0) * CLS_LANES, f, tris, verts, extra_capacity, setup, tiles, zmins, outcome, stats);
 }
 
 /* Add up setup_triangles' outcomes into ClsStats: one work-item per CLS_SCAN_BLOCK

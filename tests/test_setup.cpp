@@ -156,6 +156,8 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     std::vector<cl_uint2> tiles(setup.size());
     std::memset(tiles.data(), 0xA5, tiles.size() * sizeof(cl_uint2));
     cl::Buffer tiles_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, tiles.size() * sizeof(cl_uint2), tiles.data());
+    std::vector<float> zmins(setup.size(), -7.0f);
+    cl::Buffer zmins_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, zmins.size() * sizeof(float), zmins.data());
     std::vector<unsigned char> outcome(n, 0xFF);
     cl::Buffer outcome_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, n, outcome.data());
     ClsStats stats{};
@@ -167,11 +169,13 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     kernel.setArg(a++, extra_capacity);
     kernel.setArg(a++, setup_buf);
     kernel.setArg(a++, tiles_buf);
+    kernel.setArg(a++, zmins_buf);
     kernel.setArg(a++, outcome_buf);
     kernel.setArg(a++, stats_buf);
     queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(n), cl::NullRange);
     queue.enqueueReadBuffer(setup_buf, CL_TRUE, 0, setup.size() * sizeof(ClsSetupTri), setup.data());
     queue.enqueueReadBuffer(tiles_buf, CL_TRUE, 0, tiles.size() * sizeof(cl_uint2), tiles.data());
+    queue.enqueueReadBuffer(zmins_buf, CL_TRUE, 0, zmins.size() * sizeof(float), zmins.data());
     queue.enqueueReadBuffer(outcome_buf, CL_TRUE, 0, n, outcome.data());
     queue.enqueueReadBuffer(stats_buf, CL_TRUE, 0, sizeof stats, &stats);
 
@@ -213,11 +217,16 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     CHECK(extra_mismatch == 0);
 
     // Beside every slot written, the tiles its box touches (the binning kernels read
-    // these, not the records): tx0 | tx1 << 16, ty0 | ty1 << 16, none for an empty box.
-    size_t tiles_mismatch = 0;
+    // these, not the records): tx0 | tx1 << 16, ty0 | ty1 << 16, none for an empty box;
+    // and the piece's zmin, which binning puts in the tiles' lists.
+    size_t tiles_mismatch = 0, zmin_mismatch = 0;
     for (size_t i = 0; i < n + stats.extra_pieces; ++i) {
         int32_t tx0, ty0, tx1, ty1;
         cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
+        if (tx1 >= tx0 && ty1 >= ty0 && std::memcmp(&zmins[i], &setup[i].zmin, sizeof(float)) != 0) {
+            if (++zmin_mismatch <= 4)
+                UNSCOPED_INFO("slot " << i << ": zmin " << zmins[i] << ", record " << setup[i].zmin);
+        }
         const int32_t gx0 = int32_t(tiles[i].s[0] & 0xFFFF), gx1 = int32_t(tiles[i].s[0] >> 16);
         const int32_t gy0 = int32_t(tiles[i].s[1] & 0xFFFF), gy1 = int32_t(tiles[i].s[1] >> 16);
         const bool empty = tx1 < tx0 || ty1 < ty0, got_empty = gx1 < gx0 || gy1 < gy0;
@@ -228,6 +237,7 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
         }
     }
     CHECK(tiles_mismatch == 0);
+    CHECK(zmin_mismatch == 0);
 }
 
 }  // namespace

@@ -20,8 +20,8 @@ BinStage::BinStage(const ProgramInfo& p)
       scan_block_sums_(*p.program, p.device, "bin", "scan_block_sums", {"num_blocks", "block_sums", "total"}),
       scan_apply_(*p.program, p.device, "bin", "scan_apply", {"n", "in", "block_sums", "out"}),
       scatter_(*p.program, p.device, "bin", "bin_scatter",
-               {"f", "extra_capacity", "stats", "tiles", "chunks", "tile_start", "chunk_cursor", "pair_capacity",
-                "tile_tris"}) {}
+               {"f", "extra_capacity", "stats", "tiles", "zmins", "chunks", "tile_start", "chunk_cursor",
+                "pair_capacity", "tile_tris"}) {}
 
 // Exclusive scan of n uints from `in` into `out`, in blocks; the total lands in total_.
 void BinStage::scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uint>& out, cl_uint n) {
@@ -44,8 +44,8 @@ void BinStage::run(Queue& q, const ClsView& view, ViewArrays& a, const Capacitie
     count_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, cl_uint(chunks), chunk_counts_);
     offsets_(q, tiles, cl_uint(tiles), cl_uint(chunks), chunk_counts_, a.tile_counts);
     scan(q, a.tile_counts, a.tile_start, cl_uint(tiles));
-    scatter_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, cl_uint(chunks), a.tile_start,
-                    chunk_counts_, room.pairs, a.tile_pieces);
+    scatter_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, a.piece_zmin, cl_uint(chunks),
+                    a.tile_start, chunk_counts_, room.pairs, a.tile_pieces);
 }
 
 }  // namespace clshade

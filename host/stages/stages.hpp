@@ -58,7 +58,7 @@ class SetupStage {
   private:
     size_t lanes_;
     Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, cl_uint, Global<ClsSetupTri>,
-           Global<cl_uint2>, Global<cl_uchar>, Global<ClsStats>>
+           Global<cl_uint2>, Global<cl_float>, Global<cl_uchar>, Global<ClsStats>>
         triangles_;
     Kernel<ClsView, Global<const cl_uchar>, Global<ClsStats>, Global<cl_uint>> stats_;
 };
@@ -90,8 +90,8 @@ class BinStage {
     Kernel<cl_uint, Global<const cl_uint>, Global<cl_uint>> scan_blocks_;
     Kernel<cl_uint, Global<cl_uint>, Global<cl_uint>> scan_block_sums_;
     Kernel<cl_uint, Global<const cl_uint>, Global<const cl_uint>, Global<cl_uint>> scan_apply_;
-    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, cl_uint, Global<const cl_uint>,
-           Global<cl_uint>, cl_uint, Global<cl_uint>>
+    Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, Global<const cl_float>, cl_uint,
+           Global<const cl_uint>, Global<cl_uint>, cl_uint, Global<cl_uint2>>
         scatter_;
     DeviceArray<cl_uint> block_sums_, total_;
     DeviceArray<cl_uint> chunk_counts_;  // chunks x tiles: counts, then each chunk's cursor in each tile
@@ -112,12 +112,12 @@ class RasterStage {
 
   private:
     size_t local_;  // work-items per tile
-    Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint>, Global<const cl_uint>,
+    Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint2>, Global<const cl_uint>,
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
            cl_uint, Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uint>>
         tiles_;
-    Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint>, Global<const cl_uint>,
+    Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint2>, Global<const cl_uint>,
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
            Global<const ClsLight>, Global<const ClsTriShade>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>,

@@ -34,6 +34,7 @@ void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs
     f("secondary", secondary, needs.textured_gouraud ? size_t(view.num_vertices) * 2 : 0);
     f("pieces", pieces, triangles + room.extra_pieces);
     f("piece_tiles", piece_tiles, triangles + room.extra_pieces);
+    f("piece_zmin", piece_zmin, triangles + room.extra_pieces);
     f("outcome", outcome, triangles);
     f("stats", stats, 1);
     f("tile_counts", tile_counts, tiles);

@@ -56,11 +56,12 @@ struct ViewArrays {
     DeviceArray<cls_float4> secondary;   // vertex -> shade_triangles: textured gouraud vertices' specular part
     DeviceArray<ClsSetupTri> pieces;     // setup -> bin, raster, shade: slot t, then the extra region
     DeviceArray<cl_uint2> piece_tiles;   // setup -> bin: each piece's tile range (common.h, cls_pack_tiles)
+    DeviceArray<cl_float> piece_zmin;    // setup -> bin: each piece's zmin (of slots with a piece)
     DeviceArray<cl_uchar> outcome;       // setup_triangles -> setup_stats: one byte per triangle
     DeviceArray<ClsStats> stats;         // setup's counters -> bin (the piece count), read back
     DeviceArray<cl_uint> tile_counts;    // bin: pieces per tile
     DeviceArray<cl_uint> tile_start;     // bin: each tile's segment of tile_pieces
-    DeviceArray<cl_uint> tile_pieces;    // bin -> raster: piece indices, tile by tile
+    DeviceArray<cl_uint2> tile_pieces;   // bin -> raster: (piece index, its zmin's bits), tile by tile
     DeviceArray<cl_float> depth;         // raster: window depth per pixel (when an output)
     DeviceArray<cl_uint> triangle;       // raster -> shade: the visible triangle per pixel
     DeviceArray<cl_uint> tile_stats;     // raster: fragments and covered pixels per tile
