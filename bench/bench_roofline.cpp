@@ -120,13 +120,15 @@ Work stage_work(const std::string& stage, const Counts& c) {
     const bool flat = !gouraud && !phong;
     if (stage == "vertex")  // positions and normals through the object's matrices; gouraud lights them
         return {c.vertices * (32 + 32 + 96), c.vertices * (40 + (gouraud ? kOpsPerLight * c.lights : 0))};
-    if (stage == "setup")  // three clip positions in; one piece, its tile range and an outcome byte out
-        return {c.triangles * (16 + 3 * 16 + 72 + 8 + 1), c.triangles * 130};
-    if (stage == "bin")  // tile ranges read by count and scatter, a list entry and two counter updates per pair
-        return {c.pieces * 8 * 2 + c.pairs * (4 + 8), c.pieces * 20 + c.pairs * 6};
-    if (stage == "raster")  // a piece and its list entry per pair; coverage and depth per fragment;
-                            // the id written per pixel (the depth too only when it is an output)
-        return {c.pairs * (72 + 4) + c.pixels * 4, c.pairs * 30 + c.fragments * 12};
+    if (stage == "setup")  // three clip positions in; one piece, its tile range, zmin and an outcome byte out
+        return {c.triangles * (16 + 3 * 16 + 72 + 8 + 4 + 1), c.triangles * 130};
+    if (stage == "bin")  // tile ranges read by count and scatter, zmins by scatter; an 8-byte list entry
+                         // (piece, zmin) and two counter updates per pair
+        return {c.pieces * (8 * 2 + 4) + c.pairs * (8 + 8), c.pieces * 20 + c.pairs * 6};
+    if (stage == "raster")  // a list entry and (unless rejected by depth: counted anyway) a piece per pair;
+                            // coverage and depth per fragment; the id written per pixel (the depth too
+                            // only when it is an output)
+        return {c.pairs * (72 + 8) + c.pixels * 4, c.pairs * 30 + c.fragments * 12};
     if (stage == "shade") {
         // shade_triangles: per visible triangle its vertices, piece and record; its
         // planes (and flat: its lighting). shade_pixels: an id in and a colour out per
