@@ -1,8 +1,8 @@
 // setup_stage.cpp: stage 2, kernels/setup.cl. setup_triangles takes CLS_LANES
 // triangles per work-item and writes each one's outcome byte; setup_stats adds the
 // bytes of CLS_SCAN_BLOCK triangles per work-item into the counters (no per-triangle
-// atomics) and clears their visible flags for the raster. The pieces' room: one slot per triangle plus the extra
-// region.
+// atomics) and clears their visible flags for the raster. The pieces' room: one slot
+// per triangle plus the extra region.
 #include "stages/stages.hpp"
 
 namespace clshade {

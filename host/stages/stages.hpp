@@ -78,10 +78,9 @@ class BinStage {
     // Work-items of bin_count and bin_scatter, one chunk of pieces each: this many per
     // compute unit at most (CPU devices, lanes > 1: kChunksPerVectorUnit, which bins the
     // engine and the 8-light scene 15-20% faster than 16: each chunk's run in a tile's
-    // list is longer, and bin_scatter writes it with fewer cache misses), and
-    // kMaxChunks in all; a chunk has
-    // kMinChunkPieces pieces at least, and the (chunk, tile) counters are at most
-    // kMaxChunkCells (8 MB).
+    // list is longer, and bin_scatter writes it with fewer cache misses), and kMaxChunks
+    // in all; a chunk has kMinChunkPieces pieces at least, and the (chunk, tile)
+    // counters are at most kMaxChunkCells (8 MB).
     static constexpr size_t kChunksPerComputeUnit = 16, kChunksPerVectorUnit = 2, kMaxChunks = 1024,
                             kMinChunkPieces = 256, kMaxChunkCells = size_t(1) << 21;
     size_t max_chunks_;

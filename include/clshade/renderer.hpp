@@ -193,8 +193,8 @@ class Renderer {
     // renderer reads each output straight into its target, and on a device that shares
     // the host's memory (PoCL's CPU device) its kernels write the 8-bit colour there
     // themselves: a target kept from frame to frame costs no allocation and no copy (the
-    // fastest way to draw many frames to the host). The memory must stay untouched until
-    // the call returns; any alignment will do.
+    // fastest way to draw many frames to the host). No other thread may touch the
+    // memory until the call returns; any alignment will do.
     std::vector<Frame> render_into(const std::vector<View>& views, const std::vector<HostTargets>& targets);
     // Outputs that stay on the device, and renders chained to the caller's OpenCL work
     // by events: clshade/interop.hpp (render_to_device, render_async with a wait list).
