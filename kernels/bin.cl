@@ -52,13 +52,15 @@ CLS_ALWAYS_INLINE uint num_pieces(ClsView f, __global const ClsStats* stats, uin
     return f.num_triangles + min(stats->extra_pieces, extra_capacity);
 }
 
-/* The pieces of chunk c: the piece count split into `chunks` consecutive runs. */
-CLS_ALWAYS_INLINE void chunk_range(ClsView f, __global const ClsStats* stats, uint extra_capacity, uint chunks, uint c,
-                                   uint* begin, uint* end) {
+/* Chunk c: its pieces begin .. end - 1 (the piece count split into `chunks`
+ * consecutive runs), and its row of the chunks x tiles counters. */
+CLS_ALWAYS_INLINE __global uint* chunk_of(ClsView f, __global const ClsStats* stats, uint extra_capacity, uint chunks,
+                                          uint c, __global uint* counters, uint* begin, uint* end) {
     uint n = num_pieces(f, stats, extra_capacity);
     uint span = (n + chunks - 1u) / chunks;
     *begin = min(c * span, n);
     *end = min(*begin + span, n);
+    return counters + (size_t)c * f.tiles_x * f.tiles_y;
 }
 
 /* Work-item c counts its chunk's pieces per tile in its own row of chunk_counts
@@ -69,10 +71,8 @@ __kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats*
     uint c = get_global_id(0);
     if (c >= chunks) return;
     uint begin, end;
-    chunk_range(f, stats, extra_capacity, chunks, c, &begin, &end);
-    const uint num_tiles = f.tiles_x * f.tiles_y;
-    __global uint* counts = chunk_counts + (size_t)c * num_tiles;
-    for (uint t = 0; t < num_tiles; ++t) counts[t] = 0u;
+    __global uint* counts = chunk_of(f, stats, extra_capacity, chunks, c, chunk_counts, &begin, &end);
+    for (uint t = 0; t < f.tiles_x * f.tiles_y; ++t) counts[t] = 0u;
     for (uint i = begin; i < end; ++i) {
         int tx0, ty0, tx1, ty1;
         cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);
@@ -105,8 +105,7 @@ __kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStat
     uint c = get_global_id(0);
     if (c >= chunks) return;
     uint begin, end;
-    chunk_range(f, stats, extra_capacity, chunks, c, &begin, &end);
-    __global uint* cursor = chunk_cursor + (size_t)c * f.tiles_x * f.tiles_y;
+    __global uint* cursor = chunk_of(f, stats, extra_capacity, chunks, c, chunk_cursor, &begin, &end);
     for (uint i = begin; i < end; ++i) {
         int tx0, ty0, tx1, ty1;
         cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);

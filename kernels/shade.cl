@@ -133,6 +133,13 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
     }
 }
 
+/* Has shade_triangles to do triangle t: with every_drawn (several samples per pixel)
+ * every triangle setup drew, else those the raster left owning a pixel. */
+CLS_ALWAYS_INLINE int triangle_to_do(uint t, uint every_drawn, __global const uchar* outcome,
+                                     __global const uint* visible) {
+    return every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) == CLS_SETUP_DRAWN : visible[t] != 0u;
+}
+
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
 /* What shade_triangle_items will read of the triangles of the block at `first` that it
  * has to do, on its way to the cache: the piece (its origin) and each vertex's first
@@ -144,7 +151,7 @@ CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const 
                                           __global const uint* visible, uint every_drawn, __global const uchar* outcome,
                                           __global const ClsTriShade* shade) {
     for (uint t = first, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
-        if (every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) != CLS_SETUP_DRAWN : visible[t] == 0u) continue;
+        if (!triangle_to_do(t, every_drawn, outcome, visible)) continue;
         ClsTriangleIn tri = tris[t];
         __global const char* record = (__global const char*)&shade[t];
         __builtin_prefetch(record, 1);
@@ -177,8 +184,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
     int todo = 0;
     for (int l = 0; l < CLS_LANES; ++l) {
         uint t = base + (uint)l;
-        todo |= t < f.num_triangles &&
-                (every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) == CLS_SETUP_DRAWN : visible[t] != 0u);
+        todo |= t < f.num_triangles && triangle_to_do(t, every_drawn, outcome, visible);
     }
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
     prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, f, tris, verts, setup, visible, every_drawn,
@@ -200,7 +206,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         drawn[l] = back[l] = 0;
         material[l] = -1;
         if (t >= f.num_triangles) continue;
-        if (every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) != CLS_SETUP_DRAWN : !visible[t]) continue;
+        if (!triangle_to_do(t, every_drawn, outcome, visible)) continue;
         ClsTriangleIn tri = tris[t];
         ClsClipVert c[3];
         cls_gather_clip(verts, tri, l, clip, c);
