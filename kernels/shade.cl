@@ -314,9 +314,10 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
     /* And the ids 16 blocks (1 KB) ahead: a work-group's 4 KB of them, the other thread
      * taking the next, is too short a stream for the hardware's prefetcher (engine
      * gouraud shade_pixels 4.5 -> 3.6 ms; 8 blocks ahead: less). */
-    __builtin_prefetch(vis_tri + base + 16u * CLS_LANES);
+    const uint ahead = base + 16u * CLS_LANES;
+    __builtin_prefetch(vis_tri + ahead);
     /* And the colour it will write there, for writing. */
-    if (write_8bit) __builtin_prefetch(colour8 + base + 16u * CLS_LANES, 1);
+    if (write_8bit) __builtin_prefetch(colour8 + ahead, 1);
 #endif
     floatN c[4];
     if (cls_any_n(vloadN(0, ids) != (uintN)(CLS_NO_TRIANGLE))) {

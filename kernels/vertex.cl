@@ -9,6 +9,13 @@
 #include "shared/coverage.h"
 #include "lighting.h"
 
+/* On CPU devices vertex_items asks for the records of the block this many blocks ahead,
+ * for writing: each store waited for its line (engine vertex 2.9 -> 2.1 ms, 8 lights
+ * 3.8 -> 2.9; 8 blocks ahead: the same). */
+#if CLS_LANES > 1
+#define CLS_VERTEX_AHEAD 4u
+#endif
+
 /* The caller's device geometry (clshade/interop.hpp, set_device_geometry): vertices
  * first .. first + count - 1 take positions[i].xyz and, with with_normals,
  * normals[i].xyz (float4 per vertex; w ignored). */
@@ -34,10 +41,8 @@ CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn*
                                __global const ClsMaterial* materials, __global const ClsLight* lights,
                                __global ClsVertexOut* vout, __global float4* secondary) {
     if (base >= f.num_vertices) return;
-#if CLS_LANES > 1
-    /* On CPU devices: the records of the block 4 blocks ahead, asked for writing (each
-     * store waited for its line). */
-    __global const char* ahead = (__global const char*)&vout[base + 4u * CLS_LANES];
+#ifdef CLS_VERTEX_AHEAD
+    __global const char* ahead = (__global const char*)&vout[base + CLS_VERTEX_AHEAD * CLS_LANES];
     for (uint b = 0; b < CLS_LANES * sizeof(ClsVertexOut); b += 64u) __builtin_prefetch(ahead + b, 1);
 #endif
     float light_in[6][CLS_LANES]; /* eye position and normal per lane */
