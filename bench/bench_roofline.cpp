@@ -98,7 +98,7 @@ Machine probe(const cl::Device& device) {
 // ---- Work models ------------------------------------------------------------------------
 // Bytes each stage must move and lane operations it must do at least, for one frame.
 // Records (kernels/shared/types.h): ClsVertexIn 32, ClsVertexAttr 32, ClsVertexOut 96,
-// ClsTriangleIn 16, ClsSetupTri 72, ClsTriShade 208 bytes. Operations per item were
+// ClsTriangleIn 16, ClsSetupTri 48, ClsTriShade 208 bytes. Operations per item were
 // counted in the kernels (a pow as exp2(y log2 x): about 22), and are floors: no work
 // on lanes that are then thrown away.
 
@@ -121,21 +121,21 @@ Work stage_work(const std::string& stage, const Counts& c) {
     if (stage == "vertex")  // positions and normals through the object's matrices; gouraud lights them
         return {c.vertices * (32 + 32 + 96), c.vertices * (40 + (gouraud ? kOpsPerLight * c.lights : 0))};
     if (stage == "setup")  // three clip positions in; one piece, its tile range, zmin and an outcome byte out
-        return {c.triangles * (16 + 3 * 16 + 72 + 8 + 4 + 1), c.triangles * 130};
+        return {c.triangles * (16 + 3 * 16 + 48 + 8 + 4 + 1), c.triangles * 130};
     if (stage == "bin")  // tile ranges read by count and scatter, zmins by scatter; an 8-byte list entry
                          // (piece, zmin) and two counter updates per pair
         return {c.pieces * (8 * 2 + 4) + c.pairs * (8 + 8), c.pieces * 20 + c.pairs * 6};
     if (stage == "raster")  // a list entry and (unless rejected by depth: counted anyway) a piece per pair;
                             // coverage and depth per fragment; the id written per pixel (the depth too
                             // only when it is an output)
-        return {c.pairs * (72 + 8) + c.pixels * 4, c.pairs * 30 + c.fragments * 12};
+        return {c.pairs * (48 + 8) + c.pixels * 4, c.pairs * 30 + c.fragments * 12};
     if (stage == "shade") {
         // shade_triangles: per visible triangle its vertices, piece and record; its
         // planes (and flat: its lighting). shade_pixels: an id in and a colour out per
         // pixel, the planes evaluated, lighting per covered pixel (phong), the 8-bit
         // conversion.
         const double planes = flat ? 0 : (gouraud ? 4 : 6);
-        Work w{c.visible * (16 + 3 * 96 + 72 + 208) + c.pixels * (4 + 4),
+        Work w{c.visible * (16 + 3 * 96 + 48 + 208) + c.pixels * (4 + 4),
                c.visible * (30 + 9 * planes + (flat ? kOpsPerLight * c.lights : 0)) + c.pixels * 16};
         if (!flat) w.ops += c.covered * (4 + 3 * planes + (phong ? 8 + kOpsPerLight * c.lights : 0));
         return w;

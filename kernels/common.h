@@ -26,7 +26,7 @@
 
 /* The tiles a piece's pixel box touches (cls_tile_range), as setup writes them for the
  * binning kernels beside the piece, so that binning reads 8 bytes a piece rather than
- * its 72-byte record: x = tx0 | tx1 << 16, y = ty0 | ty1 << 16 (a tile coordinate is
+ * its 48-byte record: x = tx0 | tx1 << 16, y = ty0 | ty1 << 16 (a tile coordinate is
  * below CLS_MAX_IMAGE_SIZE >> CLS_TILE_LOG2). A piece's box is never empty (setup makes
  * no such piece); a slot without a piece gets tx0 = ty0 = 1, tx1 = ty1 = 0. */
 CLS_ALWAYS_INLINE uint2 cls_pack_tiles(const ClsSetupTri* p) {

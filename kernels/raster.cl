@@ -191,7 +191,7 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
             block_zmax = cls_hmax_n(m);
         }
 #ifdef CLS_PREFETCH_AHEAD
-        /* Both cache lines of the 72-byte record, unless the piece is rejected already
+        /* Both cache lines the 48-byte record may lie on, unless the piece is rejected already
          * (block_zmax only falls). */
         if (k + CLS_PREFETCH_AHEAD < end) {
             const uint2 ahead = tile_tris[k + CLS_PREFETCH_AHEAD];
@@ -215,12 +215,13 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
         int masked =
             CLS_TEXTURES && f.alpha_test &&
             alpha_test_setup(tri, t->x[0], t->y[0], f, tris, verts, vattr, objects, materials, textures, &alpha);
-        long ex[3], ey[3];
+        long ex[3], ey[3], bias[3];
         long extent = 0;
         for (int e = 0; e < 3; ++e) {
             int j = e == 2 ? 0 : e + 1;
             ex[e] = (long)(t->x[j] - t->x[e]);
             ey[e] = (long)(t->y[j] - t->y[e]);
+            bias[e] = cls_fill_bias(t->x[e], t->y[e], t->x[j], t->y[j]);
             long ax = ex[e] < 0 ? -ex[e] : ex[e], ay = ey[e] < 0 ? -ey[e] : ey[e];
             extent = max(extent, max(ax, ay));
         }
@@ -252,8 +253,7 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
                 int step[3];
                 for (int e = 0; e < 3; ++e) {
                     long at_x0 = ex[e] * (cy0 - (long)t->y[e]) -
-                                 ey[e] * ((long)x0 * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdx - (long)t->x[e]) +
-                                 (long)t->bias[e];
+                                 ey[e] * ((long)x0 * CLS_SUBPIXEL + CLS_SUBPIXEL / 2 + sdx - (long)t->x[e]) + bias[e];
                     edge[e] = (int)at_x0 - (int)ey[e] * CLS_SUBPIXEL * CLS_LANE_IDS;
                     step[e] = (int)ex[e] * CLS_SUBPIXEL;
                 }
@@ -262,7 +262,7 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
                 longN edge[3];
                 long step[3];
                 for (int e = 0; e < 3; ++e) {
-                    edge[e] = ex[e] * (cy0 - (long)t->y[e]) - ey[e] * (cx + sdx - (long)t->x[e]) + (long)t->bias[e];
+                    edge[e] = ex[e] * (cy0 - (long)t->y[e]) - ey[e] * (cx + sdx - (long)t->x[e]) + bias[e];
                     step[e] = ex[e] * CLS_SUBPIXEL;
                 }
                 CLS_COVER_ROWS();

@@ -21,12 +21,12 @@
 #endif
 
 /* Slot `slot` holds the piece, `tiles` its tile range (cls_pack_tiles) and `zmins` its
- * zmin (which binning puts beside the piece in each tile's list). */
+ * least depth (cls_piece_zmin, which binning puts beside the piece in each tile's list). */
 CLS_ALWAYS_INLINE void put_piece(__global ClsSetupTri* setup, __global uint2* tiles, __global float* zmins, uint slot,
                                  const ClsSetupTri* p) {
     setup[slot] = *p;
     tiles[slot] = cls_pack_tiles(p);
-    zmins[slot] = p->zmin;
+    zmins[slot] = cls_piece_zmin(p);
 }
 
 /* Slot `slot` holds no piece: an empty pixel box, no tiles. */
@@ -82,8 +82,8 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
  * does not take (clipping, NaN/Inf, culled, degenerate) go through the scalar code. */
 typedef struct SetupLanes {
     int direct[CLS_LANES], drawn[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
-    int X[3][CLS_LANES], Y[3][CLS_LANES], bias[3][CLS_LANES], box[4][CLS_LANES];
-    float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES], zmin[CLS_LANES];
+    int X[3][CLS_LANES], Y[3][CLS_LANES], box[4][CLS_LANES];
+    float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES];
 } SetupLanes;
 
 CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, SetupLanes* out) {
@@ -126,7 +126,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
         onscreen |= (sx >= 0.0f) & (sx <= (float)f.width) & (sy >= 0.0f) & (sy <= (float)f.height);
         snappable &= (fabs(sx) <= CLS_SCREEN_LIMIT) & (fabs(sy) <= CLS_SCREEN_LIMIT);
     }
-    /* cls_make_setup_tri: area, orientation, fill bias, box, depth plane. */
+    /* cls_make_setup_tri: area, orientation, box, depth plane. */
     longN area = convert_longN(X[1] - X[0]) * convert_longN(Y[2] - Y[0]) -
                  convert_longN(Y[1] - Y[0]) * convert_longN(X[2] - X[0]);
     intN flip = convert_intN(area < 0);
@@ -136,9 +136,6 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
     floatN z1 = select(sz[1], sz[2], flip), z2 = select(sz[2], sz[1], flip);
     X[1] = X1, X[2] = X2, Y[1] = Y1, Y[2] = Y2;
     for (int k = 0; k < 3; ++k) {
-        int j = k == 2 ? 0 : k + 1;
-        intN dx = X[j] - X[k], dy = Y[j] - Y[k];
-        vstoreN(select((intN)(-1), (intN)(0), (dy < 0) | ((dy == 0) & (dx > 0))), 0, out->bias[k]);
         vstoreN(X[k], 0, out->X[k]);
         vstoreN(Y[k], 0, out->Y[k]);
     }
@@ -159,7 +156,6 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
     floatN dx2 = convert_floatN(X[2] - X[0]), dy2 = convert_floatN(Y[2] - Y[0]);
     floatN inv_area = 1.0f / convert_floatN(area);
     vstoreN(sz[0], 0, out->z0);
-    vstoreN(select(select(z2, z1, z1 < z2), select(z2, sz[0], sz[0] < z2), sz[0] < z1), 0, out->zmin);
     vstoreN(((z1 - sz[0]) * dy2 - (z2 - sz[0]) * dy1) * inv_area, 0, out->dzdx);
     vstoreN(((z2 - sz[0]) * dx1 - (z1 - sz[0]) * dx2) * inv_area, 0, out->dzdy);
     vstoreN(direct, 0, out->direct);
@@ -210,17 +206,15 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
                 for (int k = 0; k < 3; ++k) {
                     piece.x[k] = d.X[k][l];
                     piece.y[k] = d.Y[k][l];
-                    piece.bias[k] = d.bias[k][l];
                 }
-                piece.min_x = d.box[0][l];
-                piece.min_y = d.box[1][l];
-                piece.max_x = d.box[2][l];
-                piece.max_y = d.box[3][l];
+                piece.min_x = (ushort)d.box[0][l];
+                piece.min_y = (ushort)d.box[1][l];
+                piece.max_x = (ushort)d.box[2][l];
+                piece.max_y = (ushort)d.box[3][l];
                 piece.z0 = d.z0[l];
                 piece.dzdx = d.dzdx[l];
                 piece.dzdy = d.dzdy[l];
                 piece.tri = t;
-                piece.zmin = d.zmin[l];
                 put_piece(setup, tiles, zmins, t, &piece);
                 count = 1;
                 category = CLS_SETUP_DRAWN;

@@ -223,9 +223,9 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     for (size_t i = 0; i < n + stats.extra_pieces; ++i) {
         int32_t tx0, ty0, tx1, ty1;
         cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
-        if (tx1 >= tx0 && ty1 >= ty0 && std::memcmp(&zmins[i], &setup[i].zmin, sizeof(float)) != 0) {
-            if (++zmin_mismatch <= 4)
-                UNSCOPED_INFO("slot " << i << ": zmin " << zmins[i] << ", record " << setup[i].zmin);
+        const float zmin = cls_piece_zmin(&setup[i]);
+        if (tx1 >= tx0 && ty1 >= ty0 && std::memcmp(&zmins[i], &zmin, sizeof(float)) != 0) {
+            if (++zmin_mismatch <= 4) UNSCOPED_INFO("slot " << i << ": zmin " << zmins[i] << ", record's " << zmin);
         }
         const int32_t gx0 = int32_t(tiles[i].s[0] & 0xFFFF), gx1 = int32_t(tiles[i].s[0] >> 16);
         const int32_t gy0 = int32_t(tiles[i].s[1] & 0xFFFF), gy1 = int32_t(tiles[i].s[1] >> 16);

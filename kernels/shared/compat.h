@@ -9,6 +9,7 @@
 /* ---- OpenCL C side ---- */
 typedef uint uint32_t;
 typedef int int32_t;
+typedef ushort uint16_t;
 typedef long int64_t;
 typedef ulong uint64_t;
 typedef float4 cls_float4;

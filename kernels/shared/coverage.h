@@ -167,7 +167,9 @@ CLS_FUNC int cls_covers_sample(CLS_GLOBAL const ClsSetupTri* t, int32_t px, int3
     int64_t cx = cls_pixel_centre(px) + dx, cy = cls_pixel_centre(py) + dy;
     for (int k = 0; k < 3; ++k) {
         int j = k == 2 ? 0 : k + 1;
-        if (cls_edge(t->x[k], t->y[k], t->x[j], t->y[j], cx, cy) + t->bias[k] < 0) return 0;
+        if (cls_edge(t->x[k], t->y[k], t->x[j], t->y[j], cx, cy) + cls_fill_bias(t->x[k], t->y[k], t->x[j], t->y[j]) <
+            0)
+            return 0;
     }
     return 1;
 }
@@ -242,9 +244,6 @@ CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* s
     out->y[0] = y0;
     out->y[1] = y1;
     out->y[2] = y2;
-    out->bias[0] = cls_fill_bias(x0, y0, x1, y1);
-    out->bias[1] = cls_fill_bias(x1, y1, x2, y2);
-    out->bias[2] = cls_fill_bias(x2, y2, x0, y0);
     /* Pixel bounding box, clipped to the viewport. */
     int32_t minx = x0 < x1 ? x0 : x1, maxx = x0 > x1 ? x0 : x1;
     int32_t miny = y0 < y1 ? y0 : y1, maxy = y0 > y1 ? y0 : y1;
@@ -252,9 +251,14 @@ CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* s
     maxx = x2 > maxx ? x2 : maxx;
     miny = y2 < miny ? y2 : miny;
     maxy = y2 > maxy ? y2 : maxy;
-    cls_pixel_span(minx - margin, maxx + margin, width, &out->min_x, &out->max_x);
-    cls_pixel_span(miny - margin, maxy + margin, height, &out->min_y, &out->max_y);
-    if (out->min_x > out->max_x || out->min_y > out->max_y) return 0;
+    int32_t lo_x, hi_x, lo_y, hi_y;
+    cls_pixel_span(minx - margin, maxx + margin, width, &lo_x, &hi_x);
+    cls_pixel_span(miny - margin, maxy + margin, height, &lo_y, &hi_y);
+    if (lo_x > hi_x || lo_y > hi_y) return 0;
+    out->min_x = (uint16_t)lo_x;
+    out->min_y = (uint16_t)lo_y;
+    out->max_x = (uint16_t)hi_x;
+    out->max_y = (uint16_t)hi_y;
     /* Depth plane through the snapped vertices: z = z0 + dzdx * dx + dzdy * dy. */
     float dx1 = (float)(x1 - x0), dy1 = (float)(y1 - y0);
     float dx2 = (float)(x2 - x0), dy2 = (float)(y2 - y0);
@@ -263,8 +267,19 @@ CLS_FUNC int cls_make_setup_tri(const float* sx, const float* sy, const float* s
     out->dzdx = ((z1 - z0) * dy2 - (z2 - z0) * dy1) * inv_area;
     out->dzdy = ((z2 - z0) * dx1 - (z1 - z0) * dx2) * inv_area;
     out->tri = tri;
-    out->zmin = z0 < z1 ? (z0 < z2 ? z0 : z2) : (z1 < z2 ? z1 : z2);
     return 1;
+}
+
+/* The piece's least depth: its depth plane's (unclamped, evaluated as cls_depth_at_sample
+ * does) at the nearest vertex. No pixel of the piece is nearer, by more than rounding,
+ * than this less CLS_ZMIN_MARGIN: the raster's depth rejection of whole pieces. */
+CLS_FUNC float cls_piece_zmin(const ClsSetupTri* t) {
+    float z = t->z0;
+    for (int k = 1; k < 3; ++k) {
+        float zk = (t->z0 + t->dzdx * (float)(t->x[k] - t->x[0])) + t->dzdy * (float)(t->y[k] - t->y[0]);
+        z = zk < z ? zk : z;
+    }
+    return z;
 }
 
 CLS_FUNC int cls_finite(ClsClipVert v) {

@@ -170,15 +170,14 @@ typedef struct ClsTriShade {
     cls_float4 a[12];
 } ClsTriShade;
 
-/* A screen-space triangle ready to rasterize: one piece of a clipped triangle. */
+/* A screen-space triangle ready to rasterize: one piece of a clipped triangle. Its edges'
+ * fill rule (cls_fill_bias) and its least depth (cls_piece_zmin) follow from it. */
 typedef struct ClsSetupTri {
-    int32_t x[3], y[3];                 /* fixed-point screen position, counter-clockwise on screen */
-    int32_t bias[3];                    /* fill rule: 0 for top-left edges, -1 otherwise; edge k = k->k+1 */
-    int32_t min_x, min_y, max_x, max_y; /* pixels whose centre may be covered, inside the viewport */
-    float z0, dzdx, dzdy;               /* window depth at vertex 0 and its slope per fixed unit */
-    uint32_t tri;                       /* original triangle index: scene order, the depth tie-break */
-    float zmin;                         /* least vertex depth: no pixel of the piece is nearer (by far
-                                           more than rounding) than zmin - CLS_ZMIN_MARGIN */
+    int32_t x[3], y[3];                  /* fixed-point screen position, counter-clockwise on screen */
+    float z0, dzdx, dzdy;                /* window depth at vertex 0 and its slope per fixed unit */
+    uint32_t tri;                        /* original triangle index: scene order, the depth tie-break */
+    uint16_t min_x, min_y, max_x, max_y; /* pixels whose centre may be covered, inside the viewport
+                                            (below CLS_MAX_IMAGE_SIZE) */
 } ClsSetupTri;
 
 /* Counters written by the kernels with 32-bit atomics (all start at 0). */
@@ -205,7 +204,8 @@ CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
 CLS_STATIC_ASSERT(sizeof(ClsView) == 96, "ClsView layout");
 CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 96, "ClsVertexOut layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 208, "ClsTriShade layout");
-CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 72, "ClsSetupTri layout");
+CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 48, "ClsSetupTri layout");
+CLS_STATIC_ASSERT(CLS_MAX_IMAGE_SIZE <= 65536, "a piece's pixel box fits 16 bits");
 CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
 CLS_STATIC_ASSERT(CLS_TAG_PHONG_COLOURED <= CLS_TAG_MODE_MASK, "shading modes fit the tag");
 CLS_STATIC_ASSERT(CLS_TAG_TEXTURED == CLS_TAG_MODE_MASK + 1u && CLS_TAG_TEXTURED < (1u << CLS_TAG_MATERIAL_SHIFT),
@@ -222,7 +222,8 @@ static_assert(offsetof(ClsLight, k0) == 80, "ClsLight layout");
 static_assert(offsetof(ClsView, half_w) == 48, "ClsView layout");
 static_assert(offsetof(ClsView, global_ambient) == 64, "ClsView layout");
 static_assert(offsetof(ClsTriShade, a) == 16, "ClsTriShade layout");
-static_assert(offsetof(ClsSetupTri, z0) == 52, "ClsSetupTri layout");
+static_assert(offsetof(ClsSetupTri, z0) == 24, "ClsSetupTri layout");
+static_assert(offsetof(ClsSetupTri, min_x) == 40, "ClsSetupTri layout");
 #endif
 
 #endif /* CLSHADE_TYPES_H */
