@@ -98,7 +98,8 @@ Machine probe(const cl::Device& device) {
 // ---- Work models ------------------------------------------------------------------------
 // Bytes each stage must move and lane operations it must do at least, for one frame.
 // Records (kernels/shared/types.h): ClsVertexIn 32, ClsVertexAttr 32, ClsVertexOut 96,
-// ClsTriangleIn 16, ClsSetupTri 48, ClsTriShade 208 bytes. Operations per item were
+// ClsTriangleIn 16, ClsSetupTri 48 bytes, and a shading record of 32 (flat), 80 (gouraud)
+// or 112 bytes (phong; the bench scenes have neither textures nor vertex colours). Operations per item were
 // counted in the kernels (a pow as exp2(y log2 x): about 22), and are floors: no work
 // on lanes that are then thrown away.
 
@@ -134,8 +135,8 @@ Work stage_work(const std::string& stage, const Counts& c) {
         // planes (and flat: its lighting). shade_pixels: an id in and a colour out per
         // pixel, the planes evaluated, lighting per covered pixel (phong), the 8-bit
         // conversion.
-        const double planes = flat ? 0 : (gouraud ? 4 : 6);
-        Work w{c.visible * (16 + 3 * 96 + 48 + 208) + c.pixels * (4 + 4),
+        const double planes = flat ? 0 : (gouraud ? 4 : 6), record = 16 * (flat ? 2 : 1 + planes);
+        Work w{c.visible * (16 + 3 * 96 + 48 + record) + c.pixels * (4 + 4),
                c.visible * (30 + 9 * planes + (flat ? kOpsPerLight * c.lights : 0)) + c.pixels * 16};
         if (!flat) w.ops += c.covered * (4 + 3 * planes + (phong ? 8 + kOpsPerLight * c.lights : 0));
         return w;

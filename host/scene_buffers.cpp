@@ -206,7 +206,15 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
         obj.shading = mode == Shading::Flat      ? CLS_SHADE_FLAT
                       : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD
                                                  : CLS_SHADE_PHONG;
-        fs.textured_gouraud |= obj.shading == CLS_SHADE_GOURAUD && buffers.materials[e].texture >= 0;
+        const bool textured = buffers.materials[e].texture >= 0;
+        fs.textured_gouraud |= obj.shading == CLS_SHADE_GOURAUD && textured;
+        // The shading records are as long as the longest any object needs (types.h).
+        const uint32_t record = textured                           ? CLS_RECORD_TEXTURED
+                                : obj.shading == CLS_SHADE_GOURAUD ? CLS_RECORD_GOURAUD
+                                : obj.shading == CLS_SHADE_FLAT    ? CLS_RECORD_FLAT
+                                : obj.colour_material              ? CLS_RECORD_PHONG_COLOURED
+                                                                   : CLS_RECORD_PHONG;
+        fs.params.shade_stride = std::max(fs.params.shade_stride, record);
         fs.objects.push_back(obj);
     }
     for (const Light& l : scene.lights) {

@@ -20,6 +20,15 @@ CLS_ALWAYS_INLINE uint cls_tag_material(uint tag) { return tag >> CLS_TAG_MATERI
 /* The (s, t) planes of a textured record: a[CLS_PLANE_S], a[CLS_PLANE_S + 1]. */
 #define CLS_PLANE_S 10
 
+/* Triangle t's shading record: the first `stride` float4 of a ClsTriShade, the records
+ * `stride` (ClsView.shade_stride) apart (types.h). */
+CLS_ALWAYS_INLINE __global const ClsTriShade* cls_record(__global const float4* records, uint stride, uint t) {
+    return (__global const ClsTriShade*)(records + (size_t)t * stride);
+}
+CLS_ALWAYS_INLINE __global ClsTriShade* cls_record_out(__global float4* records, uint stride, uint t) {
+    return (__global ClsTriShade*)(records + (size_t)t * stride);
+}
+
 /* Where mask `mine` is set, (x, y, z) take the values (vx, vy, vz). */
 CLS_ALWAYS_INLINE void select3_n(floatN* x, floatN* y, floatN* z, floatN vx, floatN vy, floatN vz, intN mine) {
     *x = select(*x, vx, mine);
@@ -35,7 +44,7 @@ CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(cla
  * to it; lighting and texturing then run on all lanes at once. */
 CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float* cy, ClsView f,
                                   __global const ClsMaterial* materials, __global const ClsLight* lights,
-                                  __global const ClsTriShade* tri_shade, __global const ClsTexture* textures,
+                                  __global const float4* tri_shade, __global const ClsTexture* textures,
                                   __global const float4* texels, floatN* out) {
     uintN idv = vloadN(0, ids);
     floatN qx0 = vloadN(0, cx), qy0 = vloadN(0, cy);
@@ -59,7 +68,7 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
         uint id = ids[l];
         if (id == CLS_NO_TRIANGLE || (l > 0 && id == ids[l - 1])) continue;
         intN mine = idv == id;
-        __global const ClsTriShade* s = &tri_shade[id];
+        __global const ClsTriShade* s = cls_record(tri_shade, f.shade_stride, id);
         float4 wp = s->w_plane;
         uint tag = as_uint(wp.w), mode = cls_tag_mode(tag), m = cls_tag_material(tag);
         int tex = (CLS_TEXTURES && (tag & CLS_TAG_TEXTURED)) ? materials[m].texture : -1;

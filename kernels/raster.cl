@@ -367,7 +367,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
 CLS_NOINLINE void resolve_samples(ClsView f, int x0, int y0, const uintN* best_tri,
                                   __global const ClsMaterial* materials, __global const ClsTexture* textures,
                                   __global const float4* texels, __global const ClsLight* lights,
-                                  __global const ClsTriShade* tri_shade, uint write_float, __global float4* colour,
+                                  __global const float4* tri_shade, uint write_float, __global float4* colour,
                                   uint write_8bit, __global uchar4* colour8, uint write_coverage,
                                   __global float* coverage, uint write_samples, __global uint* sample_tri) {
     const int n = (int)f.samples;
@@ -455,7 +455,7 @@ __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint 
                              __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
                              __global const ClsObject* objects, __global const ClsMaterial* materials,
                              __global const ClsTexture* textures, __global const float4* texels,
-                             __global const ClsLight* lights, __global const ClsTriShade* tri_shade, uint write_float,
+                             __global const ClsLight* lights, __global const float4* tri_shade, uint write_float,
                              __global float4* colour, uint write_8bit, __global uchar4* colour8, uint write_coverage,
                              __global float* coverage, uint write_samples, __global uint* sample_tri, uint write_depth,
                              __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats) {

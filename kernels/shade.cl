@@ -41,7 +41,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
                                        float origin[2][CLS_LANES], ClsView f, __global const ClsTriangleIn* tris,
                                        __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
                                        __global const float4* secondary, __global const ClsObject* objects,
-                                       __global const ClsMaterial* materials, __global ClsTriShade* shade) {
+                                       __global const ClsMaterial* materials, __global float4* shade) {
     /* Gather the drawn lanes' vertex values: eye position and normal (phong, normals of
      * the side facing the viewer; with colour_material the vertex colours too) or the
      * facing side's colours (gouraud; textured: the primary part, then the secondary),
@@ -60,7 +60,8 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         tag[l] = cls_shade_tag(o->material, mode | (textured ? CLS_TAG_TEXTURED : 0u));
         /* Untextured flat triangles need only their tag (and the colour flat lighting writes). */
         if (mode == CLS_SHADE_FLAT && !textured) {
-            shade[base + (uint)l].w_plane = (float4)(0.0f, 0.0f, 1.0f, as_float(tag[l]));
+            cls_record_out(shade, f.shade_stride, base + (uint)l)->w_plane =
+                (float4)(0.0f, 0.0f, 1.0f, as_float(tag[l]));
             continue;
         }
         num_attrs = max(num_attrs, textured ? CLS_PLANE_S + 2 : cls_mode_planes(mode, 0));
@@ -120,7 +121,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         const uint mode = cls_tag_mode(tag[l]);
         const int textured = (tag[l] & CLS_TAG_TEXTURED) != 0;
         if (!drawn[l] || (mode == CLS_SHADE_FLAT && !textured)) continue;
-        __global ClsTriShade* s = &shade[base + (uint)l];
+        __global ClsTriShade* s = cls_record_out(shade, f.shade_stride, base + (uint)l);
         s->w_plane = (float4)(planes[0][l], planes[1][l], planes[2][l], as_float(tag[l]));
         /* a[0] and a[1] carry the origin (flat textured: only the origin). */
         s->a[0] = (float4)(planes[3][l], planes[4][l], planes[5][l], origin[0][l]);
@@ -144,19 +145,20 @@ CLS_ALWAYS_INLINE int triangle_to_do(uint t, uint every_drawn, __global const uc
 /* What shade_triangle_items will read of the triangles of the block at `first` that it
  * has to do, on its way to the cache: the piece (its origin) and each vertex's first
  * 64 bytes (clip position, eye position and normal, front colour), at most two cache
- * lines of a 96-byte record; and for writing, the first 112 bytes of the triangle's
- * record (every mode's planes but the textured and coloured ones). */
+ * lines of a 96-byte record; and for writing, the triangle's record up to its first
+ * 112 bytes (every mode's planes but the textured and coloured ones). */
 CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const ClsTriangleIn* tris,
                                           __global const ClsVertexOut* verts, __global const ClsSetupTri* setup,
                                           __global const uint* visible, uint every_drawn, __global const uchar* outcome,
-                                          __global const ClsTriShade* shade) {
+                                          __global const float4* shade) {
     for (uint t = first, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
         if (!triangle_to_do(t, every_drawn, outcome, visible)) continue;
         ClsTriangleIn tri = tris[t];
-        __global const char* record = (__global const char*)&shade[t];
+        __global const char* record = (__global const char*)cls_record(shade, f.shade_stride, t);
+        const uint span = min(f.shade_stride, CLS_RECORD_PHONG) * 16u;
         __builtin_prefetch(record, 1);
-        __builtin_prefetch(record + 56, 1);
-        __builtin_prefetch(record + 111, 1);
+        __builtin_prefetch(record + span / 2u, 1);
+        __builtin_prefetch(record + span - 1u, 1);
         __builtin_prefetch(&setup[t]);
         uint vi[3] = {tri.v0, tri.v1, tri.v2};
         for (int k = 0; k < 3; ++k) {
@@ -178,7 +180,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
                                        __global const float4* secondary, __global const ClsObject* objects,
                                        __global const ClsMaterial* materials, __global const ClsLight* lights,
                                        __global const ClsSetupTri* setup, __global const uint* visible,
-                                       uint every_drawn, __global const uchar* outcome, __global ClsTriShade* shade) {
+                                       uint every_drawn, __global const uchar* outcome, __global float4* shade) {
     if (base >= f.num_triangles) return;
     /* Most blocks of a scene seen at a distance have no triangle to do. */
     int todo = 0;
@@ -243,7 +245,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
     cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour, any_flat_textured ? specular : 0);
     for (int l = 0; l < CLS_LANES; ++l) {
         if (material[l] < 0) continue;
-        __global ClsTriShade* s = &shade[base + (uint)l];
+        __global ClsTriShade* s = cls_record_out(shade, f.shade_stride, base + (uint)l);
         if (CLS_TEXTURES && materials[material[l]].texture >= 0) {
             s->a[2] = colour[l];
             s->a[3] = specular[l];
@@ -258,34 +260,35 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
                               __global const ClsObject* objects, __global const ClsMaterial* materials,
                               __global const ClsLight* lights, __global const ClsSetupTri* setup,
                               __global const uint* visible, uint every_drawn, __global const uchar* outcome,
-                              __global ClsTriShade* shade) {
+                              __global float4* shade) {
     shade_triangle_items(get_global_id(0) * CLS_LANES, f, tris, verts, vattr, secondary, objects, materials, lights,
                          setup, visible, every_drawn, outcome, shade);
 }
 
 #ifdef CLS_SHADE_AHEAD
-/* The records of the triangles of the block at `first` on their way to the cache: the
- * first 112 bytes of each (every mode's planes but the textured and coloured ones),
+/* The records of the triangles of the block at `first` on their way to the cache, each
+ * up to its first 112 bytes (every mode's planes but the textured and coloured ones),
  * which span at most three cache lines. */
 CLS_ALWAYS_INLINE void prefetch_records(uint first, uint pixels, __global const uint* vis_tri,
-                                        __global const ClsTriShade* tri_shade) {
+                                        __global const float4* tri_shade, uint stride) {
     uintN ids = first + CLS_LANES <= pixels ? vloadN(0, vis_tri + first) : (uintN)(CLS_NO_TRIANGLE);
     if (!cls_any_n(ids != (uintN)(CLS_NO_TRIANGLE))) return;
     uint id[CLS_LANES];
     vstoreN(ids, 0, id);
+    const uint span = min(stride, CLS_RECORD_PHONG) * 16u;
     for (int l = 0; l < CLS_LANES; ++l) {
         if (id[l] == CLS_NO_TRIANGLE || (l > 0 && id[l] == id[l - 1])) continue;
-        __global const char* record = (__global const char*)&tri_shade[id[l]];
+        __global const char* record = (__global const char*)cls_record(tri_shade, stride, id[l]);
         __builtin_prefetch(record);
-        __builtin_prefetch(record + 48);
-        __builtin_prefetch(record + 96);
+        __builtin_prefetch(record + span / 2u);
+        __builtin_prefetch(record + span - 1u);
     }
 }
 #endif
 
 CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* vis_tri,
                                     __global const ClsMaterial* materials, __global const ClsLight* lights,
-                                    __global const ClsTriShade* tri_shade, __global const ClsTexture* textures,
+                                    __global const float4* tri_shade, __global const ClsTexture* textures,
                                     __global const float4* texels, uint write_float, __global float4* colour,
                                     uint write_8bit, __global uchar4* colour8) {
     uint pixels = f.width * f.height;
@@ -310,7 +313,7 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
         }
     }
 #ifdef CLS_SHADE_AHEAD
-    prefetch_records(base + CLS_SHADE_AHEAD * CLS_LANES, pixels, vis_tri, tri_shade);
+    prefetch_records(base + CLS_SHADE_AHEAD * CLS_LANES, pixels, vis_tri, tri_shade, f.shade_stride);
     /* And the ids 16 blocks (1 KB) ahead: a work-group's 4 KB of them, the other thread
      * taking the next, is too short a stream for the hardware's prefetcher (engine
      * gouraud shade_pixels 4.5 -> 3.6 ms; 8 blocks ahead: less). */
@@ -353,7 +356,7 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
 }
 
 __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global const ClsMaterial* materials,
-                           __global const ClsLight* lights, __global const ClsTriShade* tri_shade,
+                           __global const ClsLight* lights, __global const float4* tri_shade,
                            __global const ClsTexture* textures, __global const float4* texels, uint write_float,
                            __global float4* colour, uint write_8bit, __global uchar4* colour8) {
     shade_pixel_items(get_global_id(0) * CLS_LANES, f, vis_tri, materials, lights, tri_shade, textures, texels,

@@ -68,10 +68,10 @@ TEST_CASE("a kernel whose signature drifted from the host's is refused when the 
               "kernel shade_pixels argument 7 is `int write_float`; the host passes `uint write_float`");
     }
     SECTION("no longer const") {
-        EditedKernels k("__global const ClsTriShade* tri_shade", "__global ClsTriShade* tri_shade");
+        EditedKernels k("__global const float4* tri_shade", "__global float4* tri_shade");
         CHECK(open_error() ==
-              "kernel shade_pixels argument 4 is `__global ClsTriShade* tri_shade`; the host passes "
-              "`__global const ClsTriShade* tri_shade`");
+              "kernel shade_pixels argument 4 is `__global float4* tri_shade`; the host passes "
+              "`__global const float4* tri_shade`");
     }
     SECTION("one argument more") {
         EditedKernels k("uint write_float,", "uint write_float, uint unused,");

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;
@@ -164,6 +166,29 @@ TEST_CASE("vertex colours: flat takes the mean, Gouraud and Phong interpolate, k
             CHECK(c.r != c.g);
         }
     }
+}
+
+// The shading records of a view are as long as its most demanding object needs
+// (types.h, CLS_RECORD_*): here the first object's (phong with vertex colours, 176
+// bytes), not the last one's (flat, 32 bytes).
+TEST_CASE("objects of every mode in one view: the shading records hold the longest", "[cl][ref][vertex-colours]") {
+    const int rgba[4][4] = {{255, 0, 0, 255}, {0, 255, 0, 255}, {0, 0, 255, 255}, {255, 255, 255, 51}};
+    clshade::Scene s = head_on(write_quad("mixed.ply", rgba), clshade::Shading::Phong);
+    // Three quads side by side: phong, gouraud, flat.
+    s.objects[0].world_from_object =
+        glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(-0.7f, 0, 0)), glm::vec3(0.33f));
+    for (clshade::Shading mode : {clshade::Shading::Gouraud, clshade::Shading::Flat}) {
+        clshade::Object o = s.objects[0];
+        o.shading = mode;
+        o.world_from_object[3].x += mode == clshade::Shading::Flat ? 1.4f : 0.7f;
+        s.objects.push_back(o);
+    }
+    const clshade::RenderOptions opt = compared_outputs();
+    auto cl = test::cl_renderer(opt);
+    REQUIRE_CL(cl);
+    auto ref = clshade::open_reference_renderer(opt.outputs);
+    const clshade::Frame a = checked_against_reference(*cl, *ref, s);
+    CHECK(a.stats.pixels_covered > 3 * 100);
 }
 
 TEST_CASE("an object's own material ignores the file's vertex colours", "[cl][ref][vertex-colours]") {

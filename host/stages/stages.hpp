@@ -119,7 +119,7 @@ class RasterStage {
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint2>, Global<const cl_uint>,
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
-           Global<const ClsLight>, Global<const ClsTriShade>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>,
+           Global<const ClsLight>, Global<const cls_float4>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>,
            cl_uint, Global<cl_float>, cl_uint, Global<cl_uint>, cl_uint, Global<cl_float>, Global<cl_uint>,
            Global<cl_uint>>
         samples_;
@@ -140,9 +140,9 @@ class ShadeStage {
     size_t lanes_;
     Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
            Global<const cls_float4>, Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsLight>,
-           Global<const ClsSetupTri>, Global<const cl_uint>, cl_uint, Global<const cl_uchar>, Global<ClsTriShade>>
+           Global<const ClsSetupTri>, Global<const cl_uint>, cl_uint, Global<const cl_uchar>, Global<cls_float4>>
         triangles_;
-    Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>, Global<const ClsTriShade>,
+    Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>, Global<const cls_float4>,
            Global<const ClsTexture>, Global<const cls_float4>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
         pixels_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>,

@@ -44,7 +44,7 @@ void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs
     f("triangle", triangle, pixels);
     f("tile_stats", tile_stats, tiles * 2);
     f("visible", visible, triangles);
-    f("tri_shade", tri_shade, triangles);
+    f("tri_shade", tri_shade, triangles * view.shade_stride);
     f("colour", colour, want.colour ? pixels : 0);
     f("colour8", colour8, want.colour8 ? pixels : 0);
     f("object", object, want.object ? pixels : 0);

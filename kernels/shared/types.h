@@ -139,6 +139,8 @@ typedef struct ClsView {
     float guard_x, guard_y;    /* guard-band half-extent in NDC units (>= 1) */
     cls_float4 global_ambient; /* light_model.ambient */
     cls_float4 background;     /* colour of uncovered pixels */
+    uint32_t shade_stride;     /* float4 per shading record (CLS_RECORD_*, ClsTriShade) */
+    uint32_t pad[3];
 } ClsView;
 
 /* A vertex after the vertex stage. */
@@ -164,11 +166,18 @@ typedef struct ClsVertexOut {
  *            CLS_TAG_PHONG_COLOURED the vertex colour's rgba = value_6..9
  *   textured (any mode): texture coordinates (s, t) = value_10, value_11
  * which is perspective-correct interpolation of the vertex values (the colours and
- * normals already those of the side that faces the viewer). */
+ * normals already those of the side that faces the viewer). A record is the first
+ * ClsView.shade_stride float4 of this layout, the most that any object of the view
+ * needs (CLS_RECORD_*), and the records lie that many float4 apart. */
 typedef struct ClsTriShade {
     cls_float4 w_plane; /* xyz: the plane of w; w: the shading tag (material, mode: shade.cl), as bits */
     cls_float4 a[12];
 } ClsTriShade;
+#define CLS_RECORD_FLAT 2u            /* w_plane, a[0] */
+#define CLS_RECORD_GOURAUD 5u         /* w_plane, a[0..3] */
+#define CLS_RECORD_PHONG 7u           /* w_plane, a[0..5] */
+#define CLS_RECORD_PHONG_COLOURED 11u /* w_plane, a[0..9] */
+#define CLS_RECORD_TEXTURED 13u       /* all of it (any mode) */
 
 /* A screen-space triangle ready to rasterize: one piece of a clipped triangle. Its edges'
  * fill rule (cls_fill_bias) and its least depth (cls_piece_zmin) follow from it. */
@@ -201,9 +210,10 @@ CLS_STATIC_ASSERT(sizeof(ClsObject) == 208, "ClsObject layout");
 CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
 CLS_STATIC_ASSERT(sizeof(ClsTexture) == 96, "ClsTexture layout");
 CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
-CLS_STATIC_ASSERT(sizeof(ClsView) == 96, "ClsView layout");
+CLS_STATIC_ASSERT(sizeof(ClsView) == 112, "ClsView layout");
 CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 96, "ClsVertexOut layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 208, "ClsTriShade layout");
+CLS_STATIC_ASSERT(sizeof(ClsTriShade) == CLS_RECORD_TEXTURED * 16, "a textured record is all of ClsTriShade");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 48, "ClsSetupTri layout");
 CLS_STATIC_ASSERT(CLS_MAX_IMAGE_SIZE <= 65536, "a piece's pixel box fits 16 bits");
 CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
