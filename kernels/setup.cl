@@ -238,16 +238,41 @@ __kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
     setup_items(get_global_id(0) * CLS_LANES, f, tris, verts, extra_capacity, setup, tiles, zmins, outcome, stats);
 }
 
+/* The sum of a short16's lanes (none negative). */
+CLS_ALWAYS_INLINE uint cls_sum16(short16 v) {
+    int8 a = convert_int8(v.lo) + convert_int8(v.hi);
+    int4 b = a.lo + a.hi;
+    int2 c = b.lo + b.hi;
+    return (uint)(c.x + c.y);
+}
+
 /* Add up setup_triangles' outcomes into ClsStats: one work-item per CLS_SCAN_BLOCK
  * triangles, a private histogram, one atomic per counter per block. It also clears the
- * triangles' visible flags, which the raster then sets (no fill of its own). */
+ * triangles' visible flags, which the raster then sets (no fill of its own). 16
+ * triangles at a time, then the rest one by one (a byte at a time, the 1M sphere's took
+ * 1.5 ms). */
 __kernel void setup_stats(ClsView f, __global const uchar* outcome, __global ClsStats* stats, __global uint* visible) {
     uint begin = get_global_id(0) * CLS_SCAN_BLOCK;
     if (begin >= f.num_triangles) return;
     uint end = min(begin + CLS_SCAN_BLOCK, f.num_triangles);
-    uint by_category[CLS_SETUP_CATEGORIES] = {0};
-    uint pieces = 0, split = 0;
-    for (uint t = begin; t < end; ++t) {
+    /* Per lane counts: at most CLS_SCAN_BLOCK / 16 triangles, CLS_MAX_SUBTRIS pieces each. */
+    short16 lanes_by_category[CLS_SETUP_CATEGORIES];
+    for (int c = 0; c < CLS_SETUP_CATEGORIES; ++c) lanes_by_category[c] = (short16)(0);
+    short16 lanes_pieces = (short16)(0), lanes_split = (short16)(0);
+    uint t = begin;
+    for (; t + 16u <= end; t += 16u) {
+        const uchar16 o = vload16(0, outcome + t);
+        const uchar16 category = o & (uchar16)(CLS_OUTCOME_CATEGORY_MASK);
+        for (int c = 0; c < CLS_SETUP_CATEGORIES; ++c)
+            lanes_by_category[c] -= convert_short16(category == (uchar16)((uchar)c)); /* true is -1 */
+        lanes_pieces += convert_short16((o >> (uchar16)(CLS_OUTCOME_COUNT_SHIFT)) & (uchar16)(CLS_OUTCOME_COUNT_MASK));
+        lanes_split += convert_short16(o >> (uchar16)(CLS_OUTCOME_SPLIT_SHIFT));
+        vstore16((uint16)(0u), 0, visible + t);
+    }
+    uint by_category[CLS_SETUP_CATEGORIES];
+    for (int c = 0; c < CLS_SETUP_CATEGORIES; ++c) by_category[c] = cls_sum16(lanes_by_category[c]);
+    uint pieces = cls_sum16(lanes_pieces), split = cls_sum16(lanes_split);
+    for (; t < end; ++t) {
         uint o = outcome[t];
         by_category[o & CLS_OUTCOME_CATEGORY_MASK]++;
         pieces += (o >> CLS_OUTCOME_COUNT_SHIFT) & CLS_OUTCOME_COUNT_MASK;
