@@ -41,9 +41,10 @@ CLS_ALWAYS_INLINE void cls_unpack_tiles(uint2 p, int* tx0, int* ty0, int* tx1, i
     *ty1 = (int)(p.y >> 16);
 }
 
-/* The clip-space vertices of triangle t, as the shared setup rule takes them. */
-CLS_ALWAYS_INLINE void cls_load_clip(__global const ClsVertexOut* v, ClsTriangleIn t, ClsClipVert* c) {
-    float4 p[3] = {v[t.v0].clip, v[t.v1].clip, v[t.v2].clip};
+/* The clip-space vertices of triangle t (clip_pos: the vertex stage's), as the
+ * shared setup rule takes them. */
+CLS_ALWAYS_INLINE void cls_load_clip(__global const float4* clip_pos, ClsTriangleIn t, ClsClipVert* c) {
+    float4 p[3] = {clip_pos[t.v0], clip_pos[t.v1], clip_pos[t.v2]};
     for (int k = 0; k < 3; ++k) {
         c[k].x = p[k].x;
         c[k].y = p[k].y;
@@ -54,9 +55,9 @@ CLS_ALWAYS_INLINE void cls_load_clip(__global const ClsVertexOut* v, ClsTriangle
 
 /* The same, also stored in lane l of the rows clip[4 * k .. 4 * k + 3] (vertex k's x,
  * y, z, w) that the vector code of setup and shading reads. */
-CLS_ALWAYS_INLINE void cls_gather_clip(__global const ClsVertexOut* v, ClsTriangleIn t, int l,
+CLS_ALWAYS_INLINE void cls_gather_clip(__global const float4* clip_pos, ClsTriangleIn t, int l,
                                        float clip[12][CLS_LANES], ClsClipVert* c) {
-    cls_load_clip(v, t, c);
+    cls_load_clip(clip_pos, t, c);
     for (int k = 0; k < 3; ++k) {
         clip[4 * k][l] = c[k].x;
         clip[4 * k + 1][l] = c[k].y;

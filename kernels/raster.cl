@@ -84,7 +84,7 @@ typedef struct AlphaTest {
  * material's diffuse alpha, or with colour_material the vertex colours' (flat: their
  * mean; gouraud: each clamped), clamped. */
 CLS_ALWAYS_INLINE int alpha_test_setup(uint tri, int x0, int y0, ClsView f, __global const ClsTriangleIn* tris,
-                                       __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                                       __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
                                        __global const ClsObject* objects, __global const ClsMaterial* materials,
                                        __global const ClsTexture* textures, AlphaTest* at) {
     ClsTriangleIn t = tris[tri];
@@ -95,7 +95,7 @@ CLS_ALWAYS_INLINE int alpha_test_setup(uint tri, int x0, int y0, ClsView f, __gl
     at->ox = (float)x0 * (1.0f / CLS_SUBPIXEL);
     at->oy = (float)y0 * (1.0f / CLS_SUBPIXEL);
     ClsClipVert c[3];
-    cls_load_clip(verts, t, c);
+    cls_load_clip(clip_pos, t, c);
     float3 b[3];
     cls_bary_basis(c, at->ox, at->oy, f, b);
     float3 w = b[0] + b[1] + b[2];
@@ -161,7 +161,7 @@ CLS_ALWAYS_INLINE void block_origin(ClsView f, uint tile, uint lid, int* x0, int
  * of sample s in row r; returns the covered centres per lane. */
 CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const ClsSetupTri* setup,
                               __global const uint2* tile_tris, uint begin, uint end, __global const ClsTriangleIn* tris,
-                              __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                              __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
                               __global const ClsObject* objects, __global const ClsMaterial* materials,
                               __global const ClsTexture* textures, __global const float4* texels, floatN* best_z,
                               uintN* best_tri) {
@@ -214,7 +214,7 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
         AlphaTest alpha;
         int masked =
             CLS_TEXTURES && f.alpha_test &&
-            alpha_test_setup(tri, t->x[0], t->y[0], f, tris, verts, vattr, objects, materials, textures, &alpha);
+            alpha_test_setup(tri, t->x[0], t->y[0], f, tris, clip_pos, vattr, objects, materials, textures, &alpha);
         long ex[3], ey[3], bias[3];
         long extent = 0;
         for (int e = 0; e < 3; ++e) {
@@ -333,7 +333,7 @@ CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int
 __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
                            __global const uint2* tile_tris, __global const uint* tile_start,
                            __global const uint* tile_counts, __global const ClsTriangleIn* tris,
-                           __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                           __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
                            __global const ClsObject* objects, __global const ClsMaterial* materials,
                            __global const ClsTexture* textures, __global const float4* texels, uint write_depth,
                            __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats,
@@ -354,7 +354,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
 #endif
     floatN best_z[CLS_RASTER_ROWS];
     uintN best_tri[CLS_RASTER_ROWS];
-    intN covered = raster_pass(f, x0, y0, 0, setup, tile_tris, begin, end, tris, verts, vattr, objects, materials,
+    intN covered = raster_pass(f, x0, y0, 0, setup, tile_tris, begin, end, tris, clip_pos, vattr, objects, materials,
                                textures, texels, best_z, best_tri);
 
     __local uint counts[2]; /* the tile's fragments and covered pixels */
@@ -452,7 +452,7 @@ CLS_NOINLINE void resolve_samples(ClsView f, int x0, int y0, const uintN* best_t
 __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
                              __global const uint2* tile_tris, __global const uint* tile_start,
                              __global const uint* tile_counts, __global const ClsTriangleIn* tris,
-                             __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                             __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
                              __global const ClsObject* objects, __global const ClsMaterial* materials,
                              __global const ClsTexture* textures, __global const float4* texels,
                              __global const ClsLight* lights, __global const float4* tri_shade, uint write_float,
@@ -467,7 +467,7 @@ __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint 
     const int n = (int)f.samples;
     floatN best_z[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
     uintN best_tri[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
-    intN covered = raster_pass(f, x0, y0, n, setup, tile_tris, begin, end, tris, verts, vattr, objects, materials,
+    intN covered = raster_pass(f, x0, y0, n, setup, tile_tris, begin, end, tris, clip_pos, vattr, objects, materials,
                                textures, texels, best_z, best_tri);
     __local uint counts[2];
     write_centres(f, tile, lid, x0, y0, covered, best_z + n * CLS_RASTER_ROWS, best_tri + n * CLS_RASTER_ROWS,

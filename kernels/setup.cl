@@ -164,17 +164,16 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
     vstoreN(select((intN)(CLS_SETUP_OUTSIDE), (intN)(CLS_SETUP_DEGENERATE), onscreen), 0, out->empty_category);
 }
 
-CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn* tris,
-                              __global const ClsVertexOut* verts, uint extra_capacity, __global ClsSetupTri* setup,
-                              __global uint2* tiles, __global float* zmins, __global uchar* outcome,
-                              __global ClsStats* stats) {
+CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
+                              uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
+                              __global float* zmins, __global uchar* outcome, __global ClsStats* stats) {
     if (base >= f.num_triangles) return;
 #ifdef CLS_SETUP_AHEAD
     for (uint t = base + CLS_SETUP_AHEAD * CLS_LANES, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
         ClsTriangleIn ahead = tris[t];
-        __builtin_prefetch(&verts[ahead.v0].clip);
-        __builtin_prefetch(&verts[ahead.v1].clip);
-        __builtin_prefetch(&verts[ahead.v2].clip);
+        __builtin_prefetch(&clip_pos[ahead.v0]);
+        __builtin_prefetch(&clip_pos[ahead.v1]);
+        __builtin_prefetch(&clip_pos[ahead.v2]);
     }
     __global const char* slots = (__global const char*)&setup[base + CLS_SETUP_AHEAD * CLS_LANES];
     for (uint b = 0; b < CLS_LANES * sizeof(ClsSetupTri); b += 64u) __builtin_prefetch(slots + b, 1);
@@ -184,7 +183,7 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
     CLS_FILL_ROWS(clip, 12, 1.0f);
     for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
         ClsClipVert c[3];
-        cls_gather_clip(verts, tris[base + (uint)l], l, clip, c);
+        cls_gather_clip(clip_pos, tris[base + (uint)l], l, clip, c);
     }
     SetupLanes d;
     setup_direct_n(clip, f, &d);
@@ -232,10 +231,10 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
     }
 }
 
-__kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
+__kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
                               uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
                               __global float* zmins, __global uchar* outcome, __global ClsStats* stats) {
-    setup_items(get_global_id(0) * CLS_LANES, f, tris, verts, extra_capacity, setup, tiles, zmins, outcome, stats);
+    setup_items(get_global_id(0) * CLS_LANES, f, tris, clip_pos, extra_capacity, setup, tiles, zmins, outcome, stats);
 }
 
 /* The sum of a short16's lanes (none negative). */

@@ -86,7 +86,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
             attrs[3 * 3 + i][l] = n.x, attrs[3 * 4 + i][l] = n.y, attrs[3 * 5 + i][l] = n.z;
             if (mode == CLS_SHADE_GOURAUD) attrs[3 * 6 + i][l] = n.w;
             if (mode != CLS_TAG_PHONG_COLOURED) continue;
-            float4 c = v->colour;
+            float4 c = vattr[vi[i]].colour;
             attrs[3 * 6 + i][l] = c.x, attrs[3 * 7 + i][l] = c.y, attrs[3 * 8 + i][l] = c.z, attrs[3 * 9 + i][l] = c.w;
         }
     }
@@ -143,13 +143,13 @@ CLS_ALWAYS_INLINE int triangle_to_do(uint t, uint every_drawn, __global const uc
 
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
 /* What shade_triangle_items will read of the triangles of the block at `first` that it
- * has to do, on its way to the cache: the piece (its origin) and each vertex's first
- * 64 bytes (clip position, eye position and normal, front colour), at most two cache
- * lines of a 96-byte record; and for writing, the triangle's record up to its first
+ * has to do, on its way to the cache: the piece (its origin) and each vertex's clip
+ * position and record (64 bytes: a cache line); and for writing, the triangle's record up to its first
  * 112 bytes (every mode's planes but the textured and coloured ones). */
 CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const ClsTriangleIn* tris,
-                                          __global const ClsVertexOut* verts, __global const ClsSetupTri* setup,
-                                          __global const uint* visible, uint every_drawn, __global const uchar* outcome,
+                                          __global const float4* clip_pos, __global const ClsVertexOut* verts,
+                                          __global const ClsSetupTri* setup, __global const uint* visible,
+                                          uint every_drawn, __global const uchar* outcome,
                                           __global const float4* shade) {
     for (uint t = first, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
         if (!triangle_to_do(t, every_drawn, outcome, visible)) continue;
@@ -162,8 +162,8 @@ CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const 
         __builtin_prefetch(&setup[t]);
         uint vi[3] = {tri.v0, tri.v1, tri.v2};
         for (int k = 0; k < 3; ++k) {
+            __builtin_prefetch(&clip_pos[vi[k]]);
             __builtin_prefetch(&verts[vi[k]]);
-            __builtin_prefetch((__global const char*)&verts[vi[k]] + 48);
         }
     }
 }
@@ -176,11 +176,12 @@ CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const 
  * are skipped; with every_drawn (several samples per pixel: shading comes before the
  * samples' raster), every triangle setup drew is done. */
 CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsTriangleIn* tris,
-                                       __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
-                                       __global const float4* secondary, __global const ClsObject* objects,
-                                       __global const ClsMaterial* materials, __global const ClsLight* lights,
-                                       __global const ClsSetupTri* setup, __global const uint* visible,
-                                       uint every_drawn, __global const uchar* outcome, __global float4* shade) {
+                                       __global const float4* clip_pos, __global const ClsVertexOut* verts,
+                                       __global const ClsVertexAttr* vattr, __global const float4* secondary,
+                                       __global const ClsObject* objects, __global const ClsMaterial* materials,
+                                       __global const ClsLight* lights, __global const ClsSetupTri* setup,
+                                       __global const uint* visible, uint every_drawn, __global const uchar* outcome,
+                                       __global float4* shade) {
     if (base >= f.num_triangles) return;
     /* Most blocks of a scene seen at a distance have no triangle to do. */
     int todo = 0;
@@ -189,8 +190,8 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         todo |= t < f.num_triangles && triangle_to_do(t, every_drawn, outcome, visible);
     }
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
-    prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, f, tris, verts, setup, visible, every_drawn,
-                       outcome, shade);
+    prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, f, tris, clip_pos, verts, setup, visible,
+                       every_drawn, outcome, shade);
 #endif
     if (!todo) return;
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
@@ -211,7 +212,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         if (!triangle_to_do(t, every_drawn, outcome, visible)) continue;
         ClsTriangleIn tri = tris[t];
         ClsClipVert c[3];
-        cls_gather_clip(verts, tri, l, clip, c);
+        cls_gather_clip(clip_pos, tri, l, clip, c);
         /* Facing as setup decided it; the planes' origin: the first piece's first vertex. */
         back[l] = cls_clip_orientation(c[0], c[1], c[2]) < 0.0f;
         origin[0][l] = (float)setup[t].x[0] * (1.0f / CLS_SUBPIXEL);
@@ -231,7 +232,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         /* With colour_material: the mean of the vertex colours. */
         if (o->colour_material) {
             cls_colour_lanes_set(&colours, l,
-                                 (verts[tri.v0].colour + verts[tri.v1].colour + verts[tri.v2].colour) / 3.0f);
+                                 (vattr[tri.v0].colour + vattr[tri.v1].colour + vattr[tri.v2].colour) / 3.0f);
         }
         material[l] = (int)o->material;
         any_flat = 1;
@@ -255,14 +256,14 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
     }
 }
 
-__kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const ClsVertexOut* verts,
-                              __global const ClsVertexAttr* vattr, __global const float4* secondary,
-                              __global const ClsObject* objects, __global const ClsMaterial* materials,
-                              __global const ClsLight* lights, __global const ClsSetupTri* setup,
-                              __global const uint* visible, uint every_drawn, __global const uchar* outcome,
-                              __global float4* shade) {
-    shade_triangle_items(get_global_id(0) * CLS_LANES, f, tris, verts, vattr, secondary, objects, materials, lights,
-                         setup, visible, every_drawn, outcome, shade);
+__kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
+                              __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
+                              __global const float4* secondary, __global const ClsObject* objects,
+                              __global const ClsMaterial* materials, __global const ClsLight* lights,
+                              __global const ClsSetupTri* setup, __global const uint* visible, uint every_drawn,
+                              __global const uchar* outcome, __global float4* shade) {
+    shade_triangle_items(get_global_id(0) * CLS_LANES, f, tris, clip_pos, verts, vattr, secondary, objects, materials,
+                         lights, setup, visible, every_drawn, outcome, shade);
 }
 
 #ifdef CLS_SHADE_AHEAD
@@ -370,10 +371,11 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
  * Barycentrics come from the clip-space vertices (lambda_i ~ (c_j x c_k) . (X, Y, 1)
  * over (x, y, w)), so they hold for clipped triangles too. */
 __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
-                           __global const ClsVertexOut* verts, __global const ClsObject* objects, uint wanted,
-                           float4 world_x, float4 world_y, float4 world_z, __global uint* object,
-                           __global float* eye_distance, __global float4* normal_eye, __global float4* normal_world,
-                           __global float4* bary, __global float* coverage) {
+                           __global const float4* clip_pos, __global const ClsVertexOut* verts,
+                           __global const ClsObject* objects, uint wanted, float4 world_x, float4 world_y,
+                           float4 world_z, __global uint* object, __global float* eye_distance,
+                           __global float4* normal_eye, __global float4* normal_world, __global float4* bary,
+                           __global float* coverage) {
     uint p = get_global_id(0);
     if (p >= f.width * f.height) return;
     uint id = vis_tri[p];
@@ -385,7 +387,7 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
         obj = objects[t.object].scene_object;
         __global const ClsVertexOut* v[3] = {&verts[t.v0], &verts[t.v1], &verts[t.v2]};
         ClsClipVert cv[3];
-        cls_load_clip(verts, t, cv);
+        cls_load_clip(clip_pos, t, cv);
         float3 c[3] = {(float3)(cv[0].x, cv[0].y, cv[0].w), (float3)(cv[1].x, cv[1].y, cv[1].w),
                        (float3)(cv[2].x, cv[2].y, cv[2].w)};
         float3 q = (float3)(((float)(p % f.width) + 0.5f) / f.half_w - 1.0f,

@@ -5,7 +5,7 @@
  * lighting's primary part as their colour and its secondary in secondary[2 i + side]
  * (side 1: the back), an array only such scenes have room in.
  * In: ClsVertexIn[], ClsVertexAttr[], ClsObject[], ClsMaterial[], ClsLight[].
- * Out: ClsVertexOut[], secondary[]. */
+ * Out: clip_pos[] (the clip-space positions), ClsVertexOut[], secondary[]. */
 #include "shared/coverage.h"
 #include "lighting.h"
 
@@ -39,11 +39,13 @@ __kernel void vertex_gather(uint first, uint count, __global const float4* posit
 CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn* vin,
                                __global const ClsVertexAttr* vattr, __global const ClsObject* objects,
                                __global const ClsMaterial* materials, __global const ClsLight* lights,
-                               __global ClsVertexOut* vout, __global float4* secondary) {
+                               __global float4* clip_pos, __global ClsVertexOut* vout, __global float4* secondary) {
     if (base >= f.num_vertices) return;
 #ifdef CLS_VERTEX_AHEAD
     __global const char* ahead = (__global const char*)&vout[base + CLS_VERTEX_AHEAD * CLS_LANES];
     for (uint b = 0; b < CLS_LANES * sizeof(ClsVertexOut); b += 64u) __builtin_prefetch(ahead + b, 1);
+    ahead = (__global const char*)&clip_pos[base + CLS_VERTEX_AHEAD * CLS_LANES];
+    for (uint b = 0; b < CLS_LANES * sizeof(float4); b += 64u) __builtin_prefetch(ahead + b, 1);
 #endif
     float light_in[6][CLS_LANES]; /* eye position and normal per lane */
     int material[CLS_LANES];
@@ -66,10 +68,9 @@ CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn*
         float len = length(n);
         n = len > 0.0f ? n / len : n;
         __global ClsVertexOut* r = &vout[i];
-        r->clip = (float4)(c.x, c.y, c.z, c.w);
+        clip_pos[i] = (float4)(c.x, c.y, c.z, c.w);
         r->eye_pos = (float4)(p, 1.0f);
         r->eye_normal = (float4)(n, 0.0f);
-        if (o->colour_material) r->colour = vattr[i].colour;
         if (o->shading == CLS_SHADE_GOURAUD) {
             cls_set_light_in(light_in, l, p, n);
             if (o->colour_material) cls_colour_lanes_set(&colours, l, vattr[i].colour);
@@ -101,7 +102,7 @@ CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn*
 
 __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsVertexAttr* vattr,
                                __global const ClsObject* objects, __global const ClsMaterial* materials,
-                               __global const ClsLight* lights, __global ClsVertexOut* vout,
+                               __global const ClsLight* lights, __global float4* clip_pos, __global ClsVertexOut* vout,
                                __global float4* secondary) {
-    vertex_items(get_global_id(0) * CLS_LANES, f, vin, vattr, objects, materials, lights, vout, secondary);
+    vertex_items(get_global_id(0) * CLS_LANES, f, vin, vattr, objects, materials, lights, clip_pos, vout, secondary);
 }

@@ -135,19 +135,18 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
                  const std::vector<std::array<ClsClipVert, 3>>& tris, Counts& counts) {
     const uint32_t n = uint32_t(tris.size());
     std::vector<ClsTriangleIn> in(n);
-    std::vector<ClsVertexOut> verts(3 * n);
+    std::vector<cls_float4> clip_pos(3 * n);
     for (uint32_t t = 0; t < n; ++t) {
         in[t] = ClsTriangleIn{3 * t, 3 * t + 1, 3 * t + 2, 0};
         for (int k = 0; k < 3; ++k) {
             const ClsClipVert& c = tris[t][k];
-            verts[3 * t + k] = ClsVertexOut{};
-            verts[3 * t + k].clip = cls_make_float4(c.x, c.y, c.z, c.w);
+            clip_pos[3 * t + k] = cls_make_float4(c.x, c.y, c.z, c.w);
         }
     }
     const uint32_t extra_capacity = CLS_MAX_SUBTRIS * n;
     cl::Buffer tri_buf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, n * sizeof(ClsTriangleIn), in.data());
-    cl::Buffer vert_buf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, verts.size() * sizeof(ClsVertexOut),
-                        verts.data());
+    cl::Buffer clip_buf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, clip_pos.size() * sizeof(cls_float4),
+                        clip_pos.data());
     // Poison the setup records so that an unwritten field cannot match by chance.
     std::vector<ClsSetupTri> setup(n + extra_capacity);
     std::memset(setup.data(), 0xA5, setup.size() * sizeof(ClsSetupTri));
@@ -165,7 +164,7 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     int a = 0;
     kernel.setArg(a++, f);
     kernel.setArg(a++, tri_buf);
-    kernel.setArg(a++, vert_buf);
+    kernel.setArg(a++, clip_buf);
     kernel.setArg(a++, extra_capacity);
     kernel.setArg(a++, setup_buf);
     kernel.setArg(a++, tiles_buf);

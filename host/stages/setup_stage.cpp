@@ -10,12 +10,12 @@ namespace clshade {
 SetupStage::SetupStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
       triangles_(*p.program, p.device, "setup", "setup_triangles",
-                 {"f", "tris", "verts", "extra_capacity", "setup", "tiles", "zmins", "outcome", "stats"}),
+                 {"f", "tris", "clip_pos", "extra_capacity", "setup", "tiles", "zmins", "outcome", "stats"}),
       stats_(*p.program, p.device, "setup", "setup_stats", {"f", "outcome", "stats", "visible"}) {}
 
 void SetupStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room) {
     fill_zero(q, a.stats, 1);
-    triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.vertices, room.extra_pieces, a.pieces,
+    triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.clip_pos, room.extra_pieces, a.pieces,
                a.piece_tiles, a.piece_zmin, a.outcome, a.stats);
     stats_(q, items(view.num_triangles, CLS_SCAN_BLOCK), view, a.outcome, a.stats, a.visible);
 }

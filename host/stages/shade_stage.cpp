@@ -9,21 +9,21 @@ namespace clshade {
 ShadeStage::ShadeStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
       triangles_(*p.program, p.device, "shade", "shade_triangles",
-                 {"f", "tris", "verts", "vattr", "secondary", "objects", "materials", "lights", "setup", "visible",
-                  "every_drawn", "outcome", "shade"}),
+                 {"f", "tris", "clip_pos", "verts", "vattr", "secondary", "objects", "materials", "lights", "setup",
+                  "visible", "every_drawn", "outcome", "shade"}),
       pixels_(*p.program, p.device, "shade", "shade_pixels",
               {"f", "vis_tri", "materials", "lights", "tri_shade", "textures", "texels", "write_float", "colour",
                "write_8bit", "colour8"}),
       extras_(*p.program, p.device, "shade", "shade_extras",
-              {"f", "vis_tri", "tris", "verts", "objects", "wanted", "world_x", "world_y", "world_z", "object",
-               "eye_distance", "normal_eye", "normal_world", "bary", "coverage"}) {}
+              {"f", "vis_tri", "tris", "clip_pos", "verts", "objects", "wanted", "world_x", "world_y", "world_z",
+               "object", "eye_distance", "normal_eye", "normal_world", "bary", "coverage"}) {}
 
 void ShadeStage::triangles(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a) {
     // With several samples, a triangle may own samples and no pixel centre: every drawn
     // triangle gets its record.
-    triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.vertices, scene.vertex_attrs, a.secondary,
-               scene.objects, scene.materials, scene.lights, a.pieces, a.visible, cl_uint(view.samples > 1), a.outcome,
-               a.tri_shade);
+    triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.clip_pos, a.vertices, scene.vertex_attrs,
+               a.secondary, scene.objects, scene.materials, scene.lights, a.pieces, a.visible,
+               cl_uint(view.samples > 1), a.outcome, a.tri_shade);
 }
 
 void ShadeStage::pixels(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want) {
@@ -46,9 +46,9 @@ void ShadeStage::extras(Queue& q, const ClsView& view, const SceneArrays& scene,
         const glm::dvec3& col = world_from_eye[c];
         world[c] = cls_make_float4(float(col.x), float(col.y), float(col.z), 0.0f);
     }
-    extras_(q, size_t(view.width) * view.height, view, a.triangle, scene.triangles, a.vertices, scene.objects, extras,
-            world[0], world[1], world[2], a.object, a.eye_distance, a.normal_eye, a.normal_world, a.barycentric,
-            a.coverage);
+    extras_(q, size_t(view.width) * view.height, view, a.triangle, scene.triangles, a.clip_pos, a.vertices,
+            scene.objects, extras, world[0], world[1], world[2], a.object, a.eye_distance, a.normal_eye, a.normal_world,
+            a.barycentric, a.coverage);
 }
 
 }  // namespace clshade

@@ -44,7 +44,8 @@ class VertexStage {
     size_t lanes_;
     Kernel<cl_uint, cl_uint, Global<const cls_float4>, Global<const cls_float4>, cl_uint, Global<ClsVertexIn>> gather_;
     Kernel<ClsView, Global<const ClsVertexIn>, Global<const ClsVertexAttr>, Global<const ClsObject>,
-           Global<const ClsMaterial>, Global<const ClsLight>, Global<ClsVertexOut>, Global<cls_float4>>
+           Global<const ClsMaterial>, Global<const ClsLight>, Global<cls_float4>, Global<ClsVertexOut>,
+           Global<cls_float4>>
         transform_;
 };
 
@@ -57,7 +58,7 @@ class SetupStage {
 
   private:
     size_t lanes_;
-    Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, cl_uint, Global<ClsSetupTri>,
+    Kernel<ClsView, Global<const ClsTriangleIn>, Global<const cls_float4>, cl_uint, Global<ClsSetupTri>,
            Global<cl_uint2>, Global<cl_float>, Global<cl_uchar>, Global<ClsStats>>
         triangles_;
     Kernel<ClsView, Global<const cl_uchar>, Global<ClsStats>, Global<cl_uint>> stats_;
@@ -112,12 +113,12 @@ class RasterStage {
   private:
     size_t local_;  // work-items per tile
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint2>, Global<const cl_uint>,
-           Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
+           Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const cls_float4>, Global<const ClsVertexAttr>,
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
            cl_uint, Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uint>>
         tiles_;
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint2>, Global<const cl_uint>,
-           Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
+           Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const cls_float4>, Global<const ClsVertexAttr>,
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
            Global<const ClsLight>, Global<const cls_float4>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>,
            cl_uint, Global<cl_float>, cl_uint, Global<cl_uint>, cl_uint, Global<cl_float>, Global<cl_uint>,
@@ -138,16 +139,18 @@ class ShadeStage {
 
   private:
     size_t lanes_;
-    Kernel<ClsView, Global<const ClsTriangleIn>, Global<const ClsVertexOut>, Global<const ClsVertexAttr>,
-           Global<const cls_float4>, Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsLight>,
-           Global<const ClsSetupTri>, Global<const cl_uint>, cl_uint, Global<const cl_uchar>, Global<cls_float4>>
+    Kernel<ClsView, Global<const ClsTriangleIn>, Global<const cls_float4>, Global<const ClsVertexOut>,
+           Global<const ClsVertexAttr>, Global<const cls_float4>, Global<const ClsObject>, Global<const ClsMaterial>,
+           Global<const ClsLight>, Global<const ClsSetupTri>, Global<const cl_uint>, cl_uint, Global<const cl_uchar>,
+           Global<cls_float4>>
         triangles_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>, Global<const cls_float4>,
            Global<const ClsTexture>, Global<const cls_float4>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
         pixels_;
-    Kernel<ClsView, Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const ClsVertexOut>,
-           Global<const ClsObject>, cl_uint, cls_float4, cls_float4, cls_float4, Global<cl_uint>, Global<cl_float>,
-           Global<cls_float4>, Global<cls_float4>, Global<cls_float4>, Global<cl_float>>
+    Kernel<ClsView, Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const cls_float4>,
+           Global<const ClsVertexOut>, Global<const ClsObject>, cl_uint, cls_float4, cls_float4, cls_float4,
+           Global<cl_uint>, Global<cl_float>, Global<cls_float4>, Global<cls_float4>, Global<cls_float4>,
+           Global<cl_float>>
         extras_;
 };
 

@@ -29,6 +29,7 @@ template <typename F>
 void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs& want, const ViewNeeds& needs, F&& f) {
     const size_t pixels = size_t(view.width) * view.height, tiles = size_t(view.tiles_x) * view.tiles_y;
     const size_t triangles = view.num_triangles;
+    f("clip_pos", clip_pos, view.num_vertices);
     f("vertices", vertices, view.num_vertices);
     f("gathered", gathered, needs.gathered ? view.num_vertices : 0);
     f("secondary", secondary, needs.textured_gouraud ? size_t(view.num_vertices) * 2 : 0);

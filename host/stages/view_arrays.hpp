@@ -51,7 +51,8 @@ struct ViewNeeds {
 };
 
 struct ViewArrays {
-    DeviceArray<ClsVertexOut> vertices;  // vertex -> setup, raster (alpha test), shade
+    DeviceArray<cls_float4> clip_pos;    // vertex -> setup, raster (alpha test), shade: clip-space positions
+    DeviceArray<ClsVertexOut> vertices;  // vertex -> shade: the rest of each vertex
     DeviceArray<ClsVertexIn> gathered;   // the scene's vertices with the caller's device geometry (set_device_geometry)
     DeviceArray<cls_float4> secondary;   // vertex -> shade_triangles: textured gouraud vertices' specular part
     DeviceArray<ClsSetupTri> pieces;     // setup -> bin, raster, shade: slot t, then the extra region
