@@ -279,7 +279,7 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
  * the group calls it. */
 CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int y0, intN covered, const floatN* best_z,
                                      const uintN* best_tri, uint write_depth, __global float* vis_depth,
-                                     __global uint* vis_tri, __global uint* tile_stats, __global uint* visible,
+                                     __global uint* vis_tri, __global uint* tile_stats, __global uchar* visible,
                                      __local uint* group_counts) {
     if (lid == 0) group_counts[0] = group_counts[1] = 0;
     barrier(CLK_LOCAL_MEM_FENCE);
@@ -314,7 +314,7 @@ CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int
         const uintN before = shuffle(best_tri[r], convert_uintN(max(CLS_LANE_IDS - 1, (intN)(0))));
         uint first = cls_lane_bits(owned & ((best_tri[r] != before) | (CLS_LANE_IDS == 0)));
 #endif
-        for (; first; first &= first - 1u) visible[ids[31 - clz(first & (0u - first))]] = 1u;
+        for (; first; first &= first - 1u) visible[ids[31 - clz(first & (0u - first))]] = 1;
     }
     int counts[CLS_LANES], owned_counts[CLS_LANES];
     vstoreN(covered, 0, counts);
@@ -337,7 +337,7 @@ __kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pa
                            __global const ClsObject* objects, __global const ClsMaterial* materials,
                            __global const ClsTexture* textures, __global const float4* texels, uint write_depth,
                            __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats,
-                           __global uint* visible) {
+                           __global uchar* visible) {
     uint tile = get_group_id(0);
     uint lid = get_local_id(0);
     int x0, y0;

@@ -250,7 +250,7 @@ CLS_ALWAYS_INLINE uint cls_sum16(short16 v) {
  * triangles' visible flags, which the raster then sets (no fill of its own). 16
  * triangles at a time, then the rest one by one (a byte at a time, the 1M sphere's took
  * 1.5 ms). */
-__kernel void setup_stats(ClsView f, __global const uchar* outcome, __global ClsStats* stats, __global uint* visible) {
+__kernel void setup_stats(ClsView f, __global const uchar* outcome, __global ClsStats* stats, __global uchar* visible) {
     uint begin = get_global_id(0) * CLS_SCAN_BLOCK;
     if (begin >= f.num_triangles) return;
     uint end = min(begin + CLS_SCAN_BLOCK, f.num_triangles);
@@ -266,7 +266,7 @@ __kernel void setup_stats(ClsView f, __global const uchar* outcome, __global Cls
             lanes_by_category[c] -= convert_short16(category == (uchar16)((uchar)c)); /* true is -1 */
         lanes_pieces += convert_short16((o >> (uchar16)(CLS_OUTCOME_COUNT_SHIFT)) & (uchar16)(CLS_OUTCOME_COUNT_MASK));
         lanes_split += convert_short16(o >> (uchar16)(CLS_OUTCOME_SPLIT_SHIFT));
-        vstore16((uint16)(0u), 0, visible + t);
+        vstore16((uchar16)(0), 0, visible + t);
     }
     uint by_category[CLS_SETUP_CATEGORIES];
     for (int c = 0; c < CLS_SETUP_CATEGORIES; ++c) by_category[c] = cls_sum16(lanes_by_category[c]);
@@ -276,7 +276,7 @@ __kernel void setup_stats(ClsView f, __global const uchar* outcome, __global Cls
         by_category[o & CLS_OUTCOME_CATEGORY_MASK]++;
         pieces += (o >> CLS_OUTCOME_COUNT_SHIFT) & CLS_OUTCOME_COUNT_MASK;
         split += o >> CLS_OUTCOME_SPLIT_SHIFT;
-        visible[t] = 0u;
+        visible[t] = 0;
     }
     atomic_add(&stats->triangles_in, end - begin);
     atomic_add(&stats->drawn, by_category[CLS_SETUP_DRAWN]);

@@ -137,8 +137,8 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
 /* Has shade_triangles to do triangle t: with every_drawn (several samples per pixel)
  * every triangle setup drew, else those the raster left owning a pixel. */
 CLS_ALWAYS_INLINE int triangle_to_do(uint t, uint every_drawn, __global const uchar* outcome,
-                                     __global const uint* visible) {
-    return every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) == CLS_SETUP_DRAWN : visible[t] != 0u;
+                                     __global const uchar* visible) {
+    return every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) == CLS_SETUP_DRAWN : visible[t] != 0;
 }
 
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
@@ -148,7 +148,7 @@ CLS_ALWAYS_INLINE int triangle_to_do(uint t, uint every_drawn, __global const uc
  * 112 bytes (every mode's planes but the textured and coloured ones). */
 CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const ClsTriangleIn* tris,
                                           __global const float4* clip_pos, __global const ClsVertexOut* verts,
-                                          __global const ClsSetupTri* setup, __global const uint* visible,
+                                          __global const ClsSetupTri* setup, __global const uchar* visible,
                                           uint every_drawn, __global const uchar* outcome,
                                           __global const float4* shade) {
     for (uint t = first, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
@@ -180,7 +180,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
                                        __global const ClsVertexAttr* vattr, __global const float4* secondary,
                                        __global const ClsObject* objects, __global const ClsMaterial* materials,
                                        __global const ClsLight* lights, __global const ClsSetupTri* setup,
-                                       __global const uint* visible, uint every_drawn, __global const uchar* outcome,
+                                       __global const uchar* visible, uint every_drawn, __global const uchar* outcome,
                                        __global float4* shade) {
     if (base >= f.num_triangles) return;
     /* Most blocks of a scene seen at a distance have no triangle to do. */
@@ -260,7 +260,7 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
                               __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
                               __global const float4* secondary, __global const ClsObject* objects,
                               __global const ClsMaterial* materials, __global const ClsLight* lights,
-                              __global const ClsSetupTri* setup, __global const uint* visible, uint every_drawn,
+                              __global const ClsSetupTri* setup, __global const uchar* visible, uint every_drawn,
                               __global const uchar* outcome, __global float4* shade) {
     shade_triangle_items(get_global_id(0) * CLS_LANES, f, tris, clip_pos, verts, vattr, secondary, objects, materials,
                          lights, setup, visible, every_drawn, outcome, shade);

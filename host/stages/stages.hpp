@@ -61,7 +61,7 @@ class SetupStage {
     Kernel<ClsView, Global<const ClsTriangleIn>, Global<const cls_float4>, cl_uint, Global<ClsSetupTri>,
            Global<cl_uint2>, Global<cl_float>, Global<cl_uchar>, Global<ClsStats>>
         triangles_;
-    Kernel<ClsView, Global<const cl_uchar>, Global<ClsStats>, Global<cl_uint>> stats_;
+    Kernel<ClsView, Global<const cl_uchar>, Global<ClsStats>, Global<cl_uchar>> stats_;
 };
 
 // 3. Pieces sorted into per-tile lists, in piece order: count per chunk of pieces and
@@ -115,7 +115,7 @@ class RasterStage {
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint2>, Global<const cl_uint>,
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const cls_float4>, Global<const ClsVertexAttr>,
            Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
-           cl_uint, Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uint>>
+           cl_uint, Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uchar>>
         tiles_;
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint2>, Global<const cl_uint>,
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const cls_float4>, Global<const ClsVertexAttr>,
@@ -141,7 +141,7 @@ class ShadeStage {
     size_t lanes_;
     Kernel<ClsView, Global<const ClsTriangleIn>, Global<const cls_float4>, Global<const ClsVertexOut>,
            Global<const ClsVertexAttr>, Global<const cls_float4>, Global<const ClsObject>, Global<const ClsMaterial>,
-           Global<const ClsLight>, Global<const ClsSetupTri>, Global<const cl_uint>, cl_uint, Global<const cl_uchar>,
+           Global<const ClsLight>, Global<const ClsSetupTri>, Global<const cl_uchar>, cl_uint, Global<const cl_uchar>,
            Global<cls_float4>>
         triangles_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>, Global<const cls_float4>,

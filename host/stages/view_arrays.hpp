@@ -66,7 +66,7 @@ struct ViewArrays {
     DeviceArray<cl_float> depth;         // raster: window depth per pixel (when an output)
     DeviceArray<cl_uint> triangle;       // raster -> shade: the visible triangle per pixel
     DeviceArray<cl_uint> tile_stats;     // raster: fragments and covered pixels per tile
-    DeviceArray<cl_uint> visible;        // raster -> shade_triangles: owns a pixel
+    DeviceArray<cl_uchar> visible;       // raster -> shade_triangles: owns a pixel (a byte per triangle)
     DeviceArray<cls_float4> tri_shade;   // shade_triangles -> shade_pixels: view.shade_stride per triangle
     DeviceArray<cls_float4> colour;      // the outputs asked for (others stay at 16 bytes)
     DeviceArray<cl_uchar4> colour8;
