@@ -10,12 +10,11 @@
  * global atomic per triangle would serialize both cores on one cache line). */
 #include "common.h"
 
-/* On CPU devices setup_triangles asks for the vertices of the triangles this many
- * blocks ahead: a mesh's triangles name its vertices in no order the hardware can
- * guess, and setup waited on them (engine 3.9 -> 3.2 ms, 1M sphere 26 -> 24; distance
- * 4 against 2 and 8, alike). And for the pieces' slots of that block, to be written:
- * the store of each piece waited for its line (engine 3.5 -> 2.8 ms, 8 lights 4.8 ->
- * 3.9). */
+/* On CPU devices setup_triangles asks for the pieces' slots of the block this many
+ * blocks ahead, to be written: the store of each piece waited for its line (engine 3.5
+ * -> 2.8 ms, 8 lights 4.8 -> 3.9; without it now, 1M sphere 18 -> 22 ms). (It asked for
+ * the block's vertices too while they lay in 96-byte records; the 16-byte clip
+ * positions need no asking: 1M sphere 18.2 / 17.7 ms with / without.) */
 #if CLS_LANES > 1
 #define CLS_SETUP_AHEAD 4u
 #endif
@@ -169,12 +168,6 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
                               __global float* zmins, __global uchar* outcome, __global ClsStats* stats) {
     if (base >= f.num_triangles) return;
 #ifdef CLS_SETUP_AHEAD
-    for (uint t = base + CLS_SETUP_AHEAD * CLS_LANES, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
-        ClsTriangleIn ahead = tris[t];
-        __builtin_prefetch(&clip_pos[ahead.v0]);
-        __builtin_prefetch(&clip_pos[ahead.v1]);
-        __builtin_prefetch(&clip_pos[ahead.v2]);
-    }
     __global const char* slots = (__global const char*)&setup[base + CLS_SETUP_AHEAD * CLS_LANES];
     for (uint b = 0; b < CLS_LANES * sizeof(ClsSetupTri); b += 64u) __builtin_prefetch(slots + b, 1);
 #endif
