@@ -97,8 +97,8 @@ Machine probe(const cl::Device& device) {
 
 // ---- Work models ------------------------------------------------------------------------
 // Bytes each stage must move and lane operations it must do at least, for one frame.
-// Records (kernels/shared/types.h): ClsVertexIn 32, ClsVertexAttr 32, a clip position 16
-// and ClsVertexOut 64,
+// Records (kernels/shared/types.h): ClsVertexIn 32, ClsVertexAttr 32, a clip position 16,
+// ClsVertexOut 32 and a gouraud vertex's colour 16 (the bench scenes are one-sided),
 // ClsTriangleIn 16, ClsSetupTri 48 bytes, and a shading record of 32 (flat), 80 (gouraud)
 // or 112 bytes (phong; the bench scenes have neither textures nor vertex colours). Operations per item were
 // counted in the kernels (a pow as exp2(y log2 x): about 22), and are floors: no work
@@ -121,7 +121,8 @@ Work stage_work(const std::string& stage, const Counts& c) {
     const bool gouraud = c.shading == clshade::Shading::Gouraud, phong = c.shading == clshade::Shading::Phong;
     const bool flat = !gouraud && !phong;
     if (stage == "vertex")  // positions and normals through the object's matrices; gouraud lights them
-        return {c.vertices * (32 + 32 + 16 + 64), c.vertices * (40 + (gouraud ? kOpsPerLight * c.lights : 0))};
+        return {c.vertices * (32 + 32 + 16 + 32 + (gouraud ? 16 : 0)),
+                c.vertices * (40 + (gouraud ? kOpsPerLight * c.lights : 0))};
     if (stage == "setup")  // three clip positions in; one piece, its tile range, zmin and an outcome byte out
         return {c.triangles * (16 + 3 * 16 + 48 + 8 + 4 + 1), c.triangles * 130};
     if (stage == "bin")  // tile ranges read by count and scatter, zmins by scatter; an 8-byte list entry
@@ -137,7 +138,7 @@ Work stage_work(const std::string& stage, const Counts& c) {
         // pixel, the planes evaluated, lighting per covered pixel (phong), the 8-bit
         // conversion.
         const double planes = flat ? 0 : (gouraud ? 4 : 6), record = 16 * (flat ? 2 : 1 + planes);
-        Work w{c.visible * (16 + 3 * (16 + 64) + 48 + record) + c.pixels * (4 + 4),
+        Work w{c.visible * (16 + 3 * (16 + (gouraud ? 16 : 32)) + 48 + record) + c.pixels * (4 + 4),
                c.visible * (30 + 9 * planes + (flat ? kOpsPerLight * c.lights : 0)) + c.pixels * 16};
         if (!flat) w.ops += c.covered * (4 + 3 * planes + (phong ? 8 + kOpsPerLight * c.lights : 0));
         return w;

@@ -605,7 +605,9 @@ class ClRenderer final : public Renderer {
         p.colour8_mapped = nullptr;
     }
 
-    static ViewNeeds needs(const Pending& p) { return ViewNeeds{p.view.textured_gouraud, !p.geometry.empty()}; }
+    static ViewNeeds needs(const Pending& p) {
+        return ViewNeeds{p.view.textured_gouraud, !p.geometry.empty(), p.view.gouraud};
+    }
 
     // A view whose arrays cannot fit the device fails before anything is allocated, with
     // the memory it needs.

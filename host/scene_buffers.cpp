@@ -207,6 +207,7 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
                       : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD
                                                  : CLS_SHADE_PHONG;
         const bool textured = buffers.materials[e].texture >= 0;
+        fs.gouraud |= obj.shading == CLS_SHADE_GOURAUD;
         fs.textured_gouraud |= obj.shading == CLS_SHADE_GOURAUD && textured;
         // The shading records are as long as the longest any object needs (types.h).
         const uint32_t record = textured                           ? CLS_RECORD_TEXTURED

@@ -31,6 +31,7 @@ struct PreparedView {
     std::vector<ClsLight> lights;
     glm::dmat4 clip_from_eye{1.0};   // the projection, for the reference's own math
     glm::dmat3 world_from_eye{1.0};  // the view's rotation, inverted (world-space normals)
+    bool gouraud = false;            // some object is drawn gouraud
     bool textured_gouraud = false;   // some object is drawn gouraud with a texture
 };
 

@@ -39,9 +39,10 @@ CLS_ALWAYS_INLINE int cls_mode_planes(uint mode, int textured) {
  * sum_i value_i * b_i, and w's is sum_i b_i. (cls_bary_basis is the scalar form.) */
 CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], const int* drawn, const int* back,
                                        float origin[2][CLS_LANES], ClsView f, __global const ClsTriangleIn* tris,
-                                       __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
-                                       __global const float4* secondary, __global const ClsObject* objects,
-                                       __global const ClsMaterial* materials, __global float4* shade) {
+                                       __global const ClsVertexOut* verts, __global const float4* vertex_colours,
+                                       __global const ClsVertexAttr* vattr, __global const float4* secondary,
+                                       __global const ClsObject* objects, __global const ClsMaterial* materials,
+                                       __global float4* shade) {
     /* Gather the drawn lanes' vertex values: eye position and normal (phong, normals of
      * the side facing the viewer; with colour_material the vertex colours too) or the
      * facing side's colours (gouraud; textured: the primary part, then the secondary),
@@ -68,19 +69,19 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         uint vi[3] = {tri.v0, tri.v1, tri.v2};
         int flip = f.two_side && back[l];
         for (int i = 0; i < 3; ++i) {
-            __global const ClsVertexOut* v = &verts[vi[i]];
             if (textured) {
                 attrs[3 * CLS_PLANE_S + i][l] = vattr[vi[i]].u;
                 attrs[3 * (CLS_PLANE_S + 1) + i][l] = vattr[vi[i]].v;
             }
             if (mode == CLS_SHADE_FLAT) continue;
-            float4 p = v->eye_pos, n = v->eye_normal;
+            float4 p, n;
             if (mode == CLS_SHADE_GOURAUD) {
-                p = flip ? v->colour_back : v->colour_front;
+                p = vertex_colours[(uint)flip * f.num_vertices + vi[i]];
                 n = textured ? secondary[2 * vi[i] + (uint)flip] : (float4)(0.0f);
                 n = (float4)(p.w, n.x, n.y, n.z);
-            } else if (flip) {
-                n = -n;
+            } else {
+                p = verts[vi[i]].eye_pos, n = verts[vi[i]].eye_normal;
+                if (flip) n = -n;
             }
             attrs[3 * 0 + i][l] = p.x, attrs[3 * 1 + i][l] = p.y, attrs[3 * 2 + i][l] = p.z;
             attrs[3 * 3 + i][l] = n.x, attrs[3 * 4 + i][l] = n.y, attrs[3 * 5 + i][l] = n.z;
@@ -144,10 +145,11 @@ CLS_ALWAYS_INLINE int triangle_to_do(uint t, uint every_drawn, __global const uc
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
 /* What shade_triangle_items will read of the triangles of the block at `first` that it
  * has to do, on its way to the cache: the piece (its origin) and each vertex's clip
- * position and record (64 bytes: a cache line); and for writing, the triangle's record up to its first
+ * position and its record (gouraud: its front colour); and for writing, the triangle's record up to its first
  * 112 bytes (every mode's planes but the textured and coloured ones). */
 CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const ClsTriangleIn* tris,
                                           __global const float4* clip_pos, __global const ClsVertexOut* verts,
+                                          __global const float4* vertex_colours, __global const ClsObject* objects,
                                           __global const ClsSetupTri* setup, __global const uchar* visible,
                                           uint every_drawn, __global const uchar* outcome,
                                           __global const float4* shade) {
@@ -161,9 +163,13 @@ CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const 
         __builtin_prefetch(record + span - 1u, 1);
         __builtin_prefetch(&setup[t]);
         uint vi[3] = {tri.v0, tri.v1, tri.v2};
+        const int gouraud = objects[tri.object].shading == CLS_SHADE_GOURAUD;
         for (int k = 0; k < 3; ++k) {
             __builtin_prefetch(&clip_pos[vi[k]]);
-            __builtin_prefetch(&verts[vi[k]]);
+            if (gouraud)
+                __builtin_prefetch(&vertex_colours[vi[k]]);
+            else
+                __builtin_prefetch(&verts[vi[k]]);
         }
     }
 }
@@ -177,11 +183,11 @@ CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const 
  * samples' raster), every triangle setup drew is done. */
 CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsTriangleIn* tris,
                                        __global const float4* clip_pos, __global const ClsVertexOut* verts,
-                                       __global const ClsVertexAttr* vattr, __global const float4* secondary,
-                                       __global const ClsObject* objects, __global const ClsMaterial* materials,
-                                       __global const ClsLight* lights, __global const ClsSetupTri* setup,
-                                       __global const uchar* visible, uint every_drawn, __global const uchar* outcome,
-                                       __global float4* shade) {
+                                       __global const float4* vertex_colours, __global const ClsVertexAttr* vattr,
+                                       __global const float4* secondary, __global const ClsObject* objects,
+                                       __global const ClsMaterial* materials, __global const ClsLight* lights,
+                                       __global const ClsSetupTri* setup, __global const uchar* visible,
+                                       uint every_drawn, __global const uchar* outcome, __global float4* shade) {
     if (base >= f.num_triangles) return;
     /* Most blocks of a scene seen at a distance have no triangle to do. */
     int todo = 0;
@@ -190,8 +196,8 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         todo |= t < f.num_triangles && triangle_to_do(t, every_drawn, outcome, visible);
     }
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
-    prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, f, tris, clip_pos, verts, setup, visible,
-                       every_drawn, outcome, shade);
+    prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, f, tris, clip_pos, verts, vertex_colours, objects,
+                       setup, visible, every_drawn, outcome, shade);
 #endif
     if (!todo) return;
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
@@ -239,7 +245,8 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         any_flat_textured |= CLS_TEXTURES && materials[o->material].texture >= 0;
     }
     if (!any) return;
-    setup_shading_n(base, clip, drawn, back, origin, f, tris, verts, vattr, secondary, objects, materials, shade);
+    setup_shading_n(base, clip, drawn, back, origin, f, tris, verts, vertex_colours, vattr, secondary, objects,
+                    materials, shade);
     if (!any_flat) return;
     ClsMaterialN m = cls_material_n(materials, material);
     float4 colour[CLS_LANES], specular[CLS_LANES];
@@ -257,13 +264,14 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
 }
 
 __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
-                              __global const ClsVertexOut* verts, __global const ClsVertexAttr* vattr,
-                              __global const float4* secondary, __global const ClsObject* objects,
-                              __global const ClsMaterial* materials, __global const ClsLight* lights,
-                              __global const ClsSetupTri* setup, __global const uchar* visible, uint every_drawn,
-                              __global const uchar* outcome, __global float4* shade) {
-    shade_triangle_items(get_global_id(0) * CLS_LANES, f, tris, clip_pos, verts, vattr, secondary, objects, materials,
-                         lights, setup, visible, every_drawn, outcome, shade);
+                              __global const ClsVertexOut* verts, __global const float4* vertex_colours,
+                              __global const ClsVertexAttr* vattr, __global const float4* secondary,
+                              __global const ClsObject* objects, __global const ClsMaterial* materials,
+                              __global const ClsLight* lights, __global const ClsSetupTri* setup,
+                              __global const uchar* visible, uint every_drawn, __global const uchar* outcome,
+                              __global float4* shade) {
+    shade_triangle_items(get_global_id(0) * CLS_LANES, f, tris, clip_pos, verts, vertex_colours, vattr, secondary,
+                         objects, materials, lights, setup, visible, every_drawn, outcome, shade);
 }
 
 #ifdef CLS_SHADE_AHEAD

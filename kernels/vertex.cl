@@ -1,11 +1,13 @@
 /* vertex.cl: stage 1. One work-item per CLS_LANES vertices: object -> clip space (the
  * shared position path), eye-space position and unit normal, and for gouraud objects
- * the lit colour (and, with two_side, the colour lit with the negated normal), the
- * lighting running on all lanes at once. A textured gouraud object's vertices get the
- * lighting's primary part as their colour and its secondary in secondary[2 i + side]
- * (side 1: the back), an array only such scenes have room in.
+ * the lit colour in vertex_colours[i] (and, with two_side, the colour lit with the
+ * negated normal in vertex_colours[num_vertices + i]), the lighting running on all
+ * lanes at once. A textured gouraud object's vertices get the lighting's primary part
+ * as their colour and its secondary in secondary[2 i + side] (side 1: the back). Only
+ * scenes with such objects have room in `vertex_colours` and `secondary`.
  * In: ClsVertexIn[], ClsVertexAttr[], ClsObject[], ClsMaterial[], ClsLight[].
- * Out: clip_pos[] (the clip-space positions), ClsVertexOut[], secondary[]. */
+ * Out: clip_pos[] (the clip-space positions), ClsVertexOut[], vertex_colours[],
+ * secondary[]. */
 #include "shared/coverage.h"
 #include "lighting.h"
 
@@ -39,7 +41,8 @@ __kernel void vertex_gather(uint first, uint count, __global const float4* posit
 CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn* vin,
                                __global const ClsVertexAttr* vattr, __global const ClsObject* objects,
                                __global const ClsMaterial* materials, __global const ClsLight* lights,
-                               __global float4* clip_pos, __global ClsVertexOut* vout, __global float4* secondary) {
+                               __global float4* clip_pos, __global ClsVertexOut* vout, __global float4* vertex_colours,
+                               __global float4* secondary) {
     if (base >= f.num_vertices) return;
 #ifdef CLS_VERTEX_AHEAD
     __global const char* ahead = (__global const char*)&vout[base + CLS_VERTEX_AHEAD * CLS_LANES];
@@ -81,6 +84,13 @@ CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn*
     }
     /* Gouraud lights every vertex; two-sided lighting needs the back colour too. */
     if (!any_gouraud) return;
+#ifdef CLS_VERTEX_AHEAD
+    /* And the colours of the block ahead, where this block has gouraud vertices. */
+    for (uint side = 0; side <= f.two_side; ++side) {
+        ahead = (__global const char*)&vertex_colours[side * f.num_vertices + base + CLS_VERTEX_AHEAD * CLS_LANES];
+        for (uint b = 0; b < CLS_LANES * sizeof(float4); b += 64u) __builtin_prefetch(ahead + b, 1);
+    }
+#endif
     ClsMaterialN m = cls_material_n(materials, material);
     for (int side = 0; side <= (int)f.two_side; ++side) {
         /* The back side: the negated normal. */
@@ -91,10 +101,7 @@ CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn*
         for (int l = 0; l < CLS_LANES; ++l) {
             if (material[l] < 0) continue;
             uint i = base + (uint)l;
-            if (side)
-                vout[i].colour_back = colour[l];
-            else
-                vout[i].colour_front = colour[l];
+            vertex_colours[(uint)side * f.num_vertices + i] = colour[l];
             if (any_textured && materials[material[l]].texture >= 0) secondary[2 * i + (uint)side] = specular[l];
         }
     }
@@ -103,6 +110,7 @@ CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn*
 __kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsVertexAttr* vattr,
                                __global const ClsObject* objects, __global const ClsMaterial* materials,
                                __global const ClsLight* lights, __global float4* clip_pos, __global ClsVertexOut* vout,
-                               __global float4* secondary) {
-    vertex_items(get_global_id(0) * CLS_LANES, f, vin, vattr, objects, materials, lights, clip_pos, vout, secondary);
+                               __global float4* vertex_colours, __global float4* secondary) {
+    vertex_items(get_global_id(0) * CLS_LANES, f, vin, vattr, objects, materials, lights, clip_pos, vout,
+                 vertex_colours, secondary);
 }

@@ -9,8 +9,8 @@ namespace clshade {
 ShadeStage::ShadeStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
       triangles_(*p.program, p.device, "shade", "shade_triangles",
-                 {"f", "tris", "clip_pos", "verts", "vattr", "secondary", "objects", "materials", "lights", "setup",
-                  "visible", "every_drawn", "outcome", "shade"}),
+                 {"f", "tris", "clip_pos", "verts", "vertex_colours", "vattr", "secondary", "objects", "materials",
+                  "lights", "setup", "visible", "every_drawn", "outcome", "shade"}),
       pixels_(*p.program, p.device, "shade", "shade_pixels",
               {"f", "vis_tri", "materials", "lights", "tri_shade", "textures", "texels", "write_float", "colour",
                "write_8bit", "colour8"}),
@@ -21,8 +21,8 @@ ShadeStage::ShadeStage(const ProgramInfo& p)
 void ShadeStage::triangles(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a) {
     // With several samples, a triangle may own samples and no pixel centre: every drawn
     // triangle gets its record.
-    triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.clip_pos, a.vertices, scene.vertex_attrs,
-               a.secondary, scene.objects, scene.materials, scene.lights, a.pieces, a.visible,
+    triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.clip_pos, a.vertices, a.vertex_colours,
+               scene.vertex_attrs, a.secondary, scene.objects, scene.materials, scene.lights, a.pieces, a.visible,
                cl_uint(view.samples > 1), a.outcome, a.tri_shade);
 }
 

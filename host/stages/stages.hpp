@@ -45,7 +45,7 @@ class VertexStage {
     Kernel<cl_uint, cl_uint, Global<const cls_float4>, Global<const cls_float4>, cl_uint, Global<ClsVertexIn>> gather_;
     Kernel<ClsView, Global<const ClsVertexIn>, Global<const ClsVertexAttr>, Global<const ClsObject>,
            Global<const ClsMaterial>, Global<const ClsLight>, Global<cls_float4>, Global<ClsVertexOut>,
-           Global<cls_float4>>
+           Global<cls_float4>, Global<cls_float4>>
         transform_;
 };
 
@@ -140,9 +140,9 @@ class ShadeStage {
   private:
     size_t lanes_;
     Kernel<ClsView, Global<const ClsTriangleIn>, Global<const cls_float4>, Global<const ClsVertexOut>,
-           Global<const ClsVertexAttr>, Global<const cls_float4>, Global<const ClsObject>, Global<const ClsMaterial>,
-           Global<const ClsLight>, Global<const ClsSetupTri>, Global<const cl_uchar>, cl_uint, Global<const cl_uchar>,
-           Global<cls_float4>>
+           Global<const cls_float4>, Global<const ClsVertexAttr>, Global<const cls_float4>, Global<const ClsObject>,
+           Global<const ClsMaterial>, Global<const ClsLight>, Global<const ClsSetupTri>, Global<const cl_uchar>,
+           cl_uint, Global<const cl_uchar>, Global<cls_float4>>
         triangles_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>, Global<const cls_float4>,
            Global<const ClsTexture>, Global<const cls_float4>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>

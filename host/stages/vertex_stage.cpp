@@ -7,8 +7,9 @@ VertexStage::VertexStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
       gather_(*p.program, p.device, "vertex", "vertex_gather",
               {"first", "count", "positions", "normals", "with_normals", "vertices"}),
-      transform_(*p.program, p.device, "vertex", "vertex_transform",
-                 {"f", "vin", "vattr", "objects", "materials", "lights", "clip_pos", "vout", "secondary"}) {}
+      transform_(
+          *p.program, p.device, "vertex", "vertex_transform",
+          {"f", "vin", "vattr", "objects", "materials", "lights", "clip_pos", "vout", "vertex_colours", "secondary"}) {}
 
 void VertexStage::gather(Queue& q, const ClsView& view, const std::vector<DeviceGeometryRange>& geometry,
                          const SceneArrays& scene, ViewArrays& a) {
@@ -23,7 +24,7 @@ void VertexStage::gather(Queue& q, const ClsView& view, const std::vector<Device
 
 void VertexStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, bool gathered) {
     transform_(q, items(view.num_vertices, lanes_), view, gathered ? a.gathered : scene.vertices, scene.vertex_attrs,
-               scene.objects, scene.materials, scene.lights, a.clip_pos, a.vertices, a.secondary);
+               scene.objects, scene.materials, scene.lights, a.clip_pos, a.vertices, a.vertex_colours, a.secondary);
 }
 
 }  // namespace clshade

@@ -32,6 +32,7 @@ void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs
     f("clip_pos", clip_pos, view.num_vertices);
     f("vertices", vertices, view.num_vertices);
     f("gathered", gathered, needs.gathered ? view.num_vertices : 0);
+    f("vertex_colours", vertex_colours, needs.gouraud ? size_t(view.num_vertices) * (view.two_side ? 2 : 1) : 0);
     f("secondary", secondary, needs.textured_gouraud ? size_t(view.num_vertices) * 2 : 0);
     f("pieces", pieces, triangles + room.extra_pieces);
     f("piece_tiles", piece_tiles, triangles + room.extra_pieces);

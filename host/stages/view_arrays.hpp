@@ -48,27 +48,29 @@ struct ViewNeeds {
     bool textured_gouraud =
         false;              // an object is drawn gouraud with a texture (`secondary`: front and back per vertex)
     bool gathered = false;  // device geometry (set_device_geometry): the vertices copied (`gathered`)
+    bool gouraud = false;   // an object is drawn gouraud (`vertex_colours`: per vertex and side)
 };
 
 struct ViewArrays {
-    DeviceArray<cls_float4> clip_pos;    // vertex -> setup, raster (alpha test), shade: clip-space positions
-    DeviceArray<ClsVertexOut> vertices;  // vertex -> shade: the rest of each vertex
-    DeviceArray<ClsVertexIn> gathered;   // the scene's vertices with the caller's device geometry (set_device_geometry)
-    DeviceArray<cls_float4> secondary;   // vertex -> shade_triangles: textured gouraud vertices' specular part
-    DeviceArray<ClsSetupTri> pieces;     // setup -> bin, raster, shade: slot t, then the extra region
-    DeviceArray<cl_uint2> piece_tiles;   // setup -> bin: each piece's tile range (common.h, cls_pack_tiles)
-    DeviceArray<cl_float> piece_zmin;    // setup -> bin: each piece's zmin (of slots with a piece)
-    DeviceArray<cl_uchar> outcome;       // setup_triangles -> setup_stats: one byte per triangle
-    DeviceArray<ClsStats> stats;         // setup's counters -> bin (the piece count), read back
-    DeviceArray<cl_uint> tile_counts;    // bin: pieces per tile
-    DeviceArray<cl_uint> tile_start;     // bin: each tile's segment of tile_pieces
-    DeviceArray<cl_uint2> tile_pieces;   // bin -> raster: (piece index, its zmin's bits), tile by tile
-    DeviceArray<cl_float> depth;         // raster: window depth per pixel (when an output)
-    DeviceArray<cl_uint> triangle;       // raster -> shade: the visible triangle per pixel
-    DeviceArray<cl_uint> tile_stats;     // raster: fragments and covered pixels per tile
-    DeviceArray<cl_uchar> visible;       // raster -> shade_triangles: owns a pixel (a byte per triangle)
-    DeviceArray<cls_float4> tri_shade;   // shade_triangles -> shade_pixels: view.shade_stride per triangle
-    DeviceArray<cls_float4> colour;      // the outputs asked for (others stay at 16 bytes)
+    DeviceArray<cls_float4> clip_pos;        // vertex -> setup, raster (alpha test), shade: clip-space positions
+    DeviceArray<ClsVertexOut> vertices;      // vertex -> shade: eye-space position and normal
+    DeviceArray<cls_float4> vertex_colours;  // vertex -> shade_triangles: gouraud vertices' lit colours (types.h)
+    DeviceArray<ClsVertexIn> gathered;  // the scene's vertices with the caller's device geometry (set_device_geometry)
+    DeviceArray<cls_float4> secondary;  // vertex -> shade_triangles: textured gouraud vertices' specular part
+    DeviceArray<ClsSetupTri> pieces;    // setup -> bin, raster, shade: slot t, then the extra region
+    DeviceArray<cl_uint2> piece_tiles;  // setup -> bin: each piece's tile range (common.h, cls_pack_tiles)
+    DeviceArray<cl_float> piece_zmin;   // setup -> bin: each piece's zmin (of slots with a piece)
+    DeviceArray<cl_uchar> outcome;      // setup_triangles -> setup_stats: one byte per triangle
+    DeviceArray<ClsStats> stats;        // setup's counters -> bin (the piece count), read back
+    DeviceArray<cl_uint> tile_counts;   // bin: pieces per tile
+    DeviceArray<cl_uint> tile_start;    // bin: each tile's segment of tile_pieces
+    DeviceArray<cl_uint2> tile_pieces;  // bin -> raster: (piece index, its zmin's bits), tile by tile
+    DeviceArray<cl_float> depth;        // raster: window depth per pixel (when an output)
+    DeviceArray<cl_uint> triangle;      // raster -> shade: the visible triangle per pixel
+    DeviceArray<cl_uint> tile_stats;    // raster: fragments and covered pixels per tile
+    DeviceArray<cl_uchar> visible;      // raster -> shade_triangles: owns a pixel (a byte per triangle)
+    DeviceArray<cls_float4> tri_shade;  // shade_triangles -> shade_pixels: view.shade_stride per triangle
+    DeviceArray<cls_float4> colour;     // the outputs asked for (others stay at 16 bytes)
     DeviceArray<cl_uchar4> colour8;
     // Set for one view, where its 8-bit colour goes instead of colour8: the frame's own
     // memory (a CL_MEM_USE_HOST_PTR buffer; the renderer decides, pipeline.cpp).

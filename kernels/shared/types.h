@@ -143,14 +143,14 @@ typedef struct ClsView {
     uint32_t pad[3];
 } ClsView;
 
-/* A vertex after the vertex stage, but for its clip-space position, which the vertex
- * stage writes to an array of its own (float4 per vertex: setup reads nothing else). */
+/* A vertex after the vertex stage, in eye space. The vertex stage writes its clip-space
+ * position to an array of its own (float4 per vertex: setup reads nothing else), and a
+ * gouraud vertex's lit colours to another (`vertex_colours`: float4 per vertex and side, the
+ * front's for every vertex, then with two_side the back's, lit with the negated normal,
+ * clamped; textured: the primary part, the secondary in `secondary`). */
 typedef struct ClsVertexOut {
-    cls_float4 eye_pos;      /* eye-space position (w = 1) */
-    cls_float4 eye_normal;   /* eye-space unit normal (w = 0) */
-    cls_float4 colour_front; /* gouraud: lit with the normal, clamped (textured: the primary
-                                part, the secondary in the vertex stage's `secondary` array) */
-    cls_float4 colour_back;  /* gouraud and two_side: lit with the negated normal */
+    cls_float4 eye_pos;    /* eye-space position (w = 1) */
+    cls_float4 eye_normal; /* eye-space unit normal (w = 0) */
 } ClsVertexOut;
 
 /* Per drawn triangle, written by shade_triangles, read by shade_pixels: attribute planes, so that a
@@ -210,7 +210,7 @@ CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
 CLS_STATIC_ASSERT(sizeof(ClsTexture) == 96, "ClsTexture layout");
 CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
 CLS_STATIC_ASSERT(sizeof(ClsView) == 112, "ClsView layout");
-CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 64, "ClsVertexOut layout");
+CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 32, "ClsVertexOut layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 208, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriShade) == CLS_RECORD_TEXTURED * 16, "a textured record is all of ClsTriShade");
 CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 48, "ClsSetupTri layout");
