@@ -28,7 +28,8 @@
  * binning kernels beside the piece, so that binning reads 8 bytes a piece rather than
  * its 48-byte record: x = tx0 | tx1 << 16, y = ty0 | ty1 << 16 (a tile coordinate is
  * below CLS_MAX_IMAGE_SIZE >> CLS_TILE_LOG2). A piece's box is never empty (setup makes
- * no such piece); a slot without a piece gets tx0 = ty0 = 1, tx1 = ty1 = 0. */
+ * no such piece); a slot without a piece, or with one that misses every centre
+ * (cls_piece_misses), gets tx0 = ty0 = 1, tx1 = ty1 = 0. */
 CLS_ALWAYS_INLINE uint2 cls_pack_tiles(const ClsSetupTri* p) {
     return (uint2)((uint)(p->min_x >> CLS_TILE_LOG2) | (uint)(p->max_x >> CLS_TILE_LOG2) << 16,
                    (uint)(p->min_y >> CLS_TILE_LOG2) | (uint)(p->max_y >> CLS_TILE_LOG2) << 16);

@@ -19,12 +19,13 @@
 #define CLS_SETUP_AHEAD 4u
 #endif
 
-/* Slot `slot` holds the piece, `tiles` its tile range (cls_pack_tiles) and `zmins` its
- * least depth (cls_piece_zmin, which binning puts beside the piece in each tile's list). */
+/* Slot `slot` holds the piece, `tiles` its tile range (cls_pack_tiles; none if it
+ * misses every centre, cls_piece_misses) and `zmins` its least depth (cls_piece_zmin,
+ * which binning puts beside the piece in each tile's list). */
 CLS_ALWAYS_INLINE void put_piece(__global ClsSetupTri* setup, __global uint2* tiles, __global float* zmins, uint slot,
-                                 const ClsSetupTri* p) {
+                                 const ClsSetupTri* p, int misses) {
     setup[slot] = *p;
-    tiles[slot] = cls_pack_tiles(p);
+    tiles[slot] = misses ? (uint2)(1u, 1u) : cls_pack_tiles(p);
     zmins[slot] = cls_piece_zmin(p);
 }
 
@@ -50,7 +51,7 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
         ClsSetupTri piece;
         count = cls_setup_fan(c, 3, t, &f, &piece);
         if (count)
-            put_piece(setup, tiles, zmins, t, &piece);
+            put_piece(setup, tiles, zmins, t, &piece, cls_piece_misses(piece, (int)f.samples));
         else
             category = cls_empty_category(c, 3, &f);
     } else if (category == CLS_SETUP_DRAWN) {
@@ -59,11 +60,12 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
         int n;
         count = cls_setup_clipped(c, t, &f, poly, &n, pieces);
         if (count) {
-            put_piece(setup, tiles, zmins, t, &pieces[0]);
+            put_piece(setup, tiles, zmins, t, &pieces[0], cls_piece_misses(pieces[0], (int)f.samples));
             uint at = count > 1 ? atomic_add(&stats->extra_pieces, (uint)(count - 1)) : 0;
             for (int k = 1; k < count; ++k)
                 if (at + k - 1 < extra_capacity)
-                    put_piece(setup, tiles, zmins, f.num_triangles + at + k - 1, &pieces[k]);
+                    put_piece(setup, tiles, zmins, f.num_triangles + at + k - 1, &pieces[k],
+                              cls_piece_misses(pieces[k], (int)f.samples));
         } else {
             category = n ? cls_empty_category(poly, n, &f) : CLS_SETUP_OUTSIDE;
         }
@@ -80,10 +82,48 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
  * tests/test_setup.cpp checks that every record agrees bit for bit). Lanes it
  * does not take (clipping, NaN/Inf, culled, degenerate) go through the scalar code. */
 typedef struct SetupLanes {
-    int direct[CLS_LANES], drawn[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
+    int direct[CLS_LANES], drawn[CLS_LANES], misses[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
     int X[3][CLS_LANES], Y[3][CLS_LANES], box[4][CLS_LANES];
     float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES];
 } SetupLanes;
+
+/* cls_piece_misses on the lanes setup_direct_n drew: at one sample per pixel, a piece
+ * under CLS_SMALL_PIECE across whose box's centres (at most 2 x 2) all lie outside it.
+ * Positions relative to the least corner of those lanes' vertices (below 2 pixels
+ * there, 0 elsewhere). */
+CLS_ALWAYS_INLINE void setup_misses_n(ClsView f, SetupLanes* d) {
+    const int centre = CLS_SUBPIXEL / 2;
+    intN small = vloadN(0, d->drawn) & (intN)(f.samples == 1 ? -1 : 0), misses = (intN)(0);
+    intN rx[3], ry[3];
+    for (int k = 0; k < 3; ++k)
+        rx[k] = select((intN)(0), vloadN(0, d->X[k]), small), ry[k] = select((intN)(0), vloadN(0, d->Y[k]), small);
+    intN ox = min(min(rx[0], rx[1]), rx[2]), oy = min(min(ry[0], ry[1]), ry[2]);
+    intN wide = max(max(rx[0], rx[1]), rx[2]) - ox, tall = max(max(ry[0], ry[1]), ry[2]) - oy;
+    small &= (wide < CLS_SMALL_PIECE) & (tall < CLS_SMALL_PIECE);
+    if (cls_any_n(small)) {
+        const intN lo_x = vloadN(0, d->box[0]), lo_y = vloadN(0, d->box[1]);
+        const intN hi_x = vloadN(0, d->box[2]), hi_y = vloadN(0, d->box[3]);
+        for (int k = 0; k < 3; ++k)
+            rx[k] = select((intN)(0), rx[k] - ox, small), ry[k] = select((intN)(0), ry[k] - oy, small);
+        const intN cx = select((intN)(0), lo_x * CLS_SUBPIXEL + centre - ox, small);
+        const intN cy = select((intN)(0), lo_y * CLS_SUBPIXEL + centre - oy, small);
+        /* The box's centres (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1) where it has them. */
+        intN in00 = (intN)(-1), in10 = hi_x > lo_x, in01 = hi_y > lo_y, in11 = in10 & in01;
+        for (int e = 0; e < 3; ++e) {
+            int j = e == 2 ? 0 : e + 1;
+            intN ex = rx[j] - rx[e], ey = ry[j] - ry[e];
+            intN bias = select((intN)(-1), (intN)(0), (ey < 0) | ((ey == 0) & (ex > 0)));
+            intN e00 = ex * (cy - ry[e]) - ey * (cx - rx[e]) + bias;
+            intN e01 = e00 + ex * CLS_SUBPIXEL;
+            in00 &= e00 >= 0;
+            in10 &= e00 - ey * CLS_SUBPIXEL >= 0;
+            in01 &= e01 >= 0;
+            in11 &= e01 - ey * CLS_SUBPIXEL >= 0;
+        }
+        misses = small & ((in00 | in10 | in01 | in11) == 0);
+    }
+    vstoreN(misses, 0, d->misses);
+}
 
 CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, SetupLanes* out) {
     floatN x[3], y[3], z[3], w[3];
@@ -161,6 +201,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
     vstoreN(drawn, 0, out->drawn);
     vstoreN(back, 0, out->back);
     vstoreN(select((intN)(CLS_SETUP_OUTSIDE), (intN)(CLS_SETUP_DEGENERATE), onscreen), 0, out->empty_category);
+    setup_misses_n(f, out);
 }
 
 CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
@@ -207,7 +248,7 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
                 piece.dzdx = d.dzdx[l];
                 piece.dzdy = d.dzdy[l];
                 piece.tri = t;
-                put_piece(setup, tiles, zmins, t, &piece);
+                put_piece(setup, tiles, zmins, t, &piece, d.misses[l]);
                 count = 1;
                 category = CLS_SETUP_DRAWN;
             } else {

@@ -37,7 +37,7 @@ Need need(const Scene& s) {
     n.extra = setup.pieces.size() - drawn;
     for (const ClsSetupTri& p : setup.pieces) {
         int32_t tx0, ty0, tx1, ty1;
-        cls_tile_range(&p, &tx0, &ty0, &tx1, &ty1);
+        cls_bin_range(p, int(fs.params.samples), &tx0, &ty0, &tx1, &ty1);
         if (tx1 >= tx0 && ty1 >= ty0) n.pairs += uint64_t(tx1 - tx0 + 1) * uint64_t(ty1 - ty0 + 1);
     }
     return n;

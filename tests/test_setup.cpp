@@ -27,8 +27,9 @@ using namespace clshade;
 
 namespace {
 
-ClsView frame(int w, int h, uint32_t cull, uint32_t n) {
+ClsView frame(int w, int h, uint32_t cull, uint32_t n, uint32_t samples = 1) {
     ClsView f{};
+    f.samples = samples;
     f.width = uint32_t(w);
     f.height = uint32_t(h);
     f.tiles_x = uint32_t((w + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
@@ -87,10 +88,24 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t see
             int x0 = px(rng), y0 = py(rng), d = 1 + i % 7;
             t = {at_centre(x0, y0, w), at_centre(x0 + d * (i % 3 == 0 ? 1 : 2), y0, w), at_centre(x0, y0 + d, w)};
             if (i % 4 == 0) std::swap(t[1], t[2]);
-        } else if (kind == 3) {
+        } else if (kind == 3 && i % 2 == 0) {
             // Small: sub-pixel to a few pixels.
             float cx = u(rng), cy = u(rng);
             for (auto& v : t) v = ClsClipVert{cx + small(rng), cy + small(rng), 0.1f, 1.0f};
+        } else if (kind == 3 && i % 4 == 1) {
+            // Within 1.5 pixels: many hold a centre in their box and miss it (cls_piece_misses).
+            std::uniform_real_distribution<double> x(0.0, f.width), y(0.0, f.height), near(-0.75, 0.75);
+            double cx = x(rng), cy = y(rng);
+            for (auto& v : t) v = at_screen(cx + near(rng), cy + near(rng));
+        } else if (kind == 3) {
+            // Under a pixel, a centre on its right or bottom edge: covered by neither fill
+            // rule, so it misses (on its left or top edge it would not).
+            std::uniform_int_distribution<int> px(1, int(f.width) - 2), py(1, int(f.height) - 2);
+            double cx = px(rng) + 0.5, cy = py(rng) + 0.5, d = (i / 28) % 2 ? -1.0 : 1.0;
+            if ((i / 14) % 2)  // a vertical edge through the centre
+                t = {at_screen(cx, cy - 0.6), at_screen(cx, cy + 0.4), at_screen(cx - 0.6 * d, cy - 0.3)};
+            else  // a horizontal one
+                t = {at_screen(cx - 0.6, cy), at_screen(cx + 0.4, cy), at_screen(cx - 0.3, cy + 0.6 * d)};
         } else if (kind == 4) {
             // Crossing the near plane, behind the eye, or past the far plane.
             for (auto& v : t) {
@@ -128,6 +143,7 @@ bool bytes_less(const ClsSetupTri& a, const ClsSetupTri& b) { return std::memcmp
 
 struct Counts {
     size_t direct = 0, clipped = 0, empty = 0, culled = 0;
+    size_t misses = 0;  // pieces binned to no tile (cls_piece_misses)
 };
 
 // Run setup_triangles on `tris` and compare everything it writes with the shared code.
@@ -197,6 +213,7 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
             }
             for (int k = 1; k < count; ++k) extra_expected.push_back(pieces[k]);
             (split ? counts.clipped : counts.direct)++;
+            counts.misses += size_t(cls_piece_misses(pieces[0], int(f.samples)));
         } else {
             not_empty += setup[t].min_x <= setup[t].max_x && setup[t].min_y <= setup[t].max_y;
             (category == CLS_SETUP_DRAWN || category == CLS_SETUP_DEGENERATE || category == CLS_SETUP_OUTSIDE
@@ -215,13 +232,14 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     for (size_t i = 0; i < extra_got.size(); ++i) extra_mismatch += !same_bits(extra_got[i], extra_expected[i]);
     CHECK(extra_mismatch == 0);
 
-    // Beside every slot written, the tiles its box touches (the binning kernels read
-    // these, not the records): tx0 | tx1 << 16, ty0 | ty1 << 16, none for an empty box;
-    // and the piece's zmin, which binning puts in the tiles' lists.
+    // Beside every slot written, the tiles it is binned to (the binning kernels read
+    // these, not the records): tx0 | tx1 << 16, ty0 | ty1 << 16, none for an empty box
+    // or a small piece that misses every centre (cls_bin_range); and the piece's zmin,
+    // which binning puts in the tiles' lists.
     size_t tiles_mismatch = 0, zmin_mismatch = 0;
     for (size_t i = 0; i < n + stats.extra_pieces; ++i) {
         int32_t tx0, ty0, tx1, ty1;
-        cls_tile_range(&setup[i], &tx0, &ty0, &tx1, &ty1);
+        cls_bin_range(setup[i], int(f.samples), &tx0, &ty0, &tx1, &ty1);
         const float zmin = cls_piece_zmin(&setup[i]);
         if (tx1 >= tx0 && ty1 >= ty0 && std::memcmp(&zmins[i], &zmin, sizeof(float)) != 0) {
             if (++zmin_mismatch <= 4) UNSCOPED_INFO("slot " << i << ": zmin " << zmins[i] << ", record's " << zmin);
@@ -256,18 +274,22 @@ TEST_CASE("the vector setup path writes the shared scalar setup's records bit fo
                 ClsView probe_frame = frame(size.first, size.second, cull, 0);
                 auto tris = triangles(probe_frame, uint32_t(7 + cull + size.first));
                 tris.resize(tris.size() - 3);  // not a multiple of the lane count
-                ClsView f = frame(size.first, size.second, cull, uint32_t(tris.size()));
-                INFO(lanes << " lanes, cull " << cull << ", " << size.first << "x" << size.second);
+                // 4 samples once: small pieces that miss every centre are binned then.
+                const uint32_t samples = cull == CLS_CULL_FRONT && size.first == 64 ? 4 : 1;
+                ClsView f = frame(size.first, size.second, cull, uint32_t(tris.size()), samples);
+                INFO(lanes << " lanes, cull " << cull << ", " << size.first << "x" << size.second << ", " << samples
+                           << " samples");
                 check_setup(ctx, queue, kernel, f, tris, counts);
             }
         }
         // Every path ran: the vector path (drawn, unclipped), clipping, empty and culled.
         INFO(lanes << " lanes: " << counts.direct << " direct, " << counts.clipped << " clipped, " << counts.empty
-                   << " empty, " << counts.culled << " culled");
+                   << " empty, " << counts.culled << " culled, " << counts.misses << " binned to no tile");
         CHECK(counts.direct > 1000);
         CHECK(counts.clipped > 100);
         CHECK(counts.empty > 100);
         CHECK(counts.culled > 100);
+        CHECK(counts.misses > 50);
     }
 }
 

@@ -392,11 +392,51 @@ CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsVie
 
 /* Tile range [tx0,tx1] x [ty0,ty1] a setup triangle's bounding box touches (none for
  * an empty box: min > max). Box coordinates are never negative. */
-CLS_FUNC void cls_tile_range(CLS_GLOBAL const ClsSetupTri* t, int32_t* tx0, int32_t* ty0, int32_t* tx1, int32_t* ty1) {
-    *tx0 = t->min_x >> CLS_TILE_LOG2;
-    *ty0 = t->min_y >> CLS_TILE_LOG2;
-    *tx1 = t->max_x < t->min_x ? *tx0 - 1 : t->max_x >> CLS_TILE_LOG2;
-    *ty1 = t->max_y < t->min_y ? *ty0 - 1 : t->max_y >> CLS_TILE_LOG2;
+CLS_FUNC void cls_tile_range(ClsSetupTri t, int32_t* tx0, int32_t* ty0, int32_t* tx1, int32_t* ty1) {
+    *tx0 = t.min_x >> CLS_TILE_LOG2;
+    *ty0 = t.min_y >> CLS_TILE_LOG2;
+    *tx1 = t.max_x < t.min_x ? *tx0 - 1 : t.max_x >> CLS_TILE_LOG2;
+    *ty1 = t.max_y < t.min_y ? *ty0 - 1 : t.max_y >> CLS_TILE_LOG2;
+}
+
+/* A piece whose vertices span less than this (fixed-point units: 2 pixels) in x and in
+ * y has at most 2 x 2 pixel centres in its box. */
+#define CLS_SMALL_PIECE (2 * CLS_SUBPIXEL)
+
+/* Does a piece that small miss every pixel centre of its box (edge functions and fill
+ * rule as the raster's)? With one sample per pixel it then has nothing to rasterize,
+ * and setup bins it to no tile: it stays drawn and counted, and no output changes. Most
+ * triangles of a dense mesh seen from afar are such. With several samples: never. */
+CLS_FUNC int cls_piece_misses(ClsSetupTri t, int samples) {
+    if (samples != 1 || t.min_x > t.max_x || t.min_y > t.max_y) return 0;
+    int32_t xmin = t.x[0], xmax = t.x[0], ymin = t.y[0], ymax = t.y[0];
+    for (int k = 1; k < 3; ++k) {
+        xmin = t.x[k] < xmin ? t.x[k] : xmin;
+        xmax = t.x[k] > xmax ? t.x[k] : xmax;
+        ymin = t.y[k] < ymin ? t.y[k] : ymin;
+        ymax = t.y[k] > ymax ? t.y[k] : ymax;
+    }
+    if (xmax - xmin >= CLS_SMALL_PIECE || ymax - ymin >= CLS_SMALL_PIECE) return 0;
+    for (int32_t py = t.min_y; py <= (int32_t)t.max_y; ++py) {
+        for (int32_t px = t.min_x; px <= (int32_t)t.max_x; ++px) {
+            int inside = 1;
+            for (int k = 0; k < 3; ++k) {
+                int j = k == 2 ? 0 : k + 1;
+                inside &= cls_edge(t.x[k], t.y[k], t.x[j], t.y[j], cls_pixel_centre(px), cls_pixel_centre(py)) +
+                              cls_fill_bias(t.x[k], t.y[k], t.x[j], t.y[j]) >=
+                          0;
+            }
+            if (inside) return 0;
+        }
+    }
+    return 1;
+}
+
+/* The tiles a piece is binned to: those its box touches (cls_tile_range), none if it
+ * misses every centre (cls_piece_misses). */
+CLS_FUNC void cls_bin_range(ClsSetupTri t, int samples, int32_t* tx0, int32_t* ty0, int32_t* tx1, int32_t* ty1) {
+    cls_tile_range(t, tx0, ty0, tx1, ty1);
+    if (cls_piece_misses(t, samples)) *tx1 = *tx0 - 1;
 }
 
 #endif /* CLSHADE_COVERAGE_H */
