@@ -144,9 +144,10 @@ CLS_ALWAYS_INLINE int triangle_to_do(uint t, uint every_drawn, __global const uc
 
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
 /* What shade_triangle_items will read of the triangles of the block at `first` that it
- * has to do, on its way to the cache: the piece (its origin) and each vertex's clip
- * position and its record (gouraud: its front colour); and for writing, the triangle's record up to its first
- * 112 bytes (every mode's planes but the textured and coloured ones). */
+ * has to do, on its way to the cache: a clipped one's piece (its origin), each vertex's
+ * clip position and its record (gouraud: its front colour); and for writing, the
+ * triangle's record up to its first 112 bytes (every mode's planes but the textured and
+ * coloured ones). */
 CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const ClsTriangleIn* tris,
                                           __global const float4* clip_pos, __global const ClsVertexOut* verts,
                                           __global const float4* vertex_colours, __global const ClsObject* objects,
@@ -161,7 +162,7 @@ CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const 
         __builtin_prefetch(record, 1);
         __builtin_prefetch(record + span / 2u, 1);
         __builtin_prefetch(record + span - 1u, 1);
-        __builtin_prefetch(&setup[t]);
+        if (outcome[t] >> CLS_OUTCOME_SPLIT_SHIFT) __builtin_prefetch(&setup[t]);
         uint vi[3] = {tri.v0, tri.v1, tri.v2};
         const int gouraud = objects[tri.object].shading == CLS_SHADE_GOURAUD;
         for (int k = 0; k < 3; ++k) {
@@ -219,10 +220,20 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         ClsTriangleIn tri = tris[t];
         ClsClipVert c[3];
         cls_gather_clip(clip_pos, tri, l, clip, c);
-        /* Facing as setup decided it; the planes' origin: the first piece's first vertex. */
+        /* Facing as setup decided it; the planes' origin: the first piece's first vertex,
+         * which is an unclipped triangle's first vertex, snapped (cls_setup_fan): only a
+         * clipped triangle's piece is read. */
         back[l] = cls_clip_orientation(c[0], c[1], c[2]) < 0.0f;
-        origin[0][l] = (float)setup[t].x[0] * (1.0f / CLS_SUBPIXEL);
-        origin[1][l] = (float)setup[t].y[0] * (1.0f / CLS_SUBPIXEL);
+        int ox, oy;
+        if (outcome[t] >> CLS_OUTCOME_SPLIT_SHIFT) {
+            ox = setup[t].x[0], oy = setup[t].y[0];
+        } else {
+            float sx, sy, sz;
+            cls_project(c[0], f.half_w, f.half_h, &sx, &sy, &sz);
+            ox = cls_snap(sx), oy = cls_snap(sy);
+        }
+        origin[0][l] = (float)ox * (1.0f / CLS_SUBPIXEL);
+        origin[1][l] = (float)oy * (1.0f / CLS_SUBPIXEL);
         drawn[l] = 1;
         any = 1;
         __global const ClsObject* o = &objects[tri.object];
