@@ -82,16 +82,18 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
  * tests/test_setup.cpp checks that every record agrees bit for bit). Lanes it
  * does not take (clipping, NaN/Inf, culled, degenerate) go through the scalar code. */
 typedef struct SetupLanes {
-    int direct[CLS_LANES], drawn[CLS_LANES], misses[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
+    int direct[CLS_LANES], drawn[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
     int X[3][CLS_LANES], Y[3][CLS_LANES], box[4][CLS_LANES];
     float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES];
+    uint tiles[2][CLS_LANES]; /* put_piece()'s: cls_pack_tiles, or none where it misses */
+    float zmin[CLS_LANES];    /* cls_piece_zmin */
 } SetupLanes;
 
 /* cls_piece_misses on the lanes setup_direct_n drew: at one sample per pixel, a piece
  * under CLS_SMALL_PIECE across whose box's centres (at most 2 x 2) all lie outside it.
  * Positions relative to the least corner of those lanes' vertices (below 2 pixels
  * there, 0 elsewhere). */
-CLS_ALWAYS_INLINE void setup_misses_n(ClsView f, SetupLanes* d) {
+CLS_ALWAYS_INLINE intN setup_misses_n(ClsView f, const SetupLanes* d) {
     const int centre = CLS_SUBPIXEL / 2;
     intN small = vloadN(0, d->drawn) & (intN)(f.samples == 1 ? -1 : 0), misses = (intN)(0);
     intN rx[3], ry[3];
@@ -122,7 +124,7 @@ CLS_ALWAYS_INLINE void setup_misses_n(ClsView f, SetupLanes* d) {
         }
         misses = small & ((in00 | in10 | in01 | in11) == 0);
     }
-    vstoreN(misses, 0, d->misses);
+    return misses;
 }
 
 CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, SetupLanes* out) {
@@ -195,13 +197,26 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
     floatN dx2 = convert_floatN(X[2] - X[0]), dy2 = convert_floatN(Y[2] - Y[0]);
     floatN inv_area = 1.0f / convert_floatN(area);
     vstoreN(sz[0], 0, out->z0);
-    vstoreN(((z1 - sz[0]) * dy2 - (z2 - sz[0]) * dy1) * inv_area, 0, out->dzdx);
-    vstoreN(((z2 - sz[0]) * dx1 - (z1 - sz[0]) * dx2) * inv_area, 0, out->dzdy);
+    const floatN dzdx = ((z1 - sz[0]) * dy2 - (z2 - sz[0]) * dy1) * inv_area;
+    const floatN dzdy = ((z2 - sz[0]) * dx1 - (z1 - sz[0]) * dx2) * inv_area;
+    vstoreN(dzdx, 0, out->dzdx);
+    vstoreN(dzdy, 0, out->dzdy);
     vstoreN(direct, 0, out->direct);
     vstoreN(drawn, 0, out->drawn);
     vstoreN(back, 0, out->back);
     vstoreN(select((intN)(CLS_SETUP_OUTSIDE), (intN)(CLS_SETUP_DEGENERATE), onscreen), 0, out->empty_category);
-    setup_misses_n(f, out);
+    /* put_piece()'s tile range and least depth (cls_pack_tiles, cls_piece_zmin). */
+    const intN misses = setup_misses_n(f, out);
+    const uintN tx = convert_uintN(lo_x >> CLS_TILE_LOG2) | convert_uintN(hi_x >> CLS_TILE_LOG2) << 16;
+    const uintN ty = convert_uintN(lo_y >> CLS_TILE_LOG2) | convert_uintN(hi_y >> CLS_TILE_LOG2) << 16;
+    vstoreN(select(tx, (uintN)(1u), misses), 0, out->tiles[0]);
+    vstoreN(select(ty, (uintN)(1u), misses), 0, out->tiles[1]);
+    floatN zmin = sz[0];
+    for (int k = 1; k < 3; ++k) {
+        floatN zk = (sz[0] + dzdx * convert_floatN(X[k] - X[0])) + dzdy * convert_floatN(Y[k] - Y[0]);
+        zmin = select(zmin, zk, zk < zmin);
+    }
+    vstoreN(zmin, 0, out->zmin);
 }
 
 CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
@@ -235,20 +250,19 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
         if (d.direct[l]) {
             /* The common case: nothing to clip, at most one piece, straight to its slot. */
             if (d.drawn[l]) {
-                ClsSetupTri piece;
-                for (int k = 0; k < 3; ++k) {
-                    piece.x[k] = d.X[k][l];
-                    piece.y[k] = d.Y[k][l];
-                }
-                piece.min_x = (ushort)d.box[0][l];
-                piece.min_y = (ushort)d.box[1][l];
-                piece.max_x = (ushort)d.box[2][l];
-                piece.max_y = (ushort)d.box[3][l];
-                piece.z0 = d.z0[l];
-                piece.dzdx = d.dzdx[l];
-                piece.dzdy = d.dzdy[l];
-                piece.tri = t;
-                put_piece(setup, tiles, zmins, t, &piece, d.misses[l]);
+                /* The record in two stores (ClsSetupTri's fields in order; the box in 16
+                 * bits): built in private memory and copied, its copy's wide loads
+                 * waited for the narrow stores that built it (a sixth of the engine's
+                 * setup). */
+                __global int* s = (__global int*)&setup[t];
+                vstore8((int8)(d.X[0][l], d.X[1][l], d.X[2][l], d.Y[0][l], d.Y[1][l], d.Y[2][l], as_int(d.z0[l]),
+                               as_int(d.dzdx[l])),
+                        0, s);
+                vstore4(
+                    (int4)(as_int(d.dzdy[l]), (int)t, d.box[0][l] | d.box[1][l] << 16, d.box[2][l] | d.box[3][l] << 16),
+                    0, s + 8);
+                tiles[t] = (uint2)(d.tiles[0][l], d.tiles[1][l]);
+                zmins[t] = d.zmin[l];
                 count = 1;
                 category = CLS_SETUP_DRAWN;
             } else {
