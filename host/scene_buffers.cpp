@@ -190,6 +190,12 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
     fs.clip_from_eye =
         glm::perspective(glm::radians(double(cam.fovy)), double(w) / double(h), double(cam.near), double(cam.far));
 
+    // Does lighting need the eye position? Not for an infinite viewer and lights at
+    // infinity (position.w 0, which the view's matrix keeps): phong records then hold
+    // the normal only (types.h).
+    fs.params.shade_position = scene.light_model.local_viewer;
+    for (const Light& l : scene.lights) fs.params.shade_position |= l.position.w != 0.0f;
+
     // One entry per part with a material of its own: the scene object's transforms and
     // shading, the part's material.
     for (size_t e = 0; e < buffers.scene_object.size(); ++e) {
@@ -214,7 +220,8 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
                                 : obj.shading == CLS_SHADE_GOURAUD ? CLS_RECORD_GOURAUD
                                 : obj.shading == CLS_SHADE_FLAT    ? CLS_RECORD_FLAT
                                 : obj.colour_material              ? CLS_RECORD_PHONG_COLOURED
-                                                                   : CLS_RECORD_PHONG;
+                                : fs.params.shade_position         ? CLS_RECORD_PHONG
+                                                                   : CLS_RECORD_PHONG_NORMAL;
         fs.params.shade_stride = std::max(fs.params.shade_stride, record);
         fs.objects.push_back(obj);
     }

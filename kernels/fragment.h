@@ -52,7 +52,14 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
     /* One pass per run of equal ids (a triangle usually covers several neighbouring
      * pixels): its record is read once and its planes evaluated on every lane, kept
      * where the lane belongs to it. Textured lanes keep the primary colour in (r, g, b,
-     * a) and the secondary in (sr, sg, sb) until the texel modulates them. */
+     * a) and the secondary in (sr, sg, sb) until the texel modulates them. An untextured
+     * run keeps its planes' numerators, and its lanes' w in `den`, divided once for the
+     * block after the runs (a division per run was a third of this function; the same
+     * quotients, num * (1 / den)): (r, g, b), the alpha where it is interpolated (in an,
+     * on lanes a_num), the position, normal and vertex colour; den = 1 leaves the other
+     * lanes as they are. */
+    floatN den = (floatN)(1.0f), an = (floatN)(0.0f);
+    intN a_num = (intN)(0);
     floatN r = (floatN)(f.background.x), g = (floatN)(f.background.y), b = (floatN)(f.background.z);
     floatN a = (floatN)(f.background.w);
     floatN px = (floatN)(0.0f), py = (floatN)(0.0f), pz = (floatN)(-1.0f);
@@ -82,8 +89,9 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
          * to the planes' origin. */
         float4 a0 = s->a[0], a1 = s->a[1];
         floatN qx = qx0 - a0.w, qy = qy0 - a1.w;
-        floatN inv_w = 1.0f / (wp.x * qx + wp.y * qy + wp.z);
+        floatN w = wp.x * qx + wp.y * qy + wp.z, inv_w = (floatN)(1.0f);
         if (tex >= 0) {
+            inv_w = 1.0f / w;
             floatN s_, t_, lambda;
             cls_texcoords_n(s->a[CLS_PLANE_S], s->a[CLS_PLANE_S + 1], wp, qx, qy, inv_w, (float)textures[tex].width,
                             (float)textures[tex].height, &s_, &t_, &lambda);
@@ -100,15 +108,27 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
             select3_n(&sr, &sg, &sb, (floatN)(c2.x), (floatN)(c2.y), (floatN)(c2.z), mine);
             continue;
         }
-        float4 a2 = s->a[2], a3 = s->a[3];
+        float4 a2 = s->a[2];
         floatN v0 = (a0.x * qx + a0.y * qy + a0.z) * inv_w;
         floatN v1 = (a1.x * qx + a1.y * qy + a1.z) * inv_w;
         floatN v2 = (a2.x * qx + a2.y * qy + a2.z) * inv_w;
-        floatN v3 = (a3.x * qx + a3.y * qy + a3.z) * inv_w;
+        if (tex < 0) den = select(den, w, mine);
+        /* Phong where lighting needs no position: the record has the normal only (the
+         * position stays as it is, unused). */
+        const int normal_only = mode == CLS_SHADE_PHONG && tex < 0 && !f.shade_position;
+        floatN v3 = (floatN)(0.0f);
+        if (!normal_only) {
+            float4 a3 = s->a[3];
+            v3 = (a3.x * qx + a3.y * qy + a3.z) * inv_w;
+        }
         if (mode == CLS_SHADE_GOURAUD) {
             select3_n(&r, &g, &b, v0, v1, v2, mine);
+            if (tex < 0) {
+                an = select(an, v3, mine);
+                a_num |= mine;
+                continue;
+            }
             a = select(a, v3, mine);
-            if (tex < 0) continue;
             floatN c[3];
             for (int k = 0; k < 3; ++k) {
                 float4 ak = s->a[4 + k];
@@ -117,11 +137,15 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
             select3_n(&sr, &sg, &sb, c[0], c[1], c[2], mine);
             continue;
         }
-        float4 a4 = s->a[4], a5 = s->a[5];
-        floatN v4 = (a4.x * qx + a4.y * qy + a4.z) * inv_w;
-        floatN v5 = (a5.x * qx + a5.y * qy + a5.z) * inv_w;
-        select3_n(&px, &py, &pz, v0, v1, v2, mine);
-        select3_n(&nx, &ny, &nz, v3, v4, v5, mine);
+        if (normal_only) {
+            select3_n(&nx, &ny, &nz, v0, v1, v2, mine);
+        } else {
+            float4 a4 = s->a[4], a5 = s->a[5];
+            floatN v4 = (a4.x * qx + a4.y * qy + a4.z) * inv_w;
+            floatN v5 = (a5.x * qx + a5.y * qy + a5.z) * inv_w;
+            select3_n(&px, &py, &pz, v0, v1, v2, mine);
+            select3_n(&nx, &ny, &nz, v3, v4, v5, mine);
+        }
         floatN alpha = (floatN)(clamp(materials[m].diffuse.w, 0.0f, 1.0f));
         if (mode == CLS_TAG_PHONG_COLOURED) {
             floatN c[4];
@@ -130,7 +154,12 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
                 c[k] = (ak.x * qx + ak.y * qy + ak.z) * inv_w;
             }
             select3_n(&vr, &vg, &vb, c[0], c[1], c[2], mine);
-            alpha = clamp(c[3], 0.0f, 1.0f);
+            if (tex < 0) {
+                an = select(an, c[3], mine);
+                a_num |= mine;
+            } else {
+                alpha = clamp(c[3], 0.0f, 1.0f);
+            }
             coloured |= mine;
             any_coloured = 1;
         }
@@ -140,6 +169,14 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
         any_phong = 1;
         any_textured_phong |= tex >= 0;
     }
+    /* The untextured runs' quotients. */
+    const floatN inv_den = 1.0f / den;
+    r *= inv_den, g *= inv_den, b *= inv_den;
+    px *= inv_den, py *= inv_den, pz *= inv_den;
+    nx *= inv_den, ny *= inv_den, nz *= inv_den;
+    vr *= inv_den, vg *= inv_den, vb *= inv_den;
+    an *= inv_den;
+    a = select(a, select(an, clamp(an, 0.0f, 1.0f), coloured), a_num);
     /* Phong lanes: light the interpolated position with the renormalised normal
      * (textured ones: the lighting's two parts). */
     if (any_phong) {

@@ -23,10 +23,11 @@
 #endif
 
 /* How many of a record's planes a[0..] its mode has (types.h), textured ones besides
- * their (s, t) planes a[10], a[11]. */
-CLS_ALWAYS_INLINE int cls_mode_planes(uint mode, int textured) {
+ * their (s, t) planes a[10], a[11]; an untextured phong one where lighting needs no
+ * position (ClsView.shade_position 0), the normal's three. */
+CLS_ALWAYS_INLINE int cls_mode_planes(uint mode, int textured, uint shade_position) {
     if (mode == CLS_SHADE_GOURAUD) return textured ? 7 : 4;
-    if (mode == CLS_SHADE_PHONG) return 6;
+    if (mode == CLS_SHADE_PHONG) return textured || shade_position ? 6 : 3;
     if (mode == CLS_TAG_PHONG_COLOURED) return 10;
     return 0;
 }
@@ -65,7 +66,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
                 (float4)(0.0f, 0.0f, 1.0f, as_float(tag[l]));
             continue;
         }
-        num_attrs = max(num_attrs, textured ? CLS_PLANE_S + 2 : cls_mode_planes(mode, 0));
+        num_attrs = max(num_attrs, textured ? CLS_PLANE_S + 2 : cls_mode_planes(mode, 0, f.shade_position));
         uint vi[3] = {tri.v0, tri.v1, tri.v2};
         int flip = f.two_side && back[l];
         for (int i = 0; i < 3; ++i) {
@@ -80,8 +81,10 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
                 n = textured ? secondary[2 * vi[i] + (uint)flip] : (float4)(0.0f);
                 n = (float4)(p.w, n.x, n.y, n.z);
             } else {
-                p = verts[vi[i]].eye_pos, n = verts[vi[i]].eye_normal;
+                n = verts[vi[i]].eye_normal;
                 if (flip) n = -n;
+                /* (Phong without the position: the normal's planes first, and only.) */
+                p = mode == CLS_SHADE_PHONG && !textured && !f.shade_position ? n : verts[vi[i]].eye_pos;
             }
             attrs[3 * 0 + i][l] = p.x, attrs[3 * 1 + i][l] = p.y, attrs[3 * 2 + i][l] = p.z;
             attrs[3 * 3 + i][l] = n.x, attrs[3 * 4 + i][l] = n.y, attrs[3 * 5 + i][l] = n.z;
@@ -127,7 +130,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         /* a[0] and a[1] carry the origin (flat textured: only the origin). */
         s->a[0] = (float4)(planes[3][l], planes[4][l], planes[5][l], origin[0][l]);
         s->a[1] = (float4)(planes[6][l], planes[7][l], planes[8][l], origin[1][l]);
-        for (int k = 2; k < cls_mode_planes(mode, textured); ++k)
+        for (int k = 2; k < cls_mode_planes(mode, textured, f.shade_position); ++k)
             s->a[k] = (float4)(planes[3 * k + 3][l], planes[3 * k + 4][l], planes[3 * k + 5][l], 0.0f);
         if (!textured) continue;
         for (int k = CLS_PLANE_S; k < CLS_PLANE_S + 2; ++k)

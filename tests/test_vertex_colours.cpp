@@ -168,6 +168,36 @@ TEST_CASE("vertex colours: flat takes the mean, Gouraud and Phong interpolate, k
     }
 }
 
+// A caller's mesh may hold vertex colours outside [0, 1], and each mode clamps alpha
+// where OpenGL does, as the reference does: flat the mean's, Gouraud each vertex's
+// before interpolating, phong the interpolated one per pixel.
+TEST_CASE("vertex-colour alphas beyond [0, 1] come out clamped in every mode", "[cl][ref][vertex-colours]") {
+    const int rgba[4][4] = {{255, 0, 0, 255}, {0, 255, 0, 255}, {0, 0, 255, 255}, {255, 255, 255, 255}};
+    const clshade::Scene quad = head_on(write_quad("alpha-beyond.ply", rgba), clshade::Shading::Phong);
+    auto mesh = std::make_shared<clshade::Mesh>(*quad.objects[0].mesh);
+    const float alphas[4] = {3.0f, 2.5f, -1.5f, 4.0f};
+    for (int v = 0; v < 4; ++v) mesh->colours[size_t(v)].a = alphas[v];
+    const clshade::RenderOptions opt = compared_outputs();
+    auto cl = test::cl_renderer(opt);
+    REQUIRE_CL(cl);
+    auto ref = clshade::open_reference_renderer(opt.outputs);
+    for (clshade::Shading mode : kModes) {
+        INFO("shading " << clshade::to_string(mode));
+        clshade::Scene s = quad;
+        s.objects[0].mesh = mesh;
+        s.shading = mode;
+        const clshade::Frame a = checked_against_reference(*cl, *ref, s);
+        // Near corner 0 (alpha 3) of triangle 0 (alphas 3, 2.5, -1.5): the mean and
+        // the interpolated alpha are above 1, the clamped corners' (1, 1, 0) below.
+        REQUIRE(a.triangle[size_t(40) * 48 + 10] == 0);
+        const float alpha = pixel(a, 10, 40).a;
+        if (mode == clshade::Shading::Gouraud)
+            CHECK((alpha > 0.9f && alpha < 1.0f));
+        else
+            CHECK(alpha == 1.0f);
+    }
+}
+
 // The shading records of a view are as long as its most demanding object needs
 // (types.h, CLS_RECORD_*): here the first object's (phong with vertex colours, 176
 // bytes), not the last one's (flat, 32 bytes).

@@ -140,7 +140,9 @@ typedef struct ClsView {
     cls_float4 global_ambient; /* light_model.ambient */
     cls_float4 background;     /* colour of uncovered pixels */
     uint32_t shade_stride;     /* float4 per shading record (CLS_RECORD_*, ClsTriShade) */
-    uint32_t pad[3];
+    uint32_t shade_position;   /* 0/1: lighting needs the eye position (a local viewer or a light
+                                  with position.w != 0); 0: phong records hold the normal only */
+    uint32_t pad[2];
 } ClsView;
 
 /* A vertex after the vertex stage, in eye space. The vertex stage writes its clip-space
@@ -162,7 +164,9 @@ typedef struct ClsVertexOut {
  *   gouraud: rgba = value_0..3 (textured: the primary part; the secondary's rgb =
  *            value_4..6)
  *   phong:   eye position = value_0..2, normal ~ value_3..5 (renormalised), and with
- *            CLS_TAG_PHONG_COLOURED the vertex colour's rgba = value_6..9
+ *            CLS_TAG_PHONG_COLOURED the vertex colour's rgba = value_6..9; untextured
+ *            and uncoloured where the view's lighting needs no position
+ *            (ClsView.shade_position 0): normal ~ value_0..2 only
  *   textured (any mode): texture coordinates (s, t) = value_10, value_11
  * which is perspective-correct interpolation of the vertex values (the colours and
  * normals already those of the side that faces the viewer). A record is the first
@@ -174,6 +178,7 @@ typedef struct ClsTriShade {
 } ClsTriShade;
 #define CLS_RECORD_FLAT 2u            /* w_plane, a[0] */
 #define CLS_RECORD_GOURAUD 5u         /* w_plane, a[0..3] */
+#define CLS_RECORD_PHONG_NORMAL 4u    /* w_plane, a[0..2] */
 #define CLS_RECORD_PHONG 7u           /* w_plane, a[0..5] */
 #define CLS_RECORD_PHONG_COLOURED 11u /* w_plane, a[0..9] */
 #define CLS_RECORD_TEXTURED 13u       /* all of it (any mode) */
