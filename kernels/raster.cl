@@ -28,9 +28,11 @@
 /* On CPU devices raster_pass asks for the record of the piece this many places ahead in
  * the tile's list (the records are scattered through memory, and waiting for each one
  * took a fifth of raster_pass's time: 12-15% faster with this on the engine, distance 8
- * against 4 and 16). GPUs keep their own ways of hiding it. */
+ * against 4 and 16; 12 since the pieces that miss every centre left the lists: the 1M
+ * sphere's tiny pieces 6% faster than at 8, the engine's within the noise). GPUs keep
+ * their own ways of hiding it. */
 #if CLS_LANES > 1
-#define CLS_PREFETCH_AHEAD 8u
+#define CLS_PREFETCH_AHEAD 12u
 #endif
 
 /* Triangles whose edges all span fewer fixed-point units than this (64 pixels) in x and
