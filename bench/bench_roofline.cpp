@@ -100,7 +100,8 @@ Machine probe(const cl::Device& device) {
 // Records (kernels/shared/types.h): ClsVertexIn 32, ClsVertexAttr 32, a clip position 16,
 // ClsVertexOut 32 and a gouraud vertex's colour 16 (the bench scenes are one-sided),
 // ClsTriangleIn 16, ClsSetupTri 48 bytes, and a shading record of 32 (flat), 80 (gouraud)
-// or 112 bytes (phong; the bench scenes have neither textures nor vertex colours). Operations per item were
+// or 112 bytes (phong; 64 where lighting needs no eye position; the bench scenes have
+// neither textures nor vertex colours). Operations per item were
 // counted in the kernels (a pow as exp2(y log2 x): about 22), and are floors: no work
 // on lanes that are then thrown away.
 
@@ -108,6 +109,7 @@ struct Counts {
     double vertices = 0, triangles = 0, pieces = 0, pairs = 0, fragments = 0, pixels = 0, covered = 0;
     double visible = 0;  // triangles that own a pixel
     double lights = 0;
+    bool position = true;  // lighting needs the eye position (ClsView.shade_position)
     clshade::Shading shading = clshade::Shading::Phong;
 };
 
@@ -137,7 +139,7 @@ Work stage_work(const std::string& stage, const Counts& c) {
         // planes (and flat: its lighting). shade_pixels: an id in and a colour out per
         // pixel, the planes evaluated, lighting per covered pixel (phong), the 8-bit
         // conversion.
-        const double planes = flat ? 0 : (gouraud ? 4 : 6), record = 16 * (flat ? 2 : 1 + planes);
+        const double planes = flat ? 0 : (gouraud ? 4 : (c.position ? 6 : 3)), record = 16 * (flat ? 2 : 1 + planes);
         Work w{c.visible * (16 + 3 * (16 + (gouraud ? 16 : 32)) + 48 + record) + c.pixels * (4 + 4),
                c.visible * (30 + 9 * planes + (flat ? kOpsPerLight * c.lights : 0)) + c.pixels * 16};
         if (!flat) w.ops += c.covered * (4 + 3 * planes + (phong ? 8 + kOpsPerLight * c.lights : 0));
@@ -159,6 +161,8 @@ Measured measure(clshade::Renderer& timed, clshade::Renderer& counting, const cl
     Counts& c = m.counts;
     for (const clshade::Object& o : scene.objects) c.vertices += double(o.mesh->positions.size());
     c.lights = double(scene.lights.size());
+    c.position = scene.light_model.local_viewer;
+    for (const clshade::Light& l : scene.lights) c.position |= l.position.w != 0.0f;
     c.shading = scene.shading;
     c.pixels = double(scene.image.width) * scene.image.height;
     counting.upload(scene);
