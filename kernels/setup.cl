@@ -79,10 +79,13 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
 /* The direct path of cls_setup_classify() + cls_setup_fan() for triangles that need
  * no clipping, on CLS_LANES triangles at once: the same operations in the same order
  * as the shared scalar code (kernel: vectors; reference: the scalar functions;
- * tests/test_setup.cpp checks that every record agrees bit for bit). Lanes it
- * does not take (clipping, NaN/Inf, culled, degenerate) go through the scalar code. */
+ * tests/test_setup.cpp checks that every record agrees bit for bit), and the
+ * category of the lanes cls_setup_classify() drops (`dropped`: non-finite, outside,
+ * edge-on, culled by facing). Only lanes that need clipping go through the scalar code. */
 typedef struct SetupLanes {
-    int direct[CLS_LANES], drawn[CLS_LANES], back[CLS_LANES], empty_category[CLS_LANES];
+    /* direct: drawn without clipping (if `drawn`); empty_category: why a direct lane
+     * that is not drawn, or a dropped one, has no piece */
+    int direct[CLS_LANES], drawn[CLS_LANES], dropped[CLS_LANES], empty_category[CLS_LANES];
     int X[3][CLS_LANES], Y[3][CLS_LANES], box[4][CLS_LANES];
     float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES];
     uint tiles[2][CLS_LANES]; /* put_piece()'s: cls_pack_tiles, or none where it misses */
@@ -151,8 +154,14 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
     floatN orient = (x[0] * m0 + x[1] * m1) + x[2] * m2;
     intN back = orient < 0.0f;
     intN culled = f.cull == CLS_CULL_BACK ? back : (f.cull == CLS_CULL_FRONT ? (back == 0) : (intN)(0));
-    intN direct = ok & ((out_l | out_r | out_b | out_t | out_n | out_f) == 0) & (orient != 0.0f) & (culled == 0) &
-                  (needs_clip == 0);
+    const intN outside = out_l | out_r | out_b | out_t | out_n | out_f;
+    /* Lanes cls_setup_classify() drops (in its order) need no scalar code either. */
+    const intN dropped = (ok == 0) | outside | (orient == 0.0f) | culled;
+    const intN dropped_category =
+        select(select(select((intN)(CLS_SETUP_FACING), (intN)(CLS_SETUP_DEGENERATE), orient == 0.0f),
+                      (intN)(CLS_SETUP_OUTSIDE), outside),
+               (intN)(CLS_SETUP_NONFINITE), ok == 0);
+    intN direct = (dropped == 0) & (needs_clip == 0);
     /* cls_project and cls_snap. */
     intN X[3], Y[3];
     floatN sz[3];
@@ -203,8 +212,10 @@ CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, Setu
     vstoreN(dzdy, 0, out->dzdy);
     vstoreN(direct, 0, out->direct);
     vstoreN(drawn, 0, out->drawn);
-    vstoreN(back, 0, out->back);
-    vstoreN(select((intN)(CLS_SETUP_OUTSIDE), (intN)(CLS_SETUP_DEGENERATE), onscreen), 0, out->empty_category);
+    vstoreN(dropped, 0, out->dropped);
+    vstoreN(
+        select(select((intN)(CLS_SETUP_OUTSIDE), (intN)(CLS_SETUP_DEGENERATE), onscreen), dropped_category, dropped), 0,
+        out->empty_category);
     /* put_piece()'s tile range and least depth (cls_pack_tiles, cls_piece_zmin). */
     const intN misses = setup_misses_n(f, out);
     const uintN tx = convert_uintN(lo_x >> CLS_TILE_LOG2) | convert_uintN(hi_x >> CLS_TILE_LOG2) << 16;
@@ -247,8 +258,8 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
             c[k].w = clip[4 * k + 3][l];
         }
         int back, split = 0, count = 0, category;
-        if (d.direct[l]) {
-            /* The common case: nothing to clip, at most one piece, straight to its slot. */
+        if (d.direct[l] | d.dropped[l]) {
+            /* The common cases: dropped, or nothing to clip, at most one piece, straight to its slot. */
             if (d.drawn[l]) {
                 /* The record in two stores (ClsSetupTri's fields in order; the box in 16
                  * bits): built in private memory and copied, its copy's wide loads
