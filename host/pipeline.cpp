@@ -27,8 +27,7 @@ namespace {
 class ClRenderer final : public Renderer {
   public:
     ClRenderer(cl::Context ctx, cl::Device dev, cl::CommandQueue queue, const RenderOptions& opt)
-        : ClRenderer(Queue{std::move(ctx), std::move(dev), std::move(queue), opt.local_size ? opt.local_size : 64},
-                     opt) {}
+        : ClRenderer(Queue{std::move(ctx), std::move(dev), std::move(queue), opt.local_size}, opt) {}
 
     std::string device_name() const override { return name_; }
 

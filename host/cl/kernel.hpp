@@ -96,7 +96,7 @@ struct Queue {
     cl::Context context;
     cl::Device device;
     cl::CommandQueue queue;
-    size_t local_size = 64;         // for 1-D kernels over items, clamped to each kernel
+    size_t local_size = 0;          // for 1-D kernels over items, clamped to each kernel; 0: the kernel's own
     StageEvents* events = nullptr;  // the view being enqueued (null: not recorded)
 };
 
@@ -113,20 +113,26 @@ void fill_zero(Queue& q, DeviceArray<T>& array, size_t count) {
     q.queue.enqueueFillBuffer(array.buffer(), cl_uint(0), 0, round_up(count * sizeof(T), 4));
 }
 
+// Work-group size of 1-D kernels over items unless the caller or the kernel names one.
+constexpr size_t kDefaultLocalSize = 64;
+
 template <typename... Args>
 class Kernel {
   public:
     using Names = std::array<const char*, sizeof...(Args)>;
+    // default_local: the work-group size of operator()'s launches where the queue names none.
     Kernel(const cl::Program& program, const cl::Device& device, const char* stage, const char* name,
-           const Names& names)
+           const Names& names, size_t default_local = kDefaultLocalSize)
         : kernel_(program, name),
           stage_(stage),
-          max_local_(kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device)) {
+          max_local_(kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device)),
+          default_local_(default_local) {
         check_kernel_arg_count(kernel_, cl_uint(sizeof...(Args)));
         check(names, std::index_sequence_for<Args...>{});
     }
 
-    // n work-items in work-groups of the queue's local size (clamped to the kernel).
+    // n work-items in work-groups of the queue's local size, or the kernel's default
+    // (clamped to the kernel).
     void operator()(Queue& q, size_t n, const Args&... args) { launch(q, n, local_size(q), args...); }
 
     // n work-items in work-groups of exactly `local`.
@@ -149,11 +155,13 @@ class Kernel {
                           ClArg<Args>::is_const),
          ...);
     }
-    size_t local_size(const Queue& q) const { return std::max<size_t>(1, std::min(q.local_size, max_local_)); }
+    size_t local_size(const Queue& q) const {
+        return std::max<size_t>(1, std::min(q.local_size ? q.local_size : default_local_, max_local_));
+    }
 
     cl::Kernel kernel_;
     const char* stage_;
-    size_t max_local_;
+    size_t max_local_, default_local_;
 };
 
 }  // namespace clshade

@@ -19,6 +19,13 @@ struct ProgramInfo {
     cl::Device device;
     int lanes = 1;        // CLS_LANES: items (vertices, triangles, pixels) per work-item
     int raster_rows = 1;  // CLS_RASTER_ROWS: tile rows per raster work-item
+
+    // Work-groups of the per-vertex and per-triangle kernels. On CPU devices (lanes > 1)
+    // 16: PoCL's pthread device hands a thread half of a kernel's work-groups at once
+    // while there are at most 128 per thread, so with 64 the 121k-triangle engine's
+    // shade_triangles (119 groups, the visible triangles bunched) left one thread
+    // waiting: 0.63-0.66 -> 0.42-0.43 ms at 640x480, 0.77-0.80 -> 0.50-0.53 at 1080p.
+    size_t geometry_local() const { return lanes > 1 ? 16 : kDefaultLocalSize; }
 };
 
 // The vertices of one scene object that come from the caller's buffers

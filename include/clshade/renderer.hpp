@@ -58,8 +58,9 @@ struct Outputs {
 };
 
 struct RenderOptions {
-    // Work-group size of the per-vertex, per-triangle and per-pixel kernels; 0 = 64,
-    // clamped to what the device and kernel allow. Results do not depend on it.
+    // Work-group size of the per-vertex, per-triangle and per-pixel kernels; 0 = 64
+    // (the per-vertex and per-triangle ones on CPU devices: 16), clamped to what the
+    // device and kernel allow. Results do not depend on it.
     size_t local_size = 0;
     // Pixels per work-item in the raster kernel (1, 4, 8 or 16); 0 = 16 on CPU devices,
     // 1 otherwise. Results do not depend on it.
