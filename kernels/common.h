@@ -67,6 +67,42 @@ CLS_ALWAYS_INLINE void cls_gather_clip(__global const float4* clip_pos, ClsTrian
     }
 }
 
+#if CLS_LANES == 16 && defined(__clang__)
+#define CLS_GATHER_ROWS16 1
+/* The rows of the 16 triangles tris[0..16) as vectors (vertex k's x[k], y[k], z[k],
+ * w[k] on every lane), by shuffles of their vertices' float4 in registers: through
+ * private memory lane by lane (cls_gather_clip), each row's load waits for the 16
+ * narrow stores that built it. */
+CLS_ALWAYS_INLINE void cls_gather_rows16(__global const float4* clip_pos, __global const ClsTriangleIn* tris,
+                                         float16* x, float16* y, float16* z, float16* w) {
+    uint v[3][16];
+    for (int l = 0; l < 16; ++l) {
+        const ClsTriangleIn t = tris[l];
+        v[0][l] = t.v0, v[1][l] = t.v1, v[2][l] = t.v2;
+    }
+    for (int k = 0; k < 3; ++k) {
+        /* q[j]: the float4 of lanes 4j .. 4j + 3 one after another. */
+        float16 q[4];
+        for (int j = 0; j < 4; ++j)
+            q[j] = (float16)(clip_pos[v[k][4 * j]], clip_pos[v[k][4 * j + 1]], clip_pos[v[k][4 * j + 2]],
+                             clip_pos[v[k][4 * j + 3]]);
+        /* Lanes 0-7's x then y, and z then w; the same of lanes 8-15; then the rows. */
+        const float16 xy_lo =
+            __builtin_shufflevector(q[0], q[1], 0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
+        const float16 zw_lo =
+            __builtin_shufflevector(q[0], q[1], 2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
+        const float16 xy_hi =
+            __builtin_shufflevector(q[2], q[3], 0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
+        const float16 zw_hi =
+            __builtin_shufflevector(q[2], q[3], 2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
+        x[k] = __builtin_shufflevector(xy_lo, xy_hi, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+        y[k] = __builtin_shufflevector(xy_lo, xy_hi, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+        z[k] = __builtin_shufflevector(zw_lo, zw_hi, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+        w[k] = __builtin_shufflevector(zw_lo, zw_hi, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+    }
+}
+#endif
+
 /* Those rows as vectors: vertex k's x[k], y[k], z[k], w[k] on every lane. */
 CLS_ALWAYS_INLINE void cls_clip_rows_n(float clip[12][CLS_LANES], floatN* x, floatN* y, floatN* z, floatN* w) {
     for (int k = 0; k < 3; ++k) {

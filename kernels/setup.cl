@@ -130,9 +130,8 @@ CLS_ALWAYS_INLINE intN setup_misses_n(ClsView f, const SetupLanes* d) {
     return misses;
 }
 
-CLS_ALWAYS_INLINE void setup_direct_n(float clip[12][CLS_LANES], ClsView f, SetupLanes* out) {
-    floatN x[3], y[3], z[3], w[3];
-    cls_clip_rows_n(clip, x, y, z, w);
+CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const floatN* z, const floatN* w, ClsView f,
+                                      SetupLanes* out) {
     /* cls_setup_classify: finite, not trivially outside, facing, needs no clipping. */
     intN ok = (intN)(-1);
     intN out_l = ok, out_r = ok, out_b = ok, out_t = ok, out_n = ok, out_f = ok, needs_clip = (intN)(0);
@@ -238,26 +237,35 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
     __global const char* slots = (__global const char*)&setup[base + CLS_SETUP_AHEAD * CLS_LANES];
     for (uint b = 0; b < CLS_LANES * sizeof(ClsSetupTri); b += 64u) __builtin_prefetch(slots + b, 1);
 #endif
-    /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate). */
+    /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate), as
+     * rows, and in clip[] for the lanes the scalar code takes. */
     float clip[12][CLS_LANES];
-    CLS_FILL_ROWS(clip, 12, 1.0f);
-    for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
-        ClsClipVert c[3];
-        cls_gather_clip(clip_pos, tris[base + (uint)l], l, clip, c);
+    floatN x[3], y[3], z[3], w[3];
+#ifdef CLS_GATHER_ROWS16
+    if (base + CLS_LANES <= f.num_triangles) {
+        cls_gather_rows16(clip_pos, tris + base, x, y, z, w);
+        for (int k = 0; k < 3; ++k) {
+            vstoreN(x[k], 0, clip[4 * k]);
+            vstoreN(y[k], 0, clip[4 * k + 1]);
+            vstoreN(z[k], 0, clip[4 * k + 2]);
+            vstoreN(w[k], 0, clip[4 * k + 3]);
+        }
+    } else
+#endif
+    {
+        CLS_FILL_ROWS(clip, 12, 1.0f);
+        for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
+            ClsClipVert c[3];
+            cls_gather_clip(clip_pos, tris[base + (uint)l], l, clip, c);
+        }
+        cls_clip_rows_n(clip, x, y, z, w);
     }
     SetupLanes d;
-    setup_direct_n(clip, f, &d);
+    setup_direct_n(x, y, z, w, f, &d);
 
     for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
         uint t = base + (uint)l;
-        ClsClipVert c[3];
-        for (int k = 0; k < 3; ++k) {
-            c[k].x = clip[4 * k][l];
-            c[k].y = clip[4 * k + 1][l];
-            c[k].z = clip[4 * k + 2][l];
-            c[k].w = clip[4 * k + 3][l];
-        }
-        int back, split = 0, count = 0, category;
+        int split = 0, count = 0, category;
         if (d.direct[l] | d.dropped[l]) {
             /* The common cases: dropped, or nothing to clip, at most one piece, straight to its slot. */
             if (d.drawn[l]) {
@@ -281,6 +289,14 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
                 category = d.empty_category[l];
             }
         } else {
+            ClsClipVert c[3];
+            for (int k = 0; k < 3; ++k) {
+                c[k].x = clip[4 * k][l];
+                c[k].y = clip[4 * k + 1][l];
+                c[k].z = clip[4 * k + 2][l];
+                c[k].w = clip[4 * k + 3][l];
+            }
+            int back;
             category = cls_setup_classify(c, &f, &back, &split);
             category = setup_pieces(t, c, category, split, &f, extra_capacity, setup, tiles, zmins, stats, &count);
         }
