@@ -67,8 +67,10 @@ CLS_ALWAYS_INLINE void cls_gather_clip(__global const float4* clip_pos, ClsTrian
     }
 }
 
+/* 16 lanes and clang's vector shuffles (CPU devices): rows and records transposed in
+ * registers. */
 #if CLS_LANES == 16 && defined(__clang__)
-#define CLS_GATHER_ROWS16 1
+#define CLS_SHUFFLE16 1
 /* The rows of the 16 triangles tris[0..16) as vectors (vertex k's x[k], y[k], z[k],
  * w[k] on every lane), by shuffles of their vertices' float4 in registers: through
  * private memory lane by lane (cls_gather_clip), each row's load waits for the 16
@@ -99,6 +101,27 @@ CLS_ALWAYS_INLINE void cls_gather_rows16(__global const float4* clip_pos, __glob
         y[k] = __builtin_shufflevector(xy_lo, xy_hi, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
         z[k] = __builtin_shufflevector(zw_lo, zw_hi, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
         w[k] = __builtin_shufflevector(zw_lo, zw_hi, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+    }
+}
+
+/* The other way: lane l's (a[l], b[l], c[l], d[l]) stored at out + l * stride, for the
+ * 16 lanes. */
+CLS_ALWAYS_INLINE void cls_store_quads16(int16 a, int16 b, int16 c, int16 d, __global int* out, uint stride) {
+    const int16 ab_lo = __builtin_shufflevector(a, b, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+    const int16 ab_hi = __builtin_shufflevector(a, b, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31);
+    const int16 cd_lo = __builtin_shufflevector(c, d, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+    const int16 cd_hi = __builtin_shufflevector(c, d, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31);
+    /* q[j]: the quads of lanes 4j .. 4j + 3 one after another. */
+    int16 q[4];
+    q[0] = __builtin_shufflevector(ab_lo, cd_lo, 0, 1, 16, 17, 2, 3, 18, 19, 4, 5, 20, 21, 6, 7, 22, 23);
+    q[1] = __builtin_shufflevector(ab_lo, cd_lo, 8, 9, 24, 25, 10, 11, 26, 27, 12, 13, 28, 29, 14, 15, 30, 31);
+    q[2] = __builtin_shufflevector(ab_hi, cd_hi, 0, 1, 16, 17, 2, 3, 18, 19, 4, 5, 20, 21, 6, 7, 22, 23);
+    q[3] = __builtin_shufflevector(ab_hi, cd_hi, 8, 9, 24, 25, 10, 11, 26, 27, 12, 13, 28, 29, 14, 15, 30, 31);
+    for (int j = 0; j < 4; ++j) {
+        vstore4(q[j].s0123, 0, out + (4 * j) * stride);
+        vstore4(q[j].s4567, 0, out + (4 * j + 1) * stride);
+        vstore4(q[j].s89ab, 0, out + (4 * j + 2) * stride);
+        vstore4(q[j].scdef, 0, out + (4 * j + 3) * stride);
     }
 }
 #endif

@@ -229,6 +229,34 @@ CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const fl
     vstoreN(zmin, 0, out->zmin);
 }
 
+#ifdef CLS_SHUFFLE16
+/* The records, tile ranges, least depths and outcomes of the 16 lanes at `base` as the
+ * direct path writes them (a drawn lane's piece; else an empty box and no tiles), each
+ * kind in whole vectors; lanes the scalar code takes are written again after. */
+CLS_ALWAYS_INLINE void setup_store16(uint base, const SetupLanes* d, __global ClsSetupTri* setup, __global uint2* tiles,
+                                     __global float* zmins, __global uchar* outcome) {
+    const int16 drawn = vload16(0, d->drawn);
+    const int16 tri = (int16)((int)base) + CLS_LANE_IDS;
+    const int16 box_lo = select((int16)(1 | 1 << 16), vload16(0, d->box[0]) | vload16(0, d->box[1]) << 16, drawn);
+    const int16 box_hi = select((int16)(0), vload16(0, d->box[2]) | vload16(0, d->box[3]) << 16, drawn);
+    __global int* records = (__global int*)&setup[base];
+    const uint stride = sizeof(ClsSetupTri) / sizeof(int);
+    cls_store_quads16(vload16(0, d->X[0]), vload16(0, d->X[1]), vload16(0, d->X[2]), vload16(0, d->Y[0]), records,
+                      stride);
+    cls_store_quads16(vload16(0, d->Y[1]), vload16(0, d->Y[2]), as_int16(vload16(0, d->z0)),
+                      as_int16(vload16(0, d->dzdx)), records + 4, stride);
+    cls_store_quads16(as_int16(vload16(0, d->dzdy)), tri, box_lo, box_hi, records + 8, stride);
+    const uint16 tx = select((uint16)(1u), vload16(0, d->tiles[0]), as_uint16(drawn));
+    const uint16 ty = select((uint16)(1u), vload16(0, d->tiles[1]), as_uint16(drawn));
+    __global uint* ranges = (__global uint*)&tiles[base];
+    vstore16(__builtin_shufflevector(tx, ty, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23), 0, ranges);
+    vstore16(__builtin_shufflevector(tx, ty, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31), 1, ranges);
+    vstore16(vload16(0, d->zmin), 0, zmins + base);
+    const int16 drawn_outcome = (int16)(CLS_SETUP_DRAWN | 1 << CLS_OUTCOME_COUNT_SHIFT);
+    vstore16(convert_uchar16(select(vload16(0, d->empty_category), drawn_outcome, drawn)), 0, outcome + base);
+}
+#endif
+
 CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
                               uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
                               __global float* zmins, __global uchar* outcome, __global ClsStats* stats) {
@@ -241,8 +269,9 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
      * rows, and in clip[] for the lanes the scalar code takes. */
     float clip[12][CLS_LANES];
     floatN x[3], y[3], z[3], w[3];
-#ifdef CLS_GATHER_ROWS16
-    if (base + CLS_LANES <= f.num_triangles) {
+#ifdef CLS_SHUFFLE16
+    const int full = base + CLS_LANES <= f.num_triangles;
+    if (full) {
         cls_gather_rows16(clip_pos, tris + base, x, y, z, w);
         for (int k = 0; k < 3; ++k) {
             vstoreN(x[k], 0, clip[4 * k]);
@@ -262,10 +291,17 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
     }
     SetupLanes d;
     setup_direct_n(x, y, z, w, f, &d);
+#ifdef CLS_SHUFFLE16
+    /* A full block's dropped and direct lanes written at once, transposed in registers. */
+    if (full) setup_store16(base, &d, setup, tiles, zmins, outcome);
+#else
+    const int full = 0;
+#endif
 
     for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
         uint t = base + (uint)l;
         int split = 0, count = 0, category;
+        if (full && (d.direct[l] | d.dropped[l])) continue;
         if (d.direct[l] | d.dropped[l]) {
             /* The common cases: dropped, or nothing to clip, at most one piece, straight to its slot. */
             if (d.drawn[l]) {
