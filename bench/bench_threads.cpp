@@ -59,8 +59,8 @@ int child(const std::string& scene_name, const std::string& mode, int frames, co
 }
 
 // One child process with `threads` PoCL threads; its frame times.
-std::vector<double> run_child(const std::string& scene, const std::string& mode, int frames,
-                              const std::string& device, int threads) {
+std::vector<double> run_child(const std::string& scene, const std::string& mode, int frames, const std::string& device,
+                              int threads) {
     int out[2];
     if (pipe(out) != 0) std::perror("pipe"), std::exit(1);
     const pid_t pid = fork();
@@ -116,8 +116,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "--rounds and --frames need at least 1\n");
         return 2;
     }
-    std::printf("1 thread against 2 (POCL_MAX_PTHREAD_COUNT), 1920x1080, render_into, %d rounds of %d frames\n",
-                rounds, frames);
+    std::printf("1 thread against 2 (POCL_MAX_PTHREAD_COUNT), 1920x1080, render_into, %d rounds of %d frames\n", rounds,
+                frames);
     std::printf("| scene | mode | 1 thread ms | 2 threads ms | speed-up |\n|---|---|---:|---:|---:|\n");
     for (const char* scene : kScenes) {
         for (const char* mode : kModes) {
