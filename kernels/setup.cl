@@ -29,7 +29,8 @@ CLS_ALWAYS_INLINE void put_piece(__global ClsSetupTri* setup, __global uint2* ti
     zmins[slot] = cls_piece_zmin(p);
 }
 
-/* Slot `slot` holds no piece: an empty pixel box, no tiles. */
+/* Slot `slot` holds no piece: an empty pixel box (the record's other fields are
+ * undefined), no tiles. */
 CLS_ALWAYS_INLINE void put_empty(__global ClsSetupTri* setup, __global uint2* tiles, uint slot) {
     __global ClsSetupTri* s = &setup[slot];
     s->min_x = 1;
@@ -231,8 +232,9 @@ CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const fl
 
 #ifdef CLS_SHUFFLE16
 /* The records, tile ranges, least depths and outcomes of the 16 lanes at `base` as the
- * direct path writes them (a drawn lane's piece; else an empty box and no tiles), each
- * kind in whole vectors; lanes the scalar code takes are written again after. */
+ * direct path writes them (a drawn lane's piece; else an empty box, no tiles, and in the
+ * record's other fields what the lane computed), each kind in whole vectors; lanes the
+ * scalar code takes are written again after. */
 CLS_ALWAYS_INLINE void setup_store16(uint base, const SetupLanes* d, __global ClsSetupTri* setup, __global uint2* tiles,
                                      __global float* zmins, __global uchar* outcome) {
     const int16 drawn = vload16(0, d->drawn);

@@ -240,9 +240,12 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     for (size_t i = 0; i < n + stats.extra_pieces; ++i) {
         int32_t tx0, ty0, tx1, ty1;
         cls_bin_range(setup[i], int(f.samples), &tx0, &ty0, &tx1, &ty1);
-        const float zmin = cls_piece_zmin(&setup[i]);
-        if (tx1 >= tx0 && ty1 >= ty0 && std::memcmp(&zmins[i], &zmin, sizeof(float)) != 0) {
-            if (++zmin_mismatch <= 4) UNSCOPED_INFO("slot " << i << ": zmin " << zmins[i] << ", record's " << zmin);
+        // (A slot without a piece holds an empty box and nothing else defined: its
+        // vertices may be any bits, so its zmin is not computed.)
+        if (tx1 >= tx0 && ty1 >= ty0) {
+            const float zmin = cls_piece_zmin(&setup[i]);
+            if (std::memcmp(&zmins[i], &zmin, sizeof(float)) != 0 && ++zmin_mismatch <= 4)
+                UNSCOPED_INFO("slot " << i << ": zmin " << zmins[i] << ", record's " << zmin);
         }
         const int32_t gx0 = int32_t(tiles[i].s[0] & 0xFFFF), gx1 = int32_t(tiles[i].s[0] >> 16);
         const int32_t gy0 = int32_t(tiles[i].s[1] & 0xFFFF), gy1 = int32_t(tiles[i].s[1] >> 16);
