@@ -116,10 +116,10 @@ class ClRenderer final : public Renderer {
         in_flight_.push_back(batch);
         try {
             std::lock_guard<std::mutex> hold(state_);
-            guard([&] { enqueue_all(batch->pending, gate()); });
+            guard([&] { enqueue_all(batch->pending, gate(), true); });
         } catch (...) {
             // Nothing usable was enqueued: wait for what was, then forget the batch.
-            q_.queue.finish();
+            finish_all();
             in_flight_.remove(batch);
             throw;
         }
@@ -217,7 +217,7 @@ class ClRenderer final : public Renderer {
             std::unique_lock<std::mutex> hold(state_);
             try {
                 guard([&] {
-                    enqueue_all(b->pending, wait);
+                    enqueue_all(b->pending, wait, false);  // (the worker's redraws use slot 0)
                     q_.queue.enqueueMarkerWithWaitList(b->pending.empty() ? &wait : nullptr, &b->last);
                     q_.queue.flush();
                 });
@@ -349,6 +349,7 @@ class ClRenderer final : public Renderer {
         Outputs want;              // what the shade kernels write
         bool read_outputs = true;  // read them back into `out` (false: they go to device targets)
         const DeviceTargets* targets = nullptr;
+        int slot = 0;      // its arrays_ (and in a batch, its queue: q_ or second_)
         HostTargets host;  // the caller's memory for outputs (render_into); null: into `out`
         Capacities room;
         Frame out;
@@ -476,14 +477,17 @@ class ClRenderer final : public Renderer {
         }
     }
 
-    Queue& redraw_queue() {
-        if (!redraw_) {
-            redraw_ = Queue{q_.context, q_.device,
-                            cl::CommandQueue(q_.context, q_.device, profiling_ ? CL_QUEUE_PROFILING_ENABLE : 0),
-                            q_.local_size};
+    // A queue of the renderer's own beside q_, made when first needed.
+    Queue& own_queue(std::optional<Queue>& q) {
+        if (!q) {
+            q = Queue{q_.context, q_.device,
+                      cl::CommandQueue(q_.context, q_.device, profiling_ ? CL_QUEUE_PROFILING_ENABLE : 0),
+                      q_.local_size};
         }
-        return *redraw_;
+        return *q;
     }
+    Queue& redraw_queue() { return own_queue(redraw_); }
+    Queue& second_queue() { return own_queue(second_); }
 
     // The outputs a view's device targets ask for.
     static Outputs wanted(const DeviceTargets& t) {
@@ -495,11 +499,11 @@ class ClRenderer final : public Renderer {
         return o;
     }
 
-    // Every view was enqueued back to back (the queue is in order, so the views reuse the
-    // same device buffers): wait once, then take the frames.
+    // Every view was enqueued back to back (each queue is in order, so the views of a
+    // slot reuse its device buffers): wait once, then take the frames.
     std::vector<Frame> collect(std::vector<Pending>& pending) {
         wait_for_worker();  // then nothing else uses the buffers
-        q_.queue.finish();
+        finish_all();
         std::vector<Frame> frames;
         for (Pending& p : pending) {
             // A view whose pieces or bins outgrew the buffers is drawn again with room.
@@ -523,16 +527,55 @@ class ClRenderer final : public Renderer {
         p.geometry = device_geometry_;
     }
 
-    // A batch's views back to back on the renderer's queue, the first after `wait`.
-    void enqueue_all(std::vector<Pending>& pending, const std::vector<cl::Event>& wait) {
-        if (!pending.empty()) pending.front().wait = wait;
-        for (Pending& p : pending) enqueue(p, q_);
+    // A batch's views back to back, the first after `wait`. With `two_slots`, a batch of
+    // several views whose arrays fit the device twice alternates its views between slot 0
+    // on the renderer's queue and slot 1 on second_, so that two views are in flight: one
+    // view's kernels fill the other's launch gaps and the tails where a kernel's last
+    // work-groups leave the device's other threads idle (PoCL's pthread device runs the
+    // next ready command of either queue). The batch stays in order on q_ as a whole:
+    // slot 1's first view waits for what q_ held before it, and q_'s next command for
+    // slot 1's last (the caller's later work on their queue, and their device geometry,
+    // see the same order as with one queue).
+    void enqueue_all(std::vector<Pending>& pending, const std::vector<cl::Event>& wait, bool two_slots) {
+        if (pending.empty()) return;
+        two_slots = two_slots && pending.size() > 1 && fits_twice(pending.front());
+        pending.front().wait = wait;
+        if (two_slots) {
+            cl::Event before;
+            q_.queue.enqueueMarkerWithWaitList(wait.empty() ? nullptr : &wait, &before);
+            pending[1].wait = {before};
+        }
+        for (size_t i = 0; i < pending.size(); ++i) {
+            Pending& p = pending[i];
+            p.slot = two_slots ? int(i % 2) : 0;
+            enqueue(p, p.slot ? second_queue() : q_);
+        }
+        if (two_slots) {
+            std::vector<cl::Event> last(1);
+            second_->queue.enqueueMarkerWithWaitList(nullptr, &last[0]);
+            q_.queue.enqueueBarrierWithWaitList(&last);
+            second_->queue.flush();
+        }
         q_.queue.flush();
+    }
+
+    // Do two views' arrays fit the device at once (with the capacities `p` would get)?
+    bool fits_twice(const Pending& p) const {
+        Capacities room = room_;
+        room.guess_pairs(p.view.params);
+        return 2 * ViewArrays::need(p.view.params, room, p.want, needs(p)).total <= global_memory_;
+    }
+
+    // Wait for everything enqueued on either queue.
+    void finish_all() {
+        q_.queue.finish();
+        if (second_) second_->queue.finish();
     }
 
     // The stages on `q`, in launch order, then the read-back (nothing here waits).
     void enqueue(Pending& p, Queue& q) {
         const ClsView& view = p.view.params;
+        ViewArrays& a = arrays_[p.slot];
         p.events.clear();
         q.events = &p.events;
         room_.guess_pairs(view);
@@ -541,31 +584,31 @@ class ClRenderer final : public Renderer {
         if (!p.wait.empty()) q.queue.enqueueBarrierWithWaitList(&p.wait);
         p.wait.clear();
         // Per-view inputs, from memory that lives until the view is finished.
-        write(q, scene_arrays_.objects, p.view.objects, CL_FALSE);
-        write(q, scene_arrays_.lights, p.view.lights, CL_FALSE);
-        arrays_.reserve(q.context, view, p.room, p.want, needs(p));
+        write(q, a.objects, p.view.objects, CL_FALSE);
+        write(q, a.lights, p.view.lights, CL_FALSE);
+        a.reserve(q.context, view, p.room, p.want, needs(p));
         direct_colour8(p, q);
-        arrays_.colour8_host = p.colour8_host;
+        a.colour8_host = p.colour8_host;
         Pipeline& s = *p.pipe;
-        if (!p.geometry.empty()) s.vertex.gather(q, view, p.geometry, scene_arrays_, arrays_);
+        if (!p.geometry.empty()) s.vertex.gather(q, view, p.geometry, scene_arrays_, a);
 
-        s.vertex.run(q, view, scene_arrays_, arrays_, !p.geometry.empty());
-        s.setup.run(q, view, scene_arrays_, arrays_, p.room);
-        s.bin.run(q, view, arrays_, p.room);
+        s.vertex.run(q, view, scene_arrays_, a, !p.geometry.empty());
+        s.setup.run(q, view, scene_arrays_, a, p.room);
+        s.bin.run(q, view, a, p.room);
         if (view.samples == 1) {
-            s.raster.run(q, view, scene_arrays_, arrays_, p.room, p.want);
-            s.shade.triangles(q, view, scene_arrays_, arrays_);
-            s.shade.pixels(q, view, scene_arrays_, arrays_, p.want);
+            s.raster.run(q, view, scene_arrays_, a, p.room, p.want);
+            s.shade.triangles(q, view, scene_arrays_, a);
+            s.shade.pixels(q, view, scene_arrays_, a, p.want);
         } else {
             // Shading records first (every drawn triangle's), then the samples resolved.
-            s.shade.triangles(q, view, scene_arrays_, arrays_);
-            s.raster.run_samples(q, view, scene_arrays_, arrays_, p.room, p.want);
+            s.shade.triangles(q, view, scene_arrays_, a);
+            s.raster.run_samples(q, view, scene_arrays_, a, p.room, p.want);
         }
-        s.shade.extras(q, view, scene_arrays_, arrays_, p.want, p.view.world_from_eye);
+        s.shade.extras(q, view, scene_arrays_, a, p.want, p.view.world_from_eye);
 
         q.events = nullptr;
-        read_back(p, q.queue);
-        arrays_.colour8_host = cl::Buffer();  // (every view sets it; this drops the frame's buffer early)
+        read_back(p, q.queue, a);
+        a.colour8_host = cl::Buffer();  // (every view sets it; this drops the frame's buffer early)
     }
 
     // On a device that shares the host's memory, a frame read back to the host gets its
@@ -621,59 +664,59 @@ class ClRenderer final : public Renderer {
                           name_ + " has " + mib(global_memory_) + ", at most " + mib(max_buffer_) + " per buffer");
     }
 
-    // The counters, then the outputs: into the caller's device buffers, or into `out`.
-    void read_back(Pending& p, cl::CommandQueue& q) {
+    // The counters, then the outputs (from the view's arrays `a`): into the caller's device
+    // buffers, or into `out`.
+    void read_back(Pending& p, cl::CommandQueue& q, const ViewArrays& a) {
         const ClsView& view = p.view.params;
         const size_t pixels = size_t(view.width) * view.height, tiles = size_t(view.tiles_x) * view.tiles_y;
         const int w = int(view.width), h = int(view.height);
         p.per_tile.resize(tiles * 2);
-        read(q, arrays_.stats, 1, &p.st);
-        read(q, p.pipe->bin.pairs_needed(), 1, &p.pairs);
-        read(q, arrays_.tile_stats, tiles * 2, p.per_tile.data());
+        read(q, a.stats, 1, &p.st);
+        read(q, a.pairs_needed, 1, &p.pairs);
+        read(q, a.tile_stats, tiles * 2, p.per_tile.data());
         if (p.targets) {
             const DeviceTargets& t = *p.targets;
             auto copy = [&](cl_mem to, const cl::Buffer& from, size_t bytes) {
                 if (to) q.enqueueCopyBuffer(from, cl::Buffer(to, true), 0, 0, bytes);
             };
-            copy(t.colour8, arrays_.colour8_target(), pixels * 4);
-            copy(t.colour, arrays_.colour.buffer(), pixels * 16);
-            copy(t.depth, arrays_.depth.buffer(), pixels * 4);
-            copy(t.triangle, arrays_.triangle.buffer(), pixels * 4);
-            copy(t.object, arrays_.object.buffer(), pixels * 4);
-            copy(t.eye_distance, arrays_.eye_distance.buffer(), pixels * 4);
-            copy(t.normal_eye, arrays_.normal_eye.buffer(), pixels * 16);
-            copy(t.normal_world, arrays_.normal_world.buffer(), pixels * 16);
-            copy(t.barycentric, arrays_.barycentric.buffer(), pixels * 16);
-            copy(t.coverage, arrays_.coverage.buffer(), pixels * 4);
-            copy(t.sample_triangle, (view.samples > 1 ? arrays_.sample_triangle : arrays_.triangle).buffer(),
+            copy(t.colour8, a.colour8_target(), pixels * 4);
+            copy(t.colour, a.colour.buffer(), pixels * 16);
+            copy(t.depth, a.depth.buffer(), pixels * 4);
+            copy(t.triangle, a.triangle.buffer(), pixels * 4);
+            copy(t.object, a.object.buffer(), pixels * 4);
+            copy(t.eye_distance, a.eye_distance.buffer(), pixels * 4);
+            copy(t.normal_eye, a.normal_eye.buffer(), pixels * 16);
+            copy(t.normal_world, a.normal_world.buffer(), pixels * 16);
+            copy(t.barycentric, a.barycentric.buffer(), pixels * 16);
+            copy(t.coverage, a.coverage.buffer(), pixels * 4);
+            copy(t.sample_triangle, (view.samples > 1 ? a.sample_triangle : a.triangle).buffer(),
                  pixels * view.samples * 4);
         }
         if (!p.read_outputs) return;
         const Outputs& want = p.want;
         const HostTargets& to = p.host;
         Frame& out = p.out;
-        if (want.colour) read(q, arrays_.colour, pixels, place(to.colour, out.colour, w, h, 4));
+        if (want.colour) read(q, a.colour, pixels, place(to.colour, out.colour, w, h, 4));
         if (p.colour8_host()) {
             p.map_queue = q;
             p.colour8_mapped = q.enqueueMapBuffer(p.colour8_host, CL_FALSE, CL_MAP_READ, 0, pixels * 4);
         } else if (want.colour8) {
-            read(q, arrays_.colour8, pixels, place(to.colour8, out.colour8, w, h, 4));
+            read(q, a.colour8, pixels, place(to.colour8, out.colour8, w, h, 4));
         }
-        if (want.depth) read(q, arrays_.depth, pixels, place(to.depth, out.depth, w, h, 1));
-        if (want.triangle) read(q, arrays_.triangle, pixels, place(to.triangle, out.triangle, pixels));
-        if (want.object) read(q, arrays_.object, pixels, place(to.object, out.object, pixels));
-        if (want.eye_distance) read(q, arrays_.eye_distance, pixels, place(to.eye_distance, out.eye_distance, w, h, 1));
-        if (want.coverage) read(q, arrays_.coverage, pixels, place(to.coverage, out.coverage, w, h, 1));
+        if (want.depth) read(q, a.depth, pixels, place(to.depth, out.depth, w, h, 1));
+        if (want.triangle) read(q, a.triangle, pixels, place(to.triangle, out.triangle, pixels));
+        if (want.object) read(q, a.object, pixels, place(to.object, out.object, pixels));
+        if (want.eye_distance) read(q, a.eye_distance, pixels, place(to.eye_distance, out.eye_distance, w, h, 1));
+        if (want.coverage) read(q, a.coverage, pixels, place(to.coverage, out.coverage, w, h, 1));
         if (want.sample_triangle) {
             // One sample per pixel: the sample is the centre.
             const size_t n = pixels * view.samples;
-            read(q, view.samples > 1 ? arrays_.sample_triangle : arrays_.triangle, n,
+            read(q, view.samples > 1 ? a.sample_triangle : a.triangle, n,
                  place(to.sample_triangle, out.sample_triangle, n));
         }
         // Three-channel images from float4 buffers: read into staging, repacked by finish().
-        const std::pair<bool, DeviceArray<cls_float4>*> three[3] = {{want.normal_eye, &arrays_.normal_eye},
-                                                                    {want.normal_world, &arrays_.normal_world},
-                                                                    {want.barycentric, &arrays_.barycentric}};
+        const std::pair<bool, const DeviceArray<cls_float4>*> three[3] = {
+            {want.normal_eye, &a.normal_eye}, {want.normal_world, &a.normal_world}, {want.barycentric, &a.barycentric}};
         p.staging.assign(3, {});
         for (int k = 0; k < 3; ++k) {
             if (three[k].first)
@@ -744,7 +787,10 @@ class ClRenderer final : public Renderer {
     bool uploaded_ = false;
     SceneBuffers buffers_;
     SceneArrays scene_arrays_;
-    ViewArrays arrays_;
+    // The views' buffers: slot 0's on q_; a batch of several views alternates slot 0 on
+    // q_ and slot 1 on second_ (enqueue_all).
+    ViewArrays arrays_[2];
+    std::optional<Queue> second_;
     Capacities room_;
     std::list<std::shared_ptr<Batch>> in_flight_;  // render_async() batches not yet collected, in order
     // Chained batches: the worker thread finishes them, in order, while the caller goes

@@ -107,6 +107,24 @@ TEST_CASE("views whose bins outgrow the first guess are drawn again, nothing los
         CHECK(d.owner_mismatch == 0);
         CHECK(f.stats.pixels_covered == size_t(640) * 480);
     }
+    // Only the second view of a batch (the second slot) outgrowing them, then only the
+    // first: each view's own need decides.
+    Camera far = s.camera;
+    far.eye = glm::vec3(0, 300, 0.1f);
+    for (bool second : {true, false}) {
+        INFO((second ? "the second view" : "the first view") << " outgrows the buffers");
+        auto fresh = test::cl_renderer();
+        fresh->upload(s);
+        std::vector<View> views = {View{far, {}}, View{far, {}}};
+        views[second ? 1 : 0].camera = s.camera;
+        std::vector<Frame> got = fresh->render_batch(views);
+        const Frame& big = got[second ? 1 : 0];
+        test::Diff d = test::compare(big, expect, 2.0f / 255.0f);
+        INFO(d.describe());
+        CHECK(d.owner_mismatch == 0);
+        CHECK(big.stats.tile_pairs == frames[0].stats.tile_pairs);
+        CHECK(test::identical(got[second ? 0 : 1], fresh->render(far)));
+    }
 }
 
 TEST_CASE("distinct renderers render concurrently on distinct threads", "[cl][batch]") {

@@ -368,6 +368,60 @@ TEST_CASE("geometry from the caller's device buffers renders as if uploaded", "[
     }
 }
 
+TEST_CASE("a batch keeps its place in the caller's queue with two views in flight", "[cl][interop]") {
+    // A batch of several views runs on the caller's queue and a second one of the
+    // renderer's: still, every view sees what the caller's queue did before the batch
+    // (here: device geometry it writes), and nothing the caller enqueues after it.
+    REQUIRE_CL(test::cl_renderer());
+    Caller caller;
+    Scene s = test::tricky_scene();
+    const size_t moving = s.objects.size() - 1;
+    const Mesh& mesh = *s.objects[moving].mesh;
+    const size_t n = mesh.positions.size();
+    std::vector<glm::vec3> moved = mesh.positions, after = mesh.positions;
+    for (size_t i = 0; i < n; ++i) moved[i] += glm::vec3(0.3f, 0.0f, 0.0f), after[i] -= glm::vec3(0.4f, 0.2f, 0.0f);
+    std::vector<View> views;
+    for (int i = 0; i < 6; ++i) {
+        View v{s.camera, {}};
+        v.camera.eye += glm::vec3(0.2f * float(i), 0.0f, 0.0f);
+        views.push_back(v);
+    }
+    Scene e = s;
+    Mesh with = mesh;
+    with.positions = moved;
+    e.objects[moving].mesh = std::make_shared<Mesh>(with);
+    auto plain = test::cl_renderer();
+    plain->upload(e);
+    const std::vector<Frame> expect = plain->render_batch(views);
+
+    cl_mem positions = caller.buffer(n * 16);
+    auto r = open_renderer(caller.context, caller.device, caller.queue);
+    r->upload(s);
+    set_device_geometry(*r, moving, DeviceGeometry{positions, nullptr});
+    // The caller's queue waits for `gate`, then writes the moved positions; the batch,
+    // then the caller's next write, are behind it.
+    cl_int err;
+    cl_event gate = clCreateUserEvent(caller.context, &err);
+    REQUIRE(clEnqueueBarrierWithWaitList(caller.queue, 1, &gate, nullptr) == CL_SUCCESS);
+    const std::vector<cl_float4> first = float4s(moved), next = float4s(after);
+    REQUIRE(clEnqueueWriteBuffer(caller.queue, positions, CL_FALSE, 0, n * 16, first.data(), 0, nullptr, nullptr) ==
+            CL_SUCCESS);
+    auto frames = r->render_async(views);
+    REQUIRE(clEnqueueWriteBuffer(caller.queue, positions, CL_FALSE, 0, n * 16, next.data(), 0, nullptr, nullptr) ==
+            CL_SUCCESS);
+    clFlush(caller.queue);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // what does not wait would run now
+    REQUIRE(clSetUserEventStatus(gate, CL_COMPLETE) == CL_SUCCESS);
+    const std::vector<Frame> got = frames.get();
+    REQUIRE(got.size() == views.size());
+    for (size_t i = 0; i < views.size(); ++i) {
+        INFO("view " << i);
+        CHECK(test::identical(got[i], expect[i]));
+    }
+    REQUIRE(clFinish(caller.queue) == CL_SUCCESS);
+    clReleaseEvent(gate);
+}
+
 TEST_CASE("a chained render that cannot be enqueued throws at once and leaves the renderer working", "[cl][interop]") {
     REQUIRE_CL(test::cl_renderer());
     Caller caller, stranger;  // two contexts

@@ -23,14 +23,15 @@ BinStage::BinStage(const ProgramInfo& p)
                {"f", "extra_capacity", "stats", "tiles", "zmins", "chunks", "tile_start", "chunk_cursor",
                 "pair_capacity", "tile_tris"}) {}
 
-// Exclusive scan of n uints from `in` into `out`, in blocks; the total lands in total_.
-void BinStage::scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uint>& out, cl_uint n) {
+// Exclusive scan of the n tile counts into the tile starts, in blocks; the total lands
+// in a.pairs_needed.
+void BinStage::scan(Queue& q, ViewArrays& a, cl_uint n) {
     const cl_uint blocks = cl_uint(items(n, CLS_SCAN_BLOCK));
-    block_sums_.reserve(q.context, std::max<cl_uint>(blocks, 1));
-    total_.reserve(q.context, 1);
-    scan_blocks_(q, blocks, n, in, block_sums_);
-    scan_block_sums_.launch(q, 1, 1, blocks, block_sums_, total_);
-    scan_apply_(q, blocks, n, in, block_sums_, out);
+    a.block_sums.reserve(q.context, std::max<cl_uint>(blocks, 1));
+    a.pairs_needed.reserve(q.context, 1);
+    scan_blocks_(q, blocks, n, a.tile_counts, a.block_sums);
+    scan_block_sums_.launch(q, 1, 1, blocks, a.block_sums, a.pairs_needed);
+    scan_apply_(q, blocks, n, a.tile_counts, a.block_sums, a.tile_start);
 }
 
 void BinStage::run(Queue& q, const ClsView& view, ViewArrays& a, const Capacities& room) {
@@ -40,12 +41,12 @@ void BinStage::run(Queue& q, const ClsView& view, ViewArrays& a, const Capacitie
     // pieces, with at most kMaxChunkCells counters in all.
     const size_t chunks =
         std::clamp<size_t>(std::min({max_chunks_, kMaxChunkCells / tiles, pieces / kMinChunkPieces}), 1, max_chunks_);
-    chunk_counts_.reserve(q.context, chunks * tiles);
-    count_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, cl_uint(chunks), chunk_counts_);
-    offsets_(q, tiles, cl_uint(tiles), cl_uint(chunks), chunk_counts_, a.tile_counts);
-    scan(q, a.tile_counts, a.tile_start, cl_uint(tiles));
+    a.chunk_counts.reserve(q.context, chunks * tiles);
+    count_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, cl_uint(chunks), a.chunk_counts);
+    offsets_(q, tiles, cl_uint(tiles), cl_uint(chunks), a.chunk_counts, a.tile_counts);
+    scan(q, a, cl_uint(tiles));
     scatter_.launch(q, chunks, 1, view, room.extra_pieces, a.stats, a.piece_tiles, a.piece_zmin, cl_uint(chunks),
-                    a.tile_start, chunk_counts_, room.pairs, a.tile_pieces);
+                    a.tile_start, a.chunk_counts, room.pairs, a.tile_pieces);
 }
 
 }  // namespace clshade

@@ -27,7 +27,7 @@ void RasterStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, V
                       const Outputs& want) {
     const size_t tiles = size_t(view.tiles_x) * view.tiles_y;
     tiles_.launch(q, tiles * local_, local_, view, a.pieces, room.pairs, a.tile_pieces, a.tile_start, a.tile_counts,
-                  scene.triangles, a.clip_pos, scene.vertex_attrs, scene.objects, scene.materials, scene.textures,
+                  scene.triangles, a.clip_pos, scene.vertex_attrs, a.objects, scene.materials, scene.textures,
                   scene.texels, cl_uint(want.depth), a.depth, a.triangle, a.tile_stats, a.visible);
 }
 
@@ -35,8 +35,8 @@ void RasterStage::run_samples(Queue& q, const ClsView& view, const SceneArrays& 
                               const Capacities& room, const Outputs& want) {
     const size_t tiles = size_t(view.tiles_x) * view.tiles_y;
     samples_.launch(q, tiles * local_, local_, view, a.pieces, room.pairs, a.tile_pieces, a.tile_start, a.tile_counts,
-                    scene.triangles, a.clip_pos, scene.vertex_attrs, scene.objects, scene.materials, scene.textures,
-                    scene.texels, scene.lights, a.tri_shade, cl_uint(want.colour), a.colour, cl_uint(want.colour8),
+                    scene.triangles, a.clip_pos, scene.vertex_attrs, a.objects, scene.materials, scene.textures,
+                    scene.texels, a.lights, a.tri_shade, cl_uint(want.colour), a.colour, cl_uint(want.colour8),
                     Global<cl_uchar4>(a.colour8_target()), cl_uint(want.coverage), a.coverage,
                     cl_uint(want.sample_triangle), a.sample_triangle, cl_uint(want.depth), a.depth, a.triangle,
                     a.tile_stats);

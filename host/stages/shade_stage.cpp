@@ -23,12 +23,12 @@ void ShadeStage::triangles(Queue& q, const ClsView& view, const SceneArrays& sce
     // With several samples, a triangle may own samples and no pixel centre: every drawn
     // triangle gets its record.
     triangles_(q, items(view.num_triangles, lanes_), view, scene.triangles, a.clip_pos, a.vertices, a.vertex_colours,
-               scene.vertex_attrs, a.secondary, scene.objects, scene.materials, scene.lights, a.pieces, a.visible,
+               scene.vertex_attrs, a.secondary, a.objects, scene.materials, a.lights, a.pieces, a.visible,
                cl_uint(view.samples > 1), a.outcome, a.tri_shade);
 }
 
 void ShadeStage::pixels(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want) {
-    pixels_(q, items(size_t(view.width) * view.height, lanes_), view, a.triangle, scene.materials, scene.lights,
+    pixels_(q, items(size_t(view.width) * view.height, lanes_), view, a.triangle, scene.materials, a.lights,
             a.tri_shade, scene.textures, scene.texels, cl_uint(want.colour), a.colour, cl_uint(want.colour8),
             Global<cl_uchar4>(a.colour8_target()));
 }
@@ -47,9 +47,9 @@ void ShadeStage::extras(Queue& q, const ClsView& view, const SceneArrays& scene,
         const glm::dvec3& col = world_from_eye[c];
         world[c] = cls_make_float4(float(col.x), float(col.y), float(col.z), 0.0f);
     }
-    extras_(q, size_t(view.width) * view.height, view, a.triangle, scene.triangles, a.clip_pos, a.vertices,
-            scene.objects, extras, world[0], world[1], world[2], a.object, a.eye_distance, a.normal_eye, a.normal_world,
-            a.barycentric, a.coverage);
+    extras_(q, size_t(view.width) * view.height, view, a.triangle, scene.triangles, a.clip_pos, a.vertices, a.objects,
+            extras, world[0], world[1], world[2], a.object, a.eye_distance, a.normal_eye, a.normal_world, a.barycentric,
+            a.coverage);
 }
 
 }  // namespace clshade

@@ -74,15 +74,14 @@ class SetupStage {
 
 // 3. Pieces sorted into per-tile lists, in piece order: count per chunk of pieces and
 //    tile, exclusive scan, scatter. Pieces past the pair capacity are dropped;
-//    pairs_needed() says how many there were.
+//    a.pairs_needed says how many there were.
 class BinStage {
   public:
     explicit BinStage(const ProgramInfo& p);
     void run(Queue& q, const ClsView& view, ViewArrays& a, const Capacities& room);
-    const DeviceArray<cl_uint>& pairs_needed() const { return total_; }
 
   private:
-    void scan(Queue& q, const DeviceArray<cl_uint>& in, DeviceArray<cl_uint>& out, cl_uint n);
+    void scan(Queue& q, ViewArrays& a, cl_uint n);
 
     // Work-items of bin_count and bin_scatter, one chunk of pieces each: this many per
     // compute unit at most (CPU devices, lanes > 1: kChunksPerVectorUnit, which bins the
@@ -101,8 +100,6 @@ class BinStage {
     Kernel<ClsView, cl_uint, Global<const ClsStats>, Global<const cl_uint2>, Global<const cl_float>, cl_uint,
            Global<const cl_uint>, Global<cl_uint>, cl_uint, Global<cl_uint2>>
         scatter_;
-    DeviceArray<cl_uint> block_sums_, total_;
-    DeviceArray<cl_uint> chunk_counts_;  // chunks x tiles: counts, then each chunk's cursor in each tile
 };
 
 // 4. One work-group per tile: coverage, the alpha test, depth test, the visible

@@ -25,7 +25,7 @@ void VertexStage::gather(Queue& q, const ClsView& view, const std::vector<Device
 
 void VertexStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, bool gathered) {
     transform_(q, items(view.num_vertices, lanes_), view, gathered ? a.gathered : scene.vertices, scene.vertex_attrs,
-               scene.objects, scene.materials, scene.lights, a.clip_pos, a.vertices, a.vertex_colours, a.secondary);
+               a.objects, scene.materials, a.lights, a.clip_pos, a.vertices, a.vertex_colours, a.secondary);
 }
 
 }  // namespace clshade

@@ -1,7 +1,8 @@
 // view_arrays.hpp (internal): the device buffers the stages hand each other. SceneArrays
-// arrive with the scene (objects and lights with every view); ViewArrays are written
-// and read within one view, all reserved in one place, reserve(), from the view's
-// sizes and the two capacities that grow when a view needs more.
+// arrive with the scene; ViewArrays are written and read within one view (its objects
+// and lights too), reserved in one place, reserve(), from the view's sizes and the two
+// capacities that grow when a view needs more. A renderer with two views in flight
+// has two sets of ViewArrays (pipeline.cpp).
 #pragma once
 
 #include "cl/kernel.hpp"
@@ -16,8 +17,6 @@ struct SceneArrays {
     DeviceArray<ClsMaterial> materials;
     DeviceArray<ClsTexture> textures;  // the materials' textures (ClsMaterial.texture)
     DeviceArray<cls_float4> texels;    // their mip chains (ClsTexture.offset)
-    DeviceArray<ClsObject> objects;    // per view: its matrices
-    DeviceArray<ClsLight> lights;      // per view: in its eye space
 };
 
 // The room of the two buffers whose need is known only after the view is drawn: the
@@ -52,6 +51,9 @@ struct ViewNeeds {
 };
 
 struct ViewArrays {
+    // The view's inputs, written before its first kernel (each reserves its own room).
+    DeviceArray<ClsObject> objects;          // its matrices
+    DeviceArray<ClsLight> lights;            // in its eye space
     DeviceArray<cls_float4> clip_pos;        // vertex -> setup, raster (alpha test), shade: clip-space positions
     DeviceArray<ClsVertexOut> vertices;      // vertex -> shade: eye-space position and normal
     DeviceArray<cls_float4> vertex_colours;  // vertex -> shade_triangles: gouraud vertices' lit colours (types.h)
@@ -65,6 +67,9 @@ struct ViewArrays {
     DeviceArray<cl_uint> tile_counts;   // bin: pieces per tile
     DeviceArray<cl_uint> tile_start;    // bin: each tile's segment of tile_pieces
     DeviceArray<cl_uint2> tile_pieces;  // bin -> raster: (piece index, its zmin's bits), tile by tile
+    // Bin's scratch (BinStage reserves it): chunks x tiles counts, then each chunk's
+    // cursor in each tile; the scan's block sums; its total, the pairs the view needed.
+    DeviceArray<cl_uint> chunk_counts, block_sums, pairs_needed;
     DeviceArray<cl_float> depth;        // raster: window depth per pixel (when an output)
     DeviceArray<cl_uint> triangle;      // raster -> shade: the visible triangle per pixel
     DeviceArray<cl_uint> tile_stats;    // raster: fragments and covered pixels per tile

@@ -89,7 +89,10 @@ void set_device_geometry(Renderer& renderer, size_t object, const DeviceGeometry
 // them and leaves the queue as it found it (it only enqueues its work; it may wait for
 // it). The queue must be in order (InputError otherwise). A view that outgrew the
 // renderer's buffers is drawn again on a queue of the renderer's own, on the same
-// context and device.
+// context and device, and render_batch, render_async and render_into put every other
+// view of a batch on a second such queue; the batch as a whole keeps its place on
+// `queue` (its views see what the queue did before it, and the queue's next command
+// waits for all of them).
 std::unique_ptr<Renderer> open_renderer(cl_context context, cl_device_id device, cl_command_queue queue,
                                         const RenderOptions& options = {});
 

@@ -169,7 +169,9 @@ class Renderer {
     virtual Frame render(const Camera& camera) = 0;
     // Render many views of the uploaded scene in order. The OpenCL renderer queues them
     // back to back with one wait at the end (a view whose bins outgrow the buffers is
-    // drawn again); the frames equal one-at-a-time renders. Throws InputError for a
+    // drawn again), two views in flight where their buffers fit the device twice (each
+    // other view on a second queue of the renderer's own, with buffers of its own); the
+    // frames equal one-at-a-time renders. Throws InputError for a
     // transform list of the wrong length or with non-finite values.
     virtual std::vector<Frame> render_batch(const std::vector<View>& views) = 0;
     // The same, asynchronously: the OpenCL renderer enqueues the whole batch and returns

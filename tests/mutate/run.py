@@ -38,6 +38,7 @@ GROUPS = [
     "[coverage]",
     "[overflow]",
     "[async]",
+    "[batch]~[cli]",
     "[interop]",
     "[program-cache]",
     "[kernel-args]",
@@ -48,6 +49,8 @@ GROUPS = [
     "[examples]",
     "[ref]",
 ]
+# Then every test none of those holds (the batches, the CLI, bad input, ...).
+GROUPS.append("".join("~" + g.split("~")[0] for g in GROUPS))
 
 # Test binaries beside clshade_tests run whole after the groups (each has its own
 # reason to be apart: clshade_handover_tests replaces the global operator new).
@@ -118,11 +121,29 @@ def sync_source_copy():
     build-mutate/src; file times are kept, so the incremental build there only rebuilds
     what changed since the last run."""
     src = os.path.join(MUTATE_DIR, "src")
+    before = {}  # the last copy's contents: a file that differs now is stamped new below
     if os.path.isdir(src):
+        for path in files_under(src):
+            with open(path, "rb") as f:
+                before[os.path.relpath(path, src)] = f.read()
         shutil.rmtree(src)
     ignore = shutil.ignore_patterns(".git", "build", "build-*", "__pycache__", "*.egg-info", "_skbuild", "dist")
     shutil.copytree(ROOT, src, ignore=ignore, copy_function=shutil.copy2, symlinks=True)
+    # A file changed since the last copy may still be older than what the last run built
+    # from it (a mutant, or the working tree edited and put back): make it newer.
+    for path in files_under(src):
+        with open(path, "rb") as f:
+            if before.get(os.path.relpath(path, src)) != f.read():
+                os.utime(path)
     return src
+
+
+def files_under(root):
+    for folder, _, names in os.walk(root):
+        for name in names:
+            path = os.path.join(folder, name)
+            if os.path.isfile(path) and not os.path.islink(path):
+                yield path
 
 
 def build_copy(src, jobs, log):
