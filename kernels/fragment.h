@@ -36,6 +36,19 @@ CLS_ALWAYS_INLINE void select3_n(floatN* x, floatN* y, floatN* z, floatN vx, flo
     *z = select(*z, vz, mine);
 }
 
+/* The lanes that start a run of equal triangle ids (a triangle, unlike the lane before),
+ * as bits, lane l in bit l: each run's triangle once. Walk them in lane order with
+ * `for (; runs; runs &= runs - 1u)` and cls_lowest_lane(runs). */
+CLS_ALWAYS_INLINE uint cls_run_starts(uintN ids) {
+#if CLS_LANES == 1
+    return ids != CLS_NO_TRIANGLE;
+#else
+    const uintN before = shuffle(ids, convert_uintN(max(CLS_LANE_IDS - 1, (intN)(0))));
+    return cls_lane_bits((ids != (uintN)(CLS_NO_TRIANGLE)) & ((ids != before) | (CLS_LANE_IDS == 0)));
+#endif
+}
+CLS_ALWAYS_INLINE int cls_lowest_lane(uint bits) { return 31 - (int)clz(bits & (0u - bits)); }
+
 CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f)); }
 
 /* The colour (out[0..3]: RGBA) of lanes l whose triangle is ids[l] (CLS_NO_TRIANGLE:
@@ -71,9 +84,9 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
     int texture[CLS_LANES];
     int any_phong = 0, any_coloured = 0, any_textured = 0, any_textured_phong = 0;
     for (int l = 0; l < CLS_LANES; ++l) texture[l] = -1;
-    for (int l = 0; l < CLS_LANES; ++l) {
-        uint id = ids[l];
-        if (id == CLS_NO_TRIANGLE || (l > 0 && id == ids[l - 1])) continue;
+    for (uint runs = cls_run_starts(idv); runs; runs &= runs - 1u) {
+        const int l = cls_lowest_lane(runs);
+        const uint id = ids[l];
         intN mine = idv == id;
         __global const ClsTriShade* s = cls_record(tri_shade, f.shade_stride, id);
         float4 wp = s->w_plane;

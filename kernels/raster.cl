@@ -305,18 +305,10 @@ CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int
             }
         }
         /* (Columns outside the image hold no triangle: they start at depth 0.) */
-        const intN owned = best_tri[r] != CLS_NO_TRIANGLE;
-        owned_lanes += owned & 1;
-        /* Mark each run of equal ids' triangle visible once (every writer stores 1): the
-         * lanes that own their pixel and differ from the lane before, as bits. */
+        owned_lanes += (best_tri[r] != CLS_NO_TRIANGLE) & 1;
+        /* Mark each run of equal ids' triangle visible once (every writer stores 1). */
         if (!visible) continue;
-#if CLS_LANES == 1
-        uint first = owned != 0;
-#else
-        const uintN before = shuffle(best_tri[r], convert_uintN(max(CLS_LANE_IDS - 1, (intN)(0))));
-        uint first = cls_lane_bits(owned & ((best_tri[r] != before) | (CLS_LANE_IDS == 0)));
-#endif
-        for (; first; first &= first - 1u) visible[ids[31 - clz(first & (0u - first))]] = 1;
+        for (uint runs = cls_run_starts(best_tri[r]); runs; runs &= runs - 1u) visible[ids[cls_lowest_lane(runs)]] = 1;
     }
     int counts[CLS_LANES], owned_counts[CLS_LANES];
     vstoreN(covered, 0, counts);

@@ -295,13 +295,13 @@ __kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __g
 CLS_ALWAYS_INLINE void prefetch_records(uint first, uint pixels, __global const uint* vis_tri,
                                         __global const float4* tri_shade, uint stride) {
     uintN ids = first + CLS_LANES <= pixels ? vloadN(0, vis_tri + first) : (uintN)(CLS_NO_TRIANGLE);
-    if (!cls_any_n(ids != (uintN)(CLS_NO_TRIANGLE))) return;
+    uint runs = cls_run_starts(ids);
+    if (!runs) return;
     uint id[CLS_LANES];
     vstoreN(ids, 0, id);
     const uint span = min(stride, CLS_RECORD_PHONG) * 16u;
-    for (int l = 0; l < CLS_LANES; ++l) {
-        if (id[l] == CLS_NO_TRIANGLE || (l > 0 && id[l] == id[l - 1])) continue;
-        __global const char* record = (__global const char*)cls_record(tri_shade, stride, id[l]);
+    for (; runs; runs &= runs - 1u) {
+        __global const char* record = (__global const char*)cls_record(tri_shade, stride, id[cls_lowest_lane(runs)]);
         __builtin_prefetch(record);
         __builtin_prefetch(record + span / 2u);
         __builtin_prefetch(record + span - 1u);
