@@ -14,6 +14,7 @@ typedef int intN;
 typedef uint uintN;
 typedef long longN;
 typedef float floatN;
+typedef uchar ucharN;
 #define CLS_LANE_IDS 0
 #define convert_intN convert_int
 #define convert_intN_sat convert_int_sat
@@ -29,6 +30,7 @@ typedef int4 intN;
 typedef uint4 uintN;
 typedef long4 longN;
 typedef float4 floatN;
+typedef uchar4 ucharN;
 #define CLS_LANE_IDS ((int4)(0, 1, 2, 3))
 #define convert_intN convert_int4
 #define convert_intN_sat convert_int4_sat
@@ -44,6 +46,7 @@ typedef int8 intN;
 typedef uint8 uintN;
 typedef long8 longN;
 typedef float8 floatN;
+typedef uchar8 ucharN;
 #define CLS_LANE_IDS ((int8)(0, 1, 2, 3, 4, 5, 6, 7))
 #define convert_intN convert_int8
 #define convert_intN_sat convert_int8_sat
@@ -59,6 +62,7 @@ typedef int16 intN;
 typedef uint16 uintN;
 typedef long16 longN;
 typedef float16 floatN;
+typedef uchar16 ucharN;
 #define CLS_LANE_IDS ((int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
 #define convert_intN convert_int16
 #define convert_intN_sat convert_int16_sat

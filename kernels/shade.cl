@@ -32,19 +32,19 @@ CLS_ALWAYS_INLINE int cls_mode_planes(uint mode, int textured, uint shade_positi
     return 0;
 }
 
-/* What shading needs of the drawn triangles among CLS_LANES: ClsTriShade's attribute
+/* What shading needs of the triangles among CLS_LANES to do (bits): ClsTriShade's attribute
  * planes (types.h), on vectors. Perspective-correct barycentrics are lambda_i ~ b_i . q
  * with b_i = (c_j x c_k) over clip (x, y, w), the viewport folded in and screen
  * coordinates taken relative to an origin on the triangle (the first piece's first
  * vertex) so that the constant terms stay small; an attribute's plane is
  * sum_i value_i * b_i, and w's is sum_i b_i. (cls_bary_basis is the scalar form.) */
-CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], const int* drawn, const int* back,
+CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], uint todo, const int* back,
                                        float origin[2][CLS_LANES], ClsView f, __global const ClsTriangleIn* tris,
                                        __global const ClsVertexOut* verts, __global const float4* vertex_colours,
                                        __global const ClsVertexAttr* vattr, __global const float4* secondary,
                                        __global const ClsObject* objects, __global const ClsMaterial* materials,
                                        __global float4* shade) {
-    /* Gather the drawn lanes' vertex values: eye position and normal (phong, normals of
+    /* Gather those lanes' vertex values: eye position and normal (phong, normals of
      * the side facing the viewer; with colour_material the vertex colours too) or the
      * facing side's colours (gouraud; textured: the primary part, then the secondary),
      * and the texture coordinates of textured ones: value a of vertex i in row 3 * a + i. */
@@ -52,9 +52,9 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
     uint tag[CLS_LANES];
     int num_attrs = 0;
     CLS_FILL_ROWS(attrs, 36, 0.0f);
-    for (int l = 0; l < CLS_LANES; ++l) {
-        tag[l] = 0;
-        if (!drawn[l]) continue;
+    for (int l = 0; l < CLS_LANES; ++l) tag[l] = 0;
+    for (uint lanes = todo; lanes; lanes &= lanes - 1u) {
+        const int l = cls_lowest_lane(lanes);
         ClsTriangleIn tri = tris[base + (uint)l];
         __global const ClsObject* o = &objects[tri.object];
         int textured = CLS_TEXTURES && materials[o->material].texture >= 0;
@@ -121,10 +121,11 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], con
         vstoreN(v0 * by[0] + v1 * by[1] + v2 * by[2], 0, planes[4 + 3 * a]);
         vstoreN(v0 * bz[0] + v1 * bz[1] + v2 * bz[2], 0, planes[5 + 3 * a]);
     }
-    for (int l = 0; l < CLS_LANES; ++l) {
+    for (uint lanes = todo; lanes; lanes &= lanes - 1u) {
+        const int l = cls_lowest_lane(lanes);
         const uint mode = cls_tag_mode(tag[l]);
         const int textured = (tag[l] & CLS_TAG_TEXTURED) != 0;
-        if (!drawn[l] || (mode == CLS_SHADE_FLAT && !textured)) continue;
+        if (mode == CLS_SHADE_FLAT && !textured) continue;
         __global ClsTriShade* s = cls_record_out(shade, f.shade_stride, base + (uint)l);
         s->w_plane = (float4)(planes[0][l], planes[1][l], planes[2][l], as_float(tag[l]));
         /* a[0] and a[1] carry the origin (flat textured: only the origin). */
@@ -145,6 +146,22 @@ CLS_ALWAYS_INLINE int triangle_to_do(uint t, uint every_drawn, __global const uc
     return every_drawn ? (outcome[t] & CLS_OUTCOME_CATEGORY_MASK) == CLS_SETUP_DRAWN : visible[t] != 0;
 }
 
+/* Those of the block at `base` as bits, lane l in bit l (lanes past the triangles: none). */
+CLS_ALWAYS_INLINE uint triangles_to_do(uint base, uint count, uint every_drawn, __global const uchar* outcome,
+                                       __global const uchar* visible) {
+#if CLS_LANES > 1
+    if (base + CLS_LANES <= count) {
+        const ucharN flags =
+            every_drawn ? vloadN(0, outcome + base) & (uchar)CLS_OUTCOME_CATEGORY_MASK : vloadN(0, visible + base);
+        return cls_lane_bits(convert_intN(every_drawn ? flags == (uchar)CLS_SETUP_DRAWN : flags != (uchar)0));
+    }
+#endif
+    uint bits = 0;
+    for (uint l = 0; l < CLS_LANES && base + l < count; ++l)
+        bits |= (uint)triangle_to_do(base + l, every_drawn, outcome, visible) << l;
+    return bits;
+}
+
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
 /* What shade_triangle_items will read of the triangles of the block at `first` that it
  * has to do, on its way to the cache: a clipped one's piece (its origin), each vertex's
@@ -157,8 +174,9 @@ CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const 
                                           __global const ClsSetupTri* setup, __global const uchar* visible,
                                           uint every_drawn, __global const uchar* outcome,
                                           __global const float4* shade) {
-    for (uint t = first, l = 0; l < CLS_LANES && t < f.num_triangles; ++l, ++t) {
-        if (!triangle_to_do(t, every_drawn, outcome, visible)) continue;
+    if (first >= f.num_triangles) return;
+    for (uint todo = triangles_to_do(first, f.num_triangles, every_drawn, outcome, visible); todo; todo &= todo - 1u) {
+        const uint t = first + (uint)cls_lowest_lane(todo);
         ClsTriangleIn tri = tris[t];
         __global const char* record = (__global const char*)cls_record(shade, f.shade_stride, t);
         const uint span = min(f.shade_stride, CLS_RECORD_PHONG) * 16u;
@@ -194,11 +212,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
                                        uint every_drawn, __global const uchar* outcome, __global float4* shade) {
     if (base >= f.num_triangles) return;
     /* Most blocks of a scene seen at a distance have no triangle to do. */
-    int todo = 0;
-    for (int l = 0; l < CLS_LANES; ++l) {
-        uint t = base + (uint)l;
-        todo |= t < f.num_triangles && triangle_to_do(t, every_drawn, outcome, visible);
-    }
+    const uint todo = triangles_to_do(base, f.num_triangles, every_drawn, outcome, visible);
 #ifdef CLS_SHADE_TRIANGLES_AHEAD
     prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, f, tris, clip_pos, verts, vertex_colours, objects,
                        setup, visible, every_drawn, outcome, shade);
@@ -207,19 +221,17 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
      * eye-space point and normal. */
     float clip[12][CLS_LANES], origin[2][CLS_LANES], light_in[6][CLS_LANES];
-    int drawn[CLS_LANES], back[CLS_LANES], material[CLS_LANES];
-    int any = 0, any_flat = 0, any_flat_textured = 0;
+    int back[CLS_LANES], material[CLS_LANES];
+    int any_flat = 0, any_flat_textured = 0;
     ClsColourLanes colours;
     CLS_FILL_ROWS(clip, 12, 1.0f);
     CLS_FILL_ROWS(origin, 2, 0.0f);
     CLS_FILL_ROWS(light_in, 6, 0.0f);
     cls_colour_lanes_none(&colours);
-    for (int l = 0; l < CLS_LANES; ++l) {
-        uint t = base + (uint)l;
-        drawn[l] = back[l] = 0;
-        material[l] = -1;
-        if (t >= f.num_triangles) continue;
-        if (!triangle_to_do(t, every_drawn, outcome, visible)) continue;
+    for (int l = 0; l < CLS_LANES; ++l) back[l] = 0, material[l] = -1;
+    for (uint lanes = todo; lanes; lanes &= lanes - 1u) {
+        const int l = cls_lowest_lane(lanes);
+        const uint t = base + (uint)l;
         ClsTriangleIn tri = tris[t];
         ClsClipVert c[3];
         cls_gather_clip(clip_pos, tri, l, clip, c);
@@ -237,8 +249,6 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         }
         origin[0][l] = (float)ox * (1.0f / CLS_SUBPIXEL);
         origin[1][l] = (float)oy * (1.0f / CLS_SUBPIXEL);
-        drawn[l] = 1;
-        any = 1;
         __global const ClsObject* o = &objects[tri.object];
         if (o->shading != CLS_SHADE_FLAT) continue;
         /* Flat: the centroid and the face normal. */
@@ -258,8 +268,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         any_flat = 1;
         any_flat_textured |= CLS_TEXTURES && materials[o->material].texture >= 0;
     }
-    if (!any) return;
-    setup_shading_n(base, clip, drawn, back, origin, f, tris, verts, vertex_colours, vattr, secondary, objects,
+    setup_shading_n(base, clip, todo, back, origin, f, tris, verts, vertex_colours, vattr, secondary, objects,
                     materials, shade);
     if (!any_flat) return;
     ClsMaterialN m = cls_material_n(materials, material);
