@@ -11,7 +11,6 @@
 //        clshade_bench_threads --child SCENE MODE FRAMES WARMUP DEVICE   (one process's frames)
 #include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -52,7 +51,7 @@ int child(const std::string& scene_name, const std::string& mode, int frames, in
     clshade::HostTargets t;
     t.colour8 = pixels.data();
     const std::vector<clshade::View> view = {clshade::View{scene.camera, {}}};
-    for (int i = 0; i < std::max(warmup, 1); ++i) r->render_into(view, {t});
+    for (int i = 0; i < warmup; ++i) r->render_into(view, {t});
     for (int i = 0; i < frames; ++i) {
         auto t0 = std::chrono::steady_clock::now();
         r->render_into(view, {t});
@@ -119,14 +118,14 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    if (rounds < 1 || frames < 1) {
-        std::fprintf(stderr, "--rounds and --frames need at least 1\n");
+    if (rounds < 1 || frames < 1 || warmup < 1) {
+        std::fprintf(stderr, "--rounds, --frames and --warmup need at least 1\n");
         return 2;
     }
     std::printf(
         "1 thread against 2 (POCL_MAX_PTHREAD_COUNT), 1920x1080, render_into, %d rounds of %d frames after %d "
         "warm-up\n",
-        rounds, frames, std::max(warmup, 1));
+        rounds, frames, warmup);
     std::printf("| scene | mode | 1 thread ms | 2 threads ms | speed-up |\n|---|---|---:|---:|---:|\n");
     for (const char* scene : kScenes) {
         for (const char* mode : kModes) {

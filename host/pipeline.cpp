@@ -539,11 +539,13 @@ class ClRenderer final : public Renderer {
     void enqueue_all(std::vector<Pending>& pending, const std::vector<cl::Event>& wait, bool two_slots) {
         if (pending.empty()) return;
         two_slots = two_slots && pending.size() > 1 && fits_twice(pending.front());
-        pending.front().wait = wait;
         if (two_slots) {
+            // (The marker waits for `wait`, and slot 0's views come after it on q_.)
             cl::Event before;
             q_.queue.enqueueMarkerWithWaitList(wait.empty() ? nullptr : &wait, &before);
             pending[1].wait = {before};
+        } else {
+            pending.front().wait = wait;
         }
         for (size_t i = 0; i < pending.size(); ++i) {
             Pending& p = pending[i];

@@ -1,7 +1,7 @@
 // stages.hpp (internal): the host side of each pipeline stage, in launch order. Each
 // class holds its stage's kernels (argument lists checked against the kernel source,
-// cl/kernel.hpp), the scratch buffers only it uses, and its launch; the buffers the
-// stages hand each other are in view_arrays.hpp. Stage, kernel file and reference
+// cl/kernel.hpp) and its launch; the buffers the stages hand each other, and a view's
+// scratch (a renderer may have two views in flight), are in view_arrays.hpp. Stage, kernel file and reference
 // share a stem: vertex_stage.cpp ~ kernels/vertex.cl ~ reference/vertex_ref.cpp.
 #pragma once
 
