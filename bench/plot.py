@@ -23,7 +23,13 @@ def num(v):
         return float("nan")
 
 
-main = [r for r in rows if r["scene"] in ("engine 1080p", "sphere 1M 1080p", "8 lights 1080p")]
+# The first row of each scene and mode: the lights-count rows later repeat "8 lights 1080p".
+main, seen = [], set()
+for r in rows:
+    key = (r["scene"], r["shading"])
+    if r["scene"] in ("engine 1080p", "sphere 1M 1080p", "8 lights 1080p") and key not in seen:
+        seen.add(key)
+        main.append(r)
 fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2), dpi=80)
 labels = [f'{r["scene"].replace(" 1080p", "")}\n{r["shading"]}' for r in main]
 x = range(len(main))
