@@ -134,6 +134,16 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t see
         }
         out.push_back(t);
     }
+    // Within 1.5 pixels and crossing the far plane: clipped into pieces as small, many of
+    // which hold a centre in their box and miss it; the scalar path bins those to no tile.
+    std::uniform_real_distribution<double> x(0.0, f.width), y(0.0, f.height), near(-0.75, 0.75);
+    for (int i = 0; i < 40; ++i) {
+        const double cx = x(rng), cy = y(rng);
+        std::array<ClsClipVert, 3> t;
+        for (auto& v : t) v = at_screen(cx + near(rng), cy + near(rng));
+        t[i % 3].z = 1.4f;
+        out.push_back(t);
+    }
     return out;
 }
 
@@ -143,7 +153,8 @@ bool bytes_less(const ClsSetupTri& a, const ClsSetupTri& b) { return std::memcmp
 
 struct Counts {
     size_t direct = 0, clipped = 0, empty = 0, culled = 0;
-    size_t misses = 0;  // pieces binned to no tile (cls_piece_misses)
+    size_t misses = 0;          // first pieces binned to no tile (cls_piece_misses)
+    size_t clipped_misses = 0;  // pieces of clipped triangles binned to no tile, every piece
 };
 
 // Run setup_triangles on `tris` and compare everything it writes with the shared code.
@@ -214,6 +225,8 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
             for (int k = 1; k < count; ++k) extra_expected.push_back(pieces[k]);
             (split ? counts.clipped : counts.direct)++;
             counts.misses += size_t(cls_piece_misses(pieces[0], int(f.samples)));
+            for (int k = 0; k < count && split; ++k)
+                counts.clipped_misses += size_t(cls_piece_misses(pieces[k], int(f.samples)));
         } else {
             not_empty += setup[t].min_x <= setup[t].max_x && setup[t].min_y <= setup[t].max_y;
             (category == CLS_SETUP_DRAWN || category == CLS_SETUP_DEGENERATE || category == CLS_SETUP_OUTSIDE
@@ -287,12 +300,14 @@ TEST_CASE("the vector setup path writes the shared scalar setup's records bit fo
         }
         // Every path ran: the vector path (drawn, unclipped), clipping, empty and culled.
         INFO(lanes << " lanes: " << counts.direct << " direct, " << counts.clipped << " clipped, " << counts.empty
-                   << " empty, " << counts.culled << " culled, " << counts.misses << " binned to no tile");
+                   << " empty, " << counts.culled << " culled, " << counts.misses << " binned to no tile, "
+                   << counts.clipped_misses << " clipped pieces binned to no tile");
         CHECK(counts.direct > 1000);
         CHECK(counts.clipped > 100);
         CHECK(counts.empty > 100);
         CHECK(counts.culled > 100);
         CHECK(counts.misses > 50);
+        CHECK(counts.clipped_misses > 10);
     }
 }
 

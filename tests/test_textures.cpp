@@ -297,6 +297,39 @@ TEST_CASE("GL_MODULATE with the separate specular colour: texel x primary + seco
     }
 }
 
+TEST_CASE("vertex colours on a textured quad: GL_MODULATE takes their colour and alpha in every mode",
+          "[cl][ref][textures]") {
+    // A file's part with vertex colours and a texture: the colour replaces the material's
+    // ambient and diffuse (glColorMaterial), its alpha is the lit alpha, and the texel
+    // modulates both. One colour at every corner, so flat's mean, Gouraud's and Phong's
+    // interpolation all give it; its blue (1) is not its alpha (0.4).
+    test::ScreenPlane sp;
+    for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        Scene s = scene_of(sp);
+        s.shading = shading;
+        s.lights = {head_on_light()};
+        Mesh m = quad(sp, 0, 0, 64, 64, {0, 0}, {1, 1});
+        m.colours.assign(4, glm::vec4(0.5f, 0.25f, 1.0f, 0.4f));
+        MeshPart part;
+        part.vertex_count = 4;
+        part.vertex_colours = true;
+        part.material.ambient = glm::vec4(0, 0, 0, 1);
+        part.material.texture = texture(2, 2, [](int, int) { return glm::vec4(0.8f, 0.8f, 0.8f, 0.5f); });
+        m.parts = {part};
+        Object o = test::object(std::move(m));
+        o.file_materials = true;
+        s.objects.push_back(o);
+        for (const auto& [device, f] : render_both(s)) {
+            INFO(device);
+            INFO("shading " << to_string(shading));
+            // Lit (n.L = 1, no ambient, no specular): the colour; times the texel:
+            // (0.4, 0.2, 0.8), alpha 0.4 x 0.5.
+            CHECK(close(pixel(f, 20, 20), glm::vec4(0.4f, 0.2f, 0.8f, 0.2f)));
+            CHECK(close(pixel(f, 45, 40), glm::vec4(0.4f, 0.2f, 0.8f, 0.2f)));
+        }
+    }
+}
+
 TEST_CASE("mip chain: box-filtered levels down to 1 x 1, laid out in SceneBuffers", "[ref][textures]") {
     // 5 x 1: levels 5 x 1, 2 x 1, 1 x 1; level 1 texel i = mean of texels 2i and 2i + 1
     // (the row index clamped), texel 4 unused; level 2 = mean of level 1's two.
