@@ -46,6 +46,15 @@ add_custom_command(
 add_library(clshade_objects OBJECT
   host/scene_buffers.cpp
   host/pipeline.cpp
+  host/render/async_batches.cpp
+  host/render/chained_batches.cpp
+  host/render/cl_renderer.cpp
+  host/render/interop.cpp
+  host/render/program_variants.cpp
+  host/render/read_back.cpp
+  host/render/uploaded_scene.cpp
+  host/render/view_drawer.cpp
+  host/render/warmup.cpp
   host/cl/device.cpp
   host/cl/program.cpp
   host/cl/program_cache.cpp

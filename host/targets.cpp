@@ -1,10 +1,11 @@
 // targets.cpp: outputs where the caller wants them: render_into() checks the targets,
 // and copies into them what the renderer left in the frames (the OpenCL renderer puts
-// every output with a target straight into it: pipeline.cpp); device targets are
-// checked here (pipeline.cpp fills them).
+// every output with a target straight into it: render/read_back.cpp); device targets
+// are checked here (read_back.cpp fills them).
 #include <cstring>
 
-#include "cl/cl.hpp"
+#include "render/device_rendering.hpp"
+#include "render/output_table.hpp"
 
 namespace clshade {
 namespace {
@@ -26,39 +27,24 @@ std::vector<Frame> Renderer::render_into(const std::vector<View>& views, const s
     const Outputs made = outputs();
     for (size_t i = 0; i < targets.size(); ++i) {
         const HostTargets& t = targets[i];
-        const std::pair<bool, const char*> asked[] = {{t.colour8 && !made.colour8, "colour8"},
-                                                      {t.colour && !made.colour, "colour"},
-                                                      {t.depth && !made.depth, "depth"},
-                                                      {t.triangle && !made.triangle, "triangle"},
-                                                      {t.object && !made.object, "object"},
-                                                      {t.eye_distance && !made.eye_distance, "eye_distance"},
-                                                      {t.normal_eye && !made.normal_eye, "normal_eye"},
-                                                      {t.normal_world && !made.normal_world, "normal_world"},
-                                                      {t.barycentric && !made.barycentric, "barycentric"},
-                                                      {t.coverage && !made.coverage, "coverage"},
-                                                      {t.sample_triangle && !made.sample_triangle, "sample_triangle"}};
-        for (const auto& [missing, name] : asked) {
-            if (missing) {
-                throw InputError("render_into: targets[" + std::to_string(i) + "]." + name +
-                                 ": the renderer does not make this output (RenderOptions::outputs)");
-            }
-        }
+        auto refuse = [&](const char* name) {
+            throw InputError("render_into: targets[" + std::to_string(i) + "]." + name +
+                             ": the renderer does not make this output (RenderOptions::outputs)");
+        };
+#define CLSHADE_OUTPUT_MADE(name, ...) \
+    if (t.name && !made.name) refuse(#name);
+        CLSHADE_OUTPUTS(CLSHADE_OUTPUT_MADE)
+#undef CLSHADE_OUTPUT_MADE
     }
-    std::vector<Frame> frames = render_batch_into(*this, views, targets);
+    // An OpenCL renderer puts the outputs that have a target straight into it.
+    detail::DeviceRendering* device = device_rendering();
+    std::vector<Frame> frames = device ? device->render_batch_into(views, targets) : render_batch(views);
     for (size_t i = 0; i < frames.size(); ++i) {
         Frame& f = frames[i];
         const HostTargets& t = targets[i];
-        move_into(f.colour8.pixels, t.colour8);
-        move_into(f.colour.pixels, t.colour);
-        move_into(f.depth.pixels, t.depth);
-        move_into(f.triangle, t.triangle);
-        move_into(f.object, t.object);
-        move_into(f.eye_distance.pixels, t.eye_distance);
-        move_into(f.normal_eye.pixels, t.normal_eye);
-        move_into(f.normal_world.pixels, t.normal_world);
-        move_into(f.barycentric.pixels, t.barycentric);
-        move_into(f.coverage.pixels, t.coverage);
-        move_into(f.sample_triangle, t.sample_triangle);
+#define CLSHADE_OUTPUT_MOVE(name, ...) move_into(pixels_of(f.name), t.name);
+        CLSHADE_OUTPUTS(CLSHADE_OUTPUT_MOVE)
+#undef CLSHADE_OUTPUT_MOVE
     }
     return frames;
 }
@@ -81,17 +67,10 @@ void check_device_targets(const DeviceTargets& targets, cl_context context, size
                             std::string("render_to_device: the ") + what + " buffer of view " + std::to_string(view),
                             "it needs " + std::to_string(bytes));
     };
-    check(targets.colour8, pixels * 4, "colour8");
-    check(targets.colour, pixels * 16, "colour");
-    check(targets.depth, pixels * 4, "depth");
-    check(targets.triangle, pixels * 4, "triangle");
-    check(targets.object, pixels * 4, "object");
-    check(targets.eye_distance, pixels * 4, "eye_distance");
-    check(targets.normal_eye, pixels * 16, "normal_eye");
-    check(targets.normal_world, pixels * 16, "normal_world");
-    check(targets.barycentric, pixels * 16, "barycentric");
-    check(targets.coverage, pixels * 4, "coverage");
-    check(targets.sample_triangle, pixels * size_t(samples) * 4, "sample_triangle");
+#define CLSHADE_OUTPUT_CHECK(name, on, frame_t, host_t, device_t, channels, per_sample) \
+    check(targets.name, output_count(pixels, samples, per_sample) * sizeof(device_t), #name);
+    CLSHADE_OUTPUTS(CLSHADE_OUTPUT_CHECK)
+#undef CLSHADE_OUTPUT_CHECK
 }
 
 }  // namespace clshade

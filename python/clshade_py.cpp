@@ -46,28 +46,52 @@ py::array_t<float> image(Image&& img) {
     return adopt(std::move(img.pixels), shape);
 }
 
-// The frame's outputs as numpy arrays that take over its memory (no copy), and its
-// counts; `f` is left without pixels.
+// An output's elements, and its numpy shape: an image's (H, W[, C]); ids (H, W), and
+// (H, W, samples) per sample.
+template <typename I>
+auto& pixels_of(I& image) {
+    return image.pixels;
+}
+Ids& pixels_of(Ids& ids) { return ids; }
+template <typename I>
+std::vector<py::ssize_t> output_shape(const I& image, int, int, bool) {
+    return image_shape(image);
+}
+std::vector<py::ssize_t> output_shape(const Ids& ids, int w, int h, bool per_sample) {
+    if (!per_sample) return {h, w};
+    return {h, w, py::ssize_t(ids.size()) / std::max<py::ssize_t>(1, py::ssize_t(w) * h)};
+}
+
+// The frame's width and height: its image outputs' (0 when it has none).
+std::pair<int, int> frame_size(const Frame& f) {
+    int w = 0, h = 0;
+    auto take = [&](const auto& image) {
+        if constexpr (!std::is_same_v<std::decay_t<decltype(image)>, Ids>) {
+            if (image.width) w = image.width, h = image.height;
+        }
+    };
+#define CLSHADE_OUTPUT_SIZE(name, ...) take(f.name);
+    CLSHADE_OUTPUTS(CLSHADE_OUTPUT_SIZE)
+#undef CLSHADE_OUTPUT_SIZE
+    return {w, h};
+}
+
+// Output `name` into d as a numpy array that takes over its memory (no copy), if made.
+template <typename I>
+void put_output(py::dict& d, const char* name, I& image, int w, int h, bool per_sample) {
+    if (pixels_of(image).empty()) return;
+    std::vector<py::ssize_t> shape = output_shape(image, w, h, per_sample);
+    d[name] = adopt(std::move(pixels_of(image)), std::move(shape));
+}
+
+// The frame's outputs as numpy arrays, and its counts; `f` is left without pixels.
 py::dict frame_dict(Frame&& f) {
     py::dict d;
-    int w = 0, h = 0;
-    for (const Image* i : {&f.colour, &f.depth, &f.eye_distance, &f.coverage})
-        if (i->width) w = i->width, h = i->height;
-    if (!w && f.colour8.width) w = f.colour8.width, h = f.colour8.height;
-    if (!f.colour.pixels.empty()) d["colour"] = image(std::move(f.colour));
-    if (!f.colour8.pixels.empty()) d["colour8"] = adopt(std::move(f.colour8.pixels), image_shape(f.colour8));
-    if (!f.depth.pixels.empty()) d["depth"] = image(std::move(f.depth));
-    if (!f.triangle.empty()) d["triangle"] = adopt(std::move(f.triangle), {h, w});
-    if (!f.object.empty()) d["object"] = adopt(std::move(f.object), {h, w});
-    if (!f.eye_distance.pixels.empty()) d["eye_distance"] = image(std::move(f.eye_distance));
-    if (!f.normal_eye.pixels.empty()) d["normal_eye"] = image(std::move(f.normal_eye));
-    if (!f.normal_world.pixels.empty()) d["normal_world"] = image(std::move(f.normal_world));
-    if (!f.barycentric.pixels.empty()) d["barycentric"] = image(std::move(f.barycentric));
-    if (!f.coverage.pixels.empty()) d["coverage"] = image(std::move(f.coverage));
-    if (!f.sample_triangle.empty()) {
-        const py::ssize_t n = py::ssize_t(f.sample_triangle.size()) / std::max<py::ssize_t>(1, py::ssize_t(w) * h);
-        d["sample_triangle"] = adopt(std::move(f.sample_triangle), {h, w, n});
-    }
+    const auto [w, h] = frame_size(f);
+#define CLSHADE_OUTPUT_PUT(name, on, frame_t, host_t, device_t, channels, per_sample) \
+    put_output(d, #name, f.name, w, h, per_sample);
+    CLSHADE_OUTPUTS(CLSHADE_OUTPUT_PUT)
+#undef CLSHADE_OUTPUT_PUT
     if (f.stats.stage_times) {
         py::dict ms;
         for (const auto& [stage, t] : f.stats.stage_ms) ms[py::str(stage)] = t;
@@ -82,17 +106,9 @@ py::dict frame_dict(Frame&& f) {
 
 Outputs outputs_from(const std::vector<std::string>& names) {
     static const std::pair<const char*, bool Outputs::*> kNames[] = {
-        {"colour", &Outputs::colour},
-        {"colour8", &Outputs::colour8},
-        {"depth", &Outputs::depth},
-        {"triangle", &Outputs::triangle},
-        {"object", &Outputs::object},
-        {"eye_distance", &Outputs::eye_distance},
-        {"normal_eye", &Outputs::normal_eye},
-        {"normal_world", &Outputs::normal_world},
-        {"barycentric", &Outputs::barycentric},
-        {"coverage", &Outputs::coverage},
-        {"sample_triangle", &Outputs::sample_triangle},
+#define CLSHADE_OUTPUT_NAME(name, ...) {#name, &Outputs::name},
+        CLSHADE_OUTPUTS(CLSHADE_OUTPUT_NAME)
+#undef CLSHADE_OUTPUT_NAME
     };
     Outputs o = Outputs::none();
     for (const std::string& n : names) {
@@ -145,25 +161,12 @@ FrameOutput output_of(std::vector<T>& v, std::vector<py::ssize_t> shape) {
     return FrameOutput{v.data(), v.size() * sizeof(T), py::dtype::of<T>(), std::move(shape), [&v] { v = {}; }};
 }
 
-FrameOutput image_output(Image& img) { return output_of(img.pixels, image_shape(img)); }
-
 // The frame's output `name`, or no data (an unknown name: data null, shape empty).
 FrameOutput frame_output(Frame& f, const std::string& name, int width, int height) {
-    if (name == "colour") return image_output(f.colour);
-    if (name == "colour8") return output_of(f.colour8.pixels, image_shape(f.colour8));
-    if (name == "depth") return image_output(f.depth);
-    if (name == "triangle") return output_of(f.triangle, {height, width});
-    if (name == "object") return output_of(f.object, {height, width});
-    if (name == "eye_distance") return image_output(f.eye_distance);
-    if (name == "normal_eye") return image_output(f.normal_eye);
-    if (name == "normal_world") return image_output(f.normal_world);
-    if (name == "barycentric") return image_output(f.barycentric);
-    if (name == "coverage") return image_output(f.coverage);
-    if (name == "sample_triangle") {
-        const py::ssize_t n =
-            py::ssize_t(f.sample_triangle.size()) / std::max<py::ssize_t>(1, py::ssize_t(width) * height);
-        return output_of(f.sample_triangle, {height, width, n});
-    }
+#define CLSHADE_OUTPUT_OF(name_, on, frame_t, host_t, device_t, channels, per_sample) \
+    if (name == #name_) return output_of(pixels_of(f.name_), output_shape(f.name_, width, height, per_sample));
+    CLSHADE_OUTPUTS(CLSHADE_OUTPUT_OF)
+#undef CLSHADE_OUTPUT_OF
     return FrameOutput{};
 }
 
@@ -186,8 +189,7 @@ py::list frames_into(std::vector<Frame>& frames, const py::list& targets) {
         if (!py::isinstance<py::dict>(targets[i]))
             throw py::type_error(where + ": expected a dict of output name -> array");
         Frame& f = frames[i];
-        const int w = std::max({f.colour.width, f.colour8.width, f.depth.width, f.coverage.width});
-        const int h = std::max({f.colour.height, f.colour8.height, f.depth.height, f.coverage.height});
+        const auto [w, h] = frame_size(f);
         for (const auto& [key, value] : targets[i].cast<py::dict>()) {
             const std::string name = py::str(key), at = where + "[\"" + name + "\"]";
             FrameOutput from = frame_output(f, name, w, h);
@@ -242,17 +244,11 @@ PYBIND11_MODULE(_clshade, m) {
              [](const Renderer& r) {
                  std::string outputs;
                  const Outputs o = r.outputs();
-                 const std::pair<bool, const char*> all[] = {{o.colour, "colour"},
-                                                             {o.colour8, "colour8"},
-                                                             {o.depth, "depth"},
-                                                             {o.triangle, "triangle"},
-                                                             {o.object, "object"},
-                                                             {o.eye_distance, "eye_distance"},
-                                                             {o.normal_eye, "normal_eye"},
-                                                             {o.normal_world, "normal_world"},
-                                                             {o.barycentric, "barycentric"},
-                                                             {o.coverage, "coverage"},
-                                                             {o.sample_triangle, "sample_triangle"}};
+                 const std::pair<bool, const char*> all[] = {
+#define CLSHADE_OUTPUT_ON(name, ...) {o.name, #name},
+                     CLSHADE_OUTPUTS(CLSHADE_OUTPUT_ON)
+#undef CLSHADE_OUTPUT_ON
+                 };
                  for (const auto& [on, name] : all)
                      if (on) outputs += std::string(outputs.empty() ? "" : ", ") + "'" + name + "'";
                  return "Renderer(device='" + r.device_name() + "', outputs=[" + outputs + "])";

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "clshade/errors.hpp"
-#include "clshade/interop.hpp"
+#include "clshade/renderer.hpp"
 
 namespace clshade {
 
@@ -49,18 +49,14 @@ bool keep_program_binary(const std::shared_ptr<const cl::Program>& program, bool
 // Was a shared_program() loaded from the program cache (for tests)?
 bool program_from_cache(const std::shared_ptr<const cl::Program>& program);
 
-// render_to_device: throws InputError if a target of view `view` (of `pixels` pixels at
-// `samples` samples) is smaller than its output, DeviceError if it is not a buffer.
-// A caller's buffer: InputError "<name> belongs to another OpenCL context than the
-// renderer's" or "<name> has N bytes; <needs>" unless it is on `context` and holds
-// `bytes`; DeviceError if it is not a buffer.
-void check_caller_buffer(cl_mem buffer, cl_context context, size_t bytes, const std::string& name,
-                         const std::string& needs);
-// A target of another context than `context` is an InputError too.
-void check_device_targets(const DeviceTargets& targets, cl_context context, size_t pixels, int samples, size_t view);
-// render_into's batch: an OpenCL renderer puts the outputs that have a target straight
-// into it (the frames keep their sizes and no pixels); any other renders the batch.
-std::vector<Frame> render_batch_into(Renderer& renderer, const std::vector<View>& views,
-                                     const std::vector<HostTargets>& targets);
+// Run f, turning OpenCL C++ exceptions into DeviceError naming the call.
+template <typename F>
+void cl_guard(F&& f) {
+    try {
+        f();
+    } catch (const cl::Error& e) {
+        throw cl_failure(e.what(), e.err());
+    }
+}
 
 }  // namespace clshade

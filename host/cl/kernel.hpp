@@ -113,6 +113,14 @@ void fill_zero(Queue& q, DeviceArray<T>& array, size_t count) {
     q.queue.enqueueFillBuffer(array.buffer(), cl_uint(0), 0, round_up(count * sizeof(T), 4));
 }
 
+// `data` into `to`, grown to hold it. With CL_FALSE, `data` must stay alive until the
+// queue has finished.
+template <typename T>
+void write_array(Queue& q, DeviceArray<T>& to, const std::vector<T>& data, cl_bool blocking) {
+    to.reserve(q.context, data.size());
+    if (!data.empty()) q.queue.enqueueWriteBuffer(to.buffer(), blocking, 0, data.size() * sizeof(T), data.data());
+}
+
 // Work-group size of 1-D kernels over items unless the caller or the kernel names one.
 constexpr size_t kDefaultLocalSize = 64;
 

@@ -1,6 +1,8 @@
 // view_arrays.cpp: what each buffer between the stages holds room for.
 #include "stages/view_arrays.hpp"
 
+#include "render/output_table.hpp"
+
 #include <algorithm>
 
 namespace clshade {
@@ -42,20 +44,18 @@ void ViewArrays::each(const ClsView& view, const Capacities& room, const Outputs
     f("tile_counts", tile_counts, tiles);
     f("tile_start", tile_start, tiles);
     f("tile_pieces", tile_pieces, room.pairs);
-    f("depth", depth, want.depth ? pixels : 0);
-    f("triangle", triangle, pixels);
     f("tile_stats", tile_stats, tiles * 2);
     f("visible", visible, triangles);
     f("tri_shade", tri_shade, triangles * view.shade_stride);
-    f("colour", colour, want.colour ? pixels : 0);
-    f("colour8", colour8, want.colour8 ? pixels : 0);
-    f("object", object, want.object ? pixels : 0);
-    f("eye_distance", eye_distance, want.eye_distance ? pixels : 0);
-    f("normal_eye", normal_eye, want.normal_eye ? pixels : 0);
-    f("normal_world", normal_world, want.normal_world ? pixels : 0);
-    f("barycentric", barycentric, want.barycentric ? pixels : 0);
-    f("coverage", coverage, want.coverage ? pixels : 0);
-    f("sample_triangle", sample_triangle, want.sample_triangle && view.samples > 1 ? pixels * view.samples : 0);
+    auto outputs = [&](const char* name, auto& array, bool wanted, bool per_sample) {
+        if (static_cast<const void*>(&array) == &triangle) wanted = true;  // the raster's
+        if (per_sample && view.samples == 1) wanted = false;               // `triangle` serves
+        f(name, array, wanted ? output_count(pixels, view.samples, per_sample) : 0);
+    };
+#define CLSHADE_OUTPUT_ROOM(name, on, frame_t, host_t, device_t, channels, per_sample) \
+    outputs(#name, name, want.name, per_sample);
+    CLSHADE_OUTPUTS(CLSHADE_OUTPUT_ROOM)
+#undef CLSHADE_OUTPUT_ROOM
 }
 
 void ViewArrays::reserve(const cl::Context& c, const ClsView& view, const Capacities& room, const Outputs& want,

@@ -2,7 +2,7 @@
 // arrive with the scene; ViewArrays are written and read within one view (its objects
 // and lights too), reserved in one place, reserve(), from the view's sizes and the two
 // capacities that grow when a view needs more. A renderer with two views in flight
-// has two sets of ViewArrays (pipeline.cpp).
+// has two sets of ViewArrays (render/view_drawer.hpp).
 #pragma once
 
 #include "cl/kernel.hpp"
@@ -70,22 +70,20 @@ struct ViewArrays {
     // Bin's scratch (BinStage reserves it): chunks x tiles counts, then each chunk's
     // cursor in each tile; the scan's block sums; its total, the pairs the view needed.
     DeviceArray<cl_uint> chunk_counts, block_sums, pairs_needed;
-    DeviceArray<cl_float> depth;        // raster: window depth per pixel (when an output)
-    DeviceArray<cl_uint> triangle;      // raster -> shade: the visible triangle per pixel
     DeviceArray<cl_uint> tile_stats;    // raster: fragments and covered pixels per tile
     DeviceArray<cl_uchar> visible;      // raster -> shade_triangles: owns a pixel (a byte per triangle)
     DeviceArray<cls_float4> tri_shade;  // shade_triangles -> shade_pixels: view.shade_stride per triangle
-    DeviceArray<cls_float4> colour;     // the outputs asked for (others stay at 16 bytes)
-    DeviceArray<cl_uchar4> colour8;
+    // The outputs (CLSHADE_OUTPUTS), each with room where asked for (else 16 bytes).
+    // Two serve the stages too: raster writes the visible triangle per pixel into
+    // `triangle` (always) and, where asked for, the window depth into `depth`; at one
+    // sample, `triangle` is the per-sample output (`sample_triangle` stays empty).
+#define CLSHADE_OUTPUT_ARRAY(name, on, frame_t, host_t, device_t, ...) DeviceArray<device_t> name;
+    CLSHADE_OUTPUTS(CLSHADE_OUTPUT_ARRAY)
+#undef CLSHADE_OUTPUT_ARRAY
     // Set for one view, where its 8-bit colour goes instead of colour8: the frame's own
-    // memory (a CL_MEM_USE_HOST_PTR buffer; the renderer decides, pipeline.cpp).
+    // memory (a CL_MEM_USE_HOST_PTR buffer; render/read_back.hpp, direct_colour8).
     cl::Buffer colour8_host;
     const cl::Buffer& colour8_target() const { return colour8_host() ? colour8_host : colour8.buffer(); }
-    DeviceArray<cl_uint> object;
-    DeviceArray<cl_float> eye_distance;
-    DeviceArray<cls_float4> normal_eye, normal_world, barycentric;
-    DeviceArray<cl_float> coverage;
-    DeviceArray<cl_uint> sample_triangle;  // pixels x samples (several samples per pixel only)
 
     void reserve(const cl::Context& context, const ClsView& view, const Capacities& room, const Outputs& want,
                  const ViewNeeds& needs);

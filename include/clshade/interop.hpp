@@ -18,19 +18,18 @@
 namespace clshade {
 
 // Buffers on the renderer's context that render_to_device() fills, so that results stay
-// on the device; null: not wanted. Per pixel (row 0 at the top, as the Frame), in bytes:
-//   colour8 4 (RGBA8)       colour 16 (float RGBA)   depth 4 (float)
-//   triangle 4 (uint)       object 4 (uint)          eye_distance 4 (float)
-//   normal_eye, normal_world, barycentric 16 (float4: x, y, z, 0 - OpenCL C's float3
-//   and float4 arrays both have this layout)
-//   coverage 4 (float)      sample_triangle 4 per sample (uint, pixel * samples + s)
+// on the device; null: not wanted. Per pixel (row 0 at the top, as the Frame), each
+// holds an element of the output's device type in CLSHADE_OUTPUTS (clshade/outputs.hpp):
+// 16 bytes for cls_float4 (float RGBA, or x, y, z, 0 for the three-channel outputs:
+// OpenCL C's float3 and float4 arrays both have this layout), 4 for the others, and
+// sample_triangle one per sample (pixel * samples + s).
 // A buffer smaller than its output is an InputError naming it. The fill is a copy on the
 // device; on devices that share host memory (PoCL), targets made with
 // CL_MEM_USE_HOST_PTR are the caller's own memory, and mapping them is free.
 struct DeviceTargets {
-    cl_mem colour8 = nullptr, colour = nullptr, depth = nullptr, triangle = nullptr, object = nullptr,
-           eye_distance = nullptr, normal_eye = nullptr, normal_world = nullptr, barycentric = nullptr,
-           coverage = nullptr, sample_triangle = nullptr;
+#define CLSHADE_OUTPUT_BUFFER(name, ...) cl_mem name = nullptr;
+    CLSHADE_OUTPUTS(CLSHADE_OUTPUT_BUFFER)
+#undef CLSHADE_OUTPUT_BUFFER
 };
 
 // A render enqueued by render_to_device() or the event form of render_async().

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "clshade/image.hpp"
+#include "clshade/outputs.hpp"
 #include "clshade/scene.hpp"
 
 namespace clshade {
@@ -28,34 +29,6 @@ struct DeviceInfo {
 
 // Every device of every platform. Throws DeviceError when OpenCL itself fails.
 std::vector<DeviceInfo> list_devices();
-
-// What render() returns; each output costs a copy from the device.
-struct Outputs {
-    bool colour = true;            // Frame::colour, RGBA float
-    bool colour8 = false;          // Frame::colour8, RGBA 8-bit (a quarter of the bytes)
-    bool depth = true;             // Frame::depth
-    bool triangle = true;          // Frame::triangle
-    bool object = false;           // Frame::object
-    bool eye_distance = false;     // Frame::eye_distance
-    bool normal_eye = false;       // Frame::normal_eye
-    bool normal_world = false;     // Frame::normal_world
-    bool barycentric = false;      // Frame::barycentric
-    bool coverage = false;         // Frame::coverage
-    bool sample_triangle = false;  // Frame::sample_triangle
-
-    // Nothing (then set the fields wanted), or everything.
-    static Outputs none() {
-        Outputs o;
-        o.colour = o.depth = o.triangle = false;
-        return o;
-    }
-    static Outputs all() {
-        Outputs o;
-        o.colour8 = o.object = o.eye_distance = o.normal_eye = o.normal_world = o.barycentric = o.coverage =
-            o.sample_triangle = true;
-        return o;
-    }
-};
 
 struct RenderOptions {
     // Work-group size of the per-vertex, per-triangle and per-pixel kernels; 0 = 64
@@ -95,25 +68,12 @@ struct RenderStats {
     bool stage_times = false;
 };
 
+// One render's outputs (CLSHADE_OUTPUTS, clshade/outputs.hpp: each empty when not made)
+// and counters.
 struct Frame {
-    Image colour;                    // RGBA float, clamped to [0,1]
-    Image8 colour8;                  // RGBA 8-bit: to_8bit(colour)
-    Image depth;                     // one channel, window depth in [0,1], 1 where uncovered
-    std::vector<uint32_t> triangle;  // per pixel: scene-order triangle index, or 0xFFFFFFFF
-    std::vector<uint32_t> object;    // per pixel: object index, or 0xFFFFFFFF (exact, 32 bits)
-    // Where a triangle covers the pixel centre (0 elsewhere): the distance from the eye
-    // to the point (1 channel); the unit normal lighting used there, in eye and in world
-    // space (3 channels; negated on back faces under two-sided lighting); the
-    // perspective-correct barycentric weights of the triangle's vertices v0, v1, v2
-    // (3 channels, summing to 1).
-    Image eye_distance, normal_eye, normal_world, barycentric;
-    // One channel: the fraction of the pixel's samples that a triangle owns (1 or 0 at one
-    // sample per pixel): a matte. Every output above but colour is the pixel centre's,
-    // whatever the samples.
-    Image coverage;
-    // Per pixel, per sample (pixel * samples + s, in the pattern's order): the triangle
-    // that owns the sample, or 0xFFFFFFFF (at one sample: the same as `triangle`).
-    std::vector<uint32_t> sample_triangle;
+#define CLSHADE_OUTPUT_IMAGE(name, on, frame_t, ...) frame_t name;
+    CLSHADE_OUTPUTS(CLSHADE_OUTPUT_IMAGE)
+#undef CLSHADE_OUTPUT_IMAGE
     RenderStats stats;
 };
 
@@ -128,22 +88,10 @@ struct View {
 // render concurrently on distinct threads (each owns its queue; renderers opened on the
 // caller's context must be given distinct queues). Scenes and meshes are never changed
 // by rendering: one Scene (and its shared meshes) may be uploaded to several renderers.
-// Memory of the caller's where render_into() puts a view's outputs, each laid out as the
-// Frame's: width * height elements, of 4 channels for the colours, 3 for the normals and
-// barycentrics, and `samples` for sample_triangle. A null pointer leaves that output in
-// the Frame; a target for an output the renderer does not make (RenderOptions::outputs)
-// is an InputError.
-struct HostTargets {
-    unsigned char* colour8 = nullptr;
-    float* colour = nullptr;
-    float* depth = nullptr;
-    uint32_t* triangle = nullptr;
-    uint32_t* object = nullptr;
-    float* eye_distance = nullptr;
-    float *normal_eye = nullptr, *normal_world = nullptr, *barycentric = nullptr;
-    float* coverage = nullptr;
-    uint32_t* sample_triangle = nullptr;
-};
+
+namespace detail {
+class DeviceRendering;
+}
 
 class Renderer {
   public:
@@ -201,6 +149,10 @@ class Renderer {
     std::vector<Frame> render_into(const std::vector<View>& views, const std::vector<HostTargets>& targets);
     // Outputs that stay on the device, and renders chained to the caller's OpenCL work
     // by events: clshade/interop.hpp (render_to_device, render_async with a wait list).
+
+    // Not for callers: how the functions of clshade/interop.hpp, render_into and warmup()
+    // reach an OpenCL renderer (null: the reference renderer).
+    virtual detail::DeviceRendering* device_rendering() { return nullptr; }
 };
 
 // Open a renderer: "cpu" (first OpenCL CPU device), "gpu" (first GPU), "P:D" (platform
