@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
-"""plot.py: bench/results.csv -> bench/results.png (needs matplotlib).
+"""plot.py [CSV] [PNG]: bench/results.csv -> bench/plot-latest.png by default (needs
+matplotlib). The default output is ignored by git; the committed plot of the run of
+record is made with `plot.py bench/RESULTS.csv bench/RESULTS.png` (bench/RESULTS.md).
 
 Left: ms per frame of clshade and Mesa llvmpipe for every 1080p scene and shading
 mode, from one bench run. Right: the scaling rows (clshade only)."""
@@ -12,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 src = sys.argv[1] if len(sys.argv) > 1 else "bench/results.csv"
-out = sys.argv[2] if len(sys.argv) > 2 else "bench/results.png"
+out = sys.argv[2] if len(sys.argv) > 2 else "bench/plot-latest.png"
 rows = list(csv.DictReader(open(src)))
 
 
