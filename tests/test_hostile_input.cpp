@@ -259,6 +259,14 @@ TEST_CASE("jobs files are validated like scene files, with JSON paths", "[cli][h
     CHECK(r.output.find("jobs[1].output: ") != std::string::npos);
     CHECK(r.output.find("0.png\" is also written by jobs[0] (frame 0)") != std::string::npos);
     CHECK_FALSE(fs::exists(dir() / "twice"));
+    // A long output folder: the path is cut in the middle, and the file name stays.
+    const fs::path deep = dir() / std::string(200, 'd');
+    Run long_dir = test::run_cli("batch \"" + twice + "\" -o \"" + deep.string() + "\" --device reference");
+    INFO(long_dir.output);
+    CHECK(long_dir.code == 2);
+    CHECK(long_dir.output.find("dddd...dddd") != std::string::npos);
+    CHECK(long_dir.output.find("/a/./0.png\" (") != std::string::npos);
+    CHECK(long_dir.output.find("is also written by jobs[0] (frame 0)") != std::string::npos);
 }
 
 TEST_CASE("a render that covers no pixel warns, and fails with --strict", "[cli][hostile]") {

@@ -3,7 +3,10 @@
 // kernel whose signature drifted from the host's (a renamed, retyped or no longer const
 // argument) is refused with both spellings, not run with its arguments in the wrong
 // places. And renderers on one context share one built program.
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -79,6 +82,32 @@ TEST_CASE("a kernel whose signature drifted from the host's is refused when the 
     }
 }
 
+// What f() writes to the process's stderr (file descriptor 2), which goes on afterwards.
+template <typename F>
+std::string capture_stderr(F&& f) {
+    std::fflush(stderr);
+    FILE* file = std::tmpfile();
+    REQUIRE(file);
+    const int saved = dup(2);
+    REQUIRE(dup2(fileno(file), 2) == 2);
+    try {
+        f();
+    } catch (...) {
+        dup2(saved, 2);
+        close(saved);
+        std::fclose(file);
+        throw;
+    }
+    std::fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    std::string text;
+    std::rewind(file);
+    for (int c; (c = std::fgetc(file)) != EOF;) text += char(c);
+    std::fclose(file);
+    return text;
+}
+
 TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
     REQUIRE_CL(test::cl_renderer());
     cl::Device device = clshade::select_device("cpu");
@@ -87,31 +116,48 @@ TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
     INFO("CLS_TEXTURES " << textures);
     cl::Program built = clshade::build_program(context, device, 16, 16, textures);
     // The same source, with a comment naming this run so that no driver cache has the
-    // build: with clshade's options (PoCL's warnings off: program.cpp) the log is empty
-    // of warnings, and with warnings on every one is a note of PoCL's on a float16
-    // passed without AVX-512.
+    // build, and a #warning of its own: with clshade's options (PoCL's warnings off:
+    // program.cpp) the build says no warning, not even that one; with warnings on it says
+    // that one (so warnings are on, and are seen, on this device), and any other is a
+    // note of PoCL's on a float16 passed without AVX-512. PoCL 3.1 prints only clang's
+    // count of warnings ("1 warning generated."), not their text: the count must then be
+    // the probe's alone.
     const std::string stamp = std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
     const std::string source = built.getInfo<CL_PROGRAM_SOURCE>();
+    // The build log and what the build printed on stderr (PoCL prints the compiler's
+    // warnings there, not into the log).
     auto build_log = [&](const std::string& options, const char* run) {
-        cl::Program program(context, "/* build " + stamp + run + " */\n" + source);
-        program.build(std::vector<cl::Device>{device}, options.c_str());
-        return program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device);
+        cl::Program program(context, "/* build " + stamp + run + " */\n#warning clshade test probe\n" + source);
+        const std::string printed = capture_stderr([&] { program.build({device}, options.c_str()); });
+        return program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device) + printed;
     };
     std::string options = built.getBuildInfo<CL_PROGRAM_BUILD_OPTIONS>(device);
     const std::string quiet = build_log(options, "quiet");
     INFO(quiet);
     CHECK(quiet.find("warning") == std::string::npos);
     if (size_t at = options.find(" -w"); at != std::string::npos) options.erase(at, 3);
-    std::istringstream log(build_log(options, "loud"));
-    int notes = 0;
+    const std::string loud = build_log(options, "loud");
+    INFO(loud);
+    std::istringstream log(loud);
+    int probes = 0, abi_notes = 0, generated = -1;  // generated: clang's "N warning(s) generated."
     for (std::string line; std::getline(log, line);) {
-        if (line.find("warning:") == std::string::npos) continue;
         INFO(line);
-        CHECK(line.find("changes the ABI") != std::string::npos);
-        ++notes;
+        if (line.find("warning generated.") != std::string::npos ||
+            line.find("warnings generated.") != std::string::npos)
+            generated = std::atoi(line.c_str() + line.find_first_of("0123456789"));
+        if (line.find("warning:") == std::string::npos) continue;
+        if (line.find("clshade test probe") != std::string::npos)
+            ++probes;
+        else if (line.find("changes the ABI") != std::string::npos)
+            ++abi_notes;
+        else
+            FAIL_CHECK("a warning in the kernels");
     }
-    INFO(notes << " ABI notes");
-    SUCCEED();
+    // Warnings were seen (the probe's text, or clang's count of them), and the count is the
+    // probe's and the ABI notes' alone.
+    CHECK(probes + (generated >= 0) > 0);
+    CHECK(probes <= 1);
+    if (generated >= 0) CHECK(generated == 1 + abi_notes);
 }
 
 TEST_CASE("renderers on one context share the built program", "[cl][kernel-args]") {

@@ -11,6 +11,7 @@
 #include "scene_buffers.hpp"
 #include "scenes.hpp"
 #include "shared/coverage.h"
+#include "render/view_drawer.hpp"
 #include "stages/view_arrays.hpp"
 
 using namespace clshade;
@@ -218,20 +219,33 @@ TEST_CASE("16384 x 16384 at 16 samples: the memory is decided before anything is
     const DeviceMemory over = ViewArrays::need(view, room, samples, ViewNeeds{});
     CHECK(over.largest == pixels * 16 * 4);
     CHECK(over.largest_name == "sample_triangle");
+    const std::string refusal = "16384 x 16384 view at 16 sample(s) per pixel needs ";
+    const std::string largest = "the largest buffer, sample_triangle, 16384 MiB";
+    // The decision, against a device of 8 GiB with 2 GiB buffers (any machine) ...
+    DeviceFacts small;
+    small.name = "a small device";
+    small.global_memory = uint64_t(8) << 30;
+    small.max_buffer = uint64_t(2) << 30;
+    CHECK_THROWS_WITH(check_view_memory(view, over, small),
+                      Catch::Contains(refusal) && Catch::Contains(largest) &&
+                          Catch::Contains("a small device has 8192 MiB, at most 2048 MiB per buffer"));
+    CHECK_NOTHROW(check_view_memory(view, fits, DeviceFacts{"", false, false, fits.total, fits.largest}));
+    // ... and on this device, which refuses it (the view was decided before anything was
+    // allocated) unless it allows a 16 GiB buffer, and then renders it.
     RenderOptions o;
     o.outputs = samples;
     auto cl = test::cl_renderer(o);
     REQUIRE_CL(cl);
-    cl_ulong max_buffer = 0;
+    cl_ulong max_buffer = 0, global = 0;
     REQUIRE(clGetDeviceInfo(test::device()->device, CL_DEVICE_MAX_MEM_ALLOC_SIZE, sizeof max_buffer, &max_buffer,
                             nullptr) == CL_SUCCESS);
-    if (over.largest <= max_buffer) {
-        WARN("this device allows a " << (over.largest >> 30) << " GiB buffer: the refusal is not checked here");
-        return;
-    }
+    REQUIRE(clGetDeviceInfo(test::device()->device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof global, &global, nullptr) ==
+            CL_SUCCESS);
     cl->upload(s);
-    CHECK_THROWS_WITH(cl->render(), Catch::Contains("16384 x 16384 view at 16 sample(s) per pixel needs") &&
-                                        Catch::Contains("the largest buffer, sample_triangle, 16384 MiB"));
+    if (over.largest > max_buffer || over.total > global)
+        CHECK_THROWS_WITH(cl->render(), Catch::Contains(refusal) && Catch::Contains(largest));
+    else
+        CHECK(cl->render().sample_triangle.size() == pixels * 16);
 }
 
 TEST_CASE("the CLI: --samples, --coverage and their bad values", "[cl][multisample][cli]") {

@@ -131,7 +131,7 @@ void check_distinct_outputs(const BatchPlan& plan, const std::string& file) {
         auto [it, fresh] = writer.emplace(fs::path(path).lexically_normal().string(), f.index);
         if (fresh) return;
         const BatchFrame& other = plan.frames[it->second];
-        throw InputError(file + ": jobs[" + std::to_string(f.job) + "]." + what + ": " + quote(path) +
+        throw InputError(file + ": jobs[" + std::to_string(f.job) + "]." + what + ": " + quote_path(path) +
                          " is also written by jobs[" + std::to_string(other.job) + "] (frame " +
                          std::to_string(other.index) + "); every output needs a name of its own");
     };

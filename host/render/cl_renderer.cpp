@@ -15,7 +15,7 @@ class ClRenderer final : public Renderer, private detail::DeviceRendering {
   public:
     ClRenderer(cl::Context ctx, cl::Device dev, cl::CommandQueue queue, const RenderOptions& opt)
         : q_{std::move(ctx), std::move(dev), std::move(queue), opt.local_size},
-          device_(q_),
+          device_(DeviceFacts::of(q_)),
           programs_(q_, opt.lanes),
           outputs_(opt.outputs),
           texture_memory_(opt.texture_memory ? opt.texture_memory : device_.max_buffer),

@@ -6,13 +6,26 @@
 
 namespace clshade {
 
-DeviceFacts::DeviceFacts(const Queue& q)
-    : name(q.device.getInfo<CL_DEVICE_NAME>() + " (" +
-           cl::Platform(q.device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>() + ")"),
-      profiling((q.queue.getInfo<CL_QUEUE_PROPERTIES>() & CL_QUEUE_PROFILING_ENABLE) != 0),
-      host_unified_memory(q.device.getInfo<CL_DEVICE_HOST_UNIFIED_MEMORY>() == CL_TRUE),
-      global_memory(q.device.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>()),
-      max_buffer(q.device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>()) {}
+DeviceFacts DeviceFacts::of(const Queue& q) {
+    DeviceFacts d;
+    d.name = q.device.getInfo<CL_DEVICE_NAME>() + " (" +
+             cl::Platform(q.device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_NAME>() + ")";
+    d.profiling = (q.queue.getInfo<CL_QUEUE_PROPERTIES>() & CL_QUEUE_PROFILING_ENABLE) != 0;
+    d.host_unified_memory = q.device.getInfo<CL_DEVICE_HOST_UNIFIED_MEMORY>() == CL_TRUE;
+    d.global_memory = q.device.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
+    d.max_buffer = q.device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>();
+    return d;
+}
+
+void check_view_memory(const ClsView& view, const DeviceMemory& m, const DeviceFacts& device) {
+    if (m.total <= device.global_memory && m.largest <= device.max_buffer) return;
+    auto mib = [](uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; };
+    throw DeviceError("a " + std::to_string(view.width) + " x " + std::to_string(view.height) + " view at " +
+                      std::to_string(view.samples) + " sample(s) per pixel needs " + mib(m.total) +
+                      " of device memory (the largest buffer, " + m.largest_name + ", " + mib(m.largest) + "); " +
+                      device.name + " has " + mib(device.global_memory) + ", at most " + mib(device.max_buffer) +
+                      " per buffer");
+}
 
 ViewDrawer::ViewDrawer(Queue& q, const SceneArrays& scene, const DeviceFacts& device)
     : q_(q), scene_(scene), device_(device) {}
@@ -74,7 +87,7 @@ void ViewDrawer::enqueue(ViewJob& job, Queue& q) {
     q.events = &job.events;
     room_.guess_pairs(view);
     job.room = room_;
-    check_memory(job);
+    check_view_memory(view, ViewArrays::need(view, job.room, job.want, job.needs()), device_);
     if (!job.wait.empty()) q.queue.enqueueBarrierWithWaitList(&job.wait);
     job.wait.clear();
     write_array(q, a.objects, job.view.objects, CL_FALSE);
@@ -93,20 +106,6 @@ bool ViewDrawer::fits_twice(const ViewJob& job) const {
     Capacities room = room_;
     room.guess_pairs(job.view.params);
     return 2 * ViewArrays::need(job.view.params, room, job.want, job.needs()).total <= device_.global_memory;
-}
-
-// A view whose arrays cannot fit the device fails before anything is allocated, with
-// the memory it needs.
-void ViewDrawer::check_memory(const ViewJob& job) const {
-    const ClsView& view = job.view.params;
-    const DeviceMemory m = ViewArrays::need(view, job.room, job.want, job.needs());
-    if (m.total <= device_.global_memory && m.largest <= device_.max_buffer) return;
-    auto mib = [](uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; };
-    throw DeviceError("a " + std::to_string(view.width) + " x " + std::to_string(view.height) + " view at " +
-                      std::to_string(view.samples) + " sample(s) per pixel needs " + mib(m.total) +
-                      " of device memory (the largest buffer, " + m.largest_name + ", " + mib(m.largest) + "); " +
-                      device_.name + " has " + mib(device_.global_memory) + ", at most " + mib(device_.max_buffer) +
-                      " per buffer");
 }
 
 Queue& ViewDrawer::own_queue(std::optional<Queue>& q) {

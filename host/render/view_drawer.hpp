@@ -16,12 +16,17 @@ namespace clshade {
 
 // What the renderer knows of its device.
 struct DeviceFacts {
-    explicit DeviceFacts(const Queue& q);
-    std::string name;          // "<device> (<platform>)"
-    bool profiling;            // the queue records stage times
-    bool host_unified_memory;  // the device's memory is the host's (direct_colour8)
-    uint64_t global_memory, max_buffer;
+    std::string name;                  // "<device> (<platform>)"
+    bool profiling = false;            // the queue records stage times
+    bool host_unified_memory = false;  // the device's memory is the host's (direct_colour8)
+    uint64_t global_memory = 0, max_buffer = 0;
+
+    static DeviceFacts of(const Queue& q);
 };
+
+// A view whose arrays (`need`) cannot fit `device` fails before anything is allocated:
+// DeviceError with the memory it needs.
+void check_view_memory(const ClsView& view, const DeviceMemory& need, const DeviceFacts& device);
 
 class ViewDrawer {
   public:
@@ -52,7 +57,6 @@ class ViewDrawer {
     void enqueue(ViewJob& job, Queue& q);
     bool fits(const ViewJob& job) { return room_.fit(job.room, job.st.extra_pieces, job.pairs); }
     bool fits_twice(const ViewJob& job) const;
-    void check_memory(const ViewJob& job) const;
     Queue& own_queue(std::optional<Queue>& q);
 
     Queue& q_;

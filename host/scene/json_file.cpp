@@ -23,6 +23,13 @@ std::string quote(const std::string& value) {
     return "\"" + value.substr(0, kShown) + "\"... (" + std::to_string(value.size()) + " characters)";
 }
 
+std::string quote_path(const std::string& path) {
+    constexpr size_t kWhole = 160, kHead = 48, kTail = 96;
+    if (path.size() <= kWhole) return "\"" + path + "\"";
+    return "\"" + path.substr(0, kHead) + "..." + path.substr(path.size() - kTail) + "\" (" +
+           std::to_string(path.size()) + " characters)";
+}
+
 std::string read_text_file(const std::string& path, const std::string& what, size_t limit) {
     // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
     int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);

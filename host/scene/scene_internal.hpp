@@ -23,6 +23,10 @@ std::string read_text_file(const std::string& path, const std::string& what, siz
 // A value in double quotes for a message, cut after 64 characters (with its length) so
 // that a huge value cannot make a huge message.
 std::string quote(const std::string& value);
+// A path in double quotes for a message: whole up to 160 characters, else cut in the
+// middle (with its length), keeping its first 48 and its last 96 characters (its file
+// name, where that is shorter).
+std::string quote_path(const std::string& path);
 
 // f(), an InputError from it given the prefix `prefix` (a file name, a JSON path) and ": ".
 template <typename F>

@@ -182,12 +182,12 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
             blend += (blend.empty() ? "" : ", ") + quote(r.material);
         if (r.path.empty()) continue;
         if (!r.has_uvs) {
-            mesh.warnings.push_back(model + ": " + material + " has the texture " + quote(r.path) +
+            mesh.warnings.push_back(model + ": " + material + " has the texture " + quote_path(r.path) +
                                     " but its mesh has no texture coordinates; it renders untextured");
             continue;
         }
         if (r.embedded == kEmbeddedTooLarge) {
-            mesh.warnings.push_back(model + ": " + material + ": its embedded texture " + quote(r.path) +
+            mesh.warnings.push_back(model + ": " + material + ": its embedded texture " + quote_path(r.path) +
                                     " is larger than " + std::to_string(kMaxTextureSize) +
                                     " texels on a side or 256 MiB and is not read; "
                                     "it renders untextured");
@@ -200,7 +200,7 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
             if (spelt.compare(0, 7, "file://") == 0) spelt = spelt.substr(7);
             const bool relative = fs::path(spelt).is_relative();
             if (!confined(relative ? root / spelt : fs::path(spelt), root, file) || !relative) {
-                mesh.warnings.push_back(model + ": " + material + ": its texture " + quote(r.path) + " (" + file +
+                mesh.warnings.push_back(model + ": " + material + ": its texture " + quote_path(r.path) + " (" + file +
                                         ") is outside the model's folder " + root.string() +
                                         " and is not read (a model may only refer to files inside its own folder); "
                                         "it renders untextured");
@@ -227,15 +227,15 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
             if (t) {
                 t->wrap_s = r.wrap_s;
                 t->wrap_t = r.wrap_t;
-                t->source = r.embedded >= 0 ? model + ": embedded texture " + quote(r.path) : file;
+                t->source = r.embedded >= 0 ? model + ": embedded texture " + quote_path(r.path) : file;
                 if (!downscaled.empty()) {
                     mesh.warnings.push_back(model + ": " + material + ": its texture " +
-                                            (r.embedded >= 0 ? "(embedded) " + quote(r.path) : file) + ": " +
+                                            (r.embedded >= 0 ? "(embedded) " + quote_path(r.path) : file) + ": " +
                                             downscaled);
                 }
             } else {
                 mesh.warnings.push_back(model + ": " + material + ": cannot read its texture " +
-                                        (r.embedded >= 0 ? "(embedded) " + quote(r.path) : file) + ": " + why +
+                                        (r.embedded >= 0 ? "(embedded) " + quote_path(r.path) : file) + ": " + why +
                                         "; it renders untextured");
             }
             found = cache.emplace(key, std::move(t)).first;
