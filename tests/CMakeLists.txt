@@ -5,8 +5,11 @@ add_executable(clshade_tests
   main.cpp
   test_vertex.cpp
   test_setup.cpp
+  test_setup_clipping.cpp
   test_bin.cpp
-  test_raster.cpp
+  test_raster_coverage.cpp
+  test_raster_multisample.cpp
+  test_raster_determinism.cpp
   test_shade.cpp
   test_end_to_end.cpp
   test_scene.cpp
@@ -19,13 +22,17 @@ add_executable(clshade_tests
   test_output_files.cpp
   test_hostile_input.cpp
   test_framing.cpp
+  test_model_files.cpp
   test_public_header.cpp
-  test_interop.cpp
+  test_interop_events.cpp
+  test_interop_geometry.cpp
   test_kernel_args.cpp
   test_program_cache.cpp
   test_vertex_colours.cpp
   test_multisample.cpp
-  test_textures.cpp
+  test_textures_filtering.cpp
+  test_textures_shading.cpp
+  test_textures_upload.cpp
   test_texture_files.cpp)
 target_include_directories(clshade_tests PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
 target_link_libraries(clshade_tests PRIVATE clshade Catch2::Catch2)

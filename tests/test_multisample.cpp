@@ -3,7 +3,7 @@
 // the comparison scenes (the same owner for every sample, colour within tolerance, every
 // other output bit-identical to one sample); determinism; the memory a 16384 x 16384
 // view at 16 samples needs, decided before anything is allocated. (The fill rule and the
-// tilings at every sample: test_raster.cpp.)
+// tilings at every sample: test_raster_multisample.cpp.)
 #include <algorithm>
 #include <filesystem>
 
@@ -182,7 +182,7 @@ TEST_CASE("multisampling is deterministic: runs, work-group sizes and lane width
                 if (lanes == 16) {
                     CHECK(test::identical(f, expect));
                 } else {
-                    // Another lane width is another build: the last bit of a colour (test_raster.cpp).
+                    // Another lane width is another build: the last bit of a colour (test_raster_determinism.cpp).
                     test::Diff d = test::compare(expect, f, 0.0f);
                     CHECK(d.owner_mismatch == 0);
                     CHECK(d.max_colour <= 2e-7f);

@@ -238,7 +238,7 @@ TEST_CASE("textured models: the kernels match the reference in every shading mod
         }
     }
     // The sampler on other lane widths (one lane: the GPU build): the same pixels, to the
-    // last bit of a colour (another build of the kernels, test_raster.cpp).
+    // last bit of a colour (another build of the kernels, test_raster_determinism.cpp).
     Scene duck = model_scene(kModels + "/Collada/duck.dae");
     cl->upload(duck);
     const Frame wide = cl->render();

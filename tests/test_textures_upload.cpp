@@ -1,0 +1,79 @@
+// test_textures_upload.cpp [cl][ref]: textures on the device: the same meshes uploaded
+// again with another texture (or none) render the new one, and textures over the
+// device's texture memory are downscaled a level at a time, with a warning.
+#include <algorithm>
+#include <cmath>
+
+#include "textured_quads.hpp"
+
+using namespace clshade;
+using namespace test::textures;
+
+TEST_CASE("the same meshes uploaded again with another texture render the new one", "[cl][ref][textures]") {
+    test::ScreenPlane sp;
+    Scene s = scene_of(sp);
+    auto red = texture(2, 2, [](int, int) { return glm::vec4(1, 0, 0, 1); });
+    auto blue = texture(2, 2, [](int, int) { return glm::vec4(0, 0, 1, 1); });
+    s.objects.push_back(test::object(quad(sp, 0, 0, 64, 64, {0, 0}, {1, 1}), unlit(red)));
+    RenderOptions options;
+    options.outputs = Outputs::all();
+    auto cl = test::cl_renderer(options);
+    REQUIRE_CL(cl);
+    cl->upload(s);
+    CHECK(close(pixel(cl->render(), 20, 20), glm::vec4(1, 0, 0, 1)));
+    s.objects[0].material.texture = blue;  // the same mesh: only materials and textures go again
+    cl->upload(s);
+    CHECK(close(pixel(cl->render(), 20, 20), glm::vec4(0, 0, 1, 1)));
+    // Neither a texture nor the alpha test: the program without them (as a new
+    // renderer's), then back to the one with them.
+    s.objects[0].material.texture = nullptr;
+    cl->upload(s);
+    const Frame plain = cl->render();
+    CHECK(close(pixel(plain, 20, 20), glm::vec4(1, 1, 1, 1)));
+    auto fresh = test::cl_renderer(options);
+    fresh->upload(s);
+    CHECK(test::identical(plain, fresh->render()));
+    s.objects[0].material.texture = red;
+    cl->upload(s);
+    CHECK(close(pixel(cl->render(), 20, 20), glm::vec4(1, 0, 0, 1)));
+}
+
+TEST_CASE("textures over the device's texture memory are downscaled a level at a time, with a warning",
+          "[cl][textures]") {
+    test::ScreenPlane sp;
+    Scene s = scene_of(sp);
+    // A 64 x 64 checker (5461 texels with its chain) and a 16 x 16 one (341): room for
+    // 1706 texels keeps the small one and halves the large one, to its level 1.
+    auto checker = [](int n) {
+        return texture(n, n,
+                       [](int i, int j) { return glm::vec4(float((i + j) % 2), float(i % 3) / 2.0f, 0.5f, 1.0f); });
+    };
+    auto large = checker(64), small = checker(16);
+    s.objects.push_back(test::object(quad(sp, 0, 0, 64, 32, {0, 0}, {1, 1}), unlit(large)));
+    s.objects.push_back(test::object(quad(sp, 0, 32, 64, 64, {0, 0}, {1, 1}), unlit(small)));
+    RenderOptions options;
+    options.outputs = Outputs::all();
+    options.texture_memory = (1365 + 341) * sizeof(cls_float4);
+    auto cl = test::cl_renderer(options);
+    REQUIRE_CL(cl);
+    cl->upload(s);
+    const std::vector<std::string> warnings = cl->upload_warnings();
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0].find("test texture: texture downscaled from 64 x 64 to 32 x 32") == 0);
+    const Frame fitted = cl->render();
+    // The same as the scene whose large texture is its own level 1 from the start.
+    const MipChain chain = build_mip_chain(*large);
+    auto half = std::make_shared<Texture>(*large);
+    half->width = half->height = 32;
+    half->texels.assign(chain.texels.begin() + long(chain.offset[1]), chain.texels.begin() + long(chain.offset[2]));
+    s.objects[0].material.texture = half;
+    options.texture_memory = 0;
+    auto plain = test::cl_renderer(options);
+    plain->upload(s);
+    CHECK(plain->upload_warnings().empty());
+    CHECK(test::identical(fitted, plain->render()));
+    // Not even 1 x 1 images fit: a DeviceError naming the room.
+    options.texture_memory = sizeof(cls_float4);
+    auto none = test::cl_renderer(options);
+    CHECK_THROWS_WITH(none->upload(s), Catch::Contains("textures do not fit the device's 16 bytes"));
+}
