@@ -24,21 +24,21 @@ using namespace clshade;
 // Samples per pixel of the coverage tables (1: the pixel centres).
 inline int g_samples = 1;
 
-inline ClsView frame(int w, int h) {
-    ClsView f{};
-    f.samples = uint32_t(g_samples);
-    f.width = uint32_t(w);
-    f.height = uint32_t(h);
-    f.half_w = 0.5f * w;
-    f.half_h = 0.5f * h;
-    f.guard_x = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / w - 1.0);
-    f.guard_y = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / h - 1.0);
-    return f;
+inline ClsView make_view(int w, int h) {
+    ClsView view{};
+    view.samples = uint32_t(g_samples);
+    view.width = uint32_t(w);
+    view.height = uint32_t(h);
+    view.half_w = 0.5f * w;
+    view.half_h = 0.5f * h;
+    view.guard_x = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / w - 1.0);
+    view.guard_y = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / h - 1.0);
+    return view;
 }
 
-// A clip-space vertex (w = 1) at screen position (sx, sy) of frame f.
-inline ClsClipVert at_screen(const ClsView& f, double sx, double sy, double z = 0.0) {
-    return ClsClipVert{float(sx / f.half_w - 1.0), float(1.0 - sy / f.half_h), float(z), 1.0f};
+// A clip-space vertex (w = 1) at screen position (sx, sy) of the view.
+inline ClsClipVert at_screen(const ClsView& view, double sx, double sy, double z = 0.0) {
+    return ClsClipVert{float(sx / view.half_w - 1.0), float(1.0 - sy / view.half_h), float(z), 1.0f};
 }
 
 // Where coverage comes from: the shared rule called directly, or a whole renderer.
@@ -60,14 +60,14 @@ inline clshade::Renderer* g_kernels = nullptr;
 // The triangles as a scene of one mesh on the plane z = 0 (test::ScreenPlane), in the
 // given order or reversed; every pixel is a depth tie, so the earliest triangle covering
 // a centre owns it.
-inline Scene screen_scene(const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris, bool reversed) {
-    test::ScreenPlane sp{int(f.width), int(f.height)};
+inline Scene screen_scene(const ClsView& view, const std::vector<std::array<ClsClipVert, 3>>& tris, bool reversed) {
+    test::ScreenPlane sp{int(view.width), int(view.height)};
     Mesh m;
     for (size_t i = 0; i < tris.size(); ++i) {
         const auto& t = tris[reversed ? tris.size() - 1 - i : i];
         for (const ClsClipVert& v : t) {
             // Back from clip space (w = 1) to the screen position, then onto the plane.
-            double sx = (double(v.x) / v.w + 1.0) * f.half_w, sy = (1.0 - double(v.y) / v.w) * f.half_h;
+            double sx = (double(v.x) / v.w + 1.0) * view.half_w, sy = (1.0 - double(v.y) / v.w) * view.half_h;
             m.positions.push_back(sp.at(sx, sy));
             m.normals.emplace_back(0.0f, 0.0f, 1.0f);
         }
@@ -75,9 +75,9 @@ inline Scene screen_scene(const ClsView& f, const std::vector<std::array<ClsClip
         m.triangles.emplace_back(b, b + 1, b + 2);
     }
     Scene s;
-    s.image.width = int(f.width);
-    s.image.height = int(f.height);
-    s.image.samples = int(f.samples);
+    s.image.width = int(view.width);
+    s.image.height = int(view.height);
+    s.image.samples = int(view.samples);
     s.camera = sp.camera();
     s.objects = {test::object(m)};
     return s;
@@ -87,16 +87,16 @@ inline Scene screen_scene(const ClsView& f, const std::vector<std::array<ClsClip
 // triangle covers has no owner; one that exactly one covers has the same owner both
 // ways; one that two or more cover has the first in one order and the last in the
 // other. `drawn` counts the drawn triangles (the renderer's counter).
-inline Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris,
+inline Coverage cover_rendered(Renderer& r, const ClsView& view, const std::vector<std::array<ClsClipVert, 3>>& tris,
                                int* drawn) {
     Coverage c;
-    c.w = int(f.width);
-    c.h = int(f.height);
-    c.n = int(f.samples);
+    c.w = int(view.width);
+    c.h = int(view.height);
+    c.n = int(view.samples);
     c.count.assign(size_t(c.w) * c.h * c.n, 0);
-    r.upload(screen_scene(f, tris, false));
+    r.upload(screen_scene(view, tris, false));
     Frame forward = r.render();
-    r.upload(screen_scene(f, tris, true));
+    r.upload(screen_scene(view, tris, true));
     Frame backward = r.render();
     if (drawn) *drawn = int(forward.stats.drawn);
     CHECK(forward.stats.drawn == backward.stats.drawn);
@@ -106,7 +106,7 @@ inline Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<
     for (uint32_t t = 0; t < n; ++t) {
         ClsSetupTri pieces[CLS_MAX_SUBTRIS];
         int k, split, back;
-        cls_setup_triangle(tris[t].data(), t, &f, pieces, &k, &split, &back);
+        cls_setup_triangle(tris[t].data(), t, &view, pieces, &k, &split, &back);
         for (int i = 0; i < k; ++i)
             for (int y = pieces[i].min_y; y <= pieces[i].max_y; ++y)
                 for (int x = pieces[i].min_x; x <= pieces[i].max_x; ++x)
@@ -135,28 +135,28 @@ inline Coverage cover_rendered(Renderer& r, const ClsView& f, const std::vector<
     return c;
 }
 
-inline Coverage cover(Source source, const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris,
+inline Coverage cover(Source source, const ClsView& view, const std::vector<std::array<ClsClipVert, 3>>& tris,
                       int* drawn = nullptr) {
     if (source == Source::Reference) {
         RenderOptions o;
         o.outputs.sample_triangle = true;
         auto ref = open_renderer("reference", o);
-        return cover_rendered(*ref, f, tris, drawn);
+        return cover_rendered(*ref, view, tris, drawn);
     }
     if (source == Source::Kernels) {
         REQUIRE(g_kernels);
-        return cover_rendered(*g_kernels, f, tris, drawn);
+        return cover_rendered(*g_kernels, view, tris, drawn);
     }
     Coverage c;
-    c.w = int(f.width);
-    c.h = int(f.height);
-    c.n = int(f.samples);
+    c.w = int(view.width);
+    c.h = int(view.height);
+    c.n = int(view.samples);
     c.count.assign(size_t(c.w) * c.h * c.n, 0);
     if (drawn) *drawn = 0;
     for (size_t t = 0; t < tris.size(); ++t) {
         ClsSetupTri pieces[CLS_MAX_SUBTRIS];
         int n, split, back;
-        int cat = cls_setup_triangle(tris[t].data(), uint32_t(t), &f, pieces, &n, &split, &back);
+        int cat = cls_setup_triangle(tris[t].data(), uint32_t(t), &view, pieces, &n, &split, &back);
         if (drawn) *drawn += cat == CLS_SETUP_DRAWN;
         for (int k = 0; k < n; ++k) {
             const ClsSetupTri& p = pieces[k];
@@ -172,19 +172,19 @@ inline Coverage cover(Source source, const ClsView& f, const std::vector<std::ar
     return c;
 }
 
-inline Coverage cover(const ClsView& f, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
-    return cover(Source::Shared, f, tris, drawn);
+inline Coverage cover(const ClsView& view, const std::vector<std::array<ClsClipVert, 3>>& tris, int* drawn = nullptr) {
+    return cover(Source::Shared, view, tris, drawn);
 }
 
-inline std::array<ClsClipVert, 3> screen_tri(const ClsView& f, double ax, double ay, double bx, double by, double cx,
+inline std::array<ClsClipVert, 3> screen_tri(const ClsView& view, double ax, double ay, double bx, double by, double cx,
                                              double cy) {
-    return {at_screen(f, ax, ay), at_screen(f, bx, by), at_screen(f, cx, cy)};
+    return {at_screen(view, ax, ay), at_screen(view, bx, by), at_screen(view, cx, cy)};
 }
 
 // a fan around a point covers every pixel of its polygon once
 inline void fan_cases(Source src) {
     INFO("coverage from " << name(src));
-    ClsView f = frame(64, 64);
+    ClsView view = make_view(64, 64);
     // Square [2.5, 60.5]^2 with points along its edges, fanned around an off-grid centre
     // and, separately, around a centre that sits on a pixel centre.
     std::vector<glm::dvec2> ring;
@@ -193,14 +193,15 @@ inline void fan_cases(Source src) {
     for (int i = 0; i < 8; ++i) ring.emplace_back(60.5 - 58.0 * i / 8, 60.5);
     for (int i = 0; i < 8; ++i) ring.emplace_back(2.5, 60.5 - 58.0 * i / 8);
     Coverage whole =
-        cover(src, f, {screen_tri(f, 2.5, 2.5, 60.5, 2.5, 60.5, 60.5), screen_tri(f, 2.5, 2.5, 60.5, 60.5, 2.5, 60.5)});
+        cover(src, view,
+              {screen_tri(view, 2.5, 2.5, 60.5, 2.5, 60.5, 60.5), screen_tri(view, 2.5, 2.5, 60.5, 60.5, 2.5, 60.5)});
     for (glm::dvec2 centre : {glm::dvec2(31.37, 29.81), glm::dvec2(30.5, 30.5)}) {
         std::vector<std::array<ClsClipVert, 3>> fan;
         for (size_t i = 0; i < ring.size(); ++i) {
             glm::dvec2 a = ring[i], b = ring[(i + 1) % ring.size()];
-            fan.push_back(screen_tri(f, centre.x, centre.y, a.x, a.y, b.x, b.y));
+            fan.push_back(screen_tri(view, centre.x, centre.y, a.x, a.y, b.x, b.y));
         }
-        Coverage c = cover(src, f, fan);
+        Coverage c = cover(src, view, fan);
         size_t twice = 0, holes = 0, inside = 0;
         for (size_t p = 0; p < c.count.size(); ++p) {
             twice += c.count[p] > 1;
@@ -219,7 +220,7 @@ inline void fan_cases(Source src) {
 // a jittered grid of triangles covers every pixel once
 inline void grid_cases(Source src) {
     INFO("coverage from " << name(src));
-    ClsView f = frame(80, 60);
+    ClsView view = make_view(80, 60);
     const int n = 12;
     std::srand(7);
     // Grid vertices over [3.25, 75.75] x [2.5, 57.5]; interior ones jittered.
@@ -237,13 +238,14 @@ inline void grid_cases(Source src) {
         for (int i = 0; i < n; ++i) {
             glm::dvec2 a = v[j * (n + 1) + i], b = v[j * (n + 1) + i + 1], c = v[(j + 1) * (n + 1) + i + 1],
                        d = v[(j + 1) * (n + 1) + i];
-            tris.push_back(screen_tri(f, a.x, a.y, b.x, b.y, c.x, c.y));
-            tris.push_back(screen_tri(f, a.x, a.y, c.x, c.y, d.x, d.y));
+            tris.push_back(screen_tri(view, a.x, a.y, b.x, b.y, c.x, c.y));
+            tris.push_back(screen_tri(view, a.x, a.y, c.x, c.y, d.x, d.y));
         }
     }
-    Coverage c = cover(src, f, tris);
+    Coverage c = cover(src, view, tris);
     Coverage whole = cover(
-        src, f, {screen_tri(f, 3.25, 2.5, 75.75, 2.5, 75.75, 57.5), screen_tri(f, 3.25, 2.5, 75.75, 57.5, 3.25, 57.5)});
+        src, view,
+        {screen_tri(view, 3.25, 2.5, 75.75, 2.5, 75.75, 57.5), screen_tri(view, 3.25, 2.5, 75.75, 57.5, 3.25, 57.5)});
     size_t twice = 0, holes = 0;
     for (size_t p = 0; p < c.count.size(); ++p) {
         twice += c.count[p] > 1;

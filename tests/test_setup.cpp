@@ -26,34 +26,34 @@ using namespace clshade;
 
 namespace {
 
-ClsView frame(int w, int h, uint32_t cull, uint32_t n, uint32_t samples = 1) {
-    ClsView f{};
-    f.samples = samples;
-    f.width = uint32_t(w);
-    f.height = uint32_t(h);
-    f.tiles_x = uint32_t((w + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
-    f.tiles_y = uint32_t((h + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
-    f.num_vertices = 3 * n;
-    f.num_triangles = n;
-    f.cull = cull;
-    f.half_w = 0.5f * float(w);
-    f.half_h = 0.5f * float(h);
-    f.guard_x = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / w - 1.0);
-    f.guard_y = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / h - 1.0);
-    return f;
+ClsView make_view(int w, int h, uint32_t cull, uint32_t n, uint32_t samples = 1) {
+    ClsView view{};
+    view.samples = samples;
+    view.width = uint32_t(w);
+    view.height = uint32_t(h);
+    view.tiles_x = uint32_t((w + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
+    view.tiles_y = uint32_t((h + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
+    view.num_vertices = 3 * n;
+    view.num_triangles = n;
+    view.cull = cull;
+    view.half_w = 0.5f * float(w);
+    view.half_h = 0.5f * float(h);
+    view.guard_x = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / w - 1.0);
+    view.guard_y = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / h - 1.0);
+    return view;
 }
 
 // Clip-space triangles of every kind the setup stage distinguishes.
-std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t seed) {
+std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& view, uint32_t seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-1.3f, 1.3f), uw(0.4f, 3.0f), uz(-0.95f, 0.95f), small(-0.02f, 0.02f);
     std::vector<std::array<ClsClipVert, 3>> out;
     auto at_centre = [&](int px, int py, float w) {  // a pixel centre, scaled by w
-        return ClsClipVert{float(((px + 0.5) / f.half_w - 1.0) * w), float((1.0 - (py + 0.5) / f.half_h) * w),
+        return ClsClipVert{float(((px + 0.5) / view.half_w - 1.0) * w), float((1.0 - (py + 0.5) / view.half_h) * w),
                            0.25f * w, w};
     };
     auto at_screen = [&](double sx, double sy) {
-        return ClsClipVert{float(sx / f.half_w - 1.0), float(1.0 - sy / f.half_h), 0.5f, 1.0f};
+        return ClsClipVert{float(sx / view.half_w - 1.0), float(1.0 - sy / view.half_h), 0.5f, 1.0f};
     };
     for (int i = 0; i < 700; ++i) {
         std::array<ClsClipVert, 3> t;
@@ -62,14 +62,14 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t see
             // Slivers along a border that cover no pixel centre: their vertices are in or
             // out of the viewport one by one, which decides "degenerate" or "outside".
             std::uniform_real_distribution<double> edge(-3.0, 0.45),
-                along(-12.0, double(std::max(f.width, f.height)) + 12.0);
+                along(-12.0, double(std::max(view.width, view.height)) + 12.0);
             for (auto& v : t) {
                 double e = edge(rng), a = along(rng);
                 int side = (i / 7) % 4;
                 v = side == 0   ? at_screen(e, a)
-                    : side == 1 ? at_screen(f.width - e, a)
+                    : side == 1 ? at_screen(view.width - e, a)
                     : side == 2 ? at_screen(a, e)
-                                : at_screen(a, f.height - e);
+                                : at_screen(a, view.height - e);
             }
             out.push_back(t);
             continue;
@@ -82,7 +82,7 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t see
             }
         } else if (kind == 2) {
             // Vertices on pixel centres: edges through centres, exact fill-rule cases.
-            std::uniform_int_distribution<int> px(0, int(f.width) - 1), py(0, int(f.height) - 1);
+            std::uniform_int_distribution<int> px(0, int(view.width) - 1), py(0, int(view.height) - 1);
             float w = (i % 12 == 2) ? 1.0f : 2.0f;
             int x0 = px(rng), y0 = py(rng), d = 1 + i % 7;
             t = {at_centre(x0, y0, w), at_centre(x0 + d * (i % 3 == 0 ? 1 : 2), y0, w), at_centre(x0, y0 + d, w)};
@@ -93,13 +93,13 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t see
             for (auto& v : t) v = ClsClipVert{cx + small(rng), cy + small(rng), 0.1f, 1.0f};
         } else if (kind == 3 && i % 4 == 1) {
             // Within 1.5 pixels: many hold a centre in their box and miss it (cls_piece_misses).
-            std::uniform_real_distribution<double> x(0.0, f.width), y(0.0, f.height), near(-0.75, 0.75);
+            std::uniform_real_distribution<double> x(0.0, view.width), y(0.0, view.height), near(-0.75, 0.75);
             double cx = x(rng), cy = y(rng);
             for (auto& v : t) v = at_screen(cx + near(rng), cy + near(rng));
         } else if (kind == 3) {
             // Under a pixel, a centre on its right or bottom edge: covered by neither fill
             // rule, so it misses (on its left or top edge it would not).
-            std::uniform_int_distribution<int> px(1, int(f.width) - 2), py(1, int(f.height) - 2);
+            std::uniform_int_distribution<int> px(1, int(view.width) - 2), py(1, int(view.height) - 2);
             double cx = px(rng) + 0.5, cy = py(rng) + 0.5, d = (i / 28) % 2 ? -1.0 : 1.0;
             if ((i / 14) % 2)  // a vertical edge through the centre
                 t = {at_screen(cx, cy - 0.6), at_screen(cx, cy + 0.4), at_screen(cx - 0.6 * d, cy - 0.3)};
@@ -135,7 +135,7 @@ std::vector<std::array<ClsClipVert, 3>> triangles(const ClsView& f, uint32_t see
     }
     // Within 1.5 pixels and crossing the far plane: clipped into pieces as small, many of
     // which hold a centre in their box and miss it; the scalar path bins those to no tile.
-    std::uniform_real_distribution<double> x(0.0, f.width), y(0.0, f.height), near(-0.75, 0.75);
+    std::uniform_real_distribution<double> x(0.0, view.width), y(0.0, view.height), near(-0.75, 0.75);
     for (int i = 0; i < 40; ++i) {
         const double cx = x(rng), cy = y(rng);
         std::array<ClsClipVert, 3> t;
@@ -157,7 +157,7 @@ struct Counts {
 };
 
 // Run setup_triangles on `tris` and compare everything it writes with the shared code.
-void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, const ClsView& f,
+void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, const ClsView& view,
                  const std::vector<std::array<ClsClipVert, 3>>& tris, Counts& counts) {
     const uint32_t n = uint32_t(tris.size());
     std::vector<ClsTriangleIn> in(n);
@@ -188,7 +188,7 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     ClsStats stats{};
     cl::Buffer stats_buf(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, sizeof stats, &stats);
     int a = 0;
-    kernel.setArg(a++, f);
+    kernel.setArg(a++, view);
     kernel.setArg(a++, tri_buf);
     kernel.setArg(a++, clip_buf);
     kernel.setArg(a++, extra_capacity);
@@ -209,7 +209,7 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     for (uint32_t t = 0; t < n; ++t) {
         ClsSetupTri pieces[CLS_MAX_SUBTRIS];
         int count, split, back;
-        int category = cls_setup_triangle(tris[t].data(), t, &f, pieces, &count, &split, &back);
+        int category = cls_setup_triangle(tris[t].data(), t, &view, pieces, &count, &split, &back);
         unsigned expect =
             unsigned(category) | unsigned(count) << 3 | unsigned(category == CLS_SETUP_DRAWN && split) << 6;
         if (outcome[t] != expect) {
@@ -223,9 +223,9 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
             }
             for (int k = 1; k < count; ++k) extra_expected.push_back(pieces[k]);
             (split ? counts.clipped : counts.direct)++;
-            counts.misses += size_t(cls_piece_misses(pieces[0], int(f.samples)));
+            counts.misses += size_t(cls_piece_misses(pieces[0], int(view.samples)));
             for (int k = 0; k < count && split; ++k)
-                counts.clipped_misses += size_t(cls_piece_misses(pieces[k], int(f.samples)));
+                counts.clipped_misses += size_t(cls_piece_misses(pieces[k], int(view.samples)));
         } else {
             not_empty += setup[t].min_x <= setup[t].max_x && setup[t].min_y <= setup[t].max_y;
             (category == CLS_SETUP_DRAWN || category == CLS_SETUP_DEGENERATE || category == CLS_SETUP_OUTSIDE
@@ -251,7 +251,7 @@ void check_setup(cl::Context& ctx, cl::CommandQueue& queue, cl::Kernel& kernel, 
     size_t tiles_mismatch = 0, zmin_mismatch = 0;
     for (size_t i = 0; i < n + stats.extra_pieces; ++i) {
         int32_t tx0, ty0, tx1, ty1;
-        cls_bin_range(setup[i], int(f.samples), &tx0, &ty0, &tx1, &ty1);
+        cls_bin_range(setup[i], int(view.samples), &tx0, &ty0, &tx1, &ty1);
         // (A slot without a piece holds an empty box and nothing else defined: its
         // vertices may be any bits, so its zmin is not computed.)
         if (tx1 >= tx0 && ty1 >= ty0) {
@@ -286,15 +286,15 @@ TEST_CASE("the vector setup path writes the shared scalar setup's records bit fo
         Counts counts;
         for (uint32_t cull : {CLS_CULL_NONE, CLS_CULL_BACK, CLS_CULL_FRONT}) {
             for (auto size : {std::pair<int, int>(64, 48), std::pair<int, int>(37, 29)}) {
-                ClsView probe_frame = frame(size.first, size.second, cull, 0);
-                auto tris = triangles(probe_frame, uint32_t(7 + cull + size.first));
+                ClsView probe_view = make_view(size.first, size.second, cull, 0);
+                auto tris = triangles(probe_view, uint32_t(7 + cull + size.first));
                 tris.resize(tris.size() - 3);  // not a multiple of the lane count
                 // 4 samples once: small pieces that miss every centre are binned then.
                 const uint32_t samples = cull == CLS_CULL_FRONT && size.first == 64 ? 4 : 1;
-                ClsView f = frame(size.first, size.second, cull, uint32_t(tris.size()), samples);
+                ClsView view = make_view(size.first, size.second, cull, uint32_t(tris.size()), samples);
                 INFO(lanes << " lanes, cull " << cull << ", " << size.first << "x" << size.second << ", " << samples
                            << " samples");
-                check_setup(ctx, queue, kernel, f, tris, counts);
+                check_setup(ctx, queue, kernel, view, tris, counts);
             }
         }
         // Every path ran: the vector path (drawn, unclipped), clipping, empty and culled.

@@ -48,14 +48,15 @@ TEST_CASE("a grid crossing the near plane stays watertight after clipping", "[re
     auto coverage = [&](const Mesh& m, uint64_t* split) {
         scene.objects = {test::object(m)};
         SceneBuffers b = flatten_scene(scene);
-        PreparedView fs = prepare_view(scene, scene.camera, b);
-        RefSetup s = setup_ref(fs, b, vertex_ref(fs, b));
+        PreparedView prepared = prepare_view(scene, scene.camera, b);
+        RefSetup s = setup_ref(prepared, b, vertex_ref(prepared, b));
         *split = 0;
         for (const RefTriangle& t : s.triangles) *split += t.split;
-        std::vector<int> count(size_t(fs.params.width) * fs.params.height, 0);
+        std::vector<int> count(size_t(prepared.params.width) * prepared.params.height, 0);
         for (const ClsSetupTri& p : s.pieces)
             for (int y = p.min_y; y <= p.max_y; ++y)
-                for (int x = p.min_x; x <= p.max_x; ++x) count[size_t(y) * fs.params.width + x] += cls_covers(&p, x, y);
+                for (int x = p.min_x; x <= p.max_x; ++x)
+                    count[size_t(y) * prepared.params.width + x] += cls_covers(&p, x, y);
         return count;
     };
     uint64_t split_fine = 0, split_coarse = 0;
