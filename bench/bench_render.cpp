@@ -75,7 +75,7 @@ double agreement(const clshade::Image8& colour, const std::vector<unsigned char>
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string device = "cpu", csv = "bench/results.csv", json = "bench/results.json", only;
+    std::string device = "cpu", csv = "bench/latest.csv", json = "bench/latest.json", only;
     bool quick = false;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""plot.py [CSV] [PNG]: bench/results.csv -> bench/plot-latest.png by default (needs
+"""plot.py [CSV] [PNG]: bench/latest.csv -> bench/plot-latest.png by default (needs
 matplotlib). The default output is ignored by git; the committed plot of the run of
 record is made with `plot.py bench/RESULTS.csv bench/RESULTS.png` (bench/RESULTS.md).
 
@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-src = sys.argv[1] if len(sys.argv) > 1 else "bench/results.csv"
+src = sys.argv[1] if len(sys.argv) > 1 else "bench/latest.csv"
 out = sys.argv[2] if len(sys.argv) > 2 else "bench/plot-latest.png"
 rows = list(csv.DictReader(open(src)))
 

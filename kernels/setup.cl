@@ -11,10 +11,8 @@
 #include "common.h"
 
 /* On CPU devices setup_triangles asks for the pieces' slots of the block this many
- * blocks ahead, to be written: the store of each piece waited for its line (engine 3.5
- * -> 2.8 ms, 8 lights 4.8 -> 3.9; without it now, 1M sphere 18 -> 22 ms). (It asked for
- * the block's vertices too while they lay in 96-byte records; the 16-byte clip
- * positions need no asking: 1M sphere 18.2 / 17.7 ms with / without.) */
+ * blocks ahead, to be written: without it the store of each piece waits for its line.
+ * The block's clip positions (16 bytes a vertex) need no asking. Figures: bench/. */
 #if CLS_LANES > 1
 #define CLS_SETUP_AHEAD 4u
 #endif

@@ -21,11 +21,9 @@ struct ProgramInfo {
     int raster_rows = 1;  // CLS_RASTER_ROWS: tile rows per raster work-item
 
     // Work-groups of the per-vertex and per-triangle kernels. On CPU devices (lanes > 1)
-    // 16: PoCL's pthread device hands a thread min(64, half of those left) work-groups
-    // at a time (two threads), so with 64 items a group the first thread took half of
-    // the 121k-triangle engine's shade_triangles (119 groups) at once, and the visible
-    // triangles it works on are bunched: 0.63-0.66 -> 0.42-0.43 ms at 640x480,
-    // 0.77-0.80 -> 0.50-0.53 at 1080p.
+    // 16: PoCL's pthread device hands a thread min(64, half of those left) work-groups at
+    // a time, so with few, large groups one thread can take half of a kernel whose work
+    // is bunched (the visible triangles of shade_triangles) while the other idles.
     size_t geometry_local() const { return lanes > 1 ? 16 : kDefaultLocalSize; }
 };
 
