@@ -1,13 +1,28 @@
 cmake_minimum_required(VERSION 3.20)
 project(clshade VERSION 0.1.0 LANGUAGES CXX)
 
+# clshade on its own, or inside another project (add_subdirectory, FetchContent): there
+# it builds the library and the CLI only, and adds no install rules, unless the options
+# below say otherwise. Every path here is clshade's own (PROJECT_/CMAKE_CURRENT_), never
+# the enclosing project's CMAKE_SOURCE_DIR/CMAKE_BINARY_DIR. (PROJECT_IS_TOP_LEVEL needs
+# CMake 3.21.)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(CLSHADE_TOP_LEVEL ON)
+else()
+  set(CLSHADE_TOP_LEVEL OFF)
+endif()
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-if(NOT CMAKE_BUILD_TYPE)
+if(CLSHADE_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-option(CLSHADE_BUILD_TESTS "Build the Catch2 test suite" ON)
-option(CLSHADE_BUILD_BENCH "Build the bench (bench/; the sanitizer build leaves it out)" ON)
+option(CLSHADE_BUILD_TESTS "Build the Catch2 test suite" ${CLSHADE_TOP_LEVEL})
+option(CLSHADE_BUILD_BENCH "Build the bench (bench/; the sanitizer build leaves it out)" ${CLSHADE_TOP_LEVEL})
+option(CLSHADE_BUILD_PYTHON "Build the Python module" ${CLSHADE_TOP_LEVEL})
+option(CLSHADE_BUILD_EXAMPLES "Build the C++ examples (examples/*.cpp)" ${CLSHADE_TOP_LEVEL})
+option(CLSHADE_INSTALL "Install rules: headers, both libraries, the CLI, CMake package, pkg-config file"
+       ${CLSHADE_TOP_LEVEL})
 
 # Fuzzing (tests/fuzz, tests/fuzz/run.sh): the libFuzzer harnesses, with all of clshade
 # instrumented for libFuzzer and built with ASan + UBSan. Needs clang.
@@ -34,12 +49,12 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
 # Kernels: kernels/clshade.cl with its includes expanded, embedded as a C++ string.
-add_executable(embed_kernels tools/embed_kernels.cpp)
-file(GLOB_RECURSE CLSHADE_KERNEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h)
+add_executable(clshade_embed_kernels tools/embed_kernels.cpp)
+file(GLOB_RECURSE CLSHADE_KERNEL_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/kernels/*.cl ${PROJECT_SOURCE_DIR}/kernels/*.h)
 add_custom_command(
-  OUTPUT ${CMAKE_BINARY_DIR}/kernels_embedded.cpp
-  COMMAND embed_kernels ${CMAKE_SOURCE_DIR}/kernels clshade.cl ${CMAKE_BINARY_DIR}/kernels_embedded.cpp
-  DEPENDS embed_kernels ${CLSHADE_KERNEL_FILES}
+  OUTPUT ${PROJECT_BINARY_DIR}/kernels_embedded.cpp
+  COMMAND clshade_embed_kernels ${PROJECT_SOURCE_DIR}/kernels clshade.cl ${PROJECT_BINARY_DIR}/kernels_embedded.cpp
+  DEPENDS clshade_embed_kernels ${CLSHADE_KERNEL_FILES}
   COMMENT "Embedding OpenCL kernels")
 
 # The library, compiled once (position-independent) into a static and a shared copy.
@@ -78,10 +93,10 @@ add_library(clshade_objects OBJECT
   host/batch/batch.cpp
   host/targets.cpp
   host/version.cpp
-  ${CMAKE_BINARY_DIR}/kernels_embedded.cpp)
+  ${PROJECT_BINARY_DIR}/kernels_embedded.cpp)
 set_target_properties(clshade_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(clshade_objects PRIVATE
-  ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+  ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(clshade_objects PRIVATE OpenCL::OpenCL glm::glm PNG::PNG assimp::assimp nlohmann_json::nlohmann_json)
 # The shared position path must round the same on host and device: no fma contraction.
 target_compile_options(clshade_objects PRIVATE -Wall -Wextra -ffp-contract=off)
@@ -93,12 +108,12 @@ include(GNUInstallDirs)
 # beside the library (or the executable) that uses it, else where it is installed,
 # else in this build tree.
 add_library(clshade_oiio MODULE host/io/oiio_module.cpp)
-target_include_directories(clshade_oiio PRIVATE ${CMAKE_SOURCE_DIR}/host)
+target_include_directories(clshade_oiio PRIVATE ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(clshade_oiio PRIVATE PkgConfig::OIIO)
 target_compile_options(clshade_oiio PRIVATE -Wall -Wextra)
-set_target_properties(clshade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_target_properties(clshade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 set_source_files_properties(host/io/image_codec.cpp PROPERTIES COMPILE_DEFINITIONS
-  "CLSHADE_MODULE_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\";CLSHADE_MODULE_BUILD_DIR=\"${CMAKE_BINARY_DIR}\"")
+  "CLSHADE_MODULE_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\";CLSHADE_MODULE_BUILD_DIR=\"${PROJECT_BINARY_DIR}\"")
 add_dependencies(clshade_objects clshade_oiio)
 add_library(clshade STATIC $<TARGET_OBJECTS:clshade_objects>)
 add_library(clshade_shared SHARED $<TARGET_OBJECTS:clshade_objects>)
@@ -107,7 +122,7 @@ set_target_properties(clshade_shared PROPERTIES OUTPUT_NAME clshade EXPORT_NAME 
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 foreach(lib clshade clshade_shared)
   target_include_directories(${lib} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_definitions(${lib} PUBLIC CL_TARGET_OPENCL_VERSION=120)
   target_link_libraries(${lib} PUBLIC OpenCL::OpenCL glm::glm)
 endforeach()
@@ -115,14 +130,13 @@ find_package(Threads REQUIRED)
 target_link_libraries(clshade PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
 target_link_libraries(clshade_shared PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
 # Internal users (tests, bench) also reach host/ and kernels/.
-target_include_directories(clshade INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/host> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/kernels>)
+target_include_directories(clshade INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/host> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/kernels>)
 
 add_executable(clshade_cli host/cli/main.cpp)
 set_target_properties(clshade_cli PROPERTIES OUTPUT_NAME clshade)
 target_link_libraries(clshade_cli PRIVATE clshade CLI11::CLI11)
 
 # The Python module (pybind11 from Debian's python3-pybind11), for Debian's python3.
-option(CLSHADE_BUILD_PYTHON "Build the Python module" ON)
 if(CLSHADE_BUILD_PYTHON)
   if(NOT SKBUILD AND NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python3_EXECUTABLE /usr/bin/python3)
@@ -133,10 +147,10 @@ if(CLSHADE_BUILD_PYTHON)
     pybind11_add_module(_clshade python/clshade_py.cpp python/py_scene.cpp)
     target_link_libraries(_clshade PRIVATE clshade)
     # build/python/clshade is an importable package: the module beside __init__.py.
-    set_target_properties(_clshade PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/clshade)
+    set_target_properties(_clshade PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/clshade)
     # With its type stub and PEP 561 marker, so that type checkers see the API.
     foreach(f __init__.py _clshade.pyi py.typed)
-      configure_file(python/clshade/${f} ${CMAKE_BINARY_DIR}/python/clshade/${f} COPYONLY)
+      configure_file(python/clshade/${f} ${PROJECT_BINARY_DIR}/python/clshade/${f} COPYONLY)
     endforeach()
     if(SKBUILD)
       install(TARGETS _clshade clshade_oiio LIBRARY DESTINATION clshade)
@@ -152,18 +166,20 @@ if(CLSHADE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-add_executable(clshade_minimal_example examples/minimal.cpp)
-target_link_libraries(clshade_minimal_example PRIVATE clshade)
-add_executable(clshade_batch_views_example examples/batch_views.cpp)
-target_link_libraries(clshade_batch_views_example PRIVATE clshade)
-add_executable(clshade_interop_example examples/interop_events.cpp)
-target_link_libraries(clshade_interop_example PRIVATE clshade)
-add_executable(clshade_contact_sheet examples/contact_sheet.cpp)
-target_link_libraries(clshade_contact_sheet PRIVATE clshade)
+if(CLSHADE_BUILD_EXAMPLES)
+  add_executable(clshade_minimal_example examples/minimal.cpp)
+  target_link_libraries(clshade_minimal_example PRIVATE clshade)
+  add_executable(clshade_batch_views_example examples/batch_views.cpp)
+  target_link_libraries(clshade_batch_views_example PRIVATE clshade)
+  add_executable(clshade_interop_example examples/interop_events.cpp)
+  target_link_libraries(clshade_interop_example PRIVATE clshade)
+  add_executable(clshade_contact_sheet examples/contact_sheet.cpp)
+  target_link_libraries(clshade_contact_sheet PRIVATE clshade)
+endif()
 
 # Installation: headers, both libraries, the CLI, a CMake package and a pkg-config file
 # (pip's build of the Python module installs only the module).
-if(NOT SKBUILD)
+if(CLSHADE_INSTALL AND NOT SKBUILD)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/clshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS clshade clshade_shared EXPORT clshadeTargets
@@ -171,13 +187,13 @@ install(TARGETS clshade clshade_shared EXPORT clshadeTargets
 install(TARGETS clshade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS clshade_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT clshadeTargets NAMESPACE clshade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
-configure_package_config_file(cmake/clshadeConfig.cmake.in ${CMAKE_BINARY_DIR}/clshadeConfig.cmake
+configure_package_config_file(cmake/clshadeConfig.cmake.in ${PROJECT_BINARY_DIR}/clshadeConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/clshadeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
-install(FILES ${CMAKE_BINARY_DIR}/clshadeConfig.cmake ${CMAKE_BINARY_DIR}/clshadeConfigVersion.cmake
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/clshadeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/clshadeConfig.cmake ${PROJECT_BINARY_DIR}/clshadeConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
-configure_file(cmake/clshade.pc.in ${CMAKE_BINARY_DIR}/clshade.pc @ONLY)
-install(FILES ${CMAKE_BINARY_DIR}/clshade.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+configure_file(cmake/clshade.pc.in ${PROJECT_BINARY_DIR}/clshade.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/clshade.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
 
 # The bench (run by hand): clshade vs the reference vs Mesa llvmpipe.
@@ -185,14 +201,14 @@ if(CLSHADE_BUILD_BENCH)
   pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
   if(OSMESA_FOUND)
     add_executable(clshade_bench bench/bench_render.cpp bench/bench_scenes.cpp bench/gl_harness.cpp)
-    target_include_directories(clshade_bench PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+    target_include_directories(clshade_bench PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
     target_link_libraries(clshade_bench PRIVATE clshade PkgConfig::OSMESA)
     add_executable(clshade_bench_batch bench/bench_batch.cpp bench/bench_scenes.cpp)
     target_link_libraries(clshade_bench_batch PRIVATE clshade)
     add_executable(clshade_bench_threads bench/bench_threads.cpp bench/bench_scenes.cpp)
     target_link_libraries(clshade_bench_threads PRIVATE clshade)
     add_executable(clshade_bench_roofline bench/bench_roofline.cpp bench/bench_scenes.cpp)
-    target_include_directories(clshade_bench_roofline PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+    target_include_directories(clshade_bench_roofline PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
     target_link_libraries(clshade_bench_roofline PRIVATE clshade)
   else()
     message(STATUS "osmesa not found (apt-get install libosmesa6-dev): clshade_bench is not built")

@@ -27,30 +27,30 @@ add_executable(clshade_tests
   test_multisample.cpp
   test_textures.cpp
   test_texture_files.cpp)
-target_include_directories(clshade_tests PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+target_include_directories(clshade_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(clshade_tests PRIVATE clshade Catch2::Catch2)
 target_compile_options(clshade_tests PRIVATE -ffp-contract=off)
 target_compile_definitions(clshade_tests PRIVATE
   CLSHADE_CLI="$<TARGET_FILE:clshade_cli>"
-  CLSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  CLSHADE_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  CLSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CLSHADE_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
 add_dependencies(clshade_tests clshade_cli)
 
 # Its own binary: it replaces the global operator new and delete to count allocations.
 add_executable(clshade_handover_tests main.cpp test_frame_handover.cpp)
-target_include_directories(clshade_handover_tests PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+target_include_directories(clshade_handover_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(clshade_handover_tests PRIVATE clshade Catch2::Catch2)
 target_compile_definitions(clshade_handover_tests PRIVATE
   CLSHADE_CLI="$<TARGET_FILE:clshade_cli>"
-  CLSHADE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  CLSHADE_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  CLSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CLSHADE_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
 
 # PoCL: its CPU device only, and its kernel cache inside the build tree.
 # (The sanitizer build shares build/'s cache: the kernels are the same, and PoCL's
 # compiles are what makes ASan's slow unwinding slow.)
-set(CLSHADE_POCL_CACHE_DIR ${CMAKE_BINARY_DIR}/pocl-cache CACHE PATH "PoCL's kernel cache for the tests")
+set(CLSHADE_POCL_CACHE_DIR ${PROJECT_BINARY_DIR}/pocl-cache CACHE PATH "PoCL's kernel cache for the tests")
 set(CLSHADE_TEST_ENV
-    "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CLSHADE_POCL_CACHE_DIR};CLSHADE_CACHE_DIR=${CMAKE_BINARY_DIR}/clshade-cache;CLSHADE_DEVICE=")
+    "POCL_DEVICES=pthread;POCL_CACHE_DIR=${CLSHADE_POCL_CACHE_DIR};CLSHADE_CACHE_DIR=${PROJECT_BINARY_DIR}/clshade-cache;CLSHADE_DEVICE=")
 # --warn NoTests: a test name CTest cannot pass through to Catch (a ';' splits it) fails
 # instead of passing with nothing run.
 catch_discover_tests(clshade_tests EXTRA_ARGS --warn NoTests)
@@ -64,22 +64,26 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY
 
 # The installed package works for a consumer (CMake package, static and shared, and
 # pkg-config). Installs into the build tree only.
-add_test(NAME installed_package_consumer
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/consumer-test)
-set_tests_properties(installed_package_consumer PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" TIMEOUT 600)
+if(CLSHADE_INSTALL)
+  add_test(NAME installed_package_consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/consumer-test)
+  set_tests_properties(installed_package_consumer PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" TIMEOUT 600)
+endif()
 
 # The C++ example that chains the caller's kernels and renders by events runs whole.
-add_test(NAME interop_example COMMAND clshade_interop_example 6 ${CMAKE_BINARY_DIR}/interop_events.png)
-set_tests_properties(interop_example PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" PASS_REGULAR_EXPRESSION
-  "rendered 6 steps on .*interop_events.png")
+if(TARGET clshade_interop_example)
+  add_test(NAME interop_example COMMAND clshade_interop_example 6 ${PROJECT_BINARY_DIR}/interop_events.png)
+  set_tests_properties(interop_example PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" PASS_REGULAR_EXPRESSION
+    "rendered 6 steps on .*interop_events.png")
+endif()
 
 # The Python module, with pytest; its type stub against the module (mypy's stubtest), and
 # the examples under mypy --strict.
 if(TARGET _clshade)
-  add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q ${CMAKE_SOURCE_DIR}/python/tests)
-  set_tests_properties(python_module PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV};PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
   add_test(NAME python_types COMMAND bash -c
-    "${Python3_EXECUTABLE} -m mypy.stubtest clshade._clshade --allowlist ${CMAKE_SOURCE_DIR}/python/stubtest-allowlist.txt && ${Python3_EXECUTABLE} -m mypy --strict ${CMAKE_SOURCE_DIR}/examples/*.py")
+    "${Python3_EXECUTABLE} -m mypy.stubtest clshade._clshade --allowlist ${PROJECT_SOURCE_DIR}/python/stubtest-allowlist.txt && ${Python3_EXECUTABLE} -m mypy --strict ${PROJECT_SOURCE_DIR}/examples/*.py")
   set_tests_properties(python_types PROPERTIES ENVIRONMENT
-    "${CLSHADE_TEST_ENV};PYTHONPATH=${CMAKE_BINARY_DIR}/python;MYPYPATH=${CMAKE_BINARY_DIR}/python")
+    "${CLSHADE_TEST_ENV};PYTHONPATH=${PROJECT_BINARY_DIR}/python;MYPYPATH=${PROJECT_BINARY_DIR}/python")
 endif()

@@ -4,12 +4,12 @@
 # (tests/fuzz/replay.sh). tests/fuzz/run.sh builds these and fuzzes for a while.
 foreach(target scene jobs mesh)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_include_directories(fuzz_${target} PRIVATE ${CMAKE_SOURCE_DIR}/host)
+  target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/host)
   target_link_libraries(fuzz_${target} PRIVATE clshade)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-  set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   add_test(NAME fuzz_regressions_${target}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay.sh $<TARGET_FILE:fuzz_${target}> ${target})
   set_tests_properties(fuzz_regressions_${target} PROPERTIES TIMEOUT 600
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan.supp:print_suppressions=0")
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp:print_suppressions=0")
 endforeach()
