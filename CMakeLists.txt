@@ -115,26 +115,37 @@ set_target_properties(clshade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT
 set_source_files_properties(host/io/image_codec.cpp PROPERTIES COMPILE_DEFINITIONS
   "CLSHADE_MODULE_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\";CLSHADE_MODULE_BUILD_DIR=\"${PROJECT_BINARY_DIR}\"")
 add_dependencies(clshade_objects clshade_oiio)
-add_library(clshade STATIC $<TARGET_OBJECTS:clshade_objects>)
+# The same names inside this build (add_subdirectory, FetchContent) as from the installed
+# package (find_package(clshade)): clshade::clshade is the shared library,
+# clshade::clshade_static the static one (both libclshade).
+add_library(clshade_static STATIC $<TARGET_OBJECTS:clshade_objects>)
 add_library(clshade_shared SHARED $<TARGET_OBJECTS:clshade_objects>)
-set_target_properties(clshade PROPERTIES EXPORT_NAME clshade_static)
+add_library(clshade::clshade_static ALIAS clshade_static)
+add_library(clshade::clshade ALIAS clshade_shared)
+set_target_properties(clshade_static PROPERTIES OUTPUT_NAME clshade)
 set_target_properties(clshade_shared PROPERTIES OUTPUT_NAME clshade EXPORT_NAME clshade
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-foreach(lib clshade clshade_shared)
+foreach(lib clshade_static clshade_shared)
   target_include_directories(${lib} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_definitions(${lib} PUBLIC CL_TARGET_OPENCL_VERSION=120)
+  target_compile_features(${lib} PUBLIC cxx_std_17)
   target_link_libraries(${lib} PUBLIC OpenCL::OpenCL glm::glm)
 endforeach()
 find_package(Threads REQUIRED)
-target_link_libraries(clshade PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(clshade_static PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
 target_link_libraries(clshade_shared PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
-# Internal users (tests, bench) also reach host/ and kernels/.
-target_include_directories(clshade INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/host> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/kernels>)
+
+# clshade's own tests, bench and fuzz harnesses reach inside: the static library plus
+# host/ and kernels/ on the include path. Neither exported nor installed, so the
+# libraries' users see include/ only.
+add_library(clshade_internal INTERFACE)
+target_link_libraries(clshade_internal INTERFACE clshade_static)
+target_include_directories(clshade_internal INTERFACE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
 
 add_executable(clshade_cli host/cli/main.cpp)
 set_target_properties(clshade_cli PROPERTIES OUTPUT_NAME clshade)
-target_link_libraries(clshade_cli PRIVATE clshade CLI11::CLI11)
+target_link_libraries(clshade_cli PRIVATE clshade_static CLI11::CLI11)
 
 # The Python module (pybind11 from Debian's python3-pybind11), for Debian's python3.
 if(CLSHADE_BUILD_PYTHON)
@@ -145,7 +156,7 @@ if(CLSHADE_BUILD_PYTHON)
   find_package(pybind11 CONFIG)
   if(Python3_FOUND AND pybind11_FOUND)
     pybind11_add_module(_clshade python/clshade_py.cpp python/py_scene.cpp)
-    target_link_libraries(_clshade PRIVATE clshade)
+    target_link_libraries(_clshade PRIVATE clshade_static)
     # build/python/clshade is an importable package: the module beside __init__.py.
     set_target_properties(_clshade PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/clshade)
     # With its type stub and PEP 561 marker, so that type checkers see the API.
@@ -168,13 +179,13 @@ endif()
 
 if(CLSHADE_BUILD_EXAMPLES)
   add_executable(clshade_minimal_example examples/minimal.cpp)
-  target_link_libraries(clshade_minimal_example PRIVATE clshade)
+  target_link_libraries(clshade_minimal_example PRIVATE clshade_static)
   add_executable(clshade_batch_views_example examples/batch_views.cpp)
-  target_link_libraries(clshade_batch_views_example PRIVATE clshade)
+  target_link_libraries(clshade_batch_views_example PRIVATE clshade_static)
   add_executable(clshade_interop_example examples/interop_events.cpp)
-  target_link_libraries(clshade_interop_example PRIVATE clshade)
+  target_link_libraries(clshade_interop_example PRIVATE clshade_static)
   add_executable(clshade_contact_sheet examples/contact_sheet.cpp)
-  target_link_libraries(clshade_contact_sheet PRIVATE clshade)
+  target_link_libraries(clshade_contact_sheet PRIVATE clshade_static)
 endif()
 
 # Installation: headers, both libraries, the CLI, a CMake package and a pkg-config file
@@ -182,7 +193,7 @@ endif()
 if(CLSHADE_INSTALL AND NOT SKBUILD)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/clshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS clshade clshade_shared EXPORT clshadeTargets
+install(TARGETS clshade_static clshade_shared EXPORT clshadeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS clshade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS clshade_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -201,15 +212,13 @@ if(CLSHADE_BUILD_BENCH)
   pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
   if(OSMESA_FOUND)
     add_executable(clshade_bench bench/bench_render.cpp bench/bench_scenes.cpp bench/gl_harness.cpp)
-    target_include_directories(clshade_bench PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
-    target_link_libraries(clshade_bench PRIVATE clshade PkgConfig::OSMESA)
+    target_link_libraries(clshade_bench PRIVATE clshade_internal PkgConfig::OSMESA)
     add_executable(clshade_bench_batch bench/bench_batch.cpp bench/bench_scenes.cpp)
-    target_link_libraries(clshade_bench_batch PRIVATE clshade)
+    target_link_libraries(clshade_bench_batch PRIVATE clshade_static)
     add_executable(clshade_bench_threads bench/bench_threads.cpp bench/bench_scenes.cpp)
-    target_link_libraries(clshade_bench_threads PRIVATE clshade)
+    target_link_libraries(clshade_bench_threads PRIVATE clshade_static)
     add_executable(clshade_bench_roofline bench/bench_roofline.cpp bench/bench_scenes.cpp)
-    target_include_directories(clshade_bench_roofline PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
-    target_link_libraries(clshade_bench_roofline PRIVATE clshade)
+    target_link_libraries(clshade_bench_roofline PRIVATE clshade_internal)
   else()
     message(STATUS "osmesa not found (apt-get install libosmesa6-dev): clshade_bench is not built")
   endif()

@@ -27,8 +27,7 @@ add_executable(clshade_tests
   test_multisample.cpp
   test_textures.cpp
   test_texture_files.cpp)
-target_include_directories(clshade_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
-target_link_libraries(clshade_tests PRIVATE clshade Catch2::Catch2)
+target_link_libraries(clshade_tests PRIVATE clshade_internal Catch2::Catch2)
 target_compile_options(clshade_tests PRIVATE -ffp-contract=off)
 target_compile_definitions(clshade_tests PRIVATE
   CLSHADE_CLI="$<TARGET_FILE:clshade_cli>"
@@ -38,8 +37,7 @@ add_dependencies(clshade_tests clshade_cli)
 
 # Its own binary: it replaces the global operator new and delete to count allocations.
 add_executable(clshade_handover_tests main.cpp test_frame_handover.cpp)
-target_include_directories(clshade_handover_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
-target_link_libraries(clshade_handover_tests PRIVATE clshade Catch2::Catch2)
+target_link_libraries(clshade_handover_tests PRIVATE clshade_internal Catch2::Catch2)
 target_compile_definitions(clshade_handover_tests PRIVATE
   CLSHADE_CLI="$<TARGET_FILE:clshade_cli>"
   CLSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

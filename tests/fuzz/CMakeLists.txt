@@ -4,8 +4,7 @@
 # (tests/fuzz/replay.sh). tests/fuzz/run.sh builds these and fuzzes for a while.
 foreach(target scene jobs mesh)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/host)
-  target_link_libraries(fuzz_${target} PRIVATE clshade)
+  target_link_libraries(fuzz_${target} PRIVATE clshade_internal)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   add_test(NAME fuzz_regressions_${target}
