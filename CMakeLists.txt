@@ -100,7 +100,9 @@ target_include_directories(clshade_objects PRIVATE
 target_link_libraries(clshade_objects PRIVATE OpenCL::OpenCL glm::glm PNG::PNG assimp::assimp nlohmann_json::nlohmann_json)
 # The shared position path must round the same on host and device: no fma contraction.
 target_compile_options(clshade_objects PRIVATE -Wall -Wextra -ffp-contract=off)
-target_compile_definitions(clshade_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
+# The OpenCL API the library is written against: its own business, not its users' (a
+# user's <CL/opencl.hpp> picks its own version; include/clshade/interop.hpp copes).
+target_compile_definitions(clshade_objects PRIVATE CL_TARGET_OPENCL_VERSION=120)
 set_source_files_properties(host/version.cpp PROPERTIES COMPILE_DEFINITIONS CLSHADE_VERSION="${PROJECT_VERSION}")
 
 include(GNUInstallDirs)
@@ -128,7 +130,6 @@ set_target_properties(clshade_shared PROPERTIES OUTPUT_NAME clshade EXPORT_NAME 
 foreach(lib clshade_static clshade_shared)
   target_include_directories(${lib} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_compile_definitions(${lib} PUBLIC CL_TARGET_OPENCL_VERSION=120)
   target_compile_features(${lib} PUBLIC cxx_std_17)
   target_link_libraries(${lib} PUBLIC OpenCL::OpenCL glm::glm)
 endforeach()
@@ -137,11 +138,13 @@ target_link_libraries(clshade_static PRIVATE PNG::PNG assimp::assimp Threads::Th
 target_link_libraries(clshade_shared PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
 
 # clshade's own tests, bench and fuzz harnesses reach inside: the static library plus
-# host/ and kernels/ on the include path. Neither exported nor installed, so the
-# libraries' users see include/ only.
+# host/ and kernels/ on the include path, with the OpenCL version the library is
+# compiled for. Neither exported nor installed, so the libraries' users see include/ and
+# choose their own OpenCL version.
 add_library(clshade_internal INTERFACE)
 target_link_libraries(clshade_internal INTERFACE clshade_static)
 target_include_directories(clshade_internal INTERFACE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
+target_compile_definitions(clshade_internal INTERFACE CL_TARGET_OPENCL_VERSION=120)
 
 add_executable(clshade_cli host/cli/main.cpp)
 set_target_properties(clshade_cli PROPERTIES OUTPUT_NAME clshade)

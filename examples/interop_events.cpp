@@ -9,6 +9,10 @@
 //      (waiting for the render's `done`).
 // The host only enqueues; it waits once, at the end, reads the sums and writes the last
 // frame. Usage: clshade_interop_example [STEPS] [OUT.png]
+// This program uses the OpenCL 1.2 API (clCreateCommandQueue): it says so before the
+// OpenCL headers, which clshade/interop.hpp includes, see 3.0 by default.
+#define CL_TARGET_OPENCL_VERSION 120
+
 #include <cstdio>
 #include <string>
 #include <vector>

@@ -4,8 +4,13 @@
 // clshade.hpp does not include it. docs/library.md has the whole contract.
 #pragma once
 
+// Only the types of <CL/cl.h> are used here, which are the same in every version: the
+// version is the caller's. Unset, it is the headers' own default (3.0, as <CL/cl.h> and
+// <CL/opencl.hpp> with its defaults take it), so that <CL/opencl.hpp> included before or
+// after this header finds what it expects; define CL_TARGET_OPENCL_VERSION (120, say)
+// before including either to write to an older API without deprecation warnings.
 #ifndef CL_TARGET_OPENCL_VERSION
-#define CL_TARGET_OPENCL_VERSION 120
+#define CL_TARGET_OPENCL_VERSION 300
 #endif
 #include <CL/cl.h>
 
