@@ -206,6 +206,9 @@ configure_package_config_file(cmake/clshadeConfig.cmake.in ${PROJECT_BINARY_DIR}
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/clshadeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/clshadeConfig.cmake ${PROJECT_BINARY_DIR}/clshadeConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
+# The prefix relative to the .pc file's own folder (a multiarch libdir is two deep).
+file(RELATIVE_PATH CLSHADE_PC_PREFIX_FROM_PCFILEDIR /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" CLSHADE_PC_PREFIX_FROM_PCFILEDIR "${CLSHADE_PC_PREFIX_FROM_PCFILEDIR}")
 configure_file(cmake/clshade.pc.in ${PROJECT_BINARY_DIR}/clshade.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/clshade.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
