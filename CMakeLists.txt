@@ -150,13 +150,35 @@ add_executable(clshade_cli host/cli/main.cpp)
 set_target_properties(clshade_cli PROPERTIES OUTPUT_NAME clshade)
 target_link_libraries(clshade_cli PRIVATE clshade_static CLI11::CLI11)
 
-# The Python module (pybind11 from Debian's python3-pybind11), for Debian's python3.
+# The Python module, for a python3 that has pybind11 and numpy: -DPython3_EXECUTABLE=...
+# (FindPython3's own hint) says which; by default it is the first python3 on PATH that
+# imports both, kept in the cache: Debian's /usr/bin/python3 with python3-pybind11 and
+# python3-numpy even where a python3 without them (pyenv's, say) comes first on PATH.
+# None: FindPython3's own choice. pybind11's CMake package is that python's
+# (`python3 -m pybind11 --cmakedir`) unless pybind11_DIR says otherwise. pip's build
+# (SKBUILD) is for the python that runs it.
 if(CLSHADE_BUILD_PYTHON)
-  if(NOT SKBUILD AND NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python3_EXECUTABLE /usr/bin/python3)
+  if(NOT SKBUILD AND NOT DEFINED Python3_EXECUTABLE AND NOT DEFINED Python3_ROOT_DIR)
+    string(REPLACE ":" ";" clshade_path "$ENV{PATH}")
+    foreach(dir IN LISTS clshade_path)
+      if(EXISTS "${dir}/python3" AND NOT IS_DIRECTORY "${dir}/python3")
+        execute_process(COMMAND "${dir}/python3" -c "import pybind11, numpy"
+                        RESULT_VARIABLE clshade_rc OUTPUT_QUIET ERROR_QUIET)
+        if(clshade_rc EQUAL 0)
+          set(Python3_EXECUTABLE "${dir}/python3" CACHE FILEPATH
+              "The python3 the module is built for (default: the first python3 on PATH with pybind11 and numpy)")
+          message(STATUS "Python module for ${Python3_EXECUTABLE}, the first python3 on PATH with pybind11 and numpy")
+          break()
+        endif()
+      endif()
+    endforeach()
   endif()
   find_package(Python3 COMPONENTS Interpreter Development)
-  find_package(pybind11 CONFIG)
+  if(Python3_FOUND AND NOT DEFINED pybind11_DIR)
+    execute_process(COMMAND "${Python3_EXECUTABLE}" -m pybind11 --cmakedir
+                    OUTPUT_VARIABLE clshade_pybind11_hint OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+  find_package(pybind11 CONFIG HINTS ${clshade_pybind11_hint})
   if(Python3_FOUND AND pybind11_FOUND)
     pybind11_add_module(_clshade python/clshade_py.cpp python/py_scene.cpp)
     target_link_libraries(_clshade PRIVATE clshade_static)

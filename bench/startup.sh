@@ -12,6 +12,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 cli=$build/clshade
+# The python3 the build made the module for (CMake's Python3_EXECUTABLE), or $PYTHON.
+python=${PYTHON:-$(sed -n 's/^_\{0,1\}Python3_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt" | head -1)}
 scene=examples/showcase.json
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -28,7 +30,7 @@ cold=$(for i in 1 2 3 4 5; do POCL_CACHE_DIR=$(fresh p) CLSHADE_CACHE_DIR=$(fres
 cold_warmed=$(for i in 1 2 3 4 5; do POCL_CACHE_DIR=$(fresh p) CLSHADE_CACHE_DIR=$warm_cls render; done | median)
 py="import clshade; r = clshade.Renderer('cpu'); r.upload(clshade.Scene.load('$scene')); r.render()"
 python_warm=$(for i in 1 2 3 4 5; do
-    POCL_CACHE_DIR=$warm_pocl CLSHADE_CACHE_DIR=$warm_cls PYTHONPATH=$build/python timed /usr/bin/python3 -c "$py"
+    POCL_CACHE_DIR=$warm_pocl CLSHADE_CACHE_DIR=$warm_cls PYTHONPATH=$build/python timed "${python:-python3}" -c "$py"
 done | median)
 process_only=$(for i in 1 2 3 4 5; do timed "$cli" --help; done | median)
 echo "warm_s=$warm cold_s=$cold cold_warmed_s=$cold_warmed python_warm_s=$python_warm process_only_s=$process_only"
