@@ -69,7 +69,7 @@ if(CLSHADE_INSTALL)
 endif()
 
 # The C++ example that chains the caller's kernels and renders by events runs whole.
-if(TARGET clshade_interop_example)
+if(CLSHADE_BUILD_EXAMPLES)
   add_test(NAME interop_example COMMAND clshade_interop_example 6 ${PROJECT_BINARY_DIR}/interop_events.png)
   set_tests_properties(interop_example PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" PASS_REGULAR_EXPRESSION
     "rendered 6 steps on .*interop_events.png")
