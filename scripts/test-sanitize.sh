@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # test-sanitize.sh [CTEST ARGS...]: the whole test suite built with AddressSanitizer and
-# UndefinedBehaviorSanitizer (g++, RelWithDebInfo) in ./build-asan, the installed-package
-# consumer included (it builds and links with the same flags, from CXXFLAGS/LDFLAGS). The
+# UndefinedBehaviorSanitizer (g++, RelWithDebInfo) in ./build-asan, the consumers
+# included (the installed package and clshade as a subdirectory: they build and link
+# with the same flags, from CXXFLAGS/LDFLAGS). The
 # Python module is left out of this build (loading an ASan library into an
 # uninstrumented python would need libasan preloaded), and so is the bench (no test runs
 # it). Any sanitizer report fails its test; leaks are

@@ -60,13 +60,20 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/clshade_tests_env.cmake
   "set_tests_properties(\${clshade_tests_TESTS} \${clshade_handover_tests_TESTS} PROPERTIES ENVIRONMENT \"${CLSHADE_TEST_ENV}\")\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/clshade_tests_env.cmake)
 
-# The installed package works for a consumer (CMake package, static and shared, and
-# pkg-config). Installs into the build tree only.
+# A library user's project (tests/consumer/), built with this build's compiler: against
+# the installed package (CMake package, static and shared, and pkg-config; installs into
+# the build tree only), and with clshade's source tree as its subdirectory (which
+# compiles the library again, at the consumer's default build type, without
+# optimisation).
+set(CLSHADE_CONSUMER_ENV "${CLSHADE_TEST_ENV};CXX=${CMAKE_CXX_COMPILER}")
 if(CLSHADE_INSTALL)
   add_test(NAME installed_package_consumer
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/consumer-test)
-  set_tests_properties(installed_package_consumer PROPERTIES ENVIRONMENT "${CLSHADE_TEST_ENV}" TIMEOUT 600)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh install ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/consumer-test)
+  set_tests_properties(installed_package_consumer PROPERTIES ENVIRONMENT "${CLSHADE_CONSUMER_ENV}" TIMEOUT 600)
 endif()
+add_test(NAME subdirectory_consumer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh subdirectory ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/consumer-subdirectory)
+set_tests_properties(subdirectory_consumer PROPERTIES ENVIRONMENT "${CLSHADE_CONSUMER_ENV}" TIMEOUT 900)
 
 # The C++ example that chains the caller's kernels and renders by events runs whole.
 if(CLSHADE_BUILD_EXAMPLES)
