@@ -1,13 +1,28 @@
 cmake_minimum_required(VERSION 3.20)
 project(clshade VERSION 0.1.0 LANGUAGES CXX)
 
+# clshade on its own, or inside another project (add_subdirectory, FetchContent): there
+# it builds the library and the CLI only, and adds no install rules, unless the options
+# below say otherwise. Every path here is clshade's own (PROJECT_/CMAKE_CURRENT_), never
+# the enclosing project's CMAKE_SOURCE_DIR/CMAKE_BINARY_DIR. (PROJECT_IS_TOP_LEVEL needs
+# CMake 3.21.)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(CLSHADE_TOP_LEVEL ON)
+else()
+  set(CLSHADE_TOP_LEVEL OFF)
+endif()
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-if(NOT CMAKE_BUILD_TYPE)
+if(CLSHADE_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-option(CLSHADE_BUILD_TESTS "Build the Catch2 test suite" ON)
-option(CLSHADE_BUILD_BENCH "Build the bench (bench/; the sanitizer build leaves it out)" ON)
+option(CLSHADE_BUILD_TESTS "Build the Catch2 test suite" ${CLSHADE_TOP_LEVEL})
+option(CLSHADE_BUILD_BENCH "Build the bench (bench/; the sanitizer build leaves it out)" ${CLSHADE_TOP_LEVEL})
+option(CLSHADE_BUILD_PYTHON "Build the Python module" ${CLSHADE_TOP_LEVEL})
+option(CLSHADE_BUILD_EXAMPLES "Build the C++ examples (examples/*.cpp)" ${CLSHADE_TOP_LEVEL})
+option(CLSHADE_INSTALL "Install rules: headers, both libraries, the CLI, CMake package, pkg-config file"
+       ${CLSHADE_TOP_LEVEL})
 
 # Fuzzing (tests/fuzz, tests/fuzz/run.sh): the libFuzzer harnesses, with all of clshade
 # instrumented for libFuzzer and built with ASan + UBSan. Needs clang.
@@ -34,12 +49,12 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
 # Kernels: kernels/clshade.cl with its includes expanded, embedded as a C++ string.
-add_executable(embed_kernels tools/embed_kernels.cpp)
-file(GLOB_RECURSE CLSHADE_KERNEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h)
+add_executable(clshade_embed_kernels tools/embed_kernels.cpp)
+file(GLOB_RECURSE CLSHADE_KERNEL_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/kernels/*.cl ${PROJECT_SOURCE_DIR}/kernels/*.h)
 add_custom_command(
-  OUTPUT ${CMAKE_BINARY_DIR}/kernels_embedded.cpp
-  COMMAND embed_kernels ${CMAKE_SOURCE_DIR}/kernels clshade.cl ${CMAKE_BINARY_DIR}/kernels_embedded.cpp
-  DEPENDS embed_kernels ${CLSHADE_KERNEL_FILES}
+  OUTPUT ${PROJECT_BINARY_DIR}/kernels_embedded.cpp
+  COMMAND clshade_embed_kernels ${PROJECT_SOURCE_DIR}/kernels clshade.cl ${PROJECT_BINARY_DIR}/kernels_embedded.cpp
+  DEPENDS clshade_embed_kernels ${CLSHADE_KERNEL_FILES}
   COMMENT "Embedding OpenCL kernels")
 
 # The library, compiled once (position-independent) into a static and a shared copy.
@@ -87,14 +102,16 @@ add_library(clshade_objects OBJECT
   host/batch/batch.cpp
   host/targets.cpp
   host/version.cpp
-  ${CMAKE_BINARY_DIR}/kernels_embedded.cpp)
+  ${PROJECT_BINARY_DIR}/kernels_embedded.cpp)
 set_target_properties(clshade_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(clshade_objects PRIVATE
-  ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
+  ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(clshade_objects PRIVATE OpenCL::OpenCL glm::glm PNG::PNG assimp::assimp nlohmann_json::nlohmann_json)
 # The shared position path must round the same on host and device: no fma contraction.
 target_compile_options(clshade_objects PRIVATE -Wall -Wextra -ffp-contract=off)
-target_compile_definitions(clshade_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
+# The OpenCL API the library is written against: its own business, not its users' (a
+# user's <CL/opencl.hpp> picks its own version; include/clshade/interop.hpp copes).
+target_compile_definitions(clshade_objects PRIVATE CL_TARGET_OPENCL_VERSION=120)
 set_source_files_properties(host/version.cpp PROPERTIES COMPILE_DEFINITIONS CLSHADE_VERSION="${PROJECT_VERSION}")
 
 include(GNUInstallDirs)
@@ -102,50 +119,83 @@ include(GNUInstallDirs)
 # beside the library (or the executable) that uses it, else where it is installed,
 # else in this build tree.
 add_library(clshade_oiio MODULE host/io/oiio_module.cpp)
-target_include_directories(clshade_oiio PRIVATE ${CMAKE_SOURCE_DIR}/host)
+target_include_directories(clshade_oiio PRIVATE ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(clshade_oiio PRIVATE PkgConfig::OIIO)
 target_compile_options(clshade_oiio PRIVATE -Wall -Wextra)
-set_target_properties(clshade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_target_properties(clshade_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 set_source_files_properties(host/io/image_codec.cpp PROPERTIES COMPILE_DEFINITIONS
-  "CLSHADE_MODULE_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\";CLSHADE_MODULE_BUILD_DIR=\"${CMAKE_BINARY_DIR}\"")
+  "CLSHADE_MODULE_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\";CLSHADE_MODULE_BUILD_DIR=\"${PROJECT_BINARY_DIR}\"")
 add_dependencies(clshade_objects clshade_oiio)
-add_library(clshade STATIC $<TARGET_OBJECTS:clshade_objects>)
+# The same names inside this build (add_subdirectory, FetchContent) as from the installed
+# package (find_package(clshade)): clshade::clshade is the shared library,
+# clshade::clshade_static the static one (both libclshade).
+add_library(clshade_static STATIC $<TARGET_OBJECTS:clshade_objects>)
 add_library(clshade_shared SHARED $<TARGET_OBJECTS:clshade_objects>)
-set_target_properties(clshade PROPERTIES EXPORT_NAME clshade_static)
+add_library(clshade::clshade_static ALIAS clshade_static)
+add_library(clshade::clshade ALIAS clshade_shared)
+set_target_properties(clshade_static PROPERTIES OUTPUT_NAME clshade)
 set_target_properties(clshade_shared PROPERTIES OUTPUT_NAME clshade EXPORT_NAME clshade
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-foreach(lib clshade clshade_shared)
+foreach(lib clshade_static clshade_shared)
   target_include_directories(${lib} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_compile_definitions(${lib} PUBLIC CL_TARGET_OPENCL_VERSION=120)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${lib} PUBLIC cxx_std_17)
   target_link_libraries(${lib} PUBLIC OpenCL::OpenCL glm::glm)
 endforeach()
 find_package(Threads REQUIRED)
-target_link_libraries(clshade PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(clshade_static PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
 target_link_libraries(clshade_shared PRIVATE PNG::PNG assimp::assimp Threads::Threads ${CMAKE_DL_LIBS})
-# Internal users (tests, bench) also reach host/ and kernels/.
-target_include_directories(clshade INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/host> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/kernels>)
+
+# clshade's own tests, bench and fuzz harnesses reach inside: the static library plus
+# host/ and kernels/ on the include path, with the OpenCL version the library is
+# compiled for. Neither exported nor installed, so the libraries' users see include/ and
+# choose their own OpenCL version.
+add_library(clshade_internal INTERFACE)
+target_link_libraries(clshade_internal INTERFACE clshade_static)
+target_include_directories(clshade_internal INTERFACE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR}/kernels)
+target_compile_definitions(clshade_internal INTERFACE CL_TARGET_OPENCL_VERSION=120)
 
 add_executable(clshade_cli host/cli/main.cpp)
 set_target_properties(clshade_cli PROPERTIES OUTPUT_NAME clshade)
-target_link_libraries(clshade_cli PRIVATE clshade CLI11::CLI11)
+target_link_libraries(clshade_cli PRIVATE clshade_static CLI11::CLI11)
 
-# The Python module (pybind11 from Debian's python3-pybind11), for Debian's python3.
-option(CLSHADE_BUILD_PYTHON "Build the Python module" ON)
+# The Python module, for a python3 that has pybind11 and numpy: -DPython3_EXECUTABLE=...
+# (FindPython3's own hint) says which; by default it is the first python3 on PATH that
+# imports both, kept in the cache: Debian's /usr/bin/python3 with python3-pybind11 and
+# python3-numpy even where a python3 without them (pyenv's, say) comes first on PATH.
+# None: FindPython3's own choice. pybind11's CMake package is that python's
+# (`python3 -m pybind11 --cmakedir`) unless pybind11_DIR says otherwise. pip's build
+# (SKBUILD) is for the python that runs it.
 if(CLSHADE_BUILD_PYTHON)
-  if(NOT SKBUILD AND NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python3_EXECUTABLE /usr/bin/python3)
+  if(NOT SKBUILD AND NOT DEFINED Python3_EXECUTABLE AND NOT DEFINED Python3_ROOT_DIR)
+    string(REPLACE ":" ";" clshade_path "$ENV{PATH}")
+    foreach(dir IN LISTS clshade_path)
+      if(EXISTS "${dir}/python3" AND NOT IS_DIRECTORY "${dir}/python3")
+        execute_process(COMMAND "${dir}/python3" -c "import pybind11, numpy"
+                        RESULT_VARIABLE clshade_rc OUTPUT_QUIET ERROR_QUIET)
+        if(clshade_rc EQUAL 0)
+          set(Python3_EXECUTABLE "${dir}/python3" CACHE FILEPATH
+              "The python3 the module is built for (default: the first python3 on PATH with pybind11 and numpy)")
+          message(STATUS "Python module for ${Python3_EXECUTABLE}, the first python3 on PATH with pybind11 and numpy")
+          break()
+        endif()
+      endif()
+    endforeach()
   endif()
   find_package(Python3 COMPONENTS Interpreter Development)
-  find_package(pybind11 CONFIG)
+  if(Python3_FOUND AND NOT DEFINED pybind11_DIR)
+    execute_process(COMMAND "${Python3_EXECUTABLE}" -m pybind11 --cmakedir
+                    OUTPUT_VARIABLE clshade_pybind11_hint OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+  find_package(pybind11 CONFIG HINTS ${clshade_pybind11_hint})
   if(Python3_FOUND AND pybind11_FOUND)
     pybind11_add_module(_clshade python/clshade_py.cpp python/py_scene.cpp)
-    target_link_libraries(_clshade PRIVATE clshade)
+    target_link_libraries(_clshade PRIVATE clshade_static)
     # build/python/clshade is an importable package: the module beside __init__.py.
-    set_target_properties(_clshade PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/clshade)
+    set_target_properties(_clshade PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/clshade)
     # With its type stub and PEP 561 marker, so that type checkers see the API.
     foreach(f __init__.py _clshade.pyi py.typed)
-      configure_file(python/clshade/${f} ${CMAKE_BINARY_DIR}/python/clshade/${f} COPYONLY)
+      configure_file(python/clshade/${f} ${PROJECT_BINARY_DIR}/python/clshade/${f} COPYONLY)
     endforeach()
     if(SKBUILD)
       install(TARGETS _clshade clshade_oiio LIBRARY DESTINATION clshade)
@@ -161,32 +211,37 @@ if(CLSHADE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-add_executable(clshade_minimal_example examples/minimal.cpp)
-target_link_libraries(clshade_minimal_example PRIVATE clshade)
-add_executable(clshade_batch_views_example examples/batch_views.cpp)
-target_link_libraries(clshade_batch_views_example PRIVATE clshade)
-add_executable(clshade_interop_example examples/interop_events.cpp)
-target_link_libraries(clshade_interop_example PRIVATE clshade)
-add_executable(clshade_contact_sheet examples/contact_sheet.cpp)
-target_link_libraries(clshade_contact_sheet PRIVATE clshade)
+if(CLSHADE_BUILD_EXAMPLES)
+  add_executable(clshade_minimal_example examples/minimal.cpp)
+  target_link_libraries(clshade_minimal_example PRIVATE clshade_static)
+  add_executable(clshade_batch_views_example examples/batch_views.cpp)
+  target_link_libraries(clshade_batch_views_example PRIVATE clshade_static)
+  add_executable(clshade_interop_example examples/interop_events.cpp)
+  target_link_libraries(clshade_interop_example PRIVATE clshade_static)
+  add_executable(clshade_contact_sheet examples/contact_sheet.cpp)
+  target_link_libraries(clshade_contact_sheet PRIVATE clshade_static)
+endif()
 
 # Installation: headers, both libraries, the CLI, a CMake package and a pkg-config file
 # (pip's build of the Python module installs only the module).
-if(NOT SKBUILD)
+if(CLSHADE_INSTALL AND NOT SKBUILD)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/clshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS clshade clshade_shared EXPORT clshadeTargets
+install(TARGETS clshade_static clshade_shared EXPORT clshadeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS clshade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS clshade_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT clshadeTargets NAMESPACE clshade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
-configure_package_config_file(cmake/clshadeConfig.cmake.in ${CMAKE_BINARY_DIR}/clshadeConfig.cmake
+configure_package_config_file(cmake/clshadeConfig.cmake.in ${PROJECT_BINARY_DIR}/clshadeConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/clshadeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
-install(FILES ${CMAKE_BINARY_DIR}/clshadeConfig.cmake ${CMAKE_BINARY_DIR}/clshadeConfigVersion.cmake
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/clshadeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/clshadeConfig.cmake ${PROJECT_BINARY_DIR}/clshadeConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clshade)
-configure_file(cmake/clshade.pc.in ${CMAKE_BINARY_DIR}/clshade.pc @ONLY)
-install(FILES ${CMAKE_BINARY_DIR}/clshade.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# The prefix relative to the .pc file's own folder (a multiarch libdir is two deep).
+file(RELATIVE_PATH CLSHADE_PC_PREFIX_FROM_PCFILEDIR /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" CLSHADE_PC_PREFIX_FROM_PCFILEDIR "${CLSHADE_PC_PREFIX_FROM_PCFILEDIR}")
+configure_file(cmake/clshade.pc.in ${PROJECT_BINARY_DIR}/clshade.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/clshade.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
 
 # The bench (run by hand): clshade vs the reference vs Mesa llvmpipe.
@@ -194,15 +249,13 @@ if(CLSHADE_BUILD_BENCH)
   pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
   if(OSMESA_FOUND)
     add_executable(clshade_bench bench/bench_render.cpp bench/bench_scenes.cpp bench/gl_harness.cpp)
-    target_include_directories(clshade_bench PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
-    target_link_libraries(clshade_bench PRIVATE clshade PkgConfig::OSMESA)
+    target_link_libraries(clshade_bench PRIVATE clshade_internal PkgConfig::OSMESA)
     add_executable(clshade_bench_batch bench/bench_batch.cpp bench/bench_scenes.cpp)
-    target_link_libraries(clshade_bench_batch PRIVATE clshade)
+    target_link_libraries(clshade_bench_batch PRIVATE clshade_static)
     add_executable(clshade_bench_threads bench/bench_threads.cpp bench/bench_scenes.cpp)
-    target_link_libraries(clshade_bench_threads PRIVATE clshade)
+    target_link_libraries(clshade_bench_threads PRIVATE clshade_static)
     add_executable(clshade_bench_roofline bench/bench_roofline.cpp bench/bench_scenes.cpp)
-    target_include_directories(clshade_bench_roofline PRIVATE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/kernels)
-    target_link_libraries(clshade_bench_roofline PRIVATE clshade)
+    target_link_libraries(clshade_bench_roofline PRIVATE clshade_internal)
   else()
     message(STATUS "osmesa not found (apt-get install libosmesa6-dev): clshade_bench is not built")
   endif()
