@@ -83,3 +83,15 @@ if(TARGET _clshade)
   set_tests_properties(python_types PROPERTIES ENVIRONMENT
     "${CLSHADE_TEST_ENV};PYTHONPATH=${CMAKE_BINARY_DIR}/python;MYPYPATH=${CMAKE_BINARY_DIR}/python")
 endif()
+
+# The mutation list's anchoring rules (tests/mutate/anchor.py), and that every entry of
+# tests/mutate/mutations.txt still finds its one place in this tree (a second; when it
+# fails, tests/mutate/run.py --check says which entries are stale and where they went).
+if(NOT Python3_Interpreter_FOUND)
+  find_package(Python3 COMPONENTS Interpreter)
+endif()
+if(Python3_Interpreter_FOUND)
+  add_test(NAME mutate_anchor COMMAND ${Python3_EXECUTABLE} -m unittest test_anchor
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/mutate)
+  set_tests_properties(mutate_anchor PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+endif()

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""run.py: the mutation check. Applies each deliberate one-line mistake listed in
-mutations.txt (next to this file), one at a time, runs the relevant tests, and reports
-which mistakes the suite KILLED (some test failed, crashed or hung) and which SURVIVED.
-Exits non-zero if any survived or any entry is invalid (its line is not found exactly
-once, or the mutant does not build).
+"""run.py: the mutation check. Applies each deliberate mistake listed in mutations.txt
+(next to this file), one at a time, runs the tests, and reports each entry as KILLED
+(some test failed, crashed or hung), SURVIVED, STALE (its anchor is not found exactly
+once: anchor.py, README.md "Anchors") or INVALID (the mutant does not build, or `to`
+equals `from`), then `N mutations: N killed, N survived, N stale, N invalid`. Exits
+non-zero if anything survived, is stale or is invalid.
 
 Kernel files (kernels/*.cl, kernels/*.h) are read at run time: the mutant is a copy of
 kernels/ in a temporary folder that the unmodified test binary of --build reads through
@@ -11,13 +12,14 @@ CLSHADE_KERNEL_DIR, so no rebuild is needed. Host files (host/...) and the share
 headers (kernels/shared/*.h, compiled into the kernels AND into the host and the C++
 reference) are mutated in a copy of the source tree, build-mutate/src, built
 incrementally in build-mutate/build; the tests then read that copy's kernels too. The
-working tree itself is never touched.
+working tree itself is never touched. Which of the two an entry is depends on the file
+its anchor is found in, not on its `file` pattern.
 
-Usage: tests/mutate/run.py [--build build] [--only SUBSTRING[,...]] [--list] [--timeout S] [-j N]
-Run by hand (not in CI): about 15 minutes on a 2-core machine.
+Usage: tests/mutate/run.py [--only NAME[,...]] [--check | --list] [--build build] [--timeout S] [-j N]
+  --check  only resolve the anchors and report stale ones (no build, no tests, a second)
+  --list   the same, with each entry's place (file:line)
 """
 import argparse
-import configparser
 import os
 import re
 import shutil
@@ -25,6 +27,9 @@ import subprocess
 import sys
 import tempfile
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import anchor  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 MUTATE_DIR = os.path.join(ROOT, "build-mutate")
@@ -57,35 +62,9 @@ GROUPS.append("".join("~" + g.split("~")[0] for g in GROUPS))
 OTHER_BINARIES = ["clshade_handover_tests"]
 
 
-def load(path):
-    cp = configparser.ConfigParser(interpolation=None, comment_prefixes=("#",), inline_comment_prefixes=None,
-                                   delimiters=("=",), strict=True)
-    cp.optionxform = str
-    with open(path) as f:
-        cp.read_file(f)
-    out = []
-    for name in cp.sections():
-        sec = cp[name]
-        out.append({"name": name, "file": sec["file"].strip(), "from": sec["from"], "to": sec["to"],
-                    "note": sec.get("note", "").strip()})
-    return out
-
-
 def is_runtime_kernel(path):
+    """A file the test binary reads at run time (not compiled into the host)."""
     return path.startswith("kernels/") and not path.startswith("kernels/shared/")
-
-
-def validate(m):
-    full = os.path.join(ROOT, m["file"])
-    if not os.path.isfile(full):
-        return "no file " + m["file"]
-    text = open(full).read()
-    n = text.count(m["from"])
-    if n != 1:
-        return "the line is found %d times in %s" % (n, m["file"])
-    if m["from"] == m["to"]:
-        return "replacement equals the original"
-    return None
 
 
 def run_groups(binary, kernel_dir, timeout, log):
@@ -158,41 +137,76 @@ def build_copy(src, jobs, log):
     return p.returncode == 0, os.path.join(b, "tests", "clshade_tests")
 
 
+def write_mutant(path, m, loc):
+    """Writes the mutant into path, a copy of loc's file; returns the original text, or
+    None (and writes nothing) if the copy no longer has the fragment at loc."""
+    with open(path) as f:
+        original = f.read()
+    if not anchor.fold(m["from"]).fullmatch(original, loc.start, loc.end):
+        return None
+    with open(path, "w") as f:
+        f.write(anchor.apply(original, loc, m["to"]))
+    return original
+
+
+def check(muts, tree):
+    """Resolves every entry: (entry, Location or None, why stale, why invalid)."""
+    out = []
+    for m in muts:
+        bad = anchor.invalid(m)
+        loc, stale = (None, None) if bad else anchor.resolve(m, tree)
+        out.append((m, loc, stale, bad))
+    return out
+
+
+def summary(n, counts):
+    return "%d mutations: %s" % (n, ", ".join("%d %s" % (counts.get(k, 0), k.lower())
+                                              for k in ("KILLED", "SURVIVED", "STALE", "INVALID")))
+
+
 def main():
-    ap = argparse.ArgumentParser(description="apply each listed mistake, run the tests, report survivors")
+    ap = argparse.ArgumentParser(description="apply each listed mistake, run the tests, report "
+                                             "killed/survived/stale/invalid")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="build folder of the working tree (kernel mutants)")
     ap.add_argument("--only", default="", help="only mutations whose name contains this (or one of these, comma-separated)")
-    ap.add_argument("--list", action="store_true", help="list the mutations and check that each applies")
+    mode = ap.add_mutually_exclusive_group()
+    mode.add_argument("--check", action="store_true", help="only check the anchors: report stale entries (no build, no tests)")
+    mode.add_argument("--list", action="store_true", help="as --check, and list every entry with its place")
     ap.add_argument("--timeout", type=int, default=240, help="seconds per test group before a mutant counts as hung")
     ap.add_argument("-j", type=int, default=2, help="build jobs for host mutants")
+    ap.add_argument("--mutations", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "mutations.txt"),
+                    help="the list (default: mutations.txt beside run.py)")
     args = ap.parse_args()
 
-    muts = [m for m in load(os.path.join(os.path.dirname(__file__), "mutations.txt")) if any(o in m["name"] for o in args.only.split(","))]
-    bad = [(m, validate(m)) for m in muts]
-    bad = [(m, e) for m, e in bad if e]
-    for m, e in bad:
-        print("INVALID %s: %s" % (m["name"], e))
-    if args.list:
-        for m in muts:
-            print("%-34s %s" % (m["name"], m["file"]))
-        print("%d mutations, %d invalid" % (len(muts), len(bad)))
-        return 1 if bad else 0
-    if bad:
-        return 1
+    muts = [m for m in anchor.load(args.mutations) if any(o in m["name"] for o in args.only.split(","))]
+    checked = check(muts, anchor.Tree(ROOT))
+    counts = {}
+    for m, loc, stale, bad in checked:
+        if stale or bad:
+            verdict = "STALE" if stale else "INVALID"
+            counts[verdict] = counts.get(verdict, 0) + 1
+            print("%-9s %-40s %s" % (verdict, m["name"], stale or bad))
+        elif args.list:
+            print("%-9s %-40s %r" % ("ok", m["name"], loc))
+    if args.check or args.list:
+        print("%d mutations: %d stale, %d invalid" % (len(muts), counts.get("STALE", 0), counts.get("INVALID", 0)))
+        return 1 if counts else 0
+    runnable = [(m, loc) for m, loc, stale, bad in checked if not stale and not bad]
 
-    os.makedirs(MUTATE_DIR, exist_ok=True)
-    log = open(os.path.join(MUTATE_DIR, "mutate.log"), "w")
     binary = os.path.join(os.path.abspath(args.build), "tests", "clshade_tests")
     if not os.path.isfile(binary):
-        print("no test binary %s: build the working tree first" % binary)
+        print("no test binary %s: build the working tree first (or name its build folder with --build)" % binary)
         return 1
-    kernel_muts = [m for m in muts if is_runtime_kernel(m["file"])]
-    host_muts = [m for m in muts if not is_runtime_kernel(m["file"])]
+    os.makedirs(MUTATE_DIR, exist_ok=True)
+    log = open(os.path.join(MUTATE_DIR, "mutate.log"), "w")
+    kernel_muts = [(m, loc) for m, loc in runnable if is_runtime_kernel(loc.file)]
+    host_muts = [(m, loc) for m, loc in runnable if not is_runtime_kernel(loc.file)]
     results = []
 
-    def report(m, verdict, group, how, secs):
-        results.append((m, verdict, group, how, secs))
-        print("%-9s %-34s %-22s %-24s %-18s %5.0fs" % (verdict, m["name"], m["file"], group, how, secs), flush=True)
+    def report(m, loc, verdict, group, how, secs):
+        results.append((m, verdict, group, how))
+        counts[verdict] = counts.get(verdict, 0) + 1
+        print("%-9s %-40s %-30s %-24s %-18s %5.0fs" % (verdict, m["name"], repr(loc), group, how, secs), flush=True)
 
     # The unmutated suite must pass, or every "kill" means nothing.
     killed, group, how, secs = run_groups(binary, os.path.join(ROOT, "kernels"), args.timeout, log)
@@ -202,16 +216,16 @@ def main():
     print("unmutated suite passes (%.0fs); %d kernel and %d host mutations" % (secs, len(kernel_muts), len(host_muts)), flush=True)
 
     # Kernel mutants: a mutated copy of kernels/, read at run time.
-    for m in kernel_muts:
+    for m, loc in kernel_muts:
         with tempfile.TemporaryDirectory(prefix="clshade-mutant-") as tmp:
             kdir = os.path.join(tmp, "kernels")
             shutil.copytree(os.path.join(ROOT, "kernels"), kdir)
-            path = os.path.join(kdir, os.path.relpath(m["file"], "kernels"))
-            text = open(path).read()
-            open(path, "w").write(text.replace(m["from"], m["to"], 1))
-            log.write("=== %s\n" % m["name"])
+            if write_mutant(os.path.join(kdir, os.path.relpath(loc.file, "kernels")), m, loc) is None:
+                report(m, loc, "INVALID", "", "source changed since the check", 0)
+                continue
+            log.write("=== %s (%r)\n" % (m["name"], loc))
             killed, group, how, secs = run_groups(binary, kdir, args.timeout, log)
-        report(m, "INVALID" if killed is None else "KILLED" if killed else "SURVIVED", group, how, secs)
+        report(m, loc, "INVALID" if killed is None else "KILLED" if killed else "SURVIVED", group, how, secs)
 
     # Host and shared-header mutants: a source copy, rebuilt incrementally.
     if host_muts:
@@ -220,42 +234,45 @@ def main():
         if not ok:
             print("the unmutated source copy does not build: see %s" % log.name)
             return 1
-        for m in host_muts:
-            path = os.path.join(src, m["file"])
-            original = open(path).read()
+        for m, loc in host_muts:
+            path = os.path.join(src, loc.file)
             start = time.time()
+            original = write_mutant(path, m, loc)
+            if original is None:
+                report(m, loc, "INVALID", "", "source changed since the check", 0)
+                continue
             try:
-                open(path, "w").write(original.replace(m["from"], m["to"], 1))
-                log.write("=== %s\n" % m["name"])
+                log.write("=== %s (%r)\n" % (m["name"], loc))
                 built, _ = build_copy(src, args.j, log)
                 if not built:
-                    report(m, "INVALID", "", "does not build", time.time() - start)
+                    report(m, loc, "INVALID", "", "does not build", time.time() - start)
                     continue
                 killed, group, how, secs = run_groups(copy_binary, os.path.join(src, "kernels"), args.timeout, log)
-                report(m, "INVALID" if killed is None else "KILLED" if killed else "SURVIVED", group, how,
+                report(m, loc, "INVALID" if killed is None else "KILLED" if killed else "SURVIVED", group, how,
                        time.time() - start)
             finally:
-                open(path, "w").write(original)
+                with open(path, "w") as f:
+                    f.write(original)
         build_copy(src, args.j, log)  # leave the copy built unmutated
 
-    n = len(results)
-    killed = sum(1 for r in results if r[1] == "KILLED")
-    survived = [r for r in results if r[1] == "SURVIVED"]
-    invalid = [r for r in results if r[1] == "INVALID"]
-    print("\n%d mutations: %d killed, %d survived, %d invalid" % (n, killed, len(survived), len(invalid)))
+    print("\n" + summary(len(muts), counts))
     by_group = {}
-    for r in results:
-        if r[1] == "KILLED":
-            by_group[r[2]] = by_group.get(r[2], 0) + 1
-    for g in GROUPS:
+    for m, verdict, group, how in results:
+        if verdict == "KILLED":
+            by_group[group] = by_group.get(group, 0) + 1
+    for g in GROUPS + OTHER_BINARIES:
         if g in by_group:
             print("  killed by %-24s %d" % (g, by_group[g]))
-    for r in survived:
-        print("SURVIVED: %s (%s)%s" % (r[0]["name"], r[0]["file"], " - " + r[0]["note"] if r[0]["note"] else ""))
-    for r in invalid:
-        print("INVALID: %s (%s): %s" % (r[0]["name"], r[0]["file"], r[3]))
+    for m, verdict, group, how in results:
+        if verdict == "SURVIVED":
+            print("SURVIVED: %s%s" % (m["name"], " (its note: %s)" % m["note"] if m["note"] else ""))
+        elif verdict == "INVALID":
+            print("INVALID: %s: %s" % (m["name"], how))
+    for m, loc, stale, bad in checked:
+        if stale or bad:
+            print("%s: %s: %s" % ("STALE" if stale else "INVALID", m["name"], stale or bad))
     print("log: %s" % log.name)
-    return 1 if survived or invalid else 0
+    return 1 if any(counts.get(k) for k in ("SURVIVED", "STALE", "INVALID")) else 0
 
 
 if __name__ == "__main__":
