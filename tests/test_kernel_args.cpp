@@ -119,9 +119,9 @@ TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
     // build, and a #warning of its own: with clshade's options (PoCL's warnings off:
     // program.cpp) the build says no warning, not even that one; with warnings on it says
     // that one (so warnings are on, and are seen, on this device), and any other is a
-    // note of PoCL's on a float16 passed without AVX-512. PoCL 3.1 prints only clang's
-    // count of warnings ("1 warning generated."), not their text: the count must then be
-    // the probe's alone.
+    // note of PoCL's on a float16 passed without AVX-512. PoCL 3.1 puts the warnings' text
+    // in the log and on stderr on some builds and only clang's count ("1 warning
+    // generated.") on others: the count must then be the probe's alone.
     const std::string stamp = std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
     const std::string source = built.getInfo<CL_PROGRAM_SOURCE>();
     // The build log and what the build printed on stderr (PoCL prints the compiler's
@@ -139,12 +139,12 @@ TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
     const std::string loud = build_log(options, "loud");
     INFO(loud);
     std::istringstream log(loud);
-    int probes = 0, abi_notes = 0, generated = -1;  // generated: clang's "N warning(s) generated."
+    int probes = 0, abi_notes = 0, generated = -1;  // clang's first "N warning(s) generated."
     for (std::string line; std::getline(log, line);) {
         INFO(line);
-        if (line.find("warning generated.") != std::string::npos ||
-            line.find("warnings generated.") != std::string::npos)
-            generated = std::atoi(line.c_str() + line.find_first_of("0123456789"));
+        const bool count = line.find("warning generated.") != std::string::npos ||
+                           line.find("warnings generated.") != std::string::npos;
+        if (count && generated < 0) generated = std::atoi(line.c_str() + line.find_first_of("0123456789"));
         if (line.find("warning:") == std::string::npos) continue;
         if (line.find("clshade test probe") != std::string::npos)
             ++probes;
@@ -153,11 +153,11 @@ TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
         else
             FAIL_CHECK("a warning in the kernels");
     }
-    // Warnings were seen (the probe's text, or clang's count of them), and the count is the
-    // probe's and the ABI notes' alone.
+    // Warnings were seen: the probe's text (every other warning's text then shows too:
+    // each must be an ABI note), or, where the driver prints only clang's count (a warm
+    // PoCL cache), a count of the probe and the ABI notes alone.
     CHECK(probes + (generated >= 0) > 0);
-    CHECK(probes <= 1);
-    if (generated >= 0) CHECK(generated == 1 + abi_notes);
+    if (probes == 0 && generated >= 0) CHECK(generated == 1 + abi_notes);
 }
 
 TEST_CASE("renderers on one context share the built program", "[cl][kernel-args]") {
