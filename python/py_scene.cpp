@@ -67,6 +67,10 @@ std::string repr4(const glm::vec4& v) {
     return s.str();
 }
 
+// A field for __repr__.
+std::string repr_of(const glm::vec4& v) { return repr4(v); }
+float repr_of(float v) { return v; }
+
 Cull parse_cull(const std::string& s) {
     if (s == "none") return Cull::None;
     if (s == "back") return Cull::Back;
@@ -175,44 +179,59 @@ void bind_camera(py::module_& m) {
     });
 }
 
+// The fields of CLSHADE_LIGHT_FIELDS and CLSHADE_MATERIAL_FIELDS, by kind: the
+// constructor's parameter, its value from Python and its default, and the property.
+#define CLSHADE_PY_PARAM_Colour const py::object&
+#define CLSHADE_PY_PARAM_Vec3 const py::object&
+#define CLSHADE_PY_PARAM_Vec4 const py::object&
+#define CLSHADE_PY_PARAM_Float float
+glm::vec4 from_Colour(const py::object& v, const char* what) { return colour(v, what); }
+glm::vec4 from_Vec4(const py::object& v, const char* what) {
+    std::vector<float> n = numbers(v, 4, 4, what);
+    return glm::vec4(n[0], n[1], n[2], n[3]);
+}
+glm::vec3 from_Vec3(const py::object& v, const char* what) { return vec3(v, what); }
+float from_Float(float v, const char*) { return v; }
+template <int N>
+py::tuple default_of(const glm::vec<N, float>& v) {
+    return tuple(v);
+}
+float default_of(float v) { return v; }
+template <typename T, typename Check>
+void field_property(py::class_<T>& c, const char* name, glm::vec4 T::*field, Check check, const char* doc) {
+    vector_property<4>(c, name, field, check, doc);
+}
+template <typename T, typename Check>
+void field_property(py::class_<T>& c, const char* name, glm::vec3 T::*field, Check check, const char* doc) {
+    vector_property<3>(c, name, field, check, doc);
+}
+template <typename T, typename Check>
+void field_property(py::class_<T>& c, const char* name, float T::*field, Check check, const char* doc) {
+    float_property(c, name, field, check, doc);
+}
+#define CLSHADE_PY_FIELD_PARAM(name, kind, ...) CLSHADE_PY_PARAM_##kind name,
+#define CLSHADE_PY_FIELD_SET(name, kind, ...) to.name = from_##kind(name, #name);
+#define CLSHADE_PY_FIELD_ARG(name, ...) py::arg(#name) = default_of(d.name),
+
 void bind_light(py::module_& m) {
     py::class_<Light> c(m, "Light", "An OpenGL light (glLight), in world or eye space.");
     const Light d;
-    c.def(py::init([](const py::object& position, const py::object& ambient, const py::object& diffuse,
-                      const py::object& specular, const py::object& attenuation, const py::object& spot_direction,
-                      float spot_cutoff, float spot_exponent, const std::string& space) {
-              Light l;
-              std::vector<float> p = numbers(position, 4, 4, "position (w = 0: directional)");
-              l.position = glm::vec4(p[0], p[1], p[2], p[3]);
-              l.ambient = colour(ambient, "ambient");
-              l.diffuse = colour(diffuse, "diffuse");
-              l.specular = colour(specular, "specular");
-              l.attenuation = vec3(attenuation, "attenuation");
-              l.spot_direction = vec3(spot_direction, "spot_direction");
-              l.spot_cutoff = spot_cutoff;
-              l.spot_exponent = spot_exponent;
+    c.def(py::init([](CLSHADE_LIGHT_FIELDS(CLSHADE_PY_FIELD_PARAM) const std::string& space) {
+              Light to;
+              CLSHADE_LIGHT_FIELDS(CLSHADE_PY_FIELD_SET)
               if (space == "eye")
-                  l.space = LightSpace::Eye;
+                  to.space = LightSpace::Eye;
               else if (space != "world")
                   throw InputError("space: \"" + space + "\" is not a light space; allowed: world, eye");
-              check_light(l);
-              return l;
+              check_light(to);
+              return to;
           }),
-          py::arg("position") = tuple(d.position), py::arg("ambient") = tuple(d.ambient),
-          py::arg("diffuse") = tuple(d.diffuse), py::arg("specular") = tuple(d.specular),
-          py::arg("attenuation") = tuple(d.attenuation), py::arg("spot_direction") = tuple(d.spot_direction),
-          py::arg("spot_cutoff") = d.spot_cutoff, py::arg("spot_exponent") = d.spot_exponent,
-          py::arg("space") = "world",
+          CLSHADE_LIGHT_FIELDS(CLSHADE_PY_FIELD_ARG) py::arg("space") = "world",
           "position: (x, y, z, w), w = 0 directional (towards the light); space \"eye\" fixes the light to the "
           "viewer (glLight with an identity modelview). docs/scene-format.md has every field's range.");
-    vector_property<4>(c, "position", &Light::position, check_light, "(x, y, z, w); w = 0: directional.");
-    vector_property<4>(c, "ambient", &Light::ambient, check_light, "RGBA.");
-    vector_property<4>(c, "diffuse", &Light::diffuse, check_light, "RGBA.");
-    vector_property<4>(c, "specular", &Light::specular, check_light, "RGBA.");
-    vector_property<3>(c, "attenuation", &Light::attenuation, check_light, "Constant, linear, quadratic; >= 0.");
-    vector_property<3>(c, "spot_direction", &Light::spot_direction, check_light, "The spot's axis.");
-    float_property(c, "spot_cutoff", &Light::spot_cutoff, check_light, "Degrees, [0, 90] or 180 (no spot).");
-    float_property(c, "spot_exponent", &Light::spot_exponent, check_light, "[0, 128].");
+#define CLSHADE_PY_FIELD_PROPERTY(name, kind, init, what) field_property(c, #name, &Light::name, check_light, what);
+    CLSHADE_LIGHT_FIELDS(CLSHADE_PY_FIELD_PROPERTY)
+#undef CLSHADE_PY_FIELD_PROPERTY
     c.def_property_readonly(
         "space", [](const Light& l) { return l.space == LightSpace::Eye ? "eye" : "world"; }, "\"world\" or \"eye\".");
     c.def("__repr__", [](const Light& l) {
@@ -227,35 +246,35 @@ void bind_light(py::module_& m) {
 void bind_material(py::module_& m) {
     py::class_<Material> c(m, "Material", "An OpenGL material (glMaterial), front and back.");
     const Material d;
-    c.def(py::init([](const py::object& emission, const py::object& ambient, const py::object& diffuse,
-                      const py::object& specular, float shininess, std::optional<float> alpha) {
-              Material k;
-              k.emission = colour(emission, "emission");
-              k.ambient = colour(ambient, "ambient");
-              k.diffuse = colour(diffuse, "diffuse");
-              k.specular = colour(specular, "specular");
-              k.shininess = shininess;
-              if (alpha) k.diffuse.a = *alpha;
-              check_material(k);
-              return k;
+    c.def(py::init([](CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_PARAM) std::optional<float> alpha) {
+              Material to;
+              CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_SET)
+              if (alpha) to.diffuse.a = *alpha;
+              check_material(to);
+              return to;
           }),
-          py::arg("emission") = tuple(d.emission), py::arg("ambient") = tuple(d.ambient),
-          py::arg("diffuse") = tuple(d.diffuse), py::arg("specular") = tuple(d.specular),
-          py::arg("shininess") = d.shininess, py::arg("alpha") = py::none(),
+          CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_ARG) py::arg("alpha") = py::none(),
           "Colours are RGB or RGBA; alpha (if given) sets the diffuse alpha, which is the output alpha.");
-    vector_property<4>(c, "emission", &Material::emission, check_material, "RGBA.");
-    vector_property<4>(c, "ambient", &Material::ambient, check_material, "RGBA.");
-    vector_property<4>(c, "diffuse", &Material::diffuse, check_material, "RGBA; its alpha is the output alpha.");
-    vector_property<4>(c, "specular", &Material::specular, check_material, "RGBA.");
-    float_property(c, "shininess", &Material::shininess, check_material, "[0, 128].");
+#define CLSHADE_PY_FIELD_PROPERTY(name, kind, init, what) \
+    field_property(c, #name, &Material::name, check_material, what);
+    CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_PROPERTY)
+#undef CLSHADE_PY_FIELD_PROPERTY
     c.def("__repr__", [](const Material& k) {
         std::ostringstream s;
-        s << "Material(emission=" << repr4(k.emission) << ", ambient=" << repr4(k.ambient)
-          << ", diffuse=" << repr4(k.diffuse) << ", specular=" << repr4(k.specular) << ", shininess=" << k.shininess
-          << ")";
+        s << "Material(";
+        const char* sep = "";
+#define CLSHADE_PY_FIELD_REPR(name, ...)      \
+    s << sep << #name "=" << repr_of(k.name); \
+    sep = ", ";
+        CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_REPR)
+#undef CLSHADE_PY_FIELD_REPR
+        s << ")";
         return s.str();
     });
 }
+#undef CLSHADE_PY_FIELD_PARAM
+#undef CLSHADE_PY_FIELD_SET
+#undef CLSHADE_PY_FIELD_ARG
 
 }  // namespace
 

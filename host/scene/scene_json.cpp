@@ -53,33 +53,32 @@ void parse_camera(const Node& n, Camera& c, std::optional<Framing>* framing = nu
     optional(n, "far", c.far, [](const Node& v) { return float(v.number()); });
 }
 
-void parse_light(const Node& n, Light& l) {
-    n.expect_object({"space", "position", "ambient", "diffuse", "specular", "attenuation", "spot_direction",
-                     "spot_cutoff", "spot_exponent"});
-    optional(n, "space", l.space, [](const Node& v) {
+// A field of CLSHADE_LIGHT_FIELDS or CLSHADE_MATERIAL_FIELDS from its node, by kind.
+glm::vec4 field_Colour(const Node& v, const glm::vec4& current) { return colour(v, current); }
+glm::vec4 field_Vec4(const Node& v, const glm::vec4& current) { return v.vec<4>(current, 4); }
+glm::vec3 field_Vec3(const Node& v, const glm::vec3& current) { return v.vec<3>(current, 3); }
+float field_Float(const Node& v, float) { return float(v.number()); }
+#define CLSHADE_FIELD_KEY(name, ...) #name,
+#define CLSHADE_FIELD_PARSE(name, kind, ...) \
+    optional(n, #name, to.name, [&](const Node& v) { return field_##kind(v, to.name); });
+
+void parse_light(const Node& n, Light& to) {
+    n.expect_object({"space", CLSHADE_LIGHT_FIELDS(CLSHADE_FIELD_KEY)});
+    optional(n, "space", to.space, [](const Node& v) {
         return named(v, [](const std::string& s) {
             const std::pair<const char*, LightSpace> names[] = {{"world", LightSpace::World}, {"eye", LightSpace::Eye}};
             return value_named(s, names, "a light space");
         });
     });
-    optional(n, "position", l.position, [&](const Node& v) { return v.vec<4>(l.position, 4); });
-    optional(n, "ambient", l.ambient, [&](const Node& v) { return colour(v, l.ambient); });
-    optional(n, "diffuse", l.diffuse, [&](const Node& v) { return colour(v, l.diffuse); });
-    optional(n, "specular", l.specular, [&](const Node& v) { return colour(v, l.specular); });
-    optional(n, "attenuation", l.attenuation, [&](const Node& v) { return v.vec<3>(l.attenuation, 3); });
-    optional(n, "spot_direction", l.spot_direction, [&](const Node& v) { return v.vec<3>(l.spot_direction, 3); });
-    optional(n, "spot_cutoff", l.spot_cutoff, [](const Node& v) { return float(v.number()); });
-    optional(n, "spot_exponent", l.spot_exponent, [](const Node& v) { return float(v.number()); });
+    CLSHADE_LIGHT_FIELDS(CLSHADE_FIELD_PARSE)
 }
 
-void parse_material(const Node& n, Material& m) {
-    n.expect_object({"emission", "ambient", "diffuse", "specular", "shininess"});
-    optional(n, "emission", m.emission, [&](const Node& v) { return colour(v, m.emission); });
-    optional(n, "ambient", m.ambient, [&](const Node& v) { return colour(v, m.ambient); });
-    optional(n, "diffuse", m.diffuse, [&](const Node& v) { return colour(v, m.diffuse); });
-    optional(n, "specular", m.specular, [&](const Node& v) { return colour(v, m.specular); });
-    optional(n, "shininess", m.shininess, [](const Node& v) { return float(v.number()); });
+void parse_material(const Node& n, Material& to) {
+    n.expect_object({CLSHADE_MATERIAL_FIELDS(CLSHADE_FIELD_KEY)});
+    CLSHADE_MATERIAL_FIELDS(CLSHADE_FIELD_PARSE)
 }
+#undef CLSHADE_FIELD_KEY
+#undef CLSHADE_FIELD_PARSE
 
 }  // namespace
 

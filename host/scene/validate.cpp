@@ -30,6 +30,9 @@ void finite(const glm::vec<N, float>& v, const std::string& path) {
     }
 }
 
+// A float field: its range (below) says what it allows, NaN included.
+void finite(float, const std::string&) {}
+
 void range(double v, double lo, double hi, const std::string& path) {
     if (!(v >= lo && v <= hi)) bad(path, num(v) + " is out of range; allowed: [" + num(lo) + ", " + num(hi) + "]");
 }
@@ -138,19 +141,16 @@ void validate_camera(const Camera& c, const std::string& path) {
 
 void validate_light(const Light& l, const std::string& path) {
     const std::string p = path + ".";
-    finite(l.position, p + "position");
+#define CLSHADE_FIELD_FINITE(name, ...) finite(l.name, p + #name);
+    CLSHADE_LIGHT_FIELDS(CLSHADE_FIELD_FINITE)
+#undef CLSHADE_FIELD_FINITE
     if (l.position == glm::vec4(0.0f)) bad(p + "position", "is all zero; a direction or a point is needed");
-    finite(l.ambient, p + "ambient");
-    finite(l.diffuse, p + "diffuse");
-    finite(l.specular, p + "specular");
-    finite(l.attenuation, p + "attenuation");
     for (int k = 0; k < 3; ++k) {
         if (!(l.attenuation[k] >= 0.0f))
             bad(p + "attenuation",
                 "component " + std::to_string(k) + " is " + num(l.attenuation[k]) + "; allowed: >= 0");
     }
     if (l.attenuation == glm::vec3(0.0f)) bad(p + "attenuation", "all three are 0; at least one must be > 0");
-    finite(l.spot_direction, p + "spot_direction");
     if (!((l.spot_cutoff >= 0.0f && l.spot_cutoff <= 90.0f) || l.spot_cutoff == 180.0f)) {
         bad(p + "spot_cutoff", num(l.spot_cutoff) + " is out of range; allowed: [0, 90] or exactly 180");
     }
@@ -161,10 +161,9 @@ void validate_light(const Light& l, const std::string& path) {
 
 void validate_material(const Material& m, const std::string& path) {
     const std::string p = path + ".";
-    finite(m.emission, p + "emission");
-    finite(m.ambient, p + "ambient");
-    finite(m.diffuse, p + "diffuse");
-    finite(m.specular, p + "specular");
+#define CLSHADE_FIELD_FINITE(name, ...) finite(m.name, p + #name);
+    CLSHADE_MATERIAL_FIELDS(CLSHADE_FIELD_FINITE)
+#undef CLSHADE_FIELD_FINITE
     range(m.shininess, 0, 128, p + "shininess");
 }
 

@@ -43,15 +43,37 @@ struct LightModel {
 // fixed to the viewer, as glLight with an identity modelview (+Z towards the viewer).
 enum class LightSpace { World, Eye };
 
-// An OpenGL light, in world or eye space.
+// The fields of a light and of a material that the scene format, the Python module and
+// validation all take, each once: X(name, kind, default, what). kind: Colour (RGBA; RGB
+// is given alpha 1), Vec3, Vec4 (glm vectors) or Float. docs/scene-format.md has every
+// field's meaning and range.
+#define CLSHADE_FIELD_TYPE_Colour glm::vec4
+#define CLSHADE_FIELD_TYPE_Vec3 glm::vec3
+#define CLSHADE_FIELD_TYPE_Vec4 glm::vec4
+#define CLSHADE_FIELD_TYPE_Float float
+#define CLSHADE_FIELD(name, kind, init, what) CLSHADE_FIELD_TYPE_##kind name = init;
+// clang-format off
+#define CLSHADE_LIGHT_FIELDS(X)                                                                             \
+    X(position,       Vec4,   glm::vec4(1, 1, 1, 0), "(x, y, z, w); w = 0: directional (towards the light).") \
+    X(ambient,        Colour, glm::vec4(0, 0, 0, 1), "RGBA.")                                               \
+    X(diffuse,        Colour, glm::vec4(1, 1, 1, 1), "RGBA.")                                               \
+    X(specular,       Colour, glm::vec4(1, 1, 1, 1), "RGBA.")                                               \
+    X(attenuation,    Vec3,   glm::vec3(1, 0, 0),    "Constant, linear, quadratic; >= 0, not all 0.")       \
+    X(spot_direction, Vec3,   glm::vec3(0, 0, -1),   "The spot's axis, in the light's space.")             \
+    X(spot_cutoff,    Float,  180.0f,                "Degrees, [0, 90] or 180 (no spot).")                  \
+    X(spot_exponent,  Float,  0.0f,                  "[0, 128].")
+#define CLSHADE_MATERIAL_FIELDS(X)                                                              \
+    X(emission,  Colour, glm::vec4(0, 0, 0, 1),          "RGBA.")                               \
+    X(ambient,   Colour, glm::vec4(0.2f, 0.2f, 0.2f, 1), "RGBA.")                               \
+    X(diffuse,   Colour, glm::vec4(0.8f, 0.8f, 0.8f, 1), "RGBA; its alpha is the output alpha.") \
+    X(specular,  Colour, glm::vec4(0, 0, 0, 1),          "RGBA.")                               \
+    X(shininess, Float,  0.0f,                           "[0, 128].")
+// clang-format on
+
+// An OpenGL light, in world or eye space (position and spot_direction are in `space`).
 struct Light {
-    LightSpace space = LightSpace::World;  // the space of position and spot_direction
-    glm::vec4 position{1, 1, 1, 0};        // w == 0: directional (towards the light)
-    glm::vec4 ambient{0, 0, 0, 1}, diffuse{1, 1, 1, 1}, specular{1, 1, 1, 1};
-    glm::vec3 attenuation{1, 0, 0};      // constant, linear, quadratic; >= 0, not all 0
-    glm::vec3 spot_direction{0, 0, -1};  // world space
-    float spot_cutoff = 180.0f;          // degrees, [0, 90] or 180
-    float spot_exponent = 0.0f;          // [0, 128]
+    LightSpace space = LightSpace::World;
+    CLSHADE_LIGHT_FIELDS(CLSHADE_FIELD)
 };
 
 // Texture wrap modes (OpenGL 2.1 section 3.8.7): GL_REPEAT, GL_CLAMP_TO_EDGE,
@@ -72,10 +94,9 @@ struct Texture {
     std::string source;  // file name (or "<model>: embedded texture N"), for messages
 };
 
+// An OpenGL material (glMaterial), front and back.
 struct Material {
-    glm::vec4 emission{0, 0, 0, 1}, ambient{0.2f, 0.2f, 0.2f, 1.0f};
-    glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1.0f}, specular{0, 0, 0, 1};
-    float shininess = 0.0f;  // [0, 128]
+    CLSHADE_MATERIAL_FIELDS(CLSHADE_FIELD)
     // The base colour / diffuse texture, GL_MODULATE with GL_SEPARATE_SPECULAR_COLOR
     // (docs/scene-format.md, "Textures"); used only on meshes with texture coordinates.
     std::shared_ptr<const Texture> texture;
