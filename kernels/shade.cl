@@ -396,7 +396,8 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
 }
 
 /* The optional per-pixel outputs besides colour: object index, eye distance, normal in
- * eye and world space, perspective-correct barycentrics, and at one sample per pixel the
+ * eye and world space, perspective-correct barycentrics, eye-space position, and at one
+ * sample per pixel the
  * coverage (one work-item per pixel;
  * `wanted`: the CLS_EXTRA_* bits of those to write).
  * Barycentrics come from the clip-space vertices (lambda_i ~ (c_j x c_k) . (X, Y, 1)
@@ -406,13 +407,13 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
                            __global const ClsObject* objects, uint wanted, float4 world_x, float4 world_y,
                            float4 world_z, __global uint* object, __global float* eye_distance,
                            __global float4* normal_eye, __global float4* normal_world, __global float4* bary,
-                           __global float* coverage) {
+                           __global float4* position_eye, __global float* coverage) {
     uint p = get_global_id(0);
     if (p >= f.width * f.height) return;
     uint id = vis_tri[p];
     uint obj = CLS_NO_TRIANGLE;
     float dist = 0.0f;
-    float4 ne = (float4)(0.0f), nw = (float4)(0.0f), b = (float4)(0.0f);
+    float4 ne = (float4)(0.0f), nw = (float4)(0.0f), b = (float4)(0.0f), pos = (float4)(0.0f);
     if (id != CLS_NO_TRIANGLE) {
         ClsTriangleIn t = tris[id];
         obj = objects[t.object].scene_object;
@@ -431,6 +432,7 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
         b = (float4)(l0, l1, l2, 0.0f);
         float3 pe = l0 * v[0]->eye_pos.xyz + l1 * v[1]->eye_pos.xyz + l2 * v[2]->eye_pos.xyz;
         dist = length(pe);
+        pos = (float4)(pe, 0.0f);
         float3 n = l0 * v[0]->eye_normal.xyz + l1 * v[1]->eye_normal.xyz + l2 * v[2]->eye_normal.xyz;
         float len = length(n);
         n = len > 0.0f ? n / len : n;
@@ -443,5 +445,6 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
     if (wanted & CLS_EXTRA_NORMAL_EYE) normal_eye[p] = ne;
     if (wanted & CLS_EXTRA_NORMAL_WORLD) normal_world[p] = nw;
     if (wanted & CLS_EXTRA_BARYCENTRIC) bary[p] = b;
+    if (wanted & CLS_EXTRA_POSITION_EYE) position_eye[p] = pos;
     if (wanted & CLS_EXTRA_COVERAGE) coverage[p] = id != CLS_NO_TRIANGLE ? 1.0f : 0.0f;
 }

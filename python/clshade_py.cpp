@@ -262,7 +262,9 @@ PYBIND11_MODULE(_clshade, m) {
              py::arg("device") = "", py::arg("outputs") = std::vector<std::string>{"colour", "depth", "triangle"},
              py::arg("texture_memory") = 0,
              "device: cpu, gpu, P:D, reference or '' (default). outputs: any of colour, colour8, depth, triangle, "
-             "object, eye_distance, normal_eye, normal_world, barycentric, coverage, sample_triangle (H, W, samples). "
+             "object, eye_distance, normal_eye, normal_world, barycentric, position_eye, coverage, sample_triangle (H, "
+             "W, "
+             "samples). "
              "texture_memory: bytes for the scene's "
              "textures on the device (0: the largest buffer it allows); textures over it are downscaled, with a "
              "clshade.Warning at upload.")

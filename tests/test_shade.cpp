@@ -261,3 +261,37 @@ TEST_CASE("object ids, eye distance, normals and barycentrics match the referenc
         "extras vs reference: eye distance %.3g (relative), eye normal %.3g, world normal %.3g, barycentric %.3g\n",
         measured[0], measured[1], measured[2], measured[3]);
 }
+
+TEST_CASE("eye-space positions match the reference, and their lengths are the eye distances", "[cl][end-to-end]") {
+    Outputs want = Outputs::none();
+    want.triangle = want.position_eye = want.eye_distance = true;
+    RenderOptions o;
+    o.outputs = want;
+    auto cl = test::cl_renderer(o);
+    REQUIRE_CL(cl);
+    auto ref = open_reference_renderer(want);
+    double worst = 0.0, worst_length = 0.0;
+    for (test::NamedScene& ns : test::scenes()) {
+        cl->upload(ns.scene);
+        ref->upload(ns.scene);
+        Frame a = cl->render(), b = ref->render();
+        INFO(ns.name);
+        REQUIRE(a.triangle == b.triangle);
+        REQUIRE(a.position_eye.channels == 3);
+        REQUIRE(a.position_eye.pixels.size() == b.position_eye.pixels.size());
+        for (size_t p = 0; p < a.triangle.size(); ++p) {
+            const float* x = &a.position_eye.pixels[p * 3];
+            const float* y = &b.position_eye.pixels[p * 3];
+            const double scale = std::max(1.0, double(glm::length(glm::vec3(y[0], y[1], y[2]))));
+            for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(double(x[c]) - double(y[c])) / scale);
+            // 0 where no triangle covers the centre; the distance is the position's length.
+            const double length = glm::length(glm::dvec3(x[0], x[1], x[2]));
+            if (a.triangle[p] == 0xFFFFFFFFu) CHECK(length == 0.0);
+            worst_length = std::max(worst_length, std::fabs(length - a.eye_distance.pixels[p]) / scale);
+        }
+    }
+    std::printf("position_eye vs reference %.3g (relative), |position_eye| vs eye_distance %.3g\n", worst,
+                worst_length);
+    CHECK(worst <= test::kEyeDistanceTolerance);
+    CHECK(worst_length <= 3e-7);
+}

@@ -131,6 +131,7 @@ void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector
     if (want.normal_eye) out.normal_eye = Image(w, h, 3);
     if (want.normal_world) out.normal_world = Image(w, h, 3);
     if (want.barycentric) out.barycentric = Image(w, h, 3);
+    if (want.position_eye) out.position_eye = Image(w, h, 3);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             uint32_t id = vis.tri[size_t(y) * w + x];
@@ -152,6 +153,7 @@ void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector
                 if (want.normal_eye) out.normal_eye.pixels[i * 3 + c] = float(n[c]);
                 if (want.normal_world) out.normal_world.pixels[i * 3 + c] = float(nw[c]);
                 if (want.barycentric) out.barycentric.pixels[i * 3 + c] = float(bw[c]);
+                if (want.position_eye) out.position_eye.pixels[i * 3 + c] = float(p[c]);
             }
         }
     }

@@ -17,7 +17,7 @@ ShadeStage::ShadeStage(const ProgramInfo& p)
                "write_8bit", "colour8"}),
       extras_(*p.program, p.device, "shade", "shade_extras",
               {"f", "vis_tri", "tris", "clip_pos", "verts", "objects", "wanted", "world_x", "world_y", "world_z",
-               "object", "eye_distance", "normal_eye", "normal_world", "bary", "coverage"}) {}
+               "object", "eye_distance", "normal_eye", "normal_world", "bary", "position_eye", "coverage"}) {}
 
 void ShadeStage::triangles(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a) {
     // With several samples, a triangle may own samples and no pixel centre: every drawn
@@ -35,11 +35,11 @@ void ShadeStage::pixels(Queue& q, const ClsView& view, const SceneArrays& scene,
 
 void ShadeStage::extras(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Outputs& want,
                         const glm::dmat3& world_from_eye) {
-    const cl_uint extras = (want.object ? CLS_EXTRA_OBJECT : 0u) | (want.eye_distance ? CLS_EXTRA_DISTANCE : 0u) |
-                           (want.normal_eye ? CLS_EXTRA_NORMAL_EYE : 0u) |
-                           (want.normal_world ? CLS_EXTRA_NORMAL_WORLD : 0u) |
-                           (want.barycentric ? CLS_EXTRA_BARYCENTRIC : 0u) |
-                           (want.coverage && view.samples == 1 ? CLS_EXTRA_COVERAGE : 0u);
+    const cl_uint extras =
+        (want.object ? CLS_EXTRA_OBJECT : 0u) | (want.eye_distance ? CLS_EXTRA_DISTANCE : 0u) |
+        (want.normal_eye ? CLS_EXTRA_NORMAL_EYE : 0u) | (want.normal_world ? CLS_EXTRA_NORMAL_WORLD : 0u) |
+        (want.barycentric ? CLS_EXTRA_BARYCENTRIC : 0u) | (want.position_eye ? CLS_EXTRA_POSITION_EYE : 0u) |
+        (want.coverage && view.samples == 1 ? CLS_EXTRA_COVERAGE : 0u);
     if (!extras) return;
     // The columns of the view's inverse rotation: eye-space normals to world space.
     cls_float4 world[3];
@@ -49,7 +49,7 @@ void ShadeStage::extras(Queue& q, const ClsView& view, const SceneArrays& scene,
     }
     extras_(q, size_t(view.width) * view.height, view, a.triangle, scene.triangles, a.clip_pos, a.vertices, a.objects,
             extras, world[0], world[1], world[2], a.object, a.eye_distance, a.normal_eye, a.normal_world, a.barycentric,
-            a.coverage);
+            a.position_eye, a.coverage);
 }
 
 }  // namespace clshade

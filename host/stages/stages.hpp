@@ -153,7 +153,7 @@ class ShadeStage {
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const cls_float4>,
            Global<const ClsVertexOut>, Global<const ClsObject>, cl_uint, cls_float4, cls_float4, cls_float4,
            Global<cl_uint>, Global<cl_float>, Global<cls_float4>, Global<cls_float4>, Global<cls_float4>,
-           Global<cl_float>>
+           Global<cls_float4>, Global<cl_float>>
         extras_;
 };
 

@@ -36,12 +36,15 @@ using Ids = std::vector<uint32_t>;
 //   normal_world     the same in world space
 //   barycentric      there: the perspective-correct weights of the triangle's vertices
 //                    v0, v1, v2 (summing to 1)
+//   position_eye     there: the point in eye space (the camera at the origin looking
+//                    down -Z, as OpenGL's eye coordinates; its length is eye_distance)
 //   coverage         the fraction of the pixel's samples that a triangle owns (1 or 0 at
 //                    one sample per pixel): a matte
 //   sample_triangle  the triangle that owns each sample (in the pattern's order), or
 //                    0xFFFFFFFF (at one sample: the same as triangle)
 // Every output but colour, colour8, coverage and sample_triangle is the pixel centre's,
-// whatever the samples.
+// whatever the samples. A new output goes at the end, so that the targets' fields keep
+// their places (HostTargets{...} and DeviceTargets{...} written in order).
 // clang-format off
 #define CLSHADE_OUTPUTS(X)                                                       \
     X(colour8,         false, Image8, unsigned char, cl_uchar4,  4, 0)           \
@@ -54,7 +57,8 @@ using Ids = std::vector<uint32_t>;
     X(normal_world,    false, Image,  float,         cls_float4, 3, 0)           \
     X(barycentric,     false, Image,  float,         cls_float4, 3, 0)           \
     X(coverage,        false, Image,  float,         cl_float,   1, 0)           \
-    X(sample_triangle, false, Ids,    uint32_t,      cl_uint,    1, 1)
+    X(sample_triangle, false, Ids,    uint32_t,      cl_uint,    1, 1)           \
+    X(position_eye,    false, Image,  float,         cls_float4, 3, 0)
 // clang-format on
 
 // What render() returns; each output costs a copy from the device.

@@ -37,6 +37,7 @@
 #define CLS_EXTRA_NORMAL_WORLD 8u
 #define CLS_EXTRA_BARYCENTRIC 16u
 #define CLS_EXTRA_COVERAGE 32u /* one sample per pixel only (raster_samples writes it otherwise) */
+#define CLS_EXTRA_POSITION_EYE 64u
 
 /* setup_triangles' outcome byte per triangle, added up by setup_stats: bits 0-2 the
  * category (CLS_SETUP_*), bits 3-5 the number of pieces (at most CLS_MAX_SUBTRIS),
