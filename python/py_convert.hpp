@@ -80,5 +80,7 @@ py::tuple tuple(const glm::vec<N, float>& v) {
 
 // The bindings of Camera, Light, Material and Scene (py_scene.cpp).
 void bind_scene(py::module_& m);
+// clshade.Camera, Light and Material (py_scene_types.cpp), for bind_scene.
+void bind_scene_types(py::module_& m);
 
 }  // namespace clshade_py
