@@ -264,8 +264,11 @@ TEST_CASE("jobs files are validated like scene files, with JSON paths", "[cli][h
     Run long_dir = test::run_cli("batch \"" + twice + "\" -o \"" + deep.string() + "\" --device reference");
     INFO(long_dir.output);
     CHECK(long_dir.code == 2);
-    CHECK(long_dir.output.find("dddd...dddd") != std::string::npos);
-    CHECK(long_dir.output.find("/a/./0.png\" (") != std::string::npos);
+    // The head's share of d's depends on where the test folder is; the tail is all d's.
+    const std::string whole = (deep / "a/./0.png").string();
+    CHECK(long_dir.output.find(whole) == std::string::npos);
+    CHECK(long_dir.output.find(whole.substr(0, 48) + "...dddd") != std::string::npos);
+    CHECK(long_dir.output.find("/a/./0.png\" (" + std::to_string(whole.size()) + " characters)") != std::string::npos);
     CHECK(long_dir.output.find("is also written by jobs[0] (frame 0)") != std::string::npos);
 }
 
