@@ -189,7 +189,7 @@ if(CLSHADE_BUILD_PYTHON)
   endif()
   find_package(pybind11 CONFIG HINTS ${clshade_pybind11_hint})
   if(Python3_FOUND AND pybind11_FOUND)
-    pybind11_add_module(_clshade python/clshade_py.cpp python/py_scene.cpp python/py_scene_types.cpp)
+    pybind11_add_module(_clshade python/clshade_py.cpp python/py_frames.cpp python/py_scene.cpp python/py_scene_types.cpp)
     target_link_libraries(_clshade PRIVATE clshade_static)
     # build/python/clshade is an importable package: the module beside __init__.py.
     set_target_properties(_clshade PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/clshade)

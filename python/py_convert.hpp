@@ -83,4 +83,18 @@ void bind_scene(py::module_& m);
 // clshade.Camera, Light and Material (py_scene_types.cpp), for bind_scene.
 void bind_scene_types(py::module_& m);
 
+// Frames and what the Renderer's methods take (py_frames.cpp).
+// An image as a float32 array: (H, W, C), or (H, W) for one channel; no copy.
+py::array_t<float> image_array(clshade::Image&& img);
+// The frame's outputs as numpy arrays, and its counts; `f` is left without pixels.
+py::dict frame_dict(clshade::Frame&& f);
+py::list frame_list(std::vector<clshade::Frame>& frames);
+// The outputs named (a ValueError names an unknown one).
+clshade::Outputs outputs_from(const std::vector<std::string>& names);
+// Views for render_batch / render_async: the cameras, each with its own object poses.
+std::vector<clshade::View> views_from(const std::vector<clshade::Camera>& cameras, const py::object& object_transforms);
+// render_into: the frames of render_batch, each output with a target copied into the
+// caller's array (checked first, all of them, so that nothing is written on an error).
+py::list frames_into(std::vector<clshade::Frame>& frames, const py::list& targets);
+
 }  // namespace clshade_py
