@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # test-sanitize.sh [CTEST ARGS...]: the whole test suite built with AddressSanitizer and
-# UndefinedBehaviorSanitizer (g++, RelWithDebInfo) in ./build-asan, the consumers
-# included (the installed package and clshade as a subdirectory: they build and link
-# with the same flags, from CXXFLAGS/LDFLAGS). The
+# UndefinedBehaviorSanitizer (g++, RelWithDebInfo) in ./build-asan, the installed
+# package's consumer included (it builds and links with the same flags, from
+# CXXFLAGS/LDFLAGS); the subdirectory consumer, which builds the whole library once more
+# and tests the build system rather than the code, runs in the plain suite only. The
 # Python module is left out of this build (loading an ASan library into an
 # uninstrumented python would need libasan preloaded), and so is the bench (no test runs
 # it). Any sanitizer report fails its test; leaks are
@@ -32,4 +33,4 @@ export ASAN_OPTIONS="detect_leaks=1:fast_unwind_on_malloc=0:check_initialization
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
 cd build-asan
-ctest --output-on-failure -j2 "$@"
+ctest --output-on-failure -j2 -E '^subdirectory_consumer$' "$@"
