@@ -85,10 +85,10 @@ GLuint compile(GLenum type, const std::string& src) {
     return s;
 }
 
-GLuint program(const std::string& header, const char* vs, const char* fs, bool lighting_in_vs) {
+GLuint program(const std::string& header, const char* vs, const char* prepared, bool lighting_in_vs) {
     GLuint p = glCreateProgram();
     glAttachShader(p, compile(GL_VERTEX_SHADER, header + (lighting_in_vs ? kLighting : "") + vs));
-    glAttachShader(p, compile(GL_FRAGMENT_SHADER, header + (lighting_in_vs ? "" : kLighting) + fs));
+    glAttachShader(p, compile(GL_FRAGMENT_SHADER, header + (lighting_in_vs ? "" : kLighting) + prepared));
     glLinkProgram(p);
     GLint ok = 0;
     glGetProgramiv(p, GL_LINK_STATUS, &ok);

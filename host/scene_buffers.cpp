@@ -183,18 +183,18 @@ bool same_meshes(const Scene& a, const Scene& b) {
 }
 
 PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuffers& buffers) {
-    PreparedView fs;
+    PreparedView prepared;
     const int w = scene.image.width, h = scene.image.height;
     glm::dmat4 eye_from_world = glm::lookAt(glm::dvec3(cam.eye), glm::dvec3(cam.target), glm::dvec3(cam.up));
-    fs.world_from_eye = glm::inverse(glm::dmat3(eye_from_world));
-    fs.clip_from_eye =
+    prepared.world_from_eye = glm::inverse(glm::dmat3(eye_from_world));
+    prepared.clip_from_eye =
         glm::perspective(glm::radians(double(cam.fovy)), double(w) / double(h), double(cam.near), double(cam.far));
 
     // Does lighting need the eye position? Not for an infinite viewer and lights at
     // infinity (position.w 0, which the view's matrix keeps): phong records then hold
     // the normal only (types.h).
-    fs.params.shade_position = scene.light_model.local_viewer;
-    for (const Light& l : scene.lights) fs.params.shade_position |= l.position.w != 0.0f;
+    prepared.params.shade_position = scene.light_model.local_viewer;
+    for (const Light& l : scene.lights) prepared.params.shade_position |= l.position.w != 0.0f;
 
     // One entry per part with a material of its own: the scene object's transforms and
     // shading, the part's material.
@@ -202,7 +202,7 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
         const uint32_t o = buffers.scene_object[e];
         ClsObject obj{};
         glm::dmat4 eye_from_object = eye_from_world * glm::dmat4(scene.objects[o].world_from_object);
-        store(obj.clip_from_object, fs.clip_from_eye * eye_from_object);
+        store(obj.clip_from_object, prepared.clip_from_eye * eye_from_object);
         store(obj.eye_from_object, eye_from_object);
         store(obj.normal_from_object, glm::dmat4(glm::transpose(glm::inverse(glm::dmat3(eye_from_object)))));
         obj.material = uint32_t(e);
@@ -213,17 +213,17 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
                       : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD
                                                  : CLS_SHADE_PHONG;
         const bool textured = buffers.materials[e].texture >= 0;
-        fs.gouraud |= obj.shading == CLS_SHADE_GOURAUD;
-        fs.textured_gouraud |= obj.shading == CLS_SHADE_GOURAUD && textured;
+        prepared.gouraud |= obj.shading == CLS_SHADE_GOURAUD;
+        prepared.textured_gouraud |= obj.shading == CLS_SHADE_GOURAUD && textured;
         // The shading records are as long as the longest any object needs (types.h).
         const uint32_t record = textured                           ? CLS_RECORD_TEXTURED
                                 : obj.shading == CLS_SHADE_GOURAUD ? CLS_RECORD_GOURAUD
                                 : obj.shading == CLS_SHADE_FLAT    ? CLS_RECORD_FLAT
                                 : obj.colour_material              ? CLS_RECORD_PHONG_COLOURED
-                                : fs.params.shade_position         ? CLS_RECORD_PHONG
+                                : prepared.params.shade_position   ? CLS_RECORD_PHONG
                                                                    : CLS_RECORD_PHONG_NORMAL;
-        fs.params.shade_stride = std::max(fs.params.shade_stride, record);
-        fs.objects.push_back(obj);
+        prepared.params.shade_stride = std::max(prepared.params.shade_stride, record);
+        prepared.objects.push_back(obj);
     }
     for (const Light& l : scene.lights) {
         ClsLight cl{};
@@ -242,30 +242,30 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
         cl.spot_cos_cutoff = float(std::cos(glm::radians(double(l.spot_cutoff))));
         cl.spot_exponent = l.spot_exponent;
         cl.is_spot = l.spot_cutoff != 180.0f;
-        fs.lights.push_back(cl);
+        prepared.lights.push_back(cl);
     }
 
-    ClsView& f = fs.params;
-    f.width = uint32_t(w);
-    f.height = uint32_t(h);
-    f.tiles_x = uint32_t((w + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
-    f.tiles_y = uint32_t((h + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
-    f.num_vertices = uint32_t(buffers.vertices.size());
-    f.num_triangles = uint32_t(buffers.triangles.size());
-    f.num_lights = uint32_t(fs.lights.size());
-    f.cull = scene.cull == Cull::Back ? CLS_CULL_BACK : scene.cull == Cull::Front ? CLS_CULL_FRONT : CLS_CULL_NONE;
-    f.two_side = scene.light_model.two_side;
-    f.local_viewer = scene.light_model.local_viewer;
-    f.samples = uint32_t(scene.image.samples);
-    for (const ClsMaterial& m : buffers.materials) f.alpha_test |= m.alpha_cutoff >= 0.0f;
-    f.half_w = 0.5f * float(w);
-    f.half_h = 0.5f * float(h);
+    ClsView& view = prepared.params;
+    view.width = uint32_t(w);
+    view.height = uint32_t(h);
+    view.tiles_x = uint32_t((w + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
+    view.tiles_y = uint32_t((h + CLS_TILE_SIZE - 1) / CLS_TILE_SIZE);
+    view.num_vertices = uint32_t(buffers.vertices.size());
+    view.num_triangles = uint32_t(buffers.triangles.size());
+    view.num_lights = uint32_t(prepared.lights.size());
+    view.cull = scene.cull == Cull::Back ? CLS_CULL_BACK : scene.cull == Cull::Front ? CLS_CULL_FRONT : CLS_CULL_NONE;
+    view.two_side = scene.light_model.two_side;
+    view.local_viewer = scene.light_model.local_viewer;
+    view.samples = uint32_t(scene.image.samples);
+    for (const ClsMaterial& m : buffers.materials) view.alpha_test |= m.alpha_cutoff >= 0.0f;
+    view.half_w = 0.5f * float(w);
+    view.half_h = 0.5f * float(h);
     // Guard band: |screen coordinate| stays within 2^CLS_GUARD_LOG2 pixels.
-    f.guard_x = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / w - 1.0);
-    f.guard_y = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / h - 1.0);
-    f.global_ambient = f4(scene.light_model.ambient);
-    f.background = f4(scene.image.background);
-    return fs;
+    view.guard_x = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / w - 1.0);
+    view.guard_y = float(std::ldexp(1.0, CLS_GUARD_LOG2 + 1) / h - 1.0);
+    view.global_ambient = f4(scene.light_model.ambient);
+    view.background = f4(scene.image.background);
+    return prepared;
 }
 
 PreparedView prepare_view(const Scene& scene, const SceneBuffers& buffers, const View& view) {

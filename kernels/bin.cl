@@ -48,27 +48,26 @@ __kernel void scan_apply(uint n, __global const uint* in, __global const uint* b
 }
 
 /* Setup pieces to bin: one slot per triangle, plus the extra pieces of clipped ones. */
-CLS_ALWAYS_INLINE uint num_pieces(ClsView f, __global const ClsStats* stats, uint extra_capacity) {
-    return f.num_triangles + min(stats->extra_pieces, extra_capacity);
+CLS_ALWAYS_INLINE uint num_pieces(ClsView view, __global const ClsStats* stats, uint extra_capacity) {
+    return view.num_triangles + min(stats->extra_pieces, extra_capacity);
 }
 
 /* Chunk c: its pieces begin .. end - 1 (the piece count split into `chunks`
  * consecutive runs), and its row of the chunks x tiles counters. */
-CLS_ALWAYS_INLINE __global uint* chunk_of(ClsView f, __global const ClsStats* stats, uint extra_capacity, uint chunks,
-                                          uint c, __global uint* counters, uint* begin, uint* end) {
-    uint n = num_pieces(f, stats, extra_capacity);
+CLS_ALWAYS_INLINE __global uint* chunk_of(ClsView view, __global const ClsStats* stats, uint extra_capacity,
+                                          uint chunks, uint c, __global uint* counters, uint* begin, uint* end) {
+    uint n = num_pieces(view, stats, extra_capacity);
     uint span = (n + chunks - 1u) / chunks;
     *begin = min(c * span, n);
     *end = min(*begin + span, n);
-    return counters + (size_t)c * f.tiles_x * f.tiles_y;
+    return counters + (size_t)c * view.tiles_x * view.tiles_y;
 }
 
-/* The chunk of work-item g: the first half of the work-items take the even chunks, the
- * second half the odd ones. PoCL's CPU device hands one thread the first half of a
- * kernel this small in one go, so the two threads get chunks from all over the scene
- * rather than its first and second halves (engine at 640x480: bin_count 0.44 -> 0.39
- * ms, bin_scatter 0.52 -> 0.48). Each tile's list stays in chunk order. */
+/* The chunk of work-item g: chunk g, or where the target interleaves them
+ * (CLS_INTERLEAVE_CHUNKS, target.h) the first half of the work-items take the even
+ * chunks and the second half the odd ones. Each tile's list stays in chunk order. */
 CLS_ALWAYS_INLINE uint chunk_of_item(uint g, uint chunks) {
+    if (!CLS_INTERLEAVE_CHUNKS) return g;
     uint first_half = (chunks + 1u) / 2u;
     return g < first_half ? 2u * g : 2u * (g - first_half) + 1u;
 }
@@ -76,18 +75,18 @@ CLS_ALWAYS_INLINE uint chunk_of_item(uint g, uint chunks) {
 /* Work-item g counts its chunk's pieces per tile in the chunk's row of chunk_counts
  * (chunks x tiles), which it first clears: plain increments, no other work-item
  * writes there. */
-__kernel void bin_count(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
-                        uint chunks, __global uint* chunk_counts) {
+__kernel void bin_count(ClsView view, uint extra_capacity, __global const ClsStats* stats,
+                        __global const uint2* piece_tiles, uint chunks, __global uint* chunk_counts) {
     if (get_global_id(0) >= chunks) return;
     uint c = chunk_of_item(get_global_id(0), chunks);
     uint begin, end;
-    __global uint* counts = chunk_of(f, stats, extra_capacity, chunks, c, chunk_counts, &begin, &end);
-    for (uint t = 0; t < f.tiles_x * f.tiles_y; ++t) counts[t] = 0u;
+    __global uint* counts = chunk_of(view, stats, extra_capacity, chunks, c, chunk_counts, &begin, &end);
+    for (uint t = 0; t < view.tiles_x * view.tiles_y; ++t) counts[t] = 0u;
     for (uint i = begin; i < end; ++i) {
         int tx0, ty0, tx1, ty1;
-        cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);
+        cls_unpack_tiles(piece_tiles[i], &tx0, &ty0, &tx1, &ty1);
         for (int ty = ty0; ty <= ty1; ++ty)
-            for (int tx = tx0; tx <= tx1; ++tx) ++counts[ty * f.tiles_x + tx];
+            for (int tx = tx0; tx <= tx1; ++tx) ++counts[ty * view.tiles_x + tx];
     }
 }
 
@@ -109,23 +108,24 @@ __kernel void bin_offsets(uint num_tiles, uint chunks, __global uint* chunk_coun
  * segment on: each tile's list comes out in piece order on every run. An entry is the
  * piece's index and its zmin (as bits), so that the raster's depth rejection needs no
  * look at a rejected piece's record. */
-__kernel void bin_scatter(ClsView f, uint extra_capacity, __global const ClsStats* stats, __global const uint2* tiles,
-                          __global const float* zmins, uint chunks, __global const uint* tile_start,
-                          __global uint* chunk_cursor, uint pair_capacity, __global uint2* tile_tris) {
+__kernel void bin_scatter(ClsView view, uint extra_capacity, __global const ClsStats* stats,
+                          __global const uint2* piece_tiles, __global const float* piece_zmin, uint chunks,
+                          __global const uint* tile_start, __global uint* chunk_cursor, uint pair_capacity,
+                          __global uint2* tile_pieces) {
     if (get_global_id(0) >= chunks) return;
     uint c = chunk_of_item(get_global_id(0), chunks);
     uint begin, end;
-    __global uint* cursor = chunk_of(f, stats, extra_capacity, chunks, c, chunk_cursor, &begin, &end);
+    __global uint* cursor = chunk_of(view, stats, extra_capacity, chunks, c, chunk_cursor, &begin, &end);
     for (uint i = begin; i < end; ++i) {
         int tx0, ty0, tx1, ty1;
-        cls_unpack_tiles(tiles[i], &tx0, &ty0, &tx1, &ty1);
+        cls_unpack_tiles(piece_tiles[i], &tx0, &ty0, &tx1, &ty1);
         if (tx1 < tx0 || ty1 < ty0) continue; /* no piece (its zmin was never written) */
-        const uint2 entry = (uint2)(i, as_uint(zmins[i]));
+        const uint2 entry = (uint2)(i, as_uint(piece_zmin[i]));
         for (int ty = ty0; ty <= ty1; ++ty) {
             for (int tx = tx0; tx <= tx1; ++tx) {
-                uint t = ty * f.tiles_x + tx;
+                uint t = ty * view.tiles_x + tx;
                 uint at = tile_start[t] + cursor[t]++;
-                if (at < pair_capacity) tile_tris[at] = entry;
+                if (at < pair_capacity) tile_pieces[at] = entry;
             }
         }
     }

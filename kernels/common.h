@@ -24,6 +24,8 @@
  * PoCL makes three functions of each kernel (the kernel and its two work-group
  * launchers) and inlines the kernel's code into each, compiling it three times. */
 
+#include "target.h"
+
 /* The tiles a piece's pixel box touches (cls_tile_range), as setup writes them for the
  * binning kernels beside the piece, so that binning reads 8 bytes a piece rather than
  * its 48-byte record: x = tx0 | tx1 << 16, y = ty0 | ty1 << 16 (a tile coordinate is
@@ -67,65 +69,6 @@ CLS_ALWAYS_INLINE void cls_gather_clip(__global const float4* clip_pos, ClsTrian
     }
 }
 
-/* 16 lanes and clang's vector shuffles (CPU devices): rows and records transposed in
- * registers. */
-#if CLS_LANES == 16 && defined(__clang__)
-#define CLS_SHUFFLE16 1
-/* The rows of the 16 triangles tris[0..16) as vectors (vertex k's x[k], y[k], z[k],
- * w[k] on every lane), by shuffles of their vertices' float4 in registers: through
- * private memory lane by lane (cls_gather_clip), each row's load waits for the 16
- * narrow stores that built it. */
-CLS_ALWAYS_INLINE void cls_gather_rows16(__global const float4* clip_pos, __global const ClsTriangleIn* tris,
-                                         float16* x, float16* y, float16* z, float16* w) {
-    uint v[3][16];
-    for (int l = 0; l < 16; ++l) {
-        const ClsTriangleIn t = tris[l];
-        v[0][l] = t.v0, v[1][l] = t.v1, v[2][l] = t.v2;
-    }
-    for (int k = 0; k < 3; ++k) {
-        /* q[j]: the float4 of lanes 4j .. 4j + 3 one after another. */
-        float16 q[4];
-        for (int j = 0; j < 4; ++j)
-            q[j] = (float16)(clip_pos[v[k][4 * j]], clip_pos[v[k][4 * j + 1]], clip_pos[v[k][4 * j + 2]],
-                             clip_pos[v[k][4 * j + 3]]);
-        /* Lanes 0-7's x then y, and z then w; the same of lanes 8-15; then the rows. */
-        const float16 xy_lo =
-            __builtin_shufflevector(q[0], q[1], 0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
-        const float16 zw_lo =
-            __builtin_shufflevector(q[0], q[1], 2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
-        const float16 xy_hi =
-            __builtin_shufflevector(q[2], q[3], 0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
-        const float16 zw_hi =
-            __builtin_shufflevector(q[2], q[3], 2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
-        x[k] = __builtin_shufflevector(xy_lo, xy_hi, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
-        y[k] = __builtin_shufflevector(xy_lo, xy_hi, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
-        z[k] = __builtin_shufflevector(zw_lo, zw_hi, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
-        w[k] = __builtin_shufflevector(zw_lo, zw_hi, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
-    }
-}
-
-/* The other way: lane l's (a[l], b[l], c[l], d[l]) stored at out + l * stride, for the
- * 16 lanes. */
-CLS_ALWAYS_INLINE void cls_store_quads16(int16 a, int16 b, int16 c, int16 d, __global int* out, uint stride) {
-    const int16 ab_lo = __builtin_shufflevector(a, b, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
-    const int16 ab_hi = __builtin_shufflevector(a, b, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31);
-    const int16 cd_lo = __builtin_shufflevector(c, d, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
-    const int16 cd_hi = __builtin_shufflevector(c, d, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31);
-    /* q[j]: the quads of lanes 4j .. 4j + 3 one after another. */
-    int16 q[4];
-    q[0] = __builtin_shufflevector(ab_lo, cd_lo, 0, 1, 16, 17, 2, 3, 18, 19, 4, 5, 20, 21, 6, 7, 22, 23);
-    q[1] = __builtin_shufflevector(ab_lo, cd_lo, 8, 9, 24, 25, 10, 11, 26, 27, 12, 13, 28, 29, 14, 15, 30, 31);
-    q[2] = __builtin_shufflevector(ab_hi, cd_hi, 0, 1, 16, 17, 2, 3, 18, 19, 4, 5, 20, 21, 6, 7, 22, 23);
-    q[3] = __builtin_shufflevector(ab_hi, cd_hi, 8, 9, 24, 25, 10, 11, 26, 27, 12, 13, 28, 29, 14, 15, 30, 31);
-    for (int j = 0; j < 4; ++j) {
-        vstore4(q[j].s0123, 0, out + (4 * j) * stride);
-        vstore4(q[j].s4567, 0, out + (4 * j + 1) * stride);
-        vstore4(q[j].s89ab, 0, out + (4 * j + 2) * stride);
-        vstore4(q[j].scdef, 0, out + (4 * j + 3) * stride);
-    }
-}
-#endif
-
 /* Those rows as vectors: vertex k's x[k], y[k], z[k], w[k] on every lane. */
 CLS_ALWAYS_INLINE void cls_clip_rows_n(float clip[12][CLS_LANES], floatN* x, floatN* y, floatN* z, floatN* w) {
     for (int k = 0; k < 3; ++k) {
@@ -136,20 +79,30 @@ CLS_ALWAYS_INLINE void cls_clip_rows_n(float clip[12][CLS_LANES], floatN* x, flo
     }
 }
 
-/* The perspective-correct interpolation basis of the triangle with clip-space vertices
- * c[0..3), at screen points q = (sx - ox, sy - oy, 1) (pixels, relative to an origin on
- * the triangle): vertex i's barycentric is dot(b[i], q) / dot(b[0] + b[1] + b[2], q),
- * with b_i = c_j x c_k over clip (x, y, w) and the viewport folded in. shade_triangles
- * computes the same on vectors (setup_shading_n). */
-CLS_ALWAYS_INLINE void cls_bary_basis(const ClsClipVert* c, float ox, float oy, ClsView f, float3* b) {
-    float X0 = ox / f.half_w - 1.0f, Y0 = 1.0f - oy / f.half_h;
-    for (int i = 0; i < 3; ++i) {
-        int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
-        float rx = c[j].y * c[k].w - c[j].w * c[k].y;
-        float ry = c[j].w * c[k].x - c[j].x * c[k].w;
-        float rz = c[j].x * c[k].y - c[j].y * c[k].x;
-        b[i] = (float3)(rx / f.half_w, -ry / f.half_h, rx * X0 + ry * Y0 + rz);
+/* The perspective-correct interpolation basis of a triangle with clip-space vertices
+ * (x[i], y[i], w[i]), at screen points q = (sx - ox, sy - oy, 1) (pixels, relative to an
+ * origin on the triangle): vertex i's barycentric is b_i . q / (b_0 + b_1 + b_2) . q,
+ * with b_i = (bx[i], by[i], bz[i]) = c_j x c_k over clip (x, y, w) and the viewport
+ * folded in. Written once for any lane width T (float: one triangle, the alpha test's;
+ * floatN: CLS_LANES of them, shade_triangles'), so that both round alike. */
+#define CLS_DEFINE_BARY_BASIS(name, T)                                                                               \
+    CLS_ALWAYS_INLINE void name(const T* x, const T* y, const T* w, T ox, T oy, ClsView view, T* bx, T* by, T* bz) { \
+        const T X0 = ox / view.half_w - 1.0f, Y0 = 1.0f - oy / view.half_h;                                          \
+        for (int i = 0; i < 3; ++i) {                                                                                \
+            const int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;                                                \
+            const T rx = y[j] * w[k] - w[j] * y[k];                                                                  \
+            const T ry = w[j] * x[k] - x[j] * w[k];                                                                  \
+            const T rz = x[j] * y[k] - y[j] * x[k];                                                                  \
+            bx[i] = rx / view.half_w;                                                                                \
+            by[i] = -ry / view.half_h;                                                                               \
+            bz[i] = rx * X0 + ry * Y0 + rz;                                                                          \
+        }                                                                                                            \
     }
-}
+CLS_DEFINE_BARY_BASIS(cls_bary_basis, float)
+#if CLS_LANES > 1
+CLS_DEFINE_BARY_BASIS(cls_bary_basis_n, floatN)
+#else
+#define cls_bary_basis_n cls_bary_basis
+#endif
 
 #endif /* CLSHADE_COMMON_H */

@@ -11,8 +11,8 @@
 
 #include "texture.h"
 
-/* The shading tag (types.h): material index, shading mode and the textured bit in one
- * uint, carried as the bits of ClsTriShade.w_plane.w. */
+/* The shading tag (types.h, ClsTriShade.tag): material index, shading mode and the
+ * textured bit in one uint. */
 CLS_ALWAYS_INLINE uint cls_shade_tag(uint material, uint mode) { return material << CLS_TAG_MATERIAL_SHIFT | mode; }
 CLS_ALWAYS_INLINE uint cls_tag_mode(uint tag) { return tag & CLS_TAG_MODE_MASK; }
 CLS_ALWAYS_INLINE uint cls_tag_material(uint tag) { return tag >> CLS_TAG_MATERIAL_SHIFT; }
@@ -27,6 +27,13 @@ CLS_ALWAYS_INLINE __global const ClsTriShade* cls_record(__global const float4* 
 }
 CLS_ALWAYS_INLINE __global ClsTriShade* cls_record_out(__global float4* records, uint stride, uint t) {
     return (__global ClsTriShade*)(records + (size_t)t * stride);
+}
+/* A record's w plane and tag. */
+CLS_ALWAYS_INLINE void cls_put_head(__global ClsTriShade* s, float wx, float wy, float wz, uint tag) {
+    s->w_plane[0] = wx;
+    s->w_plane[1] = wy;
+    s->w_plane[2] = wz;
+    s->tag = tag;
 }
 
 /* Where mask `mine` is set, (x, y, z) take the values (vx, vy, vz). */
@@ -55,7 +62,7 @@ CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(cla
  * the background) at screen points (cx[l], cy[l]) (pixels). Each run of equal ids reads
  * its record once and evaluates its planes on every lane, kept where the lane belongs
  * to it; lighting and texturing then run on all lanes at once. */
-CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float* cy, ClsView f,
+CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float* cy, ClsView view,
                                   __global const ClsMaterial* materials, __global const ClsLight* lights,
                                   __global const float4* tri_shade, __global const ClsTexture* textures,
                                   __global const float4* texels, floatN* out) {
@@ -73,8 +80,8 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
      * lanes as they are. */
     floatN den = (floatN)(1.0f), an = (floatN)(0.0f);
     intN a_num = (intN)(0);
-    floatN r = (floatN)(f.background.x), g = (floatN)(f.background.y), b = (floatN)(f.background.z);
-    floatN a = (floatN)(f.background.w);
+    floatN r = (floatN)(view.background.x), g = (floatN)(view.background.y), b = (floatN)(view.background.z);
+    floatN a = (floatN)(view.background.w);
     floatN px = (floatN)(0.0f), py = (floatN)(0.0f), pz = (floatN)(-1.0f);
     floatN nx = (floatN)(0.0f), ny = (floatN)(0.0f), nz = (floatN)(1.0f);
     floatN vr = (floatN)(0.0f), vg = (floatN)(0.0f), vb = (floatN)(0.0f);  /* vertex colours (coloured phong) */
@@ -88,9 +95,9 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
         const int l = cls_lowest_lane(runs);
         const uint id = ids[l];
         intN mine = idv == id;
-        __global const ClsTriShade* s = cls_record(tri_shade, f.shade_stride, id);
-        float4 wp = s->w_plane;
-        uint tag = as_uint(wp.w), mode = cls_tag_mode(tag), m = cls_tag_material(tag);
+        __global const ClsTriShade* s = cls_record(tri_shade, view.shade_stride, id);
+        const float4 wp = (float4)(s->w_plane[0], s->w_plane[1], s->w_plane[2], 0.0f);
+        uint tag = s->tag, mode = cls_tag_mode(tag), m = cls_tag_material(tag);
         int tex = (CLS_TEXTURES && (tag & CLS_TAG_TEXTURED)) ? materials[m].texture : -1;
         if (mode == CLS_SHADE_FLAT && tex < 0) {
             float4 c = s->a[0];
@@ -128,7 +135,7 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
         if (tex < 0) den = select(den, w, mine);
         /* Phong where lighting needs no position: the record has the normal only (the
          * position stays as it is, unused). */
-        const int normal_only = mode == CLS_SHADE_PHONG && tex < 0 && !f.shade_position;
+        const int normal_only = mode == CLS_SHADE_PHONG && tex < 0 && !view.shade_position;
         floatN v3 = (floatN)(0.0f);
         if (!normal_only) {
             float4 a3 = s->a[3];
@@ -199,7 +206,7 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
         ClsMaterialN m = cls_material_n(materials, mat);
         if (any_coloured) cls_colour_material_n(&m, vr, vg, vb, coloured);
         ClsLitN lit;
-        cls_light_n(px, py, pz, nx, ny, nz, &m, lights, f, any_textured_phong, &lit);
+        cls_light_n(px, py, pz, nx, ny, nz, &m, lights, view, any_textured_phong, &lit);
         r = select(r, lit.r, phong);
         g = select(g, lit.g, phong);
         b = select(b, lit.b, phong);

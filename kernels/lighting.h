@@ -115,25 +115,25 @@ typedef struct ClsLitN {
 /* The lit colour at eye-space points p with unit normals n, every lane; with `split`
  * its parts too. */
 CLS_NOINLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, floatN ny, floatN nz, const ClsMaterialN* m,
-                              __global const ClsLight* lights, ClsView f, int split, ClsLitN* out) {
+                              __global const ClsLight* lights, ClsView view, int split, ClsLitN* out) {
     split = CLS_TEXTURES && split;
     floatN ar = m->ar, ag = m->ag, ab = m->ab, dr = m->dr, dg = m->dg, db = m->db;
     floatN sr = m->sr, sg = m->sg, sb = m->sb, shin = m->shininess;
     /* Emission and the global ambient. */
-    floatN cr = m->er + ar * f.global_ambient.x;
-    floatN cg = m->eg + ag * f.global_ambient.y;
-    floatN cb = m->eb + ab * f.global_ambient.z;
+    floatN cr = m->er + ar * view.global_ambient.x;
+    floatN cg = m->eg + ag * view.global_ambient.y;
+    floatN cb = m->eb + ab * view.global_ambient.z;
     floatN qr = cr, qg = cg, qb = cb;                                     /* the primary part */
     floatN tr = (floatN)(0.0f), tg = (floatN)(0.0f), tb = (floatN)(0.0f); /* the secondary */
     /* V: towards the eye, or (0,0,1) for an infinite viewer. */
     floatN vx = (floatN)(0.0f), vy = (floatN)(0.0f), vz = (floatN)(1.0f);
-    if (f.local_viewer) {
+    if (view.local_viewer) {
         floatN inv = rsqrt(px * px + py * py + pz * pz);
         vx = -px * inv;
         vy = -py * inv;
         vz = -pz * inv;
     }
-    for (uint i = 0; i < f.num_lights; ++i) {
+    for (uint i = 0; i < view.num_lights; ++i) {
         __global const ClsLight* l = &lights[i];
         /* L: unit vector towards the light; att: distance attenuation. */
         floatN lx, ly, lz, att;
@@ -236,14 +236,15 @@ CLS_ALWAYS_INLINE void cls_set_light_in(float in[6][CLS_LANES], int l, float3 p,
  * secondary[l] (w 0). */
 CLS_ALWAYS_INLINE void cls_light_lanes(float in[6][CLS_LANES], const int* material, ClsMaterialN m,
                                        const ClsColourLanes* colours, __global const ClsMaterial* materials,
-                                       __global const ClsLight* lights, ClsView f, float4* colour, float4* secondary) {
+                                       __global const ClsLight* lights, ClsView view, float4* colour,
+                                       float4* secondary) {
     if (colours->any) {
         cls_colour_material_n(&m, vloadN(0, colours->rgba[0]), vloadN(0, colours->rgba[1]), vloadN(0, colours->rgba[2]),
                               vloadN(0, colours->use));
     }
     ClsLitN lit;
     cls_light_n(vloadN(0, in[0]), vloadN(0, in[1]), vloadN(0, in[2]), vloadN(0, in[3]), vloadN(0, in[4]),
-                vloadN(0, in[5]), &m, lights, f, secondary != 0, &lit);
+                vloadN(0, in[5]), &m, lights, view, secondary != 0, &lit);
     float rgb[9][CLS_LANES];
     vstoreN(lit.r, 0, rgb[0]);
     vstoreN(lit.g, 0, rgb[1]);

@@ -5,17 +5,18 @@
  * shared integer edge functions and fill rule, window depth by the shared plane, and
  * the depth test LESS with ties going to the smaller triangle index (= earlier in the
  * scene), which equals OpenGL's in-order LESS test whatever order the tile's list is in.
- * Out: vis_depth (cleared to 1; written only with write_depth, for the depth output),
- * vis_tri (CLS_NO_TRIANGLE where uncovered), per tile the covered samples that were
+ * Out: depth (cleared to 1; written only with write_depth, for the depth output),
+ * triangle (CLS_NO_TRIANGLE where uncovered), per tile the covered samples that were
  * depth-tested and the covered pixels, and a visible flag per triangle that owns a
  * pixel (for shade_triangles). With several samples per pixel, raster_samples (below)
  * then rasterizes the samples and resolves the colour.
- * Alpha test (scenes with f.alpha_test): a fragment of a triangle whose material has an
+ * Alpha test (scenes with view.alpha_test): a fragment of a triangle whose material has an
  * alpha cutoff, and whose alpha (texel alpha x the material's or the interpolated
  * vertex colour's, as shade_pixels computes it) is below the cutoff, is discarded
  * before the depth test: it leaves no depth, id or colour. */
 #include "shared/coverage.h"
 #include "fragment.h"
+#include "alpha_test.h"
 
 #ifndef CLS_RASTER_ROWS
 #define CLS_RASTER_ROWS 1
@@ -24,16 +25,6 @@
 /* The block's farthest depth is refreshed once per this many of the tile's triangles
  * (a power of two). */
 #define CLS_ZMAX_REFRESH 16u
-
-/* On CPU devices raster_pass asks for the record of the piece this many places ahead in
- * the tile's list (the records are scattered through memory, and waiting for each one
- * took a fifth of raster_pass's time: 12-15% faster with this on the engine, distance 8
- * against 4 and 16; 12 since the pieces that miss every centre left the lists: the 1M
- * sphere's tiny pieces 6% faster than at 8, the engine's within the noise). GPUs keep
- * their own ways of hiding it. */
-#if CLS_LANES > 1
-#define CLS_PREFETCH_AHEAD 12u
-#endif
 
 /* Triangles whose edges all span fewer fixed-point units than this (64 pixels) in x and
  * y take the 32-bit edge functions (see below). */
@@ -71,88 +62,12 @@
         }                                                                              \
     } while (0)
 
-/* An alpha-tested triangle's fragment alpha at screen points q = (sx - ox, sy - oy, 1):
- * fixed, or A.q / W.q (interpolated vertex colour alphas), times the texel alpha at
- * (S.q, T.q) / W.q where it has a texture. */
-typedef struct AlphaTest {
-    float cutoff, ox, oy, fixed; /* fixed: the alpha where it is not interpolated (else < 0) */
-    float4 W, A, S, T;
-    int texture; /* -1: none */
-    float width, height;
-} AlphaTest;
-
-/* Does triangle `tri` have an alpha test? If so, *at gets its planes (origin: the
- * piece's first vertex, fixed-point (x0, y0)). Alphas as shade_pixels has them: the
- * material's diffuse alpha, or with colour_material the vertex colours' (flat: their
- * mean; gouraud: each clamped), clamped. */
-CLS_ALWAYS_INLINE int alpha_test_setup(uint tri, int x0, int y0, ClsView f, __global const ClsTriangleIn* tris,
-                                       __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
-                                       __global const ClsObject* objects, __global const ClsMaterial* materials,
-                                       __global const ClsTexture* textures, AlphaTest* at) {
-    ClsTriangleIn t = tris[tri];
-    __global const ClsObject* o = &objects[t.object];
-    __global const ClsMaterial* m = &materials[o->material];
-    if (!(m->alpha_cutoff >= 0.0f)) return 0;
-    at->cutoff = m->alpha_cutoff;
-    at->ox = (float)x0 * (1.0f / CLS_SUBPIXEL);
-    at->oy = (float)y0 * (1.0f / CLS_SUBPIXEL);
-    ClsClipVert c[3];
-    cls_load_clip(clip_pos, t, c);
-    float3 b[3];
-    cls_bary_basis(c, at->ox, at->oy, f, b);
-    float3 w = b[0] + b[1] + b[2];
-    at->W = (float4)(w, 0.0f);
-    uint vi[3] = {t.v0, t.v1, t.v2};
-    at->fixed = clamp(m->diffuse.w, 0.0f, 1.0f);
-    if (o->colour_material) {
-        float4 c0 = vattr[vi[0]].colour, c1 = vattr[vi[1]].colour, c2 = vattr[vi[2]].colour;
-        if (o->shading == CLS_SHADE_FLAT) {
-            at->fixed = clamp(((c0 + c1 + c2) / 3.0f).w, 0.0f, 1.0f);
-        } else {
-            float a0 = c0.w, a1 = c1.w, a2 = c2.w;
-            if (o->shading == CLS_SHADE_GOURAUD)
-                a0 = clamp(a0, 0.0f, 1.0f), a1 = clamp(a1, 0.0f, 1.0f), a2 = clamp(a2, 0.0f, 1.0f);
-            at->A = (float4)(a0 * b[0] + a1 * b[1] + a2 * b[2], 0.0f);
-            at->fixed = -1.0f;
-        }
-    }
-    at->texture = m->texture;
-    if (m->texture >= 0) {
-        at->S = (float4)(vattr[vi[0]].u * b[0] + vattr[vi[1]].u * b[1] + vattr[vi[2]].u * b[2], 0.0f);
-        at->T = (float4)(vattr[vi[0]].v * b[0] + vattr[vi[1]].v * b[1] + vattr[vi[2]].v * b[2], 0.0f);
-        at->width = (float)textures[m->texture].width;
-        at->height = (float)textures[m->texture].height;
-    }
-    return 1;
-}
-
-/* The lanes of `pass` (a row at pixel-centre y, columns at centre_x) whose fragment's
- * alpha is at least the cutoff. */
-CLS_NOINLINE intN alpha_test_row(const AlphaTest* at, floatN centre_x, float centre_y, intN pass,
-                                 __global const ClsTexture* textures, __global const float4* texels) {
-    floatN qx = centre_x - at->ox, qy = (floatN)(centre_y - at->oy);
-    floatN inv_w = 1.0f / (at->W.x * qx + at->W.y * qy + at->W.z);
-    floatN alpha = (floatN)(at->fixed);
-    if (at->fixed < 0.0f) alpha = clamp((at->A.x * qx + at->A.y * qy + at->A.z) * inv_w, 0.0f, 1.0f);
-    if (CLS_TEXTURES && at->texture >= 0) {
-        floatN s, t, lambda;
-        cls_texcoords_n(at->S, at->T, at->W, qx, qy, inv_w, at->width, at->height, &s, &t, &lambda);
-        int texture[CLS_LANES], lanes[CLS_LANES];
-        vstoreN(pass, 0, lanes);
-        for (int l = 0; l < CLS_LANES; ++l) texture[l] = lanes[l] ? at->texture : -1;
-        float texel[4][CLS_LANES];
-        cls_sample_lanes(textures, texels, texture, s, t, lambda, texel);
-        alpha = vloadN(0, texel[3]) * alpha;
-    }
-    return pass & (alpha >= at->cutoff);
-}
-
 /* Work-item lid's block of tile `tile`: rows y0 .. y0 + CLS_RASTER_ROWS - 1, columns
  * x0 + lane. */
-CLS_ALWAYS_INLINE void block_origin(ClsView f, uint tile, uint lid, int* x0, int* y0) {
+CLS_ALWAYS_INLINE void block_origin(ClsView view, uint tile, uint lid, int* x0, int* y0) {
     int first = (int)lid * CLS_LANES * CLS_RASTER_ROWS;
-    *x0 = (int)(tile % f.tiles_x) * CLS_TILE_SIZE + first % CLS_TILE_SIZE;
-    *y0 = (int)(tile / f.tiles_x) * CLS_TILE_SIZE + first / CLS_TILE_SIZE;
+    *x0 = (int)(tile % view.tiles_x) * CLS_TILE_SIZE + first % CLS_TILE_SIZE;
+    *y0 = (int)(tile / view.tiles_x) * CLS_TILE_SIZE + first / CLS_TILE_SIZE;
 }
 
 /* One pass of the work-item's block (rows y0 .. y0 + CLS_RASTER_ROWS - 1, columns
@@ -161,20 +76,20 @@ CLS_ALWAYS_INLINE void block_origin(ClsView f, uint tile, uint lid, int* x0, int
  * integer edge functions and fill rule, the alpha test, window depth by the shared
  * plane and the depth test. best_z and best_tri[s * CLS_RASTER_ROWS + r] get the winner
  * of sample s in row r; returns the covered centres per lane. */
-CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const ClsSetupTri* setup,
-                              __global const uint2* tile_tris, uint begin, uint end, __global const ClsTriangleIn* tris,
-                              __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
-                              __global const ClsObject* objects, __global const ClsMaterial* materials,
-                              __global const ClsTexture* textures, __global const float4* texels, floatN* best_z,
-                              uintN* best_tri) {
+CLS_NOINLINE intN raster_pass(ClsView view, int x0, int y0, int n, __global const ClsSetupTri* pieces,
+                              __global const uint2* tile_pieces, uint begin, uint end,
+                              __global const ClsTriangleIn* tris, __global const float4* clip_pos,
+                              __global const ClsVertexAttr* vattr, __global const ClsObject* objects,
+                              __global const ClsMaterial* materials, __global const ClsTexture* textures,
+                              __global const float4* texels, floatN* best_z, uintN* best_tri) {
     intN px = (intN)(x0) + CLS_LANE_IDS;
     longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; /* fixed-point pixel centres */
     floatN centre_x = convert_floatN(px) + 0.5f;                    /* the same in pixels */
     /* Pixels outside the image start at depth 0: nothing passes LESS there, so they
      * never hold the block's farthest depth up. */
-    intN inside_x = px < (int)f.width;
+    intN inside_x = px < (int)view.width;
     for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
-        floatN z = select((floatN)(0.0f), (floatN)(1.0f), inside_x & (intN)(y0 + r < (int)f.height ? -1 : 0));
+        floatN z = select((floatN)(0.0f), (floatN)(1.0f), inside_x & (intN)(y0 + r < (int)view.height ? -1 : 0));
         for (int s = 0; s <= n; ++s) {
             best_z[s * CLS_RASTER_ROWS + r] = z;
             best_tri[s * CLS_RASTER_ROWS + r] = (uintN)(CLS_NO_TRIANGLE);
@@ -192,31 +107,37 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
             for (int r = 1; r < (n + 1) * CLS_RASTER_ROWS; ++r) m = max(m, best_z[r]);
             block_zmax = cls_hmax_n(m);
         }
-#ifdef CLS_PREFETCH_AHEAD
-        /* Both cache lines the 48-byte record may lie on, unless the piece is rejected already
-         * (block_zmax only falls). */
-        if (k + CLS_PREFETCH_AHEAD < end) {
-            const uint2 ahead = tile_tris[k + CLS_PREFETCH_AHEAD];
+        /* The record of the piece CLS_RASTER_AHEAD places on (target.h): both cache lines
+         * the 48-byte record may lie on, unless the piece is rejected already (block_zmax
+         * only falls). */
+        if (CLS_PREFETCH && k + CLS_RASTER_AHEAD < end) {
+            const uint2 ahead = tile_pieces[k + CLS_RASTER_AHEAD];
             if (!(as_float(ahead.y) - CLS_ZMIN_MARGIN > block_zmax)) {
-                __global const char* record = (__global const char*)&setup[ahead.x];
-                __builtin_prefetch(record);
-                __builtin_prefetch(record + sizeof(ClsSetupTri) - 1);
+                __global const char* record = (__global const char*)&pieces[ahead.x];
+                cls_prefetch(record);
+                cls_prefetch(record + sizeof(ClsSetupTri) - 1);
             }
         }
-#endif
         /* The list has each piece's zmin beside its index: a rejected piece's record is
          * never read. */
-        const uint2 entry = tile_tris[k];
+        const uint2 entry = tile_pieces[k];
         if (as_float(entry.y) - CLS_ZMIN_MARGIN > block_zmax) continue;
-        __global const ClsSetupTri* t = &setup[entry.x];
+        __global const ClsSetupTri* t = &pieces[entry.x];
         /* Only the rows and columns of the block inside the triangle's box. */
         int r0 = max(t->min_y - y0, 0), r1 = min(t->max_y - y0, CLS_RASTER_ROWS - 1);
         if (r0 > r1 || t->max_x < x0 || t->min_x > x0 + CLS_LANES - 1) continue;
         uint tri = t->tri;
         AlphaTest alpha;
         int masked =
-            CLS_TEXTURES && f.alpha_test &&
-            alpha_test_setup(tri, t->x[0], t->y[0], f, tris, clip_pos, vattr, objects, materials, textures, &alpha);
+            CLS_TEXTURES && view.alpha_test &&
+            alpha_test_setup(tri, t->x[0], t->y[0], view, tris, clip_pos, vattr, objects, materials, textures, &alpha);
+        /* The coverage rule (cls_covers_sample, cls_depth_at_sample) restated on vectors,
+         * not called: the rule evaluates one sample from scratch with 64-bit edges, and
+         * this loop steps the edges row by row, in 32 bits where the extent allows, which
+         * is most of the raster's speed. Integers are exact, so coverage is the rule's; the
+         * depth is the rule's expression in its order. Held to the rule bit for bit by the
+         * coverage tables of tests/test_raster_coverage.cpp and test_raster_multisample.cpp
+         * (vector and one-lane builds) and the ids and depths of test_end_to_end.cpp. */
         long ex[3], ey[3], bias[3];
         long extent = 0;
         for (int e = 0; e < 3; ++e) {
@@ -240,7 +161,7 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
             int rs0 = r0, rs1 = r1;
             if (n > 0) {
                 int lo, hi;
-                cls_pixel_span(ymin - sdy, ymax - sdy, (int)f.height, &lo, &hi);
+                cls_pixel_span(ymin - sdy, ymax - sdy, (int)view.height, &lo, &hi);
                 rs0 = max(r0, lo - y0), rs1 = min(r1, hi - y0);
                 if (rs0 > rs1) continue;
             }
@@ -276,32 +197,32 @@ CLS_NOINLINE intN raster_pass(ClsView f, int x0, int y0, int n, __global const C
 }
 
 /* The block's pixel centres (best_z, best_tri: one row each) that lie inside the
- * image into vis_depth and vis_tri, each winner marked in `visible` (if given), and the
+ * image into depth and triangle, each winner marked in `visible` (if given), and the
  * tile's counters: fragments (covered centres) and covered pixels. Every work-item of
  * the group calls it. */
-CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int y0, intN covered, const floatN* best_z,
-                                     const uintN* best_tri, uint write_depth, __global float* vis_depth,
-                                     __global uint* vis_tri, __global uint* tile_stats, __global uchar* visible,
-                                     __local uint* group_counts) {
+CLS_ALWAYS_INLINE void write_centres(ClsView view, uint tile, uint lid, int x0, int y0, intN covered,
+                                     const floatN* best_z, const uintN* best_tri, uint write_depth,
+                                     __global float* depth, __global uint* triangle, __global uint* tile_stats,
+                                     __global uchar* visible, __local uint* group_counts) {
     if (lid == 0) group_counts[0] = group_counts[1] = 0;
     barrier(CLK_LOCAL_MEM_FENCE);
     /* Write the pixels that lie inside the image; count fragments and covered pixels. */
     intN owned_lanes = (intN)(0);
     for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
         int y = y0 + r;
-        if (y >= (int)f.height) break;
-        uint row = (uint)y * f.width + (uint)x0;
+        if (y >= (int)view.height) break;
+        uint row = (uint)y * view.width + (uint)x0;
         uint ids[CLS_LANES];
         vstoreN(best_tri[r], 0, ids);
-        if (x0 + CLS_LANES <= (int)f.width) {
-            if (write_depth) vstoreN(best_z[r], 0, vis_depth + row);
-            vstoreN(best_tri[r], 0, vis_tri + row);
+        if (x0 + CLS_LANES <= (int)view.width) {
+            if (write_depth) vstoreN(best_z[r], 0, depth + row);
+            vstoreN(best_tri[r], 0, triangle + row);
         } else {
             float zs[CLS_LANES];
             vstoreN(best_z[r], 0, zs);
-            for (int l = 0; x0 + l < (int)f.width; ++l) {
-                if (write_depth) vis_depth[row + (uint)l] = zs[l];
-                vis_tri[row + (uint)l] = ids[l];
+            for (int l = 0; x0 + l < (int)view.width; ++l) {
+                if (write_depth) depth[row + (uint)l] = zs[l];
+                triangle[row + (uint)l] = ids[l];
             }
         }
         /* (Columns outside the image hold no triangle: they start at depth 0.) */
@@ -324,51 +245,49 @@ CLS_ALWAYS_INLINE void write_centres(ClsView f, uint tile, uint lid, int x0, int
     }
 }
 
-__kernel void raster_tiles(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
-                           __global const uint2* tile_tris, __global const uint* tile_start,
+__kernel void raster_tiles(ClsView view, __global const ClsSetupTri* pieces, uint pair_capacity,
+                           __global const uint2* tile_pieces, __global const uint* tile_start,
                            __global const uint* tile_counts, __global const ClsTriangleIn* tris,
                            __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
                            __global const ClsObject* objects, __global const ClsMaterial* materials,
                            __global const ClsTexture* textures, __global const float4* texels, uint write_depth,
-                           __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats,
+                           __global float* depth, __global uint* triangle, __global uint* tile_stats,
                            __global uchar* visible) {
     uint tile = get_group_id(0);
     uint lid = get_local_id(0);
     int x0, y0;
-    block_origin(f, tile, lid, &x0, &y0);
+    block_origin(view, tile, lid, &x0, &y0);
     /* (A list cut short by pair_capacity only happens in a frame that is drawn again.) */
     uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
-#ifdef CLS_PREFETCH_AHEAD
     /* The rows of ids (and depths) the block writes at the end, asked for writing now. */
-    for (int r = 0; r < CLS_RASTER_ROWS && y0 + r < (int)f.height; ++r) {
-        uint row = (uint)(y0 + r) * f.width + (uint)x0;
-        __builtin_prefetch(vis_tri + row, 1);
-        if (write_depth) __builtin_prefetch(vis_depth + row, 1);
+    for (int r = 0; CLS_PREFETCH && r < CLS_RASTER_ROWS && y0 + r < (int)view.height; ++r) {
+        uint row = (uint)(y0 + r) * view.width + (uint)x0;
+        cls_prefetch_write(triangle + row);
+        if (write_depth) cls_prefetch_write(depth + row);
     }
-#endif
     floatN best_z[CLS_RASTER_ROWS];
     uintN best_tri[CLS_RASTER_ROWS];
-    intN covered = raster_pass(f, x0, y0, 0, setup, tile_tris, begin, end, tris, clip_pos, vattr, objects, materials,
-                               textures, texels, best_z, best_tri);
+    intN covered = raster_pass(view, x0, y0, 0, pieces, tile_pieces, begin, end, tris, clip_pos, vattr, objects,
+                               materials, textures, texels, best_z, best_tri);
 
     __local uint counts[2]; /* the tile's fragments and covered pixels */
-    write_centres(f, tile, lid, x0, y0, covered, best_z, best_tri, write_depth, vis_depth, vis_tri, tile_stats, visible,
+    write_centres(view, tile, lid, x0, y0, covered, best_z, best_tri, write_depth, depth, triangle, tile_stats, visible,
                   counts);
 }
 
 /* raster_samples' resolve: the block's rows of samples (best_tri) shaded and averaged
  * into the outputs. */
-CLS_NOINLINE void resolve_samples(ClsView f, int x0, int y0, const uintN* best_tri,
+CLS_NOINLINE void resolve_samples(ClsView view, int x0, int y0, const uintN* best_tri,
                                   __global const ClsMaterial* materials, __global const ClsTexture* textures,
                                   __global const float4* texels, __global const ClsLight* lights,
                                   __global const float4* tri_shade, uint write_float, __global float4* colour,
                                   uint write_8bit, __global uchar4* colour8, uint write_coverage,
                                   __global float* coverage, uint write_samples, __global uint* sample_tri) {
-    const int n = (int)f.samples;
+    const int n = (int)view.samples;
     const float inv_n = 1.0f / (float)n;
     for (int r = 0; r < CLS_RASTER_ROWS; ++r) {
         int y = y0 + r;
-        if (y >= (int)f.height) break;
+        if (y >= (int)view.height) break;
         /* The row's (pixel, triangle) pairs, each once (CLS_NO_TRIANGLE: the
          * background), sample by sample: pair_of[s][l] is sample s of pixel l's. */
         uint ids[CLS_MAX_SAMPLES][CLS_LANES], pair_id[CLS_MAX_SAMPLES * CLS_LANES];
@@ -400,7 +319,7 @@ CLS_NOINLINE void resolve_samples(ClsView f, int x0, int y0, const uintN* best_t
                 cx[l] = pair_x[k];
             }
             floatN c[4];
-            cls_shade_block(chunk, cx, cy, f, materials, lights, tri_shade, textures, texels, c);
+            cls_shade_block(chunk, cx, cy, view, materials, lights, tri_shade, textures, texels, c);
             for (int k = 0; k < 4; ++k) vstoreN(c[k], 0, &pair_colour[k][first]);
         }
         /* The mean of each pixel's samples, in sample order; the owned fraction. */
@@ -420,8 +339,8 @@ CLS_NOINLINE void resolve_samples(ClsView f, int x0, int y0, const uintN* best_t
                     (cls_to_8bit_n(vloadN(0, C[2])) << 16) | (cls_to_8bit_n(vloadN(0, C[3])) << 24),
                 0, packed);
         /* The row's pixels inside the image. */
-        uint row = (uint)y * f.width + (uint)x0;
-        for (int l = 0; l < CLS_LANES && x0 + l < (int)f.width; ++l) {
+        uint row = (uint)y * view.width + (uint)x0;
+        for (int l = 0; l < CLS_LANES && x0 + l < (int)view.width; ++l) {
             uint p = row + (uint)l;
             if (write_float) colour[p] = (float4)(C[0][l], C[1][l], C[2][l], C[3][l]);
             if (write_8bit) ((__global uint*)colour8)[p] = packed[l];
@@ -432,7 +351,7 @@ CLS_NOINLINE void resolve_samples(ClsView f, int x0, int y0, const uintN* best_t
     }
 }
 
-/* Multisampling (f.samples > 1), in place of raster_tiles and after shade_triangles
+/* Multisampling (view.samples > 1), in place of raster_tiles and after shade_triangles
  * (every drawn triangle's record): one pass of the block over the tile's pieces for
  * every sample of the pattern and the pixel centre, each sample's winner kept on chip;
  * the centres are written as raster_tiles writes them (depth, ids, the counters: every
@@ -443,8 +362,8 @@ CLS_NOINLINE void resolve_samples(ClsView f, int x0, int y0, const uintN* best_t
  * before the 8-bit conversion. Writes the colour (float and/or 8-bit), the coverage (the
  * fraction of owned samples) and, if asked for, every sample's triangle
  * (sample_tri[pixel * samples + s]). */
-__kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint pair_capacity,
-                             __global const uint2* tile_tris, __global const uint* tile_start,
+__kernel void raster_samples(ClsView view, __global const ClsSetupTri* pieces, uint pair_capacity,
+                             __global const uint2* tile_pieces, __global const uint* tile_start,
                              __global const uint* tile_counts, __global const ClsTriangleIn* tris,
                              __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
                              __global const ClsObject* objects, __global const ClsMaterial* materials,
@@ -452,20 +371,20 @@ __kernel void raster_samples(ClsView f, __global const ClsSetupTri* setup, uint 
                              __global const ClsLight* lights, __global const float4* tri_shade, uint write_float,
                              __global float4* colour, uint write_8bit, __global uchar4* colour8, uint write_coverage,
                              __global float* coverage, uint write_samples, __global uint* sample_tri, uint write_depth,
-                             __global float* vis_depth, __global uint* vis_tri, __global uint* tile_stats) {
+                             __global float* depth, __global uint* triangle, __global uint* tile_stats) {
     uint tile = get_group_id(0);
     uint lid = get_local_id(0);
     int x0, y0;
-    block_origin(f, tile, lid, &x0, &y0);
+    block_origin(view, tile, lid, &x0, &y0);
     uint begin = tile_start[tile], end = min(begin + tile_counts[tile], pair_capacity);
-    const int n = (int)f.samples;
+    const int n = (int)view.samples;
     floatN best_z[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
     uintN best_tri[(CLS_MAX_SAMPLES + 1) * CLS_RASTER_ROWS];
-    intN covered = raster_pass(f, x0, y0, n, setup, tile_tris, begin, end, tris, clip_pos, vattr, objects, materials,
-                               textures, texels, best_z, best_tri);
+    intN covered = raster_pass(view, x0, y0, n, pieces, tile_pieces, begin, end, tris, clip_pos, vattr, objects,
+                               materials, textures, texels, best_z, best_tri);
     __local uint counts[2];
-    write_centres(f, tile, lid, x0, y0, covered, best_z + n * CLS_RASTER_ROWS, best_tri + n * CLS_RASTER_ROWS,
-                  write_depth, vis_depth, vis_tri, tile_stats, 0, counts);
-    resolve_samples(f, x0, y0, best_tri, materials, textures, texels, lights, tri_shade, write_float, colour,
+    write_centres(view, tile, lid, x0, y0, covered, best_z + n * CLS_RASTER_ROWS, best_tri + n * CLS_RASTER_ROWS,
+                  write_depth, depth, triangle, tile_stats, 0, counts);
+    resolve_samples(view, x0, y0, best_tri, materials, textures, texels, lights, tri_shade, write_float, colour,
                     write_8bit, colour8, write_coverage, coverage, write_samples, sample_tri);
 }

@@ -3,73 +3,66 @@
  *   degenerate, facing), clip against near/far and the guard band where needed (the
  *   common unclipped case on vectors, the rest through the shared scalar code), and
  *   write the screen pieces: the first at slot t of the setup buffer (an empty box when
- *   there is none) and its tile range and zmin at slot t of `tiles` and `zmins`, the rest of a clipped triangle's
+ *   there is none) and its tile range and zmin at slot t of `tiles` and `piece_zmin`, the rest of a clipped triangle's
  * appended after the num_triangles slots with an atomic counter (the raster's result does not depend on the pieces'
  * order). If more are needed than there is room for, the counter says how many, and the host grows the buffer and runs
  * the frame again. Also writes one outcome byte per triangle. setup_stats: adds the outcome bytes up into ClsStats (a
  * global atomic per triangle would serialize both cores on one cache line). */
 #include "common.h"
 
-/* On CPU devices setup_triangles asks for the pieces' slots of the block this many
- * blocks ahead, to be written: without it the store of each piece waits for its line.
- * The block's clip positions (16 bytes a vertex) need no asking. Figures: bench/. */
-#if CLS_LANES > 1
-#define CLS_SETUP_AHEAD 4u
-#endif
-
 /* Slot `slot` holds the piece, `tiles` its tile range (cls_pack_tiles; none if it
- * misses every centre, cls_piece_misses) and `zmins` its least depth (cls_piece_zmin,
+ * misses every centre, cls_piece_misses) and `piece_zmin` its least depth (cls_piece_zmin,
  * which binning puts beside the piece in each tile's list). */
-CLS_ALWAYS_INLINE void put_piece(__global ClsSetupTri* setup, __global uint2* tiles, __global float* zmins, uint slot,
-                                 const ClsSetupTri* p, int misses) {
-    setup[slot] = *p;
-    tiles[slot] = misses ? (uint2)(1u, 1u) : cls_pack_tiles(p);
-    zmins[slot] = cls_piece_zmin(p);
+CLS_ALWAYS_INLINE void put_piece(__global ClsSetupTri* pieces, __global uint2* piece_tiles, __global float* piece_zmin,
+                                 uint slot, const ClsSetupTri* p, int misses) {
+    pieces[slot] = *p;
+    piece_tiles[slot] = misses ? (uint2)(1u, 1u) : cls_pack_tiles(p);
+    piece_zmin[slot] = cls_piece_zmin(p);
 }
 
 /* Slot `slot` holds no piece: an empty pixel box (the record's other fields are
  * undefined), no tiles. */
-CLS_ALWAYS_INLINE void put_empty(__global ClsSetupTri* setup, __global uint2* tiles, uint slot) {
-    __global ClsSetupTri* s = &setup[slot];
+CLS_ALWAYS_INLINE void put_empty(__global ClsSetupTri* pieces, __global uint2* piece_tiles, uint slot) {
+    __global ClsSetupTri* s = &pieces[slot];
     s->min_x = 1;
     s->max_x = 0;
     s->min_y = 1;
     s->max_y = 0;
-    tiles[slot] = (uint2)(1u, 1u);
+    piece_tiles[slot] = (uint2)(1u, 1u);
 }
 
 /* The scalar setup of triangle t (classified already): its pieces go to slot t and,
  * past the first, to the extra region. Returns the category; *count the pieces. */
 CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int split, const ClsView* fp,
-                              uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
-                              __global float* zmins, __global ClsStats* stats, int* count_out) {
-    ClsView f = *fp;
+                              uint extra_capacity, __global ClsSetupTri* pieces, __global uint2* piece_tiles,
+                              __global float* piece_zmin, __global ClsStats* stats, int* count_out) {
+    ClsView view = *fp;
     int count = 0;
     if (category == CLS_SETUP_DRAWN && !split) {
         /* The common case: nothing to clip, at most one piece, straight to its slot. */
         ClsSetupTri piece;
-        count = cls_setup_fan(c, 3, t, &f, &piece);
+        count = cls_setup_fan(c, 3, t, &view, &piece);
         if (count)
-            put_piece(setup, tiles, zmins, t, &piece, cls_piece_misses(piece, (int)f.samples));
+            put_piece(pieces, piece_tiles, piece_zmin, t, &piece, cls_piece_misses(piece, (int)view.samples));
         else
-            category = cls_empty_category(c, 3, &f);
+            category = cls_empty_category(c, 3, &view);
     } else if (category == CLS_SETUP_DRAWN) {
         ClsClipVert poly[CLS_CLIP_MAX_VERTS];
-        ClsSetupTri pieces[CLS_MAX_SUBTRIS];
+        ClsSetupTri made[CLS_MAX_SUBTRIS];
         int n;
-        count = cls_setup_clipped(c, t, &f, poly, &n, pieces);
+        count = cls_setup_clipped(c, t, &view, poly, &n, made);
         if (count) {
-            put_piece(setup, tiles, zmins, t, &pieces[0], cls_piece_misses(pieces[0], (int)f.samples));
+            put_piece(pieces, piece_tiles, piece_zmin, t, &made[0], cls_piece_misses(made[0], (int)view.samples));
             uint at = count > 1 ? atomic_add(&stats->extra_pieces, (uint)(count - 1)) : 0;
             for (int k = 1; k < count; ++k)
                 if (at + k - 1 < extra_capacity)
-                    put_piece(setup, tiles, zmins, f.num_triangles + at + k - 1, &pieces[k],
-                              cls_piece_misses(pieces[k], (int)f.samples));
+                    put_piece(pieces, piece_tiles, piece_zmin, view.num_triangles + at + k - 1, &made[k],
+                              cls_piece_misses(made[k], (int)view.samples));
         } else {
-            category = n ? cls_empty_category(poly, n, &f) : CLS_SETUP_OUTSIDE;
+            category = n ? cls_empty_category(poly, n, &view) : CLS_SETUP_OUTSIDE;
         }
     }
-    if (count == 0) put_empty(setup, tiles, t);
+    if (count == 0) put_empty(pieces, piece_tiles, t);
 
     *count_out = count;
     return category;
@@ -78,26 +71,32 @@ CLS_NOINLINE int setup_pieces(uint t, const ClsClipVert* c, int category, int sp
 /* The direct path of cls_setup_classify() + cls_setup_fan() for triangles that need
  * no clipping, on CLS_LANES triangles at once: the same operations in the same order
  * as the shared scalar code (kernel: vectors; reference: the scalar functions;
- * tests/test_setup.cpp checks that every record agrees bit for bit), and the
- * category of the lanes cls_setup_classify() drops (`dropped`: non-finite, outside,
- * edge-on, culled by facing). Only lanes that need clipping go through the scalar code. */
+ * tests/test_setup.cpp checks that every record agrees bit for bit, at 16, 8, 4 and 1
+ * lanes), and the category of the lanes cls_setup_classify() drops (`dropped`:
+ * non-finite, outside, edge-on, culled by facing). Only lanes that need clipping go
+ * through the scalar code.
+ * Why the rule is restated here rather than written once over the lane width: the
+ * scalar rule (coverage.h) is also C++, compiled into the reference and the host, which
+ * have no OpenCL vectors, select() or vector masks (-1, not 1); it returns early where
+ * the vectors must mask, and clips, which the vectors leave to it. A form generic over
+ * both would need a vector layer in the plain C++ reference that is there to check it. */
 typedef struct SetupLanes {
     /* direct: drawn without clipping (if `drawn`); empty_category: why a direct lane
      * that is not drawn, or a dropped one, has no piece */
     int direct[CLS_LANES], drawn[CLS_LANES], dropped[CLS_LANES], empty_category[CLS_LANES];
     int X[3][CLS_LANES], Y[3][CLS_LANES], box[4][CLS_LANES];
     float z0[CLS_LANES], dzdx[CLS_LANES], dzdy[CLS_LANES];
-    uint tiles[2][CLS_LANES]; /* put_piece()'s: cls_pack_tiles, or none where it misses */
-    float zmin[CLS_LANES];    /* cls_piece_zmin */
+    uint piece_tiles[2][CLS_LANES]; /* put_piece()'s: cls_pack_tiles, or none where it misses */
+    float zmin[CLS_LANES];          /* cls_piece_zmin */
 } SetupLanes;
 
 /* cls_piece_misses on the lanes setup_direct_n drew: at one sample per pixel, a piece
  * under CLS_SMALL_PIECE across whose box's centres (at most 2 x 2) all lie outside it.
  * Positions relative to the least corner of those lanes' vertices (below 2 pixels
  * there, 0 elsewhere). */
-CLS_ALWAYS_INLINE intN setup_misses_n(ClsView f, const SetupLanes* d) {
+CLS_ALWAYS_INLINE intN setup_misses_n(ClsView view, const SetupLanes* d) {
     const int centre = CLS_SUBPIXEL / 2;
-    intN small = vloadN(0, d->drawn) & (intN)(f.samples == 1 ? -1 : 0), misses = (intN)(0);
+    intN small = vloadN(0, d->drawn) & (intN)(view.samples == 1 ? -1 : 0), misses = (intN)(0);
     intN rx[3], ry[3];
     for (int k = 0; k < 3; ++k)
         rx[k] = select((intN)(0), vloadN(0, d->X[k]), small), ry[k] = select((intN)(0), vloadN(0, d->Y[k]), small);
@@ -129,7 +128,7 @@ CLS_ALWAYS_INLINE intN setup_misses_n(ClsView f, const SetupLanes* d) {
     return misses;
 }
 
-CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const floatN* z, const floatN* w, ClsView f,
+CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const floatN* z, const floatN* w, ClsView view,
                                       SetupLanes* out) {
     /* cls_setup_classify: finite, not trivially outside, facing, needs no clipping. */
     intN ok = (intN)(-1);
@@ -142,7 +141,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const fl
         out_t &= y[k] > w[k];
         out_n &= z[k] < -w[k];
         out_f &= z[k] > w[k];
-        floatN gxw = f.guard_x * w[k], gyw = f.guard_y * w[k];
+        floatN gxw = view.guard_x * w[k], gyw = view.guard_y * w[k];
         needs_clip |= (z[k] + w[k] < 0.0f) | (w[k] - z[k] < 0.0f) | (gxw - x[k] < 0.0f) | (gxw + x[k] < 0.0f) |
                       (gyw - y[k] < 0.0f) | (gyw + y[k] < 0.0f);
     }
@@ -151,7 +150,7 @@ CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const fl
     floatN m2 = y[0] * w[1] - y[1] * w[0];
     floatN orient = (x[0] * m0 + x[1] * m1) + x[2] * m2;
     intN back = orient < 0.0f;
-    intN culled = f.cull == CLS_CULL_BACK ? back : (f.cull == CLS_CULL_FRONT ? (back == 0) : (intN)(0));
+    intN culled = view.cull == CLS_CULL_BACK ? back : (view.cull == CLS_CULL_FRONT ? (back == 0) : (intN)(0));
     const intN outside = out_l | out_r | out_b | out_t | out_n | out_f;
     /* Lanes cls_setup_classify() drops (in its order) need no scalar code either. */
     const intN dropped = (ok == 0) | outside | (orient == 0.0f) | culled;
@@ -166,12 +165,12 @@ CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const fl
     intN onscreen = (intN)(0), snappable = (intN)(-1);
     for (int k = 0; k < 3; ++k) {
         floatN inv_w = 1.0f / w[k];
-        floatN sx = (x[k] * inv_w) * f.half_w + f.half_w;
-        floatN sy = f.half_h - (y[k] * inv_w) * f.half_h;
+        floatN sx = (x[k] * inv_w) * view.half_w + view.half_w;
+        floatN sy = view.half_h - (y[k] * inv_w) * view.half_h;
         sz[k] = (z[k] * inv_w) * 0.5f + 0.5f;
         X[k] = convert_intN_sat(rint(sx * (float)CLS_SUBPIXEL));
         Y[k] = convert_intN_sat(rint(sy * (float)CLS_SUBPIXEL));
-        onscreen |= (sx >= 0.0f) & (sx <= (float)f.width) & (sy >= 0.0f) & (sy <= (float)f.height);
+        onscreen |= (sx >= 0.0f) & (sx <= (float)view.width) & (sy >= 0.0f) & (sy <= (float)view.height);
         snappable &= (fabs(sx) <= CLS_SCREEN_LIMIT) & (fabs(sy) <= CLS_SCREEN_LIMIT);
     }
     /* cls_make_setup_tri: area, orientation, box, depth plane. */
@@ -187,14 +186,16 @@ CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const fl
         vstoreN(X[k], 0, out->X[k]);
         vstoreN(Y[k], 0, out->Y[k]);
     }
-    const int margin = cls_box_margin(f.samples);
+    const int margin = cls_box_margin(view.samples);
     intN minx = min(min(X[0], X[1]), X[2]) - margin, maxx = max(max(X[0], X[1]), X[2]) + margin;
     intN miny = min(min(Y[0], Y[1]), Y[2]) - margin, maxy = max(max(Y[0], Y[1]), Y[2]) + margin;
     const int centre = CLS_SUBPIXEL / 2;
     intN lo_x = select((minx - centre + CLS_SUBPIXEL - 1) >> CLS_SUBPIXEL_LOG2, (intN)(0), minx <= centre);
     intN lo_y = select((miny - centre + CLS_SUBPIXEL - 1) >> CLS_SUBPIXEL_LOG2, (intN)(0), miny <= centre);
-    intN hi_x = min(select((maxx - centre) >> CLS_SUBPIXEL_LOG2, (intN)(-1), maxx < centre), (intN)((int)f.width - 1));
-    intN hi_y = min(select((maxy - centre) >> CLS_SUBPIXEL_LOG2, (intN)(-1), maxy < centre), (intN)((int)f.height - 1));
+    intN hi_x =
+        min(select((maxx - centre) >> CLS_SUBPIXEL_LOG2, (intN)(-1), maxx < centre), (intN)((int)view.width - 1));
+    intN hi_y =
+        min(select((maxy - centre) >> CLS_SUBPIXEL_LOG2, (intN)(-1), maxy < centre), (intN)((int)view.height - 1));
     intN drawn = direct & snappable & convert_intN(area != 0) & (lo_x <= hi_x) & (lo_y <= hi_y);
     vstoreN(lo_x, 0, out->box[0]);
     vstoreN(lo_y, 0, out->box[1]);
@@ -215,11 +216,11 @@ CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const fl
         select(select((intN)(CLS_SETUP_OUTSIDE), (intN)(CLS_SETUP_DEGENERATE), onscreen), dropped_category, dropped), 0,
         out->empty_category);
     /* put_piece()'s tile range and least depth (cls_pack_tiles, cls_piece_zmin). */
-    const intN misses = setup_misses_n(f, out);
+    const intN misses = setup_misses_n(view, out);
     const uintN tx = convert_uintN(lo_x >> CLS_TILE_LOG2) | convert_uintN(hi_x >> CLS_TILE_LOG2) << 16;
     const uintN ty = convert_uintN(lo_y >> CLS_TILE_LOG2) | convert_uintN(hi_y >> CLS_TILE_LOG2) << 16;
-    vstoreN(select(tx, (uintN)(1u), misses), 0, out->tiles[0]);
-    vstoreN(select(ty, (uintN)(1u), misses), 0, out->tiles[1]);
+    vstoreN(select(tx, (uintN)(1u), misses), 0, out->piece_tiles[0]);
+    vstoreN(select(ty, (uintN)(1u), misses), 0, out->piece_tiles[1]);
     floatN zmin = sz[0];
     for (int k = 1; k < 3; ++k) {
         floatN zk = (sz[0] + dzdx * convert_floatN(X[k] - X[0])) + dzdy * convert_floatN(Y[k] - Y[0]);
@@ -228,77 +229,76 @@ CLS_ALWAYS_INLINE void setup_direct_n(const floatN* x, const floatN* y, const fl
     vstoreN(zmin, 0, out->zmin);
 }
 
-#ifdef CLS_SHUFFLE16
+#if CLS_SHUFFLE16
 /* The records, tile ranges, least depths and outcomes of the 16 lanes at `base` as the
  * direct path writes them (a drawn lane's piece; else an empty box, no tiles, and in the
  * record's other fields what the lane computed), each kind in whole vectors; lanes the
  * scalar code takes are written again after. */
-CLS_ALWAYS_INLINE void setup_store16(uint base, const SetupLanes* d, __global ClsSetupTri* setup, __global uint2* tiles,
-                                     __global float* zmins, __global uchar* outcome) {
+CLS_ALWAYS_INLINE void setup_store16(uint base, const SetupLanes* d, __global ClsSetupTri* pieces,
+                                     __global uint2* piece_tiles, __global float* piece_zmin, __global uchar* outcome) {
     const int16 drawn = vload16(0, d->drawn);
     const int16 tri = (int16)((int)base) + CLS_LANE_IDS;
     const int16 box_lo = select((int16)(1 | 1 << 16), vload16(0, d->box[0]) | vload16(0, d->box[1]) << 16, drawn);
     const int16 box_hi = select((int16)(0), vload16(0, d->box[2]) | vload16(0, d->box[3]) << 16, drawn);
-    __global int* records = (__global int*)&setup[base];
+    __global int* records = (__global int*)&pieces[base];
     const uint stride = sizeof(ClsSetupTri) / sizeof(int);
     cls_store_quads16(vload16(0, d->X[0]), vload16(0, d->X[1]), vload16(0, d->X[2]), vload16(0, d->Y[0]), records,
                       stride);
     cls_store_quads16(vload16(0, d->Y[1]), vload16(0, d->Y[2]), as_int16(vload16(0, d->z0)),
                       as_int16(vload16(0, d->dzdx)), records + 4, stride);
     cls_store_quads16(as_int16(vload16(0, d->dzdy)), tri, box_lo, box_hi, records + 8, stride);
-    const uint16 tx = select((uint16)(1u), vload16(0, d->tiles[0]), as_uint16(drawn));
-    const uint16 ty = select((uint16)(1u), vload16(0, d->tiles[1]), as_uint16(drawn));
-    __global uint* ranges = (__global uint*)&tiles[base];
+    const uint16 tx = select((uint16)(1u), vload16(0, d->piece_tiles[0]), as_uint16(drawn));
+    const uint16 ty = select((uint16)(1u), vload16(0, d->piece_tiles[1]), as_uint16(drawn));
+    __global uint* ranges = (__global uint*)&piece_tiles[base];
     vstore16(__builtin_shufflevector(tx, ty, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23), 0, ranges);
     vstore16(__builtin_shufflevector(tx, ty, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31), 1, ranges);
-    vstore16(vload16(0, d->zmin), 0, zmins + base);
+    vstore16(vload16(0, d->zmin), 0, piece_zmin + base);
     const int16 drawn_outcome = (int16)(CLS_SETUP_DRAWN | 1 << CLS_OUTCOME_COUNT_SHIFT);
     vstore16(convert_uchar16(select(vload16(0, d->empty_category), drawn_outcome, drawn)), 0, outcome + base);
 }
 #endif
 
-CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
-                              uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
-                              __global float* zmins, __global uchar* outcome, __global ClsStats* stats) {
-    if (base >= f.num_triangles) return;
-#ifdef CLS_SETUP_AHEAD
-    __global const char* slots = (__global const char*)&setup[base + CLS_SETUP_AHEAD * CLS_LANES];
-    for (uint b = 0; b < CLS_LANES * sizeof(ClsSetupTri); b += 64u) __builtin_prefetch(slots + b, 1);
-#endif
+CLS_NOINLINE void setup_items(uint base, ClsView view, __global const ClsTriangleIn* tris,
+                              __global const float4* clip_pos, uint extra_capacity, __global ClsSetupTri* pieces,
+                              __global uint2* piece_tiles, __global float* piece_zmin, __global uchar* outcome,
+                              __global ClsStats* stats) {
+    if (base >= view.num_triangles) return;
+    /* The pieces' slots of the block ahead (target.h), to be written: without it the
+     * store of each piece waits for its line. The block's clip positions (16 bytes a
+     * vertex) need no asking. */
+    cls_prefetch_lines_write(&pieces[base + CLS_SETUP_AHEAD * CLS_LANES], CLS_LANES * sizeof(ClsSetupTri));
     /* Gather the lanes' clip-space vertices (unused lanes: a harmless degenerate), as
      * rows, and in clip[] for the lanes the scalar code takes. */
     float clip[12][CLS_LANES];
     floatN x[3], y[3], z[3], w[3];
-#ifdef CLS_SHUFFLE16
-    const int full = base + CLS_LANES <= f.num_triangles;
+    /* A full block of 16 in registers where the target has the shuffles (target.h). */
+    const int full = CLS_SHUFFLE16 && base + CLS_LANES <= view.num_triangles;
     if (full) {
+#if CLS_SHUFFLE16
         cls_gather_rows16(clip_pos, tris + base, x, y, z, w);
+#endif
         for (int k = 0; k < 3; ++k) {
             vstoreN(x[k], 0, clip[4 * k]);
             vstoreN(y[k], 0, clip[4 * k + 1]);
             vstoreN(z[k], 0, clip[4 * k + 2]);
             vstoreN(w[k], 0, clip[4 * k + 3]);
         }
-    } else
-#endif
-    {
+    } else {
         CLS_FILL_ROWS(clip, 12, 1.0f);
-        for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
+        for (int l = 0; l < CLS_LANES && base + (uint)l < view.num_triangles; ++l) {
             ClsClipVert c[3];
             cls_gather_clip(clip_pos, tris[base + (uint)l], l, clip, c);
         }
         cls_clip_rows_n(clip, x, y, z, w);
     }
     SetupLanes d;
-    setup_direct_n(x, y, z, w, f, &d);
-#ifdef CLS_SHUFFLE16
+    setup_direct_n(x, y, z, w, view, &d);
+#if CLS_SHUFFLE16
     /* A full block's dropped and direct lanes written at once, transposed in registers. */
-    if (full) setup_store16(base, &d, setup, tiles, zmins, outcome);
-#else
-    const int full = 0;
+    if (full) setup_store16(base, &d, pieces, piece_tiles, piece_zmin, outcome);
 #endif
 
-    for (int l = 0; l < CLS_LANES && base + (uint)l < f.num_triangles; ++l) {
+    for (int l = 0; l < CLS_LANES && base + (uint)l < view.num_triangles; ++l) {
         uint t = base + (uint)l;
         int split = 0, count = 0, category;
         if (full && (d.direct[l] | d.dropped[l])) continue;
@@ -309,19 +309,19 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
                  * bits): built in private memory and copied, its copy's wide loads
                  * waited for the narrow stores that built it (a sixth of the engine's
                  * setup). */
-                __global int* s = (__global int*)&setup[t];
+                __global int* s = (__global int*)&pieces[t];
                 vstore8((int8)(d.X[0][l], d.X[1][l], d.X[2][l], d.Y[0][l], d.Y[1][l], d.Y[2][l], as_int(d.z0[l]),
                                as_int(d.dzdx[l])),
                         0, s);
                 vstore4(
                     (int4)(as_int(d.dzdy[l]), (int)t, d.box[0][l] | d.box[1][l] << 16, d.box[2][l] | d.box[3][l] << 16),
                     0, s + 8);
-                tiles[t] = (uint2)(d.tiles[0][l], d.tiles[1][l]);
-                zmins[t] = d.zmin[l];
+                piece_tiles[t] = (uint2)(d.piece_tiles[0][l], d.piece_tiles[1][l]);
+                piece_zmin[t] = d.zmin[l];
                 count = 1;
                 category = CLS_SETUP_DRAWN;
             } else {
-                put_empty(setup, tiles, t);
+                put_empty(pieces, piece_tiles, t);
                 category = d.empty_category[l];
             }
         } else {
@@ -333,8 +333,9 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
                 c[k].w = clip[4 * k + 3][l];
             }
             int back;
-            category = cls_setup_classify(c, &f, &back, &split);
-            category = setup_pieces(t, c, category, split, &f, extra_capacity, setup, tiles, zmins, stats, &count);
+            category = cls_setup_classify(c, &view, &back, &split);
+            category = setup_pieces(t, c, category, split, &view, extra_capacity, pieces, piece_tiles, piece_zmin,
+                                    stats, &count);
         }
         /* One byte per triangle for the counters (layout: types.h). */
         outcome[t] = (uchar)(category | (count << CLS_OUTCOME_COUNT_SHIFT) |
@@ -342,10 +343,11 @@ CLS_NOINLINE void setup_items(uint base, ClsView f, __global const ClsTriangleIn
     }
 }
 
-__kernel void setup_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
-                              uint extra_capacity, __global ClsSetupTri* setup, __global uint2* tiles,
-                              __global float* zmins, __global uchar* outcome, __global ClsStats* stats) {
-    setup_items(get_global_id(0) * CLS_LANES, f, tris, clip_pos, extra_capacity, setup, tiles, zmins, outcome, stats);
+__kernel void setup_triangles(ClsView view, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
+                              uint extra_capacity, __global ClsSetupTri* pieces, __global uint2* piece_tiles,
+                              __global float* piece_zmin, __global uchar* outcome, __global ClsStats* stats) {
+    setup_items(get_global_id(0) * CLS_LANES, view, tris, clip_pos, extra_capacity, pieces, piece_tiles, piece_zmin,
+                outcome, stats);
 }
 
 /* The sum of a short16's lanes (none negative). */
@@ -361,10 +363,11 @@ CLS_ALWAYS_INLINE uint cls_sum16(short16 v) {
  * triangles' visible flags, which the raster then sets (no fill of its own). 16
  * triangles at a time, then the rest one by one (a byte at a time, the 1M sphere's took
  * 1.5 ms). */
-__kernel void setup_stats(ClsView f, __global const uchar* outcome, __global ClsStats* stats, __global uchar* visible) {
+__kernel void setup_stats(ClsView view, __global const uchar* outcome, __global ClsStats* stats,
+                          __global uchar* visible) {
     uint begin = get_global_id(0) * CLS_SCAN_BLOCK;
-    if (begin >= f.num_triangles) return;
-    uint end = min(begin + CLS_SCAN_BLOCK, f.num_triangles);
+    if (begin >= view.num_triangles) return;
+    uint end = min(begin + CLS_SCAN_BLOCK, view.num_triangles);
     /* Per lane counts: at most CLS_SCAN_BLOCK / 16 triangles, CLS_MAX_SUBTRIS pieces each. */
     short16 lanes_by_category[CLS_SETUP_CATEGORIES];
     for (int c = 0; c < CLS_SETUP_CATEGORIES; ++c) lanes_by_category[c] = (short16)(0);

@@ -9,135 +9,7 @@
  * shade_extras: the optional per-pixel outputs besides colour (one work-item per pixel). */
 #include "shared/coverage.h"
 #include "fragment.h"
-/* On CPU devices shade_pixels asks for the shading records of the block this many
- * blocks ahead: the records are scattered by triangle index, and waiting for each one
- * was a third of the shading pass (1M sphere, gouraud: shade_pixels 15.5 -> 9.1 ms;
- * distance 4 against 2 and 8). Like the raster's, GPUs have their own ways. */
-#if CLS_LANES > 1
-#define CLS_SHADE_AHEAD 4
-#endif
-/* And shade_triangles for the vertices and pieces of the triangles 2 blocks ahead (8
- * lights, gouraud: 5.8 -> 4.6 ms; engine 1.65 -> 1.25; distance 2 against 4). */
-#if CLS_LANES > 1
-#define CLS_SHADE_TRIANGLES_AHEAD 2u
-#endif
-
-/* How many of a record's planes a[0..] its mode has (types.h), textured ones besides
- * their (s, t) planes a[10], a[11]; an untextured phong one where lighting needs no
- * position (ClsView.shade_position 0), the normal's three. */
-CLS_ALWAYS_INLINE int cls_mode_planes(uint mode, int textured, uint shade_position) {
-    if (mode == CLS_SHADE_GOURAUD) return textured ? 7 : 4;
-    if (mode == CLS_SHADE_PHONG) return textured || shade_position ? 6 : 3;
-    if (mode == CLS_TAG_PHONG_COLOURED) return 10;
-    return 0;
-}
-
-/* What shading needs of the triangles among CLS_LANES to do (bits): ClsTriShade's attribute
- * planes (types.h), on vectors. Perspective-correct barycentrics are lambda_i ~ b_i . q
- * with b_i = (c_j x c_k) over clip (x, y, w), the viewport folded in and screen
- * coordinates taken relative to an origin on the triangle (the first piece's first
- * vertex) so that the constant terms stay small; an attribute's plane is
- * sum_i value_i * b_i, and w's is sum_i b_i. (cls_bary_basis is the scalar form.) */
-CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], uint todo, const int* back,
-                                       float origin[2][CLS_LANES], ClsView f, __global const ClsTriangleIn* tris,
-                                       __global const ClsVertexOut* verts, __global const float4* vertex_colours,
-                                       __global const ClsVertexAttr* vattr, __global const float4* secondary,
-                                       __global const ClsObject* objects, __global const ClsMaterial* materials,
-                                       __global float4* shade) {
-    /* Gather those lanes' vertex values: eye position and normal (phong, normals of
-     * the side facing the viewer; with colour_material the vertex colours too) or the
-     * facing side's colours (gouraud; textured: the primary part, then the secondary),
-     * and the texture coordinates of textured ones: value a of vertex i in row 3 * a + i. */
-    float attrs[36][CLS_LANES];
-    uint tag[CLS_LANES];
-    int num_attrs = 0;
-    CLS_FILL_ROWS(attrs, 36, 0.0f);
-    for (int l = 0; l < CLS_LANES; ++l) tag[l] = 0;
-    for (uint lanes = todo; lanes; lanes &= lanes - 1u) {
-        const int l = cls_lowest_lane(lanes);
-        ClsTriangleIn tri = tris[base + (uint)l];
-        __global const ClsObject* o = &objects[tri.object];
-        int textured = CLS_TEXTURES && materials[o->material].texture >= 0;
-        const uint mode = o->shading == CLS_SHADE_PHONG && o->colour_material ? CLS_TAG_PHONG_COLOURED : o->shading;
-        tag[l] = cls_shade_tag(o->material, mode | (textured ? CLS_TAG_TEXTURED : 0u));
-        /* Untextured flat triangles need only their tag (and the colour flat lighting writes). */
-        if (mode == CLS_SHADE_FLAT && !textured) {
-            cls_record_out(shade, f.shade_stride, base + (uint)l)->w_plane =
-                (float4)(0.0f, 0.0f, 1.0f, as_float(tag[l]));
-            continue;
-        }
-        num_attrs = max(num_attrs, textured ? CLS_PLANE_S + 2 : cls_mode_planes(mode, 0, f.shade_position));
-        uint vi[3] = {tri.v0, tri.v1, tri.v2};
-        int flip = f.two_side && back[l];
-        for (int i = 0; i < 3; ++i) {
-            if (textured) {
-                attrs[3 * CLS_PLANE_S + i][l] = vattr[vi[i]].u;
-                attrs[3 * (CLS_PLANE_S + 1) + i][l] = vattr[vi[i]].v;
-            }
-            if (mode == CLS_SHADE_FLAT) continue;
-            float4 p, n;
-            if (mode == CLS_SHADE_GOURAUD) {
-                p = vertex_colours[(uint)flip * f.num_vertices + vi[i]];
-                n = textured ? secondary[2 * vi[i] + (uint)flip] : (float4)(0.0f);
-                n = (float4)(p.w, n.x, n.y, n.z);
-            } else {
-                n = verts[vi[i]].eye_normal;
-                if (flip) n = -n;
-                /* (Phong without the position: the normal's planes first, and only.) */
-                p = mode == CLS_SHADE_PHONG && !textured && !f.shade_position ? n : verts[vi[i]].eye_pos;
-            }
-            attrs[3 * 0 + i][l] = p.x, attrs[3 * 1 + i][l] = p.y, attrs[3 * 2 + i][l] = p.z;
-            attrs[3 * 3 + i][l] = n.x, attrs[3 * 4 + i][l] = n.y, attrs[3 * 5 + i][l] = n.z;
-            if (mode == CLS_SHADE_GOURAUD) attrs[3 * 6 + i][l] = n.w;
-            if (mode != CLS_TAG_PHONG_COLOURED) continue;
-            float4 c = vattr[vi[i]].colour;
-            attrs[3 * 6 + i][l] = c.x, attrs[3 * 7 + i][l] = c.y, attrs[3 * 8 + i][l] = c.z, attrs[3 * 9 + i][l] = c.w;
-        }
-    }
-    if (!num_attrs) return;
-    floatN cx[3], cy[3], cz[3], cw[3];
-    cls_clip_rows_n(clip, cx, cy, cz, cw);
-    floatN ox = vloadN(0, origin[0]), oy = vloadN(0, origin[1]);
-    floatN X0 = ox / f.half_w - 1.0f, Y0 = 1.0f - oy / f.half_h;
-    floatN bx[3], by[3], bz[3];
-    for (int i = 0; i < 3; ++i) {
-        int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
-        /* r = c_j x c_k over (x, y, w). */
-        floatN rx = cy[j] * cw[k] - cw[j] * cy[k];
-        floatN ry = cw[j] * cx[k] - cx[j] * cw[k];
-        floatN rz = cx[j] * cy[k] - cy[j] * cx[k];
-        bx[i] = rx / f.half_w;
-        by[i] = -ry / f.half_h;
-        bz[i] = rx * X0 + ry * Y0 + rz;
-    }
-    /* The planes' coefficients, three rows per plane: w's, then each attribute's. */
-    float planes[3 + 36][CLS_LANES];
-    vstoreN(bx[0] + bx[1] + bx[2], 0, planes[0]);
-    vstoreN(by[0] + by[1] + by[2], 0, planes[1]);
-    vstoreN(bz[0] + bz[1] + bz[2], 0, planes[2]);
-    for (int a = 0; a < num_attrs; ++a) {
-        floatN v0 = vloadN(0, attrs[3 * a]), v1 = vloadN(0, attrs[3 * a + 1]), v2 = vloadN(0, attrs[3 * a + 2]);
-        vstoreN(v0 * bx[0] + v1 * bx[1] + v2 * bx[2], 0, planes[3 + 3 * a]);
-        vstoreN(v0 * by[0] + v1 * by[1] + v2 * by[2], 0, planes[4 + 3 * a]);
-        vstoreN(v0 * bz[0] + v1 * bz[1] + v2 * bz[2], 0, planes[5 + 3 * a]);
-    }
-    for (uint lanes = todo; lanes; lanes &= lanes - 1u) {
-        const int l = cls_lowest_lane(lanes);
-        const uint mode = cls_tag_mode(tag[l]);
-        const int textured = (tag[l] & CLS_TAG_TEXTURED) != 0;
-        if (mode == CLS_SHADE_FLAT && !textured) continue;
-        __global ClsTriShade* s = cls_record_out(shade, f.shade_stride, base + (uint)l);
-        s->w_plane = (float4)(planes[0][l], planes[1][l], planes[2][l], as_float(tag[l]));
-        /* a[0] and a[1] carry the origin (flat textured: only the origin). */
-        s->a[0] = (float4)(planes[3][l], planes[4][l], planes[5][l], origin[0][l]);
-        s->a[1] = (float4)(planes[6][l], planes[7][l], planes[8][l], origin[1][l]);
-        for (int k = 2; k < cls_mode_planes(mode, textured, f.shade_position); ++k)
-            s->a[k] = (float4)(planes[3 * k + 3][l], planes[3 * k + 4][l], planes[3 * k + 5][l], 0.0f);
-        if (!textured) continue;
-        for (int k = CLS_PLANE_S; k < CLS_PLANE_S + 2; ++k)
-            s->a[k] = (float4)(planes[3 * k + 3][l], planes[3 * k + 4][l], planes[3 * k + 5][l], 0.0f);
-    }
-}
+#include "shade_planes.h"
 
 /* Has shade_triangles to do triangle t: with every_drawn (several samples per pixel)
  * every triangle setup drew, else those the raster left owning a pixel. */
@@ -149,53 +21,47 @@ CLS_ALWAYS_INLINE int triangle_to_do(uint t, uint every_drawn, __global const uc
 /* Those of the block at `base` as bits, lane l in bit l (lanes past the triangles: none). */
 CLS_ALWAYS_INLINE uint triangles_to_do(uint base, uint count, uint every_drawn, __global const uchar* outcome,
                                        __global const uchar* visible) {
-#if CLS_LANES > 1
-    if (base + CLS_LANES <= count) {
+    if (CLS_LANES > 1 && base + CLS_LANES <= count) { /* a whole block: its flags in one load */
         const ucharN flags =
             every_drawn ? vloadN(0, outcome + base) & (uchar)CLS_OUTCOME_CATEGORY_MASK : vloadN(0, visible + base);
         return cls_lane_bits(convert_intN(every_drawn ? flags == (uchar)CLS_SETUP_DRAWN : flags != (uchar)0));
     }
-#endif
     uint bits = 0;
     for (uint l = 0; l < CLS_LANES && base + l < count; ++l)
         bits |= (uint)triangle_to_do(base + l, every_drawn, outcome, visible) << l;
     return bits;
 }
 
-#ifdef CLS_SHADE_TRIANGLES_AHEAD
 /* What shade_triangle_items will read of the triangles of the block at `first` that it
  * has to do, on its way to the cache: a clipped one's piece (its origin), each vertex's
  * clip position and its record (gouraud: its front colour); and for writing, the
  * triangle's record up to its first 112 bytes (every mode's planes but the textured and
  * coloured ones). */
-CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const ClsTriangleIn* tris,
+CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView view, __global const ClsTriangleIn* tris,
                                           __global const float4* clip_pos, __global const ClsVertexOut* verts,
                                           __global const float4* vertex_colours, __global const ClsObject* objects,
-                                          __global const ClsSetupTri* setup, __global const uchar* visible,
+                                          __global const ClsSetupTri* pieces, __global const uchar* visible,
                                           uint every_drawn, __global const uchar* outcome,
-                                          __global const float4* shade) {
-    if (first >= f.num_triangles) return;
-    for (uint todo = triangles_to_do(first, f.num_triangles, every_drawn, outcome, visible); todo; todo &= todo - 1u) {
+                                          __global const float4* tri_shade) {
+    if (first >= view.num_triangles) return;
+    for (uint todo = triangles_to_do(first, view.num_triangles, every_drawn, outcome, visible); todo;
+         todo &= todo - 1u) {
         const uint t = first + (uint)cls_lowest_lane(todo);
         ClsTriangleIn tri = tris[t];
-        __global const char* record = (__global const char*)cls_record(shade, f.shade_stride, t);
-        const uint span = min(f.shade_stride, CLS_RECORD_PHONG) * 16u;
-        __builtin_prefetch(record, 1);
-        __builtin_prefetch(record + span / 2u, 1);
-        __builtin_prefetch(record + span - 1u, 1);
-        if (outcome[t] >> CLS_OUTCOME_SPLIT_SHIFT) __builtin_prefetch(&setup[t]);
+        cls_prefetch_record_write(cls_record(tri_shade, view.shade_stride, t),
+                                  min(view.shade_stride, CLS_RECORD_PHONG) * 16u);
+        if (outcome[t] >> CLS_OUTCOME_SPLIT_SHIFT) cls_prefetch(&pieces[t]);
         uint vi[3] = {tri.v0, tri.v1, tri.v2};
         const int gouraud = objects[tri.object].shading == CLS_SHADE_GOURAUD;
         for (int k = 0; k < 3; ++k) {
-            __builtin_prefetch(&clip_pos[vi[k]]);
+            cls_prefetch(&clip_pos[vi[k]]);
             if (gouraud)
-                __builtin_prefetch(&vertex_colours[vi[k]]);
+                cls_prefetch(&vertex_colours[vi[k]]);
             else
-                __builtin_prefetch(&verts[vi[k]]);
+                cls_prefetch(&verts[vi[k]]);
         }
     }
 }
-#endif
 
 /* The visible triangles' shading data, CLS_LANES triangles per work-item: flat ones
  * lit once at the eye-space centroid with the geometric normal of the counter-clockwise
@@ -203,20 +69,19 @@ CLS_ALWAYS_INLINE void prefetch_triangles(uint first, ClsView f, __global const 
  * two parts), the others' attribute planes. Triangles the raster left without a pixel
  * are skipped; with every_drawn (several samples per pixel: shading comes before the
  * samples' raster), every triangle setup drew is done. */
-CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsTriangleIn* tris,
+CLS_NOINLINE void shade_triangle_items(uint base, ClsView view, __global const ClsTriangleIn* tris,
                                        __global const float4* clip_pos, __global const ClsVertexOut* verts,
                                        __global const float4* vertex_colours, __global const ClsVertexAttr* vattr,
                                        __global const float4* secondary, __global const ClsObject* objects,
                                        __global const ClsMaterial* materials, __global const ClsLight* lights,
-                                       __global const ClsSetupTri* setup, __global const uchar* visible,
-                                       uint every_drawn, __global const uchar* outcome, __global float4* shade) {
-    if (base >= f.num_triangles) return;
+                                       __global const ClsSetupTri* pieces, __global const uchar* visible,
+                                       uint every_drawn, __global const uchar* outcome, __global float4* tri_shade) {
+    if (base >= view.num_triangles) return;
     /* Most blocks of a scene seen at a distance have no triangle to do. */
-    const uint todo = triangles_to_do(base, f.num_triangles, every_drawn, outcome, visible);
-#ifdef CLS_SHADE_TRIANGLES_AHEAD
-    prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, f, tris, clip_pos, verts, vertex_colours, objects,
-                       setup, visible, every_drawn, outcome, shade);
-#endif
+    const uint todo = triangles_to_do(base, view.num_triangles, every_drawn, outcome, visible);
+    if (CLS_PREFETCH)
+        prefetch_triangles(base + CLS_SHADE_TRIANGLES_AHEAD * CLS_LANES, view, tris, clip_pos, verts, vertex_colours,
+                           objects, pieces, visible, every_drawn, outcome, tri_shade);
     if (!todo) return;
     /* Per lane: clip-space vertices, the planes' origin, and (flat) the lighting's
      * eye-space point and normal. */
@@ -241,10 +106,10 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         back[l] = cls_clip_orientation(c[0], c[1], c[2]) < 0.0f;
         int ox, oy;
         if (outcome[t] >> CLS_OUTCOME_SPLIT_SHIFT) {
-            ox = setup[t].x[0], oy = setup[t].y[0];
+            ox = pieces[t].x[0], oy = pieces[t].y[0];
         } else {
             float sx, sy, sz;
-            cls_project(c[0], f.half_w, f.half_h, &sx, &sy, &sz);
+            cls_project(c[0], view.half_w, view.half_h, &sx, &sy, &sz);
             ox = cls_snap(sx), oy = cls_snap(sy);
         }
         origin[0][l] = (float)ox * (1.0f / CLS_SUBPIXEL);
@@ -256,7 +121,7 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         float3 n = cross(p1 - p0, p2 - p0);
         float len = length(n);
         n = len > 0.0f ? n / len : n;
-        if (f.two_side && back[l]) n = -n;
+        if (view.two_side && back[l]) n = -n;
         float3 centroid = (p0 + p1 + p2) / 3.0f;
         cls_set_light_in(light_in, l, centroid, n);
         /* With colour_material: the mean of the vertex colours. */
@@ -268,15 +133,15 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
         any_flat = 1;
         any_flat_textured |= CLS_TEXTURES && materials[o->material].texture >= 0;
     }
-    setup_shading_n(base, clip, todo, back, origin, f, tris, verts, vertex_colours, vattr, secondary, objects,
-                    materials, shade);
+    setup_shading_n(base, clip, todo, back, origin, view, tris, verts, vertex_colours, vattr, secondary, objects,
+                    materials, tri_shade);
     if (!any_flat) return;
     ClsMaterialN m = cls_material_n(materials, material);
     float4 colour[CLS_LANES], specular[CLS_LANES];
-    cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour, any_flat_textured ? specular : 0);
+    cls_light_lanes(light_in, material, m, &colours, materials, lights, view, colour, any_flat_textured ? specular : 0);
     for (int l = 0; l < CLS_LANES; ++l) {
         if (material[l] < 0) continue;
-        __global ClsTriShade* s = cls_record_out(shade, f.shade_stride, base + (uint)l);
+        __global ClsTriShade* s = cls_record_out(tri_shade, view.shade_stride, base + (uint)l);
         if (CLS_TEXTURES && materials[material[l]].texture >= 0) {
             s->a[2] = colour[l];
             s->a[3] = specular[l];
@@ -286,44 +151,38 @@ CLS_NOINLINE void shade_triangle_items(uint base, ClsView f, __global const ClsT
     }
 }
 
-__kernel void shade_triangles(ClsView f, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
+__kernel void shade_triangles(ClsView view, __global const ClsTriangleIn* tris, __global const float4* clip_pos,
                               __global const ClsVertexOut* verts, __global const float4* vertex_colours,
                               __global const ClsVertexAttr* vattr, __global const float4* secondary,
                               __global const ClsObject* objects, __global const ClsMaterial* materials,
-                              __global const ClsLight* lights, __global const ClsSetupTri* setup,
+                              __global const ClsLight* lights, __global const ClsSetupTri* pieces,
                               __global const uchar* visible, uint every_drawn, __global const uchar* outcome,
-                              __global float4* shade) {
-    shade_triangle_items(get_global_id(0) * CLS_LANES, f, tris, clip_pos, verts, vertex_colours, vattr, secondary,
-                         objects, materials, lights, setup, visible, every_drawn, outcome, shade);
+                              __global float4* tri_shade) {
+    shade_triangle_items(get_global_id(0) * CLS_LANES, view, tris, clip_pos, verts, vertex_colours, vattr, secondary,
+                         objects, materials, lights, pieces, visible, every_drawn, outcome, tri_shade);
 }
 
-#ifdef CLS_SHADE_AHEAD
 /* The records of the triangles of the block at `first` on their way to the cache, each
  * up to its first 112 bytes (every mode's planes but the textured and coloured ones),
  * which span at most three cache lines. */
-CLS_ALWAYS_INLINE void prefetch_records(uint first, uint pixels, __global const uint* vis_tri,
+CLS_ALWAYS_INLINE void prefetch_records(uint first, uint pixels, __global const uint* triangle,
                                         __global const float4* tri_shade, uint stride) {
-    uintN ids = first + CLS_LANES <= pixels ? vloadN(0, vis_tri + first) : (uintN)(CLS_NO_TRIANGLE);
+    uintN ids = first + CLS_LANES <= pixels ? vloadN(0, triangle + first) : (uintN)(CLS_NO_TRIANGLE);
     uint runs = cls_run_starts(ids);
     if (!runs) return;
     uint id[CLS_LANES];
     vstoreN(ids, 0, id);
-    const uint span = min(stride, CLS_RECORD_PHONG) * 16u;
-    for (; runs; runs &= runs - 1u) {
-        __global const char* record = (__global const char*)cls_record(tri_shade, stride, id[cls_lowest_lane(runs)]);
-        __builtin_prefetch(record);
-        __builtin_prefetch(record + span / 2u);
-        __builtin_prefetch(record + span - 1u);
-    }
+    for (; runs; runs &= runs - 1u)
+        cls_prefetch_record(cls_record(tri_shade, stride, id[cls_lowest_lane(runs)]),
+                            min(stride, CLS_RECORD_PHONG) * 16u);
 }
-#endif
 
-CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* vis_tri,
+CLS_NOINLINE void shade_pixel_items(uint base, ClsView view, __global const uint* triangle,
                                     __global const ClsMaterial* materials, __global const ClsLight* lights,
                                     __global const float4* tri_shade, __global const ClsTexture* textures,
                                     __global const float4* texels, uint write_float, __global float4* colour,
                                     uint write_8bit, __global uchar4* colour8) {
-    uint pixels = f.width * f.height;
+    uint pixels = view.width * view.height;
     if (base >= pixels) return;
     int whole = base + CLS_LANES <= pixels;
 
@@ -331,35 +190,33 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
      * the row and wrap to the next one). */
     uint ids[CLS_LANES];
     float cx[CLS_LANES], cy[CLS_LANES];
-    uint x = base % f.width, y = base / f.width;
-    if (x + CLS_LANES <= f.width) { /* one row (every block when the width is a multiple of CLS_LANES) */
-        vstoreN(vloadN(0, vis_tri + base), 0, ids);
+    uint x = base % view.width, y = base / view.width;
+    if (x + CLS_LANES <= view.width) { /* one row (every block when the width is a multiple of CLS_LANES) */
+        vstoreN(vloadN(0, triangle + base), 0, ids);
         vstoreN(convert_floatN((intN)((int)x) + CLS_LANE_IDS) + 0.5f, 0, cx);
         vstoreN((floatN)((float)y + 0.5f), 0, cy);
     } else {
         for (int l = 0; l < CLS_LANES; ++l, ++x) {
-            if (x >= f.width) x = 0, ++y;
-            ids[l] = base + (uint)l < pixels ? vis_tri[base + (uint)l] : CLS_NO_TRIANGLE;
+            if (x >= view.width) x = 0, ++y;
+            ids[l] = base + (uint)l < pixels ? triangle[base + (uint)l] : CLS_NO_TRIANGLE;
             cx[l] = (float)x + 0.5f;
             cy[l] = (float)y + 0.5f;
         }
     }
-#ifdef CLS_SHADE_AHEAD
-    prefetch_records(base + CLS_SHADE_AHEAD * CLS_LANES, pixels, vis_tri, tri_shade, f.shade_stride);
-    /* And the ids 16 blocks (1 KB) ahead: a work-group's 4 KB of them, the other thread
-     * taking the next, is too short a stream for the hardware's prefetcher (engine
-     * gouraud shade_pixels 4.5 -> 3.6 ms; 8 blocks ahead: less). */
-    const uint ahead = base + 16u * CLS_LANES;
-    __builtin_prefetch(vis_tri + ahead);
-    /* And the colour it will write there, for writing. */
-    if (write_8bit) __builtin_prefetch(colour8 + ahead, 1);
-#endif
+    /* The records of the block ahead, and further on the ids and the colours it will
+     * write there (target.h). */
+    if (CLS_PREFETCH) {
+        prefetch_records(base + CLS_SHADE_AHEAD * CLS_LANES, pixels, triangle, tri_shade, view.shade_stride);
+        const uint ahead = base + CLS_SHADE_IDS_AHEAD * CLS_LANES;
+        cls_prefetch(triangle + ahead);
+        if (write_8bit) cls_prefetch_write(colour8 + ahead);
+    }
     floatN c[4];
     if (cls_any_n(vloadN(0, ids) != (uintN)(CLS_NO_TRIANGLE))) {
-        cls_shade_block(ids, cx, cy, f, materials, lights, tri_shade, textures, texels, c);
+        cls_shade_block(ids, cx, cy, view, materials, lights, tri_shade, textures, texels, c);
     } else { /* background only */
-        c[0] = (floatN)(f.background.x), c[1] = (floatN)(f.background.y);
-        c[2] = (floatN)(f.background.z), c[3] = (floatN)(f.background.w);
+        c[0] = (floatN)(view.background.x), c[1] = (floatN)(view.background.y);
+        c[2] = (floatN)(view.background.z), c[3] = (floatN)(view.background.w);
     }
     floatN r = c[0], g = c[1], b = c[2], a = c[3];
 
@@ -387,11 +244,11 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView f, __global const uint* v
     }
 }
 
-__kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global const ClsMaterial* materials,
+__kernel void shade_pixels(ClsView view, __global const uint* triangle, __global const ClsMaterial* materials,
                            __global const ClsLight* lights, __global const float4* tri_shade,
                            __global const ClsTexture* textures, __global const float4* texels, uint write_float,
                            __global float4* colour, uint write_8bit, __global uchar4* colour8) {
-    shade_pixel_items(get_global_id(0) * CLS_LANES, f, vis_tri, materials, lights, tri_shade, textures, texels,
+    shade_pixel_items(get_global_id(0) * CLS_LANES, view, triangle, materials, lights, tri_shade, textures, texels,
                       write_float, colour, write_8bit, colour8);
 }
 
@@ -402,15 +259,15 @@ __kernel void shade_pixels(ClsView f, __global const uint* vis_tri, __global con
  * `wanted`: the CLS_EXTRA_* bits of those to write).
  * Barycentrics come from the clip-space vertices (lambda_i ~ (c_j x c_k) . (X, Y, 1)
  * over (x, y, w)), so they hold for clipped triangles too. */
-__kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global const ClsTriangleIn* tris,
+__kernel void shade_extras(ClsView view, __global const uint* triangle, __global const ClsTriangleIn* tris,
                            __global const float4* clip_pos, __global const ClsVertexOut* verts,
                            __global const ClsObject* objects, uint wanted, float4 world_x, float4 world_y,
                            float4 world_z, __global uint* object, __global float* eye_distance,
                            __global float4* normal_eye, __global float4* normal_world, __global float4* bary,
                            __global float4* position_eye, __global float* coverage) {
     uint p = get_global_id(0);
-    if (p >= f.width * f.height) return;
-    uint id = vis_tri[p];
+    if (p >= view.width * view.height) return;
+    uint id = triangle[p];
     uint obj = CLS_NO_TRIANGLE;
     float dist = 0.0f;
     float4 ne = (float4)(0.0f), nw = (float4)(0.0f), b = (float4)(0.0f), pos = (float4)(0.0f);
@@ -422,8 +279,8 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
         cls_load_clip(clip_pos, t, cv);
         float3 c[3] = {(float3)(cv[0].x, cv[0].y, cv[0].w), (float3)(cv[1].x, cv[1].y, cv[1].w),
                        (float3)(cv[2].x, cv[2].y, cv[2].w)};
-        float3 q = (float3)(((float)(p % f.width) + 0.5f) / f.half_w - 1.0f,
-                            1.0f - ((float)(p / f.width) + 0.5f) / f.half_h, 1.0f);
+        float3 q = (float3)(((float)(p % view.width) + 0.5f) / view.half_w - 1.0f,
+                            1.0f - ((float)(p / view.width) + 0.5f) / view.half_h, 1.0f);
         float l0 = dot(cross(c[1], c[2]), q), l1 = dot(cross(c[2], c[0]), q), l2 = dot(cross(c[0], c[1]), q);
         float inv = 1.0f / (l0 + l1 + l2);
         l0 *= inv;
@@ -436,7 +293,7 @@ __kernel void shade_extras(ClsView f, __global const uint* vis_tri, __global con
         float3 n = l0 * v[0]->eye_normal.xyz + l1 * v[1]->eye_normal.xyz + l2 * v[2]->eye_normal.xyz;
         float len = length(n);
         n = len > 0.0f ? n / len : n;
-        if (f.two_side && cls_clip_orientation(cv[0], cv[1], cv[2]) < 0.0f) n = -n;
+        if (view.two_side && cls_clip_orientation(cv[0], cv[1], cv[2]) < 0.0f) n = -n;
         ne = (float4)(n, 0.0f);
         nw = (float4)(world_x.xyz * n.x + world_y.xyz * n.y + world_z.xyz * n.z, 0.0f);
     }

@@ -113,16 +113,16 @@ CLS_NOINLINE void cls_sample_lanes(__global const ClsTexture* textures, __global
         param[3][l] = (int)tx->wrap_s, param[4][l] = (int)tx->wrap_t;
         const int last = (int)tx->levels - 1;
         int d0 = 0;
-        float f = 0.0f;
+        float frac_l = 0.0f;
         if (!(lam[l] > 0.0f)) {
             d0 = 0;
         } else if (lam[l] >= (float)last) {
             d0 = last;
         } else {
             d0 = (int)floor(lam[l]);
-            f = lam[l] - (float)d0;
+            frac_l = lam[l] - (float)d0;
         }
-        level[0][l] = d0, level[1][l] = min(d0 + 1, last), frac[l] = f;
+        level[0][l] = d0, level[1][l] = min(d0 + 1, last), frac[l] = frac_l;
         offset[0][l] = (int)tx->offset[level[0][l]], offset[1][l] = (int)tx->offset[level[1][l]];
     }
     ClsTexturesN tex;

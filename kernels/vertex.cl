@@ -11,13 +11,6 @@
 #include "shared/coverage.h"
 #include "lighting.h"
 
-/* On CPU devices vertex_items asks for the records of the block this many blocks ahead,
- * for writing: each store waited for its line (engine vertex 2.9 -> 2.1 ms, 8 lights
- * 3.8 -> 2.9; 8 blocks ahead: the same). */
-#if CLS_LANES > 1
-#define CLS_VERTEX_AHEAD 4u
-#endif
-
 /* The caller's device geometry (clshade/interop.hpp, set_device_geometry): vertices
  * first .. first + count - 1 take positions[i].xyz and, with with_normals,
  * normals[i].xyz (float4 per vertex; w ignored). */
@@ -38,18 +31,16 @@ __kernel void vertex_gather(uint first, uint count, __global const float4* posit
     }
 }
 
-CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn* vin,
+CLS_NOINLINE void vertex_items(uint base, ClsView view, __global const ClsVertexIn* vin,
                                __global const ClsVertexAttr* vattr, __global const ClsObject* objects,
                                __global const ClsMaterial* materials, __global const ClsLight* lights,
                                __global float4* clip_pos, __global ClsVertexOut* vout, __global float4* vertex_colours,
                                __global float4* secondary) {
-    if (base >= f.num_vertices) return;
-#ifdef CLS_VERTEX_AHEAD
-    __global const char* ahead = (__global const char*)&vout[base + CLS_VERTEX_AHEAD * CLS_LANES];
-    for (uint b = 0; b < CLS_LANES * sizeof(ClsVertexOut); b += 64u) __builtin_prefetch(ahead + b, 1);
-    ahead = (__global const char*)&clip_pos[base + CLS_VERTEX_AHEAD * CLS_LANES];
-    for (uint b = 0; b < CLS_LANES * sizeof(float4); b += 64u) __builtin_prefetch(ahead + b, 1);
-#endif
+    if (base >= view.num_vertices) return;
+    /* The records of the block ahead (target.h), to be written. */
+    const uint ahead = base + CLS_VERTEX_AHEAD * CLS_LANES;
+    cls_prefetch_lines_write(&vout[ahead], CLS_LANES * sizeof(ClsVertexOut));
+    cls_prefetch_lines_write(&clip_pos[ahead], CLS_LANES * sizeof(float4));
     float light_in[6][CLS_LANES]; /* eye position and normal per lane */
     int material[CLS_LANES];
     int any_gouraud = 0, any_textured = 0;
@@ -59,7 +50,7 @@ CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn*
     for (int l = 0; l < CLS_LANES; ++l) {
         uint i = base + (uint)l;
         material[l] = -1;
-        if (i >= f.num_vertices) continue;
+        if (i >= view.num_vertices) continue;
         ClsVertexIn v = vin[i];
         __global const ClsObject* o = &objects[v.object];
         /* Clip position through the shared rule, so coverage matches the reference. */
@@ -84,33 +75,29 @@ CLS_NOINLINE void vertex_items(uint base, ClsView f, __global const ClsVertexIn*
     }
     /* Gouraud lights every vertex; two-sided lighting needs the back colour too. */
     if (!any_gouraud) return;
-#ifdef CLS_VERTEX_AHEAD
     /* And the colours of the block ahead, where this block has gouraud vertices. */
-    for (uint side = 0; side <= f.two_side; ++side) {
-        ahead = (__global const char*)&vertex_colours[side * f.num_vertices + base + CLS_VERTEX_AHEAD * CLS_LANES];
-        for (uint b = 0; b < CLS_LANES * sizeof(float4); b += 64u) __builtin_prefetch(ahead + b, 1);
-    }
-#endif
+    for (uint side = 0; CLS_PREFETCH && side <= view.two_side; ++side)
+        cls_prefetch_lines_write(&vertex_colours[side * view.num_vertices + ahead], CLS_LANES * sizeof(float4));
     ClsMaterialN m = cls_material_n(materials, material);
-    for (int side = 0; side <= (int)f.two_side; ++side) {
+    for (int side = 0; side <= (int)view.two_side; ++side) {
         /* The back side: the negated normal. */
         if (side)
             for (int k = 3; k < 6; ++k) vstoreN(-vloadN(0, light_in[k]), 0, light_in[k]);
         float4 colour[CLS_LANES], specular[CLS_LANES];
-        cls_light_lanes(light_in, material, m, &colours, materials, lights, f, colour, any_textured ? specular : 0);
+        cls_light_lanes(light_in, material, m, &colours, materials, lights, view, colour, any_textured ? specular : 0);
         for (int l = 0; l < CLS_LANES; ++l) {
             if (material[l] < 0) continue;
             uint i = base + (uint)l;
-            vertex_colours[(uint)side * f.num_vertices + i] = colour[l];
+            vertex_colours[(uint)side * view.num_vertices + i] = colour[l];
             if (any_textured && materials[material[l]].texture >= 0) secondary[2 * i + (uint)side] = specular[l];
         }
     }
 }
 
-__kernel void vertex_transform(ClsView f, __global const ClsVertexIn* vin, __global const ClsVertexAttr* vattr,
+__kernel void vertex_transform(ClsView view, __global const ClsVertexIn* vin, __global const ClsVertexAttr* vattr,
                                __global const ClsObject* objects, __global const ClsMaterial* materials,
                                __global const ClsLight* lights, __global float4* clip_pos, __global ClsVertexOut* vout,
                                __global float4* vertex_colours, __global float4* secondary) {
-    vertex_items(get_global_id(0) * CLS_LANES, f, vin, vattr, objects, materials, lights, clip_pos, vout,
+    vertex_items(get_global_id(0) * CLS_LANES, view, vin, vattr, objects, materials, lights, clip_pos, vout,
                  vertex_colours, secondary);
 }

@@ -27,17 +27,17 @@ struct Need {
 
 Need need(const Scene& s) {
     SceneBuffers b = flatten_scene(s);
-    PreparedView fs = prepare_view(s, s.camera, b);
-    RefSetup setup = setup_ref(fs, b, vertex_ref(fs, b));
+    PreparedView prepared = prepare_view(s, s.camera, b);
+    RefSetup setup = setup_ref(prepared, b, vertex_ref(prepared, b));
     Need n;
     n.triangles = b.triangles.size();
-    n.tiles = uint64_t(fs.params.tiles_x) * fs.params.tiles_y;
+    n.tiles = uint64_t(prepared.params.tiles_x) * prepared.params.tiles_y;
     uint64_t drawn = 0;
     for (const RefTriangle& t : setup.triangles) drawn += t.category == CLS_SETUP_DRAWN;
     n.extra = setup.pieces.size() - drawn;
     for (const ClsSetupTri& p : setup.pieces) {
         int32_t tx0, ty0, tx1, ty1;
-        cls_bin_range(p, int(fs.params.samples), &tx0, &ty0, &tx1, &ty1);
+        cls_bin_range(p, int(prepared.params.samples), &tx0, &ty0, &tx1, &ty1);
         if (tx1 >= tx0 && ty1 >= ty0) n.pairs += uint64_t(tx1 - tx0 + 1) * uint64_t(ty1 - ty0 + 1);
     }
     return n;

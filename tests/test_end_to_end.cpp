@@ -27,10 +27,10 @@ struct EdgeCases {
 
 EdgeCases edge_cases(const Scene& s) {
     SceneBuffers b = flatten_scene(s);
-    PreparedView fs = prepare_view(s, s.camera, b);
-    RefSetup setup = setup_ref(fs, b, vertex_ref(fs, b));
+    PreparedView prepared = prepare_view(s, s.camera, b);
+    RefSetup setup = setup_ref(prepared, b, vertex_ref(prepared, b));
     EdgeCases e;
-    std::vector<float> depth(size_t(fs.params.width) * fs.params.height, 2.0f);
+    std::vector<float> depth(size_t(prepared.params.width) * prepared.params.height, 2.0f);
     for (const ClsSetupTri& t : setup.pieces) {
         for (int y = t.min_y; y <= t.max_y; ++y) {
             for (int x = t.min_x; x <= t.max_x; ++x) {
@@ -41,7 +41,7 @@ EdgeCases edge_cases(const Scene& s) {
                 }
                 if (!cls_covers(&t, x, y)) continue;
                 float z = cls_depth_at(&t, x, y);
-                float& d = depth[size_t(y) * fs.params.width + x];
+                float& d = depth[size_t(y) * prepared.params.width + x];
                 e.ties += z == d;
                 d = std::min(d, z);
             }
@@ -110,7 +110,7 @@ TEST_CASE("kernels match the reference on every scene and shading mode", "[cl][e
 
 TEST_CASE("kernels built as for a GPU (one pixel per work-item) match the reference", "[cl][end-to-end]") {
     RenderOptions gpu_like;
-    gpu_like.lanes = 1;
+    gpu_like.target = KernelTarget::gpu;
     gpu_like.local_size = 256;
     auto cl = test::cl_renderer(gpu_like);
     REQUIRE_CL(cl);

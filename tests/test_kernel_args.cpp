@@ -114,7 +114,7 @@ TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
     cl::Context context(device);
     const bool textures = GENERATE(true, false);  // both program variants
     INFO("CLS_TEXTURES " << textures);
-    cl::Program built = clshade::build_program(context, device, 16, 16, textures);
+    cl::Program built = clshade::build_program(context, device, {true, 16, 16, textures});
     // The same source, with a comment naming this run so that no driver cache has the
     // build, and a #warning of its own: with clshade's options (PoCL's warnings off:
     // program.cpp) the build says no warning, not even that one; with warnings on it says
@@ -164,11 +164,20 @@ TEST_CASE("renderers on one context share the built program", "[cl][kernel-args]
     REQUIRE_CL(test::cl_renderer());
     cl::Context context(CL_DEVICE_TYPE_CPU);
     cl::Device device = context.getInfo<CL_CONTEXT_DEVICES>().front();
-    auto a = clshade::shared_program(context, device, 16, 16);
-    auto b = clshade::shared_program(context, device, 16, 16);
-    auto other_lanes = clshade::shared_program(context, device, 4, 1);
+    auto a = clshade::shared_program(context, device, {});
+    auto b = clshade::shared_program(context, device, {});
+    auto other_lanes = clshade::shared_program(context, device, {true, 4, 1});
     CHECK((*a)() == (*b)());
     CHECK((*a)() != (*other_lanes)());
     cl::Context second(CL_DEVICE_TYPE_CPU);
-    CHECK((*clshade::shared_program(second, second.getInfo<CL_CONTEXT_DEVICES>().front(), 16, 16))() != (*a)());
+    CHECK((*clshade::shared_program(second, second.getInfo<CL_CONTEXT_DEVICES>().front(), {}))() != (*a)());
+    // The target is the program's too (kernels/target.h): the GPU one on this CPU device.
+    auto gpu_target = clshade::shared_program(context, device, {false, 1, 1});
+    auto cpu_target = clshade::shared_program(context, device, {true, 1, 1});
+    CHECK((*gpu_target)() != (*cpu_target)());
+    const std::string gpu_options = gpu_target->getBuildInfo<CL_PROGRAM_BUILD_OPTIONS>(device);
+    const std::string cpu_options = cpu_target->getBuildInfo<CL_PROGRAM_BUILD_OPTIONS>(device);
+    INFO(gpu_options << "\n" << cpu_options);
+    CHECK(gpu_options.find("-DCLS_TARGET_CPU=0") != std::string::npos);
+    CHECK(cpu_options.find("-DCLS_TARGET_CPU=1") != std::string::npos);
 }

@@ -173,6 +173,7 @@ TEST_CASE("multisampling is deterministic: runs, work-group sizes and lane width
             for (size_t local : {1, 64, 256}) {
                 RenderOptions o = base_options;
                 o.lanes = lanes;
+                if (lanes == 1) o.target = KernelTarget::gpu;  // one lane: as a GPU runs it
                 o.local_size = local;
                 auto r = test::cl_renderer(o);
                 r->upload(s);

@@ -54,7 +54,8 @@ struct CacheDir {
 // of its own (so the process's live programs are not reused), and whether it came from
 // the cache.
 struct FreshProgram {
-    explicit FreshProgram(bool textures = true) : program(clshade::shared_program(context, device, 16, 16, textures)) {}
+    explicit FreshProgram(bool textures = true)
+        : program(clshade::shared_program(context, device, {true, 16, 16, textures})) {}
     cl::Device device = clshade::select_device("cpu");
     cl::Context context{device};
     std::shared_ptr<const cl::Program> program;

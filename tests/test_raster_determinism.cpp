@@ -30,6 +30,7 @@ TEST_CASE("work-group size does not change a bit, lane width only the last bit o
     for (int lanes : {1, 4, 16}) {
         RenderOptions base_options;
         base_options.lanes = lanes;
+        if (lanes == 1) base_options.target = KernelTarget::gpu;  // one lane: as a GPU runs it
         auto base = test::cl_renderer(base_options);
         REQUIRE_CL(base);
         base->upload(s);

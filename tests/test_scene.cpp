@@ -190,9 +190,9 @@ TEST_CASE("the camera is gluLookAt + gluPerspective, lights go to eye space", "[
         "lights": [{"position": [0, 10, 0, 1], "spot_direction": [0, 0, -2], "spot_cutoff": 60}],
         "objects": [{"mesh": {"primitive": "cube"}}]})");
     SceneBuffers b = flatten_scene(s);
-    PreparedView fs = prepare_view(s, s.camera, b);
+    PreparedView prepared = prepare_view(s, s.camera, b);
     auto project = [&](glm::vec3 p) {
-        ClsClipVert c = cls_clip_position(&fs.objects[0], p.x, p.y, p.z);
+        ClsClipVert c = cls_clip_position(&prepared.objects[0], p.x, p.y, p.z);
         return glm::vec3(c.x / c.w, c.y / c.w, c.z / c.w);
     };
     CHECK(near(project({0, 0, 0}), glm::vec3(0, 0, project({0, 0, 0}).z)));  // the target is the centre
@@ -200,14 +200,14 @@ TEST_CASE("the camera is gluLookAt + gluPerspective, lights go to eye space", "[
     CHECK(project({0, 0, -11}).z == Approx(1.0f).margin(1e-5));              // the far plane
     CHECK(project({0, 10, 0}).y == Approx(1.0f).margin(1e-5));               // fovy 90: top edge at distance 10
     CHECK(project({20, 0, 0}).x == Approx(1.0f).margin(1e-5));               // aspect 2
-    const ClsLight& l = fs.lights[0];
+    const ClsLight& l = prepared.lights[0];
     CHECK(near(glm::vec3(l.position.x, l.position.y, l.position.z), glm::vec3(0, 10, -10)));
     CHECK(l.position.w == 1.0f);
     CHECK(near(glm::vec3(l.spot_direction.x, l.spot_direction.y, l.spot_direction.z), glm::vec3(0, 0, -1)));
     CHECK(l.spot_cos_cutoff == Approx(0.5f));
     CHECK(l.is_spot == 1u);
-    CHECK(fs.params.tiles_x == 13);
-    CHECK(fs.params.tiles_y == 7);
+    CHECK(prepared.params.tiles_x == 13);
+    CHECK(prepared.params.tiles_y == 7);
 }
 
 TEST_CASE("scenes built in code are held to the same rules", "[ref][scene]") {

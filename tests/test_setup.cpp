@@ -281,7 +281,7 @@ TEST_CASE("the vector setup path writes the shared scalar setup's records bit fo
     cl::Context ctx(shared->context, true);
     cl::CommandQueue queue(shared->queue, true);
     for (int lanes : {16, 8, 4, 1}) {
-        cl::Program program = build_program(ctx, dev, lanes, 1);
+        cl::Program program = build_program(ctx, dev, {true, lanes, 1});
         cl::Kernel kernel(program, "setup_triangles");
         Counts counts;
         for (uint32_t cull : {CLS_CULL_NONE, CLS_CULL_BACK, CLS_CULL_FRONT}) {

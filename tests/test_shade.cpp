@@ -38,11 +38,12 @@ ClsLight light(cls_float4 position) {
     return l;
 }
 
-ClsView frame(float global_ambient = 0.0f, bool local_viewer = false) {
-    ClsView f{};
-    f.global_ambient = c4(global_ambient, global_ambient, global_ambient);
-    f.local_viewer = local_viewer;
-    return f;
+// The view parameters lighting reads: the global ambient and the local viewer.
+ClsView lighting_view(float global_ambient = 0.0f, bool local_viewer = false) {
+    ClsView view{};
+    view.global_ambient = c4(global_ambient, global_ambient, global_ambient);
+    view.local_viewer = local_viewer;
+    return view;
 }
 
 const cls_float4 kBlack = c4(0, 0, 0);
@@ -50,9 +51,9 @@ const cls_float4 kWhite = c4(1, 1, 1);
 const glm::vec3 kUp(0, 0, 1);  // the normal used throughout
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-glm::vec4 lit(const ClsMaterial& m, const std::vector<ClsLight>& lights, const ClsView& f,
+glm::vec4 lit(const ClsMaterial& m, const std::vector<ClsLight>& lights, const ClsView& view,
               glm::vec3 p = glm::vec3(0.0f), glm::vec3 n = kUp) {
-    return light_ref(p, n, m, lights, f);
+    return light_ref(p, n, m, lights, view);
 }
 
 void check_rgb(const glm::vec4& c, double r, double g, double b) {
@@ -66,19 +67,19 @@ void check_rgb(const glm::vec4& c, double r, double g, double b) {
 
 TEST_CASE("emission only", "[ref][lighting]") {
     ClsMaterial m = material(c4(0.1f, 0.2f, 0.3f), c4(0.5f, 0.5f, 0.5f), c4(0.8f, 0.8f, 0.8f, 0.5f), kBlack, 0);
-    glm::vec4 c = lit(m, {}, frame(0.0f));
+    glm::vec4 c = lit(m, {}, lighting_view(0.0f));
     check_rgb(c, 0.1, 0.2, 0.3);
     CHECK(c.a == Approx(0.5));
 }
 
 TEST_CASE("global and per-light ambient", "[ref][lighting]") {
     ClsMaterial m = material(kBlack, c4(0.5f, 0.25f, 1.0f), kBlack, kBlack, 0);
-    check_rgb(lit(m, {}, frame(0.2f)), 0.1, 0.05, 0.2);
+    check_rgb(lit(m, {}, lighting_view(0.2f)), 0.1, 0.05, 0.2);
     ClsLight l = light(c4(0, 0, 1, 0));
     l.ambient = c4(0.4f, 0.4f, 0.4f);
     l.diffuse = kBlack;
     // Per-light ambient applies even when the light is behind the surface.
-    check_rgb(lit(m, {l}, frame(0.2f), glm::vec3(0), -kUp), 0.1 + 0.2, 0.05 + 0.1, 0.2 + 0.4);
+    check_rgb(lit(m, {l}, lighting_view(0.2f), glm::vec3(0), -kUp), 0.1 + 0.2, 0.05 + 0.1, 0.2 + 0.4);
 }
 
 TEST_CASE("diffuse at known angles", "[ref][lighting]") {
@@ -87,29 +88,29 @@ TEST_CASE("diffuse at known angles", "[ref][lighting]") {
         INFO("angle " << angle);
         ClsLight l = light(c4(float(std::sin(angle * kDeg)), 0, float(std::cos(angle * kDeg)), 0));
         double k = std::max(0.0, std::cos(angle * kDeg));
-        check_rgb(lit(m, {l}, frame()), 0.8 * k, 0.4 * k, 0.2 * k);
+        check_rgb(lit(m, {l}, lighting_view()), 0.8 * k, 0.4 * k, 0.2 * k);
     }
 }
 
 TEST_CASE("specular with an infinite viewer uses h = normalize(L + (0,0,1))", "[ref][lighting]") {
     ClsMaterial m = material(kBlack, kBlack, kBlack, c4(1, 0.5f, 0.25f), 10.0f);
     // Light straight on: h = n, full highlight.
-    check_rgb(lit(m, {light(c4(0, 0, 1, 0))}, frame()), 1.0, 0.5, 0.25);
+    check_rgb(lit(m, {light(c4(0, 0, 1, 0))}, lighting_view()), 1.0, 0.5, 0.25);
     // Light at 60 degrees: h is at 30 degrees from n.
     double s = std::pow(std::cos(30 * kDeg), 10.0);
     ClsLight l = light(c4(float(std::sin(60 * kDeg)), 0, float(std::cos(60 * kDeg)), 0));
-    check_rgb(lit(m, {l}, frame()), s, 0.5 * s, 0.25 * s);
+    check_rgb(lit(m, {l}, lighting_view()), s, 0.5 * s, 0.25 * s);
     // The infinite viewer ignores where the point is.
-    check_rgb(lit(m, {l}, frame(), glm::vec3(5, 3, -7)), s, 0.5 * s, 0.25 * s);
+    check_rgb(lit(m, {l}, lighting_view(), glm::vec3(5, 3, -7)), s, 0.5 * s, 0.25 * s);
 }
 
 TEST_CASE("specular with a local viewer uses V = normalize(-p)", "[ref][lighting]") {
     ClsMaterial m = material(kBlack, kBlack, kBlack, kWhite, 8.0f);
     // p = (2, 0, -2): V is 45 degrees off n, the light is along n, so h is 22.5 degrees off.
     double s = std::pow(std::cos(22.5 * kDeg), 8.0);
-    check_rgb(lit(m, {light(c4(0, 0, 1, 0))}, frame(0.0f, true), glm::vec3(2, 0, -2)), s, s, s);
+    check_rgb(lit(m, {light(c4(0, 0, 1, 0))}, lighting_view(0.0f, true), glm::vec3(2, 0, -2)), s, s, s);
     // Straight in front of the eye, V = (0,0,1) again.
-    check_rgb(lit(m, {light(c4(0, 0, 1, 0))}, frame(0.0f, true), glm::vec3(0, 0, -3)), 1, 1, 1);
+    check_rgb(lit(m, {light(c4(0, 0, 1, 0))}, lighting_view(0.0f, true), glm::vec3(0, 0, -3)), 1, 1, 1);
 }
 
 TEST_CASE("the f_i gate: no specular when n.L <= 0", "[ref][lighting]") {
@@ -117,9 +118,9 @@ TEST_CASE("the f_i gate: no specular when n.L <= 0", "[ref][lighting]") {
     // L slightly below the surface; h = normalize(L + V) is still above it.
     glm::vec3 L = glm::normalize(glm::vec3(1.0f, 0.0f, -0.1f));
     REQUIRE(glm::dot(kUp, glm::normalize(L + kUp)) > 0.0f);
-    check_rgb(lit(m, {light(c4(L.x, L.y, L.z, 0))}, frame()), 0, 0, 0);
+    check_rgb(lit(m, {light(c4(L.x, L.y, L.z, 0))}, lighting_view()), 0, 0, 0);
     // Exactly grazing (n.L == 0) is gated too.
-    check_rgb(lit(m, {light(c4(1, 0, 0, 0))}, frame()), 0, 0, 0);
+    check_rgb(lit(m, {light(c4(1, 0, 0, 0))}, lighting_view()), 0, 0, 0);
 }
 
 TEST_CASE("attenuation: each term, distance from the point to the light", "[ref][lighting]") {
@@ -138,17 +139,17 @@ TEST_CASE("attenuation: each term, distance from the point to the light", "[ref]
         l.ambient = c4(0.5f, 0.5f, 0.5f);
         // Attenuation scales the light's ambient term too.
         double e = std::min(1.0, c.att * 1.5);  // clamped
-        check_rgb(lit(m, {l}, frame()), e, e, e);
+        check_rgb(lit(m, {l}, lighting_view()), e, e, e);
     }
     // Homogeneous position: (0, 0, 4, 2) is the point (0, 0, 2).
     ClsLight l = light(c4(0, 0, 4, 2));
     l.k2 = 1.0f;
     l.k0 = 0.0f;
-    check_rgb(lit(m, {l}, frame()), 0.25, 0.25, 0.25);
+    check_rgb(lit(m, {l}, lighting_view()), 0.25, 0.25, 0.25);
     // Directional lights are never attenuated.
     ClsLight d = light(c4(0, 0, 1, 0));
     d.k0 = 4.0f;
-    check_rgb(lit(m, {d}, frame()), 1, 1, 1);
+    check_rgb(lit(m, {d}, lighting_view()), 1, 1, 1);
 }
 
 TEST_CASE("spotlight: inside, outside, on the cutoff, exponent", "[ref][lighting]") {
@@ -158,7 +159,7 @@ TEST_CASE("spotlight: inside, outside, on the cutoff, exponent", "[ref][lighting
     l.spot_cos_cutoff = float(std::cos(45 * kDeg));
     auto at = [&](glm::vec3 p, const ClsLight& light) {
         glm::vec3 n = glm::normalize(-p);  // facing the light, so n.L = 1
-        return light_ref(p, n, m, {light}, frame()).r;
+        return light_ref(p, n, m, {light}, lighting_view()).r;
     };
     CHECK(at(glm::vec3(0, 0, -1), l) == Approx(1.0));     // on the axis
     CHECK(at(glm::vec3(0.5f, 0, -1), l) == Approx(1.0));  // inside, exponent 0
@@ -178,12 +179,12 @@ TEST_CASE("spotlight: inside, outside, on the cutoff, exponent", "[ref][lighting
 TEST_CASE("the sum is clamped to [0,1] and alpha is the diffuse alpha", "[ref][lighting]") {
     ClsMaterial m = material(c4(0.7f, 0.2f, 0.0f), kBlack, c4(0.9f, 0.9f, 0.9f, 0.25f), kBlack, 0);
     ClsLight l = light(c4(0, 0, 1, 0));
-    glm::vec4 c = lit(m, {l, l}, frame());
+    glm::vec4 c = lit(m, {l, l}, lighting_view());
     check_rgb(c, 1.0, 1.0, 1.0);
     CHECK(c.a == Approx(0.25));
     // Several lights add up.
     ClsMaterial dim = material(kBlack, kBlack, c4(0.1f, 0.1f, 0.1f), kBlack, 0);
-    check_rgb(lit(dim, {l, l, l}, frame()), 0.3, 0.3, 0.3);
+    check_rgb(lit(dim, {l, l, l}, lighting_view()), 0.3, 0.3, 0.3);
 }
 
 TEST_CASE("8-bit colour is round(clamp(c, 0, 1) * 255) of the float colour, outputs are optional", "[cl][end-to-end]") {

@@ -245,6 +245,7 @@ TEST_CASE("textured models: the kernels match the reference in every shading mod
     for (int lanes : {1, 4}) {
         RenderOptions narrow = opt;
         narrow.lanes = lanes;
+        if (lanes == 1) narrow.target = KernelTarget::gpu;
         auto r = test::cl_renderer(narrow);
         r->upload(duck);
         test::Diff d = test::compare(wide, r->render(), 2e-7f);

@@ -29,17 +29,22 @@ std::string device_spec(const std::string& requested);
 cl::Device select_device(const std::string& spec);
 DeviceInfo describe_device(const cl::Device& device, int platform, int index);
 
-// Build clshade's program for `device` with CLS_LANES = lanes, CLS_RASTER_ROWS = raster_rows
-// and CLS_TEXTURES = textures (false: a program without the texture and alpha-test
-// paths, for scenes with neither). The source is the copy embedded at build time, or
-// kernels/clshade.cl under $CLSHADE_KERNEL_DIR if set.
-cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows,
-                          bool textures = true);
+// What clshade's program is built for: the kernels' target (CLS_TARGET_CPU,
+// kernels/target.h), CLS_LANES, CLS_RASTER_ROWS and CLS_TEXTURES (false: a program
+// without the texture and alpha-test paths, for scenes with neither).
+struct ProgramOptions {
+    bool cpu_target = true;
+    int lanes = 16, raster_rows = 16;
+    bool textures = true;
+};
+// Build clshade's program for `device`. The source is the copy embedded at build time,
+// or kernels/clshade.cl under $CLSHADE_KERNEL_DIR if set.
+cl::Program build_program(const cl::Context& context, const cl::Device& device, const ProgramOptions& options);
 // build_program, once per context, device, options and source: renderers opened on one
 // context share the program while any of them holds it. A program built before (by this
 // or another process) is loaded from the program cache (cl/program_cache.hpp).
-std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, const cl::Device& device, int lanes,
-                                                  int raster_rows, bool textures = true);
+std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, const cl::Device& device,
+                                                  const ProgramOptions& options);
 // Put a shared_program()'s binary in the program cache, once its kernels have run (PoCL
 // compiles each kernel for its work-group size at its first launch, and the binary
 // holds what was compiled by then). Only a program built from source is stored, once,

@@ -23,8 +23,12 @@ template <typename T>
 class DeviceArray {
   public:
     using value_type = T;
+    // The smallest buffer made: room for one float4, whatever T.
+    static constexpr size_t kMinBytes = 16;
+    // What reserve(count) allocates.
+    static uint64_t bytes_for(uint64_t count) { return std::max<uint64_t>(count * sizeof(T), kMinBytes); }
     DeviceArray& reserve(const cl::Context& context, size_t count) {
-        const size_t bytes = std::max<size_t>(count * sizeof(T), 16);
+        const size_t bytes = size_t(bytes_for(count));
         if (bytes > bytes_) {
             buffer_ = cl::Buffer(context, CL_MEM_READ_WRITE, bytes);
             bytes_ = bytes;

@@ -85,7 +85,7 @@ bool is_pocl(const cl::Device& device) {
     return platform.find("Portable Computing Language") != std::string::npos;
 }
 
-ProgramSource program_source(const cl::Device& device, int lanes, int raster_rows, bool textures) {
+ProgramSource program_source(const cl::Device& device, const ProgramOptions& o) {
     std::string cver = device.getInfo<CL_DEVICE_OPENCL_C_VERSION>();
     std::smatch m;
     if (!std::regex_search(cver, m, std::regex(R"(OpenCL C (\d+)\.(\d+))")) ||
@@ -94,9 +94,10 @@ ProgramSource program_source(const cl::Device& device, int lanes, int raster_row
                           "\"; clshade needs OpenCL C 1.2");
     }
     // Argument info: the host checks every kernel's signature against its own (kernel.hpp).
-    std::string options = "-cl-std=CL1.2 -cl-kernel-arg-info -DCLS_LANES=" + std::to_string(lanes) +
-                          " -DCLS_RASTER_ROWS=" + std::to_string(raster_rows) +
-                          " -DCLS_TEXTURES=" + std::to_string(int(textures));
+    std::string options = "-cl-std=CL1.2 -cl-kernel-arg-info -DCLS_TARGET_CPU=" + std::to_string(int(o.cpu_target)) +
+                          " -DCLS_LANES=" + std::to_string(o.lanes) +
+                          " -DCLS_RASTER_ROWS=" + std::to_string(o.raster_rows) +
+                          " -DCLS_TEXTURES=" + std::to_string(int(o.textures));
     if (device.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) {
         options += " -cl-fp32-correctly-rounded-divide-sqrt";
     }
@@ -156,9 +157,8 @@ std::optional<cl::Program> build_from_binary(const cl::Context& context, const c
 
 }  // namespace
 
-cl::Program build_program(const cl::Context& context, const cl::Device& device, int lanes, int raster_rows,
-                          bool textures) {
-    return build_from_source(context, device, program_source(device, lanes, raster_rows, textures));
+cl::Program build_program(const cl::Context& context, const cl::Device& device, const ProgramOptions& options) {
+    return build_from_source(context, device, program_source(device, options));
 }
 
 namespace {
@@ -183,9 +183,9 @@ std::map<LiveKey, LiveProgram> live;
 
 }  // namespace
 
-std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, const cl::Device& device, int lanes,
-                                                  int raster_rows, bool textures) {
-    ProgramSource src = program_source(device, lanes, raster_rows, textures);
+std::shared_ptr<const cl::Program> shared_program(const cl::Context& context, const cl::Device& device,
+                                                  const ProgramOptions& options) {
+    ProgramSource src = program_source(device, options);
     LiveKey key{context(), device(), src.options, src.text};
     std::lock_guard<std::mutex> hold(live_lock);
     for (auto it = live.begin(); it != live.end();) it = it->second.program.expired() ? live.erase(it) : std::next(it);

@@ -20,15 +20,15 @@ ClsMaterial material_ref(const ClsObject& o, const SceneBuffers& b, const glm::v
 }
 
 glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
-                    const ClsView& f) {
-    return light_split_ref(p, n, m, lights, f).colour;
+                    const ClsView& view) {
+    return light_split_ref(p, n, m, lights, view).colour;
 }
 
 RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m,
-                       const std::vector<ClsLight>& lights, const ClsView& f) {
+                       const std::vector<ClsLight>& lights, const ClsView& view) {
     // Emission and the material's ambient times the global ambient. The sum and its two
     // parts are accumulated apart, so that the sum does not depend on the parts.
-    glm::vec3 colour = rgb(m.emission) + rgb(m.ambient) * rgb(f.global_ambient);
+    glm::vec3 colour = rgb(m.emission) + rgb(m.ambient) * rgb(view.global_ambient);
     glm::vec3 primary = colour, secondary(0.0f);
     for (const ClsLight& light : lights) {
         // L: unit vector from the point towards the light; d: distance to it.
@@ -54,7 +54,7 @@ RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial
         // Specular only for light from the front of the surface (f_i).
         glm::vec3 specular(0.0f);
         if (n_dot_l > 0.0f) {
-            glm::vec3 V = f.local_viewer ? glm::normalize(-p) : glm::vec3(0, 0, 1);
+            glm::vec3 V = view.local_viewer ? glm::normalize(-p) : glm::vec3(0, 0, 1);
             glm::vec3 h = glm::normalize(L + V);
             specular = std::pow(std::max(glm::dot(n, h), 0.0f), m.shininess) * rgb(m.specular) * rgb(light.specular);
         }

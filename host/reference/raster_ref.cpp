@@ -8,11 +8,11 @@
 
 namespace clshade {
 
-RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& pieces,
+RefVisibility raster_ref(const ClsView& view, const std::vector<ClsSetupTri>& pieces,
                          const std::function<bool(uint32_t, int, int)>& discard, int32_t dx, int32_t dy) {
     RefVisibility vis;
-    vis.depth.assign(size_t(f.width) * f.height, 1.0f);
-    vis.tri.assign(size_t(f.width) * f.height, CLS_NO_TRIANGLE);
+    vis.depth.assign(size_t(view.width) * view.height, 1.0f);
+    vis.tri.assign(size_t(view.width) * view.height, CLS_NO_TRIANGLE);
     for (const ClsSetupTri& t : pieces) {
         for (int y = t.min_y; y <= t.max_y; ++y) {
             for (int x = t.min_x; x <= t.max_x; ++x) {
@@ -20,7 +20,7 @@ RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& piece
                 ++vis.fragments;
                 if (discard && discard(t.tri, x, y)) continue;
                 float z = cls_depth_at_sample(&t, x, y, dx, dy);
-                size_t p = size_t(y) * f.width + x;
+                size_t p = size_t(y) * view.width + x;
                 // kernel: min over (depth, triangle); reference: in-order LESS.
                 if (z < vis.depth[p]) {
                     vis.depth[p] = z;

@@ -51,16 +51,16 @@ struct RefVisibility {
 
 // OpenGL 2.1's lighting equation at eye-space point p with unit normal n, clamped.
 glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m, const std::vector<ClsLight>& lights,
-                    const ClsView& f);
+                    const ClsView& view);
 // The same, with its primary and secondary parts (colour is light_ref's, bit for bit).
 RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m,
-                       const std::vector<ClsLight>& lights, const ClsView& f);
+                       const std::vector<ClsLight>& lights, const ClsView& view);
 
 // Texturing (texture_ref.cpp). The level of detail lambda = log2(rho) of OpenGL 2.1
 // section 3.8.8 at pixel centre (sx, sy) for triangle (a, b, c) (eye space) with texture
 // coordinates uv[3] over a width x height texture: rho is the larger length of the
 // screen-space derivatives (d/dx, d/dy) of the perspective-correct (u, v) in texels.
-double lod_ref(const glm::dmat4& clip_from_eye, const ClsView& f, double sx, double sy, const glm::dvec3 (&eye)[3],
+double lod_ref(const glm::dmat4& clip_from_eye, const ClsView& view, double sx, double sy, const glm::dvec3 (&eye)[3],
                const glm::dvec2 (&uv)[3], double width, double height);
 // The texel value at (s, t) with level of detail lambda: GL_LINEAR at level 0 for
 // lambda <= 0, else GL_LINEAR_MIPMAP_LINEAR; the texture's wrap modes.
@@ -70,31 +70,31 @@ glm::vec4 sample_ref(const SceneBuffers& b, const ClsTexture& t, glm::dvec2 st, 
 // its ambient and diffuse when the object has colour_material.
 ClsMaterial material_ref(const ClsObject& o, const SceneBuffers& b, const glm::vec4& colour);
 
-std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b);
-RefSetup setup_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v);
+std::vector<RefVertex> vertex_ref(const PreparedView& prepared, const SceneBuffers& b);
+RefSetup setup_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v);
 // `discard(tri, x, y)`, if given, is the alpha test: the fragment of triangle `tri` at
 // pixel (x, y) is dropped before the depth test. (dx, dy): where in the pixel to sample,
 // in fixed-point units from its centre (cls_sample_dx, cls_sample_dy).
-RefVisibility raster_ref(const ClsView& f, const std::vector<ClsSetupTri>& pieces,
+RefVisibility raster_ref(const ClsView& view, const std::vector<ClsSetupTri>& pieces,
                          const std::function<bool(uint32_t, int, int)>& discard = nullptr, int32_t dx = 0,
                          int32_t dy = 0);
 // The colour of triangle `id`'s fragment at pixel (x, y): lit, textured (GL_MODULATE,
 // separate specular) where its material has a texture.
-glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v,
+glm::vec4 fragment_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v,
                        const RefSetup& s, uint32_t id, int x, int y);
 // Does the alpha test drop that fragment (its material's alpha_cutoff >= 0 and the
 // fragment's alpha below it)?
-bool alpha_discard_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v,
+bool alpha_discard_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v,
                        const RefSetup& s, uint32_t id, int x, int y);
-Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+Image shade_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis);
 // Several samples per pixel: the colour as the mean of the samples' colours (each
 // owning triangle's fragment at the pixel centre; the background where none), with
 // samples[s] each sample's visibility.
-Image resolve_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
-                  const std::vector<RefVisibility>& samples);
+Image resolve_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v,
+                  const RefSetup& s, const std::vector<RefVisibility>& samples);
 // The optional extras (object, eye distance, normals, barycentrics) that `want` asks for.
-void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+void extras_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis, const Outputs& want, Frame& out);
 
 }  // namespace clshade

@@ -46,26 +46,27 @@ class ReferenceRenderer final : public Renderer {
             st.stage_ms.emplace_back(stage, std::chrono::duration<double, std::milli>(now - clock).count());
             clock = now;
         };
-        PreparedView fs = prepare_view(scene_, buffers_, view);
-        std::vector<RefVertex> verts = vertex_ref(fs, buffers_);
+        PreparedView prepared = prepare_view(scene_, buffers_, view);
+        std::vector<RefVertex> verts = vertex_ref(prepared, buffers_);
         lap("vertex");
-        RefSetup setup = setup_ref(fs, buffers_, verts);
+        RefSetup setup = setup_ref(prepared, buffers_, verts);
         lap("setup");
         // The alpha test only where some material has one.
         std::function<bool(uint32_t, int, int)> discard;
-        if (fs.params.alpha_test) {
+        if (prepared.params.alpha_test) {
             discard = [&](uint32_t tri, int x, int y) {
-                return alpha_discard_ref(fs, buffers_, verts, setup, tri, x, y);
+                return alpha_discard_ref(prepared, buffers_, verts, setup, tri, x, y);
             };
         }
-        RefVisibility vis = raster_ref(fs.params, setup.pieces, discard);  // the pixel centres
-        const int n = int(fs.params.samples);
+        RefVisibility vis = raster_ref(prepared.params, setup.pieces, discard);  // the pixel centres
+        const int n = int(prepared.params.samples);
         std::vector<RefVisibility> samples;
         for (int k = 0; n > 1 && k < n; ++k)
-            samples.push_back(raster_ref(fs.params, setup.pieces, discard, cls_sample_dx(n, k), cls_sample_dy(n, k)));
+            samples.push_back(
+                raster_ref(prepared.params, setup.pieces, discard, cls_sample_dx(n, k), cls_sample_dy(n, k)));
         lap("raster");
-        out.colour =
-            n > 1 ? resolve_ref(fs, buffers_, verts, setup, samples) : shade_ref(fs, buffers_, verts, setup, vis);
+        out.colour = n > 1 ? resolve_ref(prepared, buffers_, verts, setup, samples)
+                           : shade_ref(prepared, buffers_, verts, setup, vis);
         lap("shade");
 
         st.triangles_in = setup.triangles.size();
@@ -80,17 +81,17 @@ class ReferenceRenderer final : public Renderer {
         st.setup_triangles = setup.pieces.size();
         st.fragments = vis.fragments;
         for (uint32_t id : vis.tri) st.pixels_covered += id != CLS_NO_TRIANGLE;
-        extras_ref(fs, buffers_, verts, setup, vis, outputs_, out);
+        extras_ref(prepared, buffers_, verts, setup, vis, outputs_, out);
         // The same outputs as the OpenCL renderer returns.
         if (outputs_.colour8) out.colour8 = to_8bit(out.colour);
         if (!outputs_.colour) out.colour = Image();
         if (outputs_.depth) {
-            out.depth = Image(int(fs.params.width), int(fs.params.height), 1);
+            out.depth = Image(int(prepared.params.width), int(prepared.params.height), 1);
             out.depth.pixels = std::move(vis.depth);
         }
         const size_t pixels = vis.tri.size();
         if (outputs_.coverage) {
-            out.coverage = Image(int(fs.params.width), int(fs.params.height), 1);
+            out.coverage = Image(int(prepared.params.width), int(prepared.params.height), 1);
             for (size_t p = 0; p < pixels; ++p) {
                 int owned = 0;
                 for (const RefVisibility& sample : samples) owned += sample.tri[p] != CLS_NO_TRIANGLE;

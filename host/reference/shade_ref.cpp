@@ -11,9 +11,9 @@ namespace {
 
 // Barycentrics of the point where the eye ray through pixel centre (sx, sy) meets
 // triangle (a, b, c), all in eye space.
-glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsView& f, double sx, double sy,
+glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsView& view, double sx, double sy,
                             const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
-    double ndc_x = sx / f.half_w - 1.0, ndc_y = 1.0 - sy / f.half_h;
+    double ndc_x = sx / view.half_w - 1.0, ndc_y = 1.0 - sy / view.half_h;
     glm::dvec4 q = eye_from_clip * glm::dvec4(ndc_x, ndc_y, -1.0, 1.0);
     glm::dvec3 dir = glm::dvec3(q) / q.w;  // a point on the near plane; the ray starts at the eye
     glm::dvec3 n = glm::cross(b - a, c - a);
@@ -27,17 +27,17 @@ glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsView& f, d
 
 }  // namespace
 
-glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v,
+glm::vec4 fragment_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v,
                        const RefSetup& s, uint32_t id, int x, int y) {
-    const ClsView& f = fs.params;
+    const ClsView& view = prepared.params;
     const ClsTriangleIn& t = b.triangles[id];
     const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
-    const bool flip = f.two_side && s.triangles[id].back;
-    const uint32_t shading = fs.objects[t.object].shading;
-    const int32_t texture = b.materials[fs.objects[t.object].material].texture;
-    const glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
+    const bool flip = view.two_side && s.triangles[id].back;
+    const uint32_t shading = prepared.objects[t.object].shading;
+    const int32_t texture = b.materials[prepared.objects[t.object].material].texture;
+    const glm::dmat4 eye_from_clip = glm::inverse(prepared.clip_from_eye);
     if (shading == CLS_SHADE_FLAT && texture < 0) return s.triangles[id].flat.colour;
-    glm::dvec3 w = ray_barycentrics(eye_from_clip, f, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
+    glm::dvec3 w = ray_barycentrics(eye_from_clip, view, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
     RefLit lit;
     if (shading == CLS_SHADE_FLAT) {
         lit = s.triangles[id].flat;
@@ -57,8 +57,8 @@ glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std:
         if (glm::length(n) > 0.0) n = glm::normalize(n);
         if (flip) n = -n;
         glm::dvec4 colour = w.x * glm::dvec4(va->colour) + w.y * glm::dvec4(vb->colour) + w.z * glm::dvec4(vc->colour);
-        const ClsMaterial m = material_ref(fs.objects[t.object], b, glm::vec4(colour));
-        lit = light_split_ref(glm::vec3(p), glm::vec3(n), m, fs.lights, f);
+        const ClsMaterial m = material_ref(prepared.objects[t.object], b, glm::vec4(colour));
+        lit = light_split_ref(glm::vec3(p), glm::vec3(n), m, prepared.lights, view);
     }
     if (texture < 0) return lit.colour;
     // GL_MODULATE with GL_SEPARATE_SPECULAR_COLOR: texel x primary + secondary.
@@ -66,41 +66,41 @@ glm::vec4 fragment_ref(const PreparedView& fs, const SceneBuffers& b, const std:
     const glm::dvec3 eye[3] = {va->eye_pos, vb->eye_pos, vc->eye_pos};
     const glm::dvec2 uv[3] = {va->uv, vb->uv, vc->uv};
     const glm::dvec2 st = w.x * uv[0] + w.y * uv[1] + w.z * uv[2];
-    const double lambda = lod_ref(fs.clip_from_eye, f, x + 0.5, y + 0.5, eye, uv, tex.width, tex.height);
+    const double lambda = lod_ref(prepared.clip_from_eye, view, x + 0.5, y + 0.5, eye, uv, tex.width, tex.height);
     const glm::vec4 texel = sample_ref(b, tex, st, lambda);
     return glm::vec4(glm::clamp(glm::vec3(texel) * glm::vec3(lit.primary) + lit.secondary, 0.0f, 1.0f),
                      texel.a * lit.primary.a);
 }
 
-bool alpha_discard_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v,
+bool alpha_discard_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v,
                        const RefSetup& s, uint32_t id, int x, int y) {
-    const float cutoff = b.materials[fs.objects[b.triangles[id].object].material].alpha_cutoff;
-    return cutoff >= 0.0f && fragment_ref(fs, b, v, s, id, x, y).a < cutoff;
+    const float cutoff = b.materials[prepared.objects[b.triangles[id].object].material].alpha_cutoff;
+    return cutoff >= 0.0f && fragment_ref(prepared, b, v, s, id, x, y).a < cutoff;
 }
 
-Image shade_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+Image shade_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis) {
-    const ClsView& f = fs.params;
-    Image out(int(f.width), int(f.height), 4);
-    for (uint32_t y = 0; y < f.height; ++y) {
-        for (uint32_t x = 0; x < f.width; ++x) {
-            uint32_t id = vis.tri[size_t(y) * f.width + x];
-            glm::vec4 c(f.background.x, f.background.y, f.background.z, f.background.w);
-            if (id != CLS_NO_TRIANGLE) c = fragment_ref(fs, b, v, s, id, int(x), int(y));
+    const ClsView& view = prepared.params;
+    Image out(int(view.width), int(view.height), 4);
+    for (uint32_t y = 0; y < view.height; ++y) {
+        for (uint32_t x = 0; x < view.width; ++x) {
+            uint32_t id = vis.tri[size_t(y) * view.width + x];
+            glm::vec4 c(view.background.x, view.background.y, view.background.z, view.background.w);
+            if (id != CLS_NO_TRIANGLE) c = fragment_ref(prepared, b, v, s, id, int(x), int(y));
             for (int k = 0; k < 4; ++k) out.at(int(x), int(y), k) = c[k];
         }
     }
     return out;
 }
 
-Image resolve_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
-                  const std::vector<RefVisibility>& samples) {
-    const ClsView& f = fs.params;
-    const glm::vec4 background(f.background.x, f.background.y, f.background.z, f.background.w);
-    Image out(int(f.width), int(f.height), 4);
-    for (uint32_t y = 0; y < f.height; ++y) {
-        for (uint32_t x = 0; x < f.width; ++x) {
-            const size_t p = size_t(y) * f.width + x;
+Image resolve_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v,
+                  const RefSetup& s, const std::vector<RefVisibility>& samples) {
+    const ClsView& view = prepared.params;
+    const glm::vec4 background(view.background.x, view.background.y, view.background.z, view.background.w);
+    Image out(int(view.width), int(view.height), 4);
+    for (uint32_t y = 0; y < view.height; ++y) {
+        for (uint32_t x = 0; x < view.width; ++x) {
+            const size_t p = size_t(y) * view.width + x;
             // Each triangle's fragment once per pixel, at its centre.
             std::vector<std::pair<uint32_t, glm::vec4>> shaded;
             glm::vec4 sum(0.0f);
@@ -110,7 +110,7 @@ Image resolve_ref(const PreparedView& fs, const SceneBuffers& b, const std::vect
                 if (id != CLS_NO_TRIANGLE) {
                     auto at = std::find_if(shaded.begin(), shaded.end(), [&](const auto& e) { return e.first == id; });
                     if (at == shaded.end())
-                        at = shaded.insert(shaded.end(), {id, fragment_ref(fs, b, v, s, id, int(x), int(y))});
+                        at = shaded.insert(shaded.end(), {id, fragment_ref(prepared, b, v, s, id, int(x), int(y))});
                     c = at->second;
                 }
                 sum += c;
@@ -121,11 +121,11 @@ Image resolve_ref(const PreparedView& fs, const SceneBuffers& b, const std::vect
     return out;
 }
 
-void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
+void extras_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v, const RefSetup& s,
                 const RefVisibility& vis, const Outputs& want, Frame& out) {
-    const ClsView& f = fs.params;
-    const int w = int(f.width), h = int(f.height);
-    glm::dmat4 eye_from_clip = glm::inverse(fs.clip_from_eye);
+    const ClsView& view = prepared.params;
+    const int w = int(view.width), h = int(view.height);
+    glm::dmat4 eye_from_clip = glm::inverse(prepared.clip_from_eye);
     if (want.object) out.object.assign(size_t(w) * h, CLS_NO_TRIANGLE);
     if (want.eye_distance) out.eye_distance = Image(w, h, 1);
     if (want.normal_eye) out.normal_eye = Image(w, h, 3);
@@ -138,16 +138,17 @@ void extras_ref(const PreparedView& fs, const SceneBuffers& b, const std::vector
             if (id == CLS_NO_TRIANGLE) continue;
             const ClsTriangleIn& t = b.triangles[id];
             const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
-            glm::dvec3 bw = ray_barycentrics(eye_from_clip, f, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
+            glm::dvec3 bw =
+                ray_barycentrics(eye_from_clip, view, x + 0.5, y + 0.5, va->eye_pos, vb->eye_pos, vc->eye_pos);
             glm::dvec3 p =
                 bw.x * glm::dvec3(va->eye_pos) + bw.y * glm::dvec3(vb->eye_pos) + bw.z * glm::dvec3(vc->eye_pos);
             glm::dvec3 n = bw.x * glm::dvec3(va->eye_normal) + bw.y * glm::dvec3(vb->eye_normal) +
                            bw.z * glm::dvec3(vc->eye_normal);
             if (glm::length(n) > 0.0) n = glm::normalize(n);
-            if (f.two_side && s.triangles[id].back) n = -n;
-            glm::dvec3 nw = fs.world_from_eye * n;
+            if (view.two_side && s.triangles[id].back) n = -n;
+            glm::dvec3 nw = prepared.world_from_eye * n;
             size_t i = size_t(y) * w + x;
-            if (want.object) out.object[i] = fs.objects[t.object].scene_object;
+            if (want.object) out.object[i] = prepared.objects[t.object].scene_object;
             if (want.eye_distance) out.eye_distance.pixels[i] = float(glm::length(p));
             for (int c = 0; c < 3; ++c) {
                 if (want.normal_eye) out.normal_eye.pixels[i * 3 + c] = float(n[c]);

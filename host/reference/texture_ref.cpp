@@ -40,7 +40,7 @@ glm::dvec4 bilinear(const SceneBuffers& b, const ClsTexture& t, uint32_t level, 
 
 }  // namespace
 
-double lod_ref(const glm::dmat4& clip_from_eye, const ClsView& f, double sx, double sy, const glm::dvec3 (&eye)[3],
+double lod_ref(const glm::dmat4& clip_from_eye, const ClsView& view, double sx, double sy, const glm::dvec3 (&eye)[3],
                const glm::dvec2 (&uv)[3], double width, double height) {
     // With M's columns the vertices' clip (x, y, w), a point of the triangle at NDC
     // (X, Y) has barycentrics M^-1 q / (1 . M^-1 q), q = (X, Y, 1); so u = A.q / B.q with
@@ -51,7 +51,7 @@ double lod_ref(const glm::dmat4& clip_from_eye, const ClsView& f, double sx, dou
         m[k] = glm::dvec3(c.x, c.y, c.w);
     }
     const glm::dmat3 inv = glm::inverse(m);
-    const glm::dvec3 q(sx / f.half_w - 1.0, 1.0 - sy / f.half_h, 1.0);
+    const glm::dvec3 q(sx / view.half_w - 1.0, 1.0 - sy / view.half_h, 1.0);
     const glm::dvec3 B = glm::dvec3(1.0) * inv;
     const double bq = glm::dot(B, q);
     double d[2][2];  // d[coordinate][screen axis], in texels per pixel
@@ -59,8 +59,8 @@ double lod_ref(const glm::dmat4& clip_from_eye, const ClsView& f, double sx, dou
         const glm::dvec3 A = glm::dvec3(uv[0][c], uv[1][c], uv[2][c]) * inv;
         const double aq = glm::dot(A, q), size = c == 0 ? width : height;
         // dX/dx = 1 / half_w, dY/dy = -1 / half_h.
-        d[c][0] = size * (A.x * bq - aq * B.x) / (bq * bq) / f.half_w;
-        d[c][1] = -size * (A.y * bq - aq * B.y) / (bq * bq) / f.half_h;
+        d[c][0] = size * (A.x * bq - aq * B.x) / (bq * bq) / view.half_w;
+        d[c][1] = -size * (A.y * bq - aq * B.y) / (bq * bq) / view.half_h;
     }
     const double rho = std::max(std::hypot(d[0][0], d[1][0]), std::hypot(d[0][1], d[1][1]));
     return std::log2(rho);

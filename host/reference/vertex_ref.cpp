@@ -12,11 +12,11 @@ glm::mat4 mat(const cls_float4 (&c)[4]) {
 
 }  // namespace
 
-std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b) {
+std::vector<RefVertex> vertex_ref(const PreparedView& prepared, const SceneBuffers& b) {
     std::vector<RefVertex> out(b.vertices.size());
     for (size_t i = 0; i < b.vertices.size(); ++i) {
         const ClsVertexIn& v = b.vertices[i];
-        const ClsObject& o = fs.objects[v.object];
+        const ClsObject& o = prepared.objects[v.object];
         RefVertex& r = out[i];
         // Clip position: the shared position path (coverage must match bit for bit).
         r.clip = cls_clip_position(&o, v.px, v.py, v.pz);
@@ -30,8 +30,9 @@ std::vector<RefVertex> vertex_ref(const PreparedView& fs, const SceneBuffers& b)
         // Gouraud: light the vertex (and its back side for two-sided lighting).
         if (o.shading == CLS_SHADE_GOURAUD) {
             const ClsMaterial m = material_ref(o, b, r.colour);
-            r.front = light_split_ref(r.eye_pos, r.eye_normal, m, fs.lights, fs.params);
-            if (fs.params.two_side) r.back = light_split_ref(r.eye_pos, -r.eye_normal, m, fs.lights, fs.params);
+            r.front = light_split_ref(r.eye_pos, r.eye_normal, m, prepared.lights, prepared.params);
+            if (prepared.params.two_side)
+                r.back = light_split_ref(r.eye_pos, -r.eye_normal, m, prepared.lights, prepared.params);
         }
     }
     return out;

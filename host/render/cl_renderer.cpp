@@ -16,7 +16,7 @@ class ClRenderer final : public Renderer, private detail::DeviceRendering {
     ClRenderer(cl::Context ctx, cl::Device dev, cl::CommandQueue queue, const RenderOptions& opt)
         : q_{std::move(ctx), std::move(dev), std::move(queue), opt.local_size},
           device_(DeviceFacts::of(q_)),
-          programs_(q_, opt.lanes),
+          programs_(q_, opt),
           outputs_(opt.outputs),
           texture_memory_(opt.texture_memory ? opt.texture_memory : device_.max_buffer),
           drawer_(q_, scene_.arrays(), device_),

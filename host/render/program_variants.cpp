@@ -4,26 +4,28 @@
 namespace clshade {
 namespace {
 
-ProgramInfo program_info(const Queue& q, int lanes) {
-    const bool cpu = (q.device.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) != 0;
+ProgramInfo program_info(const Queue& q, KernelTarget target, int lanes) {
+    const bool cpu = target == KernelTarget::automatic ? (q.device.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) != 0
+                                                       : target == KernelTarget::cpu;
     if (lanes == 0) lanes = cpu ? 16 : 1;
     if (lanes != 1 && lanes != 4 && lanes != 8 && lanes != 16) {
         throw InputError("lanes: " + std::to_string(lanes) + " is not one of 1, 4, 8, 16");
     }
     // With a full tile row of lanes, one work-item rasterizes the whole tile.
     const int raster_rows = lanes == CLS_TILE_SIZE ? CLS_TILE_SIZE : 1;
-    return ProgramInfo{nullptr, q.device, lanes, raster_rows};
+    return ProgramInfo{nullptr, q.device, cpu, lanes, raster_rows};
 }
 
 }  // namespace
 
-ProgramVariants::ProgramVariants(const Queue& q, int lanes) : q_(q), info_(program_info(q, lanes)) {}
+ProgramVariants::ProgramVariants(const Queue& q, const RenderOptions& options)
+    : q_(q), info_(program_info(q, options.target, options.lanes)) {}
 
 Pipeline& ProgramVariants::get(bool textures) {
     std::unique_ptr<Pipeline>& p = pipelines_[textures];
     if (!p) {
         ProgramInfo info = info_;
-        info.program = shared_program(q_.context, q_.device, info.lanes, info.raster_rows, textures);
+        info.program = shared_program(q_.context, q_.device, {info.cpu_target, info.lanes, info.raster_rows, textures});
         p = std::make_unique<Pipeline>(info);
         p->binary_asked = hold_binaries_;
     }

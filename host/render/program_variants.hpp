@@ -12,9 +12,9 @@ namespace clshade {
 
 class ProgramVariants {
   public:
-    // `lanes` as RenderOptions::lanes (0: 16 on a CPU device, else 1); InputError if
-    // it is not one of 0, 1, 4, 8, 16.
-    ProgramVariants(const Queue& q, int lanes);
+    // For options.target and options.lanes (RenderOptions); InputError if the lanes are
+    // not one of 0, 1, 4, 8, 16.
+    ProgramVariants(const Queue& q, const RenderOptions& options);
 
     // The variant's stages (their kernels' signatures are checked when it is made).
     Pipeline& get(bool textures);
@@ -28,7 +28,7 @@ class ProgramVariants {
 
   private:
     const Queue& q_;
-    ProgramInfo info_;                        // lanes and raster rows; no program
+    ProgramInfo info_;                        // target, lanes and raster rows; no program
     std::unique_ptr<Pipeline> pipelines_[2];  // [CLS_TEXTURES], each once a scene needed it
     bool hold_binaries_ = false;
 };

@@ -32,7 +32,7 @@ void read_output(ViewJob& job, cl::CommandQueue& q, const cl::Buffer& from, int 
     job.staging[index].clear();
     if (index == kOutput_colour8 && job.colour8_host()) {
         job.map_queue = q;
-        job.colour8_mapped = q.enqueueMapBuffer(job.colour8_host, CL_FALSE, CL_MAP_READ, 0, pixels * 4);
+        job.colour8_mapped = q.enqueueMapBuffer(job.colour8_host, CL_FALSE, CL_MAP_READ, 0, pixels * sizeof(cl_uchar4));
         return;
     }
     if (!want) return;
@@ -65,7 +65,7 @@ void direct_colour8(ViewJob& job, Queue& q, bool host_unified_memory) {
     if (!host_unified_memory || !job.want.colour8 || !job.read_outputs || job.targets) return;
     const ClsView& view = job.view.params;
     const int w = int(view.width), h = int(view.height);
-    const size_t n = size_t(w) * h * 4;
+    const size_t n = size_t(w) * h * sizeof(cl_uchar4);  // bytes, a byte per channel
     job.colour8_host = cl::Buffer(q.context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, n,
                                   place(job.host.colour8, job.out.colour8, w, h, 4, n));
 }

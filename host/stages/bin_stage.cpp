@@ -10,18 +10,18 @@
 namespace clshade {
 
 BinStage::BinStage(const ProgramInfo& p)
-    : max_chunks_(std::clamp<size_t>((p.lanes > 1 ? kChunksPerVectorUnit : kChunksPerComputeUnit) *
+    : max_chunks_(std::clamp<size_t>((p.cpu_target ? kChunksPerVectorUnit : kChunksPerComputeUnit) *
                                          p.device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>(),
                                      1, kMaxChunks)),
       count_(*p.program, p.device, "bin", "bin_count",
-             {"f", "extra_capacity", "stats", "tiles", "chunks", "chunk_counts"}),
+             {"view", "extra_capacity", "stats", "piece_tiles", "chunks", "chunk_counts"}),
       offsets_(*p.program, p.device, "bin", "bin_offsets", {"num_tiles", "chunks", "chunk_counts", "tile_counts"}),
       scan_blocks_(*p.program, p.device, "bin", "scan_blocks", {"n", "in", "block_sums"}),
       scan_block_sums_(*p.program, p.device, "bin", "scan_block_sums", {"num_blocks", "block_sums", "total"}),
       scan_apply_(*p.program, p.device, "bin", "scan_apply", {"n", "in", "block_sums", "out"}),
       scatter_(*p.program, p.device, "bin", "bin_scatter",
-               {"f", "extra_capacity", "stats", "tiles", "zmins", "chunks", "tile_start", "chunk_cursor",
-                "pair_capacity", "tile_tris"}) {}
+               {"view", "extra_capacity", "stats", "piece_tiles", "piece_zmin", "chunks", "tile_start", "chunk_cursor",
+                "pair_capacity", "tile_pieces"}) {}
 
 // Exclusive scan of the n tile counts into the tile starts, in blocks; the total lands
 // in a.pairs_needed.

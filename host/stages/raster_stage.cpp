@@ -7,16 +7,16 @@ namespace clshade {
 
 RasterStage::RasterStage(const ProgramInfo& p)
     : local_(CLS_TILE_PIXELS / size_t(p.lanes * p.raster_rows)),
-      tiles_(*p.program, p.device, "raster", "raster_tiles",
-             {"f", "setup", "pair_capacity", "tile_tris", "tile_start", "tile_counts", "tris", "clip_pos", "vattr",
-              "objects", "materials", "textures", "texels", "write_depth", "vis_depth", "vis_tri", "tile_stats",
-              "visible"}),
-      samples_(*p.program, p.device, "raster", "raster_samples",
-               {"f",         "setup",          "pair_capacity", "tile_tris",     "tile_start", "tile_counts",
-                "tris",      "clip_pos",       "vattr",         "objects",       "materials",  "textures",
-                "texels",    "lights",         "tri_shade",     "write_float",   "colour",     "write_8bit",
-                "colour8",   "write_coverage", "coverage",      "write_samples", "sample_tri", "write_depth",
-                "vis_depth", "vis_tri",        "tile_stats"}) {
+      tiles_(
+          *p.program, p.device, "raster", "raster_tiles",
+          {"view", "pieces", "pair_capacity", "tile_pieces", "tile_start", "tile_counts", "tris", "clip_pos", "vattr",
+           "objects", "materials", "textures", "texels", "write_depth", "depth", "triangle", "tile_stats", "visible"}),
+      samples_(
+          *p.program, p.device, "raster", "raster_samples",
+          {"view",          "pieces",      "pair_capacity", "tile_pieces", "tile_start", "tile_counts",    "tris",
+           "clip_pos",      "vattr",       "objects",       "materials",   "textures",   "texels",         "lights",
+           "tri_shade",     "write_float", "colour",        "write_8bit",  "colour8",    "write_coverage", "coverage",
+           "write_samples", "sample_tri",  "write_depth",   "depth",       "triangle",   "tile_stats"}) {
     if (local_ > tiles_.max_local_size()) {
         throw DeviceError("raster_tiles needs work-groups of " + std::to_string(local_) + " but the device allows " +
                           std::to_string(tiles_.max_local_size()) + "; use more lanes");

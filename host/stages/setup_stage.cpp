@@ -9,10 +9,11 @@ namespace clshade {
 
 SetupStage::SetupStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
-      triangles_(*p.program, p.device, "setup", "setup_triangles",
-                 {"f", "tris", "clip_pos", "extra_capacity", "setup", "tiles", "zmins", "outcome", "stats"},
-                 p.geometry_local()),
-      stats_(*p.program, p.device, "setup", "setup_stats", {"f", "outcome", "stats", "visible"}) {}
+      triangles_(
+          *p.program, p.device, "setup", "setup_triangles",
+          {"view", "tris", "clip_pos", "extra_capacity", "pieces", "piece_tiles", "piece_zmin", "outcome", "stats"},
+          p.geometry_local()),
+      stats_(*p.program, p.device, "setup", "setup_stats", {"view", "outcome", "stats", "visible"}) {}
 
 void SetupStage::run(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a, const Capacities& room) {
     fill_zero(q, a.stats, 1);

@@ -9,14 +9,14 @@ namespace clshade {
 ShadeStage::ShadeStage(const ProgramInfo& p)
     : lanes_(size_t(p.lanes)),
       triangles_(*p.program, p.device, "shade", "shade_triangles",
-                 {"f", "tris", "clip_pos", "verts", "vertex_colours", "vattr", "secondary", "objects", "materials",
-                  "lights", "setup", "visible", "every_drawn", "outcome", "shade"},
+                 {"view", "tris", "clip_pos", "verts", "vertex_colours", "vattr", "secondary", "objects", "materials",
+                  "lights", "pieces", "visible", "every_drawn", "outcome", "tri_shade"},
                  p.geometry_local()),
       pixels_(*p.program, p.device, "shade", "shade_pixels",
-              {"f", "vis_tri", "materials", "lights", "tri_shade", "textures", "texels", "write_float", "colour",
+              {"view", "triangle", "materials", "lights", "tri_shade", "textures", "texels", "write_float", "colour",
                "write_8bit", "colour8"}),
       extras_(*p.program, p.device, "shade", "shade_extras",
-              {"f", "vis_tri", "tris", "clip_pos", "verts", "objects", "wanted", "world_x", "world_y", "world_z",
+              {"view", "triangle", "tris", "clip_pos", "verts", "objects", "wanted", "world_x", "world_y", "world_z",
                "object", "eye_distance", "normal_eye", "normal_world", "bary", "position_eye", "coverage"}) {}
 
 void ShadeStage::triangles(Queue& q, const ClsView& view, const SceneArrays& scene, ViewArrays& a) {

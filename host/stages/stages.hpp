@@ -17,14 +17,15 @@ namespace clshade {
 struct ProgramInfo {
     std::shared_ptr<const cl::Program> program;  // shared by the renderers on its context
     cl::Device device;
-    int lanes = 1;        // CLS_LANES: items (vertices, triangles, pixels) per work-item
-    int raster_rows = 1;  // CLS_RASTER_ROWS: tile rows per raster work-item
+    bool cpu_target = false;  // CLS_TARGET_CPU (kernels/target.h)
+    int lanes = 1;            // CLS_LANES: items (vertices, triangles, pixels) per work-item
+    int raster_rows = 1;      // CLS_RASTER_ROWS: tile rows per raster work-item
 
-    // Work-groups of the per-vertex and per-triangle kernels. On CPU devices (lanes > 1)
-    // 16: PoCL's pthread device hands a thread min(64, half of those left) work-groups at
-    // a time, so with few, large groups one thread can take half of a kernel whose work
+    // Work-groups of the per-vertex and per-triangle kernels. For the CPU target 16:
+    // PoCL's pthread device hands a thread min(64, half of those left) work-groups at a
+    // time, so with few, large groups one thread can take half of a kernel whose work
     // is bunched (the visible triangles of shade_triangles) while the other idles.
-    size_t geometry_local() const { return lanes > 1 ? 16 : kDefaultLocalSize; }
+    size_t geometry_local() const { return cpu_target ? 16 : kDefaultLocalSize; }
 };
 
 // The vertices of one scene object that come from the caller's buffers
@@ -82,7 +83,7 @@ class BinStage {
     void scan(Queue& q, ViewArrays& a, cl_uint n);
 
     // Work-items of bin_count and bin_scatter, one chunk of pieces each: this many per
-    // compute unit at most (CPU devices, lanes > 1: kChunksPerVectorUnit, which bins the
+    // compute unit at most (the CPU target: kChunksPerVectorUnit, which bins the
     // engine and the 8-light scene 15-20% faster than 16: each chunk's run in a tile's
     // list is longer, and bin_scatter writes it with fewer cache misses), and kMaxChunks
     // in all; a chunk has kMinChunkPieces pieces at least, and the (chunk, tile)

@@ -9,7 +9,7 @@ VertexStage::VertexStage(const ProgramInfo& p)
               {"first", "count", "positions", "normals", "with_normals", "vertices"}),
       transform_(
           *p.program, p.device, "vertex", "vertex_transform",
-          {"f", "vin", "vattr", "objects", "materials", "lights", "clip_pos", "vout", "vertex_colours", "secondary"},
+          {"view", "vin", "vattr", "objects", "materials", "lights", "clip_pos", "vout", "vertex_colours", "secondary"},
           p.geometry_local()) {}
 
 void VertexStage::gather(Queue& q, const ClsView& view, const std::vector<DeviceGeometryRange>& geometry,

@@ -68,8 +68,7 @@ DeviceMemory ViewArrays::need(const ClsView& view, const Capacities& room, const
     DeviceMemory m;
     ViewArrays none;  // (nothing allocated)
     none.each(view, room, want, needs, [&](const char* name, auto& array, size_t count) {
-        using T = typename std::decay_t<decltype(array)>::value_type;
-        const uint64_t bytes = std::max<uint64_t>(uint64_t(count) * sizeof(T), 16);
+        const uint64_t bytes = std::decay_t<decltype(array)>::bytes_for(count);
         m.total += bytes;
         if (bytes > m.largest) m.largest = bytes, m.largest_name = name;
     });

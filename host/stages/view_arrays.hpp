@@ -73,7 +73,8 @@ struct ViewArrays {
     DeviceArray<cl_uint> tile_stats;    // raster: fragments and covered pixels per tile
     DeviceArray<cl_uchar> visible;      // raster -> shade_triangles: owns a pixel (a byte per triangle)
     DeviceArray<cls_float4> tri_shade;  // shade_triangles -> shade_pixels: view.shade_stride per triangle
-    // The outputs (CLSHADE_OUTPUTS), each with room where asked for (else 16 bytes).
+    // The outputs (CLSHADE_OUTPUTS), each with room where asked for (else the smallest
+    // buffer, DeviceArray::kMinBytes).
     // Two serve the stages too: raster writes the visible triangle per pixel into
     // `triangle` (always) and, where asked for, the window depth into `depth`; at one
     // sample, `triangle` is the per-sample output (`sample_triangle` stays empty).

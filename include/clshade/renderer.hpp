@@ -30,13 +30,20 @@ struct DeviceInfo {
 // Every device of every platform. Throws DeviceError when OpenCL itself fails.
 std::vector<DeviceInfo> list_devices();
 
+// The kind of device the kernels are built for (prefetching and register shuffles in
+// the kernels, the default lanes and work-group sizes): `automatic` takes `cpu` on a CPU
+// device and `gpu` on any other. Naming one builds it for any device, e.g. `gpu` to test
+// a GPU's kernels on PoCL's CPU device. Results do not depend on it.
+enum class KernelTarget { automatic, cpu, gpu };
+
 struct RenderOptions {
+    KernelTarget target = KernelTarget::automatic;
     // Work-group size of the per-vertex, per-triangle and per-pixel kernels; 0 = 64
-    // (the per-vertex and per-triangle ones on CPU devices: 16), clamped to what the
-    // device and kernel allow. Results do not depend on it.
+    // (the per-vertex and per-triangle ones for the cpu target: 16), clamped to what
+    // the device and kernel allow. Results do not depend on it.
     size_t local_size = 0;
-    // Pixels per work-item in the raster kernel (1, 4, 8 or 16); 0 = 16 on CPU devices,
-    // 1 otherwise. Results do not depend on it.
+    // Items (vertices, triangles, pixels) per work-item (1, 4, 8 or 16); 0 = 16 for the
+    // cpu target, 1 for the gpu one. Results do not depend on it.
     int lanes = 0;
     Outputs outputs;
     // Device memory for the scene's textures (float RGBA mip chains), in bytes; 0 = the

@@ -1,21 +1,16 @@
 /* coverage.h: the position path and the coverage rule, written once and compiled into
  * the kernels and the C++ reference alike, so that both agree bit for bit on which
- * triangle owns every pixel. It covers: object -> clip transform, clipping against the
- * near and far planes (and the guard band), perspective divide and viewport, snapping
- * to a 1/CLS_SUBPIXEL grid, integer edge functions with the top-left fill rule, and the
- * window-depth plane used by the depth test. Shading math is NOT here: the reference
+ * triangle owns every pixel. It covers: object -> clip transform and clipping (clip.h),
+ * perspective divide and viewport, snapping to a 1/CLS_SUBPIXEL grid, integer edge
+ * functions with the top-left fill rule, and the window-depth plane used by the depth
+ * test. Shading math is NOT here: the reference
  * writes its own, so that comparing the two catches a kernel's mistake.
  * Every float expression below is written in a fixed order, and both compilers are
  * told not to contract a*b+c into fma, so host and device round identically. */
 #ifndef CLSHADE_COVERAGE_H
 #define CLSHADE_COVERAGE_H
 
-#include "types.h"
-
-/* A clip-space vertex of a (possibly clipped) triangle. */
-typedef struct ClsClipVert {
-    float x, y, z, w;
-} ClsClipVert;
+#include "clip.h"
 
 /* Result of setting up one triangle. */
 #define CLS_SETUP_DRAWN 0
@@ -24,96 +19,6 @@ typedef struct ClsClipVert {
 #define CLS_SETUP_FACING 3
 #define CLS_SETUP_OUTSIDE 4
 #define CLS_SETUP_CATEGORIES 5
-
-/* clip = clip_from_object * (x, y, z, 1), column by column. */
-CLS_FUNC ClsClipVert cls_clip_position(CLS_GLOBAL const ClsObject* o, float x, float y, float z) {
-    ClsClipVert c;
-    c.x = ((o->clip_from_object[0].x * x + o->clip_from_object[1].x * y) + o->clip_from_object[2].x * z) +
-          o->clip_from_object[3].x;
-    c.y = ((o->clip_from_object[0].y * x + o->clip_from_object[1].y * y) + o->clip_from_object[2].y * z) +
-          o->clip_from_object[3].y;
-    c.z = ((o->clip_from_object[0].z * x + o->clip_from_object[1].z * y) + o->clip_from_object[2].z * z) +
-          o->clip_from_object[3].z;
-    c.w = ((o->clip_from_object[0].w * x + o->clip_from_object[1].w * y) + o->clip_from_object[2].w * z) +
-          o->clip_from_object[3].w;
-    return c;
-}
-
-/* Signed distance of v to clip plane p (inside when >= 0): 0 near, 1 far, 2..5 guard. */
-#define CLS_CLIP_PLANES 6
-CLS_FUNC float cls_plane_distance(ClsClipVert v, int p, float gx, float gy) {
-    switch (p) {
-        case 0:
-            return v.z + v.w;
-        case 1:
-            return v.w - v.z;
-        case 2:
-            return gx * v.w - v.x;
-        case 3:
-            return gx * v.w + v.x;
-        case 4:
-            return gy * v.w - v.y;
-        default:
-            return gy * v.w + v.y;
-    }
-}
-
-/* The point where edge (in -> out) crosses a plane. It is always computed from the
- * inside vertex, so two triangles sharing an edge get the same point (no cracks). */
-CLS_FUNC ClsClipVert cls_clip_lerp(ClsClipVert a, float da, ClsClipVert b, float db) {
-    float t = da / (da - db);
-    ClsClipVert r;
-    r.x = a.x + t * (b.x - a.x);
-    r.y = a.y + t * (b.y - a.y);
-    r.z = a.z + t * (b.z - a.z);
-    r.w = a.w + t * (b.w - a.w);
-    return r;
-}
-
-/* Sutherland-Hodgman clip of the polygon poly[0..n) against plane p, into out[].
- * Returns the new vertex count (0 when wholly outside). */
-CLS_FUNC int cls_clip_plane(const ClsClipVert* poly, int n, ClsClipVert* out, int p, float gx, float gy) {
-    int m = 0;
-    for (int i = 0; i < n; ++i) {
-        ClsClipVert a = poly[i];
-        ClsClipVert b = poly[(i + 1) % n];
-        float da = cls_plane_distance(a, p, gx, gy);
-        float db = cls_plane_distance(b, p, gx, gy);
-        if (da >= 0.0f) out[m++] = a;
-        if ((da >= 0.0f) != (db >= 0.0f)) {
-            out[m++] = da >= 0.0f ? cls_clip_lerp(a, da, b, db) : cls_clip_lerp(b, db, a, da);
-        }
-    }
-    return m;
-}
-
-/* Clip a triangle against near, far and (only where needed) the guard band. The
- * result is a convex polygon of up to CLS_CLIP_MAX_VERTS vertices in poly[]; scratch
- * must hold as many. Returns the vertex count; *split is set when any plane cut. */
-CLS_FUNC int cls_clip_triangle(ClsClipVert* poly, ClsClipVert* scratch, float gx, float gy, int* split) {
-    int n = 3;
-    *split = 0;
-    for (int p = 0; p < CLS_CLIP_PLANES && n >= 3; ++p) {
-        /* Skip planes that every vertex is inside of. */
-        int outside = 0;
-        for (int i = 0; i < n; ++i) outside |= cls_plane_distance(poly[i], p, gx, gy) < 0.0f;
-        if (!outside) continue;
-        *split = 1;
-        int m = cls_clip_plane(poly, n, scratch, p, gx, gy);
-        for (int i = 0; i < m; ++i) poly[i] = scratch[i];
-        n = m;
-    }
-    return n >= 3 ? n : 0;
-}
-
-/* Orientation of the original triangle in window space (y up), independent of
- * clipping: the sign of det[x y w] of its three clip-space vertices. > 0: CCW = front. */
-CLS_FUNC float cls_clip_orientation(ClsClipVert a, ClsClipVert b, ClsClipVert c) {
-    float m0 = b.y * c.w - c.y * b.w;
-    float m1 = c.y * a.w - a.y * c.w;
-    float m2 = a.y * b.w - b.y * a.w;
-    return (a.x * m0 + b.x * m1) + c.x * m2;
-}
 
 /* Perspective divide and viewport: screen x right, y down, z = window depth in [0,1].
  * One division per vertex: the coordinates are scaled by 1/w. */
@@ -289,7 +194,7 @@ CLS_FUNC int cls_finite(ClsClipVert v) {
 /* First step of setup: classify triangle c[0..3). Returns CLS_SETUP_DRAWN when it goes
  * on to be clipped and projected, else why it is dropped. *back: clockwise in window
  * space; *needs_clip: some vertex is outside the near, far or a guard-band plane. */
-CLS_FUNC int cls_setup_classify(const ClsClipVert* c, const ClsView* f, int* back, int* needs_clip) {
+CLS_FUNC int cls_setup_classify(const ClsClipVert* c, const ClsView* view, int* back, int* needs_clip) {
     *back = 0;
     *needs_clip = 0;
     /* NaN or Inf anywhere => cull. */
@@ -309,10 +214,10 @@ CLS_FUNC int cls_setup_classify(const ClsClipVert* c, const ClsView* f, int* bac
     float orient = cls_clip_orientation(c[0], c[1], c[2]);
     if (orient == 0.0f) return CLS_SETUP_DEGENERATE;
     *back = orient < 0.0f;
-    if ((f->cull == CLS_CULL_BACK && *back) || (f->cull == CLS_CULL_FRONT && !*back)) return CLS_SETUP_FACING;
+    if ((view->cull == CLS_CULL_BACK && *back) || (view->cull == CLS_CULL_FRONT && !*back)) return CLS_SETUP_FACING;
     /* Outside near, far or a guard-band plane (cls_plane_distance() < 0), unrolled. */
     for (int k = 0; k < 3; ++k) {
-        float gxw = f->guard_x * c[k].w, gyw = f->guard_y * c[k].w;
+        float gxw = view->guard_x * c[k].w, gyw = view->guard_y * c[k].w;
         *needs_clip |= (c[k].z + c[k].w < 0.0f) | (c[k].w - c[k].z < 0.0f) | (gxw - c[k].x < 0.0f) |
                        (gxw + c[k].x < 0.0f) | (gyw - c[k].y < 0.0f) | (gyw + c[k].y < 0.0f);
     }
@@ -321,49 +226,49 @@ CLS_FUNC int cls_setup_classify(const ClsClipVert* c, const ClsView* f, int* bac
 
 /* Project the convex polygon poly[0..n) and write its fan (0, i, i+1) of screen
  * triangles to out[] (at most n - 2). Returns how many cover a pixel centre. */
-CLS_FUNC int cls_setup_fan(const ClsClipVert* poly, int n, uint32_t tri, const ClsView* f, ClsSetupTri* out) {
+CLS_FUNC int cls_setup_fan(const ClsClipVert* poly, int n, uint32_t tri, const ClsView* view, ClsSetupTri* out) {
     if (n == 3) {
         float sx[3], sy[3], sz[3];
-        for (int i = 0; i < 3; ++i) cls_project(poly[i], f->half_w, f->half_h, &sx[i], &sy[i], &sz[i]);
-        return cls_make_setup_tri(sx, sy, sz, tri, (int32_t)f->width, (int32_t)f->height, cls_box_margin(f->samples),
-                                  out);
+        for (int i = 0; i < 3; ++i) cls_project(poly[i], view->half_w, view->half_h, &sx[i], &sy[i], &sz[i]);
+        return cls_make_setup_tri(sx, sy, sz, tri, (int32_t)view->width, (int32_t)view->height,
+                                  cls_box_margin(view->samples), out);
     }
     float sx[CLS_CLIP_MAX_VERTS], sy[CLS_CLIP_MAX_VERTS], sz[CLS_CLIP_MAX_VERTS];
-    for (int i = 0; i < n; ++i) cls_project(poly[i], f->half_w, f->half_h, &sx[i], &sy[i], &sz[i]);
+    for (int i = 0; i < n; ++i) cls_project(poly[i], view->half_w, view->half_h, &sx[i], &sy[i], &sz[i]);
     int count = 0;
     for (int i = 1; i + 1 < n; ++i) {
         float px[3] = {sx[0], sx[i], sx[i + 1]};
         float py[3] = {sy[0], sy[i], sy[i + 1]};
         float pz[3] = {sz[0], sz[i], sz[i + 1]};
-        count += cls_make_setup_tri(px, py, pz, tri, (int32_t)f->width, (int32_t)f->height, cls_box_margin(f->samples),
-                                    &out[count]);
+        count += cls_make_setup_tri(px, py, pz, tri, (int32_t)view->width, (int32_t)view->height,
+                                    cls_box_margin(view->samples), &out[count]);
     }
     return count;
 }
 
 /* Why a classified triangle produced no pieces: off to the side of the viewport
  * (outside) or too small to cover a pixel centre (degenerate). */
-CLS_FUNC int cls_empty_category(const ClsClipVert* poly, int n, const ClsView* f) {
+CLS_FUNC int cls_empty_category(const ClsClipVert* poly, int n, const ClsView* view) {
     int onscreen = 0;
     for (int i = 0; i < n; ++i) {
         float sx, sy, sz;
-        cls_project(poly[i], f->half_w, f->half_h, &sx, &sy, &sz);
-        onscreen |= sx >= 0.0f && sx <= (float)f->width && sy >= 0.0f && sy <= (float)f->height;
+        cls_project(poly[i], view->half_w, view->half_h, &sx, &sy, &sz);
+        onscreen |= sx >= 0.0f && sx <= (float)view->width && sy >= 0.0f && sy <= (float)view->height;
     }
     return onscreen ? CLS_SETUP_DEGENERATE : CLS_SETUP_OUTSIDE;
 }
 
 /* Clip the classified triangle c[0..3) into poly[] (CLS_CLIP_MAX_VERTS) and write its
  * pieces to out[] (CLS_MAX_SUBTRIS). Returns the piece count; *n gets the polygon's. */
-CLS_FUNC int cls_setup_clipped(const ClsClipVert* c, uint32_t tri, const ClsView* f, ClsClipVert* poly, int* n,
+CLS_FUNC int cls_setup_clipped(const ClsClipVert* c, uint32_t tri, const ClsView* view, ClsClipVert* poly, int* n,
                                ClsSetupTri* out) {
     ClsClipVert scratch[CLS_CLIP_MAX_VERTS];
     int split;
     poly[0] = c[0];
     poly[1] = c[1];
     poly[2] = c[2];
-    *n = cls_clip_triangle(poly, scratch, f->guard_x, f->guard_y, &split);
-    return *n ? cls_setup_fan(poly, *n, tri, f, out) : 0;
+    *n = cls_clip_triangle(poly, scratch, view->guard_x, view->guard_y, &split);
+    return *n ? cls_setup_fan(poly, *n, tri, view, out) : 0;
 }
 
 /* The whole setup of original triangle `tri` with clip-space vertices c[0..3):
@@ -371,10 +276,10 @@ CLS_FUNC int cls_setup_clipped(const ClsClipVert* c, uint32_t tri, const ClsView
  * the category (CLS_SETUP_*); *count gets the number of pieces, *split whether
  * clipping was needed, *back whether it is clockwise in window space. The kernels run
  * the same steps, with a direct path for triangles that need no clipping. */
-CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsView* f, ClsSetupTri* out, int* count,
+CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsView* view, ClsSetupTri* out, int* count,
                                 int* split, int* back) {
     *count = 0;
-    int category = cls_setup_classify(c, f, back, split);
+    int category = cls_setup_classify(c, view, back, split);
     if (category != CLS_SETUP_DRAWN) {
         *split = 0;
         return category;
@@ -382,12 +287,12 @@ CLS_FUNC int cls_setup_triangle(const ClsClipVert* c, uint32_t tri, const ClsVie
     ClsClipVert poly[CLS_CLIP_MAX_VERTS];
     int n = 3;
     if (*split) {
-        *count = cls_setup_clipped(c, tri, f, poly, &n, out);
+        *count = cls_setup_clipped(c, tri, view, poly, &n, out);
         if (n == 0) return CLS_SETUP_OUTSIDE;
     } else {
-        *count = cls_setup_fan(c, 3, tri, f, out);
+        *count = cls_setup_fan(c, 3, tri, view, out);
     }
-    return *count > 0 ? CLS_SETUP_DRAWN : cls_empty_category(*split ? poly : c, n, f);
+    return *count > 0 ? CLS_SETUP_DRAWN : cls_empty_category(*split ? poly : c, n, view);
 }
 
 /* Tile range [tx0,tx1] x [ty0,ty1] a setup triangle's bounding box touches (none for

@@ -22,7 +22,7 @@
  * also has the vertex colour's planes. */
 #define CLS_TAG_PHONG_COLOURED 3u
 
-/* The shading tag of a drawn triangle (ClsTriShade.w_plane.w): its material index
+/* The shading tag of a drawn triangle (ClsTriShade.tag): its material index
  * shifted past CLS_TAG_MATERIAL_SHIFT bits: the shading mode (CLS_TAG_MODE_MASK) and
  * CLS_TAG_TEXTURED, set when the material has a texture (the record then has the
  * texture coordinates' planes, and flat and gouraud records the lighting's two parts). */
@@ -159,7 +159,7 @@ typedef struct ClsVertexOut {
 /* Per drawn triangle, written by shade_triangles, read by shade_pixels: attribute planes, so that a
  * pixel needs this one record (and its material) and no vertex. At screen point
  * q = (sx - a[0].w, sy - a[1].w, 1) (relative to an origin on the triangle, for
- * precision), with w = dot(w_plane.xyz, q) (proportional to 1/clip w), a plane's value
+ * precision), with w = dot(w_plane, q) (proportional to 1/clip w), a plane's value
  * is value_k = dot(a[k].xyz, q) / w:
  *   flat:    colour = a[0]; textured: primary = a[2], secondary = a[3].xyz
  *   gouraud: rgba = value_0..3 (textured: the primary part; the secondary's rgb =
@@ -174,14 +174,15 @@ typedef struct ClsVertexOut {
  * ClsView.shade_stride float4 of this layout, the most that any object of the view
  * needs (CLS_RECORD_*), and the records lie that many float4 apart. */
 typedef struct ClsTriShade {
-    cls_float4 w_plane; /* xyz: the plane of w; w: the shading tag (material, mode: shade.cl), as bits */
+    float w_plane[3]; /* the plane of w */
+    uint32_t tag;     /* the shading tag (material, mode: above) */
     cls_float4 a[12];
 } ClsTriShade;
-#define CLS_RECORD_FLAT 2u            /* w_plane, a[0] */
-#define CLS_RECORD_GOURAUD 5u         /* w_plane, a[0..3] */
-#define CLS_RECORD_PHONG_NORMAL 4u    /* w_plane, a[0..2] */
-#define CLS_RECORD_PHONG 7u           /* w_plane, a[0..5] */
-#define CLS_RECORD_PHONG_COLOURED 11u /* w_plane, a[0..9] */
+#define CLS_RECORD_FLAT 2u            /* w_plane and tag, a[0] */
+#define CLS_RECORD_GOURAUD 5u         /* w_plane and tag, a[0..3] */
+#define CLS_RECORD_PHONG_NORMAL 4u    /* w_plane and tag, a[0..2] */
+#define CLS_RECORD_PHONG 7u           /* w_plane and tag, a[0..5] */
+#define CLS_RECORD_PHONG_COLOURED 11u /* w_plane and tag, a[0..9] */
 #define CLS_RECORD_TEXTURED 13u       /* all of it (any mode) */
 
 /* A screen-space triangle ready to rasterize: one piece of a clipped triangle. Its edges'
@@ -208,37 +209,34 @@ typedef struct ClsStats {
     uint32_t pad[3];
 } ClsStats;
 
-CLS_STATIC_ASSERT(sizeof(ClsVertexIn) == 32, "ClsVertexIn layout");
-CLS_STATIC_ASSERT(sizeof(ClsVertexAttr) == 32, "ClsVertexAttr layout");
-CLS_STATIC_ASSERT(sizeof(ClsTriangleIn) == 16, "ClsTriangleIn layout");
-CLS_STATIC_ASSERT(sizeof(ClsObject) == 208, "ClsObject layout");
-CLS_STATIC_ASSERT(sizeof(ClsMaterial) == 80, "ClsMaterial layout");
-CLS_STATIC_ASSERT(sizeof(ClsTexture) == 96, "ClsTexture layout");
-CLS_STATIC_ASSERT(sizeof(ClsLight) == 112, "ClsLight layout");
-CLS_STATIC_ASSERT(sizeof(ClsView) == 112, "ClsView layout");
-CLS_STATIC_ASSERT(sizeof(ClsVertexOut) == 32, "ClsVertexOut layout");
-CLS_STATIC_ASSERT(sizeof(ClsTriShade) == 208, "ClsTriShade layout");
 CLS_STATIC_ASSERT(sizeof(ClsTriShade) == CLS_RECORD_TEXTURED * 16, "a textured record is all of ClsTriShade");
-CLS_STATIC_ASSERT(sizeof(ClsSetupTri) == 48, "ClsSetupTri layout");
 CLS_STATIC_ASSERT(CLS_MAX_IMAGE_SIZE <= 65536, "a piece's pixel box fits 16 bits");
-CLS_STATIC_ASSERT(sizeof(ClsStats) == 48, "ClsStats layout");
 CLS_STATIC_ASSERT(CLS_TAG_PHONG_COLOURED <= CLS_TAG_MODE_MASK, "shading modes fit the tag");
 CLS_STATIC_ASSERT(CLS_TAG_TEXTURED == CLS_TAG_MODE_MASK + 1u && CLS_TAG_TEXTURED < (1u << CLS_TAG_MATERIAL_SHIFT),
                   "the textured bit fits the tag");
 CLS_STATIC_ASSERT(CLS_MAX_SUBTRIS <= CLS_OUTCOME_COUNT_MASK, "piece counts fit the outcome byte");
+
+/* The layouts the host and the kernels agree on, checked by the host's compiler (OpenCL
+ * C 1.2 has no static assertions): every struct's size, and the offsets of the fields
+ * that follow padding or a change of type. */
+/* clang-format off */
+#define CLS_LAYOUT_SIZES(X)                                                                             \
+    X(ClsVertexIn, 32) X(ClsVertexAttr, 32) X(ClsTriangleIn, 16) X(ClsObject, 208) X(ClsMaterial, 80) \
+    X(ClsTexture, 96) X(ClsLight, 112) X(ClsView, 112) X(ClsVertexOut, 32) X(ClsTriShade, 208)       \
+    X(ClsSetupTri, 48) X(ClsStats, 48)
+#define CLS_LAYOUT_OFFSETS(X)                                                                       \
+    X(ClsVertexAttr, u, 16) X(ClsObject, material, 192) X(ClsObject, scene_object, 200)           \
+    X(ClsMaterial, texture, 68) X(ClsMaterial, alpha_cutoff, 72) X(ClsTexture, offset, 32)        \
+    X(ClsLight, k0, 80) X(ClsView, half_w, 48) X(ClsView, global_ambient, 64)                     \
+    X(ClsTriShade, tag, 12) X(ClsTriShade, a, 16) X(ClsSetupTri, z0, 24) X(ClsSetupTri, min_x, 40)
+/* clang-format on */
 #ifndef __OPENCL_VERSION__
-static_assert(offsetof(ClsVertexAttr, u) == 16, "ClsVertexAttr layout");
-static_assert(offsetof(ClsObject, material) == 192, "ClsObject layout");
-static_assert(offsetof(ClsMaterial, texture) == 68, "ClsMaterial layout");
-static_assert(offsetof(ClsMaterial, alpha_cutoff) == 72, "ClsMaterial layout");
-static_assert(offsetof(ClsTexture, offset) == 32, "ClsTexture layout");
-static_assert(offsetof(ClsObject, scene_object) == 200, "ClsObject layout");
-static_assert(offsetof(ClsLight, k0) == 80, "ClsLight layout");
-static_assert(offsetof(ClsView, half_w) == 48, "ClsView layout");
-static_assert(offsetof(ClsView, global_ambient) == 64, "ClsView layout");
-static_assert(offsetof(ClsTriShade, a) == 16, "ClsTriShade layout");
-static_assert(offsetof(ClsSetupTri, z0) == 24, "ClsSetupTri layout");
-static_assert(offsetof(ClsSetupTri, min_x) == 40, "ClsSetupTri layout");
+#define CLS_CHECK_SIZE(T, bytes) static_assert(sizeof(T) == (bytes), #T " layout");
+#define CLS_CHECK_OFFSET(T, field, at) static_assert(offsetof(T, field) == (at), #T " layout");
+CLS_LAYOUT_SIZES(CLS_CHECK_SIZE)
+CLS_LAYOUT_OFFSETS(CLS_CHECK_OFFSET)
+#undef CLS_CHECK_SIZE
+#undef CLS_CHECK_OFFSET
 #endif
 
 #endif /* CLSHADE_TYPES_H */
