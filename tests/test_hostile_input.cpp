@@ -2,8 +2,9 @@
 // the real CLI and must end in clshade's own message, exit code 2 and no output: mesh
 // files that crash or hang the importer, models that refer to files outside their
 // folder, devices and huge files as scenes, huge values in messages, tessellations past
-// what memory and the index type allow, broken paths, jobs files with bad cameras, and
-// renders that cover no pixel (a warning, an error with --strict).
+// what memory and the index type allow, broken paths, jobs files with bad cameras or
+// outputs that point out of OUTDIR, and renders that cover no pixel (a warning, an
+// error with --strict).
 #include <sys/stat.h>
 
 #include <chrono>
@@ -318,4 +319,51 @@ TEST_CASE("a vertex near w = 0 after clipping is dropped, not snapped (found by 
     CHECK(a.triangle == b.triangle);
     CHECK(a.stats.pixels_covered == b.stats.pixels_covered);
     CHECK(a.stats.pixels_covered > 0);  // the sphere
+}
+
+TEST_CASE("a jobs file writes only inside OUTDIR", "[cli][hostile][batch]") {
+    const std::string scene = std::string(CLSHADE_SOURCE_DIR) + "/examples/shading_modes.json";
+    const fs::path outside = dir() / "outdir_outside";
+    fs::remove_all(outside);
+    fs::create_directories(outside);
+    auto jobs = [&](const std::string& name, const std::string& output) {
+        return write(name, R"({"jobs": [{"scene": ")" + scene + R"(", "output": ")" + output +
+                               R"(", "orbit": {"frames": 2}}]})");
+    };
+    // Patterns that point out: refused when the file is read, with the JSON path.
+    const std::pair<std::string, std::string> cases[] = {
+        {"../outdir_outside/%d.png", "jobs[0].output: \"../outdir_outside/%d.png\" leaves OUTDIR (-o) through \"..\""},
+        {"a/../../outdir_outside/%d.png", "leaves OUTDIR (-o) through \"..\""},
+        {(outside / "%d.png").string(), "is an absolute path; outputs are written inside OUTDIR (-o)"},
+    };
+    int i = 0;
+    for (const auto& [output, expected] : cases) {
+        const fs::path out = dir() / ("outdir_case" + std::to_string(i));
+        fs::remove_all(out);
+        Run r = test::run_cli("batch \"" + jobs("outdir" + std::to_string(i++) + ".json", output) + "\" -o \"" +
+                              out.string() + "\" --device reference");
+        INFO(output << ":\n" << r.output);
+        CHECK(r.code == 2);
+        CHECK(r.output.find(expected) != std::string::npos);
+        CHECK(fs::is_empty(outside));
+        CHECK_FALSE(fs::exists(out));
+    }
+    // A symbolic link inside OUTDIR that points out: refused before anything is written.
+    const fs::path out = dir() / "outdir_link";
+    fs::remove_all(out);
+    fs::create_directories(out);
+    symlink(outside.string(), out / "away");
+    Run r = test::run_cli("batch \"" + jobs("outdir_link.json", "away/sub/%d.png") + "\" -o \"" + out.string() +
+                          "\" --device reference");
+    INFO(r.output);
+    CHECK(r.code == 2);
+    CHECK(r.output.find("outside OUTDIR") != std::string::npos);
+    CHECK(r.output.find("a symbolic link inside it points out") != std::string::npos);
+    CHECK(fs::is_empty(outside));
+    // Inside, through "." and a trailing separator: written.
+    Run fine = test::run_cli("batch \"" + jobs("outdir_fine.json", "./views/%d.png") + "\" -o \"" + out.string() +
+                             "/\" --device reference");
+    INFO(fine.output);
+    CHECK(fine.code == 0);
+    CHECK(fs::exists(out / "views" / "1.png"));
 }

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <thread>
 
@@ -193,6 +194,21 @@ TEST_CASE("images of every channel count and alpha read back as written", "[io]"
         }
     }
     CHECK_THROWS_WITH(clshade::encode_image("a.png", clshade::Image(2, 2, 5)), "PNG holds 1 to 4 channels, not 5");
+}
+
+TEST_CASE("8-bit conversion is defined for every float: NaN is 0, as the kernels have it", "[io]") {
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    CHECK(clshade::to_8bit(nan) == 0);
+    CHECK(clshade::to_8bit(-nan) == 0);
+    CHECK(clshade::to_8bit(inf) == 255);
+    CHECK(clshade::to_8bit(-inf) == 0);
+    CHECK(clshade::to_8bit(1e30f) == 255);
+    // And a float image with them written as PNG (undefined behaviour before: UBSan stopped it).
+    clshade::Image img(2, 1, 2);
+    img.pixels = {nan, inf, -inf, 0.5f};
+    const fs::path file = fresh("nan") / "a.png";
+    clshade::write_image(file.string(), img);
+    CHECK(clshade::to_8bit(clshade::read_image(file.string())).pixels == std::vector<unsigned char>{0, 255, 0, 128});
 }
 
 // OpenImageIO's ~260 libraries are loaded only when an image needs them (a read, or a

@@ -2,8 +2,11 @@
 // OpenGL's order (t = 0 the bottom row); a missing, unreadable or out-of-folder texture
 // and a texture on a mesh without texture coordinates are warnings, naming the file and
 // the material, and the part renders untextured; glTF's alpha modes; the textured
-// models of assimp-testmodels (files next to the model and embedded).
+// models of assimp-testmodels (files next to the model and embedded); float texels
+// that are NaN, infinite or huge are clamped.
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 
@@ -111,6 +114,51 @@ TEST_CASE("a texture over the size limits is read downscaled, with a warning", "
     CHECK(t.texels[0] == glm::vec4(0.5f, 0.0f, 0.0f, 1.0f));     // row 0: the file's bottom rows
     CHECK(t.texels[8193] == glm::vec4(0.5f, 1.0f, 0.0f, 1.0f));  // row 1: its top rows
     CHECK(has_warning(m.warnings, {(d / "big.ppm").string(), "\"skin\"", "16386 x 4", "downscaled to 8193 x 2"}));
+}
+
+TEST_CASE("a float texture's NaN, infinite and huge texels are clamped, with a warning", "[cl][ref][textures]") {
+    // A 2 x 2 EXR, top row first: (NaN, .5, .5, 1), (inf, 0, 0, 1) / (1e30, -1e30, .2, 1), (.25, .5, .75, 1).
+    fs::path d = dir("nan-texels");
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    Image exr(2, 2, 4);
+    exr.pixels = {nan, 0.5f, 0.5f, 1, inf, 0, 0, 1, 1e30f, -1e30f, 0.2f, 1, 0.25f, 0.5f, 0.75f, 1};
+    write_image((d / "bad.exr").string(), exr);
+    Scene s = model_scene(obj_quad(d, "bad.exr"));
+    const Texture& t = *s.objects[0].mesh->parts[0].material.texture;
+    REQUIRE(t.texels.size() == 4);
+    CHECK(t.texels[0] == glm::vec4(kMaxTexelValue, -kMaxTexelValue, 0.2f, 1.0f));  // the file's bottom row
+    CHECK(t.texels[1] == glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+    CHECK(t.texels[2] == glm::vec4(0.0f, 0.5f, 0.5f, 1.0f));
+    CHECK(t.texels[3] == glm::vec4(kMaxTexelValue, 0.0f, 0.0f, 1.0f));
+    CHECK(has_warning(s.warnings, {(d / "bad.exr").string(), "\"skin\"", "4 texel channels were NaN"}));
+    // Both renderers draw it, without a NaN, to the same 8-bit colours.
+    RenderOptions opt;
+    opt.outputs = Outputs::none();
+    opt.outputs.colour = opt.outputs.colour8 = opt.outputs.depth = opt.outputs.triangle = true;
+    auto cl = test::cl_renderer(opt);
+    REQUIRE_CL(cl);
+    auto ref = open_reference_renderer(opt.outputs);
+    for (Shading mode : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        s.shading = mode;
+        cl->upload(s);
+        ref->upload(s);
+        Frame a = cl->render(), b = ref->render();
+        test::Diff diff = test::compare(a, b, test::kTexturedColourTolerance);
+        INFO(to_string(mode) << ": " << diff.describe());
+        CHECK(diff.colour_nan == 0);
+        CHECK(diff.owner_mismatch == 0);
+        int worst = 0;
+        for (size_t i = 0; i < a.colour8.pixels.size(); ++i)
+            worst = std::max(worst, std::abs(int(a.colour8.pixels[i]) - int(b.colour8.pixels[i])));
+        CHECK(worst <= 1);
+    }
+    // A scene built in code is held to the same limit.
+    auto texture = std::make_shared<Texture>(t);
+    texture->texels[1].g = nan;
+    auto mesh = std::make_shared<Mesh>(*s.objects[0].mesh);
+    mesh->parts[0].material.texture = texture;
+    s.objects[0].mesh = mesh;
+    CHECK_THROWS_WITH(cl->upload(s), Catch::Contains("texel 1 channel 1 is nan"));
 }
 
 TEST_CASE("a texture named in another case than its file is found, if only one matches", "[textures][scene]") {

@@ -80,6 +80,37 @@ namespace {
     throw InputError(file + ": " + path + ": " + what);
 }
 
+// An output pattern of a jobs file: relative to OUTDIR, and inside it (no absolute path,
+// no ".." component; symbolic links are checked when a frame is written).
+std::string output_in(const std::string& outdir, const json& value, const std::string& file, const std::string& path) {
+    const fs::path pattern = value.get<std::string>();
+    if (pattern.has_root_path()) {
+        bad(file, path,
+            quote(pattern.string()) + " is an absolute path; outputs are written inside OUTDIR (-o), " +
+                "give a path relative to it");
+    }
+    for (const fs::path& part : pattern)
+        if (part == "..") bad(file, path, quote(pattern.string()) + " leaves OUTDIR (-o) through \"..\"");
+    return (fs::path(outdir) / pattern).string();
+}
+
+// Where `file` lands once the symbolic links of its existing folders are followed must
+// be inside `outdir` (when there is one): refused before its folders are made and again
+// before it is written.
+void check_inside(const std::string& outdir, const std::string& file) {
+    if (outdir.empty()) return;
+    std::error_code root_ec, lands_ec;
+    fs::path root = fs::weakly_canonical(fs::absolute(outdir), root_ec);
+    if (root.filename().empty()) root = root.parent_path();  // "out/"
+    const fs::path lands = fs::weakly_canonical(fs::absolute(file).parent_path(), lands_ec);
+    const auto [r, l] = std::mismatch(root.begin(), root.end(), lands.begin(), lands.end());
+    if (root_ec || lands_ec || r != root.end()) {
+        throw InputError(quote_path(file) + ": would be written to " + quote_path(lands.string()) +
+                         ", outside OUTDIR " + quote_path(root.string()) +
+                         " (a symbolic link inside it points out); not written");
+    }
+}
+
 // A camera of a frames list: keys that are missing keep the scene camera's; held to
 // the scene file's rules, with the jobs file's JSON path in messages.
 Camera camera_at(const json& j, Camera c, const std::string& file, const std::string& path) {
@@ -170,11 +201,11 @@ BatchPlan load_batch(const std::string& jobs_path, const std::string& outdir) {
         fs::path scene = j["scene"].get<std::string>();
         job.scene_path = (scene.is_relative() ? base / scene : scene).string();
         job.scene = load_scene(job.scene_path);
-        job.output = (fs::path(outdir) / j["output"].get<std::string>()).string();
+        job.output = output_in(outdir, j["output"], jobs_path, p + ".output");
         check_output(jobs_path, p + ".output", job.output, false);
         if (j.contains("depth")) {
             if (!j["depth"].is_string()) bad(jobs_path, p + ".depth", "expected a pattern such as \"depth/%04d.exr\"");
-            job.depth = (fs::path(outdir) / j["depth"].get<std::string>()).string();
+            job.depth = output_in(outdir, j["depth"], jobs_path, p + ".depth");
             check_output(jobs_path, p + ".depth", job.depth, true);
         }
         if (j.contains("frames")) {
@@ -205,6 +236,7 @@ BatchPlan load_batch(const std::string& jobs_path, const std::string& outdir) {
         add_frames(plan, plan.jobs.size() - 1);
     }
     check_distinct_outputs(plan, jobs_path);
+    plan.outdir = outdir;
     return plan;
 }
 
@@ -251,9 +283,11 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
     }
     for (const std::string& d : dirs) remove_stale_temporaries(d);
     for (const BatchFrame* f : todo) {
-        fs::create_directories(fs::path(f->output).parent_path().empty() ? "." : fs::path(f->output).parent_path());
-        if (!f->depth.empty())
-            fs::create_directories(fs::path(f->depth).parent_path().empty() ? "." : fs::path(f->depth).parent_path());
+        for (const std::string& file : {f->output, f->depth}) {
+            if (file.empty()) continue;
+            check_inside(plan.outdir, file);
+            fs::create_directories(fs::path(file).parent_path().empty() ? "." : fs::path(file).parent_path());
+        }
     }
 
     // Workers (one per device) take chunks of consecutive frames of one job.
@@ -290,6 +324,7 @@ BatchSummary run_batch(const BatchPlan& plan, const BatchOptions& options) {
                     files.push_back(is_float_image_path(f.output) ? encode_image(f.output, frames[k].colour)
                                                                   : encode_image(f.output, frames[k].colour8));
                     if (!f.depth.empty()) files.push_back(encode_image(f.depth, frames[k].depth));
+                    for (const EncodedImage& file : files) check_inside(plan.outdir, file.path);
                     write_images(files);
                     std::lock_guard<std::mutex> lock(mutex);
                     if (blank) summary.blank_frames.push_back(f.index);

@@ -82,7 +82,7 @@ void check_image_path(const std::string& path, const std::string& what, bool exr
 }
 
 unsigned char to_8bit(float c) {
-    float v = c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
+    float v = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;  // NaN: 0, as OpenCL's clamp() gives
     return (unsigned char)std::floor(v * 255.0f + 0.5f);
 }
 

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <tuple>
@@ -56,10 +57,24 @@ MipChain build_mip_chain(const Texture& t) {
 
 namespace {
 
-// The file image reader: null and `why` set if the image cannot be used; `downscaled`
-// set if it was too large and was read smaller.
+// Texels the renderers can take (float files may hold anything): a NaN channel becomes
+// 0, one beyond +-kMaxTexelValue (infinities too) is clamped to it. How many changed.
+size_t clamp_texels(Texture& t) {
+    size_t changed = 0;
+    for (glm::vec4& texel : t.texels)
+        for (int c = 0; c < 4; ++c) {
+            const float v = texel[c];
+            const float kept = std::isnan(v) ? 0.0f : std::clamp(v, -kMaxTexelValue, kMaxTexelValue);
+            changed += kept != v || std::isnan(v);
+            texel[c] = kept;
+        }
+    return changed;
+}
+
+// The file image reader: null and `why` set if the image cannot be used; `changes` says
+// what was changed on the way (read smaller, being too large; texels clamped).
 std::shared_ptr<Texture> decode(const std::string& name, const std::string* bytes, std::string& why,
-                                std::string& downscaled, const std::string& format = "") {
+                                std::string& changes, const std::string& format = "") {
     ImageFile in(name, bytes ? bytes->data() : nullptr, bytes ? bytes->size() : 0, format, &why);
     if (!in) return nullptr;
     const int w = in.width, h = in.height, n = in.channels;
@@ -94,9 +109,9 @@ std::shared_ptr<Texture> decode(const std::string& name, const std::string* byte
             for (int x = 0; x < (out_w << k); ++x)
                 for (int c = 0; c < channels; ++c) to[size_t(x >> k) * channels + c] += row[size_t(x) * n + c] * scale;
         }
-        downscaled = "it is " + std::to_string(w) + " x " + std::to_string(h) + " texels, over the limits (" +
-                     std::to_string(kMaxTextureSize) + " on a side, " + std::to_string(kMaxTextureTexels) +
-                     " texels); read downscaled to " + std::to_string(out_w) + " x " + std::to_string(out_h);
+        changes = "it is " + std::to_string(w) + " x " + std::to_string(h) + " texels, over the limits (" +
+                  std::to_string(kMaxTextureSize) + " on a side, " + std::to_string(kMaxTextureTexels) +
+                  " texels); read downscaled to " + std::to_string(out_w) + " x " + std::to_string(out_h);
     }
     auto t = std::make_shared<Texture>();
     t->width = out_w;
@@ -111,12 +126,16 @@ std::shared_ptr<Texture> decode(const std::string& name, const std::string* byte
             t->texels[size_t(y) * out_w + x] = c;
         }
     }
+    if (const size_t n = clamp_texels(*t)) {
+        changes += (changes.empty() ? "" : "; ") + std::to_string(n) +
+                   " texel channels were NaN (read as 0) or beyond +-65504 (clamped to it)";
+    }
     return t;
 }
 
 // An embedded image: a compressed file (its format from the hint or its first bytes)
 // or raw BGRA8 texels.
-std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& why, std::string& downscaled) {
+std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& why, std::string& changes) {
     if (e.height != 0) {
         if (e.width < 1 || e.width > uint32_t(kMaxTextureSize) || e.height > uint32_t(kMaxTextureSize) ||
             uint64_t(e.width) * e.height > kMaxTextureTexels || e.bytes.size() != size_t(e.width) * e.height * 4) {
@@ -142,7 +161,7 @@ std::shared_ptr<Texture> decode_embedded(const EmbeddedImage& e, std::string& wh
     for (char& c : ext)
         if (!std::isalnum((unsigned char)c)) c = '_';
     if (ext.empty()) ext = "png";
-    return decode("embedded." + ext, &e.bytes, why, downscaled, ext);
+    return decode("embedded." + ext, &e.bytes, why, changes, ext);
 }
 
 // A file the model names in another case than the folder has it (old formats spell
@@ -210,10 +229,10 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
         auto key = std::make_tuple(file, r.embedded, int(r.wrap_s), int(r.wrap_t));
         auto found = cache.find(key);
         if (found == cache.end()) {
-            std::string why, downscaled;
+            std::string why, changes;
             std::shared_ptr<Texture> t;
             if (r.embedded >= 0) {
-                t = decode_embedded(im.embedded[size_t(r.embedded)], why, downscaled);
+                t = decode_embedded(im.embedded[size_t(r.embedded)], why, changes);
             } else {
                 std::error_code ec;
                 if (!fs::exists(file, ec)) file = same_name_any_case(file, root);
@@ -222,16 +241,16 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
                 else if (!fs::is_regular_file(file, ec))
                     why = "not a regular file";
                 else
-                    t = decode(file, nullptr, why, downscaled);
+                    t = decode(file, nullptr, why, changes);
             }
             if (t) {
                 t->wrap_s = r.wrap_s;
                 t->wrap_t = r.wrap_t;
                 t->source = r.embedded >= 0 ? model + ": embedded texture " + quote_path(r.path) : file;
-                if (!downscaled.empty()) {
+                if (!changes.empty()) {
                     mesh.warnings.push_back(model + ": " + material + ": its texture " +
                                             (r.embedded >= 0 ? "(embedded) " + quote_path(r.path) : file) + ": " +
-                                            downscaled);
+                                            changes);
                 }
             } else {
                 mesh.warnings.push_back(model + ": " + material + ": cannot read its texture " +

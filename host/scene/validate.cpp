@@ -52,6 +52,13 @@ void check_texture(const Material& m, const std::string& path) {
         bad(path + ".texture", t.source + ": " + std::to_string(t.texels.size()) + " texels for " +
                                    std::to_string(t.width) + " x " + std::to_string(t.height));
     }
+    for (size_t i = 0; i < t.texels.size(); ++i)
+        for (int c = 0; c < 4; ++c)
+            if (!(std::fabs(t.texels[i][c]) <= kMaxTexelValue)) {
+                bad(path + ".texture", t.source + ": texel " + std::to_string(i) + " channel " + std::to_string(c) +
+                                           " is " + std::to_string(t.texels[i][c]) +
+                                           "; allowed: finite, at most 65504 in magnitude");
+            }
     for (Wrap w : {t.wrap_s, t.wrap_t})
         if (w != Wrap::Repeat && w != Wrap::ClampToEdge && w != Wrap::MirroredRepeat)
             bad(path + ".texture", "bad wrap mode");

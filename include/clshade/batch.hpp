@@ -31,6 +31,10 @@ struct BatchFrame {
 struct BatchPlan {
     std::vector<BatchJob> jobs;
     std::vector<BatchFrame> frames;
+    // The folder every output must stay in (a jobs file's OUTDIR): a frame whose file
+    // would land outside it, through a symbolic link, is refused when it is written.
+    // Empty: anywhere (the orbit of `clshade render`, whose -o is the user's own path).
+    std::string outdir;
 };
 
 // A pattern with one printf-style frame number (%d, %4d, %04d; %% is a '%') -> a name.
@@ -39,7 +43,9 @@ std::string format_frame(const std::string& pattern, size_t frame);
 // n cameras turning the scene camera's eye about its target around the up axis by
 // `degrees` in all (frame i at degrees * i / n).
 std::vector<Camera> orbit_cameras(const Camera& camera, size_t n, double degrees = 360.0);
-// Read a jobs file; output patterns are relative to outdir, scenes to the jobs file.
+// Read a jobs file; output patterns are relative to outdir and stay inside it (an
+// absolute pattern or one with a ".." is an InputError), scenes are relative to the
+// jobs file.
 BatchPlan load_batch(const std::string& jobs_path, const std::string& outdir);
 // The plan of `clshade render SCENE --orbit N -o PATTERN`.
 BatchPlan orbit_batch(const std::string& scene_path, Scene scene, size_t frames, const std::string& output,

@@ -30,7 +30,7 @@ struct Image8 {
 };
 
 // The 8-bit value of a colour channel: round(clamp(c, 0, 1) * 255), halves rounding up,
-// computed in float exactly as the shade kernel does.
+// computed in float exactly as the shade kernel does (NaN: 0, as there).
 unsigned char to_8bit(float c);
 Image8 to_8bit(const Image& image);
 

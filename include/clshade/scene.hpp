@@ -83,6 +83,10 @@ enum class Wrap { Repeat, ClampToEdge, MirroredRepeat };
 // The largest texture side, and the most texels (float RGBA: 256 MiB) a texture may have.
 constexpr int kMaxTextureSize = 16384;
 constexpr uint64_t kMaxTextureTexels = uint64_t(1) << 24;
+// The largest texel value (a channel's magnitude): the largest half float, the most a
+// half-float EXR holds. Texture files are read with NaN channels as 0 and larger ones
+// clamped to it (with a warning); a scene built in code must keep to it.
+constexpr float kMaxTexelValue = 65504.0f;
 
 // An RGBA image as stored in its file (no sRGB decoding, as OpenGL 2.1's fixed
 // function), float, row-major, row 0 the image's bottom row (t = 0, OpenGL's
