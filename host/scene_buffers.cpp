@@ -53,7 +53,15 @@ void flatten_textures(const std::vector<const Texture*>& table, SceneBuffers& b)
     for (const Texture* t : table) b.textures.push_back(add_texture(*t, b.texels));
 }
 
-std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const Texture*>& table, uint64_t max_texels) {
+std::string TextureBudget::describe() const {
+    const std::string amount =
+        bytes < (uint64_t(1) << 20) ? std::to_string(bytes) + " bytes" : std::to_string(bytes >> 20) + " MiB";
+    return callers ? "texture_memory's " + amount : "the device's " + amount;
+}
+
+std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const Texture*>& table,
+                                      const TextureBudget& budget) {
+    const uint64_t max_texels = budget.bytes / sizeof(cls_float4);
     if (b.texels.size() <= max_texels) return {};
     const size_t n = b.textures.size();
     // The texels of texture i's chain from level d on.
@@ -72,8 +80,10 @@ std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const T
             if (dropped[i] + 1 < t.levels && base > largest) largest = base, pick = i;
         }
         if (pick == n) {
-            throw DeviceError("the scene's " + std::to_string(n) + " textures do not fit the device's " +
-                              std::to_string(max_texels * sizeof(cls_float4)) + " bytes for textures even at 1 x 1");
+            const std::string why = "the scene's " + std::to_string(n) + " textures do not fit " + budget.describe() +
+                                    " for textures even at 1 x 1 (16 bytes a texel)";
+            if (budget.callers) throw InputError("texture_memory: " + why);
+            throw DeviceError(why);
         }
         total -= chain_from(pick, dropped[pick]) - chain_from(pick, dropped[pick] + 1);
         ++dropped[pick];
@@ -88,8 +98,8 @@ std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const T
         if (d > 0) {
             warnings.push_back(table[i]->source + ": texture downscaled from " + std::to_string(t.width) + " x " +
                                std::to_string(t.height) + " to " + std::to_string(std::max(1u, t.width >> d)) + " x " +
-                               std::to_string(std::max(1u, t.height >> d)) + " to fit the device's " +
-                               std::to_string(max_texels * sizeof(cls_float4) >> 20) + " MiB for textures");
+                               std::to_string(std::max(1u, t.height >> d)) + " to fit " + budget.describe() +
+                               " for textures");
         }
         ClsTexture fitted{};
         fitted.width = std::max(1u, t.width >> d);

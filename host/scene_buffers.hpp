@@ -47,11 +47,20 @@ std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint3
                                            std::vector<const Texture*>* textures = nullptr);
 // The texture table's mip chains into b.textures and b.texels (replacing theirs).
 void flatten_textures(const std::vector<const Texture*>& table, SceneBuffers& b);
-// Fit b's textures into max_texels texels: while they do not fit, the texture with the
+// The device memory a scene's texels may take: the caller's (RenderOptions::
+// texture_memory), or the device's largest buffer.
+struct TextureBudget {
+    uint64_t bytes = 0;
+    bool callers = false;
+    std::string describe() const;  // "texture_memory's 1 bytes", "the device's 256 MiB"
+};
+// Fit b's textures into the budget: while they do not fit, the texture with the
 // largest image (the first of equals) loses its level 0, its level 1 (the box-filtered
 // half) becoming its image. Returns one warning per texture downscaled, naming its
-// source in `table`; throws DeviceError if even 1 x 1 images do not fit.
-std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const Texture*>& table, uint64_t max_texels);
+// source in `table`; if even 1 x 1 images do not fit, throws InputError for the
+// caller's budget, DeviceError for the device's.
+std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const Texture*>& table,
+                                      const TextureBudget& budget);
 // The same mesh objects in the same order, drawn by the same parts (then only
 // materials, lights, transforms and the camera can differ, and the geometry on the
 // device can stay).

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# format.sh: apply .clang-format to every C, C++ and OpenCL source git tracks;
-# --check changes nothing and fails, listing the files, if any is not formatted.
+# format.sh: apply .clang-format to every C, C++ and OpenCL source git tracks (without
+# git: every one under the project's folders); --check changes nothing and fails,
+# listing the files, if any is not formatted.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if ! command -v clang-format-14 >/dev/null; then
@@ -9,7 +10,18 @@ if ! command -v clang-format-14 >/dev/null; then
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends clang-format-14
 fi
-mapfile -t files < <(git ls-files '*.c' '*.h' '*.cpp' '*.hpp' '*.cl')
+# The sources git tracks; outside a git checkout (a tarball, or no git), every source
+# under the project's own folders. No file at all is an error, not a pass.
+if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+    mapfile -t files < <(git ls-files '*.c' '*.h' '*.cpp' '*.hpp' '*.cl')
+else
+    mapfile -t files < <(find bench examples host include kernels python tests tools -type f \
+        \( -name '*.c' -o -name '*.h' -o -name '*.cpp' -o -name '*.hpp' -o -name '*.cl' \) | sort)
+fi
+if ((${#files[@]} == 0)); then
+    echo "format: no source file found" >&2
+    exit 1
+fi
 if [ "${1:-}" = "--check" ]; then
     bad=()
     for f in "${files[@]}"; do

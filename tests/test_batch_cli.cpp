@@ -169,6 +169,11 @@ TEST_CASE("batch: shards K/N cover every frame exactly once", "[cli][batch]") {
     CHECK(files(d2 / "out") ==
           std::set<std::string>{"orbit/001.png", "orbit/004.png", "orbit/007.png", "list/0.png", "list/depth0.exr"});
     CHECK(run("batch " + j + " -o " + (d / "out").string() + " --shard 3/3").code == 2);
+    // Numbers past what an unsigned long holds are a bad shard too, not a library's "stoul".
+    Run huge = run("batch " + j + " -o " + (d / "out").string() + " --shard 1/99999999999999999999");
+    INFO(huge.output);
+    CHECK(huge.code == 2);
+    CHECK(huge.output.find("--shard \"1/99999999999999999999\": expected K/N with 0 <= K < N") != std::string::npos);
 }
 
 TEST_CASE("an orbit's first frame equals a plain render of the scene's camera", "[cli][batch]") {

@@ -5,6 +5,7 @@
 // bytes; only clshade's provably dead temporaries are ever removed.
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -209,6 +210,16 @@ TEST_CASE("8-bit conversion is defined for every float: NaN is 0, as the kernels
     const fs::path file = fresh("nan") / "a.png";
     clshade::write_image(file.string(), img);
     CHECK(clshade::to_8bit(clshade::read_image(file.string())).pixels == std::vector<unsigned char>{0, 255, 0, 128});
+}
+
+TEST_CASE("read_image takes only regular files: a FIFO or a device is refused at once", "[io]") {
+    const fs::path fifo = fresh("fifo") / "pipe.png";
+    REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+    CHECK_THROWS_WITH(clshade::read_image(fifo.string()),
+                      Catch::Contains("pipe.png: cannot read image: not a regular file"));
+    CHECK_THROWS_WITH(clshade::read_image("/dev/zero"),
+                      Catch::Contains("/dev/zero: cannot read image: not a regular file"));
+    CHECK_THROWS_WITH(clshade::read_image((fifo.parent_path() / "none.png").string()), Catch::Contains("no such file"));
 }
 
 // OpenImageIO's ~260 libraries are loaded only when an image needs them (a read, or a

@@ -72,8 +72,17 @@ TEST_CASE("textures over the device's texture memory are downscaled a level at a
     plain->upload(s);
     CHECK(plain->upload_warnings().empty());
     CHECK(test::identical(fitted, plain->render()));
-    // Not even 1 x 1 images fit: a DeviceError naming the room.
-    options.texture_memory = sizeof(cls_float4);
-    auto none = test::cl_renderer(options);
-    CHECK_THROWS_WITH(none->upload(s), Catch::Contains("textures do not fit the device's 16 bytes"));
+    // Not even 1 x 1 images fit: an InputError naming the caller's limit, which it is (it
+    // named the device's room before), also below one texel. A failed upload leaves no
+    // scene: uploading it again fails again (it was taken as uploaded before), and there
+    // is nothing to render.
+    for (uint64_t bytes : {uint64_t(sizeof(cls_float4)), uint64_t(1)}) {
+        options.texture_memory = bytes;
+        auto none = test::cl_renderer(options);
+        CHECK_THROWS_AS(none->upload(s), InputError);
+        CHECK_THROWS_WITH(none->upload(s), Catch::Contains("texture_memory: the scene's 2 textures do not fit "
+                                                           "texture_memory's " +
+                                                           std::to_string(bytes) + " bytes for textures"));
+        CHECK_THROWS_AS(none->render(), InputError);
+    }
 }

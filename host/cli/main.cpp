@@ -133,10 +133,11 @@ int run_plan(const clshade::BatchPlan& plan, const std::string& device, bool for
     o.force = force;
     o.views_per_call = size_t(views);
     if (!shard.empty()) {
+        // At most 9 digits each: every such number fits, and a longer one is no shard.
         std::smatch m;
-        if (!std::regex_match(shard, m, std::regex(R"((\d+)/(\d+))")) || std::stoul(m[2]) == 0 ||
+        if (!std::regex_match(shard, m, std::regex(R"((\d{1,9})/(\d{1,9}))")) || std::stoul(m[2]) == 0 ||
             std::stoul(m[1]) >= std::stoul(m[2])) {
-            throw clshade::InputError("--shard \"" + shard + "\": expected K/N with 0 <= K < N");
+            throw clshade::InputError("--shard \"" + shard + "\": expected K/N with 0 <= K < N <= 999999999");
         }
         o.shard = std::stoul(m[1]);
         o.shards = std::stoul(m[2]);

@@ -14,6 +14,7 @@
 #include "io/oiio_module.hpp"
 
 namespace clshade {
+namespace fs = std::filesystem;
 namespace {
 
 std::string lower_extension(const std::string& path) {
@@ -119,7 +120,18 @@ void write_image(const std::string& path, const Image& image) { write_images({en
 void write_image(const std::string& path, const Image8& image) { write_images({encode_image(path, image)}); }
 
 Image read_image(const std::string& path) {
+    // A FIFO or a device would be read (or waited on) for ever.
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+        throw InputError(path +
+                         ": cannot read image: " + (fs::exists(path, ec) ? "not a regular file" : "no such file"));
+    }
     ImageFile in(path, nullptr, 0, "");
+    // The header's size, before anything is allocated (at most 16 GiB of floats).
+    if (uint64_t(in.width) * uint64_t(in.height) * uint64_t(in.channels) > (uint64_t(1) << 32)) {
+        throw InputError(path + ": cannot read image: " + std::to_string(in.width) + " x " + std::to_string(in.height) +
+                         " x " + std::to_string(in.channels) + " values is more than 2^32");
+    }
     Image img(in.width, in.height, in.channels);
     std::string why;
     if (!in.read_image(in.channels, img.pixels.data(), why)) throw InputError(path + ": cannot read image: " + why);

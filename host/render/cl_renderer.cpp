@@ -18,7 +18,7 @@ class ClRenderer final : public Renderer, private detail::DeviceRendering {
           device_(DeviceFacts::of(q_)),
           programs_(q_, opt),
           outputs_(opt.outputs),
-          texture_memory_(opt.texture_memory ? opt.texture_memory : device_.max_buffer),
+          texture_memory_{opt.texture_memory ? opt.texture_memory : device_.max_buffer, opt.texture_memory != 0},
           drawer_(q_, scene_.arrays(), device_),
           chained_(drawer_, q_),
           async_(drawer_, chained_, q_) {}
@@ -87,7 +87,7 @@ class ClRenderer final : public Renderer, private detail::DeviceRendering {
     DeviceFacts device_;
     ProgramVariants programs_;
     Outputs outputs_;
-    uint64_t texture_memory_;  // bytes for the texel array
+    TextureBudget texture_memory_;  // for the texel array
     UploadedScene scene_;
     ViewDrawer drawer_;
     ChainedBatches chained_;

@@ -7,7 +7,8 @@
 
 namespace clshade {
 
-bool UploadedScene::upload(const Scene& scene, Queue& q, ProgramVariants& programs, uint64_t texture_memory) {
+bool UploadedScene::upload(const Scene& scene, Queue& q, ProgramVariants& programs,
+                           const TextureBudget& texture_memory) {
     device_geometry_.clear();  // the caller's device geometry ends here
     const bool keep_geometry = same_meshes(scene_, scene);
     std::vector<const Texture*> before, after;
@@ -19,25 +20,34 @@ bool UploadedScene::upload(const Scene& scene, Queue& q, ProgramVariants& progra
     cl_guard([&] { pipe = &programs.get(textures); });  // built (or loaded) when first needed
     const bool keep_textures = keep_geometry && before == after;
     scene_ = scene;
-    if (keep_geometry) {
-        buffers_.materials = std::move(materials);
-        if (!keep_textures) flatten_textures(after, buffers_);
-    } else {
-        buffers_ = flatten_scene(scene_);
+    try {
+        if (keep_geometry) {
+            buffers_.materials = std::move(materials);
+            if (!keep_textures) flatten_textures(after, buffers_);
+        } else {
+            buffers_ = flatten_scene(scene_);
+        }
+        if (!keep_textures) warnings_ = fit_textures(buffers_, after, texture_memory);
+        cl_guard([&] {
+            if (!keep_geometry) {
+                write_array(q, arrays_.vertices, buffers_.vertices, CL_TRUE);
+                write_array(q, arrays_.vertex_attrs, buffers_.vertex_attrs, CL_TRUE);
+                write_array(q, arrays_.triangles, buffers_.triangles, CL_TRUE);
+            }
+            if (!keep_textures) {
+                write_array(q, arrays_.textures, buffers_.textures, CL_TRUE);
+                write_array(q, arrays_.texels, buffers_.texels, CL_TRUE);
+            }
+            write_array(q, arrays_.materials, buffers_.materials, CL_TRUE);
+        });
+    } catch (...) {
+        // A scene that did not reach the device is not there: the next upload starts afresh.
+        scene_ = Scene{};
+        buffers_ = SceneBuffers{};
+        pipeline_ = nullptr;
+        uploaded_ = false;
+        throw;
     }
-    if (!keep_textures) warnings_ = fit_textures(buffers_, after, texture_memory / sizeof(cls_float4));
-    cl_guard([&] {
-        if (!keep_geometry) {
-            write_array(q, arrays_.vertices, buffers_.vertices, CL_TRUE);
-            write_array(q, arrays_.vertex_attrs, buffers_.vertex_attrs, CL_TRUE);
-            write_array(q, arrays_.triangles, buffers_.triangles, CL_TRUE);
-        }
-        if (!keep_textures) {
-            write_array(q, arrays_.textures, buffers_.textures, CL_TRUE);
-            write_array(q, arrays_.texels, buffers_.texels, CL_TRUE);
-        }
-        write_array(q, arrays_.materials, buffers_.materials, CL_TRUE);
-    });
     pipeline_ = pipe;
     uploaded_ = true;
     return !keep_geometry;

@@ -15,9 +15,9 @@ class UploadedScene {
   public:
     // Upload `scene` (validated) on q: the same meshes again send only the materials, and
     // the textures if they changed (compared while both scenes hold theirs); textures
-    // are fitted into texture_memory bytes. Ends every device geometry binding. Returns
+    // are fitted into the texture budget. Ends every device geometry binding. Returns
     // whether the geometry is new.
-    bool upload(const Scene& scene, Queue& q, ProgramVariants& programs, uint64_t texture_memory);
+    bool upload(const Scene& scene, Queue& q, ProgramVariants& programs, const TextureBudget& texture_memory);
     // Take scene object `object`'s vertices from the caller's buffers on `context`.
     void bind_geometry(size_t object, const DeviceGeometry& g, cl_context context);
     // A view's inputs, with `outputs` and the device geometry bound now. InputError
