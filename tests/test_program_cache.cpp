@@ -1,7 +1,8 @@
 // test_program_cache.cpp [cl]: compiled programs kept between processes
 // (host/cl/program_cache.hpp). warmup() stores the program; a renderer on a new
 // context loads it instead of compiling, and draws the same bits; an entry that is
-// truncated, of another identity or refused by the driver is never used; concurrent
+// truncated, of another identity or variant, refused by the driver, or writable by
+// others (or in a folder that is) is never used; concurrent
 // writers leave one sound entry; a cache that is off or cannot be written costs nothing
 // but the compile.
 #include <algorithm>
@@ -157,6 +158,35 @@ TEST_CASE("a cache entry that is damaged, foreign or refused is not used", "[cl]
     SECTION("a sound entry whose binary the driver refuses") {
         write_bytes(file, clshade::program_cache_file(entry, std::vector<unsigned char>(4096, 0x5a)));
         CHECK(clshade::load_program_binary(entry));
+    }
+    SECTION("the other variant's binary under this identity (it rendered without textures)") {
+        FreshProgram untextured(false);
+        REQUIRE(untextured.from_cache());
+        write_bytes(file, clshade::program_cache_file(entry, untextured.program->getInfo<CL_PROGRAM_BINARIES>().at(0)));
+        CHECK(clshade::load_program_binary(entry));  // sound as a file: the variant is checked once built
+    }
+    SECTION("the identity changed with the checksum of the binary alone recomputed") {
+        // The checksum covers the identity too: a header edited after the fact is caught.
+        std::string text(sound.begin(), sound.end());
+        std::string edited = entry.identity;
+        edited[edited.find("-DCLS_TEXTURES=1") + 15] = '0';
+        text.replace(text.find(entry.identity), edited.size(), edited);
+        write_bytes(file, std::vector<unsigned char>(text.begin(), text.end()));
+        CHECK_FALSE(clshade::load_program_binary({file.string(), edited}));
+    }
+    SECTION("an entry, or the folder, that others may write") {
+        fs::permissions(file, fs::perms::group_write | fs::perms::others_write, fs::perm_options::add);
+        CHECK_FALSE(clshade::load_program_binary(entry));
+        fs::permissions(file, fs::perms::group_write | fs::perms::others_write, fs::perm_options::remove);
+        CHECK(clshade::load_program_binary(entry));
+        fs::permissions(warmed.cache.dir, fs::perms::others_write, fs::perm_options::add);
+        CHECK(clshade::program_cache_refusal(warmed.cache.dir.string()).find("may be written by others (mode 0702)") !=
+              std::string::npos);
+        CHECK(clshade::program_cache_entry(warmed.program.device, "source", "").path.empty());  // the cache is off
+        const clshade::WarmupResult off = clshade::warmup("cpu");
+        CHECK(off.cache_dir.empty());
+        CHECK(off.cache_off.find("may be written by others") != std::string::npos);
+        // (and the program below is built from source, with the folder left so)
     }
     FreshProgram p;
     CHECK_FALSE(p.from_cache());  // built from source instead

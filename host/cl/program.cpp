@@ -78,6 +78,7 @@ namespace {
 // The kernel source and build options for a device, and where the source came from.
 struct ProgramSource {
     std::string text, options, origin;
+    std::string variant;  // the kernel that names the variant (kernels/clshade.cl)
 };
 
 bool is_pocl(const cl::Device& device) {
@@ -118,7 +119,10 @@ ProgramSource program_source(const cl::Device& device, const ProgramOptions& o) 
         source = ss.str();
         options += " -I " + std::string(dir);
     }
-    return ProgramSource{source, options, origin};
+    const std::string variant = "cls_variant_target" + std::to_string(int(o.cpu_target)) + "_lanes" +
+                                std::to_string(o.lanes) + "_rows" + std::to_string(o.raster_rows) + "_textures" +
+                                std::to_string(int(o.textures));
+    return ProgramSource{source, options, origin, variant};
 }
 
 cl::Program build_from_source(const cl::Context& context, const cl::Device& device, const ProgramSource& src) {
@@ -149,6 +153,9 @@ std::optional<cl::Program> build_from_binary(const cl::Context& context, const c
         std::vector<cl_int> status;
         cl::Program program(context, {device}, cl::Program::Binaries{*binary}, &status);
         program.build(std::vector<cl::Device>{device}, src.options.c_str());
+        // A binary of another variant (under this one's identity) is not this program.
+        const std::string names = ";" + program.getInfo<CL_PROGRAM_KERNEL_NAMES>() + ";";
+        if (names.find(";" + src.variant + ";") == std::string::npos) return std::nullopt;
         return program;
     } catch (const cl::Error&) {
         return std::nullopt;  // refused (another driver build, a damaged binary): from source

@@ -1,11 +1,14 @@
 // program_cache.cpp: the compiled-program cache (program_cache.hpp).
 //
 // An entry file is
-//   "clshade program binary 1\n"
+//   "clshade program binary 2\n"
 //   "identity <bytes>\n" <identity>
-//   "binary <bytes> <checksum, 32 hex digits>\n" <binary>
+//   "binary <bytes> <checksum of identity and binary, 32 hex digits>\n" <binary>
 // and is used only if every part reads back and matches.
 #include "cl/program_cache.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -18,7 +21,7 @@
 namespace clshade {
 namespace {
 
-const char kMagic[] = "clshade program binary 1\n";
+const char kMagic[] = "clshade program binary 2\n";
 
 // FNV-1a, 128 bits.
 std::string hash128(const std::string& bytes) {
@@ -37,7 +40,28 @@ std::string env(const char* name, bool* set = nullptr) {
     return v ? v : "";
 }
 
+// Is the file or folder this user's, and writable by no one else? Why not, if not.
+std::string not_own(const struct stat& st, const std::string& what) {
+    if (st.st_uid != geteuid()) {
+        return what + " belongs to user " + std::to_string(st.st_uid) + ", not to this one (" +
+               std::to_string(geteuid()) + ")";
+    }
+    if (st.st_mode & (S_IWGRP | S_IWOTH)) {
+        char mode[8];
+        std::snprintf(mode, sizeof mode, "%04o", unsigned(st.st_mode & 07777));
+        return what + " may be written by others (mode " + mode + ")";
+    }
+    return "";
+}
+
 }  // namespace
+
+std::string program_cache_refusal(const std::string& dir) {
+    struct stat st;
+    if (stat(dir.c_str(), &st) != 0) return "";  // made (0700) when the first entry is kept
+    if (!S_ISDIR(st.st_mode)) return dir + " is not a folder";
+    return not_own(st, dir);
+}
 
 std::string program_cache_dir() {
     // Kernels read from CLSHADE_KERNEL_DIR: their includes are not part of the source
@@ -60,7 +84,7 @@ ProgramCacheEntry program_cache_entry(const cl::Device& device, const std::strin
                            device.getInfo<CL_DRIVER_VERSION>() + "\n" + "options " + options + "\n" + "source " +
                            hash128(source) + " " + std::to_string(source.size()) + "\n";
     const std::string dir = program_cache_dir();
-    if (dir.empty()) return {"", identity};
+    if (dir.empty() || !program_cache_refusal(dir).empty()) return {"", identity};
     return {dir + "/" + hash128(identity) + ".clbin", identity};
 }
 
@@ -68,6 +92,8 @@ std::optional<std::vector<unsigned char>> load_program_binary(const ProgramCache
     if (entry.path.empty()) return std::nullopt;
     std::error_code ec;
     if (!std::filesystem::is_regular_file(entry.path, ec)) return std::nullopt;  // not a FIFO, a folder, ...
+    struct stat st;
+    if (stat(entry.path.c_str(), &st) != 0 || !not_own(st, entry.path).empty()) return std::nullopt;
     std::ifstream in(entry.path, std::ios::binary);
     if (!in) return std::nullopt;
     std::string magic(sizeof kMagic - 1, '\0'), word, checksum;
@@ -85,7 +111,7 @@ std::optional<std::vector<unsigned char>> load_program_binary(const ProgramCache
     if (ec || at > file_size || file_size - at != binary_bytes) return std::nullopt;
     std::vector<unsigned char> binary(binary_bytes);
     if (!in.read(reinterpret_cast<char*>(binary.data()), binary.size())) return std::nullopt;
-    if (hash128(std::string(binary.begin(), binary.end())) != checksum) return std::nullopt;
+    if (hash128(identity + std::string(binary.begin(), binary.end())) != checksum) return std::nullopt;
     return binary;
 }
 
@@ -93,8 +119,8 @@ std::vector<unsigned char> program_cache_file(const ProgramCacheEntry& entry,
                                               const std::vector<unsigned char>& binary) {
     std::ostringstream head;
     head << kMagic << "identity " << entry.identity.size() << "\n"
-         << entry.identity << "binary " << binary.size() << " " << hash128(std::string(binary.begin(), binary.end()))
-         << "\n";
+         << entry.identity << "binary " << binary.size() << " "
+         << hash128(entry.identity + std::string(binary.begin(), binary.end())) << "\n";
     const std::string h = head.str();
     std::vector<unsigned char> bytes(h.begin(), h.end());
     bytes.insert(bytes.end(), binary.begin(), binary.end());
@@ -107,8 +133,12 @@ bool store_program_binary(const ProgramCacheEntry& entry, const cl::Program& pro
         std::vector<std::vector<unsigned char>> binaries = program.getInfo<CL_PROGRAM_BINARIES>();
         if (binaries.size() != 1 || binaries[0].empty()) return false;
         const std::vector<unsigned char> bytes = program_cache_file(entry, binaries[0]);
-        std::filesystem::create_directories(std::filesystem::path(entry.path).parent_path());
-        write_files_atomically({FileBytes{entry.path, &bytes}});
+        const std::filesystem::path dir = std::filesystem::path(entry.path).parent_path();
+        if (std::filesystem::create_directories(dir))
+            std::filesystem::permissions(dir, std::filesystem::perms::owner_all,
+                                         std::filesystem::perm_options::replace);
+        if (!program_cache_refusal(dir.string()).empty()) return false;
+        write_files_atomically({FileBytes{entry.path, &bytes, 0600}});
         return true;
     } catch (const std::exception&) {
         return false;  // a read-only or full cache folder: build from source next time

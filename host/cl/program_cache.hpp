@@ -5,9 +5,15 @@
 // $XDG_CACHE_HOME/clshade, else ~/.cache/clshade; CLSHADE_CACHE_DIR set but empty turns
 // the cache off, and so do kernels read from CLSHADE_KERNEL_DIR. An entry is named by a 128-bit hash of its identity
 // (platform, device, driver and device versions, build options, the kernel source) and holds the identity itself, the
-// binary's length and a checksum, so a colliding, truncated or foreign file is a miss, never a wrong program. Entries
-// are written whole or not at all (a temporary renamed into place), so concurrent processes may fill one folder; the
-// last writer wins with an equal entry. A binary the driver refuses is rebuilt from source.
+// binary's length and a checksum over both, so a colliding, truncated, damaged or foreign file is a miss, never a
+// wrong program. Entries are written whole or not at all (a temporary renamed into place), so concurrent processes
+// may fill one folder; the last writer wins with an equal entry. A binary the driver refuses, or one that holds
+// another variant than its identity says (program.cpp checks the variant's kernel name), is rebuilt from source.
+//
+// A binary is native code the process runs, and a checksum keeps out damage, not a
+// writer: so the folder is used only if it is this user's own and no one else may
+// write to it (as ssh treats ~/.ssh), and each entry only if it is this user's and
+// writable by no one else; the folder is made 0700 and the entries 0600.
 #pragma once
 
 #include <optional>
@@ -26,6 +32,9 @@ struct ProgramCacheEntry {
 
 // The cache folder ("" when off).
 std::string program_cache_dir();
+// Why the cache folder may not be used ("" when it may, or when it does not exist yet):
+// not a folder, another user's, or writable by others.
+std::string program_cache_refusal(const std::string& dir);
 
 // The entry for `source` built with `options` for `device`.
 ProgramCacheEntry program_cache_entry(const cl::Device& device, const std::string& source, const std::string& options);

@@ -48,9 +48,7 @@ void warn(bool strict, const std::string& what) {
 int cmd_warmup(const std::string& device) {
     const clshade::WarmupResult w = clshade::warmup(device);
     if (w.cache_dir.empty()) {
-        std::fprintf(stderr,
-                     "clshade: warning: the program cache is off (CLSHADE_CACHE_DIR is empty, or the kernels come "
-                     "from CLSHADE_KERNEL_DIR)\n");
+        std::fprintf(stderr, "clshade: warning: the program cache is off (%s)\n", w.cache_off.c_str());
         return 0;
     }
     if (!w.stored) throw clshade::Error("warmup: could not write the program cache in " + w.cache_dir);

@@ -90,8 +90,9 @@ bool running(long long pid) {
 }
 
 // Write the bytes to a new file and flush them to disk; every result is checked.
-void write_and_sync(const std::string& tmp, const std::string& target, const std::vector<unsigned char>& bytes) {
-    int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+void write_and_sync(const std::string& tmp, const std::string& target, const std::vector<unsigned char>& bytes,
+                    unsigned mode) {
+    int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
     if (fd < 0) fail(target, "cannot create a temporary file beside it", errno);
     size_t done = 0;
     while (done < bytes.size()) {
@@ -151,7 +152,7 @@ void write_files_atomically(const std::vector<FileBytes>& files) {
     try {
         for (const FileBytes& f : files) {
             std::string tmp = temporary_path(f.path);
-            write_and_sync(tmp, f.path, *f.bytes);
+            write_and_sync(tmp, f.path, *f.bytes, f.mode);
             temporaries.push_back(tmp);
         }
         for (size_t i = 0; i < files.size(); ++i) {

@@ -19,6 +19,7 @@ namespace clshade {
 struct FileBytes {
     std::string path;
     const std::vector<unsigned char>* bytes = nullptr;
+    unsigned mode = 0666;  // the new file's permissions, less the umask
 };
 
 // Write every file, all or none: all temporaries are written and flushed before the

@@ -70,7 +70,14 @@ WarmupResult warmup(const std::string& device, const RenderOptions& options) {
             renderer->render();
         });
     }
-    return WarmupResult{renderer->device_name(), program_cache_dir(), cl->store_binaries()};
+    WarmupResult result{renderer->device_name(), program_cache_dir(), cl->store_binaries(), ""};
+    if (result.cache_dir.empty()) {
+        result.cache_off = "CLSHADE_CACHE_DIR is empty, or the kernels come from CLSHADE_KERNEL_DIR";
+    } else if (std::string why = program_cache_refusal(result.cache_dir); !why.empty()) {
+        result.cache_off = "the cache folder " + why + "; it is not used";
+        result.cache_dir.clear();
+    }
+    return result;
 }
 
 }  // namespace clshade

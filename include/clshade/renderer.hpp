@@ -183,6 +183,7 @@ struct WarmupResult {
     std::string device;     // the device's description
     std::string cache_dir;  // where the programs went ("" when the cache is off)
     bool stored = false;    // both programs' binaries were written
+    std::string cache_off;  // why the cache is off ("" when it is on)
 };
 WarmupResult warmup(const std::string& device = "", const RenderOptions& options = {});
 
