@@ -60,6 +60,15 @@ TEST_CASE("the framed camera in closed form", "[scene][framing]") {
     up.elevation = 90.0f;
     CHECK_THROWS_AS(frame_camera(s, up), InputError);
     CHECK_THROWS_AS(frame_camera(Scene{}), InputError);
+    // A framing that float cannot hold is the framing's error, not the camera's (it was
+    // "camera.far: 4.009e+32 must be ... greater than near" for a camera no one gave).
+    Framing narrow;
+    narrow.fovy = 1e-30f;
+    CHECK_THROWS_WITH(frame_camera(s, narrow), Catch::StartsWith("fovy: 1e-30 is too narrow to frame the scene"));
+    Scene huge = s;
+    huge.objects[0].world_from_object = glm::scale(glm::mat4(1.0f), glm::vec3(1e38f));
+    CHECK_THROWS_WITH(frame_camera(huge), Catch::StartsWith("nothing to frame in float") &&
+                                              Catch::Contains("the scene's coordinates are too large"));
 }
 
 TEST_CASE("the scene file's camera.frame is frame_camera on the loaded objects", "[scene][framing]") {

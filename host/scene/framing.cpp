@@ -64,6 +64,17 @@ Camera frame_camera(const Scene& scene, const Framing& f) {
     c.fovy = f.fovy;
     c.far = float(distance + r);
     c.near = float(std::max(distance - r, 1e-4 * (distance + r)));
+    // What float cannot hold is the framing's doing, not a camera the user gave.
+    auto finite3 = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    const bool finite = std::isfinite(c.far) && finite3(c.eye) && finite3(c.target);
+    if (!finite || !(c.far > c.near)) {
+        const std::string where = "the framed camera would stand " + num(distance) +
+                                  " from the scene's centre (its bounding radius " + num(r) + ")";
+        if (!finite)
+            throw InputError("nothing to frame in float: " + where + " (the scene's coordinates are too large)");
+        throw InputError("fovy: " + num(f.fovy) + " is too narrow to frame the scene: " + where +
+                         ", too far for float depth to tell near from far");
+    }
     if (glm::length(c.target - c.eye) == 0.0f)
         throw InputError("eye: equals the target; the view direction is undefined");
     if (glm::length(glm::cross(c.target - c.eye, c.up)) == 0.0f) {

@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -55,6 +56,13 @@ T value_named(const std::string& s, const std::pair<const char*, T> (&names)[N],
 nlohmann::json parse_json(const std::string& text, const std::string& name);
 
 // A path's extension in lower case, with its dot (".ply"; "" for none).
+// A number as a message shows it (the shortest of %g's forms).
+inline std::string num(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
 inline std::string lower_extension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = char(std::tolower((unsigned char)c));

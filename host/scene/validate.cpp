@@ -17,12 +17,6 @@ namespace {
 
 [[noreturn]] void bad(const std::string& path, const std::string& what) { throw InputError(path + ": " + what); }
 
-std::string num(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
 template <int N>
 void finite(const glm::vec<N, float>& v, const std::string& path) {
     for (int i = 0; i < N; ++i) {
