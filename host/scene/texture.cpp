@@ -126,8 +126,8 @@ std::shared_ptr<Texture> decode(const std::string& name, const std::string* byte
             t->texels[size_t(y) * out_w + x] = c;
         }
     }
-    if (const size_t n = clamp_texels(*t)) {
-        changes += (changes.empty() ? "" : "; ") + std::to_string(n) +
+    if (const size_t clamped = clamp_texels(*t)) {
+        changes += (changes.empty() ? "" : "; ") + std::to_string(clamped) +
                    " texel channels were NaN (read as 0) or beyond +-65504 (clamped to it)";
     }
     return t;
