@@ -1,5 +1,5 @@
 // test_texture_files.cpp: textures from model files: UV set 0 and the image's rows in
-// OpenGL's order (t = 0 the bottom row); a missing, unreadable or out-of-folder texture
+// OpenGL's order (t = 0 the bottom row); a missing, unreadable, empty or out-of-folder texture
 // and a texture on a mesh without texture coordinates are warnings, naming the file and
 // the material, and the part renders untextured; glTF's alpha modes; the textured
 // models of assimp-testmodels (files next to the model and embedded); float texels
@@ -159,6 +159,32 @@ TEST_CASE("a float texture's NaN, infinite and huge texels are clamped, with a w
     mesh->parts[0].material.texture = texture;
     s.objects[0].mesh = mesh;
     CHECK_THROWS_WITH(cl->upload(s), Catch::Contains("texel 1 channel 1 is nan"));
+}
+
+TEST_CASE("a texture with no image (an empty data: URI) is a warning", "[textures][scene]") {
+    // A glTF quad with texture coordinates whose base colour texture is "data:image/png;base64,".
+    fs::path d = dir("empty-data-uri");
+    write(d / "quad.gltf",
+          R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+        "materials": [{"name": "skin", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+        "textures": [{"source": 0}], "images": [{"uri": "data:image/png;base64,"}],
+        "buffers": [{"byteLength": 92, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAACAPwAAgD8AAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAgD8AAIA/AAAAAAAAgD8AAAEAAgAAAAIAAwA="}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                        {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                      {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                      {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})");
+    Mesh m = load_mesh((d / "quad.gltf").string());
+    REQUIRE(m.parts.size() == 1);
+    CHECK(!m.parts[0].material.texture);
+    CHECK(has_warning(m.warnings, {"quad.gltf", "\"skin\"", "has no image", "untextured"}));
+    // And --strict makes it an error, as every texture warning.
+    test::CliRun r = test::run_cli("render \"" + (d / "quad.gltf").string() + "\" -o \"" + (d / "out.png").string() +
+                                   "\" --device reference --strict");
+    INFO(r.output);
+    CHECK(r.code == 2);
+    CHECK_FALSE(fs::exists(d / "out.png"));
 }
 
 TEST_CASE("a texture named in another case than its file is found, if only one matches", "[textures][scene]") {

@@ -142,7 +142,11 @@ TextureRef texture_ref(const aiScene* scene, unsigned index, std::vector<Embedde
     aiTextureType type =
         a->GetTextureCount(aiTextureType_BASE_COLOR) ? aiTextureType_BASE_COLOR : aiTextureType_DIFFUSE;
     aiString path;
-    if (a->GetTexture(type, 0, &path) != AI_SUCCESS || path.length == 0) return r;
+    if (a->GetTexture(type, 0, &path) != AI_SUCCESS) return r;
+    if (path.length == 0) {  // named, but no image came with it (an empty data: URI)
+        r.embedded = kEmbeddedEmpty;
+        return r;
+    }
     r.path = std::string(path.C_Str(), std::min<size_t>(path.length, 4096));
     int u = aiTextureMapMode_Wrap, v = aiTextureMapMode_Wrap;
     a->Get(AI_MATKEY_MAPPINGMODE_U(type, 0), u);

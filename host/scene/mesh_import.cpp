@@ -369,7 +369,7 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
         next += r.vertex_count;
         mesh.parts.push_back(r.part());
         imported.textures.emplace_back();
-        if (!r.texture(text, at, imported.textures.back()) || r.embedded < kEmbeddedTooLarge ||
+        if (!r.texture(text, at, imported.textures.back()) || r.embedded < kEmbeddedEmpty ||
             r.embedded >= int64_t(h.embedded)) {
             throw InputError(path + ": the mesh importer failed on this file (bad parts)");
         }

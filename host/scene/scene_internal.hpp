@@ -69,14 +69,16 @@ inline std::string lower_extension(const std::string& path) {
     return ext;
 }
 
-// TextureRef::embedded for an embedded image over the texture limits (not sent).
+// TextureRef::embedded for an embedded image over the texture limits (not sent), and for
+// a texture the material names without any image (glTF's empty data: URI).
 constexpr int32_t kEmbeddedTooLarge = -2;
+constexpr int32_t kEmbeddedEmpty = -3;
 
 // A part's base colour texture as the file names it: the child finds it, the parent
 // reads it (texture.cpp).
 struct TextureRef {
     std::string path;       // as the file spells it; "" for none
-    int32_t embedded = -1;  // an image in ImportedMesh::embedded, -1 a file, kEmbeddedTooLarge
+    int32_t embedded = -1;  // an image in ImportedMesh::embedded, -1 a file, kEmbeddedTooLarge, kEmbeddedEmpty
     Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
     bool blend = false;    // glTF's alpha mode BLEND (rendered opaque)
     bool has_uvs = false;  // the part has texture coordinates

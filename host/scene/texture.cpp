@@ -199,6 +199,11 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
         const std::string material = "material " + quote(r.material);
         if (r.blend && blend.find(quote(r.material)) == std::string::npos)
             blend += (blend.empty() ? "" : ", ") + quote(r.material);
+        if (r.embedded == kEmbeddedEmpty) {
+            mesh.warnings.push_back(model + ": " + material +
+                                    ": its texture has no image (an empty data: URI); it renders untextured");
+            continue;
+        }
         if (r.path.empty()) continue;
         if (!r.has_uvs) {
             mesh.warnings.push_back(model + ": " + material + " has the texture " + quote_path(r.path) +
