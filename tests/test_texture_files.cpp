@@ -9,6 +9,7 @@
 #include <limits>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "helpers.hpp"
 
@@ -96,6 +97,22 @@ TEST_CASE("a missing or unreadable texture is a warning naming file and material
     Mesh wide = load_mesh(obj_quad(d, "wide.ppm"));
     CHECK(!wide.parts[0].material.texture);
     CHECK(has_warning(wide.warnings, {(d / "wide.ppm").string(), "\"skin\"", "16385 x 1", "at most 16384"}));
+}
+
+TEST_CASE("a JPEG cut short is a warning, as a cut PNG is, not a texture half grey", "[textures][scene]") {
+    fs::path d = dir("cut-jpeg");
+    Image img(64, 64, 3);
+    for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float((i * 37) % 256) / 255.0f;
+    write_image((d / "whole.jpg").string(), img);
+    std::ifstream in(d / "whole.jpg", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    write(d / "half.jpg", bytes.substr(0, bytes.size() / 2));
+    Mesh whole = load_mesh(obj_quad(d, "whole.jpg"));
+    CHECK(whole.parts[0].material.texture);
+    CHECK(whole.warnings.empty());
+    Mesh half = load_mesh(obj_quad(d, "half.jpg"));
+    CHECK(!half.parts[0].material.texture);
+    CHECK(has_warning(half.warnings, {(d / "half.jpg").string(), "\"skin\"", "cut short", "untextured"}));
 }
 
 TEST_CASE("a texture over the size limits is read downscaled, with a warning", "[textures][scene]") {

@@ -10,6 +10,8 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <tuple>
 
@@ -71,10 +73,32 @@ size_t clamp_texels(Texture& t) {
     return changed;
 }
 
+// A JPEG (FF D8 FF) cut short: no end-of-image marker (FF D9) after its first scan
+// (FF DA). In the entropy-coded data every FF is followed by 00 or a restart marker, so
+// FF D9 there is the real end. libjpeg reads such a file with the missing part grey and
+// only a warning, which OpenImageIO does not pass on; a cut PNG fails to read.
+bool truncated_jpeg(const std::string& b) {
+    if (b.compare(0, 3, "\xFF\xD8\xFF") != 0) return false;
+    const size_t scan = b.find("\xFF\xDA", 2);
+    return scan == std::string::npos || b.find("\xFF\xD9", scan + 2) == std::string::npos;
+}
+
+// The same of a file (read whole only if it starts as a JPEG).
+bool truncated_jpeg_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(3, '\0');
+    if (!in.read(head.data(), 3) || head != "\xFF\xD8\xFF") return false;
+    return truncated_jpeg(head + std::string(std::istreambuf_iterator<char>(in), {}));
+}
+
 // The file image reader: null and `why` set if the image cannot be used; `changes` says
 // what was changed on the way (read smaller, being too large; texels clamped).
 std::shared_ptr<Texture> decode(const std::string& name, const std::string* bytes, std::string& why,
                                 std::string& changes, const std::string& format = "") {
+    if (bytes ? truncated_jpeg(*bytes) : truncated_jpeg_file(name)) {
+        why = "the JPEG is cut short (no end-of-image marker after its image data)";
+        return nullptr;
+    }
     ImageFile in(name, bytes ? bytes->data() : nullptr, bytes ? bytes->size() : 0, format, &why);
     if (!in) return nullptr;
     const int w = in.width, h = in.height, n = in.channels;
