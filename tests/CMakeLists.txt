@@ -33,7 +33,8 @@ add_executable(clshade_tests
   test_textures_filtering.cpp
   test_textures_shading.cpp
   test_textures_upload.cpp
-  test_texture_files.cpp)
+  test_texture_files.cpp
+  test_texture_decode.cpp)
 target_link_libraries(clshade_tests PRIVATE clshade_internal Catch2::Catch2)
 target_compile_options(clshade_tests PRIVATE -ffp-contract=off)
 target_compile_definitions(clshade_tests PRIVATE

@@ -67,8 +67,57 @@ TEST_CASE("the framed camera in closed form", "[scene][framing]") {
     CHECK_THROWS_WITH(frame_camera(s, narrow), Catch::StartsWith("fovy: 1e-30 is too narrow to frame the scene"));
     Scene huge = s;
     huge.objects[0].world_from_object = glm::scale(glm::mat4(1.0f), glm::vec3(1e38f));
-    CHECK_THROWS_WITH(frame_camera(huge), Catch::StartsWith("nothing to frame in float") &&
-                                              Catch::Contains("the scene's coordinates are too large"));
+    CHECK_THROWS_WITH(frame_camera(huge), Catch::StartsWith("objects[0].mesh: ") &&
+                                              Catch::Contains("clshade renders coordinates within +-1e+18"));
+}
+
+TEST_CASE("coordinates up to 1e18 render as small ones do, and larger ones are refused", "[cl][framing]") {
+    // A sphere framed at scale 1 and at 7e17 (its vertices out to 9e17), off the origin: the
+    // same image. At 1e19,
+    // float's squared lengths overflow (Gouraud and Phong came out nearly black, and the
+    // reference disagreed with the kernels): refused, naming the mesh, before framing
+    // and in validation.
+    RenderOptions options;
+    options.outputs.depth = false;
+    auto r = test::cl_renderer(options);
+    REQUIRE_CL(r);
+    auto image_at = [&](float scale, Shading shading) {
+        Scene s;
+        s.image.width = s.image.height = 64;
+        s.lights = default_lights();
+        s.shading = shading;
+        Object o;
+        o.mesh = std::make_shared<Mesh>(make_sphere(1.0f, 24, 12));
+        o.world_from_object = glm::scale(glm::mat4(1.0f), glm::vec3(scale)) *
+                              glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, -0.2f, 0.1f));
+        s.objects.push_back(o);
+        s.camera = frame_camera(s);
+        r->upload(s);
+        return r->render().colour;
+    };
+    for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        const Image small = image_at(1.0f, shading), large = image_at(7e17f, shading);
+        double worst = 0;
+        for (size_t i = 0; i < small.pixels.size(); ++i)
+            worst = std::max(worst, double(std::fabs(small.pixels[i] - large.pixels[i])));
+        INFO("shading " << int(shading) << ": largest difference " << worst);
+        CHECK(worst <= 2e-3);
+    }
+    CHECK_THROWS_WITH(image_at(1e19f, Shading::Phong),
+                      Catch::Contains("(world space, component ") &&
+                          Catch::Contains("); clshade renders coordinates within +-1e+18"));
+    Scene s = test::base_scene();
+    s.objects.push_back(test::object(make_sphere(1.0f, 16, 8)));
+    s.objects[0].world_from_object = glm::scale(glm::mat4(1.0f), glm::vec3(2e18f));
+    CHECK_THROWS_WITH(validate_scene(s), Catch::StartsWith("objects[0].mesh: "));
+    s.objects[0].world_from_object = glm::mat4(1.0f);
+    validate_scene(s);
+    s.camera.eye = glm::vec3(0, 0, 1e19f);
+    CHECK_THROWS_WITH(validate_scene(s),
+                      Catch::StartsWith("camera.eye: component 2 is 1e+19; allowed: within +-8e+18"));
+    s.camera.eye = glm::vec3(0, 0, 5);
+    s.lights = {test::point(glm::vec3(9e18f, 0, 0), glm::vec3(1), glm::vec3(1, 0, 0))};
+    CHECK_THROWS_WITH(validate_scene(s), Catch::StartsWith("lights[0].position: component 0 is 9e+18"));
 }
 
 TEST_CASE("the scene file's camera.frame is frame_camera on the loaded objects", "[scene][framing]") {

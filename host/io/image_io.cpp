@@ -6,16 +6,21 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "clshade/errors.hpp"
 #include "clshade/image.hpp"
 #include "io/atomic_write.hpp"
 #include "io/image_codec.hpp"
 #include "io/oiio_module.hpp"
+#include "io/read_formats.hpp"
 
 namespace clshade {
 namespace fs = std::filesystem;
 namespace {
+
+// The largest image file read_image reads.
+constexpr uint64_t kMaxImageFileBytes = uint64_t(4) << 30;
 
 std::string lower_extension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -126,14 +131,24 @@ Image read_image(const std::string& path) {
         throw InputError(path +
                          ": cannot read image: " + (fs::exists(path, ec) ? "not a regular file" : "no such file"));
     }
-    ImageFile in(path, nullptr, 0, "");
+    const uint64_t size = fs::file_size(path, ec);
+    if (ec || size > kMaxImageFileBytes) {
+        throw InputError(path + ": cannot read image: " +
+                         (ec ? ec.message() : "a file of more than " + std::to_string(kMaxImageFileBytes) + " bytes"));
+    }
+    std::string bytes(size_t(size), '\0');
+    std::ifstream file(path, std::ios::binary);
+    if (!file.read(bytes.data(), std::streamsize(size))) throw InputError(path + ": cannot read image: a read failed");
+    std::string why;
+    const ReadFormat* format = readable_format(path, bytes, false, why);
+    if (!format) throw InputError(path + ": cannot read image: " + why);
+    ImageFile in(path, bytes.data(), bytes.size(), format->reader);
     // The header's size, before anything is allocated (at most 16 GiB of floats).
     if (uint64_t(in.width) * uint64_t(in.height) * uint64_t(in.channels) > (uint64_t(1) << 32)) {
         throw InputError(path + ": cannot read image: " + std::to_string(in.width) + " x " + std::to_string(in.height) +
                          " x " + std::to_string(in.channels) + " values is more than 2^32");
     }
     Image img(in.width, in.height, in.channels);
-    std::string why;
     if (!in.read_image(in.channels, img.pixels.data(), why)) throw InputError(path + ": cannot read image: " + why);
     return img;
 }

@@ -54,24 +54,25 @@ OiioReader* open(const std::string& name, const void* bytes, size_t size, const 
     // stored, and read_image must give back what write_image wrote.
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
-    if (bytes) {
-        // In memory: the format's reader, given the proxy before it opens (OpenImageIO
-        // 2.4's ImageInput::open(name, config, proxy) and create(name) look for the file
-        // by name).
-        r->memory = std::make_unique<OIIO::Filesystem::IOMemReader>(const_cast<void*>(bytes), size);
-        r->in = OIIO::ImageInput::create(format);
-        OIIO::ImageSpec opened;
-        if (r->in && !(r->in->set_ioproxy(r->memory.get()) && r->in->open(name, opened, config))) {
-            why = r->in->geterror();
-            r->in.reset();
-        }
-    } else {
-        r->in = OIIO::ImageInput::open(name, &config);
+    // The format's own reader, given the bytes before it opens (OpenImageIO 2.4's
+    // ImageInput::open(name, config, proxy) and create(name) look for the file by name,
+    // and would pick a reader by it).
+    r->memory = std::make_unique<OIIO::Filesystem::IOMemReader>(const_cast<void*>(bytes), size);
+    r->in = OIIO::ImageInput::create(format);
+    if (r->in && r->in->format_name() != format) {
+        why = "OpenImageIO has no " + format + " reader";
+        return nullptr;
+    }
+    OIIO::ImageSpec opened;
+    if (r->in && !(r->in->set_ioproxy(r->memory.get()) && r->in->open(name, opened, config))) {
+        why = r->in->geterror();
+        r->in.reset();
     }
     if (!r->in) {
         if (why.empty()) why = error_or(OIIO::geterror(), "not an image OpenImageIO reads");
         return nullptr;
     }
+    r->in->threads(1);
     return r.release();
 }
 
@@ -100,5 +101,14 @@ const OiioModule kModule{kOiioModuleAbi, encode, open, spec, read_image, read_sc
 }  // namespace clshade
 
 extern "C" __attribute__((visibility("default"))) const clshade::OiioModule* clshade_oiio_module() {
+    // No thread pools, OpenImageIO's or OpenEXR's: textures are decoded in forked
+    // children (texture_child.cpp), where a pool's threads would be missing and a read
+    // waiting on them would hang.
+    static const bool single_threaded = [] {
+        OIIO::attribute("threads", 1);
+        OIIO::attribute("exr_threads", -1);
+        return true;
+    }();
+    (void)single_threaded;
     return &clshade::kModule;
 }

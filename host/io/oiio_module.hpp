@@ -17,7 +17,7 @@ namespace clshade {
 struct OiioReader;  // an open image file, the module's
 
 // Raised whenever the table below changes, so that a stale module is refused.
-constexpr int kOiioModuleAbi = 1;
+constexpr int kOiioModuleAbi = 2;
 
 struct OiioModule {
     int abi;
@@ -25,8 +25,9 @@ struct OiioModule {
     // `channels` written; float or 8-bit) as a file of `format` ("jpg", "exr", ...).
     bool (*encode)(const std::string& format, const std::string& name, int width, int height, int channels, int stride,
                    bool is_float, const void* data, std::vector<unsigned char>& out, std::string& why);
-    // Open the file `name`, or (bytes not null) the `size` bytes of a `format` file in
-    // memory, which must outlive the reader; null and `why` set if it cannot be read.
+    // Open the `size` bytes of a file (`name`, for messages) in memory, which must outlive
+    // the reader, with the reader named `format` (read_formats.hpp) and no other; null
+    // and `why` set if it cannot be read.
     OiioReader* (*open)(const std::string& name, const void* bytes, size_t size, const std::string& format,
                         std::string& why);
     // The image's size, channels and depth (1 for a 2D image).

@@ -39,6 +39,8 @@ Camera frame_camera(const Scene& scene, const Framing& f) {
     if (!(f.fovy > 0.0f && f.fovy < 180.0f)) {
         throw InputError("fovy: " + std::to_string(f.fovy) + " is out of range; allowed: (0, 180) degrees");
     }
+    for (size_t i = 0; i < scene.objects.size(); ++i)
+        check_world_coordinates(scene.objects[i], "objects[" + std::to_string(i) + "].mesh");
     const Bounds b = scene_bounds(scene);
     if (b.empty()) throw InputError("nothing to frame: the scene has no finite vertex");
     // A point or a flat speck still gets a sphere to frame.
@@ -65,15 +67,20 @@ Camera frame_camera(const Scene& scene, const Framing& f) {
     c.far = float(distance + r);
     c.near = float(std::max(distance - r, 1e-4 * (distance + r)));
     // What float cannot hold is the framing's doing, not a camera the user gave.
-    auto finite3 = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
-    const bool finite = std::isfinite(c.far) && finite3(c.eye) && finite3(c.target);
-    if (!finite || !(c.far > c.near)) {
-        const std::string where = "the framed camera would stand " + num(distance) +
-                                  " from the scene's centre (its bounding radius " + num(r) + ")";
-        if (!finite)
-            throw InputError("nothing to frame in float: " + where + " (the scene's coordinates are too large)");
-        throw InputError("fovy: " + num(f.fovy) + " is too narrow to frame the scene: " + where +
-                         ", too far for float depth to tell near from far");
+    auto within = [](const glm::dvec3& v) {
+        return std::fabs(v.x) <= kMaxViewCoordinate && std::fabs(v.y) <= kMaxViewCoordinate &&
+               std::fabs(v.z) <= kMaxViewCoordinate;
+    };
+    for (const auto& [given, name] : {std::make_pair(f.eye, "eye"), std::make_pair(f.target, "target")}) {
+        if (given && !within(glm::dvec3(*given)))
+            throw InputError(std::string(name) + ": lies beyond +-" + num(kMaxViewCoordinate) + ", float's reach");
+    }
+    const bool in_float = std::isfinite(c.far) && within(eye) && within(target);
+    if (!in_float || !(c.far > c.near)) {
+        throw InputError("fovy: " + num(f.fovy) + " is too narrow to frame the scene: the framed camera would stand " +
+                         num(distance) + " from the scene's centre (its bounding radius " + num(r) + "), " +
+                         (in_float ? "too far for float depth to tell near from far"
+                                   : "beyond +-" + num(kMaxViewCoordinate) + ", float's reach"));
     }
     if (glm::length(c.target - c.eye) == 0.0f)
         throw InputError("eye: equals the target; the view direction is undefined");

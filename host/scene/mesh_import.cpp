@@ -1,37 +1,19 @@
 // mesh_import.cpp: mesh files through assimp, isolated. An importer that meets a hostile
 // file may assert, crash, loop forever or take all memory; none of that may reach the
-// caller. So the import (assimp_import.cpp) runs in a child process (fork) with bounded
-// time and address space, and the child sends the flattened mesh back through a pipe;
-// whatever happens to the child becomes an InputError naming the file.
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/resource.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+// caller. So the import (assimp_import.cpp) runs in a child process (child_process.hpp)
+// with bounded time and address space, and the child sends the flattened mesh back
+// through a pipe; whatever happens to the child becomes an InputError naming the file.
+// The textures the mesh names are decoded after it, in children of their own
+// (texture_child.cpp).
 #include <algorithm>
-#include <cerrno>
-#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
+#include "scene/child_process.hpp"
 #include "scene/scene_internal.hpp"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define CLSHADE_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define CLSHADE_ASAN 1
-#endif
-#endif
-#ifdef CLSHADE_ASAN
-#include <sanitizer/common_interface_defs.h>
-#endif
 
 namespace clshade {
 namespace fs = std::filesystem;
@@ -115,44 +97,8 @@ struct EmbeddedRecord {
 // The most bytes of embedded images one import may send.
 constexpr uint64_t kMaxEmbeddedBytes = uint64_t(1) << 30;
 
-// Moves `bytes` bytes at `p` by calls of `step(p, n)` (a read or a write of at most n
-// bytes: how many it moved, 0 at end of file, or -1 with errno), again after EINTR;
-// false if a step fails or ends the file first.
-template <typename Byte, typename Step>
-bool transfer_all(Byte* p, size_t bytes, Step step) {
-    while (bytes) {
-        ssize_t n = step(p, bytes);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return false;
-        p += n;
-        bytes -= size_t(n);
-    }
-    return true;
-}
-
-bool write_all(int fd, const void* data, size_t bytes) {
-    return transfer_all(static_cast<const char*>(data), bytes,
-                        [&](const char* p, size_t n) { return write(fd, p, n); });
-}
-
-[[noreturn]] void child_main(int fd, const std::string& path, const fs::path& root, const MeshOptions& options,
-                             rlim_t memory) {
-    // A fault dies by its own signal, which the parent reports, whatever handlers the
-    // caller's process installed (a runtime's, a fuzzer's).
-    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGSYS}) signal(sig, SIG_DFL);
-#ifdef CLSHADE_ASAN
-    __sanitizer_set_death_callback(nullptr);  // a fuzzer's, which would report the importer's fault as its own
-#endif
-    // The library never prints: the importer's own messages (its assertions) go nowhere.
-    int null = open("/dev/null", O_WRONLY | O_CLOEXEC);
-    if (null >= 0) {
-        dup2(null, STDOUT_FILENO);
-        dup2(null, STDERR_FILENO);
-    }
-    if (memory) {
-        struct rlimit lim = {memory, memory};
-        setrlimit(RLIMIT_AS, &lim);
-    }
+// The child: the import, its answer on `fd`; the exit status.
+int child_main(int fd, const std::string& path, const fs::path& root, const MeshOptions& options) {
     int code = 0;
     try {
         ImportedMesh im = import_mesh(path, root, options);
@@ -182,72 +128,14 @@ bool write_all(int fd, const void* data, size_t bytes) {
         }
         code = ok ? 0 : 3;
     } catch (const std::bad_alloc&) {
-        code = 4;
+        throw;
     } catch (const std::exception& e) {
         std::string what = e.what();
         if (what.size() > 2000) what.resize(2000);
         Header h{'E', what.size(), 0, 0, 0, 0, 0, 0};
         code = write_all(fd, &h, sizeof h) && write_all(fd, what.data(), what.size()) ? 0 : 3;
     }
-    _exit(code);
-}
-
-// Reads the child's answer before a deadline.
-class PipeReader {
-  public:
-    PipeReader(int fd, std::chrono::steady_clock::time_point deadline) : fd_(fd), deadline_(deadline) {}
-    // false at end of file, on a read error or when the deadline passes (timed_out()).
-    bool read(void* data, size_t bytes) {
-        return transfer_all(static_cast<char*>(data), bytes, [&](char* p, size_t n) -> ssize_t {
-            int ms =
-                int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ - std::chrono::steady_clock::now())
-                        .count());
-            if (ms <= 0) {
-                timed_out_ = true;
-                return 0;
-            }
-            struct pollfd pfd = {fd_, POLLIN, 0};
-            int r = poll(&pfd, 1, ms);
-            if (r == 0) timed_out_ = true;
-            if (r <= 0) return r;  // 0: the deadline passed; -1: poll's errno (EINTR: polled again)
-            return ::read(fd_, p, n);
-        });
-    }
-    bool timed_out() const { return timed_out_; }
-
-  private:
-    int fd_;
-    std::chrono::steady_clock::time_point deadline_;
-    bool timed_out_ = false;
-};
-
-template <typename T>
-bool read_vector(PipeReader& in, std::vector<T>& v, uint64_t n) {
-    v.resize(size_t(n));
-    return in.read(v.data(), v.size() * sizeof(T));
-}
-
-// Seconds the import may take: CLSHADE_IMPORT_TIMEOUT, else 30 s + 1 s per MiB.
-double import_seconds(uint64_t file_bytes) {
-    if (const char* env = std::getenv("CLSHADE_IMPORT_TIMEOUT")) {
-        double s = std::atof(env);
-        if (s > 0) return s;
-    }
-    return 30.0 + double(file_bytes) / double(1 << 20);
-}
-
-// The child's address-space limit: CLSHADE_IMPORT_MEMORY_MB, else the machine's physical
-// memory; none under AddressSanitizer, which reserves far more address space than it uses.
-rlim_t import_memory() {
-#ifdef CLSHADE_ASAN
-    return 0;
-#endif
-    if (const char* env = std::getenv("CLSHADE_IMPORT_MEMORY_MB")) {
-        long long mb = std::atoll(env);
-        if (mb > 0) return rlim_t(mb) << 20;
-    }
-    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-    return pages > 0 && page > 0 ? rlim_t(pages) * rlim_t(page) : 0;
+    return code;
 }
 
 // Checks for what the importer cannot survive and that a look at the file settles
@@ -287,28 +175,10 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     if (ec) throw InputError(path + ": cannot open mesh file: " + ec.message());
     with_prefix(path, [&] { precheck(path); });
 
-    int fds[2];
-    if (pipe2(fds, O_CLOEXEC) != 0)
-        throw Error(path + ": cannot start the mesh importer: pipe: " + std::strerror(errno));
     const double seconds = import_seconds(bytes);
-    const rlim_t memory = import_memory();
-    pid_t pid = fork();
-    if (pid < 0) {
-        int err = errno;
-        close(fds[0]);
-        close(fds[1]);
-        throw Error(path + ": cannot start the mesh importer: fork: " + std::strerror(err));
-    }
-    if (pid == 0) {
-        close(fds[0]);
-        child_main(fds[1], path, root, options, memory);
-    }
-    close(fds[1]);
-
+    ChildProcess in(path + ": the mesh importer", import_memory(), seconds,
+                    [&](int fd) { return child_main(fd, path, root, options); });
     // Read the answer, then reap the child (killed first if it overran).
-    PipeReader in(fds[0],
-                  std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                         std::chrono::duration<double>(seconds)));
     Header h{};
     ImportedMesh imported;
     Mesh& mesh = imported.mesh;
@@ -318,9 +188,9 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     if (complete && h.tag == 'M' && h.vertices < 0xFFFFFFFFull && h.triangles <= uint64_t(1) << 34 &&
         h.parts <= h.vertices + 1 && (h.colours == 0 || h.colours == h.vertices) &&
         (h.uvs == 0 || h.uvs == h.vertices) && h.text <= h.parts * (4096 + 256) && h.embedded <= h.parts) {
-        complete = read_vector(in, mesh.positions, h.vertices) && read_vector(in, mesh.normals, h.vertices) &&
-                   read_vector(in, mesh.colours, h.colours) && read_vector(in, mesh.uvs, h.uvs) &&
-                   read_vector(in, mesh.triangles, h.triangles) && read_vector(in, parts, h.parts);
+        complete = in.read_vector(mesh.positions, h.vertices) && in.read_vector(mesh.normals, h.vertices) &&
+                   in.read_vector(mesh.colours, h.colours) && in.read_vector(mesh.uvs, h.uvs) &&
+                   in.read_vector(mesh.triangles, h.triangles) && in.read_vector(parts, h.parts);
         text.resize(size_t(h.text));
         complete = complete && in.read(&text[0], text.size());
         uint64_t total = 0;
@@ -340,26 +210,10 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     } else {
         complete = false;
     }
-    const bool timed_out = in.timed_out();
-    close(fds[0]);
-    if (timed_out) kill(pid, SIGKILL);
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
-
-    if (timed_out) {
-        throw InputError(path + ": the mesh importer did not finish within " + std::to_string(int(seconds)) +
-                         " s (CLSHADE_IMPORT_TIMEOUT sets the limit)");
-    }
-    if (WIFSIGNALED(status)) {
-        throw InputError(path + ": the mesh importer crashed on this file (signal " + std::to_string(WTERMSIG(status)) +
-                         ", " + strsignal(WTERMSIG(status)) + ")");
-    }
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 4) {
-        throw InputError(path + ": the mesh importer ran out of memory (CLSHADE_IMPORT_MEMORY_MB sets the limit)");
-    }
-    if (!complete || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        throw InputError(path + ": the mesh importer failed on this file");
-    }
+    const int status = in.finish();
+    const std::string failure = in.failure(status);
+    if (!failure.empty()) throw InputError(path + ": the mesh importer " + failure);
+    if (!complete) throw InputError(path + ": the mesh importer failed on this file");
     if (h.tag == 'E') throw InputError(path + ": " + message);
     // The parts must cover the vertices in order, one after the other.
     uint64_t next = 0;

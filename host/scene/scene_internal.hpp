@@ -118,6 +118,10 @@ void add_mesh_warnings(const Mesh& mesh, const std::string& path, std::vector<st
 // checked by validate_camera.
 void parse_camera_json(const nlohmann::json& j, const std::string& file, const std::string& path, Camera& camera);
 
+// An InputError at `path` if a finite vertex of the object lies beyond +-kMaxCoordinate
+// in world space (its transform applied in double).
+void check_world_coordinates(const Object& object, const std::string& path);
+
 // A mesh's triangles by kind (triangles with an index out of range are in none).
 struct MeshCensus {
     size_t drawable = 0, nonfinite = 0, zero_area = 0;

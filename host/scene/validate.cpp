@@ -93,7 +93,36 @@ void check_mesh(const Mesh& m, const std::string& path) {
     }
 }
 
+// A camera's or a point light's point within +-kMaxViewCoordinate.
+void within_view(const glm::dvec3& v, const std::string& path) {
+    for (int k = 0; k < 3; ++k) {
+        if (std::fabs(v[k]) > kMaxViewCoordinate) {
+            bad(path, "component " + std::to_string(k) + " is " + num(v[k]) + "; allowed: within +-" +
+                          num(kMaxViewCoordinate));
+        }
+    }
+}
+
 }  // namespace
+
+void check_world_coordinates(const Object& o, const std::string& path) {
+    if (!o.mesh) return;
+    const glm::dmat4 world(o.world_from_object);
+    const std::vector<glm::vec3>& positions = o.mesh->positions;
+    for (size_t v = 0; v < positions.size(); ++v) {
+        const glm::vec3& p = positions[v];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;  // culled
+        const glm::dvec3 w = glm::dvec3(world * glm::dvec4(p, 1.0));
+        for (int k = 0; k < 3; ++k) {
+            if (!(std::fabs(w[k]) <= kMaxCoordinate)) {
+                bad(path, o.mesh->source + ": vertex " + std::to_string(v) + " lies at " + num(w[k]) +
+                              " (world space, component " + std::to_string(k) +
+                              "); clshade renders coordinates within +-" + num(kMaxCoordinate) +
+                              ", beyond which float's squared lengths overflow: scale the model down or move it");
+            }
+        }
+    }
+}
 
 MeshCensus mesh_census(const Mesh& m) {
     MeshCensus c;
@@ -128,6 +157,8 @@ std::string mesh_warning(const Mesh& m) {
 void validate_camera(const Camera& c, const std::string& path) {
     finite(c.eye, path + ".eye");
     finite(c.target, path + ".target");
+    within_view(glm::dvec3(c.eye), path + ".eye");
+    within_view(glm::dvec3(c.target), path + ".target");
     finite(c.up, path + ".up");
     if (!(c.fovy > 0.0f && c.fovy < 180.0f))
         bad(path + ".fovy", num(c.fovy) + " is out of range; allowed: (0, 180) degrees");
@@ -146,6 +177,7 @@ void validate_light(const Light& l, const std::string& path) {
     CLSHADE_LIGHT_FIELDS(CLSHADE_FIELD_FINITE)
 #undef CLSHADE_FIELD_FINITE
     if (l.position == glm::vec4(0.0f)) bad(p + "position", "is all zero; a direction or a point is needed");
+    if (l.position.w != 0.0f) within_view(glm::dvec3(l.position) / double(l.position.w), p + "position");
     for (int k = 0; k < 3; ++k) {
         if (!(l.attenuation[k] >= 0.0f))
             bad(p + "attenuation",
@@ -205,6 +237,7 @@ void validate_scene(const Scene& s) {
         check_texture(o.material, p + "material");
         if (!o.mesh) bad(p + "mesh", "no mesh");
         check_mesh(*o.mesh, p + "mesh");
+        check_world_coordinates(o, p + "mesh");
     }
 }
 

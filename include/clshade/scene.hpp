@@ -83,6 +83,15 @@ enum class Wrap { Repeat, ClampToEdge, MirroredRepeat };
 // The largest texture side, and the most texels (float RGBA: 256 MiB) a texture may have.
 constexpr int kMaxTextureSize = 16384;
 constexpr uint64_t kMaxTextureTexels = uint64_t(1) << 24;
+// The most texels the textures of one model file may have together (2 GiB as float RGBA).
+constexpr uint64_t kMaxModelTextureTexels = uint64_t(1) << 27;
+// The largest coordinates a scene may have. Float squares lengths, and a length beyond
+// about 1.8e19 overflows when squared; so a vertex (in world space, after its object's
+// transform) lies within +-kMaxCoordinate and the camera's eye and target and a point
+// light within +-kMaxViewCoordinate, and every eye-space length stays under
+// sqrt(3) (1e18 + 8e18) = 1.56e19. A finite vertex or a point farther out is an error.
+constexpr double kMaxCoordinate = 1e18;
+constexpr double kMaxViewCoordinate = 8e18;
 // The largest texel value (a channel's magnitude): the largest half float, the most a
 // half-float EXR holds. Texture files are read with NaN channels as 0 and larger ones
 // clamped to it (with a warning); a scene built in code must keep to it.
@@ -201,14 +210,16 @@ constexpr uint64_t kMaxMeshFileBytes = uint64_t(4) << 30;
 // Mesh import through assimp (OBJ, PLY, STL, glTF/GLB, ...): triangulated, node
 // transforms flattened, points and lines dropped; each sub-mesh a MeshPart with the
 // file's material in OpenGL's terms, its vertex colours (colour set 0), texture
-// coordinates (UV set 0) and base colour texture (read in this process with
-// OpenImageIO; one that cannot be read is a warning in Mesh::warnings). Normals
-// follow MeshOptions::normals (the file's, else smooth with the crease angle). The importer runs in a child process
-// with bounded time (CLSHADE_IMPORT_TIMEOUT seconds, default 30 s + 1 s per MiB) and address space
-// (CLSHADE_IMPORT_MEMORY_MB, default the physical memory), so a file that crashes or hangs it is an InputError like any
-// other bad file. Files the model refers to are read only from inside its own folder tree (after symlinks). A node
-// transform that mirrors (negative determinant) reverses its triangles' winding, so that front faces stay front faces.
-// Throws InputError.
+// coordinates (UV set 0) and base colour texture (one that cannot be read is a warning
+// in Mesh::warnings). Normals follow MeshOptions::normals (the file's, else smooth with
+// the crease angle). The importer runs in a child process with bounded time
+// (CLSHADE_IMPORT_TIMEOUT seconds, default 30 s + 1 s per MiB) and address space
+// (CLSHADE_IMPORT_MEMORY_MB beyond the caller's, default the physical memory), so a file
+// that crashes or hangs it is an InputError like any other bad file; the textures are
+// decoded in children of their own with the same limits (docs/scene-format.md,
+// "Textures"). Files the model refers to are read only from inside its own folder tree
+// (after symlinks). A node transform that mirrors (negative determinant) reverses its
+// triangles' winding, so that front faces stay front faces. Throws InputError.
 Mesh load_mesh(const std::string& path, const MeshOptions& options = {});
 // The most triangles a built-in primitive may have. A triangle takes about 300 bytes on
 // its way through the pipeline (mesh, buffers, setup and shading records), so 2^25 of

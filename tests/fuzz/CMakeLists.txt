@@ -2,7 +2,7 @@
 # CMakeLists.txt then builds all of clshade with -fsanitize=fuzzer-no-link,address,undefined)
 # and one CTest test per harness that replays its seed corpus and its regression inputs
 # (tests/fuzz/replay.sh). tests/fuzz/run.sh builds these and fuzzes for a while.
-foreach(target scene jobs mesh)
+foreach(target scene jobs mesh texture)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE clshade_internal)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -29,13 +29,13 @@ fi
 
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 -DCLSHADE_FUZZ=ON \
       -DCLSHADE_BUILD_TESTS=OFF -DCLSHADE_BUILD_PYTHON=OFF >/dev/null
-cmake --build build-fuzz -j2 --target fuzz_scene fuzz_jobs fuzz_mesh
+cmake --build build-fuzz -j2 --target fuzz_scene fuzz_jobs fuzz_mesh fuzz_texture
 (cd build-fuzz && ctest --output-on-failure -R '^fuzz_regressions_')
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0}
 status=0
-for target in ${FUZZ_TARGETS:-scene jobs mesh}; do
+for target in ${FUZZ_TARGETS:-scene jobs mesh texture}; do
     if [ -z "${FUZZ_TARGETS:-}" ] && grep -q "^$target/" tests/fuzz/known-failing.txt; then
         echo "fuzz $target: skipped, tests/fuzz/known-failing.txt lists its inputs (FUZZ_TARGETS=$target: fuzz it)"
         continue

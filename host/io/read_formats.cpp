@@ -1,0 +1,81 @@
+// read_formats.cpp: the formats clshade reads (read_formats.hpp), by signature and name.
+#include "io/read_formats.hpp"
+
+#include <cctype>
+#include <cstring>
+#include <filesystem>
+
+namespace clshade {
+namespace {
+
+constexpr ReadFormat kPng{"PNG", "png", ".png"}, kJpeg{"JPEG", "jpeg", ".jpg .jpeg"}, kBmp{"BMP", "bmp", ".bmp"},
+    kTiff{"TIFF", "tiff", ".tif .tiff"}, kGif{"GIF", "gif", ".gif"}, kDds{"DDS", "dds", ".dds"},
+    kPnm{"PNM", "pnm", ".ppm .pgm .pbm .pnm"}, kExr{"EXR", "openexr", ".exr"}, kHdr{"HDR", "hdr", ".hdr"},
+    kTga{"TGA", "targa", ".tga"};
+constexpr const ReadFormat* kFormats[] = {&kPng, &kJpeg, &kBmp, &kTiff, &kGif, &kDds, &kPnm, &kExr, &kHdr, &kTga};
+
+bool starts(std::string_view b, std::string_view prefix) { return b.substr(0, prefix.size()) == prefix; }
+
+// TGA has no signature: its header's colour map type (0 or 1), image type (colour
+// mapped, true colour or grey, raw or run-length: 1-3, 9-11) and bits per pixel.
+bool tga_header(std::string_view b) {
+    if (b.size() < 18) return false;
+    const unsigned map = (unsigned char)b[1], type = (unsigned char)b[2], bits = (unsigned char)b[16];
+    return map <= 1 && (type & ~8u) >= 1 && (type & ~8u) <= 3 &&
+           (bits == 8 || bits == 15 || bits == 16 || bits == 24 || bits == 32);
+}
+
+}  // namespace
+
+const ReadFormat* format_of_content(std::string_view b) {
+    using namespace std::string_view_literals;
+    if (starts(b, "\x89PNG\r\n\x1a\n"sv)) return &kPng;
+    if (starts(b, "\xFF\xD8\xFF"sv)) return &kJpeg;
+    if (starts(b, "BM"sv) && b.size() >= 26) return &kBmp;
+    if (starts(b, "II*\0"sv) || starts(b, "MM\0*"sv) || starts(b, "II+\0"sv) || starts(b, "MM\0+"sv)) return &kTiff;
+    if (starts(b, "GIF87a"sv) || starts(b, "GIF89a"sv)) return &kGif;
+    if (starts(b, "DDS "sv)) return &kDds;
+    if (b.size() >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6' && std::isspace((unsigned char)b[2])) return &kPnm;
+    if (starts(b, "\x76\x2F\x31\x01"sv)) return &kExr;
+    if (starts(b, "#?RADIANCE"sv) || starts(b, "#?RGBE"sv)) return &kHdr;
+    if (tga_header(b)) return &kTga;
+    return nullptr;
+}
+
+const ReadFormat* format_of_name(const std::string& name) {
+    std::string ext = std::filesystem::path(name).extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    if (ext.size() < 2) return nullptr;
+    for (const ReadFormat* f : kFormats) {
+        for (const char* e = std::strstr(f->extensions, ext.c_str()); e; e = std::strstr(e + 1, ext.c_str()))
+            if (e[ext.size()] == '\0' || e[ext.size()] == ' ') return f;
+    }
+    return nullptr;
+}
+
+const ReadFormat* readable_format(const std::string& name, std::string_view bytes, bool content_only,
+                                  std::string& why) {
+    const ReadFormat* content = format_of_content(bytes);
+    const ReadFormat* named = content_only ? content : format_of_name(name);
+    if (content && content == named) return content;
+    if (!content && !named) {
+        why = "not an image format clshade reads (" + read_formats() + ")";
+    } else if (!content) {
+        why = std::string("its name says ") + named->label + " but its content is not a " + named->label + " file";
+    } else if (!named) {
+        why = std::string("its content is a ") + content->label + " file but its name does not end in " +
+              content->label + "'s extension (" + content->extensions + ")";
+    } else {
+        why = std::string("its name says ") + named->label + " but its content is a " + content->label + " file";
+    }
+    return nullptr;
+}
+
+std::string read_formats() {
+    std::string list;
+    for (const ReadFormat* f : kFormats)
+        list += std::string(list.empty() ? "" : ", ") + f->label + " (" + f->extensions + ")";
+    return list;
+}
+
+}  // namespace clshade

@@ -1,0 +1,35 @@
+// read_formats.hpp (internal): the image formats clshade reads (model textures and
+// read_image), each known by its content and by its name. A file is read only when both
+// say the same format, and then only by that format's OpenImageIO reader, from bytes in
+// memory: OpenImageIO's other readers (a movie's, which follows a playlist to other
+// files; the "null" reader, which invents an image from its name; ...) are never used,
+// and no reader can open a file of its own.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace clshade {
+
+struct ReadFormat {
+    const char* label;       // "PNG", for messages
+    const char* reader;      // OpenImageIO's name of its reader ("png", "jpeg", "openexr", ...)
+    const char* extensions;  // the names it goes by: ".jpg .jpeg"
+};
+
+// The format whose signature `bytes` (a file's first bytes, at least 18 of them for a
+// TGA) begin with, or null.
+const ReadFormat* format_of_content(std::string_view bytes);
+
+// The format a name's extension (any case) says, or null.
+const ReadFormat* format_of_name(const std::string& name);
+
+// The format of the file `name` holding `bytes`: its content's, which its extension must
+// name too; null, with `why` set (naming what each says), otherwise. With
+// `content_only` (an image embedded in a model, whose name is made up) the content decides.
+const ReadFormat* readable_format(const std::string& name, std::string_view bytes, bool content_only, std::string& why);
+
+// "PNG (.png), JPEG (.jpg .jpeg), ...".
+std::string read_formats();
+
+}  // namespace clshade

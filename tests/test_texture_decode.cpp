@@ -1,0 +1,165 @@
+// test_texture_decode.cpp: texture images as hostile as meshes. A texture is read only
+// in a format clshade reads, its content and its name agreeing (so no OpenImageIO
+// plugin can follow it elsewhere or invent an image from its name); its header is checked
+// before it is decoded; whatever its decoder throws, or the memory it runs out of, costs
+// that texture (a warning) and not the model; a model's textures share a texel budget.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "helpers.hpp"
+#include "scene/texture_decode.hpp"
+
+using namespace clshade;
+using namespace std::string_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path dir(const std::string& name) {
+    fs::path p = fs::path(CLSHADE_TEST_TMP) / "texture-decode" / name;
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+}
+
+void write(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
+
+// An OBJ of one quad per texture, material "m<i>" textured by maps[i]: its path.
+std::string obj_quads(const fs::path& d, const std::vector<std::string>& maps) {
+    std::string mtl, obj = "mtllib quads.mtl\nvt 0 0\nvt 1 0\nvt 1 1\nvn 0 0 1\n";
+    for (size_t i = 0; i < maps.size(); ++i) {
+        const std::string m = "m" + std::to_string(i), x = std::to_string(i);
+        mtl += "newmtl " + m + "\nKd 1 1 1\nmap_Kd " + maps[i] + "\n";
+        obj += "v " + x + " 0 0\nv " + x + ".5 0 0\nv " + x + ".5 1 0\nusemtl " + m + "\n";
+        const std::string a = std::to_string(3 * i + 1), b = std::to_string(3 * i + 2), c = std::to_string(3 * i + 3);
+        obj += "f " + a + "/1/1 " + b + "/2/1 " + c + "/3/1\n";
+    }
+    write(d / "quads.mtl", mtl);
+    write(d / "quads.obj", obj);
+    return (d / "quads.obj").string();
+}
+
+// The warning of material m<i>, or "" if it has none.
+std::string warning_of(const Mesh& m, size_t i) {
+    for (const std::string& w : m.warnings)
+        if (w.find("material \"m" + std::to_string(i) + "\"") != std::string::npos) return w;
+    return "";
+}
+
+// A PNG chunk: length, type, data, CRC-32 of type and data.
+std::string png_chunk(const std::string& type, const std::string& data) {
+    auto be32 = [](uint32_t v) { return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)}; };
+    uint32_t crc = 0xFFFFFFFFu;
+    for (unsigned char c : type + data) {
+        crc ^= c;
+        for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return be32(uint32_t(data.size())) + type + data + be32(~crc);
+}
+
+// A 2 x 2 RGB image.
+Image small_image() {
+    Image img(2, 2, 3);
+    for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(i % 3) * 0.5f;
+    return img;
+}
+
+}  // namespace
+
+TEST_CASE("a texture is read only in a format clshade reads, its content and name agreeing", "[textures][hostile]") {
+    fs::path d = dir("formats");
+    write_image((d / "real.png").string(), small_image());
+    fs::copy_file(d / "real.png", d / "png.jpg");
+    fs::copy_file(d / "real.png", d / "png.xyz");
+    write_image((d / "real.ppm").string(), small_image());
+    fs::copy_file(d / "real.ppm", d / "ppm.png");
+    // An HLS playlist named as a movie: OpenImageIO's ffmpeg reader would open the file it names.
+    write(d / "tex.mp4", "#EXTM3U\n#EXT-X-TARGETDURATION:1\n#EXTINF:1,\n/etc/hostname\n#EXT-X-ENDLIST\n");
+    // Empty, named for OpenImageIO's "null" reader, which would invent a 100000 x 100000 image.
+    write(d / "t.null", "");
+    const Mesh m = load_mesh(
+        obj_quads(d, {"tex.mp4", "t.null?RES=100000x100000&CHANNELS=4", "png.jpg", "png.xyz", "ppm.png", "real.png"}));
+    CHECK_THAT(warning_of(m, 0), Catch::Contains("tex.mp4: not an image format clshade reads (PNG (.png), "));
+    CHECK_THAT(warning_of(m, 1), Catch::Contains("no such file"));  // the name is a name, not a query
+    CHECK_THAT(warning_of(m, 2), Catch::Contains("its name says JPEG but its content is a PNG file"));
+    CHECK_THAT(warning_of(m, 3),
+               Catch::Contains("its content is a PNG file but its name does not end in PNG's extension (.png)"));
+    CHECK_THAT(warning_of(m, 4), Catch::Contains("its name says PNG but its content is a PNM file"));
+    CHECK(warning_of(m, 5).empty());
+    for (size_t i = 0; i < 5; ++i) CHECK_FALSE(m.parts[i].material.texture);
+    CHECK(m.parts[5].material.texture);
+    CHECK(m.warnings.size() == 5);
+    // The same rule for read_image.
+    CHECK_THROWS_WITH(read_image((d / "png.jpg").string()),
+                      Catch::Contains("its name says JPEG but its content is a PNG file"));
+    CHECK_THROWS_WITH(read_image((d / "tex.mp4").string()), Catch::Contains("not an image format clshade reads"));
+}
+
+TEST_CASE("every format clshade writes is read back as a texture", "[textures][hostile]") {
+    // An EXR written first: OpenEXR's thread pool, were it started here, would be missing
+    // in the decoder's child and hang its reads.
+    fs::path d = dir("written");
+    const std::vector<std::string> names = {"t.exr",  "t.png", "t.jpg", "t.jpeg", "t.tif",
+                                            "t.tiff", "t.bmp", "t.tga", "t.ppm",  "t.hdr"};
+    for (const std::string& n : names) write_image((d / n).string(), small_image());
+    const Mesh m = load_mesh(obj_quads(d, names));
+    CHECK(m.warnings.empty());
+    for (size_t i = 0; i < names.size(); ++i) {
+        INFO(names[i]);
+        REQUIRE(m.parts[i].material.texture);
+        CHECK(m.parts[i].material.texture->width == 2);
+        CHECK(m.parts[i].material.texture->texels[3].g == Approx(0.5f).margin(0.02));  // JPEG's loss within 0.02
+    }
+}
+
+TEST_CASE("a texture's size is checked from its header before it is decoded", "[textures][hostile]") {
+    // 100000 x 100000 one-bit grey: 1.2 GB of bits to decode, of which the file holds a few.
+    fs::path d = dir("header");
+    const std::string ihdr = "\x00\x01\x86\xa0\x00\x01\x86\xa0\x01\x00\x00\x00\x00"s;
+    write(d / "huge.png", "\x89PNG\r\n\x1a\n"s + png_chunk("IHDR", ihdr) + png_chunk("IDAT", "\x78\x9c\x63\x00\x00"s) +
+                              png_chunk("IEND", ""));
+    const Mesh m = load_mesh(obj_quads(d, {"huge.png"}));
+    CHECK_THAT(warning_of(m, 0), Catch::Contains("100000 x 100000 texels of 1 channels; at most 268435456 texels"));
+    CHECK_FALSE(m.parts[0].material.texture);
+}
+
+TEST_CASE("whatever a texture's decoder throws or runs out of costs that texture only", "[textures][hostile]") {
+    fs::path d = dir("decoder");
+    // 13 bytes (found by fuzzing): a GIF screen of 65535 x 65535 without a colour table;
+    // OpenImageIO's reader throws std::length_error.
+    write(d / "short.gif", "GIF89a\xff\xff\xff\xff\x00\x00\x00"s);
+    write_image((d / "ok.png").string(), small_image());
+    Mesh m = load_mesh(obj_quads(d, {"short.gif", "ok.png"}));
+    CHECK_THAT(warning_of(m, 0), Catch::Contains("short.gif: the image decoder failed: "));
+    CHECK_FALSE(m.parts[0].material.texture);
+    CHECK(m.parts[1].material.texture);
+#ifndef __SANITIZE_ADDRESS__  // AddressSanitizer's children have no memory limit
+    // 4096 x 4096 RGBA (a 50 KB file) is 256 MiB of floats: over a 128 MiB limit.
+    Image8 big{4096, 4096, 4, std::vector<unsigned char>(size_t(4096) * 4096 * 4, 200)};
+    write_image((d / "big.png").string(), big);
+    setenv("CLSHADE_IMPORT_MEMORY_MB", "128", 1);
+    m = load_mesh(obj_quads(d, {"big.png", "ok.png"}));
+    unsetenv("CLSHADE_IMPORT_MEMORY_MB");
+    CHECK_THAT(warning_of(m, 0), Catch::Contains("big.png: the texture decoder ran out of memory "
+                                                 "(CLSHADE_IMPORT_MEMORY_MB sets the limit); it renders untextured"));
+    CHECK_FALSE(m.parts[0].material.texture);
+    CHECK(m.parts[1].material.texture);  // decoded by the next child
+#endif
+}
+
+TEST_CASE("a model's textures share a budget of texels", "[textures][hostile]") {
+    fs::path d = dir("budget");
+    Image img(64, 64, 3);
+    write_image((d / "t.png").string(), img);
+    const TextureSource source{(d / "t.png").string(), nullptr, 0};
+    // What is left of the budget: 1024 texels, so 64 x 64 is read as 32 x 32.
+    DecodedTexture t = decode_texture(source, {1024});
+    REQUIRE(t.texture);
+    CHECK(t.texture->width == 32);
+    CHECK_THAT(t.changes, Catch::Contains("over the limits (16384 on a side, 1024 texels (what is left of the "
+                                          "model's 134217728)); read downscaled to 32 x 32"));
+    t = decode_texture(source, {0});
+    CHECK_FALSE(t.texture);
+    CHECK_THAT(t.why, Catch::Contains("already have 134217728 texels"));
+}
