@@ -85,7 +85,6 @@ add_library(clshade_objects OBJECT
   host/scene/scene_objects.cpp
   host/scene/validate.cpp
   host/scene/primitives.cpp
-  host/scene/child_process.cpp
   host/scene/mesh_import.cpp
   host/scene/assimp_import.cpp
   host/scene/framing.cpp
@@ -93,6 +92,7 @@ add_library(clshade_objects OBJECT
   host/scene/texture_decode.cpp
   host/scene/texture_child.cpp
   host/io/image_io.cpp
+  host/io/child_process.cpp
   host/io/read_formats.cpp
   host/io/image_codec.cpp
   host/io/atomic_write.cpp

@@ -101,7 +101,7 @@ TEST_CASE("coordinates up to 1e18 render as small ones do, and larger ones are r
         for (size_t i = 0; i < small.pixels.size(); ++i)
             worst = std::max(worst, double(std::fabs(small.pixels[i] - large.pixels[i])));
         INFO("shading " << int(shading) << ": largest difference " << worst);
-        CHECK(worst <= 2e-3);
+        CHECK(worst <= 1e-5);  // measured: 4.6e-6 (Phong), float rounding of the scaled positions
     }
     CHECK_THROWS_WITH(image_at(1e19f, Shading::Phong),
                       Catch::Contains("(world space, component ") &&

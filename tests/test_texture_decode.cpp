@@ -119,21 +119,36 @@ TEST_CASE("a texture's size is checked from its header before it is decoded", "[
     const std::string ihdr = "\x00\x01\x86\xa0\x00\x01\x86\xa0\x01\x00\x00\x00\x00"s;
     write(d / "huge.png", "\x89PNG\r\n\x1a\n"s + png_chunk("IHDR", ihdr) + png_chunk("IDAT", "\x78\x9c\x63\x00\x00"s) +
                               png_chunk("IEND", ""));
-    const Mesh m = load_mesh(obj_quads(d, {"huge.png"}));
-    CHECK_THAT(warning_of(m, 0), Catch::Contains("100000 x 100000 texels of 1 channels; at most 268435456 texels"));
+    // A GIF's screen of 65535 x 65535: OpenImageIO's reader allocates it whole as it opens.
+    write(d / "huge.gif", "GIF89a\xff\xff\xff\xff\x80\x00\x00"s + std::string(6, '\0') + ";");
+    // A format whose size only its reader finds (PNM's is text): checked once it has.
+    write(d / "huge.pgm", "P5\n100000 100000\n255\n" + std::string(64, '\x80'));
+    const Mesh m = load_mesh(obj_quads(d, {"huge.png", "huge.gif", "huge.pgm"}));
+    CHECK_THAT(warning_of(m, 0), Catch::Contains("huge.png: its header declares 100000 x 100000 texels; at most "
+                                                 "268435456 are decoded"));
+    CHECK_THAT(warning_of(m, 1), Catch::Contains("huge.gif: its header declares 65535 x 65535 texels"));
+    CHECK_THAT(warning_of(m, 2), Catch::Contains("huge.pgm: it is 100000 x 100000 texels of 1 channels; at most "
+                                                 "268435456 texels"));
+    // read_image decodes in a child too, its header checked before its pixels are.
+    CHECK_THROWS_WITH(read_image((d / "huge.pgm").string()),
+                      Catch::Contains("huge.pgm: cannot read image: 100000 x 100000 x 1 values is more than 2^32"));
     CHECK_FALSE(m.parts[0].material.texture);
 }
 
 TEST_CASE("whatever a texture's decoder throws or runs out of costs that texture only", "[textures][hostile]") {
     fs::path d = dir("decoder");
-    // 13 bytes (found by fuzzing): a GIF screen of 65535 x 65535 without a colour table;
-    // OpenImageIO's reader throws std::length_error.
+    // 13 bytes (found by fuzzing): a GIF screen of 65535 x 65535 without a colour table.
+    // Its header is refused now; past that check, OpenImageIO's reader throws
+    // std::length_error as it opens, which is that texture's failure.
     write(d / "short.gif", "GIF89a\xff\xff\xff\xff\x00\x00\x00"s);
     write_image((d / "ok.png").string(), small_image());
     Mesh m = load_mesh(obj_quads(d, {"short.gif", "ok.png"}));
-    CHECK_THAT(warning_of(m, 0), Catch::Contains("short.gif: the image decoder failed: "));
+    CHECK_THAT(warning_of(m, 0), Catch::Contains("short.gif: its header declares 65535 x 65535 texels"));
     CHECK_FALSE(m.parts[0].material.texture);
     CHECK(m.parts[1].material.texture);
+    const DecodedTexture thrown = decode_texture({(d / "short.gif").string(), nullptr, 0}, {4096, UINT64_MAX});
+    CHECK_FALSE(thrown.texture);
+    CHECK_THAT(thrown.why, Catch::StartsWith("the image decoder failed: "));
 #ifndef __SANITIZE_ADDRESS__  // AddressSanitizer's children have no memory limit
     // 4096 x 4096 RGBA (a 50 KB file) is 256 MiB of floats: over a 128 MiB limit.
     Image8 big{4096, 4096, 4, std::vector<unsigned char>(size_t(4096) * 4096 * 4, 200)};

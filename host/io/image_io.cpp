@@ -11,6 +11,7 @@
 #include "clshade/errors.hpp"
 #include "clshade/image.hpp"
 #include "io/atomic_write.hpp"
+#include "io/child_process.hpp"
 #include "io/image_codec.hpp"
 #include "io/oiio_module.hpp"
 #include "io/read_formats.hpp"
@@ -19,8 +20,16 @@ namespace clshade {
 namespace fs = std::filesystem;
 namespace {
 
-// The largest image file read_image reads.
+// The largest image file read_image reads, and the most values it gives back (16 GiB).
 constexpr uint64_t kMaxImageFileBytes = uint64_t(4) << 30;
+constexpr uint64_t kMaxImageValues = uint64_t(1) << 32;
+
+// read_image's answer from its child: the image's size (0 x 0 x 0: not read, `why_bytes`
+// of reason follow), then its pixels.
+struct ImageHeader {
+    int32_t width, height, channels;
+    uint32_t why_bytes;
+};
 
 std::string lower_extension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -142,14 +151,42 @@ Image read_image(const std::string& path) {
     std::string why;
     const ReadFormat* format = readable_format(path, bytes, false, why);
     if (!format) throw InputError(path + ": cannot read image: " + why);
-    ImageFile in(path, bytes.data(), bytes.size(), format->reader);
-    // The header's size, before anything is allocated (at most 16 GiB of floats).
-    if (uint64_t(in.width) * uint64_t(in.height) * uint64_t(in.channels) > (uint64_t(1) << 32)) {
-        throw InputError(path + ": cannot read image: " + std::to_string(in.width) + " x " + std::to_string(in.height) +
-                         " x " + std::to_string(in.channels) + " values is more than 2^32");
-    }
-    Image img(in.width, in.height, in.channels);
-    if (!in.read_image(in.channels, img.pixels.data(), why)) throw InputError(path + ": cannot read image: " + why);
+    oiio_module();  // loaded here, before the child starts
+    // Decoded in a child process (a decoder that crashes, hangs or takes all memory fails
+    // this call, and its messages and leaks stay there): the header, then the pixels.
+    ChildProcess child(path + ": the image decoder", import_memory(), import_seconds(size), [&](int fd) {
+        ImageHeader h{};
+        std::vector<float> pixels;
+        ImageFile in(path, bytes.data(), bytes.size(), format->reader, &why);
+        if (in && uint64_t(in.width) * uint64_t(in.height) * uint64_t(in.channels) > kMaxImageValues) {
+            why = std::to_string(in.width) + " x " + std::to_string(in.height) + " x " + std::to_string(in.channels) +
+                  " values is more than 2^32";
+        } else if (in && in.width > 0 && in.height > 0 && in.channels > 0) {
+            pixels.resize(size_t(in.width) * in.height * in.channels);
+            if (in.read_image(in.channels, pixels.data(), why)) h = {in.width, in.height, in.channels, 0};
+        } else if (in) {
+            why = "an empty image";
+        }
+        why.resize(std::min<size_t>(why.size(), 4096));
+        h.why_bytes = uint32_t(h.width ? 0 : why.size());
+        return write_all(fd, &h, sizeof h) && write_all(fd, why.data(), h.why_bytes) &&
+                       write_all(fd, pixels.data(), h.width ? pixels.size() * sizeof(float) : 0)
+                   ? 0
+                   : 3;
+    });
+    ImageHeader h{};
+    bool complete = child.read(&h, sizeof h) && h.width >= 0 && h.height >= 0 && h.channels >= 0 &&
+                    uint64_t(h.width) * uint64_t(h.height) * uint64_t(h.channels) <= kMaxImageValues &&
+                    h.why_bytes <= 4096;
+    why.assign(complete ? h.why_bytes : 0, '\0');
+    complete = complete && child.read(why.data(), why.size());
+    Image img(complete ? h.width : 0, complete ? h.height : 0, complete ? h.channels : 0);
+    complete = complete && child.read(img.pixels.data(), img.pixels.size() * sizeof(float));
+    const int status = child.finish();
+    const std::string failure = child.failure(status);
+    if (!failure.empty()) throw InputError(path + ": the image decoder " + failure);
+    if (!complete) throw InputError(path + ": the image decoder failed on this file");
+    if (img.pixels.empty()) throw InputError(path + ": cannot read image: " + why);
     return img;
 }
 

@@ -2,6 +2,7 @@
 #include "io/read_formats.hpp"
 
 #include <cctype>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -69,6 +70,35 @@ const ReadFormat* readable_format(const std::string& name, std::string_view byte
         why = std::string("its name says ") + named->label + " but its content is a " + content->label + " file";
     }
     return nullptr;
+}
+
+bool declared_size(const ReadFormat& f, std::string_view b, uint64_t& width, uint64_t& height) {
+    // The unsigned little- or big-endian value of `n` bytes at `at`.
+    auto le = [&](size_t at, int n) {
+        uint64_t v = 0;
+        for (int k = n - 1; k >= 0; --k) v = v << 8 | (unsigned char)b[at + size_t(k)];
+        return v;
+    };
+    auto be = [&](size_t at, int n) {
+        uint64_t v = 0;
+        for (int k = 0; k < n; ++k) v = v << 8 | (unsigned char)b[at + size_t(k)];
+        return v;
+    };
+    auto bmp_height = [&] { return uint64_t(std::llabs(int64_t(int32_t(uint32_t(le(22, 4)))))); };  // < 0: top down
+    if (&f == &kPng && b.size() >= 24) {
+        width = be(16, 4), height = be(20, 4);
+    } else if (&f == &kGif && b.size() >= 10) {
+        width = le(6, 2), height = le(8, 2);
+    } else if (&f == &kBmp && b.size() >= 26) {
+        width = le(18, 4), height = bmp_height();
+    } else if (&f == &kTga && b.size() >= 18) {
+        width = le(12, 2), height = le(14, 2);
+    } else if (&f == &kDds && b.size() >= 20) {
+        width = le(16, 4), height = le(12, 4);
+    } else {
+        return false;
+    }
+    return true;
 }
 
 std::string read_formats() {

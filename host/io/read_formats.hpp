@@ -29,6 +29,12 @@ const ReadFormat* format_of_name(const std::string& name);
 // `content_only` (an image embedded in a model, whose name is made up) the content decides.
 const ReadFormat* readable_format(const std::string& name, std::string_view bytes, bool content_only, std::string& why);
 
+// The width and height the header of a `format` file declares, read from its first
+// bytes where the format puts them at fixed places (PNG, GIF, BMP, TGA, DDS), before any
+// reader sees the file (some allocate by it as they open: GIF's reader its whole canvas);
+// false for the other formats and for a header cut short.
+bool declared_size(const ReadFormat& format, std::string_view bytes, uint64_t& width, uint64_t& height);
+
 // "PNG (.png), JPEG (.jpg .jpeg), ...".
 std::string read_formats();
 

@@ -12,7 +12,7 @@
 
 #include "clshade/errors.hpp"
 #include "clshade/scene.hpp"
-#include "scene/child_process.hpp"
+#include "io/child_process.hpp"
 #include "scene/scene_internal.hpp"
 
 namespace clshade {

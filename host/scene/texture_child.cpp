@@ -7,7 +7,7 @@
 
 #include "clshade/errors.hpp"
 #include "io/oiio_module.hpp"
-#include "scene/child_process.hpp"
+#include "io/child_process.hpp"
 #include "scene/texture_decode.hpp"
 
 namespace clshade {

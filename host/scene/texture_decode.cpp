@@ -66,6 +66,12 @@ std::shared_ptr<Texture> decode_bytes(const std::string& name, const std::string
         why = "the JPEG is cut short (no end-of-image marker after its image data)";
         return nullptr;
     }
+    uint64_t declared_w = 0, declared_h = 0;
+    if (declared_size(*format, bytes, declared_w, declared_h) && declared_w * declared_h > limit.decoded) {
+        why = "its header declares " + std::to_string(declared_w) + " x " + std::to_string(declared_h) +
+              " texels; at most " + std::to_string(limit.decoded) + " are decoded";
+        return nullptr;
+    }
     ImageFile in(name, bytes.data(), bytes.size(), format->reader, &why);
     if (!in) return nullptr;
     const int w = in.width, h = in.height, n = in.channels;

@@ -63,8 +63,9 @@ void write_image(const std::string& path, const Image& image);
 void write_image(const std::string& path, const Image8& image);
 // Read an image file as float channels: a regular file of at most 4 GiB whose content and
 // extension name the same format, one of PNG, JPEG, BMP, TIFF, GIF, DDS, PNM, EXR, HDR and
-// TGA (every format write_image writes), read by that format's reader only. Throws
-// InputError naming the file and the reason.
+// TGA (every format write_image writes), read by that format's reader only, in a child
+// process bounded as the mesh importer's (load_mesh). Throws InputError naming the file
+// and the reason.
 Image read_image(const std::string& path);
 
 }  // namespace clshade

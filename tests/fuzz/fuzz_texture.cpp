@@ -26,9 +26,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         embedded.bytes.assign(reinterpret_cast<const char*>(data + 1), size - 1);
         source.embedded = &embedded;
     }
-    // Small limits, so that a header's size costs the fuzzer milliseconds: at most 2^20
-    // texels decoded, 2^12 kept (larger images are read downscaled).
-    const clshade::DecodeLimits limit{uint64_t(1) << 12, uint64_t(1) << 20};
+    // Small limits, so that no header's size costs the fuzzer more than microseconds: at
+    // most 2^14 texels decoded, 2^12 kept (larger images are read downscaled).
+    const clshade::DecodeLimits limit{uint64_t(1) << 12, uint64_t(1) << 14};
     const clshade::DecodedTexture d = clshade::decode_texture(source, limit);
     if (!d.texture) {
         if (d.why.empty()) std::abort();

@@ -1,5 +1,5 @@
 // child_process.hpp (internal): work that may meet a hostile file (mesh import, texture
-// decoding) runs in a forked child with bounded time and address space, and answers
+// and image decoding) runs in a forked child with bounded time and address space, and answers
 // through a pipe; whatever happens to the child (a crash, a hang, all memory taken)
 // reaches the caller as a wait status, never as a crash or a hang of its own.
 #pragma once

@@ -1,5 +1,5 @@
 // child_process.cpp: the forked child of child_process.hpp, its pipe and its deadline.
-#include "scene/child_process.hpp"
+#include "io/child_process.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
