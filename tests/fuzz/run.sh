@@ -46,12 +46,21 @@ for target in ${FUZZ_TARGETS:-scene jobs mesh texture}; do
     # regressions/mesh/assimp-stl-leak-truncated-facet), which would end every run within
     # seconds, and the only cure, suppressing libassimp, would hide nothing but the findings
     # the mesh harness exists for. The replays above still check those inputs for leaks.
+    # Textures: none at all, not even at exit (the mesh harness's leaks stay in the import's
+    # child process; the texture harness decodes in its own). OpenImageIO's PNG reader
+    # leaks on every cut PNG (lsan.supp says where), and matching that suppression takes
+    # whole stacks (fast_unwind_on_malloc=0), which would slow the fuzzer several times;
+    # the replays check leaks with them.
     extra=()
-    [ "$target" = mesh ] && extra+=(-detect_leaks=0)
+    asan=$ASAN_OPTIONS
+    case $target in
+        mesh) extra+=(-detect_leaks=0) ;;
+        texture) asan="$ASAN_OPTIONS:detect_leaks=0" ;;
+    esac
     [ -f "tests/fuzz/$target.dict" ] && extra+=(-dict="tests/fuzz/$target.dict")
     echo "fuzz $target: ${seconds} s"
     # -timeout: an input running over 10 s is a hang, and a finding; -rss_limit_mb: over 2 GiB is one too.
-    if ! build-fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+    if ! ASAN_OPTIONS=$asan build-fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
             -print_final_stats=1 -artifact_prefix="$findings/" "${extra[@]}" "$@" \
             "$corpus" "tests/fuzz/corpus/$target" \
             > "build-fuzz/fuzz-$target.log" 2>&1; then
