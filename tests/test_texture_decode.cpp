@@ -123,13 +123,26 @@ TEST_CASE("a texture's size is checked from its header before it is decoded", "[
     write(d / "huge.gif", "GIF89a\xff\xff\xff\xff\x80\x00\x00"s + std::string(6, '\0') + ";");
     // A format whose size only its reader finds (PNM's is text): checked once it has.
     write(d / "huge.pgm", "P5\n100000 100000\n255\n" + std::string(64, '\x80'));
-    const Mesh m = load_mesh(obj_quads(d, {"huge.png", "huge.gif", "huge.pgm"}));
+    // A JPEG frame of 65535 x 65535 (libjpeg allocates by it).
+    write(d / "huge.jpg",
+          "\xff\xd8\xff\xc0\x00\x11\x08\xff\xff\xff\xff\x03\x01\x22\x00\x02\x11\x01\x03\x11\x01"
+          "\xff\xda\x00\x02\xff\xd9"s);
+    // An EXR attribute (found by fuzzing: 122 bytes, for which OpenEXR allocated 2 GB)
+    // declaring more bytes than the file has.
+    write(d / "huge.exr",
+          "\x76\x2f\x31\x01\x02\x00\x00\x00"
+          "capDate\0string\0\x00\x00\x00\x7f"s);
+    const Mesh m = load_mesh(obj_quads(d, {"huge.png", "huge.gif", "huge.pgm", "huge.jpg", "huge.exr"}));
     CHECK_THAT(warning_of(m, 0), Catch::Contains("huge.png: its header declares 100000 x 100000 texels; at most "
                                                  "268435456 are decoded"));
     CHECK_THAT(warning_of(m, 1), Catch::Contains("huge.gif: its header declares 65535 x 65535 texels"));
     CHECK_THAT(warning_of(m, 2), Catch::Contains("huge.pgm: it is 100000 x 100000 texels of 1 channels; at most "
                                                  "268435456 texels"));
+    CHECK_THAT(warning_of(m, 3), Catch::Contains("huge.jpg: its header declares 65535 x 65535 texels"));
+    CHECK_THAT(warning_of(m, 4), Catch::Contains("huge.exr: its header's attribute \"capDate\" declares 2130706432 "
+                                                 "bytes, more than the file holds"));
     // read_image decodes in a child too, its header checked before its pixels are.
+    CHECK_THROWS_WITH(read_image((d / "huge.exr").string()), Catch::Contains("more than the file holds"));
     CHECK_THROWS_WITH(read_image((d / "huge.pgm").string()),
                       Catch::Contains("huge.pgm: cannot read image: 100000 x 100000 x 1 values is more than 2^32"));
     CHECK_FALSE(m.parts[0].material.texture);

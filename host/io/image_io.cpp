@@ -150,6 +150,13 @@ Image read_image(const std::string& path) {
     if (!file.read(bytes.data(), std::streamsize(size))) throw InputError(path + ": cannot read image: a read failed");
     std::string why;
     const ReadFormat* format = readable_format(path, bytes, false, why);
+    uint64_t declared_w = 0, declared_h = 0;
+    if (format && declared_size(*format, bytes, declared_w, declared_h) && declared_w * declared_h > kMaxImageValues) {
+        why = "its header declares " + std::to_string(declared_w) + " x " + std::to_string(declared_h) +
+              " pixels, more than 2^32";
+        format = nullptr;
+    }
+    if (format && std::string(format->reader) == "openexr" && !exr_header_fits(bytes, why)) format = nullptr;
     if (!format) throw InputError(path + ": cannot read image: " + why);
     oiio_module();  // loaded here, before the child starts
     // Decoded in a child process (a decoder that crashes, hangs or takes all memory fails

@@ -72,6 +72,38 @@ const ReadFormat* readable_format(const std::string& name, std::string_view byte
     return nullptr;
 }
 
+bool exr_header_fits(std::string_view b, std::string& why) {
+    if (b.size() < 8) return true;                      // the reader says what is missing
+    const bool multipart = (unsigned char)b[6] & 0x10;  // version flags: bit 12
+    size_t at = 8;
+    // A NUL-terminated string of at most 255 characters at `at` (moved past it).
+    auto text = [&](std::string_view& out) {
+        const size_t end = b.find('\0', at);
+        if (end == std::string_view::npos || end - at > 255) return false;
+        out = b.substr(at, end - at);
+        at = end + 1;
+        return true;
+    };
+    for (int header = 0;; ++header) {
+        std::string_view name, type;
+        for (;;) {                         // attributes: name, type, size, value; an empty name ends the header
+            if (!text(name)) return true;  // cut short: the reader's to say
+            if (name.empty()) break;
+            if (!text(type) || b.size() - at < 4) return true;
+            const uint32_t size = uint32_t((unsigned char)b[at]) | uint32_t((unsigned char)b[at + 1]) << 8 |
+                                  uint32_t((unsigned char)b[at + 2]) << 16 | uint32_t((unsigned char)b[at + 3]) << 24;
+            at += 4;
+            if (size > b.size() - at) {
+                why = "its header's attribute \"" + std::string(name.substr(0, 64)) + "\" declares " +
+                      std::to_string(size) + " bytes, more than the file holds";
+                return false;
+            }
+            at += size;
+        }
+        if (!multipart || at >= b.size() || b[at] == '\0') return true;  // a multi-part file ends its headers so
+    }
+}
+
 bool declared_size(const ReadFormat& f, std::string_view b, uint64_t& width, uint64_t& height) {
     // The unsigned little- or big-endian value of `n` bytes at `at`.
     auto le = [&](size_t at, int n) {
@@ -95,6 +127,23 @@ bool declared_size(const ReadFormat& f, std::string_view b, uint64_t& width, uin
         width = le(12, 2), height = le(14, 2);
     } else if (&f == &kDds && b.size() >= 20) {
         width = le(16, 4), height = le(12, 4);
+    } else if (&f == &kJpeg) {
+        // The markers before the first frame header (SOF0-SOF15 but DHT, JPG, DAC: FFC4,
+        // FFC8, FFCC), each FF, its type and a big-endian length that counts itself.
+        size_t at = 2;
+        while (at + 9 <= b.size() && (unsigned char)b[at] == 0xFF) {
+            const unsigned type = (unsigned char)b[at + 1];
+            if (type >= 0xC0 && type <= 0xCF && type != 0xC4 && type != 0xC8 && type != 0xCC) {
+                height = be(at + 5, 2), width = be(at + 7, 2);
+                return true;
+            }
+            if (type == 0xD8 || type == 0x01 || (type >= 0xD0 && type <= 0xD7)) {
+                at += 2;  // no length
+                continue;
+            }
+            at += 2 + be(at + 2, 2);
+        }
+        return false;
     } else {
         return false;
     }

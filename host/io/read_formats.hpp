@@ -29,11 +29,16 @@ const ReadFormat* format_of_name(const std::string& name);
 // `content_only` (an image embedded in a model, whose name is made up) the content decides.
 const ReadFormat* readable_format(const std::string& name, std::string_view bytes, bool content_only, std::string& why);
 
-// The width and height the header of a `format` file declares, read from its first
-// bytes where the format puts them at fixed places (PNG, GIF, BMP, TGA, DDS), before any
-// reader sees the file (some allocate by it as they open: GIF's reader its whole canvas);
-// false for the other formats and for a header cut short.
+// The width and height the header of a `format` file declares, read where the format
+// puts them (PNG, GIF, BMP, TGA, DDS at fixed places; JPEG in its first frame header),
+// before any reader sees the file (some allocate by it as they open: GIF's reader its
+// whole canvas); false for the other formats and for a header cut short.
 bool declared_size(const ReadFormat& format, std::string_view bytes, uint64_t& width, uint64_t& height);
+
+// Whether every attribute of an EXR file's header (or headers) fits in the file: OpenEXR
+// allocates each attribute by the size it declares, before it can know the file is
+// shorter (a 122-byte file took 2 GB); false with `why` set if one does not.
+bool exr_header_fits(std::string_view bytes, std::string& why);
 
 // "PNG (.png), JPEG (.jpg .jpeg), ...".
 std::string read_formats();
