@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(g++ make cmake pkg-config ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers pocl-opencl-icd
           libglm-dev libosmesa6-dev libopenimageio-dev libpng-dev libassimp-dev assimp-testmodels nlohmann-json3-dev libcli11-dev catch2
-          python3-dev python3-pybind11 python3-numpy python3-pytest mypy)
+          python3-dev python3-pybind11 python3-numpy python3-pytest mypy strace)
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -96,6 +96,43 @@ TEST_CASE("a texture is read only in a format clshade reads, its content and nam
     CHECK_THROWS_WITH(read_image((d / "tex.mp4").string()), Catch::Contains("not an image format clshade reads"));
 }
 
+TEST_CASE("a render of hostile textures opens no file outside the model's folder", "[cli][textures][hostile]") {
+    // Every file any process of the render opens (strace -f), with textures that point
+    // elsewhere every way we know: a playlist as a movie (OpenImageIO's ffmpeg reader
+    // would follow it), a symlink, a path up and out, the null reader's name.
+    if (test::run_command("strace -f -qq -e trace=none true 2>&1").code != 0) {
+        WARN("strace cannot trace processes here (ptrace refused); not checked");
+        return;
+    }
+    fs::path d = dir("strace"), model = d / "model";
+    fs::create_directories(model);
+    const std::string secret = (d / "secret.png").string();
+    write_image(secret, small_image());
+    const std::string playlist = "#EXTM3U\n#EXTINF:1,\n../secret.png\n#EXTINF:1,\n" + secret + "\n#EXT-X-ENDLIST\n";
+    write(model / "tex.mp4", playlist);
+    write(model / "tex.m3u8", playlist);
+    fs::create_symlink(secret, model / "link.png");
+    write_image((model / "ok.png").string(), small_image());
+    const std::string obj = obj_quads(
+        model, {"tex.mp4", "tex.m3u8", "link.png", "../secret.png", "t.null?RES=100000x100000&CHANNELS=4", "ok.png"});
+    const std::string trace = (d / "trace.txt").string();
+    const test::CliRun r =
+        test::run_command("strace -f -qq -e trace=open,openat,openat2 -o \"" + trace + "\" \"" + CLSHADE_CLI +
+                          "\" render \"" + obj + "\" -o \"" + (d / "out.png").string() + "\" --device reference 2>&1");
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+    CHECK_THAT(r.output, Catch::Contains("tex.mp4: not an image format clshade reads"));
+    CHECK_THAT(r.output, Catch::Contains("\"link.png\" (" + secret + ") is outside the model's folder"));
+    std::ifstream in(trace);
+    bool decoded = false;  // the trace is real: the decoder's child opening ok.png is in it
+    for (std::string line; std::getline(in, line);) {
+        INFO(line);
+        CHECK(line.find("secret") == std::string::npos);
+        decoded = decoded || line.find("ok.png") != std::string::npos;
+    }
+    CHECK(decoded);
+}
+
 TEST_CASE("every format clshade writes is read back as a texture", "[textures][hostile]") {
     // An EXR written first: OpenEXR's thread pool, were it started here, would be missing
     // in the decoder's child and hang its reads.
