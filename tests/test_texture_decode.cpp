@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "helpers.hpp"
 #include "scene/texture_decode.hpp"
@@ -199,6 +200,15 @@ TEST_CASE("whatever a texture's decoder throws or runs out of costs that texture
     const DecodedTexture thrown = decode_texture({(d / "short.gif").string(), nullptr, 0}, {4096, UINT64_MAX});
     CHECK_FALSE(thrown.texture);
     CHECK_THAT(thrown.why, Catch::StartsWith("the image decoder failed: "));
+    // An EXR whose line offsets seek before the file's start (found by fuzzing): OpenImageIO
+    // 2.4's memory reader copied from before its buffer (AddressSanitizer: heap-buffer-
+    // overflow; the sanitizer build decodes it here, in-process). It fails to read now.
+    std::ifstream fuzzed(std::string(CLSHADE_SOURCE_DIR) + "/tests/fuzz/regressions/texture/exr-negative-seek-oob-read",
+                         std::ios::binary);
+    const std::string exr((std::istreambuf_iterator<char>(fuzzed)), {});
+    REQUIRE(exr.size() > 1);
+    write(d / "seek.exr", exr.substr(1));  // the harness's first byte picks the name
+    CHECK_FALSE(decode_texture({(d / "seek.exr").string(), nullptr, 0}, {4096}).texture);
 #ifndef __SANITIZE_ADDRESS__  // AddressSanitizer's children have no memory limit
     // 4096 x 4096 RGBA (a 50 KB file) is 256 MiB of floats: over a 128 MiB limit.
     Image8 big{4096, 4096, 4, std::vector<unsigned char>(size_t(4096) * 4096 * 4, 200)};

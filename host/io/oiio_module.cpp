@@ -5,14 +5,39 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
+#include <cstring>
 #include <memory>
 
 #include "io/oiio_module.hpp"
 
 namespace clshade {
 
+namespace {
+
+// OpenImageIO's memory reader with every read held inside the buffer: its own (2.4) takes
+// a negative offset, which a hostile file's seek can ask for, as it is and copies from
+// before the buffer (found by the texture fuzzer: an EXR's line offset).
+class BoundedMemReader final : public OIIO::Filesystem::IOMemReader {
+  public:
+    using IOMemReader::IOMemReader;
+    size_t read(void* buf, size_t size) override {
+        const size_t n = pread(buf, size, m_pos);
+        m_pos += int64_t(n);
+        return n;
+    }
+    size_t pread(void* buf, size_t size, int64_t offset) override {
+        if (offset < 0 || uint64_t(offset) >= m_buf.size()) return 0;
+        size = size_t(std::min<uint64_t>(size, m_buf.size() - uint64_t(offset)));
+        std::memcpy(buf, m_buf.data() + offset, size);
+        return size;
+    }
+};
+
+}  // namespace
+
 struct OiioReader {
-    std::unique_ptr<OIIO::Filesystem::IOMemReader> memory;
+    std::unique_ptr<BoundedMemReader> memory;
     std::unique_ptr<OIIO::ImageInput> in;
 };
 
@@ -57,7 +82,7 @@ OiioReader* open(const std::string& name, const void* bytes, size_t size, const 
     // The format's own reader, given the bytes before it opens (OpenImageIO 2.4's
     // ImageInput::open(name, config, proxy) and create(name) look for the file by name,
     // and would pick a reader by it).
-    r->memory = std::make_unique<OIIO::Filesystem::IOMemReader>(const_cast<void*>(bytes), size);
+    r->memory = std::make_unique<BoundedMemReader>(bytes, size);
     r->in = OIIO::ImageInput::create(format);
     if (r->in && r->in->format_name() != format) {
         why = "OpenImageIO has no " + format + " reader";
