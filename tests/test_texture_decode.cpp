@@ -220,6 +220,15 @@ TEST_CASE("whatever a texture's decoder throws or runs out of costs that texture
                                                  "(CLSHADE_IMPORT_MEMORY_MB sets the limit); it renders untextured"));
     CHECK_FALSE(m.parts[0].material.texture);
     CHECK(m.parts[1].material.texture);  // decoded by the next child
+    // The textures' time is shared: big.png (about a second to decode) outlasts it and
+    // the rest are not decoded. (The mesh import, tens of milliseconds, keeps to it.)
+    setenv("CLSHADE_IMPORT_TIMEOUT", "0.6", 1);
+    m = load_mesh(obj_quads(d, {"big.png", "ok.png"}));
+    unsetenv("CLSHADE_IMPORT_TIMEOUT");
+    CHECK_THAT(warning_of(m, 0),
+               Catch::Contains("big.png: not decoded within the 0.6 s the model's textures may take"));
+    CHECK_THAT(warning_of(m, 1), Catch::Contains("ok.png: not decoded: the model's textures took the 0.6 s"));
+    CHECK_FALSE(m.parts[1].material.texture);
 #endif
 }
 

@@ -146,7 +146,8 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
         if (added) {
             TextureSource s{file, r.embedded >= 0 ? &im.embedded[size_t(r.embedded)] : nullptr, 0};
             std::error_code ec;
-            s.bytes = s.embedded ? s.embedded->bytes.size() : fs::file_size(file, ec);
+            const uint64_t size = s.embedded ? s.embedded->bytes.size() : fs::file_size(file, ec);
+            s.bytes = ec ? 0 : size;  // the deadline's share; the child finds the error
             sources.push_back(std::move(s));
         }
         image[k] = at->second;

@@ -94,8 +94,8 @@ std::vector<DecodedTexture> decode_textures(const std::vector<TextureSource>& so
         const double left = std::chrono::duration<double>(end - Clock::now()).count();
         if (left <= 0) {
             for (; next < sources.size(); ++next) {
-                out[next].why = "not decoded: the model's textures took their " + std::to_string(int(seconds)) +
-                                " s (CLSHADE_IMPORT_TIMEOUT sets the limit)";
+                out[next].why = "not decoded: the model's textures took the " + num(seconds) +
+                                " s they may take (CLSHADE_IMPORT_TIMEOUT sets the limit)";
             }
             break;
         }
@@ -104,9 +104,13 @@ std::vector<DecodedTexture> decode_textures(const std::vector<TextureSource>& so
         while (next < sources.size() && receive(child, out[next], used)) ++next;
         const int status = child.finish();
         if (next < sources.size()) {
-            const std::string failure = child.failure(status);
+            const std::string failure = child.timed_out() ? "" : child.failure(status);
             out[next] = DecodedTexture{};
-            out[next].why = "the texture decoder " + (failure.empty() ? "failed on this file" : failure);
+            out[next].why = child.timed_out()
+                                ? "not decoded within the " + num(seconds) +
+                                      " s the model's textures may take (CLSHADE_IMPORT_TIMEOUT sets "
+                                      "the limit)"
+                                : "the texture decoder " + (failure.empty() ? "failed on this file" : failure);
             ++next;
         }
     }
