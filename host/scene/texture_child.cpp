@@ -103,14 +103,15 @@ std::vector<DecodedTexture> decode_textures(const std::vector<TextureSource>& so
                            [&](int fd) { return decoder_main(fd, sources, next, used); });
         while (next < sources.size() && receive(child, out[next], used)) ++next;
         const int status = child.finish();
-        if (next < sources.size()) {
-            const std::string failure = child.timed_out() ? "" : child.failure(status);
+        if (next < sources.size()) {  // the child failed on this one
             out[next] = DecodedTexture{};
-            out[next].why = child.timed_out()
-                                ? "not decoded within the " + num(seconds) +
-                                      " s the model's textures may take (CLSHADE_IMPORT_TIMEOUT sets "
-                                      "the limit)"
-                                : "the texture decoder " + (failure.empty() ? "failed on this file" : failure);
+            if (child.timed_out()) {
+                out[next].why = "not decoded within the " + num(seconds) +
+                                " s the model's textures may take (CLSHADE_IMPORT_TIMEOUT sets the limit)";
+            } else {
+                const std::string failure = child.failure(status);
+                out[next].why = "the texture decoder " + (failure.empty() ? "failed on this file" : failure);
+            }
             ++next;
         }
     }
