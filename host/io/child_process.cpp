@@ -14,13 +14,6 @@
 
 #include "clshade/errors.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define CLSHADE_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define CLSHADE_ASAN 1
-#endif
-#endif
 #ifdef CLSHADE_ASAN
 #include <sanitizer/common_interface_defs.h>
 #endif

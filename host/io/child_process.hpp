@@ -15,6 +15,26 @@
 
 namespace clshade {
 
+#if defined(__SANITIZE_ADDRESS__)
+#define CLSHADE_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CLSHADE_ASAN 1
+#endif
+#endif
+
+// Whether images are decoded in child processes: not under AddressSanitizer, whose
+// allocator (GCC 12's libasan) has no fork handlers, so that a child forked while
+// another thread allocates (OpenImageIO's logging pool starting as its module loads)
+// waits for ever on the allocator's lock; there the decoders run in the caller's
+// process. (glibc's malloc is fork-safe; the mesh importer, whose tests need a real
+// child, forks in every build.)
+#ifdef CLSHADE_ASAN
+constexpr bool kDecodeInChild = false;
+#else
+constexpr bool kDecodeInChild = true;
+#endif
+
 // The exit status of a child that ran out of memory (std::bad_alloc).
 constexpr int kChildOutOfMemory = 4;
 

@@ -159,11 +159,9 @@ Image read_image(const std::string& path) {
     if (format && std::string(format->reader) == "openexr" && !exr_header_fits(bytes, why)) format = nullptr;
     if (!format) throw InputError(path + ": cannot read image: " + why);
     oiio_module();  // loaded here, before the child starts
-    // Decoded in a child process (a decoder that crashes, hangs or takes all memory fails
-    // this call, and its messages and leaks stay there): the header, then the pixels.
-    ChildProcess child(path + ": the image decoder", import_memory(), import_seconds(size), [&](int fd) {
-        ImageHeader h{};
-        std::vector<float> pixels;
+    // The decoding: the image's header, its pixels and why not.
+    auto decode = [&](ImageHeader& h, std::vector<float>& pixels) {
+        h = ImageHeader{};
         ImageFile in(path, bytes.data(), bytes.size(), format->reader, &why);
         if (in && uint64_t(in.width) * uint64_t(in.height) * uint64_t(in.channels) > kMaxImageValues) {
             why = std::to_string(in.width) + " x " + std::to_string(in.height) + " x " + std::to_string(in.channels) +
@@ -176,6 +174,21 @@ Image read_image(const std::string& path) {
         }
         why.resize(std::min<size_t>(why.size(), 4096));
         h.why_bytes = uint32_t(h.width ? 0 : why.size());
+    };
+    if (!kDecodeInChild) {
+        ImageHeader h;
+        Image img;
+        decode(h, img.pixels);
+        if (!h.width) throw InputError(path + ": cannot read image: " + why);
+        img.width = h.width, img.height = h.height, img.channels = h.channels;
+        return img;
+    }
+    // Decoded in a child process (a decoder that crashes, hangs or takes all memory fails
+    // this call, and its messages and leaks stay there): the header, then the pixels.
+    ChildProcess child(path + ": the image decoder", import_memory(), import_seconds(size), [&](int fd) {
+        ImageHeader h;
+        std::vector<float> pixels;
+        decode(h, pixels);
         return write_all(fd, &h, sizeof h) && write_all(fd, why.data(), h.why_bytes) &&
                        write_all(fd, pixels.data(), h.width ? pixels.size() * sizeof(float) : 0)
                    ? 0

@@ -82,13 +82,24 @@ std::vector<DecodedTexture> decode_textures(const std::vector<TextureSource>& so
         for (DecodedTexture& d : out) d.why = e.what();
         return out;
     }
+    uint64_t used = 0;
+    if (!kDecodeInChild) {
+        for (size_t i = 0; i < sources.size(); ++i) {
+            try {
+                out[i] = decode_texture(sources[i], {texels_left(used)});
+            } catch (const std::bad_alloc&) {
+                out[i].why = "the texture decoder ran out of memory";
+            }
+            if (out[i].texture) used += out[i].texture->texels.size();
+        }
+        return out;
+    }
     uint64_t bytes = 0;
     for (const TextureSource& s : sources) bytes += s.bytes;
     const double seconds = import_seconds(bytes);
     using Clock = std::chrono::steady_clock;
     const Clock::time_point end =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-    uint64_t used = 0;
     size_t next = 0;
     while (next < sources.size()) {
         const double left = std::chrono::duration<double>(end - Clock::now()).count();
