@@ -117,9 +117,11 @@ TEST_CASE("a render of hostile textures opens no file outside the model's folder
     const std::string obj = obj_quads(
         model, {"tex.mp4", "tex.m3u8", "link.png", "../secret.png", "t.null?RES=100000x100000&CHANNELS=4", "ok.png"});
     const std::string trace = (d / "trace.txt").string();
-    const test::CliRun r =
-        test::run_command("strace -f -qq -e trace=open,openat,openat2 -o \"" + trace + "\" \"" + CLSHADE_CLI +
-                          "\" render \"" + obj + "\" -o \"" + (d / "out.png").string() + "\" --device reference 2>&1");
+    // (LeakSanitizer cannot run under ptrace: off for this run in the sanitizer build.)
+    const test::CliRun r = test::run_command(
+        "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" strace -f -qq -e trace=open,openat,openat2 -o \"" + trace +
+        "\" \"" + CLSHADE_CLI + "\" render \"" + obj + "\" -o \"" + (d / "out.png").string() +
+        "\" --device reference 2>&1");
     INFO(r.output);
     REQUIRE(r.code == 0);
     CHECK_THAT(r.output, Catch::Contains("tex.mp4: not an image format clshade reads"));
