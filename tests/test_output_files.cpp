@@ -229,8 +229,12 @@ TEST_CASE("a PNG render does not load OpenImageIO, an EXR render does", "[cli][i
     const fs::path d = fresh("oiio-lazy");
     const std::string scene = std::string(CLSHADE_SOURCE_DIR) + "/examples/shading_modes.json";
     auto loads_oiio = [&](const std::string& out) {
-        test::CliRun r = test::run_cli_in_shell("LD_DEBUG=files \"" CLSHADE_CLI "\" render " + scene + " -o " +
-                                                (d / out).string() + " --width 64 --height 48");
+        // Without LeakSanitizer in the sanitizer build: its exit check, slowed by LD_DEBUG's
+        // loader, sometimes met OpenImageIO's logging threads still starting ("Tracer
+        // caught signal 11", a fatal error and exit 1: 1 run in 12).
+        test::CliRun r = test::run_cli_in_shell(
+            "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" LD_DEBUG=files \"" CLSHADE_CLI "\" render " + scene +
+            " -o " + (d / out).string() + " --width 64 --height 48");
         REQUIRE(r.code == 0);
         REQUIRE(fs::exists(d / out));
         return r.output.find("libOpenImageIO.so") != std::string::npos;
