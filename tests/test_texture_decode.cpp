@@ -3,6 +3,7 @@
 // plugin can follow it elsewhere or invent an image from its name); its header is checked
 // before it is decoded; whatever its decoder throws, or the memory it runs out of, costs
 // that texture (a warning) and not the model; a model's textures share a texel budget.
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -248,4 +249,49 @@ TEST_CASE("a model's textures share a budget of texels", "[textures][hostile]") 
     t = decode_texture(source, {0});
     CHECK_FALSE(t.texture);
     CHECK_THAT(t.why, Catch::Contains("already have 134217728 texels"));
+}
+
+namespace {
+
+// A DDS file of width x height: its 128-byte header (pixel format flags, four-character
+// code, bits per texel and R, G, B, A masks) and `data`.
+std::string dds(uint32_t width, uint32_t height, uint32_t pf_flags, const std::string& fourcc, uint32_t bits,
+                std::array<uint32_t, 4> masks, const std::string& data) {
+    auto le32 = [](uint32_t v) { return std::string{char(v), char(v >> 8), char(v >> 16), char(v >> 24)}; };
+    std::string h = "DDS " + le32(124) + le32(0x1007) + le32(height) + le32(width) + le32(0) + le32(0) + le32(0) +
+                    std::string(44, '\0') + le32(32) + le32(pf_flags) + (fourcc + std::string(4, '\0')).substr(0, 4) +
+                    le32(bits);
+    for (uint32_t m : masks) h += le32(m);
+    return h + le32(0x1000) + std::string(16, '\0') + data;
+}
+
+}  // namespace
+
+TEST_CASE("a DDS whose pixel format would hang or crash its reader is refused", "[textures][hostile]") {
+    // OpenImageIO 2.4's reader widens each channel by its mask's bits: through an empty
+    // mask, for ever (found by fuzzing: an RGB file with alpha, its alpha mask 0). It
+    // divides a premultiplied (DXT2, DXT4) texel by its alpha, zero here: SIGFPE.
+    fs::path d = dir("dds");
+    const std::array<uint32_t, 4> argb = {0xff0000, 0xff00, 0xff, 0xff000000u};
+    const std::string texels = "\x10\x20\x30\x40\x50\x60\x70\x80"s;  // two BGRA texels
+    write(d / "rgba.dds", dds(2, 1, 0x41, "", 32, argb, texels));
+    write(d / "no-alpha-mask.dds", dds(2, 1, 0x41, "", 32, {0xff0000, 0xff00, 0xff, 0}, texels));
+    write(d / "no-luminance-mask.dds", dds(8, 1, 0x20000, "", 8, {0, 0, 0, 0}, texels));
+    write(d / "dxt2.dds", dds(4, 4, 0x4, "DXT2", 0, {}, std::string(16, '\0')));
+    write(d / "dxt1.dds", dds(4, 4, 0x4, "DXT1", 0, {}, "\xff\xff\x00\x00"s + std::string(4, '\0')));
+    write(d / "dxt4.dds", dds(4, 4, 0x4, "DXT4", 0, {}, std::string(16, '\0')));
+    const Mesh m = load_mesh(
+        obj_quads(d, {"rgba.dds", "no-alpha-mask.dds", "no-luminance-mask.dds", "dxt2.dds", "dxt1.dds", "dxt4.dds"}));
+    REQUIRE(m.parts[0].material.texture);
+    CHECK(m.parts[0].material.texture->texels[1].r == Approx(0x70 / 255.0f));  // BGRA in the file
+    CHECK(m.parts[0].material.texture->texels[1].a == Approx(0x80 / 255.0f));
+    CHECK_THAT(warning_of(m, 1), Catch::Contains("no-alpha-mask.dds: its pixel format reads a channel from an empty "
+                                                 "bit mask (the A mask)"));
+    CHECK_THAT(warning_of(m, 2), Catch::Contains("no-luminance-mask.dds: its pixel format reads a channel from an "
+                                                 "empty bit mask (the R mask)"));
+    CHECK_THAT(warning_of(m, 3), Catch::Contains("dxt2.dds: its pixel format DXT2 (premultiplied alpha) is not read"));
+    REQUIRE(m.parts[4].material.texture);  // colour 0 of the block: white
+    CHECK(m.parts[4].material.texture->texels[0].g == 1.0f);
+    CHECK_THAT(warning_of(m, 5), Catch::Contains("dxt4.dds: its pixel format DXT4 (premultiplied alpha) is not read"));
+    CHECK_THROWS_WITH(read_image((d / "no-alpha-mask.dds").string()), Catch::Contains("empty bit mask"));
 }

@@ -156,7 +156,7 @@ Image read_image(const std::string& path) {
               " pixels, more than 2^32";
         format = nullptr;
     }
-    if (format && std::string(format->reader) == "openexr" && !exr_header_fits(bytes, why)) format = nullptr;
+    if (format && !header_readable(*format, bytes, why)) format = nullptr;
     if (!format) throw InputError(path + ": cannot read image: " + why);
     oiio_module();  // loaded here, before the child starts
     // The decoding: the image's header, its pixels and why not.

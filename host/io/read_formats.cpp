@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <vector>
 
 namespace clshade {
 namespace {
@@ -14,6 +15,18 @@ constexpr ReadFormat kPng{"PNG", "png", ".png"}, kJpeg{"JPEG", "jpeg", ".jpg .jp
     kPnm{"PNM", "pnm", ".ppm .pgm .pbm .pnm"}, kExr{"EXR", "openexr", ".exr"}, kHdr{"HDR", "hdr", ".hdr"},
     kTga{"TGA", "targa", ".tga"};
 constexpr const ReadFormat* kFormats[] = {&kPng, &kJpeg, &kBmp, &kTiff, &kGif, &kDds, &kPnm, &kExr, &kHdr, &kTga};
+
+// The unsigned little- or big-endian value of the `n` bytes at `at` in `b`.
+uint64_t le(std::string_view b, size_t at, int n) {
+    uint64_t v = 0;
+    for (int k = n - 1; k >= 0; --k) v = v << 8 | (unsigned char)b[at + size_t(k)];
+    return v;
+}
+uint64_t be(std::string_view b, size_t at, int n) {
+    uint64_t v = 0;
+    for (int k = 0; k < n; ++k) v = v << 8 | (unsigned char)b[at + size_t(k)];
+    return v;
+}
 
 bool starts(std::string_view b, std::string_view prefix) { return b.substr(0, prefix.size()) == prefix; }
 
@@ -72,6 +85,8 @@ const ReadFormat* readable_format(const std::string& name, std::string_view byte
     return nullptr;
 }
 
+namespace {
+
 bool exr_header_fits(std::string_view b, std::string& why) {
     if (b.size() < 8) return true;                      // the reader says what is missing
     const bool multipart = (unsigned char)b[6] & 0x10;  // version flags: bit 12
@@ -90,8 +105,7 @@ bool exr_header_fits(std::string_view b, std::string& why) {
             if (!text(name)) return true;  // cut short: the reader's to say
             if (name.empty()) break;
             if (!text(type) || b.size() - at < 4) return true;
-            const uint32_t size = uint32_t((unsigned char)b[at]) | uint32_t((unsigned char)b[at + 1]) << 8 |
-                                  uint32_t((unsigned char)b[at + 2]) << 16 | uint32_t((unsigned char)b[at + 3]) << 24;
+            const uint64_t size = le(b, at, 4);
             at += 4;
             if (size > b.size() - at) {
                 why = "its header's attribute \"" + std::string(name.substr(0, 64)) + "\" declares " +
@@ -104,29 +118,56 @@ bool exr_header_fits(std::string_view b, std::string& why) {
     }
 }
 
+// OpenImageIO 2.4's DDS reader divides each texel of a premultiplied (DXT2, DXT4) file
+// by its alpha, zero or not (SIGFPE), and widens each channel of an uncompressed one by
+// its mask's bits: a channel it reads whose mask is 0 never ends (bit_range_convert).
+bool dds_header_readable(std::string_view b, std::string& why) {
+    if (b.size() < 108) return true;  // cut short: the reader's to say
+    constexpr uint32_t kAlpha = 0x1, kAlphaOnly = 0x2, kFourCC = 0x4, kLuminance = 0x20000;
+    const uint64_t flags = le(b, 80, 4);
+    if (flags & kFourCC) {
+        const std::string_view code = b.substr(84, 4);
+        if (code == "DXT2" || code == "DXT4") {
+            why = "its pixel format " + std::string(code) +
+                  " (premultiplied alpha) is not read: OpenImageIO's reader divides by a zero alpha";
+            return false;
+        }
+        return true;
+    }
+    // The masks (R, G, B, A at 92...104) the reader takes its channels from, in order.
+    std::vector<int> used = (flags & kLuminance)   ? std::vector<int>{0}
+                            : (flags & kAlphaOnly) ? std::vector<int>{3}
+                                                   : std::vector<int>{0, 1, 2};
+    if (flags & kAlpha) used.push_back((flags & kAlphaOnly) && !(flags & kLuminance) ? 1 : 3);
+    for (const int c : used) {
+        if (le(b, 92 + 4 * size_t(c), 4) == 0) {
+            why = std::string("its pixel format reads a channel from an empty bit mask (the ") + "RGBA"[c] + " mask)";
+            return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+bool header_readable(const ReadFormat& f, std::string_view bytes, std::string& why) {
+    if (&f == &kExr) return exr_header_fits(bytes, why);
+    if (&f == &kDds) return dds_header_readable(bytes, why);
+    return true;
+}
+
 bool declared_size(const ReadFormat& f, std::string_view b, uint64_t& width, uint64_t& height) {
-    // The unsigned little- or big-endian value of `n` bytes at `at`.
-    auto le = [&](size_t at, int n) {
-        uint64_t v = 0;
-        for (int k = n - 1; k >= 0; --k) v = v << 8 | (unsigned char)b[at + size_t(k)];
-        return v;
-    };
-    auto be = [&](size_t at, int n) {
-        uint64_t v = 0;
-        for (int k = 0; k < n; ++k) v = v << 8 | (unsigned char)b[at + size_t(k)];
-        return v;
-    };
-    auto bmp_height = [&] { return uint64_t(std::llabs(int64_t(int32_t(uint32_t(le(22, 4)))))); };  // < 0: top down
+    auto bmp_height = [&] { return uint64_t(std::llabs(int64_t(int32_t(uint32_t(le(b, 22, 4)))))); };  // < 0: top down
     if (&f == &kPng && b.size() >= 24) {
-        width = be(16, 4), height = be(20, 4);
+        width = be(b, 16, 4), height = be(b, 20, 4);
     } else if (&f == &kGif && b.size() >= 10) {
-        width = le(6, 2), height = le(8, 2);
+        width = le(b, 6, 2), height = le(b, 8, 2);
     } else if (&f == &kBmp && b.size() >= 26) {
-        width = le(18, 4), height = bmp_height();
+        width = le(b, 18, 4), height = bmp_height();
     } else if (&f == &kTga && b.size() >= 18) {
-        width = le(12, 2), height = le(14, 2);
+        width = le(b, 12, 2), height = le(b, 14, 2);
     } else if (&f == &kDds && b.size() >= 20) {
-        width = le(16, 4), height = le(12, 4);
+        width = le(b, 16, 4), height = le(b, 12, 4);
     } else if (&f == &kJpeg) {
         // The markers before the first frame header (SOF0-SOF15 but DHT, JPG, DAC: FFC4,
         // FFC8, FFCC), each FF, its type and a big-endian length that counts itself.
@@ -134,14 +175,14 @@ bool declared_size(const ReadFormat& f, std::string_view b, uint64_t& width, uin
         while (at + 9 <= b.size() && (unsigned char)b[at] == 0xFF) {
             const unsigned type = (unsigned char)b[at + 1];
             if (type >= 0xC0 && type <= 0xCF && type != 0xC4 && type != 0xC8 && type != 0xCC) {
-                height = be(at + 5, 2), width = be(at + 7, 2);
+                height = be(b, at + 5, 2), width = be(b, at + 7, 2);
                 return true;
             }
             if (type == 0xD8 || type == 0x01 || (type >= 0xD0 && type <= 0xD7)) {
                 at += 2;  // no length
                 continue;
             }
-            at += 2 + be(at + 2, 2);
+            at += 2 + be(b, at + 2, 2);
         }
         return false;
     } else {

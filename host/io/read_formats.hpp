@@ -35,10 +35,13 @@ const ReadFormat* readable_format(const std::string& name, std::string_view byte
 // whole canvas); false for the other formats and for a header cut short.
 bool declared_size(const ReadFormat& format, std::string_view bytes, uint64_t& width, uint64_t& height);
 
-// Whether every attribute of an EXR file's header (or headers) fits in the file: OpenEXR
-// allocates each attribute by the size it declares, before it can know the file is
-// shorter (a 122-byte file took 2 GB); false with `why` set if one does not.
-bool exr_header_fits(std::string_view bytes, std::string& why);
+// Whether a `format` file's header is one its reader can be trusted with; false, with
+// `why` set, for the headers that send OpenImageIO 2.4's readers astray: an EXR
+// attribute declaring more bytes than the file holds (OpenEXR allocates by it before it
+// can know the file is shorter: a 122-byte file took 2 GB); a DDS pixel format that
+// divides by zero (DXT2, DXT4) or reads a channel through an empty bit mask (a loop that
+// never ends). A header cut short is the reader's to report.
+bool header_readable(const ReadFormat& format, std::string_view bytes, std::string& why);
 
 // "PNG (.png), JPEG (.jpg .jpeg), ...".
 std::string read_formats();

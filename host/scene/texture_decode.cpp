@@ -66,7 +66,7 @@ std::shared_ptr<Texture> decode_bytes(const std::string& name, const std::string
         why = "the JPEG is cut short (no end-of-image marker after its image data)";
         return nullptr;
     }
-    if (std::string(format->reader) == "openexr" && !exr_header_fits(bytes, why)) return nullptr;
+    if (!header_readable(*format, bytes, why)) return nullptr;
     uint64_t declared_w = 0, declared_h = 0;
     if (declared_size(*format, bytes, declared_w, declared_h) && declared_w * declared_h > limit.decoded) {
         why = "its header declares " + std::to_string(declared_w) + " x " + std::to_string(declared_h) +
