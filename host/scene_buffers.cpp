@@ -3,6 +3,7 @@
 #include "scene_buffers.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include <algorithm>
 
@@ -24,11 +25,13 @@ void store(cls_float4 (&dst)[4], const glm::dmat4& m) {
 // Does the object draw its mesh's parts with their own materials?
 bool by_parts(const Object& o) { return o.file_materials && !o.mesh->parts.empty(); }
 
-// A texture's mip chain appended to the texel array, and its table entry.
-ClsTexture add_texture(const Texture& t, std::vector<cls_float4>& texels) {
+// A texture's mip chain appended to the texel array (as 32-bit words, its format's),
+// and its table entry.
+ClsTexture add_texture(const Texture& t, std::vector<uint32_t>& words) {
     const MipChain chain = build_mip_chain(t);
-    if (texels.size() + chain.texels.size() > 0xFFFFFFFFull)
-        throw InputError("the scene's textures have more than 2^32 texels");
+    const uint64_t stride = t.is_8bit() ? 1 : 4, count = t.is_8bit() ? chain.rgba8.size() : chain.texels.size();
+    if (words.size() + count * stride > 0xFFFFFFFFull)
+        throw InputError("the scene's textures have more than 2^32 words (16 GiB) of texels");
     auto wrap = [](Wrap w) {
         return w == Wrap::ClampToEdge      ? CLS_WRAP_CLAMP_TO_EDGE
                : w == Wrap::MirroredRepeat ? CLS_WRAP_MIRRORED_REPEAT
@@ -40,8 +43,18 @@ ClsTexture add_texture(const Texture& t, std::vector<cls_float4>& texels) {
     e.levels = uint32_t(chain.size.size());
     e.wrap_s = wrap(t.wrap_s);
     e.wrap_t = wrap(t.wrap_t);
-    for (size_t l = 0; l < chain.size.size(); ++l) e.offset[l] = uint32_t(texels.size() + chain.offset[l]);
-    for (const glm::vec4& c : chain.texels) texels.push_back(f4(c));
+    e.format = t.is_8bit() ? CLS_TEXELS_RGBA8 : CLS_TEXELS_FLOAT;
+    for (size_t l = 0; l < chain.size.size(); ++l) e.offset[l] = uint32_t(words.size() + chain.offset[l] * stride);
+    const size_t first = words.size();
+    words.resize(first + count * stride);
+    if (t.is_8bit()) {
+        for (size_t i = 0; i < count; ++i) {
+            const glm::u8vec4 c = chain.rgba8[i];
+            words[first + i] = uint32_t(c.r) | uint32_t(c.g) << 8 | uint32_t(c.b) << 16 | uint32_t(c.a) << 24;
+        }
+    } else {
+        std::memcpy(&words[first], chain.texels.data(), count * sizeof(glm::vec4));
+    }
     return e;
 }
 
@@ -61,17 +74,18 @@ std::string TextureBudget::describe() const {
 
 std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const Texture*>& table,
                                       const TextureBudget& budget) {
-    const uint64_t max_texels = budget.bytes / sizeof(cls_float4);
-    if (b.texels.size() <= max_texels) return {};
+    const uint64_t max_words = budget.bytes / sizeof(uint32_t);
+    if (b.texels.size() <= max_words) return {};
     const size_t n = b.textures.size();
-    // The texels of texture i's chain from level d on.
+    // The words of texture i's chain from level d on (its last level: one texel).
     auto chain_from = [&](size_t i, uint32_t d) {
         const ClsTexture& t = b.textures[i];
-        return uint64_t(d + 1 < t.levels ? t.offset[t.levels - 1] + 1 - t.offset[d] : 1);
+        const uint64_t last = t.format == CLS_TEXELS_RGBA8 ? 1 : 4;
+        return uint64_t(d + 1 < t.levels ? t.offset[t.levels - 1] - t.offset[d] : 0) + last;
     };
     std::vector<uint32_t> dropped(n, 0);
     uint64_t total = b.texels.size();
-    while (total > max_texels) {
+    while (total > max_words) {
         size_t pick = n;
         uint64_t largest = 0;
         for (size_t i = 0; i < n; ++i) {
@@ -81,7 +95,7 @@ std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const T
         }
         if (pick == n) {
             const std::string why = "the scene's " + std::to_string(n) + " textures do not fit " + budget.describe() +
-                                    " for textures even at 1 x 1 (16 bytes a texel)";
+                                    " for textures even at 1 x 1 (4 bytes a texel at 8 bits, 16 as float)";
             if (budget.callers) throw InputError("texture_memory: " + why);
             throw DeviceError(why);
         }
@@ -89,7 +103,7 @@ std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const T
         ++dropped[pick];
     }
     std::vector<std::string> warnings;
-    std::vector<cls_float4> texels;
+    std::vector<uint32_t> texels;
     texels.reserve(total);
     for (size_t i = 0; i < n; ++i) {
         ClsTexture& t = b.textures[i];
@@ -107,6 +121,7 @@ std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const T
         fitted.levels = t.levels - d;
         fitted.wrap_s = t.wrap_s;
         fitted.wrap_t = t.wrap_t;
+        fitted.format = t.format;
         for (uint32_t l = 0; l < fitted.levels; ++l)
             fitted.offset[l] = uint32_t(texels.size() + t.offset[d + l] - first);
         texels.insert(texels.end(), b.texels.begin() + first, b.texels.begin() + first + count);

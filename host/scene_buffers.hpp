@@ -22,7 +22,7 @@ struct SceneBuffers {
     std::vector<uint32_t> scene_object;       // per entry of the object table: its scene object
     std::vector<uint32_t> colour_material;    // per entry: 1 if its vertex colours replace ambient and diffuse
     std::vector<ClsTexture> textures;         // the materials' textures (ClsMaterial.texture), each once
-    std::vector<cls_float4> texels;           // their mip chains (ClsTexture.offset)
+    std::vector<uint32_t> texels;             // their mip chains, in words (ClsTexture.offset, format)
 };
 
 struct PreparedView {

@@ -65,7 +65,7 @@ CLS_ALWAYS_INLINE int alpha_test_setup(uint tri, int x0, int y0, ClsView view, _
 /* The lanes of `pass` (a row at pixel-centre y, columns at centre_x) whose fragment's
  * alpha is at least the cutoff. */
 CLS_NOINLINE intN alpha_test_row(const AlphaTest* at, floatN centre_x, float centre_y, intN pass,
-                                 __global const ClsTexture* textures, __global const float4* texels) {
+                                 __global const ClsTexture* textures, __global const uint* texels) {
     floatN qx = centre_x - at->ox, qy = (floatN)(centre_y - at->oy);
     floatN inv_w = 1.0f / (at->W.x * qx + at->W.y * qy + at->W.z);
     floatN alpha = (floatN)(at->fixed);

@@ -65,7 +65,7 @@ CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(cla
 CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float* cy, ClsView view,
                                   __global const ClsMaterial* materials, __global const ClsLight* lights,
                                   __global const float4* tri_shade, __global const ClsTexture* textures,
-                                  __global const float4* texels, floatN* out) {
+                                  __global const uint* texels, floatN* out) {
     uintN idv = vloadN(0, ids);
     floatN qx0 = vloadN(0, cx), qy0 = vloadN(0, cy);
 

@@ -81,7 +81,7 @@ CLS_NOINLINE intN raster_pass(ClsView view, int x0, int y0, int n, __global cons
                               __global const ClsTriangleIn* tris, __global const float4* clip_pos,
                               __global const ClsVertexAttr* vattr, __global const ClsObject* objects,
                               __global const ClsMaterial* materials, __global const ClsTexture* textures,
-                              __global const float4* texels, floatN* best_z, uintN* best_tri) {
+                              __global const uint* texels, floatN* best_z, uintN* best_tri) {
     intN px = (intN)(x0) + CLS_LANE_IDS;
     longN cx = convert_longN(px) * CLS_SUBPIXEL + CLS_SUBPIXEL / 2; /* fixed-point pixel centres */
     floatN centre_x = convert_floatN(px) + 0.5f;                    /* the same in pixels */
@@ -250,7 +250,7 @@ __kernel void raster_tiles(ClsView view, __global const ClsSetupTri* pieces, uin
                            __global const uint* tile_counts, __global const ClsTriangleIn* tris,
                            __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
                            __global const ClsObject* objects, __global const ClsMaterial* materials,
-                           __global const ClsTexture* textures, __global const float4* texels, uint write_depth,
+                           __global const ClsTexture* textures, __global const uint* texels, uint write_depth,
                            __global float* depth, __global uint* triangle, __global uint* tile_stats,
                            __global uchar* visible) {
     uint tile = get_group_id(0);
@@ -279,7 +279,7 @@ __kernel void raster_tiles(ClsView view, __global const ClsSetupTri* pieces, uin
  * into the outputs. */
 CLS_NOINLINE void resolve_samples(ClsView view, int x0, int y0, const uintN* best_tri,
                                   __global const ClsMaterial* materials, __global const ClsTexture* textures,
-                                  __global const float4* texels, __global const ClsLight* lights,
+                                  __global const uint* texels, __global const ClsLight* lights,
                                   __global const float4* tri_shade, uint write_float, __global float4* colour,
                                   uint write_8bit, __global uchar4* colour8, uint write_coverage,
                                   __global float* coverage, uint write_samples, __global uint* sample_tri) {
@@ -367,7 +367,7 @@ __kernel void raster_samples(ClsView view, __global const ClsSetupTri* pieces, u
                              __global const uint* tile_counts, __global const ClsTriangleIn* tris,
                              __global const float4* clip_pos, __global const ClsVertexAttr* vattr,
                              __global const ClsObject* objects, __global const ClsMaterial* materials,
-                             __global const ClsTexture* textures, __global const float4* texels,
+                             __global const ClsTexture* textures, __global const uint* texels,
                              __global const ClsLight* lights, __global const float4* tri_shade, uint write_float,
                              __global float4* colour, uint write_8bit, __global uchar4* colour8, uint write_coverage,
                              __global float* coverage, uint write_samples, __global uint* sample_tri, uint write_depth,

@@ -180,7 +180,7 @@ CLS_ALWAYS_INLINE void prefetch_records(uint first, uint pixels, __global const 
 CLS_NOINLINE void shade_pixel_items(uint base, ClsView view, __global const uint* triangle,
                                     __global const ClsMaterial* materials, __global const ClsLight* lights,
                                     __global const float4* tri_shade, __global const ClsTexture* textures,
-                                    __global const float4* texels, uint write_float, __global float4* colour,
+                                    __global const uint* texels, uint write_float, __global float4* colour,
                                     uint write_8bit, __global uchar4* colour8) {
     uint pixels = view.width * view.height;
     if (base >= pixels) return;
@@ -246,7 +246,7 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView view, __global const uint
 
 __kernel void shade_pixels(ClsView view, __global const uint* triangle, __global const ClsMaterial* materials,
                            __global const ClsLight* lights, __global const float4* tri_shade,
-                           __global const ClsTexture* textures, __global const float4* texels, uint write_float,
+                           __global const ClsTexture* textures, __global const uint* texels, uint write_float,
                            __global float4* colour, uint write_8bit, __global uchar4* colour8) {
     shade_pixel_items(get_global_id(0) * CLS_LANES, view, triangle, materials, lights, tri_shade, textures, texels,
                       write_float, colour, write_8bit, colour8);

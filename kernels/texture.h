@@ -2,8 +2,9 @@
  * GL_MODULATE: the wrap modes (section 3.8.7), GL_LINEAR magnification and
  * GL_LINEAR_MIPMAP_LINEAR minification, and the level of detail from the analytic
  * screen-space derivatives of the perspective-correct texture coordinates (section
- * 3.8.8, the max-of-lengths form). Texels are float RGBA in one array per scene, each
- * texture's levels at ClsTexture.offset[] (types.h). shade_pixels samples the colour;
+ * 3.8.8, the max-of-lengths form). Texels are 32-bit words in one array per scene,
+ * each texture's levels at ClsTexture.offset[], float RGBA (four words a texel) or 8-bit
+ * RGBA (one) as its format says (types.h). shade_pixels samples the colour;
  * raster_tiles the alpha of alpha-tested materials. The C++ reference has its own
  * version (host/reference/texture_ref.cpp). */
 #ifndef CLSHADE_TEXTURE_H
@@ -39,13 +40,13 @@ CLS_ALWAYS_INLINE intN cls_wrap_index_n(intN i, intN size, intN mode) {
 
 /* The lanes' textures, as vectors (a lane without one: texture 0's, its result unused). */
 typedef struct ClsTexturesN {
-    intN width, height, levels, wrap_s, wrap_t;
+    intN width, height, levels, wrap_s, wrap_t, format;
 } ClsTexturesN;
 
 /* GL_LINEAR on level `level` of each lane's texture (offset: the level's first texel):
  * the 2x2 texels about (s * w - 1/2, t * h - 1/2), weighted by the fractions, into
  * out[4] (RGBA). */
-CLS_NOINLINE void cls_bilinear_n(const ClsTexturesN* tex, __global const float4* texels, intN level, intN offset,
+CLS_NOINLINE void cls_bilinear_n(const ClsTexturesN* tex, __global const uint* texels, intN level, intN offset,
                                  floatN s, floatN t, floatN* out) {
     intN w = max((intN)(1), tex->width >> level), h = max((intN)(1), tex->height >> level);
     floatN u = cls_wrap_coord_n(s, tex->wrap_s) * convert_floatN(w) - 0.5f;
@@ -56,16 +57,23 @@ CLS_NOINLINE void cls_bilinear_n(const ClsTexturesN* tex, __global const float4*
          i1 = cls_wrap_index_n(convert_intN(fi) + 1, w, tex->wrap_s);
     intN j0 = cls_wrap_index_n(convert_intN(fj), h, tex->wrap_t),
          j1 = cls_wrap_index_n(convert_intN(fj) + 1, h, tex->wrap_t);
-    int at[4][CLS_LANES];
-    vstoreN(offset + j0 * w + i0, 0, at[0]);
-    vstoreN(offset + j0 * w + i1, 0, at[1]);
-    vstoreN(offset + j1 * w + i0, 0, at[2]);
-    vstoreN(offset + j1 * w + i1, 0, at[3]);
+    intN rgba8 = tex->format == (int)CLS_TEXELS_RGBA8, stride = select((intN)(4), (intN)(1), rgba8);
+    int at[4][CLS_LANES], is8[CLS_LANES]; /* the corners' first words */
+    vstoreN(offset + (j0 * w + i0) * stride, 0, at[0]);
+    vstoreN(offset + (j0 * w + i1) * stride, 0, at[1]);
+    vstoreN(offset + (j1 * w + i0) * stride, 0, at[2]);
+    vstoreN(offset + (j1 * w + i1) * stride, 0, at[3]);
+    vstoreN(rgba8, 0, is8);
     float c[4][4][CLS_LANES]; /* corner, channel, lane */
     for (int k = 0; k < 4; ++k)
         for (int l = 0; l < CLS_LANES; ++l) {
-            float4 texel = texels[at[k][l]];
-            c[k][0][l] = texel.x, c[k][1][l] = texel.y, c[k][2][l] = texel.z, c[k][3][l] = texel.w;
+            __global const uint* p = texels + (uint)at[k][l];
+            if (is8[l]) {
+                uint word = p[0];
+                for (int ch = 0; ch < 4; ++ch) c[k][ch][l] = (float)((word >> (8 * ch)) & 0xffu) * (1.0f / 255.0f);
+            } else {
+                for (int ch = 0; ch < 4; ++ch) c[k][ch][l] = as_float(p[ch]);
+            }
         }
     for (int ch = 0; ch < 4; ++ch) {
         out[ch] = (1.0f - alpha) * (1.0f - beta) * vloadN(0, c[0][ch]) + alpha * (1.0f - beta) * vloadN(0, c[1][ch]) +
@@ -92,8 +100,8 @@ CLS_ALWAYS_INLINE void cls_texcoords_n(float4 S, float4 T, float4 W, floatN qx, 
  * (c: RGBA; other lanes 0): GL_LINEAR at level 0 for lambda <= 0 (or NaN), else
  * GL_LINEAR_MIPMAP_LINEAR between levels floor(lambda) and the next (the last level
  * from lambda >= its index on). */
-CLS_NOINLINE void cls_sample_lanes(__global const ClsTexture* textures, __global const float4* texels,
-                                   const int* texture, floatN s, floatN t, floatN lambda, float out[4][CLS_LANES]) {
+CLS_NOINLINE void cls_sample_lanes(__global const ClsTexture* textures, __global const uint* texels, const int* texture,
+                                   floatN s, floatN t, floatN lambda, float out[4][CLS_LANES]) {
     int some = 0;
     for (int l = 0; l < CLS_LANES; ++l) some |= texture[l] >= 0;
     if (!some) {
@@ -102,7 +110,7 @@ CLS_NOINLINE void cls_sample_lanes(__global const ClsTexture* textures, __global
     }
     /* Each lane's texture, and its two levels: d0 = floor(lambda) and d0 + 1 blended
      * by the fraction, or one level (fraction 0) when magnified or at the last. */
-    int param[5][CLS_LANES];
+    int param[6][CLS_LANES];
     float lam[CLS_LANES];
     vstoreN(lambda, 0, lam);
     int level[2][CLS_LANES], offset[2][CLS_LANES];
@@ -110,7 +118,7 @@ CLS_NOINLINE void cls_sample_lanes(__global const ClsTexture* textures, __global
     for (int l = 0; l < CLS_LANES; ++l) {
         __global const ClsTexture* tx = &textures[texture[l] >= 0 ? texture[l] : 0];
         param[0][l] = (int)tx->width, param[1][l] = (int)tx->height, param[2][l] = (int)tx->levels;
-        param[3][l] = (int)tx->wrap_s, param[4][l] = (int)tx->wrap_t;
+        param[3][l] = (int)tx->wrap_s, param[4][l] = (int)tx->wrap_t, param[5][l] = (int)tx->format;
         const int last = (int)tx->levels - 1;
         int d0 = 0;
         float frac_l = 0.0f;
@@ -127,7 +135,7 @@ CLS_NOINLINE void cls_sample_lanes(__global const ClsTexture* textures, __global
     }
     ClsTexturesN tex;
     tex.width = vloadN(0, param[0]), tex.height = vloadN(0, param[1]), tex.levels = vloadN(0, param[2]);
-    tex.wrap_s = vloadN(0, param[3]), tex.wrap_t = vloadN(0, param[4]);
+    tex.wrap_s = vloadN(0, param[3]), tex.wrap_t = vloadN(0, param[4]), tex.format = vloadN(0, param[5]);
     floatN a[4], b[4];
     cls_bilinear_n(&tex, texels, vloadN(0, level[0]), vloadN(0, offset[0]), s, t, a);
     floatN fr = vloadN(0, frac);

@@ -150,7 +150,7 @@ TEST_CASE("every format clshade writes is read back as a texture", "[textures][h
         INFO(names[i]);
         REQUIRE(m.parts[i].material.texture);
         CHECK(m.parts[i].material.texture->width == 2);
-        CHECK(m.parts[i].material.texture->texels[3].g == Approx(0.5f).margin(0.02));  // JPEG's loss within 0.02
+        CHECK(m.parts[i].material.texture->texel(3).g == Approx(0.5f).margin(0.02));  // JPEG's loss within 0.02
     }
 }
 
@@ -213,25 +213,32 @@ TEST_CASE("whatever a texture's decoder throws or runs out of costs that texture
     write(d / "seek.exr", exr.substr(1));  // the harness's first byte picks the name
     CHECK_FALSE(decode_texture({(d / "seek.exr").string(), nullptr, 0}, {4096}).texture);
 #ifndef __SANITIZE_ADDRESS__  // AddressSanitizer's children have no memory limit
-    // 4096 x 4096 RGBA (a 50 KB file) is 256 MiB of floats: over a 128 MiB limit.
+    // 4096 x 4096 RGBA (a 50 KB file) is 64 MiB as 8-bit texels, more than twice that
+    // while it is decoded: over a 64 MiB limit.
     Image8 big{4096, 4096, 4, std::vector<unsigned char>(size_t(4096) * 4096 * 4, 200)};
     write_image((d / "big.png").string(), big);
-    setenv("CLSHADE_IMPORT_MEMORY_MB", "128", 1);
+    setenv("CLSHADE_IMPORT_MEMORY_MB", "64", 1);
     m = load_mesh(obj_quads(d, {"big.png", "ok.png"}));
     unsetenv("CLSHADE_IMPORT_MEMORY_MB");
     CHECK_THAT(warning_of(m, 0), Catch::Contains("big.png: the texture decoder ran out of memory "
                                                  "(CLSHADE_IMPORT_MEMORY_MB sets the limit); it renders untextured"));
     CHECK_FALSE(m.parts[0].material.texture);
     CHECK(m.parts[1].material.texture);  // decoded by the next child
-    // The textures' time is shared: big.png (about a second to decode) outlasts it and
-    // the rest are not decoded. (The mesh import, tens of milliseconds, keeps to it.)
+    // The textures' time is shared: three copies of big.png (about 0.35 s each to decode
+    // here, 8-bit) outlast it, the one being decoded then fails and the rest are not
+    // decoded. (The mesh import, tens of milliseconds, keeps to it.)
+    fs::copy_file(d / "big.png", d / "big2.png");
+    fs::copy_file(d / "big.png", d / "big3.png");
     setenv("CLSHADE_IMPORT_TIMEOUT", "0.6", 1);
-    m = load_mesh(obj_quads(d, {"big.png", "ok.png"}));
+    m = load_mesh(obj_quads(d, {"big.png", "big2.png", "big3.png", "ok.png"}));
     unsetenv("CLSHADE_IMPORT_TIMEOUT");
-    CHECK_THAT(warning_of(m, 0),
-               Catch::Contains("big.png: not decoded within the 0.6 s the model's textures may take"));
-    CHECK_THAT(warning_of(m, 1), Catch::Contains("ok.png: not decoded: the model's textures took the 0.6 s"));
-    CHECK_FALSE(m.parts[1].material.texture);
+    int timed_out = 0;
+    for (size_t i = 0; i < 3; ++i)
+        timed_out +=
+            warning_of(m, i).find("not decoded within the 0.6 s the model's textures may take") != std::string::npos;
+    CHECK(timed_out == 1);
+    CHECK_THAT(warning_of(m, 3), Catch::Contains("ok.png: not decoded: the model's textures took the 0.6 s"));
+    CHECK_FALSE(m.parts[3].material.texture);
 #endif
 }
 
@@ -283,15 +290,15 @@ TEST_CASE("a DDS whose pixel format would hang or crash its reader is refused", 
     const Mesh m = load_mesh(
         obj_quads(d, {"rgba.dds", "no-alpha-mask.dds", "no-luminance-mask.dds", "dxt2.dds", "dxt1.dds", "dxt4.dds"}));
     REQUIRE(m.parts[0].material.texture);
-    CHECK(m.parts[0].material.texture->texels[1].r == Approx(0x70 / 255.0f));  // BGRA in the file
-    CHECK(m.parts[0].material.texture->texels[1].a == Approx(0x80 / 255.0f));
+    CHECK(m.parts[0].material.texture->texel(1).r == Approx(0x70 / 255.0f));  // BGRA in the file
+    CHECK(m.parts[0].material.texture->texel(1).a == Approx(0x80 / 255.0f));
     CHECK_THAT(warning_of(m, 1), Catch::Contains("no-alpha-mask.dds: its pixel format reads a channel from an empty "
                                                  "bit mask (the A mask)"));
     CHECK_THAT(warning_of(m, 2), Catch::Contains("no-luminance-mask.dds: its pixel format reads a channel from an "
                                                  "empty bit mask (the R mask)"));
     CHECK_THAT(warning_of(m, 3), Catch::Contains("dxt2.dds: its pixel format DXT2 (premultiplied alpha) is not read"));
     REQUIRE(m.parts[4].material.texture);  // colour 0 of the block: white
-    CHECK(m.parts[4].material.texture->texels[0].g == 1.0f);
+    CHECK(m.parts[4].material.texture->texel(0).g == 1.0f);
     CHECK_THAT(warning_of(m, 5), Catch::Contains("dxt4.dds: its pixel format DXT4 (premultiplied alpha) is not read"));
     CHECK_THROWS_WITH(read_image((d / "no-alpha-mask.dds").string()), Catch::Contains("empty bit mask"));
 }

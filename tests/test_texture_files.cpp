@@ -69,11 +69,12 @@ TEST_CASE("an OBJ's texture: UV set 0, the image's bottom row is t = 0", "[textu
     CHECK(t.height == 2);
     CHECK(t.wrap_s == Wrap::Repeat);
     CHECK(t.source == (d / "tex.ppm").string());
-    REQUIRE(t.texels.size() == 4);
-    CHECK(t.texels[0] == glm::vec4(0, 0, 1, 1));  // the file's bottom row first
-    CHECK(t.texels[1] == glm::vec4(1, 1, 1, 1));
-    CHECK(t.texels[2] == glm::vec4(1, 0, 0, 1));
-    CHECK(t.texels[3] == glm::vec4(0, 1, 0, 1));
+    REQUIRE(t.rgba8.size() == 4);  // an 8-bit file: 8-bit texels
+    CHECK(t.texels.empty());
+    CHECK(t.texel(0) == glm::vec4(0, 0, 1, 1));  // the file's bottom row first
+    CHECK(t.texel(1) == glm::vec4(1, 1, 1, 1));
+    CHECK(t.texel(2) == glm::vec4(1, 0, 0, 1));
+    CHECK(t.texel(3) == glm::vec4(0, 1, 0, 1));
     // Each position keeps its coordinates (the OBJ's vt, v = 0 at the bottom).
     for (size_t i = 0; i < m.positions.size(); ++i) CHECK(m.uvs[i] == glm::vec2(m.positions[i].x, m.positions[i].y));
 }
@@ -128,8 +129,9 @@ TEST_CASE("a texture over the size limits is read downscaled, with a warning", "
     const Texture& t = *m.parts[0].material.texture;
     CHECK(t.width == 8193);
     CHECK(t.height == 2);
-    CHECK(t.texels[0] == glm::vec4(0.5f, 0.0f, 0.0f, 1.0f));     // row 0: the file's bottom rows
-    CHECK(t.texels[8193] == glm::vec4(0.5f, 1.0f, 0.0f, 1.0f));  // row 1: its top rows
+    // Red: the rounded mean of 0, 255, 0, 255, (510 + 2) / 4 = 128.
+    CHECK(t.rgba8[0] == glm::u8vec4(128, 0, 0, 255));       // row 0: the file's bottom rows
+    CHECK(t.rgba8[8193] == glm::u8vec4(128, 255, 0, 255));  // row 1: its top rows
     CHECK(has_warning(m.warnings, {(d / "big.ppm").string(), "\"skin\"", "16386 x 4", "downscaled to 8193 x 2"}));
 }
 
@@ -296,7 +298,7 @@ TEST_CASE("the textured test models load with their textures", "[textures][scene
             ++textured;
             CHECK(p.material.texture->width == model.width);
             CHECK(p.material.texture->height == model.height);
-            CHECK(p.material.texture->texels.size() == size_t(model.width) * model.height);
+            CHECK(p.material.texture->count() == size_t(model.width) * model.height);
         }
         CHECK(textured == model.parts_textured);
     }

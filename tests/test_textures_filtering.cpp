@@ -55,6 +55,29 @@ TEST_CASE("textured quad at level of detail 1: level 1's box-filtered texels", "
     }
 }
 
+TEST_CASE("an 8-bit texture beside a float one: each read at its precision", "[cl][ref][textures]") {
+    // Left: a float texture texel for pixel (32 x 64 over 32 x 64 pixels, sampled at texel
+    // centres). Right: an 8-bit texture of 64 x 128 over 32 x 64 pixels, lambda = 1: level
+    // 1, whose texels are the rounded means of 2 x 2 (red 0, 255, 0, 255: 128; green 0,
+    // 0, 1, 1: 1), each channel c / 255.
+    test::ScreenPlane sp;
+    Scene s = scene_of(sp);
+    auto f = texture(32, 64, [](int i, int j) { return glm::vec4(float(i) / 31.0f, float(j) / 63.0f, 0.3f, 1.0f); });
+    auto e = texture(64, 128, [](int i, int j) { return glm::u8vec4(i % 2 ? 255 : 0, j % 2, 7, 255); });
+    s.objects.push_back(test::object(quad(sp, 0, 0, 32, 64, {0, 0}, {1, 1}), unlit(f)));
+    s.objects.push_back(test::object(quad(sp, 32, 0, 64, 64, {0, 0}, {1, 1}), unlit(e)));
+    for (const auto& [device, frame] : render_both(s)) {
+        INFO(device);
+        for (int y = 2; y < 64; y += 7) {
+            for (int x = 1; x < 32; x += 5) {
+                INFO("pixel " << x << ", " << y);
+                CHECK(close(pixel(frame, x, y), glm::vec4(float(x) / 31.0f, float(63 - y) / 63.0f, 0.3f, 1.0f)));
+                CHECK(close(pixel(frame, 32 + x, y), glm::vec4(128.0f, 1.0f, 7.0f, 255.0f) / 255.0f, 1e-6f));
+            }
+        }
+    }
+}
+
 TEST_CASE("textured quad between levels: GL_LINEAR_MIPMAP_LINEAR", "[cl][ref][textures]") {
     test::ScreenPlane sp;
     Scene s = scene_of(sp);
@@ -128,6 +151,21 @@ TEST_CASE("mip chain: box-filtered levels down to 1 x 1, laid out in SceneBuffer
     MipChain d = build_mip_chain(*texture(3, 2, [](int i, int j) { return glm::vec4(float(i + 10 * j)); }));
     REQUIRE(d.texels.size() == 7);
     CHECK(d.texels[6] == glm::vec4((0.0f + 1.0f + 10.0f + 11.0f) / 4.0f));
+    // 8 bits: the rounded mean, (sum + 2) / 4; each texel one word (R in its low byte).
+    Texture e;
+    e.width = 2, e.height = 1;
+    e.rgba8 = {glm::u8vec4(0, 1, 2, 255), glm::u8vec4(1, 2, 255, 255)};
+    MipChain e_chain = build_mip_chain(e);
+    CHECK(e_chain.texels.empty());
+    REQUIRE(e_chain.rgba8.size() == 3);
+    CHECK(e_chain.rgba8[2] == glm::u8vec4(1, 2, 129, 255));  // (2 + 2) / 4, (6 + 2) / 4, (514 + 2) / 4
+    Scene one = scene_of(test::ScreenPlane{});
+    one.objects.push_back(
+        test::object(quad(test::ScreenPlane{}, 0, 0, 8, 8, {0, 0}, {1, 1}), unlit(std::make_shared<Texture>(e))));
+    const SceneBuffers eb = flatten_scene(one);
+    CHECK(eb.textures[0].format == CLS_TEXELS_RGBA8);
+    CHECK(eb.textures[0].offset[1] == 2);
+    CHECK(eb.texels == std::vector<uint32_t>{0xFF020100u, 0xFFFF0201u, 0xFF810201u});
 
     // Two objects sharing one 4 x 4 texture, one without: one table entry, 16 + 4 + 1 texels.
     test::ScreenPlane sp;
@@ -150,10 +188,11 @@ TEST_CASE("mip chain: box-filtered levels down to 1 x 1, laid out in SceneBuffer
     CHECK(b.textures[0].width == 4);
     CHECK(b.textures[0].levels == 3);
     CHECK(b.textures[0].offset[0] == 0);
-    CHECK(b.textures[0].offset[1] == 16);
-    CHECK(b.textures[0].offset[2] == 20);
+    CHECK(b.textures[0].offset[1] == 16 * 4);
+    CHECK(b.textures[0].offset[2] == 20 * 4);
     CHECK(b.textures[0].wrap_s == CLS_WRAP_MIRRORED_REPEAT);
-    CHECK(b.texels.size() == 21);
+    CHECK(b.textures[0].format == CLS_TEXELS_FLOAT);
+    CHECK(b.texels.size() == 21 * 4);  // float RGBA: four words a texel
     CHECK(b.vertex_attrs[2].u == 1.0f);
     CHECK(b.vertex_attrs[2].v == 1.0f);
 }

@@ -12,20 +12,28 @@
 #include "helpers.hpp"
 #include "scenes.hpp"
 #include "scene/texture.hpp"
+#include <type_traits>
+
 #include "scene_buffers.hpp"
 
 namespace test::textures {
 
 using namespace clshade;
 
-// A texture of width x height texels, texel (i, j) = f(i, j), row j = 0 the bottom.
+// A texture of width x height texels, texel (i, j) = f(i, j), row j = 0 the bottom: an
+// 8-bit one if f gives glm::u8vec4, else float.
 template <typename F>
 std::shared_ptr<Texture> texture(int width, int height, F f, Wrap wrap = Wrap::Repeat) {
     auto t = std::make_shared<Texture>();
     t->width = width;
     t->height = height;
     for (int j = 0; j < height; ++j)
-        for (int i = 0; i < width; ++i) t->texels.push_back(f(i, j));
+        for (int i = 0; i < width; ++i) {
+            if constexpr (std::is_same_v<decltype(f(i, j)), glm::u8vec4>)
+                t->rgba8.push_back(f(i, j));
+            else
+                t->texels.push_back(f(i, j));
+        }
     t->wrap_s = t->wrap_t = wrap;
     t->source = "test texture";
     return t;

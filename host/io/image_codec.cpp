@@ -124,16 +124,26 @@ ImageFile::ImageFile(const std::string& name, const void* bytes, size_t size, co
         *why = error;
         return;
     }
-    m_.spec(reader_, width, height, channels, depth);
+    m_.spec(reader_, width, height, channels, depth, is_8bit);
 }
 
 ImageFile::~ImageFile() {
     if (reader_) m_.close(reader_);
 }
 
-bool ImageFile::read_image(int n, float* data, std::string& why) { return m_.read_image(reader_, n, data, why); }
+bool ImageFile::read_image(int n, float* data, std::string& why) { return m_.read_image(reader_, n, false, data, why); }
 
-bool ImageFile::read_scanline(int y, float* row, std::string& why) { return m_.read_scanline(reader_, y, row, why); }
+bool ImageFile::read_image(int n, unsigned char* data, std::string& why) {
+    return m_.read_image(reader_, n, true, data, why);
+}
+
+bool ImageFile::read_scanline(int y, float* row, std::string& why) {
+    return m_.read_scanline(reader_, y, false, row, why);
+}
+
+bool ImageFile::read_scanline(int y, unsigned char* row, std::string& why) {
+    return m_.read_scanline(reader_, y, true, row, why);
+}
 
 std::vector<unsigned char> encode_png(int width, int height, int channels, const unsigned char* data) {
     static const int kColourTypes[5] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,

@@ -101,19 +101,22 @@ OiioReader* open(const std::string& name, const void* bytes, size_t size, const 
     return r.release();
 }
 
-void spec(const OiioReader* r, int& width, int& height, int& channels, int& depth) {
+void spec(const OiioReader* r, int& width, int& height, int& channels, int& depth, bool& is_8bit) {
     const OIIO::ImageSpec& s = r->in->spec();
     width = s.width, height = s.height, channels = s.nchannels, depth = s.depth;
+    is_8bit = s.format == OIIO::TypeDesc::UINT8 && s.channelformats.empty();
 }
 
-bool read_image(OiioReader* r, int channels, float* data, std::string& why) {
-    if (r->in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data)) return true;
+OIIO::TypeDesc type(bool as_8bit) { return as_8bit ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT; }
+
+bool read_image(OiioReader* r, int channels, bool as_8bit, void* data, std::string& why) {
+    if (r->in->read_image(0, 0, 0, channels, type(as_8bit), data)) return true;
     why = error_or(r->in->geterror(), "cannot decode it");
     return false;
 }
 
-bool read_scanline(OiioReader* r, int y, float* row, std::string& why) {
-    if (r->in->read_scanline(y, 0, OIIO::TypeDesc::FLOAT, row)) return true;
+bool read_scanline(OiioReader* r, int y, bool as_8bit, void* row, std::string& why) {
+    if (r->in->read_scanline(y, 0, type(as_8bit), row)) return true;
     why = error_or(r->in->geterror(), "cannot decode it");
     return false;
 }

@@ -17,7 +17,7 @@ namespace clshade {
 struct OiioReader;  // an open image file, the module's
 
 // Raised whenever the table below changes, so that a stale module is refused.
-constexpr int kOiioModuleAbi = 2;
+constexpr int kOiioModuleAbi = 3;
 
 struct OiioModule {
     int abi;
@@ -30,12 +30,14 @@ struct OiioModule {
     // and `why` set if it cannot be read.
     OiioReader* (*open)(const std::string& name, const void* bytes, size_t size, const std::string& format,
                         std::string& why);
-    // The image's size, channels and depth (1 for a 2D image).
-    void (*spec)(const OiioReader* reader, int& width, int& height, int& channels, int& depth);
-    // The first `channels` channels of every pixel as float, top row first.
-    bool (*read_image)(OiioReader* reader, int channels, float* data, std::string& why);
-    // Row y, every channel, as float.
-    bool (*read_scanline)(OiioReader* reader, int y, float* row, std::string& why);
+    // The image's size, channels and depth (1 for a 2D image), and whether its file
+    // stores 8 bits a channel.
+    void (*spec)(const OiioReader* reader, int& width, int& height, int& channels, int& depth, bool& is_8bit);
+    // The first `channels` channels of every pixel, top row first, as 8-bit values
+    // (`as_8bit`) or float.
+    bool (*read_image)(OiioReader* reader, int channels, bool as_8bit, void* data, std::string& why);
+    // Row y, every channel, as 8-bit values or float.
+    bool (*read_scanline)(OiioReader* reader, int y, bool as_8bit, void* row, std::string& why);
     void (*close)(OiioReader* reader);
 };
 
@@ -58,8 +60,11 @@ class ImageFile {
     ImageFile& operator=(const ImageFile&) = delete;
     explicit operator bool() const { return reader_ != nullptr; }
     int width = 0, height = 0, channels = 0, depth = 0;
+    bool is_8bit = false;  // the file stores 8 bits a channel
     bool read_image(int channels, float* data, std::string& why);
+    bool read_image(int channels, unsigned char* data, std::string& why);
     bool read_scanline(int y, float* row, std::string& why);
+    bool read_scanline(int y, unsigned char* row, std::string& why);
 
   private:
     static const OiioModule& module_or_why(std::string* why);

@@ -2,6 +2,7 @@
 // of detail, GL_LINEAR and GL_LINEAR_MIPMAP_LINEAR), plainly, in double.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "reference/reference.hpp"
 
@@ -30,9 +31,18 @@ glm::dvec4 bilinear(const SceneBuffers& b, const ClsTexture& t, uint32_t level, 
     const double alpha = u - fi, beta = v - fj;
     const int64_t i0 = wrap(int64_t(fi), w, t.wrap_s), i1 = wrap(int64_t(fi) + 1, w, t.wrap_s);
     const int64_t j0 = wrap(int64_t(fj), h, t.wrap_t), j1 = wrap(int64_t(fj) + 1, h, t.wrap_t);
+    // Texel (i, j): four float words, or one word of four bytes (R first), c / 255.
     auto at = [&](int64_t i, int64_t j) {
-        const cls_float4& c = b.texels[t.offset[level] + size_t(j * w + i)];
-        return glm::dvec4(c.x, c.y, c.z, c.w);
+        glm::dvec4 c;
+        if (t.format == CLS_TEXELS_RGBA8) {
+            const uint32_t word = b.texels[t.offset[level] + size_t(j * w + i)];
+            for (int k = 0; k < 4; ++k) c[k] = double((word >> (8 * k)) & 0xFF) / 255.0;
+        } else {
+            float f[4];
+            std::memcpy(f, &b.texels[t.offset[level] + 4 * size_t(j * w + i)], sizeof f);
+            c = glm::dvec4(f[0], f[1], f[2], f[3]);
+        }
+        return c;
     };
     return (1 - alpha) * (1 - beta) * at(i0, j0) + alpha * (1 - beta) * at(i1, j0) + (1 - alpha) * beta * at(i0, j1) +
            alpha * beta * at(i1, j1);

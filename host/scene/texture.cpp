@@ -32,27 +32,46 @@ glm::ivec2 mip_size(int width, int height, int level) {
     return glm::ivec2(std::max(1, width >> level), std::max(1, height >> level));
 }
 
-MipChain build_mip_chain(const Texture& t) {
-    MipChain c;
-    const int levels = mip_levels(t.width, t.height);
-    c.texels = t.texels;
-    c.size.push_back(glm::ivec2(t.width, t.height));
-    c.offset.push_back(0);
+namespace {
+
+glm::vec4 mean4(const glm::vec4& a, const glm::vec4& b, const glm::vec4& c, const glm::vec4& d) {
+    return ((a + b) + (c + d)) * 0.25f;
+}
+glm::u8vec4 mean4(const glm::u8vec4& a, const glm::u8vec4& b, const glm::u8vec4& c, const glm::u8vec4& d) {
+    return glm::u8vec4((glm::uvec4(a) + glm::uvec4(b) + glm::uvec4(c) + glm::uvec4(d) + 2u) / 4u);
+}
+
+// Levels 1... of `texels` (level 0, width x height, already there) appended to it.
+template <typename T>
+void add_levels(MipChain& c, std::vector<T>& texels, int width, int height) {
+    const int levels = mip_levels(width, height);
     for (int l = 1; l < levels; ++l) {
-        const glm::ivec2 from = c.size.back(), to = mip_size(t.width, t.height, l);
+        const glm::ivec2 from = c.size.back(), to = mip_size(width, height, l);
         const uint64_t src = c.offset.back();
-        c.offset.push_back(c.texels.size());
+        c.offset.push_back(texels.size());
         c.size.push_back(to);
         auto at = [&](int i, int j) {
-            return c.texels[src + uint64_t(std::min(j, from.y - 1)) * from.x + std::min(i, from.x - 1)];
+            return texels[src + uint64_t(std::min(j, from.y - 1)) * from.x + std::min(i, from.x - 1)];
         };
-        for (int j = 0; j < to.y; ++j) {
-            for (int i = 0; i < to.x; ++i) {
-                glm::vec4 sum =
-                    (at(2 * i, 2 * j) + at(2 * i + 1, 2 * j)) + (at(2 * i, 2 * j + 1) + at(2 * i + 1, 2 * j + 1));
-                c.texels.push_back(sum * 0.25f);
-            }
-        }
+        for (int j = 0; j < to.y; ++j)
+            for (int i = 0; i < to.x; ++i)
+                texels.push_back(
+                    mean4(at(2 * i, 2 * j), at(2 * i + 1, 2 * j), at(2 * i, 2 * j + 1), at(2 * i + 1, 2 * j + 1)));
+    }
+}
+
+}  // namespace
+
+MipChain build_mip_chain(const Texture& t) {
+    MipChain c;
+    c.size.push_back(glm::ivec2(t.width, t.height));
+    c.offset.push_back(0);
+    if (t.is_8bit()) {
+        c.rgba8 = t.rgba8;
+        add_levels(c, c.rgba8, t.width, t.height);
+    } else {
+        c.texels = t.texels;
+        add_levels(c, c.texels, t.width, t.height);
     }
     return c;
 }

@@ -13,11 +13,12 @@
 namespace clshade {
 namespace {
 
-// A decoded texture on the pipe: its size (0 x 0: not decoded), then `why` and
-// `changes`, then width x height RGBA float texels.
+// A decoded texture on the pipe: its size (0 x 0: not decoded) and whether it is 8-bit,
+// then `why` and `changes`, then width x height RGBA texels (8-bit or float).
 struct DecodedRecord {
     uint32_t tag;
     int32_t width, height;
+    uint32_t is_8bit;
     uint32_t why_bytes, changes_bytes;
 };
 constexpr uint32_t kDecodedTag = 0x54455854;  // "TEXT"
@@ -33,13 +34,15 @@ int decoder_main(int fd, const std::vector<TextureSource>& sources, size_t first
         d.why.resize(std::min(d.why.size(), kMaxMessageBytes));
         d.changes.resize(std::min(d.changes.size(), kMaxMessageBytes));
         const Texture* t = d.texture.get();
-        const DecodedRecord r{kDecodedTag, t ? t->width : 0, t ? t->height : 0, uint32_t(d.why.size()),
-                              uint32_t(d.changes.size())};
-        const bool sent = write_all(fd, &r, sizeof r) && write_all(fd, d.why.data(), d.why.size()) &&
-                          write_all(fd, d.changes.data(), d.changes.size()) &&
-                          (!t || write_all(fd, t->texels.data(), t->texels.size() * sizeof(glm::vec4)));
+        const DecodedRecord r{kDecodedTag,       t ? t->width : 0,       t ? t->height : 0,
+                              t && t->is_8bit(), uint32_t(d.why.size()), uint32_t(d.changes.size())};
+        const bool sent =
+            write_all(fd, &r, sizeof r) && write_all(fd, d.why.data(), d.why.size()) &&
+            write_all(fd, d.changes.data(), d.changes.size()) &&
+            (!t || (t->is_8bit() ? write_all(fd, t->rgba8.data(), t->rgba8.size() * sizeof(glm::u8vec4))
+                                 : write_all(fd, t->texels.data(), t->texels.size() * sizeof(glm::vec4))));
         if (!sent) return 3;
-        if (t) used += t->texels.size();
+        if (t) used += t->count();
     }
     return 0;
 }
@@ -50,7 +53,7 @@ bool receive(ChildProcess& child, DecodedTexture& d, uint64_t& used) {
     DecodedRecord r{};
     if (!child.read(&r, sizeof r) || r.tag != kDecodedTag || r.width < 0 || r.height < 0 || r.width > kMaxTextureSize ||
         r.height > kMaxTextureSize || (r.width == 0) != (r.height == 0) ||
-        uint64_t(r.width) * uint64_t(r.height) > std::min(texels_left(used), kMaxTextureTexels) ||
+        uint64_t(r.width) * uint64_t(r.height) > std::min(texels_left(used), kMaxTextureTexels) || r.is_8bit > 1 ||
         r.why_bytes > kMaxMessageBytes || r.changes_bytes > kMaxMessageBytes) {
         return false;
     }
@@ -64,8 +67,9 @@ bool receive(ChildProcess& child, DecodedTexture& d, uint64_t& used) {
     auto t = std::make_shared<Texture>();
     t->width = r.width;
     t->height = r.height;
-    if (!child.read_vector(t->texels, uint64_t(r.width) * uint64_t(r.height))) return false;
-    used += t->texels.size();
+    const uint64_t count = uint64_t(r.width) * uint64_t(r.height);
+    if (!(r.is_8bit ? child.read_vector(t->rgba8, count) : child.read_vector(t->texels, count))) return false;
+    used += count;
     d.texture = std::move(t);
     return true;
 }
@@ -90,7 +94,7 @@ std::vector<DecodedTexture> decode_textures(const std::vector<TextureSource>& so
             } catch (const std::bad_alloc&) {
                 out[i].why = "the texture decoder ran out of memory";
             }
-            if (out[i].texture) used += out[i].texture->texels.size();
+            if (out[i].texture) used += out[i].texture->count();
         }
         return out;
     }

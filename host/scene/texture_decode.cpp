@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <type_traits>
 
 #include "clshade/errors.hpp"
 #include "io/oiio_module.hpp"
@@ -38,21 +39,64 @@ bool truncated_jpeg(const std::string& b) {
 }
 
 // Files store the top row first; row 0 of a Texture is the bottom row (t = 0). `data`:
-// w x h pixels of `channels` (1 to 4) floats.
-std::shared_ptr<Texture> texture_of(const std::vector<float>& data, int w, int h, int channels) {
+// w x h pixels of `channels` (1 to 4) floats or 8-bit values (into `rgba8`).
+template <typename T>
+std::shared_ptr<Texture> texture_of(const std::vector<T>& data, int w, int h, int channels) {
+    using Texel = std::conditional_t<std::is_same_v<T, float>, glm::vec4, glm::u8vec4>;
+    const T one = std::is_same_v<T, float> ? T(1) : T(255);
     auto t = std::make_shared<Texture>();
     t->width = w;
     t->height = h;
-    t->texels.resize(size_t(w) * h);
+    std::vector<Texel>& texels = [&]() -> std::vector<Texel>& {
+        if constexpr (std::is_same_v<T, float>)
+            return t->texels;
+        else
+            return t->rgba8;
+    }();
+    texels.resize(size_t(w) * h);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            const float* p = &data[(size_t(h - 1 - y) * w + x) * channels];
-            glm::vec4 c = channels >= 3 ? glm::vec4(p[0], p[1], p[2], channels == 4 ? p[3] : 1.0f)
-                                        : glm::vec4(p[0], p[0], p[0], channels == 2 ? p[1] : 1.0f);
-            t->texels[size_t(y) * w + x] = c;
+            const T* p = &data[(size_t(h - 1 - y) * w + x) * channels];
+            texels[size_t(y) * w + x] = channels >= 3 ? Texel(p[0], p[1], p[2], channels == 4 ? p[3] : one)
+                                                      : Texel(p[0], p[0], p[0], channels == 2 ? p[1] : one);
         }
     }
     return t;
+}
+
+// The image `in` read into `data` (out_w x out_h pixels of its first `channels`, top
+// row first): whole (k == 0), or downscaled by 2^k, each pixel the mean of a 2^k x 2^k
+// block (float: summed in order, each value scaled by 4^-k; 8-bit: the rounded mean),
+// one scanline at a time.
+template <typename T>
+bool read_pixels(ImageFile& in, int k, int out_w, int out_h, int channels, std::vector<T>& data, std::string& why) {
+    data.assign(size_t(out_w) * out_h * channels, T(0));
+    if (k == 0) return in.read_image(channels, data.data(), why);
+    using Sum = std::conditional_t<std::is_same_v<T, float>, float, uint64_t>;
+    const int n = in.channels;
+    std::vector<T> row(size_t(in.width) * n);
+    std::vector<Sum> sum(size_t(out_w) * channels);
+    const float scale = 1.0f / float(int64_t(1) << (2 * k));
+    for (int y = 0; y < (out_h << k); ++y) {
+        if (!in.read_scanline(y, row.data(), why)) return false;
+        for (int x = 0; x < (out_w << k); ++x)
+            for (int c = 0; c < channels; ++c) {
+                if constexpr (std::is_same_v<T, float>)
+                    sum[size_t(x >> k) * channels + c] += row[size_t(x) * n + c] * scale;
+                else
+                    sum[size_t(x >> k) * channels + c] += row[size_t(x) * n + c];
+            }
+        if (((y + 1) >> k) << k != y + 1) continue;  // not the block's last row
+        T* to = &data[size_t(y >> k) * out_w * channels];
+        for (size_t i = 0; i < sum.size(); ++i) {
+            if constexpr (std::is_same_v<T, float>)
+                to[i] = sum[i];
+            else
+                to[i] = T((sum[i] + (uint64_t(1) << (2 * k - 1))) >> (2 * k));
+            sum[i] = 0;
+        }
+    }
+    return true;
 }
 
 // An image file's bytes -> its texels, within `max_texels`. `content_only`: an embedded
@@ -108,22 +152,20 @@ std::shared_ptr<Texture> decode_bytes(const std::string& name, const std::string
         return nullptr;
     }
     const int channels = std::min(n, 4);
-    std::vector<float> data(size_t(out_w) * out_h * channels);  // top row first, as in the file
-    if (k == 0) {
-        if (!in.read_image(channels, data.data(), why)) return nullptr;
+    std::shared_ptr<Texture> t;
+    if (in.is_8bit) {
+        std::vector<unsigned char> data;
+        if (!read_pixels(in, k, out_w, out_h, channels, data, why)) return nullptr;
+        t = texture_of(data, out_w, out_h, channels);
     } else {
-        std::vector<float> row(size_t(w) * n);
-        const float scale = 1.0f / float(int64_t(1) << (2 * k));
-        for (int y = 0; y < (out_h << k); ++y) {
-            if (!in.read_scanline(y, row.data(), why)) return nullptr;
-            float* to = &data[size_t(y >> k) * out_w * channels];
-            for (int x = 0; x < (out_w << k); ++x)
-                for (int c = 0; c < channels; ++c) to[size_t(x >> k) * channels + c] += row[size_t(x) * n + c] * scale;
-        }
+        std::vector<float> data;
+        if (!read_pixels(in, k, out_w, out_h, channels, data, why)) return nullptr;
+        t = texture_of(data, out_w, out_h, channels);
+    }
+    if (k > 0) {
         changes = "it is " + std::to_string(w) + " x " + std::to_string(h) + " texels, over the limits (" + limits +
                   "); read downscaled to " + std::to_string(out_w) + " x " + std::to_string(out_h);
     }
-    std::shared_ptr<Texture> t = texture_of(data, out_w, out_h, channels);
     if (const size_t clamped = clamp_texels(*t)) {
         changes += (changes.empty() ? "" : "; ") + std::to_string(clamped) +
                    " texel channels were NaN (read as 0) or beyond +-65504 (clamped to it)";
@@ -139,9 +181,9 @@ std::shared_ptr<Texture> decode_raw(const EmbeddedImage& e, uint64_t max_texels,
         why = "raw texels over the limits or of the wrong size";
         return nullptr;
     }
-    std::vector<float> rgba(size_t(e.width) * e.height * 4);
+    std::vector<unsigned char> rgba(size_t(e.width) * e.height * 4);
     for (size_t i = 0; i < rgba.size(); i += 4) {
-        for (int c = 0; c < 4; ++c) rgba[i + c] = (unsigned char)e.bytes[i + (c < 3 ? 2 - c : 3)] / 255.0f;
+        for (int c = 0; c < 4; ++c) rgba[i + c] = (unsigned char)e.bytes[i + (c < 3 ? 2 - c : 3)];
     }
     return texture_of(rgba, int(e.width), int(e.height), 4);
 }

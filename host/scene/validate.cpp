@@ -42,9 +42,12 @@ void check_texture(const Material& m, const std::string& path) {
                                    " texels; allowed: 1.." + std::to_string(kMaxTextureSize) + " on a side, at most " +
                                    std::to_string(kMaxTextureTexels) + " texels");
     }
-    if (t.texels.size() != size_t(t.width) * size_t(t.height)) {
-        bad(path + ".texture", t.source + ": " + std::to_string(t.texels.size()) + " texels for " +
-                                   std::to_string(t.width) + " x " + std::to_string(t.height));
+    if (!t.texels.empty() && !t.rgba8.empty()) {
+        bad(path + ".texture", t.source + ": both texels (float) and rgba8 (8-bit) are set; a texture holds one");
+    }
+    if (t.count() != size_t(t.width) * size_t(t.height)) {
+        bad(path + ".texture", t.source + ": " + std::to_string(t.count()) + " texels for " + std::to_string(t.width) +
+                                   " x " + std::to_string(t.height));
     }
     for (size_t i = 0; i < t.texels.size(); ++i)
         for (int c = 0; c < 4; ++c)

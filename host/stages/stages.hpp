@@ -118,12 +118,12 @@ class RasterStage {
     size_t local_;  // work-items per tile
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint2>, Global<const cl_uint>,
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const cls_float4>, Global<const ClsVertexAttr>,
-           Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
-           cl_uint, Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uchar>>
+           Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cl_uint>, cl_uint,
+           Global<cl_float>, Global<cl_uint>, Global<cl_uint>, Global<cl_uchar>>
         tiles_;
     Kernel<ClsView, Global<const ClsSetupTri>, cl_uint, Global<const cl_uint2>, Global<const cl_uint>,
            Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const cls_float4>, Global<const ClsVertexAttr>,
-           Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cls_float4>,
+           Global<const ClsObject>, Global<const ClsMaterial>, Global<const ClsTexture>, Global<const cl_uint>,
            Global<const ClsLight>, Global<const cls_float4>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>,
            cl_uint, Global<cl_float>, cl_uint, Global<cl_uint>, cl_uint, Global<cl_float>, Global<cl_uint>,
            Global<cl_uint>>
@@ -149,7 +149,7 @@ class ShadeStage {
            cl_uint, Global<const cl_uchar>, Global<cls_float4>>
         triangles_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsMaterial>, Global<const ClsLight>, Global<const cls_float4>,
-           Global<const ClsTexture>, Global<const cls_float4>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
+           Global<const ClsTexture>, Global<const cl_uint>, cl_uint, Global<cls_float4>, cl_uint, Global<cl_uchar4>>
         pixels_;
     Kernel<ClsView, Global<const cl_uint>, Global<const ClsTriangleIn>, Global<const cls_float4>,
            Global<const ClsVertexOut>, Global<const ClsObject>, cl_uint, cls_float4, cls_float4, cls_float4,

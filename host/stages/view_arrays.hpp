@@ -16,7 +16,7 @@ struct SceneArrays {
     DeviceArray<ClsTriangleIn> triangles;
     DeviceArray<ClsMaterial> materials;
     DeviceArray<ClsTexture> textures;  // the materials' textures (ClsMaterial.texture)
-    DeviceArray<cls_float4> texels;    // their mip chains (ClsTexture.offset)
+    DeviceArray<cl_uint> texels;       // their mip chains, in words (ClsTexture.offset, format)
 };
 
 // The room of the two buffers whose need is known only after the view is drawn: the

@@ -98,13 +98,22 @@ constexpr double kMaxViewCoordinate = 8e18;
 constexpr float kMaxTexelValue = 65504.0f;
 
 // An RGBA image as stored in its file (no sRGB decoding, as OpenGL 2.1's fixed
-// function), float, row-major, row 0 the image's bottom row (t = 0, OpenGL's
-// glTexImage2D order); greyscale is spread to RGB, a missing alpha is 1.
+// function), row-major, row 0 the image's bottom row (t = 0, OpenGL's glTexImage2D
+// order); greyscale is spread to RGB, a missing alpha is 1. Its texels are held at the
+// precision they need, in exactly one of two arrays: `rgba8` for an 8-bit image (a
+// channel b reads as b / 255, as OpenGL's GL_RGBA8), 4 bytes a texel on the host and the
+// device; `texels` (float) otherwise, 16 bytes a texel.
 struct Texture {
-    int width = 0, height = 0;      // 1..kMaxTextureSize, at most kMaxTextureTexels texels
-    std::vector<glm::vec4> texels;  // width * height
+    int width = 0, height = 0;       // 1..kMaxTextureSize, at most kMaxTextureTexels texels
+    std::vector<glm::vec4> texels;   // width * height, or empty when `rgba8` holds them
+    std::vector<glm::u8vec4> rgba8;  // width * height, or empty when `texels` holds them
     Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
     std::string source;  // file name (or "<model>: embedded texture N"), for messages
+
+    bool is_8bit() const { return !rgba8.empty(); }
+    size_t count() const { return is_8bit() ? rgba8.size() : texels.size(); }
+    // Texel i (row-major from the bottom row) as float RGBA.
+    glm::vec4 texel(size_t i) const { return is_8bit() ? glm::vec4(rgba8[i]) * (1.0f / 255.0f) : texels[i]; }
 };
 
 // An OpenGL material (glMaterial), front and back.

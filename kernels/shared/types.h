@@ -50,6 +50,11 @@
 #define CLS_WRAP_REPEAT 0u
 #define CLS_WRAP_CLAMP_TO_EDGE 1u
 #define CLS_WRAP_MIRRORED_REPEAT 2u
+/* How a texture's texels are stored (ClsTexture.format): float RGBA, four words a
+ * texel (x, y, z, w); 8-bit RGBA, one word a texel (R in its low byte, then G, B, A),
+ * a channel b reading as b * (1.0f / 255.0f). */
+#define CLS_TEXELS_FLOAT 0u
+#define CLS_TEXELS_RGBA8 1u
 /* The most mip levels of a texture (a side of at most 2^(16-1) texels). */
 #define CLS_MAX_TEXTURE_LEVELS 16
 
@@ -103,15 +108,17 @@ typedef struct ClsMaterial {
     float pad;
 } ClsMaterial;
 
-/* A texture's mip chain in the scene's texel array (float4 RGBA, row-major, row 0 the
- * image's bottom row, t = 0): level l is max(1, width >> l) by max(1, height >> l)
- * texels from texel offset[l]; levels run down to 1 x 1. */
+/* A texture's mip chain in the scene's texel array (32-bit words, each texture's texels
+ * as its `format` says; row-major, row 0 the image's bottom row, t = 0): level l is
+ * max(1, width >> l) by max(1, height >> l) texels from word offset[l]; levels run down
+ * to 1 x 1. */
 typedef struct ClsTexture {
     uint32_t width, height;  /* level 0 */
     uint32_t levels;         /* 1 + floor(log2(max(width, height))) */
     uint32_t wrap_s, wrap_t; /* CLS_WRAP_* */
-    uint32_t pad[3];
-    uint32_t offset[CLS_MAX_TEXTURE_LEVELS]; /* first texel of each level (unused ones 0) */
+    uint32_t format;         /* CLS_TEXELS_* */
+    uint32_t pad[2];
+    uint32_t offset[CLS_MAX_TEXTURE_LEVELS]; /* first word of each level (unused ones 0) */
 } ClsTexture;
 
 /* An OpenGL light, already in eye space. */

@@ -37,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     const clshade::Texture& t = *d.texture;
     if (t.width < 1 || t.height < 1 || uint64_t(t.width) * uint64_t(t.height) > limit.texels ||
-        t.texels.size() != size_t(t.width) * size_t(t.height)) {
+        t.count() != size_t(t.width) * size_t(t.height) || (!t.texels.empty() && !t.rgba8.empty())) {
         std::abort();
     }
     for (const auto& texel : t.texels)
