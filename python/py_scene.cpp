@@ -56,12 +56,15 @@ int image_side(int v, const char* what) {
 
 void check_material(const Material& m) { validate_material(m, "material"); }
 
-// A texture from an (H, W, 3) or (H, W, 4) float array, row 0 the image's top (the
-// Texture's row 0 is its bottom: t = 0), wrapped by `wrap` on both axes.
+// A texture from an (H, W, 3) or (H, W, 4) array, row 0 the image's top (the Texture's
+// row 0 is its bottom: t = 0), wrapped by `wrap` on both axes: 8-bit texels from a
+// uint8 array (c / 255, 4 bytes a texel on the device), float from any other.
 std::shared_ptr<const Texture> texture_from(const py::object& array, const std::string& wrap) {
-    FloatArray a = float_array(array, "texture");
+    using Bytes = py::array_t<uint8_t, py::array::c_style>;
+    const bool is_8bit = py::isinstance<py::array>(array) && py::array(array).dtype().is(py::dtype::of<uint8_t>());
+    const py::array a = is_8bit ? py::array(Bytes::ensure(array)) : py::array(float_array(array, "texture"));
     if (a.ndim() != 3 || (a.shape(2) != 3 && a.shape(2) != 4) || a.shape(0) < 1 || a.shape(1) < 1)
-        throw py::value_error("texture: expected an (H, W, 3) or (H, W, 4) float array");
+        throw py::value_error("texture: expected an (H, W, 3) or (H, W, 4) array (uint8 or float)");
     auto t = std::make_shared<Texture>();
     if (a.shape(0) > kMaxTextureSize || a.shape(1) > kMaxTextureSize ||
         uint64_t(a.shape(0)) * uint64_t(a.shape(1)) > kMaxTextureTexels) {
@@ -71,13 +74,19 @@ std::shared_ptr<const Texture> texture_from(const py::object& array, const std::
     }
     t->width = int(a.shape(1));
     t->height = int(a.shape(0));
-    for (int y = 0; y < t->height; ++y) {
-        for (int x = 0; x < t->width; ++x) {
-            const py::ssize_t row = t->height - 1 - y;
-            t->texels.emplace_back(a.at(row, x, 0), a.at(row, x, 1), a.at(row, x, 2),
-                                   a.shape(2) == 4 ? a.at(row, x, 3) : 1.0f);
+    const bool rgba = a.shape(2) == 4;
+    auto fill = [&](auto view, auto& texels, auto one) {
+        for (int y = 0; y < t->height; ++y) {
+            for (int x = 0; x < t->width; ++x) {
+                const py::ssize_t row = t->height - 1 - y;
+                texels.emplace_back(view(row, x, 0), view(row, x, 1), view(row, x, 2), rgba ? view(row, x, 3) : one);
+            }
         }
-    }
+    };
+    if (is_8bit)
+        fill(Bytes(a).unchecked<3>(), t->rgba8, uint8_t(255));
+    else
+        fill(FloatArray(a).unchecked<3>(), t->texels, 1.0f);
     if (wrap == "repeat")
         t->wrap_s = Wrap::Repeat;
     else if (wrap == "clamp_to_edge")
@@ -283,8 +292,9 @@ void bind_scene(py::module_& m) {
             "shading (flat, gouraud, phong) overrides the scene's; translate, rotate (degrees, axis) and scale "
             "make the transform as in a scene file (T * R * S), or transform gives the 4x4 matrix; "
             "uvs, an (N, 2) array, are texture coordinates (t = 0 at the image's bottom row) and texture, an "
-            "(H, W, 3) or (H, W, 4) float array with row 0 the image's top (as read_image gives it), the "
-            "material's texture, wrapped by texture_wrap (repeat, clamp_to_edge, mirrored_repeat).");
+            "(H, W, 3) or (H, W, 4) array with row 0 the image's top (as read_image gives it), the "
+            "material's texture (uint8: 8-bit texels, c / 255; else float), wrapped by texture_wrap (repeat, "
+            "clamp_to_edge, mirrored_repeat).");
 }
 
 }  // namespace clshade_py

@@ -297,7 +297,11 @@ TEST_CASE("a DDS whose pixel format would hang or crash its reader is refused", 
     CHECK_THAT(warning_of(m, 2), Catch::Contains("no-luminance-mask.dds: its pixel format reads a channel from an "
                                                  "empty bit mask (the R mask)"));
     CHECK_THAT(warning_of(m, 3), Catch::Contains("dxt2.dds: its pixel format DXT2 (premultiplied alpha) is not read"));
-    REQUIRE(m.parts[4].material.texture);  // colour 0 of the block: white
+    // A DXT1 decodes (its block's colour 0: white). Its reader asks OpenImageIO's thread
+    // pool who is a worker; before the module waited for the pool's first worker to end,
+    // half of the decoder children forked just after the module loaded (this process's
+    // first) spun on the pool's lock until the deadline.
+    REQUIRE(m.parts[4].material.texture);
     CHECK(m.parts[4].material.texture->texel(0).g == 1.0f);
     CHECK_THAT(warning_of(m, 5), Catch::Contains("dxt4.dds: its pixel format DXT4 (premultiplied alpha) is not read"));
     CHECK_THROWS_WITH(read_image((d / "no-alpha-mask.dds").string()), Catch::Contains("empty bit mask"));

@@ -42,18 +42,17 @@ TEST_CASE("textures over the device's texture memory are downscaled a level at a
           "[cl][textures]") {
     test::ScreenPlane sp;
     Scene s = scene_of(sp);
-    // A 64 x 64 checker (5461 texels with its chain) and a 16 x 16 one (341): room for
-    // 1706 texels keeps the small one and halves the large one, to its level 1.
-    auto checker = [](int n) {
-        return texture(n, n,
-                       [](int i, int j) { return glm::vec4(float((i + j) % 2), float(i % 3) / 2.0f, 0.5f, 1.0f); });
-    };
-    auto large = checker(64), small = checker(16);
+    // A 64 x 64 float checker (5461 texels with its chain, 16 bytes each) and a 16 x 16
+    // 8-bit one (341, 4 bytes each): room for 1365 float texels and 341 8-bit ones keeps
+    // the small one and halves the large one, to its level 1.
+    auto large =
+        texture(64, 64, [](int i, int j) { return glm::vec4(float((i + j) % 2), float(i % 3) / 2.0f, 0.5f, 1.0f); });
+    auto small = texture(16, 16, [](int i, int j) { return glm::u8vec4((i + j) % 2 * 255, i % 3 * 127, 128, 255); });
     s.objects.push_back(test::object(quad(sp, 0, 0, 64, 32, {0, 0}, {1, 1}), unlit(large)));
     s.objects.push_back(test::object(quad(sp, 0, 32, 64, 64, {0, 0}, {1, 1}), unlit(small)));
     RenderOptions options;
     options.outputs = Outputs::all();
-    options.texture_memory = (1365 + 341) * sizeof(cls_float4);
+    options.texture_memory = 1365 * 16 + 341 * 4;
     auto cl = test::cl_renderer(options);
     REQUIRE_CL(cl);
     cl->upload(s);
@@ -61,6 +60,13 @@ TEST_CASE("textures over the device's texture memory are downscaled a level at a
     REQUIRE(warnings.size() == 1);
     CHECK(warnings[0].find("test texture: texture downscaled from 64 x 64 to 32 x 32") == 0);
     const Frame fitted = cl->render();
+    // The fitted texel array: the large one's level 1 on (1365 texels, four words each),
+    // then the small one's whole chain (341 words), nothing more.
+    SceneBuffers b = flatten_scene(s);
+    CHECK(fit_textures(b, {large.get(), small.get()}, {options.texture_memory, true}).size() == 1);
+    CHECK(b.texels.size() == 1365 * 4 + 341);
+    CHECK(b.textures[1].offset[0] == 1365 * 4);
+    CHECK(b.textures[1].format == CLS_TEXELS_RGBA8);
     // The same as the scene whose large texture is its own level 1 from the start.
     const MipChain chain = build_mip_chain(*large);
     auto half = std::make_shared<Texture>(*large);

@@ -5,9 +5,14 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <memory>
+#include <set>
+#include <string>
 
 #include "io/oiio_module.hpp"
 
@@ -128,13 +133,40 @@ const OiioModule kModule{kOiioModuleAbi, encode, open, spec, read_image, read_sc
 }  // namespace
 }  // namespace clshade
 
+namespace clshade {
+namespace {
+
+// The ids of this process's threads (/proc/self/task).
+std::set<std::string> thread_ids() {
+    std::set<std::string> ids;
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it("/proc/self/task", ec), end; !ec && it != end; it.increment(ec))
+        ids.insert(it->path().filename().string());
+    return ids;
+}
+
+}  // namespace
+}  // namespace clshade
+
 extern "C" __attribute__((visibility("default"))) const clshade::OiioModule* clshade_oiio_module() {
     // No thread pools, OpenImageIO's or OpenEXR's: textures are decoded in forked
     // children (texture_child.cpp), where a pool's threads would be missing and a read
-    // waiting on them would hang.
+    // waiting on them would hang. OpenImageIO's pool starts a worker as it is made and
+    // this stops it at once; the worker takes the pool's spin lock as it starts, and a
+    // child forked before it let go would spin on that lock for ever (the DDS reader's
+    // parallel_for asks the pool who is a worker: half of the children that read a DXT1
+    // hung). So the threads started here are waited for until they have ended (at most
+    // 2 s: a thread the caller starts meanwhile is waited for too).
     static const bool single_threaded = [] {
+        const std::set<std::string> before = clshade::thread_ids();
         OIIO::attribute("threads", 1);
         OIIO::attribute("exr_threads", -1);
+        auto started_ended = [&] {
+            for (const std::string& id : clshade::thread_ids())
+                if (!before.count(id)) return false;
+            return true;
+        };
+        for (int wait = 0; wait < 2000 && !started_ended(); ++wait) usleep(1000);
         return true;
     }();
     (void)single_threaded;

@@ -44,16 +44,7 @@ template <typename T>
 std::shared_ptr<Texture> texture_of(const std::vector<T>& data, int w, int h, int channels) {
     using Texel = std::conditional_t<std::is_same_v<T, float>, glm::vec4, glm::u8vec4>;
     const T one = std::is_same_v<T, float> ? T(1) : T(255);
-    auto t = std::make_shared<Texture>();
-    t->width = w;
-    t->height = h;
-    std::vector<Texel>& texels = [&]() -> std::vector<Texel>& {
-        if constexpr (std::is_same_v<T, float>)
-            return t->texels;
-        else
-            return t->rgba8;
-    }();
-    texels.resize(size_t(w) * h);
+    std::vector<Texel> texels(size_t(w) * h);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             const T* p = &data[(size_t(h - 1 - y) * w + x) * channels];
@@ -61,6 +52,13 @@ std::shared_ptr<Texture> texture_of(const std::vector<T>& data, int w, int h, in
                                                       : Texel(p[0], p[0], p[0], channels == 2 ? p[1] : one);
         }
     }
+    auto t = std::make_shared<Texture>();
+    t->width = w;
+    t->height = h;
+    if constexpr (std::is_same_v<T, float>)
+        t->texels = std::move(texels);
+    else
+        t->rgba8 = std::move(texels);
     return t;
 }
 

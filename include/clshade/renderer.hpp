@@ -46,7 +46,8 @@ struct RenderOptions {
     // cpu target, 1 for the gpu one. Results do not depend on it.
     int lanes = 0;
     Outputs outputs;
-    // Device memory for the scene's textures (float RGBA mip chains), in bytes; 0 = the
+    // Device memory for the scene's textures (their mip chains, 4 bytes a texel at 8 bits,
+    // 16 as float), in bytes; 0 = the
     // largest buffer the device allows. Textures that do not fit are downscaled (the
     // largest first, a level at a time), each with an upload warning.
     uint64_t texture_memory = 0;

@@ -80,10 +80,12 @@ struct Light {
 // GL_MIRRORED_REPEAT.
 enum class Wrap { Repeat, ClampToEdge, MirroredRepeat };
 
-// The largest texture side, and the most texels (float RGBA: 256 MiB) a texture may have.
+// The largest texture side, and the most texels a texture may have (64 MiB as 8-bit
+// RGBA, 256 MiB as float).
 constexpr int kMaxTextureSize = 16384;
 constexpr uint64_t kMaxTextureTexels = uint64_t(1) << 24;
-// The most texels the textures of one model file may have together (2 GiB as float RGBA).
+// The most texels the textures of one model file may have together (512 MiB as 8-bit
+// RGBA, 2 GiB as float).
 constexpr uint64_t kMaxModelTextureTexels = uint64_t(1) << 27;
 // The largest coordinates a scene may have. Float squares lengths, and a length beyond
 // about 1.8e19 overflows when squared; so a vertex (in world space, after its object's

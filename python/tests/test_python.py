@@ -177,6 +177,33 @@ def test_texture_from_numpy():
         scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=uvs[:3])
 
 
+def test_texture_from_uint8_numpy():
+    # A uint8 array is an 8-bit texture (each channel c / 255, stored as bytes): the
+    # corners of a clamped 2 x 2 one show its texels, RGBA and RGB (alpha 1).
+    image = np.array([[[255, 0, 0, 255], [0, 51, 0, 255]], [[0, 0, 204, 255], [255, 255, 255, 128]]], dtype=np.uint8)
+    uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
+    unlit = clshade.Material(emission=(1, 1, 1), ambient=(0, 0, 0), diffuse=(0, 0, 0, 1))
+    for texture in (image, image[:, :, :3]):
+        scene = head_on_scene(48, 48)
+        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, material=unlit, uvs=uvs, texture=texture,
+                       texture_wrap="clamp_to_edge")
+        expected = image.astype(np.float32) / 255
+        if texture.shape[2] == 3:
+            expected[:, :, 3] = 1
+        for device in ("cpu", "reference"):
+            r = clshade.Renderer(device)
+            r.upload(scene)
+            f = r.render()
+            ys, xs = np.nonzero(f["triangle"] != 0xFFFFFFFF)
+            top, bottom, left, right = ys.min() + 1, ys.max() - 1, xs.min() + 1, xs.max() - 1
+            c = f["colour"]
+            assert np.abs(c[top, left] - expected[0, 0]).max() < 1e-6, device
+            assert np.abs(c[top, right] - expected[0, 1]).max() < 1e-6, device
+            assert np.abs(c[bottom, right] - expected[1, 1]).max() < 1e-6, device
+    with pytest.raises(ValueError, match="uint8 or float"):
+        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=uvs, texture=image[:, :, :2])
+
+
 def test_multisampling_from_python():
     # A quad edge-on to nothing: at 4 samples the colour along its outline blends with
     # the background, coverage says by how much, every sample has its triangle, and the
