@@ -148,16 +148,18 @@ def test_vertex_colours_from_numpy():
         scene.add_mesh(positions, triangles, colours=np.zeros((3, 3), dtype=np.float32))
 
 
-def test_texture_from_numpy():
-    # An unlit quad (emission 1): each pixel is its texel. A 2 x 2 texture, row 0 the
-    # image's top, clamped: each corner of the quad shows its own texel exactly, on the
-    # kernels and the reference.
+QUAD_UVS = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
+
+
+def textured_quad_corners(texture):
+    """An unlit quad (emission 1: each pixel is its texel) textured by a clamped 2 x 2
+    image, row 0 its top: per device (the kernels, the reference), the colours at the
+    quad's corners, [[top left, top right], [bottom left, bottom right]]."""
     scene = head_on_scene(48, 48)
-    image = np.array([[[1, 0, 0, 1], [0, 1, 0, 1]], [[0, 0, 1, 1], [1, 1, 1, 0.5]]], dtype=np.float32)
-    uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
     unlit = clshade.Material(emission=(1, 1, 1), ambient=(0, 0, 0), diffuse=(0, 0, 0, 1))
-    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, material=unlit, uvs=uvs, texture=image,
+    scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, material=unlit, uvs=QUAD_UVS, texture=texture,
                    texture_wrap="clamp_to_edge")
+    corners = {}
     for device in ("cpu", "reference"):
         r = clshade.Renderer(device)
         r.upload(scene)
@@ -165,43 +167,36 @@ def test_texture_from_numpy():
         ys, xs = np.nonzero(f["triangle"] != 0xFFFFFFFF)
         top, bottom, left, right = ys.min() + 1, ys.max() - 1, xs.min() + 1, xs.max() - 1
         c = f["colour"]
-        assert np.abs(c[top, left] - image[0, 0]).max() < 1e-6, device
-        assert np.abs(c[top, right] - image[0, 1]).max() < 1e-6, device
-        assert np.abs(c[bottom, left] - image[1, 0]).max() < 1e-6, device
-        assert np.abs(c[bottom, right] - image[1, 1]).max() < 1e-6, device
+        corners[device] = np.array([[c[top, left], c[top, right]], [c[bottom, left], c[bottom, right]]])
+    return corners
+
+
+def test_texture_from_numpy():
+    # Each corner of the quad shows its own texel exactly, on the kernels and the reference.
+    image = np.array([[[1, 0, 0, 1], [0, 1, 0, 1]], [[0, 0, 1, 1], [1, 1, 1, 0.5]]], dtype=np.float32)
+    for device, corners in textured_quad_corners(image).items():
+        assert np.abs(corners - image).max() < 1e-6, device
+    scene = head_on_scene(48, 48)
     with pytest.raises(ValueError, match="uvs too"):
         scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, texture=image)
     with pytest.raises(ValueError, match="texture_wrap"):
-        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=uvs, texture=image, texture_wrap="wrap")
+        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=QUAD_UVS, texture=image, texture_wrap="wrap")
     with pytest.raises(ValueError, match="uvs"):
-        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=uvs[:3])
+        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=QUAD_UVS[:3])
 
 
 def test_texture_from_uint8_numpy():
-    # A uint8 array is an 8-bit texture (each channel c / 255, stored as bytes): the
-    # corners of a clamped 2 x 2 one show its texels, RGBA and RGB (alpha 1).
+    # A uint8 array is an 8-bit texture (each channel c / 255, stored as bytes), RGBA or
+    # RGB (alpha 1).
     image = np.array([[[255, 0, 0, 255], [0, 51, 0, 255]], [[0, 0, 204, 255], [255, 255, 255, 128]]], dtype=np.uint8)
-    uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
-    unlit = clshade.Material(emission=(1, 1, 1), ambient=(0, 0, 0), diffuse=(0, 0, 0, 1))
     for texture in (image, image[:, :, :3]):
-        scene = head_on_scene(48, 48)
-        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, material=unlit, uvs=uvs, texture=texture,
-                       texture_wrap="clamp_to_edge")
         expected = image.astype(np.float32) / 255
         if texture.shape[2] == 3:
             expected[:, :, 3] = 1
-        for device in ("cpu", "reference"):
-            r = clshade.Renderer(device)
-            r.upload(scene)
-            f = r.render()
-            ys, xs = np.nonzero(f["triangle"] != 0xFFFFFFFF)
-            top, bottom, left, right = ys.min() + 1, ys.max() - 1, xs.min() + 1, xs.max() - 1
-            c = f["colour"]
-            assert np.abs(c[top, left] - expected[0, 0]).max() < 1e-6, device
-            assert np.abs(c[top, right] - expected[0, 1]).max() < 1e-6, device
-            assert np.abs(c[bottom, right] - expected[1, 1]).max() < 1e-6, device
+        for device, corners in textured_quad_corners(texture).items():
+            assert np.abs(corners - expected).max() < 1e-6, device
     with pytest.raises(ValueError, match="uint8 or float"):
-        scene.add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=uvs, texture=image[:, :, :2])
+        head_on_scene(48, 48).add_mesh(QUAD_POSITIONS, QUAD_TRIANGLES, uvs=QUAD_UVS, texture=image[:, :, :2])
 
 
 def test_multisampling_from_python():
