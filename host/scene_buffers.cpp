@@ -25,11 +25,15 @@ void store(cls_float4 (&dst)[4], const glm::dmat4& m) {
 // Does the object draw its mesh's parts with their own materials?
 bool by_parts(const Object& o) { return o.file_materials && !o.mesh->parts.empty(); }
 
+// The 32-bit words a texel of a texture of `format` (CLS_TEXELS_*) takes.
+uint64_t words_per_texel(uint32_t format) { return format == CLS_TEXELS_RGBA8 ? 1 : 4; }
+
 // A texture's mip chain appended to the texel array (as 32-bit words, its format's),
 // and its table entry.
 ClsTexture add_texture(const Texture& t, std::vector<uint32_t>& words) {
     const MipChain chain = build_mip_chain(t);
-    const uint64_t stride = t.is_8bit() ? 1 : 4, count = t.is_8bit() ? chain.rgba8.size() : chain.texels.size();
+    const uint32_t format = t.is_8bit() ? CLS_TEXELS_RGBA8 : CLS_TEXELS_FLOAT;
+    const uint64_t stride = words_per_texel(format), count = t.is_8bit() ? chain.rgba8.size() : chain.texels.size();
     if (words.size() + count * stride > 0xFFFFFFFFull)
         throw InputError("the scene's textures have more than 2^32 words (16 GiB) of texels");
     auto wrap = [](Wrap w) {
@@ -43,7 +47,7 @@ ClsTexture add_texture(const Texture& t, std::vector<uint32_t>& words) {
     e.levels = uint32_t(chain.size.size());
     e.wrap_s = wrap(t.wrap_s);
     e.wrap_t = wrap(t.wrap_t);
-    e.format = t.is_8bit() ? CLS_TEXELS_RGBA8 : CLS_TEXELS_FLOAT;
+    e.format = format;
     for (size_t l = 0; l < chain.size.size(); ++l) e.offset[l] = uint32_t(words.size() + chain.offset[l] * stride);
     const size_t first = words.size();
     words.resize(first + count * stride);
@@ -80,8 +84,7 @@ std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const T
     // The words of texture i's chain from level d on (its last level: one texel).
     auto chain_from = [&](size_t i, uint32_t d) {
         const ClsTexture& t = b.textures[i];
-        const uint64_t last = t.format == CLS_TEXELS_RGBA8 ? 1 : 4;
-        return uint64_t(d + 1 < t.levels ? t.offset[t.levels - 1] - t.offset[d] : 0) + last;
+        return uint64_t(d + 1 < t.levels ? t.offset[t.levels - 1] - t.offset[d] : 0) + words_per_texel(t.format);
     };
     std::vector<uint32_t> dropped(n, 0);
     uint64_t total = b.texels.size();
