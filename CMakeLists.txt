@@ -97,6 +97,7 @@ add_library(clshade_objects OBJECT
   host/io/image_codec.cpp
   host/io/atomic_write.cpp
   host/reference/lighting_ref.cpp
+  host/reference/pbr_ref.cpp
   host/reference/vertex_ref.cpp
   host/reference/setup_ref.cpp
   host/reference/raster_ref.cpp

@@ -30,7 +30,8 @@ uint64_t words_per_texel(uint32_t format) { return format == CLS_TEXELS_RGBA8 ? 
 
 // A texture's mip chain appended to the texel array (as 32-bit words, its format's),
 // and its table entry.
-ClsTexture add_texture(const Texture& t, std::vector<uint32_t>& words) {
+ClsTexture add_texture(const TextureEntry& entry, std::vector<uint32_t>& words) {
+    const Texture& t = *entry.texture;
     const MipChain chain = build_mip_chain(t);
     const uint32_t format = t.is_8bit() ? CLS_TEXELS_RGBA8 : CLS_TEXELS_FLOAT;
     const uint64_t stride = words_per_texel(format), count = t.is_8bit() ? chain.rgba8.size() : chain.texels.size();
@@ -48,6 +49,7 @@ ClsTexture add_texture(const Texture& t, std::vector<uint32_t>& words) {
     e.wrap_s = wrap(t.wrap_s);
     e.wrap_t = wrap(t.wrap_t);
     e.format = format;
+    e.srgb = entry.srgb;
     for (size_t l = 0; l < chain.size.size(); ++l) e.offset[l] = uint32_t(words.size() + chain.offset[l] * stride);
     const size_t first = words.size();
     words.resize(first + count * stride);
@@ -64,10 +66,10 @@ ClsTexture add_texture(const Texture& t, std::vector<uint32_t>& words) {
 
 }  // namespace
 
-void flatten_textures(const std::vector<const Texture*>& table, SceneBuffers& b) {
+void flatten_textures(const std::vector<TextureEntry>& table, SceneBuffers& b) {
     b.textures.clear();
     b.texels.clear();
-    for (const Texture* t : table) b.textures.push_back(add_texture(*t, b.texels));
+    for (const TextureEntry& t : table) b.textures.push_back(add_texture(t, b.texels));
 }
 
 std::string TextureBudget::describe() const {
@@ -76,7 +78,7 @@ std::string TextureBudget::describe() const {
     return callers ? "texture_memory's " + amount : "the device's " + amount;
 }
 
-std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const Texture*>& table,
+std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<TextureEntry>& table,
                                       const TextureBudget& budget) {
     const uint64_t max_words = budget.bytes / sizeof(uint32_t);
     if (b.texels.size() <= max_words) return {};
@@ -113,9 +115,9 @@ std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const T
         const uint32_t d = dropped[i], first = t.offset[d];
         const uint64_t count = chain_from(i, d);
         if (d > 0) {
-            warnings.push_back(table[i]->source + ": texture downscaled from " + std::to_string(t.width) + " x " +
-                               std::to_string(t.height) + " to " + std::to_string(std::max(1u, t.width >> d)) + " x " +
-                               std::to_string(std::max(1u, t.height >> d)) + " to fit " + budget.describe() +
+            warnings.push_back(table[i].texture->source + ": texture downscaled from " + std::to_string(t.width) +
+                               " x " + std::to_string(t.height) + " to " + std::to_string(std::max(1u, t.width >> d)) +
+                               " x " + std::to_string(std::max(1u, t.height >> d)) + " to fit " + budget.describe() +
                                " for textures");
         }
         ClsTexture fitted{};
@@ -125,6 +127,7 @@ std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const T
         fitted.wrap_s = t.wrap_s;
         fitted.wrap_t = t.wrap_t;
         fitted.format = t.format;
+        fitted.srgb = t.srgb;
         for (uint32_t l = 0; l < fitted.levels; ++l)
             fitted.offset[l] = uint32_t(texels.size() + t.offset[d + l] - first);
         texels.insert(texels.end(), b.texels.begin() + first, b.texels.begin() + first + count);
@@ -136,7 +139,7 @@ std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const T
 
 SceneBuffers flatten_scene(const Scene& scene) {
     SceneBuffers b;
-    std::vector<const Texture*> textures;
+    std::vector<TextureEntry> textures;
     b.materials = flatten_materials(scene, &b.scene_object, &textures);
     flatten_textures(textures, b);
     uint32_t entry = 0;  // the object table's first entry of the current object
@@ -175,19 +178,47 @@ SceneBuffers flatten_scene(const Scene& scene) {
     return b;
 }
 
+bool material_textured(const ClsMaterial& m) {
+    return m.texture >= 0 || (material_pbr(m) && (m.metallic_roughness_texture >= 0 || m.emissive_texture >= 0 ||
+                                                  m.occlusion_texture >= 0));
+}
+
 std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint32_t>* scene_object,
-                                           std::vector<const Texture*>* textures) {
+                                           std::vector<TextureEntry>* textures) {
     std::vector<ClsMaterial> out;
-    std::vector<const Texture*> table;  // each texture once, in first use
+    std::vector<TextureEntry> table;  // each (texture, encoding) once, in first use
     auto add = [&](const Material& m, size_t o) {
-        int32_t texture = -1;
-        if (m.texture && !scene.objects[o].mesh->uvs.empty()) {
-            auto at = std::find(table.begin(), table.end(), m.texture.get());
-            texture = int32_t(at - table.begin());
-            if (at == table.end()) table.push_back(m.texture.get());
+        const bool uvs = !scene.objects[o].mesh->uvs.empty();
+        auto index = [&](const std::shared_ptr<const Texture>& t, bool srgb) {
+            if (!t || !uvs) return int32_t(-1);
+            const TextureEntry entry{t.get(), srgb};
+            const size_t at = size_t(std::find(table.begin(), table.end(), entry) - table.begin());
+            if (at == table.size()) table.push_back(entry);
+            return int32_t(at);
+        };
+        ClsMaterial c{};
+        c.alpha_cutoff = m.alpha_cutoff;
+        c.metallic_roughness_texture = c.emissive_texture = c.occlusion_texture = -1;
+        c.emission = f4(m.emission);
+        if (m.model == MaterialModel::Pbr) {
+            c.model = CLS_MODEL_PBR;
+            c.diffuse = f4(m.base_colour);
+            c.metallic = m.metallic;
+            c.roughness = m.roughness;
+            c.occlusion_strength = m.occlusion_strength;
+            c.texture = index(m.texture, true);
+            c.metallic_roughness_texture = index(m.metallic_roughness_texture, false);
+            c.emissive_texture = index(m.emissive_texture, true);
+            c.occlusion_texture = index(m.occlusion_texture, false);
+        } else {
+            c.model = CLS_MODEL_BLINN_PHONG;
+            c.ambient = f4(m.ambient);
+            c.diffuse = f4(m.diffuse);
+            c.specular = f4(m.specular);
+            c.shininess = m.shininess;
+            c.texture = index(m.texture, false);
         }
-        out.push_back(ClsMaterial{f4(m.emission), f4(m.ambient), f4(m.diffuse), f4(m.specular), m.shininess, texture,
-                                  m.alpha_cutoff, 0.0f});
+        out.push_back(c);
         if (scene_object) scene_object->push_back(uint32_t(o));
     };
     for (size_t o = 0; o < scene.objects.size(); ++o) {
@@ -200,6 +231,11 @@ std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint3
     }
     if (textures) *textures = std::move(table);
     return out;
+}
+
+bool srgb_output(const Scene& scene, const std::vector<ClsMaterial>& materials) {
+    if (scene.image.colour_space != ColourSpace::Auto) return scene.image.colour_space == ColourSpace::Srgb;
+    return std::any_of(materials.begin(), materials.end(), material_pbr);
 }
 
 bool same_meshes(const Scene& a, const Scene& b) {
@@ -223,6 +259,7 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
     // the normal only (types.h).
     prepared.params.shade_position = scene.light_model.local_viewer;
     for (const Light& l : scene.lights) prepared.params.shade_position |= l.position.w != 0.0f;
+    for (const ClsMaterial& m : buffers.materials) prepared.params.shade_position |= material_pbr(m);
 
     // One entry per part with a material of its own: the scene object's transforms and
     // shading, the part's material.
@@ -236,11 +273,13 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
         obj.material = uint32_t(e);
         obj.scene_object = o;
         obj.colour_material = buffers.colour_material[e];
-        Shading mode = scene.objects[o].shading.value_or(scene.shading);
+        // PBR materials are shaded per pixel whatever the mode.
+        Shading mode =
+            material_pbr(buffers.materials[e]) ? Shading::Phong : scene.objects[o].shading.value_or(scene.shading);
         obj.shading = mode == Shading::Flat      ? CLS_SHADE_FLAT
                       : mode == Shading::Gouraud ? CLS_SHADE_GOURAUD
                                                  : CLS_SHADE_PHONG;
-        const bool textured = buffers.materials[e].texture >= 0;
+        const bool textured = material_textured(buffers.materials[e]);
         prepared.gouraud |= obj.shading == CLS_SHADE_GOURAUD;
         prepared.textured_gouraud |= obj.shading == CLS_SHADE_GOURAUD && textured;
         // The shading records are as long as the longest any object needs (types.h).
@@ -285,6 +324,7 @@ PreparedView prepare_view(const Scene& scene, const Camera& cam, const SceneBuff
     view.two_side = scene.light_model.two_side;
     view.local_viewer = scene.light_model.local_viewer;
     view.samples = uint32_t(scene.image.samples);
+    view.srgb_out = srgb_output(scene, buffers.materials);
     for (const ClsMaterial& m : buffers.materials) view.alpha_test |= m.alpha_cutoff >= 0.0f;
     view.half_w = 0.5f * float(w);
     view.half_h = 0.5f * float(h);

@@ -13,6 +13,15 @@
 
 namespace clshade {
 
+// An entry of the texture table: an image, and whether its RGB is read as sRGB-encoded
+// (a PBR material's base colour and emissive textures; ClsTexture.srgb). An image used
+// both ways has an entry (and a mip chain) for each.
+struct TextureEntry {
+    const Texture* texture = nullptr;
+    bool srgb = false;
+    bool operator==(const TextureEntry& o) const { return texture == o.texture && srgb == o.srgb; }
+};
+
 struct SceneBuffers {
     std::vector<ClsVertexIn> vertices;
     std::vector<ClsVertexAttr> vertex_attrs;  // per vertex, beside `vertices`
@@ -35,18 +44,25 @@ struct PreparedView {
     bool textured_gouraud = false;   // some object is drawn gouraud with a texture
 };
 
+// Is the 8-bit colour of the scene's images sRGB-encoded (ImageSettings::colour_space;
+// Auto: some material of the object table is PBR)?
+bool srgb_output(const Scene& scene, const std::vector<ClsMaterial>& materials);
+
 // What rendering before upload() throws (an InputError), on every renderer.
 constexpr const char* kNothingUploaded = "render: no scene uploaded; call upload(scene) first";
 
 SceneBuffers flatten_scene(const Scene& scene);
 // The object table's materials: per scene object its own material, or (file_materials)
 // one per part of its mesh; scene_object, if given, receives each entry's scene object,
-// and textures the texture table's textures (ClsMaterial.texture: an index into it; -1
-// also for a texture on a mesh without texture coordinates).
+// and textures the texture table (ClsMaterial's texture indices point into it; -1 also
+// for a texture on a mesh without texture coordinates).
 std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint32_t>* scene_object = nullptr,
-                                           std::vector<const Texture*>* textures = nullptr);
+                                           std::vector<TextureEntry>* textures = nullptr);
+// Does material m read a texture (any of its model's)? Is it PBR?
+bool material_textured(const ClsMaterial& m);
+inline bool material_pbr(const ClsMaterial& m) { return m.model == CLS_MODEL_PBR; }
 // The texture table's mip chains into b.textures and b.texels (replacing theirs).
-void flatten_textures(const std::vector<const Texture*>& table, SceneBuffers& b);
+void flatten_textures(const std::vector<TextureEntry>& table, SceneBuffers& b);
 // The device memory a scene's texels may take: the caller's (RenderOptions::
 // texture_memory), or the device's largest buffer.
 struct TextureBudget {
@@ -59,7 +75,7 @@ struct TextureBudget {
 // half) becoming its image. Returns one warning per texture downscaled, naming its
 // source in `table`; if even 1 x 1 images do not fit, throws InputError for the
 // caller's budget, DeviceError for the device's.
-std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<const Texture*>& table,
+std::vector<std::string> fit_textures(SceneBuffers& b, const std::vector<TextureEntry>& table,
                                       const TextureBudget& budget);
 // The same mesh objects in the same order, drawn by the same parts (then only
 // materials, lights, transforms and the camera can differ, and the geometry on the

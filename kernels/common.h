@@ -7,10 +7,12 @@
 
 /* CLS_TEXTURES 0: the program for scenes with neither a texture nor the alpha test (the
  * host builds the variant a scene needs); their paths compile out, and with them about
- * a tenth of a cold start's compile time. */
+ * a tenth of a cold start's compile time. 1: with them; 2: with them and the PBR
+ * materials' path (CLS_PBR), which the other variants compile out. */
 #ifndef CLS_TEXTURES
-#define CLS_TEXTURES 1
+#define CLS_TEXTURES 2
 #endif
+#define CLS_PBR (CLS_TEXTURES >= 2)
 
 #define CLS_ALWAYS_INLINE static inline __attribute__((always_inline))
 

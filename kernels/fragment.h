@@ -3,13 +3,14 @@
  * colour, the interpolated Gouraud colour, or the lighting equation at the interpolated
  * eye-space position with the interpolated, renormalised normal (phong); where the
  * material has a texture, the texel (texture.h) times the primary part plus the
- * secondary (GL_MODULATE, GL_SEPARATE_SPECULAR_COLOR). shade_pixels runs it once per
+ * secondary (GL_MODULATE, GL_SEPARATE_SPECULAR_COLOR); PBR materials' lanes (always
+ * phong records) by pbr.h. shade_pixels runs it once per
  * block of pixels (their centres' triangles), raster_samples once per CLS_LANES of a
  * row's (pixel, triangle) pairs. */
 #ifndef CLSHADE_FRAGMENT_H
 #define CLSHADE_FRAGMENT_H
 
-#include "texture.h"
+#include "pbr.h"
 
 /* The shading tag (types.h, ClsTriShade.tag): material index, shading mode and the
  * textured bit in one uint. */
@@ -57,6 +58,12 @@ CLS_ALWAYS_INLINE uint cls_run_starts(uintN ids) {
 CLS_ALWAYS_INLINE int cls_lowest_lane(uint bits) { return 31 - (int)clz(bits & (0u - bits)); }
 
 CLS_ALWAYS_INLINE uintN cls_to_8bit_n(floatN c) { return convert_uintN(floor(clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f)); }
+/* RGBA as packed 8-bit words (R in the low byte), the RGB sRGB-encoded where `srgb`
+ * (ClsView.srgb_out; the alpha is linear). */
+CLS_ALWAYS_INLINE uintN cls_pack_8bit_n(floatN r, floatN g, floatN b, floatN a, uint srgb) {
+    if (srgb) r = cls_srgb_encode_n(r), g = cls_srgb_encode_n(g), b = cls_srgb_encode_n(b);
+    return cls_to_8bit_n(r) | (cls_to_8bit_n(g) << 8) | (cls_to_8bit_n(b) << 16) | (cls_to_8bit_n(a) << 24);
+}
 
 /* The colour (out[0..3]: RGBA) of lanes l whose triangle is ids[l] (CLS_NO_TRIANGLE:
  * the background) at screen points (cx[l], cy[l]) (pixels). Each run of equal ids reads
@@ -91,6 +98,14 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
     int texture[CLS_LANES];
     int any_phong = 0, any_coloured = 0, any_textured = 0, any_textured_phong = 0;
     for (int l = 0; l < CLS_LANES; ++l) texture[l] = -1;
+#if CLS_PBR
+    ClsPbrLanes pbr;
+    pbr.vr = pbr.vg = pbr.vb = pbr.va = pbr.s = pbr.t = (floatN)(0.0f);
+    for (int k = 0; k < 4; ++k) pbr.d[k] = (floatN)(0.0f);
+    pbr.coloured = (intN)(0);
+    for (int l = 0; l < CLS_LANES; ++l) pbr.material[l] = -1;
+    intN pbr_lanes = (intN)(0);
+#endif
     for (uint runs = cls_run_starts(idv); runs; runs &= runs - 1u) {
         const int l = cls_lowest_lane(runs);
         const uint id = ids[l];
@@ -110,6 +125,33 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
         float4 a0 = s->a[0], a1 = s->a[1];
         floatN qx = qx0 - a0.w, qy = qy0 - a1.w;
         floatN w = wp.x * qx + wp.y * qy + wp.z, inv_w = (floatN)(1.0f);
+#if CLS_PBR
+        if (materials[m].model == CLS_MODEL_PBR) { /* a phong record with the position */
+            inv_w = 1.0f / w;
+            floatN v[10];
+            for (int k = 0; k < (mode == CLS_TAG_PHONG_COLOURED ? 10 : 6); ++k) {
+                float4 ak = s->a[k];
+                v[k] = (ak.x * qx + ak.y * qy + ak.z) * inv_w;
+            }
+            select3_n(&px, &py, &pz, v[0], v[1], v[2], mine);
+            select3_n(&nx, &ny, &nz, v[3], v[4], v[5], mine);
+            if (mode == CLS_TAG_PHONG_COLOURED) {
+                select3_n(&pbr.vr, &pbr.vg, &pbr.vb, v[6], v[7], v[8], mine);
+                pbr.va = select(pbr.va, v[9], mine);
+                pbr.coloured |= mine;
+            }
+            if (tag & CLS_TAG_TEXTURED) {
+                floatN s_, t_, d[4];
+                cls_texcoord_derivatives_n(s->a[CLS_PLANE_S], s->a[CLS_PLANE_S + 1], wp, qx, qy, inv_w, &s_, &t_, d);
+                pbr.s = select(pbr.s, s_, mine), pbr.t = select(pbr.t, t_, mine);
+                for (int k = 0; k < 4; ++k) pbr.d[k] = select(pbr.d[k], d[k], mine);
+            }
+            for (int k = l; k < CLS_LANES; ++k)
+                if (ids[k] == id) pbr.material[k] = (int)m;
+            pbr_lanes |= mine;
+            continue;
+        }
+#endif
         if (tex >= 0) {
             inv_w = 1.0f / w;
             floatN s_, t_, lambda;
@@ -197,6 +239,16 @@ CLS_NOINLINE void cls_shade_block(const uint* ids, const float* cx, const float*
     vr *= inv_den, vg *= inv_den, vb *= inv_den;
     an *= inv_den;
     a = select(a, select(an, clamp(an, 0.0f, 1.0f), coloured), a_num);
+#if CLS_PBR
+    if (CLS_ANY(pbr_lanes)) {
+        pbr.px = px, pbr.py = py, pbr.pz = pz, pbr.nx = nx, pbr.ny = ny, pbr.nz = nz;
+        cls_normalize_n(&pbr.nx, &pbr.ny, &pbr.nz);
+        floatN c[4];
+        cls_pbr_n(&pbr, materials, lights, view, textures, texels, c);
+        select3_n(&r, &g, &b, c[0], c[1], c[2], pbr_lanes);
+        a = select(a, c[3], pbr_lanes);
+    }
+#endif
     /* Phong lanes: light the interpolated position with the renormalised normal
      * (textured ones: the lighting's two parts). */
     if (any_phong) {

@@ -104,6 +104,42 @@ CLS_ALWAYS_INLINE floatN cls_powr_n(floatN x, floatN y) {
     return select(r, (floatN)(1.0f), y == 0.0f);
 }
 
+/* Light l seen from eye-space points p, every lane: the unit vector L towards it and its
+ * distance attenuation times its spot factor (OpenGL 2.1 section 2.14.1, as both
+ * shading models use them). Returns 0 when the spot's cone leaves every lane out (the
+ * light then adds nothing; L and att are not set). */
+CLS_ALWAYS_INLINE int cls_light_toward_n(__global const ClsLight* l, floatN px, floatN py, floatN pz, floatN* lx,
+                                         floatN* ly, floatN* lz, floatN* att) {
+    if (l->position.w == 0.0f) {
+        float3 d = normalize(l->position.xyz);
+        *lx = (floatN)(d.x);
+        *ly = (floatN)(d.y);
+        *lz = (floatN)(d.z);
+        *att = (floatN)(1.0f);
+    } else {
+        float3 q = l->position.xyz / l->position.w;
+        *lx = q.x - px;
+        *ly = q.y - py;
+        *lz = q.z - pz;
+        floatN d2 = *lx * *lx + *ly * *ly + *lz * *lz;
+        floatN inv = rsqrt(d2);
+        floatN d = d2 * inv;
+        *lx *= inv;
+        *ly *= inv;
+        *lz *= inv;
+        *att = 1.0f / (l->k0 + l->k1 * d + l->k2 * d2);
+    }
+    /* Spotlight cone and exponent. */
+    if (l->is_spot) {
+        floatN c = -(*lx * l->spot_direction.x + *ly * l->spot_direction.y + *lz * l->spot_direction.z);
+        intN inside = c >= l->spot_cos_cutoff;
+        if (!CLS_ANY(inside)) return 0;
+        floatN spot = cls_powr_n(fmax(c, 0.0f), (floatN)(l->spot_exponent));
+        *att *= select((floatN)(0.0f), spot, inside);
+    }
+    return 1;
+}
+
 /* The lighting's result on every lane: the clamped sum (r, g, b) and, when asked for,
  * its two parts for texturing (GL_SEPARATE_SPECULAR_COLOR): the primary (emission,
  * ambient and diffuse terms) and the secondary (the specular terms), each clamped. The
@@ -135,36 +171,9 @@ CLS_NOINLINE void cls_light_n(floatN px, floatN py, floatN pz, floatN nx, floatN
     }
     for (uint i = 0; i < view.num_lights; ++i) {
         __global const ClsLight* l = &lights[i];
-        /* L: unit vector towards the light; att: distance attenuation. */
+        /* L: unit vector towards the light; att: attenuation and spot factor. */
         floatN lx, ly, lz, att;
-        if (l->position.w == 0.0f) {
-            float3 d = normalize(l->position.xyz);
-            lx = (floatN)(d.x);
-            ly = (floatN)(d.y);
-            lz = (floatN)(d.z);
-            att = (floatN)(1.0f);
-        } else {
-            float3 q = l->position.xyz / l->position.w;
-            lx = q.x - px;
-            ly = q.y - py;
-            lz = q.z - pz;
-            floatN d2 = lx * lx + ly * ly + lz * lz;
-            floatN inv = rsqrt(d2);
-            floatN d = d2 * inv;
-            lx *= inv;
-            ly *= inv;
-            lz *= inv;
-            att = 1.0f / (l->k0 + l->k1 * d + l->k2 * d2);
-        }
-        /* Spotlight cone and exponent. */
-        if (l->is_spot) {
-            floatN c = -(lx * l->spot_direction.x + ly * l->spot_direction.y + lz * l->spot_direction.z);
-            intN inside = c >= l->spot_cos_cutoff;
-            /* Every lane outside the cone: this light adds nothing. */
-            if (!CLS_ANY(inside)) continue;
-            floatN spot = cls_powr_n(fmax(c, 0.0f), (floatN)(l->spot_exponent));
-            att *= select((floatN)(0.0f), spot, inside);
-        }
+        if (!cls_light_toward_n(l, px, py, pz, &lx, &ly, &lz, &att)) continue;
         /* Diffuse, and the Blinn-Phong highlight only for light from the front (f_i). */
         floatN ndotl = nx * lx + ny * ly + nz * lz;
         floatN diff = fmax(ndotl, 0.0f);

@@ -335,9 +335,8 @@ CLS_NOINLINE void resolve_samples(ClsView view, int x0, int y0, const uintN* bes
             cov[l] = (float)owned * inv_n;
         }
         uint packed[CLS_LANES];
-        vstoreN(cls_to_8bit_n(vloadN(0, C[0])) | (cls_to_8bit_n(vloadN(0, C[1])) << 8) |
-                    (cls_to_8bit_n(vloadN(0, C[2])) << 16) | (cls_to_8bit_n(vloadN(0, C[3])) << 24),
-                0, packed);
+        vstoreN(cls_pack_8bit_n(vloadN(0, C[0]), vloadN(0, C[1]), vloadN(0, C[2]), vloadN(0, C[3]), view.srgb_out), 0,
+                packed);
         /* The row's pixels inside the image. */
         uint row = (uint)y * view.width + (uint)x0;
         for (int l = 0; l < CLS_LANES && x0 + l < (int)view.width; ++l) {

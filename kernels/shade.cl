@@ -4,7 +4,8 @@
  * the visibility buffer and write the colour of each covered pixel's triangle at the
  * pixel centre (fragment.h: flat, gouraud, phong, textured); uncovered pixels get the
  * background. The colour is written as float RGBA and/or as 8-bit RGBA
- * (round(clamp(c, 0, 1) * 255), halves up). (With several samples per pixel,
+ * (round(clamp(c, 0, 1) * 255), halves up; with ClsView.srgb_out the RGB sRGB-encoded
+ * first). (With several samples per pixel,
  * raster_samples writes the colour instead.)
  * shade_extras: the optional per-pixel outputs besides colour (one work-item per pixel). */
 #include "shared/coverage.h"
@@ -223,7 +224,7 @@ CLS_NOINLINE void shade_pixel_items(uint base, ClsView view, __global const uint
     /* Write float and/or 8-bit colour (packed RGBA, one vector store when the block is
      * whole). */
     if (write_8bit) {
-        uintN packed = cls_to_8bit_n(r) | (cls_to_8bit_n(g) << 8) | (cls_to_8bit_n(b) << 16) | (cls_to_8bit_n(a) << 24);
+        uintN packed = cls_pack_8bit_n(r, g, b, a, view.srgb_out);
         __global uint* out8 = (__global uint*)colour8;
         if (whole) {
             vstoreN(packed, 0, out8 + base);

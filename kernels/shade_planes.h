@@ -40,7 +40,7 @@ CLS_ALWAYS_INLINE void setup_shading_n(uint base, float clip[12][CLS_LANES], uin
         const int l = cls_lowest_lane(lanes);
         ClsTriangleIn tri = tris[base + (uint)l];
         __global const ClsObject* o = &objects[tri.object];
-        int textured = CLS_TEXTURES && materials[o->material].texture >= 0;
+        int textured = CLS_TEXTURES && cls_material_textured(&materials[o->material]);
         const uint mode = o->shading == CLS_SHADE_PHONG && o->colour_material ? CLS_TAG_PHONG_COLOURED : o->shading;
         tag[l] = cls_shade_tag(o->material, mode | (textured ? CLS_TAG_TEXTURED : 0u));
         /* Untextured flat triangles need only their tag (and the colour flat lighting writes). */

@@ -112,7 +112,7 @@ TEST_CASE("the kernels build without a warning", "[cl][kernel-args]") {
     REQUIRE_CL(test::cl_renderer());
     cl::Device device = clshade::select_device("cpu");
     cl::Context context(device);
-    const bool textures = GENERATE(true, false);  // both program variants
+    const int textures = GENERATE(clshade::kProgramPbr, clshade::kProgramTextures, clshade::kProgramPlain);
     INFO("CLS_TEXTURES " << textures);
     cl::Program built = clshade::build_program(context, device, {true, 16, 16, textures});
     // The same source, with a comment naming this run so that no driver cache has the

@@ -55,7 +55,7 @@ struct CacheDir {
 // of its own (so the process's live programs are not reused), and whether it came from
 // the cache.
 struct FreshProgram {
-    explicit FreshProgram(bool textures = true)
+    explicit FreshProgram(int textures = clshade::kProgramTextures)
         : program(clshade::shared_program(context, device, {true, 16, 16, textures})) {}
     cl::Device device = clshade::select_device("cpu");
     cl::Context context{device};
@@ -121,10 +121,10 @@ TEST_CASE("warmup stores the program, which a new context loads and draws the sa
     CHECK(w.stored);
     CHECK(w.cache_dir == cache.dir.string());
     CHECK(w.device.find("pthread") != std::string::npos);
-    REQUIRE(cache.files().size() == 2);  // the program variants with and without textures
+    REQUIRE(cache.files().size() == 3);  // the program variants: PBR, textures, neither
     for (const fs::path& f : cache.files()) CHECK(f.extension() == ".clbin");
-    CHECK(FreshProgram(true).from_cache());
-    CHECK(FreshProgram(false).from_cache());
+    for (int variant : {clshade::kProgramPbr, clshade::kProgramTextures, clshade::kProgramPlain})
+        CHECK(FreshProgram(variant).from_cache());
     CHECK(test::identical(render_on_new_context(scene), compiled));
 }
 
@@ -248,7 +248,7 @@ TEST_CASE("clshade warmup fills the cache and says where", "[cl][program-cache][
                                             "' \"" CLSHADE_CLI "\" warmup --device cpu");
     CHECK(r.code == 0);
     CHECK(r.output.find("kernels compiled and kept in " + dir.string()) != std::string::npos);
-    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 2);
+    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 3);
     r = test::run_cli("warmup --device reference");
     CHECK(r.code == 2);
     CHECK(r.output == "clshade: error: warmup: the reference renderer has no kernels to compile\n");

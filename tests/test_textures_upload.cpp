@@ -63,7 +63,7 @@ TEST_CASE("textures over the device's texture memory are downscaled a level at a
     // The fitted texel array: the large one's level 1 on (1365 texels, four words each),
     // then the small one's whole chain (341 words), nothing more.
     SceneBuffers b = flatten_scene(s);
-    CHECK(fit_textures(b, {large.get(), small.get()}, {options.texture_memory, true}).size() == 1);
+    CHECK(fit_textures(b, {{large.get(), false}, {small.get(), false}}, {options.texture_memory, true}).size() == 1);
     CHECK(b.texels.size() == 1365 * 4 + 341);
     CHECK(b.textures[1].offset[0] == 1365 * 4);
     CHECK(b.textures[1].format == CLS_TEXELS_RGBA8);

@@ -30,12 +30,14 @@ cl::Device select_device(const std::string& spec);
 DeviceInfo describe_device(const cl::Device& device, int platform, int index);
 
 // What clshade's program is built for: the kernels' target (CLS_TARGET_CPU,
-// kernels/target.h), CLS_LANES, CLS_RASTER_ROWS and CLS_TEXTURES (false: a program
-// without the texture and alpha-test paths, for scenes with neither).
+// kernels/target.h), CLS_LANES, CLS_RASTER_ROWS and CLS_TEXTURES (kernels/common.h: 0
+// a program without the texture and alpha-test paths, for scenes with neither; 1 with
+// them; 2 with them and PBR materials).
+constexpr int kProgramPlain = 0, kProgramTextures = 1, kProgramPbr = 2;
 struct ProgramOptions {
     bool cpu_target = true;
     int lanes = 16, raster_rows = 16;
-    bool textures = true;
+    int textures = kProgramTextures;
 };
 // Build clshade's program for `device`. The source is the copy embedded at build time,
 // or kernels/clshade.cl under $CLSHADE_KERNEL_DIR if set.

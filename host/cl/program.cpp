@@ -98,7 +98,7 @@ ProgramSource program_source(const cl::Device& device, const ProgramOptions& o) 
     std::string options = "-cl-std=CL1.2 -cl-kernel-arg-info -DCLS_TARGET_CPU=" + std::to_string(int(o.cpu_target)) +
                           " -DCLS_LANES=" + std::to_string(o.lanes) +
                           " -DCLS_RASTER_ROWS=" + std::to_string(o.raster_rows) +
-                          " -DCLS_TEXTURES=" + std::to_string(int(o.textures));
+                          " -DCLS_TEXTURES=" + std::to_string(o.textures);
     if (device.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) {
         options += " -cl-fp32-correctly-rounded-divide-sqrt";
     }
@@ -121,7 +121,7 @@ ProgramSource program_source(const cl::Device& device, const ProgramOptions& o) 
     }
     const std::string variant = "cls_variant_target" + std::to_string(int(o.cpu_target)) + "_lanes" +
                                 std::to_string(o.lanes) + "_rows" + std::to_string(o.raster_rows) + "_textures" +
-                                std::to_string(int(o.textures));
+                                std::to_string(o.textures);
     return ProgramSource{source, options, origin, variant};
 }
 

@@ -101,9 +101,18 @@ unsigned char to_8bit(float c) {
     return (unsigned char)std::floor(v * 255.0f + 0.5f);
 }
 
-Image8 to_8bit(const Image& image) {
+float srgb_encode(float c) {
+    const double v = c > 0.0f ? (c < 1.0f ? c : 1.0) : 0.0;
+    return float(v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055);
+}
+
+Image8 to_8bit(const Image& image, bool srgb) {
     Image8 out{image.width, image.height, image.channels, std::vector<unsigned char>(image.pixels.size())};
-    for (size_t i = 0; i < image.pixels.size(); ++i) out.pixels[i] = to_8bit(image.pixels[i]);
+    const bool colour = srgb && (image.channels == 3 || image.channels == 4);
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+        const float c = image.pixels[i];
+        out.pixels[i] = to_8bit(colour && int(i % size_t(image.channels)) < 3 ? srgb_encode(c) : c);
+    }
     return out;
 }
 

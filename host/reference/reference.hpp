@@ -56,6 +56,18 @@ glm::vec4 light_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m
 RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial& m,
                        const std::vector<ClsLight>& lights, const ClsView& view);
 
+// A PBR material's inputs at a point, its textures already applied: base colour
+// (linear RGBA), metallic, roughness, occlusion (1: none) and the emissive colour.
+struct PbrInputs {
+    glm::dvec4 base{1.0};
+    double metallic = 1.0, roughness = 1.0, occlusion = 1.0;
+    glm::dvec3 emissive{0.0};
+};
+// glTF 2.0's metallic-roughness BRDF under the view's lights at eye-space point p with
+// unit normal n (pbr_ref.cpp), clamped; alpha the base colour's.
+glm::vec4 pbr_ref(const glm::dvec3& p, const glm::dvec3& n, const PbrInputs& in, const std::vector<ClsLight>& lights,
+                  const ClsView& view);
+
 // Texturing (texture_ref.cpp). The level of detail lambda = log2(rho) of OpenGL 2.1
 // section 3.8.8 at pixel centre (sx, sy) for triangle (a, b, c) (eye space) with texture
 // coordinates uv[3] over a width x height texture: rho is the larger length of the
@@ -63,7 +75,8 @@ RefLit light_split_ref(const glm::vec3& p, const glm::vec3& n, const ClsMaterial
 double lod_ref(const glm::dmat4& clip_from_eye, const ClsView& view, double sx, double sy, const glm::dvec3 (&eye)[3],
                const glm::dvec2 (&uv)[3], double width, double height);
 // The texel value at (s, t) with level of detail lambda: GL_LINEAR at level 0 for
-// lambda <= 0, else GL_LINEAR_MIPMAP_LINEAR; the texture's wrap modes.
+// lambda <= 0, else GL_LINEAR_MIPMAP_LINEAR; the texture's wrap modes; an sRGB
+// texture's RGB decoded per texel before filtering.
 glm::vec4 sample_ref(const SceneBuffers& b, const ClsTexture& t, glm::dvec2 st, double lambda);
 // The material object `o` lights with where the vertex colour (interpolated, or the
 // mean for flat shading) is `colour`: glColorMaterial(GL_AMBIENT_AND_DIFFUSE) replaces
@@ -79,7 +92,7 @@ RefVisibility raster_ref(const ClsView& view, const std::vector<ClsSetupTri>& pi
                          const std::function<bool(uint32_t, int, int)>& discard = nullptr, int32_t dx = 0,
                          int32_t dy = 0);
 // The colour of triangle `id`'s fragment at pixel (x, y): lit, textured (GL_MODULATE,
-// separate specular) where its material has a texture.
+// separate specular) where its material has a texture; a PBR material's by pbr_ref.
 glm::vec4 fragment_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v,
                        const RefSetup& s, uint32_t id, int x, int y);
 // Does the alpha test drop that fragment (its material's alpha_cutoff >= 0 and the

@@ -83,7 +83,7 @@ class ReferenceRenderer final : public Renderer {
         for (uint32_t id : vis.tri) st.pixels_covered += id != CLS_NO_TRIANGLE;
         extras_ref(prepared, buffers_, verts, setup, vis, outputs_, out);
         // The same outputs as the OpenCL renderer returns.
-        if (outputs_.colour8) out.colour8 = to_8bit(out.colour);
+        if (outputs_.colour8) out.colour8 = to_8bit(out.colour, prepared.params.srgb_out != 0);
         if (!outputs_.colour) out.colour = Image();
         if (outputs_.depth) {
             out.depth = Image(int(prepared.params.width), int(prepared.params.height), 1);

@@ -25,6 +25,52 @@ glm::dvec3 ray_barycentrics(const glm::dmat4& eye_from_clip, const ClsView& view
     return glm::dvec3(wa, wb, 1.0 - wa - wb);
 }
 
+// A PBR material's fragment: the phong point and normal, the textures' texels each at
+// its own level of detail, then pbr_ref.
+glm::vec4 pbr_fragment_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v,
+                           const RefSetup& s, uint32_t id, int x, int y) {
+    const ClsView& view = prepared.params;
+    const ClsTriangleIn& t = b.triangles[id];
+    const ClsObject& object = prepared.objects[t.object];
+    const ClsMaterial& m = b.materials[object.material];
+    const RefVertex* vs[3] = {&v[t.v0], &v[t.v1], &v[t.v2]};
+    const glm::dvec3 eye[3] = {vs[0]->eye_pos, vs[1]->eye_pos, vs[2]->eye_pos};
+    const glm::dvec2 uv[3] = {vs[0]->uv, vs[1]->uv, vs[2]->uv};
+    const glm::dvec3 w =
+        ray_barycentrics(glm::inverse(prepared.clip_from_eye), view, x + 0.5, y + 0.5, eye[0], eye[1], eye[2]);
+    glm::dvec3 p(0.0), n(0.0);
+    glm::dvec4 colour(0.0);
+    glm::dvec2 st(0.0);
+    for (int k = 0; k < 3; ++k) {
+        p += w[k] * eye[k];
+        n += w[k] * glm::dvec3(vs[k]->eye_normal);
+        colour += w[k] * glm::dvec4(vs[k]->colour);
+        st += w[k] * uv[k];
+    }
+    if (glm::length(n) > 0.0) n = glm::normalize(n);
+    if (view.two_side && s.triangles[id].back) n = -n;
+    auto texel = [&](int32_t index) {
+        const ClsTexture& tex = b.textures[size_t(index)];
+        return glm::dvec4(sample_ref(
+            b, tex, st, lod_ref(prepared.clip_from_eye, view, x + 0.5, y + 0.5, eye, uv, tex.width, tex.height)));
+    };
+    PbrInputs in;
+    in.base = glm::dvec4(m.diffuse.x, m.diffuse.y, m.diffuse.z, m.diffuse.w);
+    if (object.colour_material) in.base *= colour;
+    if (m.texture >= 0) in.base *= texel(m.texture);
+    in.metallic = m.metallic;
+    in.roughness = m.roughness;
+    if (m.metallic_roughness_texture >= 0) {
+        const glm::dvec4 mr = texel(m.metallic_roughness_texture);
+        in.metallic *= mr.b;
+        in.roughness *= mr.g;
+    }
+    in.emissive = glm::dvec3(m.emission.x, m.emission.y, m.emission.z);
+    if (m.emissive_texture >= 0) in.emissive *= glm::dvec3(texel(m.emissive_texture));
+    if (m.occlusion_texture >= 0) in.occlusion = 1.0 + m.occlusion_strength * (texel(m.occlusion_texture).r - 1.0);
+    return pbr_ref(p, n, in, prepared.lights, view);
+}
+
 }  // namespace
 
 glm::vec4 fragment_ref(const PreparedView& prepared, const SceneBuffers& b, const std::vector<RefVertex>& v,
@@ -34,6 +80,8 @@ glm::vec4 fragment_ref(const PreparedView& prepared, const SceneBuffers& b, cons
     const RefVertex *va = &v[t.v0], *vb = &v[t.v1], *vc = &v[t.v2];
     const bool flip = view.two_side && s.triangles[id].back;
     const uint32_t shading = prepared.objects[t.object].shading;
+    if (material_pbr(b.materials[prepared.objects[t.object].material]))
+        return pbr_fragment_ref(prepared, b, v, s, id, x, y);
     const int32_t texture = b.materials[prepared.objects[t.object].material].texture;
     const glm::dmat4 eye_from_clip = glm::inverse(prepared.clip_from_eye);
     if (shading == CLS_SHADE_FLAT && texture < 0) return s.triangles[id].flat.colour;

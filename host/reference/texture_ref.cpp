@@ -42,6 +42,9 @@ glm::dvec4 bilinear(const SceneBuffers& b, const ClsTexture& t, uint32_t level, 
             std::memcpy(f, &b.texels[t.offset[level] + 4 * size_t(j * w + i)], sizeof f);
             c = glm::dvec4(f[0], f[1], f[2], f[3]);
         }
+        // sRGB (IEC 61966-2-1) to linear, the RGB only.
+        for (int k = 0; t.srgb && k < 3; ++k)
+            c[k] = c[k] <= 0.04045 ? c[k] / 12.92 : std::pow((std::max(c[k], 0.0) + 0.055) / 1.055, 2.4);
         return c;
     };
     return (1 - alpha) * (1 - beta) * at(i0, j0) + alpha * (1 - beta) * at(i1, j0) + (1 - alpha) * beta * at(i0, j1) +

@@ -21,7 +21,7 @@ ProgramInfo program_info(const Queue& q, KernelTarget target, int lanes) {
 ProgramVariants::ProgramVariants(const Queue& q, const RenderOptions& options)
     : q_(q), info_(program_info(q, options.target, options.lanes)) {}
 
-Pipeline& ProgramVariants::get(bool textures) {
+Pipeline& ProgramVariants::get(int textures) {
     std::unique_ptr<Pipeline>& p = pipelines_[textures];
     if (!p) {
         ProgramInfo info = info_;

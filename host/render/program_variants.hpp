@@ -1,5 +1,6 @@
 // program_variants.hpp (internal): a renderer's programs, one Pipeline per variant: for
-// scenes with textures or the alpha test (CLS_TEXTURES), or for those without. Each is
+// scenes with PBR materials, for those with textures or the alpha test, or for those with
+// none of them (CLS_TEXTURES, cl.hpp's kProgram*). Each is
 // built (or loaded from the program cache) the first time a scene needs it, so a
 // renderer builds only the variants its scenes use.
 #pragma once
@@ -17,7 +18,7 @@ class ProgramVariants {
     ProgramVariants(const Queue& q, const RenderOptions& options);
 
     // The variant's stages (their kernels' signatures are checked when it is made).
-    Pipeline& get(bool textures);
+    Pipeline& get(int textures);
     // clshade::warmup(): no binary goes to the program cache until store_binaries() (a
     // driver may serialize a program once, so the first frames' binary would lack the
     // later ones' kernels).
@@ -29,7 +30,7 @@ class ProgramVariants {
   private:
     const Queue& q_;
     ProgramInfo info_;                        // target, lanes and raster rows; no program
-    std::unique_ptr<Pipeline> pipelines_[2];  // [CLS_TEXTURES], each once a scene needed it
+    std::unique_ptr<Pipeline> pipelines_[3];  // [CLS_TEXTURES], each once a scene needed it
     bool hold_binaries_ = false;
 };
 

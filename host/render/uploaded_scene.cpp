@@ -11,11 +11,14 @@ bool UploadedScene::upload(const Scene& scene, Queue& q, ProgramVariants& progra
                            const TextureBudget& texture_memory) {
     device_geometry_.clear();  // the caller's device geometry ends here
     const bool keep_geometry = same_meshes(scene_, scene);
-    std::vector<const Texture*> before, after;
+    std::vector<TextureEntry> before, after;
     flatten_materials(scene_, nullptr, &before);
     std::vector<ClsMaterial> materials = flatten_materials(scene, nullptr, &after);
-    const bool textures = std::any_of(materials.begin(), materials.end(),
-                                      [](const ClsMaterial& m) { return m.texture >= 0 || m.alpha_cutoff >= 0.0f; });
+    auto any = [&](auto f) { return std::any_of(materials.begin(), materials.end(), f); };
+    const int textures = any(material_pbr) ? kProgramPbr
+                         : any([](const ClsMaterial& m) { return m.texture >= 0 || m.alpha_cutoff >= 0.0f; })
+                             ? kProgramTextures
+                             : kProgramPlain;
     Pipeline* pipe = nullptr;
     cl_guard([&] { pipe = &programs.get(textures); });  // built (or loaded) when first needed
     const bool keep_textures = keep_geometry && before == after;

@@ -8,9 +8,11 @@ namespace clshade {
 namespace {
 
 // warmup()'s scene: a cube in each shading mode under a point light and a spot light,
-// textured and alpha-tested (or, for the other program variant, neither), so that every
-// kernel and every branch a scene can need runs.
-Scene warmup_scene(bool textures) {
+// textured and alpha-tested (for the plain program variant, neither; for the PBR one,
+// with a textured PBR cube besides), so that every kernel and every branch a scene can
+// need runs.
+Scene warmup_scene(int variant) {
+    const bool textures = variant != kProgramPlain;
     auto texture = std::make_shared<Texture>();
     texture->width = texture->height = 4;
     texture->source = "warmup texture";
@@ -41,6 +43,13 @@ Scene warmup_scene(bool textures) {
         o.shading = modes[i];
         scene.objects.push_back(o);
     }
+    if (variant == kProgramPbr) {
+        Object o = scene.objects[0];
+        o.world_from_object = make_transform({0, 1.2f, 0}, {30, 1, 1, 0});
+        o.material.model = MaterialModel::Pbr;
+        o.material.metallic_roughness_texture = o.material.emissive_texture = o.material.occlusion_texture = texture;
+        scene.objects.push_back(o);
+    }
     return scene;
 }
 
@@ -53,8 +62,8 @@ WarmupResult warmup(const std::string& device, const RenderOptions& options) {
     detail::DeviceRendering* cl = renderer->device_rendering();
     if (!cl) throw InputError("warmup: the reference renderer has no kernels to compile");
     cl->hold_binaries();
-    for (bool textures : {true, false}) {  // both program variants
-        Scene scene = warmup_scene(textures);
+    for (int variant : {kProgramPbr, kProgramTextures, kProgramPlain}) {  // every program variant
+        Scene scene = warmup_scene(variant);
         for (int samples : {1, 4}) {
             scene.image.samples = samples;
             renderer->upload(scene);

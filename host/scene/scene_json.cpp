@@ -21,11 +21,18 @@ using nlohmann::json;
 Shading shading_value(const Node& n) { return named(n, parse_shading); }
 
 void parse_image(const Node& n, ImageSettings& im) {
-    n.expect_object({"width", "height", "background", "samples"});
+    n.expect_object({"width", "height", "background", "samples", "colour_space"});
     optional(n, "width", im.width, [](const Node& v) { return v.integer(); });
     optional(n, "height", im.height, [](const Node& v) { return v.integer(); });
     optional(n, "background", im.background, [&](const Node& v) { return colour(v, im.background); });
     optional(n, "samples", im.samples, [](const Node& v) { return v.integer(); });
+    optional(n, "colour_space", im.colour_space, [](const Node& v) {
+        return named(v, [](const std::string& s) {
+            const std::pair<const char*, ColourSpace> names[] = {
+                {"auto", ColourSpace::Auto}, {"linear", ColourSpace::Linear}, {"srgb", ColourSpace::Srgb}};
+            return value_named(s, names, "a colour space");
+        });
+    });
 }
 
 // The camera keys; with "frame", the framing keys too (into `framing`, else refused).
@@ -73,8 +80,22 @@ void parse_light(const Node& n, Light& to) {
     CLSHADE_LIGHT_FIELDS(CLSHADE_FIELD_PARSE)
 }
 
+// A Blinn-Phong material's fields, or with "model": "pbr" a PBR one's (and its emission).
 void parse_material(const Node& n, Material& to) {
-    n.expect_object({CLSHADE_MATERIAL_FIELDS(CLSHADE_FIELD_KEY)});
+    optional(n, "model", to.model, [](const Node& v) {
+        return named(v, [](const std::string& s) {
+            const std::pair<const char*, MaterialModel> names[] = {{"blinn-phong", MaterialModel::BlinnPhong},
+                                                                   {"pbr", MaterialModel::Pbr}};
+            return value_named(s, names, "a material model");
+        });
+    });
+    if (to.model == MaterialModel::Pbr) {
+        n.expect_object({"model", "emission", CLSHADE_PBR_FIELDS(CLSHADE_FIELD_KEY)});
+        optional(n, "emission", to.emission, [&](const Node& v) { return colour(v, to.emission); });
+        CLSHADE_PBR_FIELDS(CLSHADE_FIELD_PARSE)
+        return;
+    }
+    n.expect_object({"model", CLSHADE_MATERIAL_FIELDS(CLSHADE_FIELD_KEY)});
     CLSHADE_MATERIAL_FIELDS(CLSHADE_FIELD_PARSE)
 }
 #undef CLSHADE_FIELD_KEY

@@ -31,34 +31,41 @@ void range(double v, double lo, double hi, const std::string& path) {
     if (!(v >= lo && v <= hi)) bad(path, num(v) + " is out of range; allowed: [" + num(lo) + ", " + num(hi) + "]");
 }
 
-// A material's texture and alpha test (scenes built in code are held to the import's rules).
-void check_texture(const Material& m, const std::string& path) {
-    if (!std::isfinite(m.alpha_cutoff)) bad(path + ".alpha_cutoff", "is not a finite number");
-    if (!m.texture) return;
-    const Texture& t = *m.texture;
+// A texture (scenes built in code are held to the import's rules); path names it.
+void check_texture(const Texture& t, const std::string& path) {
     if (t.width < 1 || t.height < 1 || t.width > kMaxTextureSize || t.height > kMaxTextureSize ||
         uint64_t(t.width) * uint64_t(t.height) > kMaxTextureTexels) {
-        bad(path + ".texture", t.source + " is " + std::to_string(t.width) + " x " + std::to_string(t.height) +
-                                   " texels; allowed: 1.." + std::to_string(kMaxTextureSize) + " on a side, at most " +
-                                   std::to_string(kMaxTextureTexels) + " texels");
+        bad(path, t.source + " is " + std::to_string(t.width) + " x " + std::to_string(t.height) +
+                      " texels; allowed: 1.." + std::to_string(kMaxTextureSize) + " on a side, at most " +
+                      std::to_string(kMaxTextureTexels) + " texels");
     }
     if (!t.texels.empty() && !t.rgba8.empty()) {
-        bad(path + ".texture", t.source + ": both texels (float) and rgba8 (8-bit) are set; a texture holds one");
+        bad(path, t.source + ": both texels (float) and rgba8 (8-bit) are set; a texture holds one");
     }
     if (t.count() != size_t(t.width) * size_t(t.height)) {
-        bad(path + ".texture", t.source + ": " + std::to_string(t.count()) + " texels for " + std::to_string(t.width) +
-                                   " x " + std::to_string(t.height));
+        bad(path, t.source + ": " + std::to_string(t.count()) + " texels for " + std::to_string(t.width) + " x " +
+                      std::to_string(t.height));
     }
     for (size_t i = 0; i < t.texels.size(); ++i)
         for (int c = 0; c < 4; ++c)
             if (!(std::fabs(t.texels[i][c]) <= kMaxTexelValue)) {
-                bad(path + ".texture", t.source + ": texel " + std::to_string(i) + " channel " + std::to_string(c) +
-                                           " is " + std::to_string(t.texels[i][c]) +
-                                           "; allowed: finite, at most 65504 in magnitude");
+                bad(path, t.source + ": texel " + std::to_string(i) + " channel " + std::to_string(c) + " is " +
+                              std::to_string(t.texels[i][c]) + "; allowed: finite, at most 65504 in magnitude");
             }
     for (Wrap w : {t.wrap_s, t.wrap_t})
-        if (w != Wrap::Repeat && w != Wrap::ClampToEdge && w != Wrap::MirroredRepeat)
-            bad(path + ".texture", "bad wrap mode");
+        if (w != Wrap::Repeat && w != Wrap::ClampToEdge && w != Wrap::MirroredRepeat) bad(path, "bad wrap mode");
+}
+
+// A material's textures and alpha test.
+void check_texture(const Material& m, const std::string& path) {
+    if (!std::isfinite(m.alpha_cutoff)) bad(path + ".alpha_cutoff", "is not a finite number");
+    if (m.texture) check_texture(*m.texture, path + ".texture");
+    const std::pair<const std::shared_ptr<const Texture>*, const char*> pbr[] = {
+        {&m.metallic_roughness_texture, ".metallic_roughness_texture"},
+        {&m.emissive_texture, ".emissive_texture"},
+        {&m.occlusion_texture, ".occlusion_texture"}};
+    for (const auto& [texture, name] : pbr)
+        if (*texture) check_texture(**texture, path + name);
 }
 
 // An optional per-vertex attribute: none, or one finite value per position.
@@ -199,8 +206,13 @@ void validate_material(const Material& m, const std::string& path) {
     const std::string p = path + ".";
 #define CLSHADE_FIELD_FINITE(name, ...) finite(m.name, p + #name);
     CLSHADE_MATERIAL_FIELDS(CLSHADE_FIELD_FINITE)
+    CLSHADE_PBR_FIELDS(CLSHADE_FIELD_FINITE)
 #undef CLSHADE_FIELD_FINITE
     range(m.shininess, 0, 128, p + "shininess");
+    if (m.model != MaterialModel::BlinnPhong && m.model != MaterialModel::Pbr) bad(p + "model", "bad material model");
+    range(m.metallic, 0, 1, p + "metallic");
+    range(m.roughness, 0, 1, p + "roughness");
+    range(m.occlusion_strength, 0, 1, p + "occlusion_strength");
 }
 
 glm::mat4 make_transform(const glm::vec3& translate, const glm::vec4& rotate, const glm::vec3& scale) {
@@ -215,6 +227,9 @@ void validate_scene(const Scene& s) {
     range(s.image.width, 1, kMaxImageSize, "image.width");
     range(s.image.height, 1, kMaxImageSize, "image.height");
     finite(s.image.background, "image.background");
+    if (s.image.colour_space != ColourSpace::Auto && s.image.colour_space != ColourSpace::Linear &&
+        s.image.colour_space != ColourSpace::Srgb)
+        bad("image.colour_space", "bad colour space");
     const int n = s.image.samples;
     if (n != 1 && n != 2 && n != 4 && n != 8 && n != 16)
         bad("image.samples", std::to_string(n) + " is not a sample count; allowed: 1, 2, 4, 8, 16");

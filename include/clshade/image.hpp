@@ -32,7 +32,13 @@ struct Image8 {
 // The 8-bit value of a colour channel: round(clamp(c, 0, 1) * 255), halves rounding up,
 // computed in float exactly as the shade kernel does (NaN: 0, as there).
 unsigned char to_8bit(float c);
-Image8 to_8bit(const Image& image);
+// A linear channel clamped to [0, 1] and sRGB-encoded (IEC 61966-2-1): 12.92 c up to
+// 0.0031308, else 1.055 c^(1/2.4) - 0.055.
+float srgb_encode(float c);
+// Every channel to_8bit; with `srgb`, the colour channels (the first three of three or
+// four) srgb_encode'd first (the alpha stays linear), as the 8-bit colour output of an
+// sRGB image (ImageSettings::colour_space).
+Image8 to_8bit(const Image& image, bool srgb = false);
 
 // Image files clshade writes, by extension (upper or lower case): .png .jpg .jpeg .tif
 // .tiff .bmp .tga .ppm (8-bit; .jpg and .ppm without alpha) and .exr .hdr (float; .hdr

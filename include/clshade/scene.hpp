@@ -19,10 +19,16 @@ enum class Cull { None, Back, Front };
 // The largest image side (the kernels' CLS_MAX_IMAGE_SIZE).
 constexpr int kMaxImageSize = 16384;
 
+// How the 8-bit colour output encodes the linear colour (docs/scene-format.md,
+// "Colour space"): Auto is sRGB when some material is PBR, else Linear (the value as
+// computed, as OpenGL 2.1 writes it). Float outputs are always linear.
+enum class ColourSpace { Auto, Linear, Srgb };
+
 struct ImageSettings {
     int width = 640, height = 480;     // 1..kMaxImageSize
-    glm::vec4 background{0, 0, 0, 1};  // colour of uncovered pixels
+    glm::vec4 background{0, 0, 0, 1};  // colour of uncovered pixels (linear)
     int samples = 1;                   // per pixel: 1, 2, 4, 8 or 16 (docs/scene-format.md, "samples")
+    ColourSpace colour_space = ColourSpace::Auto;
 };
 
 // gluLookAt(eye, target, up) then gluPerspective(fovy, width / height, near, far).
@@ -68,6 +74,11 @@ enum class LightSpace { World, Eye };
     X(diffuse,   Colour, glm::vec4(0.8f, 0.8f, 0.8f, 1), "RGBA; its alpha is the output alpha.") \
     X(specular,  Colour, glm::vec4(0, 0, 0, 1),          "RGBA.")                               \
     X(shininess, Float,  0.0f,                           "[0, 128].")
+#define CLSHADE_PBR_FIELDS(X)                                                                \
+    X(base_colour,        Colour, glm::vec4(1, 1, 1, 1), "RGBA, linear; its alpha is the output alpha.") \
+    X(metallic,           Float,  1.0f,                  "[0, 1].")                                 \
+    X(roughness,          Float,  1.0f,                  "[0, 1]; alpha = roughness^2.")            \
+    X(occlusion_strength, Float,  1.0f,                  "[0, 1].")
 // clang-format on
 
 // An OpenGL light, in world or eye space (position and spot_direction are in `space`).
@@ -118,12 +129,27 @@ struct Texture {
     glm::vec4 texel(size_t i) const { return is_8bit() ? glm::vec4(rgba8[i]) * (1.0f / 255.0f) : texels[i]; }
 };
 
-// An OpenGL material (glMaterial), front and back.
+// A material's shading model: OpenGL 2.1's fixed-function Blinn-Phong (the default), or
+// glTF 2.0's metallic-roughness BRDF (docs/scene-format.md, "PBR materials").
+enum class MaterialModel { BlinnPhong, Pbr };
+
+// A material, front and back: OpenGL's glMaterial, or (model Pbr) glTF's
+// metallic-roughness material. Textures are used only on meshes with texture
+// coordinates.
 struct Material {
+    MaterialModel model = MaterialModel::BlinnPhong;
+    // Blinn-Phong: every field; PBR: emission (the emissive colour, linear) only.
     CLSHADE_MATERIAL_FIELDS(CLSHADE_FIELD)
-    // The base colour / diffuse texture, GL_MODULATE with GL_SEPARATE_SPECULAR_COLOR
-    // (docs/scene-format.md, "Textures"); used only on meshes with texture coordinates.
+    // PBR: the base colour factor (linear RGBA; its alpha is the output alpha), the
+    // metallic and roughness factors ([0, 1]) and the occlusion texture's strength.
+    CLSHADE_PBR_FIELDS(CLSHADE_FIELD)
+    // Blinn-Phong: the diffuse texture, GL_MODULATE with GL_SEPARATE_SPECULAR_COLOR, its
+    // texels as stored (docs/scene-format.md, "Textures"). PBR: the base colour texture,
+    // sRGB-encoded.
     std::shared_ptr<const Texture> texture;
+    // PBR only: metallic in B and roughness in G (linear), the emissive colour (sRGB),
+    // ambient occlusion in R (linear).
+    std::shared_ptr<const Texture> metallic_roughness_texture, emissive_texture, occlusion_texture;
     // Alpha test: fragments whose alpha is below it are discarded before the depth test
     // (glTF's MASK); negative: no alpha test.
     float alpha_cutoff = -1.0f;

@@ -98,15 +98,24 @@ typedef struct ClsObject {
                                          diffuse (glColorMaterial(GL_AMBIENT_AND_DIFFUSE)) */
 } ClsObject;
 
-/* An OpenGL material (front and back use the same one). */
+/* A material (front and back use the same one): OpenGL's (CLS_MODEL_BLINN_PHONG), or
+ * glTF's metallic-roughness (CLS_MODEL_PBR), whose base colour factor is `diffuse` and
+ * emissive colour `emission`, the rest unused. Textures: indices into the texture
+ * table, -1 for none; a PBR material's base colour and emissive entries are sRGB ones. */
 typedef struct ClsMaterial {
     cls_float4 emission, ambient, diffuse, specular; /* RGBA; diffuse.w is the output alpha */
     float shininess;                                 /* [0,128] */
-    int32_t texture;                                 /* index into the texture table, -1: none */
+    int32_t texture;                                 /* Blinn-Phong: diffuse; PBR: base colour */
     float alpha_cutoff;                              /* alpha test: a fragment whose alpha is below
                                                         it is discarded; negative: no test */
+    uint32_t model;                                  /* CLS_MODEL_* */
+    float metallic, roughness, occlusion_strength;   /* PBR: [0, 1] */
     float pad;
+    int32_t metallic_roughness_texture, emissive_texture, occlusion_texture; /* PBR only */
+    int32_t pad2;
 } ClsMaterial;
+#define CLS_MODEL_BLINN_PHONG 0u
+#define CLS_MODEL_PBR 1u
 
 /* A texture's mip chain in the scene's texel array (32-bit words, each texture's texels
  * as its `format` says; row-major, row 0 the image's bottom row, t = 0): level l is
@@ -117,7 +126,9 @@ typedef struct ClsTexture {
     uint32_t levels;         /* 1 + floor(log2(max(width, height))) */
     uint32_t wrap_s, wrap_t; /* CLS_WRAP_* */
     uint32_t format;         /* CLS_TEXELS_* */
-    uint32_t pad[2];
+    uint32_t srgb;           /* 0/1: the texels' RGB are sRGB-encoded, decoded per texel before
+                                filtering (alpha is linear) */
+    uint32_t pad;
     uint32_t offset[CLS_MAX_TEXTURE_LEVELS]; /* first word of each level (unused ones 0) */
 } ClsTexture;
 
@@ -148,9 +159,11 @@ typedef struct ClsView {
     cls_float4 global_ambient; /* light_model.ambient */
     cls_float4 background;     /* colour of uncovered pixels */
     uint32_t shade_stride;     /* float4 per shading record (CLS_RECORD_*, ClsTriShade) */
-    uint32_t shade_position;   /* 0/1: lighting needs the eye position (a local viewer or a light
-                                  with position.w != 0); 0: phong records hold the normal only */
-    uint32_t pad[2];
+    uint32_t shade_position;   /* 0/1: lighting needs the eye position (a local viewer, a light
+                                  with position.w != 0 or a PBR material); 0: phong records hold
+                                  the normal only */
+    uint32_t srgb_out;         /* 0/1: the 8-bit colour is sRGB-encoded (float colour: linear) */
+    uint32_t pad;
 } ClsView;
 
 /* A vertex after the vertex stage, in eye space. The vertex stage writes its clip-space
@@ -228,12 +241,13 @@ CLS_STATIC_ASSERT(CLS_MAX_SUBTRIS <= CLS_OUTCOME_COUNT_MASK, "piece counts fit t
  * that follow padding or a change of type. */
 /* clang-format off */
 #define CLS_LAYOUT_SIZES(X)                                                                             \
-    X(ClsVertexIn, 32) X(ClsVertexAttr, 32) X(ClsTriangleIn, 16) X(ClsObject, 208) X(ClsMaterial, 80) \
+    X(ClsVertexIn, 32) X(ClsVertexAttr, 32) X(ClsTriangleIn, 16) X(ClsObject, 208) X(ClsMaterial, 112) \
     X(ClsTexture, 96) X(ClsLight, 112) X(ClsView, 112) X(ClsVertexOut, 32) X(ClsTriShade, 208)       \
     X(ClsSetupTri, 48) X(ClsStats, 48)
 #define CLS_LAYOUT_OFFSETS(X)                                                                       \
     X(ClsVertexAttr, u, 16) X(ClsObject, material, 192) X(ClsObject, scene_object, 200)           \
-    X(ClsMaterial, texture, 68) X(ClsMaterial, alpha_cutoff, 72) X(ClsTexture, offset, 32)        \
+    X(ClsMaterial, texture, 68) X(ClsMaterial, alpha_cutoff, 72) X(ClsMaterial, metallic, 80)           \
+    X(ClsMaterial, metallic_roughness_texture, 96) X(ClsTexture, offset, 32)        \
     X(ClsLight, k0, 80) X(ClsView, half_w, 48) X(ClsView, global_ambient, 64)                     \
     X(ClsTriShade, tag, 12) X(ClsTriShade, a, 16) X(ClsSetupTri, z0, 24) X(ClsSetupTri, min_x, 40)
 /* clang-format on */
