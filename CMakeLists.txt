@@ -88,6 +88,7 @@ add_library(clshade_objects OBJECT
   host/scene/mesh_import.cpp
   host/scene/assimp_import.cpp
   host/scene/framing.cpp
+  host/scene/gltf_extensions.cpp
   host/scene/texture.cpp
   host/scene/texture_decode.cpp
   host/scene/texture_child.cpp

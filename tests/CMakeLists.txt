@@ -12,6 +12,7 @@ add_executable(clshade_tests
   test_raster_determinism.cpp
   test_shade.cpp
   test_pbr.cpp
+  test_pbr_files.cpp
   test_end_to_end.cpp
   test_scene.cpp
   test_render_async.cpp

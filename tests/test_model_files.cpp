@@ -203,23 +203,10 @@ TEST_CASE("each part keeps the file's material: OBJ/MTL colours in the lighting 
         Catch::Contains("objects[0].material: \"file\" is for mesh files"));
 }
 
-TEST_CASE("glTF metallic-roughness maps to OpenGL's material as documented", "[scene][materials]") {
-    std::string gltf = triangle_gltf("pbr", R"([{"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.4, 0.2, 0.9],
-        "metallicFactor": 0.25, "roughnessFactor": 0.5}, "emissiveFactor": [0.1, 0.2, 0.3]}])",
-                                     "");
-    Mesh m = load_mesh(gltf);
-    REQUIRE(m.parts.size() == 1);
-    const Material& mat = m.parts[0].material;
-    const glm::vec3 base(0.8f, 0.4f, 0.2f);
-    CHECK(near(glm::vec3(mat.diffuse), base * 0.75f));
-    CHECK(mat.diffuse.a == Approx(0.9f));
-    CHECK(near(glm::vec3(mat.ambient), base * 0.75f));
-    CHECK(near(glm::vec3(mat.specular), glm::mix(glm::vec3(0.04f), base, 0.25f)));
-    CHECK(mat.shininess == Approx(2.0f / 0.0625f - 2.0f));  // roughness^4 = 1/16: 30
-    CHECK(near(glm::vec3(mat.emission), {0.1f, 0.2f, 0.3f}));
-    // A file without materials gets OpenGL's default material.
+TEST_CASE("a file without materials gets OpenGL's default material", "[scene][materials]") {
     Mesh plain = load_mesh(box_ply("plain.ply", {1, 1, 1}));
     REQUIRE(plain.parts.size() == 1);
+    CHECK(plain.parts[0].material.model == MaterialModel::BlinnPhong);
     CHECK(plain.parts[0].material.diffuse == Material{}.diffuse);
     CHECK(plain.parts[0].material.ambient == Material{}.ambient);
     CHECK(plain.parts[0].material.specular == Material{}.specular);

@@ -65,7 +65,8 @@ UpAxis file_up_axis(const aiScene* scene, const std::string& path) {
 
 // The file's material in OpenGL's terms (docs/scene-format.md, "Materials from the
 // file"); OpenGL's default material where the file has none.
-Material file_material(const aiScene* scene, unsigned index, bool ply) {
+Material file_material(const aiScene* scene, unsigned index, bool ply,
+                       const std::vector<GltfMaterialExtensions>& gltf) {
     Material m;
     if (index >= scene->mNumMaterials) return m;
     const aiMaterial* a = scene->mMaterials[index];
@@ -80,24 +81,33 @@ Material file_material(const aiScene* scene, unsigned index, bool ply) {
         out = glm::vec4(c.r, c.g, c.b, out.a);
         return true;
     };
-    float metallic = 0.0f, roughness = 1.0f;
+    // A factor the file gives, clamped to [lo, hi]; `fallback` where it gives none or NaN.
+    auto factor = [&](const char* key, unsigned type, unsigned idx, float fallback, float lo, float hi) {
+        float v = fallback;
+        if (a->Get(key, type, idx, v) != AI_SUCCESS || !std::isfinite(v)) return fallback;
+        return glm::clamp(v, lo, hi);
+    };
+    float metallic = 0.0f;
     if (a->Get(AI_MATKEY_METALLIC_FACTOR, metallic) == AI_SUCCESS) {
-        // Metallic-roughness (glTF 2.0): the documented approximation.
+        // Metallic-roughness (glTF 2.0): a PBR material, factors as the file gives them
+        // (glTF's defaults where it does not), the emissive factor times
+        // KHR_materials_emissive_strength.
+        m.model = MaterialModel::Pbr;
         aiColor4D base(1, 1, 1, 1);
         a->Get(AI_MATKEY_BASE_COLOR, base);
-        a->Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness);
-        metallic = glm::clamp(metallic, 0.0f, 1.0f);
-        roughness = glm::clamp(roughness, 0.0f, 1.0f);
-        const glm::vec3 b(base.r, base.g, base.b);
-        m.diffuse = glm::vec4(b * (1.0f - metallic), base.a);
-        m.ambient = glm::vec4(b * (1.0f - metallic), 1.0f);
-        m.specular = glm::vec4(glm::mix(glm::vec3(0.04f), b, metallic), 1.0f);
-        // The Blinn-Phong exponent of the same highlight width: 2 / alpha^2 - 2, with
-        // alpha = roughness^2.
-        const float r4 = roughness * roughness * roughness * roughness;
-        m.shininess = r4 > 0.0f ? glm::clamp(2.0f / r4 - 2.0f, 0.0f, 128.0f) : 128.0f;
+        m.base_colour = glm::vec4(base.r, base.g, base.b, base.a);
+        for (int c = 0; c < 4; ++c)
+            if (!std::isfinite(m.base_colour[c])) m.base_colour[c] = 1.0f;
+        m.metallic = factor(AI_MATKEY_METALLIC_FACTOR, 1.0f, 0.0f, 1.0f);
+        m.roughness = factor(AI_MATKEY_ROUGHNESS_FACTOR, 1.0f, 0.0f, 1.0f);
+        m.occlusion_strength = factor(AI_MATKEY_GLTF_TEXTURE_STRENGTH(aiTextureType_LIGHTMAP, 0), 1.0f, 0.0f, 1.0f);
         m.emission = glm::vec4(0, 0, 0, 1);
         rgb(AI_MATKEY_COLOR_EMISSIVE, m.emission);
+        const float strength = factor(AI_MATKEY_EMISSIVE_INTENSITY,
+                                      index < gltf.size() ? gltf[index].emissive_strength : 1.0f, 0.0f, 1e6f);
+        m.emission = glm::vec4(glm::vec3(m.emission) * strength, 1.0f);
+        for (int c = 0; c < 3; ++c)
+            if (!std::isfinite(m.emission[c])) m.emission[c] = 0.0f;
         aiString mode;
         float cutoff = 0.5f;
         if (a->Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "MASK") {
@@ -128,19 +138,15 @@ Wrap wrap_of(int mode) {
                                              : Wrap::ClampToEdge;
 }
 
-// The base colour (glTF) or diffuse texture of material `index` as the file names it;
-// an embedded image's bytes are copied into `embedded` once.
-TextureRef texture_ref(const aiScene* scene, unsigned index, std::vector<EmbeddedImage>& embedded,
-                       std::vector<const aiTexture*>& seen) {
+// The first of `types` that material a has a texture of, as the file names it; an
+// embedded image's bytes are copied into `embedded` once.
+TextureRef texture_ref(const aiScene* scene, const aiMaterial* a, std::initializer_list<aiTextureType> types,
+                       std::vector<EmbeddedImage>& embedded, std::vector<const aiTexture*>& seen) {
     TextureRef r;
-    if (index >= scene->mNumMaterials) return r;
-    const aiMaterial* a = scene->mMaterials[index];
-    aiString name;
-    if (a->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) r.material = std::string(name.C_Str()).substr(0, 256);
-    aiString mode;
-    r.blend = a->Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "BLEND";
-    aiTextureType type =
-        a->GetTextureCount(aiTextureType_BASE_COLOR) ? aiTextureType_BASE_COLOR : aiTextureType_DIFFUSE;
+    const aiTextureType* found =
+        std::find_if(types.begin(), types.end(), [&](aiTextureType t) { return a->GetTextureCount(t) > 0; });
+    if (found == types.end()) return r;
+    const aiTextureType type = *found;
     aiString path;
     if (a->GetTexture(type, 0, &path) != AI_SUCCESS) return r;
     if (path.length == 0) {  // named, but no image came with it (an empty data: URI)
@@ -175,11 +181,35 @@ TextureRef texture_ref(const aiScene* scene, unsigned index, std::vector<Embedde
     return r;
 }
 
+// The textures of material `index` (`pbr`: its file material is PBR): the base colour
+// (glTF) or diffuse texture; for PBR also the metallic-roughness (glTF's, else
+// assimp's metalness or roughness slot), emissive and occlusion (glTF's, assimp's
+// light map) textures.
+PartTextures part_textures(const aiScene* scene, unsigned index, bool pbr, std::vector<EmbeddedImage>& embedded,
+                           std::vector<const aiTexture*>& seen) {
+    PartTextures r;
+    if (index >= scene->mNumMaterials) return r;
+    const aiMaterial* a = scene->mMaterials[index];
+    aiString name;
+    if (a->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) r.material = std::string(name.C_Str()).substr(0, 256);
+    aiString mode;
+    r.blend = a->Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "BLEND";
+    r.slot[kSlotBaseColour] = texture_ref(scene, a, {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}, embedded, seen);
+    if (!pbr) return r;
+    r.slot[kSlotMetallicRoughness] = texture_ref(
+        scene, a, {aiTextureType_UNKNOWN, aiTextureType_METALNESS, aiTextureType_DIFFUSE_ROUGHNESS}, embedded, seen);
+    r.slot[kSlotEmissive] = texture_ref(scene, a, {aiTextureType_EMISSIVE}, embedded, seen);
+    r.slot[kSlotOcclusion] =
+        texture_ref(scene, a, {aiTextureType_LIGHTMAP, aiTextureType_AMBIENT_OCCLUSION}, embedded, seen);
+    return r;
+}
+
 struct Flattener {
     const aiScene* scene;
     MeshOptions options;
-    bool file_normals_usable;  // false for STL: its facet normals are recomputed
-    bool ply;                  // a PLY file (whose reader makes up an unnamed material)
+    bool file_normals_usable;                  // false for STL: its facet normals are recomputed
+    bool ply;                                  // a PLY file (whose reader makes up an unnamed material)
+    std::vector<GltfMaterialExtensions> gltf;  // a glTF file's materials' extensions assimp does not read
     ImportedMesh out;
     bool any_colours = false;            // some part so far had vertex colours
     bool any_uvs = false;                // some part so far had texture coordinates
@@ -240,9 +270,10 @@ struct Flattener {
         if (m.positions.size() + part.positions.size() >= 0xFFFFFFFFull)
             throw InputError("more than 2^32 - 2 vertices");
         uint32_t base = uint32_t(m.positions.size());
-        m.parts.push_back(
-            MeshPart{base, uint32_t(part.positions.size()), file_material(scene, am->mMaterialIndex, ply), colours});
-        out.textures.push_back(texture_ref(scene, am->mMaterialIndex, out.embedded, seen));
+        m.parts.push_back(MeshPart{base, uint32_t(part.positions.size()),
+                                   file_material(scene, am->mMaterialIndex, ply, gltf), colours});
+        const bool pbr = m.parts.back().material.model == MaterialModel::Pbr;
+        out.textures.push_back(part_textures(scene, am->mMaterialIndex, pbr, out.embedded, seen));
         out.textures.back().has_uvs = uvs;
         m.positions.insert(m.positions.end(), part.positions.begin(), part.positions.end());
         m.normals.insert(m.normals.end(), part.normals.begin(), part.normals.end());
@@ -319,8 +350,15 @@ ImportedMesh import_mesh(const std::string& path, const fs::path& root, const Me
         std::string why = importer.GetErrorString();
         throw InputError("cannot read mesh" + (why.empty() ? std::string() : ": " + why));
     }
-    Flattener flat{scene, options, lower_extension(path) != ".stl", lower_extension(path) == ".ply", {}, false,
-                   false, {}};
+    Flattener flat{scene,
+                   options,
+                   lower_extension(path) != ".stl",
+                   lower_extension(path) == ".ply",
+                   gltf_material_extensions(path),
+                   {},
+                   false,
+                   false,
+                   {}};
     flat.append_node(scene->mRootNode, up_to_y(options.up.value_or(file_up_axis(scene, path))), 0);
     return std::move(flat.out);
 }

@@ -7,6 +7,7 @@
 // (texture_child.cpp).
 #include <algorithm>
 #include <cstring>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 
@@ -26,62 +27,90 @@ struct Header {
     uint64_t tag, vertices, triangles, parts, colours, uvs, text, embedded;
 };
 
-// A MeshPart and its TextureRef on the pipe.
+// A MeshPart and its PartTextures on the pipe; its strings (each slot's texture path,
+// then the material's name) follow in the header's text.
+struct SlotRecord {
+    int32_t embedded;
+    uint32_t wrap_s, wrap_t, path_bytes;
+};
 struct PartRecord {
     uint32_t first_vertex, vertex_count;
+    uint32_t model;
     float emission[4], ambient[4], diffuse[4], specular[4], shininess;
+    float base_colour[4], metallic, roughness, occlusion_strength;
     uint32_t vertex_colours;
     float alpha_cutoff;
-    int32_t embedded;
-    uint32_t wrap_s, wrap_t, blend, has_uvs;
-    uint32_t path_bytes, name_bytes;  // the lengths of its texture path and material name in the text
+    SlotRecord slot[kTextureSlots];
+    uint32_t blend, has_uvs;
+    uint32_t name_bytes;
 
-    static PartRecord of(const MeshPart& p, const TextureRef& t) {
-        PartRecord r{p.first_vertex,
-                     p.vertex_count,
-                     {},
-                     {},
-                     {},
-                     {},
-                     p.material.shininess,
-                     p.vertex_colours,
-                     p.material.alpha_cutoff,
-                     t.embedded,
-                     uint32_t(t.wrap_s),
-                     uint32_t(t.wrap_t),
-                     t.blend,
-                     t.has_uvs,
-                     uint32_t(t.path.size()),
-                     uint32_t(t.material.size())};
+    static PartRecord of(const MeshPart& p, const PartTextures& t) {
+        const Material& m = p.material;
+        PartRecord r{};
+        r.first_vertex = p.first_vertex;
+        r.vertex_count = p.vertex_count;
+        r.model = uint32_t(m.model);
         for (int c = 0; c < 4; ++c) {
-            r.emission[c] = p.material.emission[c];
-            r.ambient[c] = p.material.ambient[c];
-            r.diffuse[c] = p.material.diffuse[c];
-            r.specular[c] = p.material.specular[c];
+            r.emission[c] = m.emission[c];
+            r.ambient[c] = m.ambient[c];
+            r.diffuse[c] = m.diffuse[c];
+            r.specular[c] = m.specular[c];
+            r.base_colour[c] = m.base_colour[c];
         }
+        r.shininess = m.shininess;
+        r.metallic = m.metallic;
+        r.roughness = m.roughness;
+        r.occlusion_strength = m.occlusion_strength;
+        r.vertex_colours = p.vertex_colours;
+        r.alpha_cutoff = m.alpha_cutoff;
+        for (int k = 0; k < kTextureSlots; ++k) {
+            const TextureRef& ref = t.slot[k];
+            r.slot[k] = SlotRecord{ref.embedded, uint32_t(ref.wrap_s), uint32_t(ref.wrap_t), uint32_t(ref.path.size())};
+        }
+        r.blend = t.blend;
+        r.has_uvs = t.has_uvs;
+        r.name_bytes = uint32_t(t.material.size());
         return r;
     }
-    MeshPart part() const {
+    static std::string text_of(const PartTextures& t) {
+        std::string text;
+        for (const TextureRef& ref : t.slot) text += ref.path;
+        return text + t.material;
+    }
+    // The part, or nothing if a field is out of its range.
+    std::optional<MeshPart> part() const {
+        if (model > uint32_t(MaterialModel::Pbr)) return std::nullopt;
         MeshPart p{first_vertex, vertex_count, {}};
-        p.material.emission = glm::vec4(emission[0], emission[1], emission[2], emission[3]);
-        p.material.ambient = glm::vec4(ambient[0], ambient[1], ambient[2], ambient[3]);
-        p.material.diffuse = glm::vec4(diffuse[0], diffuse[1], diffuse[2], diffuse[3]);
-        p.material.specular = glm::vec4(specular[0], specular[1], specular[2], specular[3]);
-        p.material.shininess = shininess;
-        p.material.alpha_cutoff = alpha_cutoff;
+        Material& m = p.material;
+        m.model = MaterialModel(model);
+        auto v4 = [](const float(&c)[4]) { return glm::vec4(c[0], c[1], c[2], c[3]); };
+        m.emission = v4(emission);
+        m.ambient = v4(ambient);
+        m.diffuse = v4(diffuse);
+        m.specular = v4(specular);
+        m.base_colour = v4(base_colour);
+        m.shininess = shininess;
+        m.metallic = metallic;
+        m.roughness = roughness;
+        m.occlusion_strength = occlusion_strength;
+        m.alpha_cutoff = alpha_cutoff;
         p.vertex_colours = vertex_colours != 0;
         return p;
     }
-    // The TextureRef, its strings from `text` at `at` (moved on); false if they do not fit.
-    bool texture(const std::string& text, size_t& at, TextureRef& t) const {
-        if (path_bytes > 4096 || name_bytes > 256 || text.size() - at < size_t(path_bytes) + name_bytes) return false;
-        if (wrap_s > 2 || wrap_t > 2) return false;
-        t.path = text.substr(at, path_bytes);
-        t.material = text.substr(at + path_bytes, name_bytes);
-        at += size_t(path_bytes) + name_bytes;
-        t.embedded = embedded;
-        t.wrap_s = Wrap(wrap_s);
-        t.wrap_t = Wrap(wrap_t);
+    // The PartTextures, their strings from `text` at `at` (moved on); false if they do
+    // not fit or a slot is out of range (`embedded`: the images sent).
+    bool textures(const std::string& text, size_t& at, uint64_t embedded, PartTextures& t) const {
+        for (int k = 0; k < kTextureSlots; ++k) {
+            const SlotRecord& r = slot[k];
+            if (r.path_bytes > 4096 || text.size() - at < r.path_bytes || r.wrap_s > 2 || r.wrap_t > 2 ||
+                r.embedded < kEmbeddedEmpty || r.embedded >= int64_t(embedded))
+                return false;
+            t.slot[k] = TextureRef{text.substr(at, r.path_bytes), r.embedded, Wrap(r.wrap_s), Wrap(r.wrap_t)};
+            at += r.path_bytes;
+        }
+        if (name_bytes > 256 || text.size() - at < name_bytes) return false;
+        t.material = text.substr(at, name_bytes);
+        at += name_bytes;
         t.blend = blend != 0;
         t.has_uvs = has_uvs != 0;
         return true;
@@ -107,7 +136,7 @@ int child_main(int fd, const std::string& path, const fs::path& root, const Mesh
         std::string text;
         for (size_t k = 0; k < m.parts.size(); ++k) {
             parts.push_back(PartRecord::of(m.parts[k], im.textures[k]));
-            text += im.textures[k].path + im.textures[k].material;
+            text += PartRecord::text_of(im.textures[k]);
         }
         uint64_t embedded_bytes = 0;
         for (const EmbeddedImage& e : im.embedded) embedded_bytes += e.bytes.size();
@@ -187,7 +216,8 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     std::vector<PartRecord> parts;
     if (complete && h.tag == 'M' && h.vertices < 0xFFFFFFFFull && h.triangles <= uint64_t(1) << 34 &&
         h.parts <= h.vertices + 1 && (h.colours == 0 || h.colours == h.vertices) &&
-        (h.uvs == 0 || h.uvs == h.vertices) && h.text <= h.parts * (4096 + 256) && h.embedded <= h.parts) {
+        (h.uvs == 0 || h.uvs == h.vertices) && h.text <= h.parts * (kTextureSlots * 4096 + 256) &&
+        h.embedded <= h.parts * kTextureSlots) {
         complete = in.read_vector(mesh.positions, h.vertices) && in.read_vector(mesh.normals, h.vertices) &&
                    in.read_vector(mesh.colours, h.colours) && in.read_vector(mesh.uvs, h.uvs) &&
                    in.read_vector(mesh.triangles, h.triangles) && in.read_vector(parts, h.parts);
@@ -221,12 +251,11 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     for (const PartRecord& r : parts) {
         if (r.first_vertex != next) throw InputError(path + ": the mesh importer failed on this file (bad parts)");
         next += r.vertex_count;
-        mesh.parts.push_back(r.part());
+        const std::optional<MeshPart> part = r.part();
         imported.textures.emplace_back();
-        if (!r.texture(text, at, imported.textures.back()) || r.embedded < kEmbeddedEmpty ||
-            r.embedded >= int64_t(h.embedded)) {
+        if (!part || !r.textures(text, at, h.embedded, imported.textures.back()))
             throw InputError(path + ": the mesh importer failed on this file (bad parts)");
-        }
+        mesh.parts.push_back(*part);
         if (r.vertex_colours && mesh.colours.empty()) {
             throw InputError(path + ": the mesh importer failed on this file (bad parts)");
         }

@@ -74,12 +74,24 @@ inline std::string lower_extension(const std::string& path) {
 constexpr int32_t kEmbeddedTooLarge = -2;
 constexpr int32_t kEmbeddedEmpty = -3;
 
-// A part's base colour texture as the file names it: the child finds it, the parent
+// The textures a material may have, in this order (Material's texture fields; PBR
+// materials use every slot, Blinn-Phong ones the base colour's alone).
+enum TextureSlot : int { kSlotBaseColour, kSlotMetallicRoughness, kSlotEmissive, kSlotOcclusion, kTextureSlots };
+// What messages call a slot's texture: "texture", "metallic-roughness texture", ...
+const char* slot_name(int slot);
+// The texture of `slot` of material m.
+std::shared_ptr<const Texture>& slot_texture(Material& m, int slot);
+
+// A texture of a part's material as the file names it: the child finds it, the parent
 // reads it (texture.cpp).
 struct TextureRef {
     std::string path;       // as the file spells it; "" for none
     int32_t embedded = -1;  // an image in ImportedMesh::embedded, -1 a file, kEmbeddedTooLarge, kEmbeddedEmpty
     Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+};
+// A part's textures, slot by slot, and what their messages need.
+struct PartTextures {
+    TextureRef slot[kTextureSlots];
     bool blend = false;    // glTF's alpha mode BLEND (rendered opaque)
     bool has_uvs = false;  // the part has texture coordinates
     std::string material;  // the material's name, for messages
@@ -92,9 +104,18 @@ struct EmbeddedImage {
 };
 struct ImportedMesh {
     Mesh mesh;
-    std::vector<TextureRef> textures;  // per part
+    std::vector<PartTextures> textures;  // per part
     std::vector<EmbeddedImage> embedded;
 };
+
+// What assimp 5.2 does not read of a glTF 2.0 material (gltf_extensions.cpp): its
+// KHR_materials_emissive_strength (1 where the file gives none).
+struct GltfMaterialExtensions {
+    float emissive_strength = 1.0f;
+};
+// Per material of the glTF file `path` (in the file's order, which is assimp's), or
+// none for another format or a file that cannot be read.
+std::vector<GltfMaterialExtensions> gltf_material_extensions(const std::string& path);
 
 // The import proper, in the mesh importer's child process (assimp_import.cpp): the file
 // -> a flattened Mesh, its files confined to folder `root`. load_mesh runs it isolated.

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "clshade/errors.hpp"
@@ -103,37 +104,59 @@ std::string same_name_any_case(const std::string& file, const fs::path& root) {
 
 }  // namespace
 
+const char* slot_name(int slot) {
+    const char* names[kTextureSlots] = {"texture", "metallic-roughness texture", "emissive texture",
+                                        "occlusion texture"};
+    return slot >= 0 && slot < kTextureSlots ? names[slot] : "texture";
+}
+
+std::shared_ptr<const Texture>& slot_texture(Material& m, int slot) {
+    switch (slot) {
+        case kSlotMetallicRoughness:
+            return m.metallic_roughness_texture;
+        case kSlotEmissive:
+            return m.emissive_texture;
+        case kSlotOcclusion:
+            return m.occlusion_texture;
+        default:
+            return m.texture;
+    }
+}
+
 void attach_textures(ImportedMesh& im, const std::string& model, const fs::path& root) {
     Mesh& mesh = im.mesh;
-    const size_t parts = std::min(mesh.parts.size(), im.textures.size());
-    // Each part's texture: an image to decode (one per file or embedded image), or a
-    // warning why there is none; then the images decoded together.
+    const size_t parts = std::min(mesh.parts.size(), im.textures.size()), uses = parts * kTextureSlots;
+    // Each use (a part's slot, k = part * kTextureSlots + slot): an image to decode (one
+    // per file or embedded image), or a warning why there is none; then the images
+    // decoded together.
     std::vector<TextureSource> sources;
     std::map<std::pair<std::string, int32_t>, size_t> source_of;
-    std::vector<std::string> found(parts);  // per part: "" or a warning
-    std::vector<size_t> image(parts, SIZE_MAX);
-    std::vector<std::string> shown(parts);  // per part: its image's name in messages
-    std::string blend;                      // the materials with alpha mode BLEND
-    for (size_t k = 0; k < parts; ++k) {
-        const TextureRef& r = im.textures[k];
-        const std::string material = "material " + quote(r.material);
-        if (r.blend && blend.find(quote(r.material)) == std::string::npos)
-            blend += (blend.empty() ? "" : ", ") + quote(r.material);
+    std::vector<std::string> found(uses);  // per use: "" or a warning
+    std::vector<size_t> image(uses, SIZE_MAX);
+    std::vector<std::string> shown(uses);  // per use: its image's name in messages
+    std::string blend;                     // the materials with alpha mode BLEND
+    for (size_t k = 0; k < uses; ++k) {
+        const PartTextures& part = im.textures[k / kTextureSlots];
+        const TextureRef& r = part.slot[k % kTextureSlots];
+        const std::string material = "material " + quote(part.material), its = slot_name(int(k % kTextureSlots));
+        const std::string without = k % kTextureSlots == kSlotBaseColour ? "untextured" : "without it";
+        if (k % kTextureSlots == 0 && part.blend && blend.find(quote(part.material)) == std::string::npos)
+            blend += (blend.empty() ? "" : ", ") + quote(part.material);
         if (r.embedded == kEmbeddedEmpty) {
             found[k] =
-                model + ": " + material + ": its texture has no image (an empty data: URI); it renders untextured";
+                model + ": " + material + ": its " + its + " has no image (an empty data: URI); it renders " + without;
             continue;
         }
         if (r.path.empty()) continue;
-        if (!r.has_uvs) {
-            found[k] = model + ": " + material + " has the texture " + quote_path(r.path) +
-                       " but its mesh has no texture coordinates; it renders untextured";
+        if (!part.has_uvs) {
+            found[k] = model + ": " + material + " has the " + its + " " + quote_path(r.path) +
+                       " but its mesh has no texture coordinates; it renders " + without;
             continue;
         }
         if (r.embedded == kEmbeddedTooLarge) {
-            found[k] = model + ": " + material + ": its embedded texture " + quote_path(r.path) + " is larger than " +
-                       std::to_string(kMaxTextureSize) +
-                       " texels on a side or 256 MiB and is not read; it renders untextured";
+            found[k] = model + ": " + material + ": its embedded " + its + " " + quote_path(r.path) +
+                       " is larger than " + std::to_string(kMaxTextureSize) +
+                       " texels on a side or 256 MiB and is not read; it renders " + without;
             continue;
         }
         std::string file;  // the resolved file; "" for an embedded image
@@ -143,10 +166,11 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
             if (spelt.compare(0, 7, "file://") == 0) spelt = spelt.substr(7);
             const bool relative = fs::path(spelt).is_relative();
             if (!confined(relative ? root / spelt : fs::path(spelt), root, file) || !relative) {
-                found[k] = model + ": " + material + ": its texture " + quote_path(r.path) + " (" + file +
+                found[k] = model + ": " + material + ": its " + its + " " + quote_path(r.path) + " (" + file +
                            ") is outside the model's folder " + root.string() +
                            " and is not read (a model may only refer to files inside its own folder); "
-                           "it renders untextured";
+                           "it renders " +
+                           without;
                 continue;
             }
             std::error_code ec;
@@ -155,8 +179,8 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
                               : !fs::is_regular_file(file, ec) ? "not a regular file"
                                                                : nullptr;
             if (why) {
-                found[k] = model + ": " + material + ": cannot read its texture " + file + ": " + why +
-                           "; it renders untextured";
+                found[k] = model + ": " + material + ": cannot read its " + its + " " + file + ": " + why +
+                           "; it renders " + without;
                 continue;
             }
         }
@@ -173,22 +197,29 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
     }
     std::vector<DecodedTexture> decoded = decode_textures(sources);
 
-    // One texture (and one warning) per image and sampler state, in the parts' order.
+    // One texture (and one warning) per image and sampler state, in the parts' order;
+    // a warning said once however many parts share the material.
     std::map<std::tuple<size_t, int, int>, std::shared_ptr<const Texture>> textures;
     std::vector<bool> told(sources.size()), claimed(sources.size());
-    for (size_t k = 0; k < parts; ++k) {
-        if (!found[k].empty()) mesh.warnings.push_back(found[k]);
+    std::set<std::string> said;
+    auto warn = [&](const std::string& w) {
+        if (said.insert(w).second) mesh.warnings.push_back(w);
+    };
+    for (size_t k = 0; k < uses; ++k) {
+        if (!found[k].empty()) warn(found[k]);
         if (image[k] == SIZE_MAX) continue;
-        const TextureRef& r = im.textures[k];
+        const PartTextures& part = im.textures[k / kTextureSlots];
+        const TextureRef& r = part.slot[k % kTextureSlots];
         DecodedTexture& d = decoded[image[k]];
-        const std::string material = "material " + quote(r.material);
+        const std::string material = "material " + quote(part.material), its = slot_name(int(k % kTextureSlots));
+        const std::string without = k % kTextureSlots == kSlotBaseColour ? "untextured" : "without it";
         if (!told[image[k]]) {
             told[image[k]] = true;
             if (!d.texture) {
-                mesh.warnings.push_back(model + ": " + material + ": cannot read its texture " + shown[k] + ": " +
-                                        d.why + "; it renders untextured");
+                warn(model + ": " + material + ": cannot read its " + its + " " + shown[k] + ": " + d.why +
+                     "; it renders " + without);
             } else if (!d.changes.empty()) {
-                mesh.warnings.push_back(model + ": " + material + ": its texture " + shown[k] + ": " + d.changes);
+                warn(model + ": " + material + ": its " + its + " " + shown[k] + ": " + d.changes);
             }
         }
         if (!d.texture) continue;
@@ -203,11 +234,9 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
                 r.embedded >= 0 ? model + ": embedded texture " + quote_path(r.path) : sources[image[k]].file;
             t = std::move(sampled);
         }
-        mesh.parts[k].material.texture = t;
+        slot_texture(mesh.parts[k / kTextureSlots].material, int(k % kTextureSlots)) = t;
     }
-    if (!blend.empty()) {
-        mesh.warnings.push_back(model + ": alpha mode BLEND (material " + blend + ") renders opaque");
-    }
+    if (!blend.empty()) warn(model + ": alpha mode BLEND (material " + blend + ") renders opaque");
 }
 
 }  // namespace clshade

@@ -1,0 +1,134 @@
+// test_pbr_files.cpp [scene][pbr]: glTF files' metallic-roughness materials as the
+// importer reads them (factors, every texture, KHR_materials_emissive_strength) and as
+// they render: the kernels against the reference, and sRGB output for model files.
+#include <cstring>
+#include <fstream>
+
+#include "helpers.hpp"
+#include "model_files.hpp"
+#include "scenes.hpp"
+
+using namespace clshade;
+using namespace test::model_files;
+
+namespace {
+
+// A unit quad in z = 0 facing +z with texture coordinates 0..1, its material `material`
+// (JSON), with the images `images` (JSON) and textures `textures` (JSON).
+std::string quad_gltf(const std::string& name, const std::string& material, const std::string& images = "[]",
+                      const std::string& textures = "[]") {
+    const float positions[12] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+    const float normals[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const float uvs[8] = {0, 1, 1, 1, 1, 0, 0, 0};  // glTF's v runs down the image
+    const uint16_t indices[6] = {0, 1, 2, 0, 2, 3};
+    std::string bin(140, '\0');
+    std::memcpy(&bin[0], positions, 48);
+    std::memcpy(&bin[48], normals, 48);
+    std::memcpy(&bin[96], uvs, 32);
+    std::memcpy(&bin[128], indices, 12);
+    std::ofstream(dir() / (name + ".bin"), std::ios::binary) << bin;
+    return write(name + ".gltf", R"({"asset": {"version": "2.0"},
+        "buffers": [{"uri": ")" + name +
+                                     R"(.bin", "byteLength": 140}],
+        "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 48},
+                        {"buffer": 0, "byteOffset": 96, "byteLength": 32}, {"buffer": 0, "byteOffset": 128, "byteLength": 12}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "max": [1, 1, 0], "min": [-1, -1, 0]},
+                      {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"},
+                      {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"},
+                      {"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+        "images": )" + images + R"(, "textures": )" +
+                                     textures + R"(,
+        "samplers": [{}],
+        "materials": [)" + material + R"(],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}, "indices": 3, "material": 0}]}],
+        "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})");
+}
+
+// A w x h PNG, texel (i, j) = f(i, j) (j = 0 the top row, as files store it).
+template <typename F>
+void png(const std::string& name, int w, int h, F f) {
+    Image img(w, h, 4);
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i)
+            for (int c = 0; c < 4; ++c) img.at(i, j, c) = f(i, j)[c];
+    write_image((dir() / name).string(), img);
+}
+
+// Four PNGs and a material that uses each: base colour, metallic-roughness, emissive
+// (with a strength) and occlusion (with a strength).
+std::string textured_pbr_gltf() {
+    png("pbr_base.png", 4, 4, [](int i, int j) { return glm::vec4(0.2f + 0.2f * i, 0.8f - 0.2f * j, 0.5f, 1); });
+    png("pbr_mr.png", 2, 2, [](int i, int j) { return glm::vec4(0, 0.3f + 0.4f * i, 1.0f - 0.5f * j, 1); });
+    png("pbr_emissive.png", 2, 1, [](int i, int) { return glm::vec4(0.6f * i, 0.2f, 0.4f, 1); });
+    png("pbr_occlusion.png", 2, 2, [](int i, int j) { return glm::vec4(0.5f + 0.25f * (i + j), 0, 0, 1); });
+    return quad_gltf("pbr_textured", R"({"name": "all", "pbrMetallicRoughness": {
+            "baseColorFactor": [1, 0.9, 0.8, 1], "baseColorTexture": {"index": 0},
+            "metallicFactor": 0.7, "roughnessFactor": 0.6, "metallicRoughnessTexture": {"index": 1}},
+          "emissiveFactor": [0.5, 0.25, 1], "emissiveTexture": {"index": 2},
+          "occlusionTexture": {"index": 3, "strength": 0.5},
+          "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 2}}})",
+                     R"([{"uri": "pbr_base.png"}, {"uri": "pbr_mr.png"}, {"uri": "pbr_emissive.png"},
+                         {"uri": "pbr_occlusion.png"}])",
+                     R"([{"source": 0, "sampler": 0}, {"source": 1, "sampler": 0}, {"source": 2, "sampler": 0},
+                         {"source": 3, "sampler": 0}])");
+}
+
+}  // namespace
+
+TEST_CASE("glTF metallic-roughness is a PBR material with the file's factors and glTF's defaults",
+          "[scene][materials][pbr]") {
+    Mesh m = load_mesh(quad_gltf("pbr_factors", R"({"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.4, 0.2, 0.9],
+        "metallicFactor": 0.25, "roughnessFactor": 0.5}, "emissiveFactor": [0.1, 0.2, 0.3]})"));
+    REQUIRE(m.parts.size() == 1);
+    const Material& mat = m.parts[0].material;
+    CHECK(mat.model == MaterialModel::Pbr);
+    CHECK(mat.base_colour == glm::vec4(0.8f, 0.4f, 0.2f, 0.9f));
+    CHECK(mat.metallic == 0.25f);
+    CHECK(mat.roughness == 0.5f);
+    CHECK(near(glm::vec3(mat.emission), {0.1f, 0.2f, 0.3f}));
+    // Factors left out: metallic 1 and roughness 1 (a rough metal, not black).
+    Mesh d = load_mesh(quad_gltf("pbr_defaults", R"({"pbrMetallicRoughness": {}})"));
+    CHECK(d.parts[0].material.model == MaterialModel::Pbr);
+    CHECK(d.parts[0].material.metallic == 1.0f);
+    CHECK(d.parts[0].material.roughness == 1.0f);
+    CHECK(d.parts[0].material.base_colour == glm::vec4(1.0f));
+}
+
+TEST_CASE("glTF's textures fill their slots: base colour, metallic-roughness, emissive, occlusion",
+          "[scene][materials][pbr]") {
+    Mesh m = load_mesh(textured_pbr_gltf());
+    INFO((m.warnings.empty() ? "" : m.warnings[0]));
+    CHECK(m.warnings.empty());
+    REQUIRE(m.parts.size() == 1);
+    const Material& mat = m.parts[0].material;
+    REQUIRE(mat.texture);
+    REQUIRE(mat.metallic_roughness_texture);
+    REQUIRE(mat.emissive_texture);
+    REQUIRE(mat.occlusion_texture);
+    CHECK(mat.texture->source.find("pbr_base.png") != std::string::npos);
+    CHECK(mat.metallic_roughness_texture->source.find("pbr_mr.png") != std::string::npos);
+    CHECK(mat.emissive_texture->source.find("pbr_emissive.png") != std::string::npos);
+    CHECK(mat.occlusion_texture->source.find("pbr_occlusion.png") != std::string::npos);
+    CHECK(mat.occlusion_strength == 0.5f);
+    CHECK(near(glm::vec3(mat.emission), {1.0f, 0.5f, 2.0f}));  // x the emissive strength
+}
+
+TEST_CASE("a textured glTF PBR model renders the same on the kernels as on the reference, in sRGB", "[cl][ref][pbr]") {
+    Scene s = load_scene(textured_pbr_gltf());
+    s.image.width = 96;
+    s.image.height = 72;
+    auto ref = open_reference_renderer(Outputs::all());
+    ref->upload(s);
+    const Frame expected = ref->render();
+    RenderOptions options;
+    options.outputs = Outputs::all();
+    auto cl = test::cl_renderer(options);
+    REQUIRE_CL(cl);
+    cl->upload(s);
+    const Frame got = cl->render();
+    const test::Diff d = test::compare(got, expected, test::kTexturedColourTolerance);
+    INFO(d.describe());
+    CHECK(d.ok());
+    // A model file whose materials are PBR writes sRGB: the 8-bit colour is the encoded float.
+    CHECK(got.colour8.pixels == to_8bit(got.colour, true).pixels);
+}
