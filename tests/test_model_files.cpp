@@ -211,3 +211,35 @@ TEST_CASE("a file without materials gets OpenGL's default material", "[scene][ma
     CHECK(plain.parts[0].material.ambient == Material{}.ambient);
     CHECK(plain.parts[0].material.specular == Material{}.specular);
 }
+
+TEST_CASE("a classic material's highlight: the shininess strength applies, no exponent means no highlight",
+          "[scene][materials]") {
+    auto obj = [](const std::string& name, const std::string& mtl) {
+        write(name + ".mtl", "newmtl m\n" + mtl);
+        return write(name + ".obj", "mtllib " + name + ".mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+    };
+    // Ks without Ns: OpenGL's exponent 0 would light the whole lit side white.
+    const Material wash = load_mesh(obj("no_ns", "Kd 0.5 0.5 0.5\nKs 1 1 1\n")).parts[0].material;
+    CHECK(glm::vec3(wash.specular) == glm::vec3(0.0f));
+    const Material shiny = load_mesh(obj("ns", "Kd 0.5 0.5 0.5\nKs 0.5 0.5 0.5\nNs 20\n")).parts[0].material;
+    CHECK(glm::vec3(shiny.specular) == glm::vec3(0.5f));
+    CHECK(shiny.shininess == 20.0f);
+    // LightWave's surface without glossiness: assimp gives it no exponent.
+    const Mesh earth = load_mesh(kModels + "/LWO/LWO2/MappingModes/earth_uv_cylindrical_y.lwo");
+    CHECK(glm::vec3(earth.parts[0].material.specular) == glm::vec3(0.0f));
+}
+
+TEST_CASE("a file of lights without geometry says so", "[scene][bad-input]") {
+    const std::string path = kModels + "/Collada/lights.dae";
+    try {
+        load_mesh(path);
+        FAIL("loaded");
+    } catch (const InputError& e) {
+        CHECK(std::string(e.what()) ==
+              path + ": has no geometry to render (5 light(s), 0 camera(s) and no complete mesh)");
+    }
+}
+
+TEST_CASE("MD2's placeholder texture name is no warning", "[scene][textures]") {
+    CHECK(load_mesh(kModels + "/MD2/faerie.md2").warnings.empty());
+}

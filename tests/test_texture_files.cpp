@@ -240,6 +240,17 @@ TEST_CASE("a texture outside the model's folder is not read", "[textures][scene]
     CHECK(load_mesh(obj_quad(d / "model", "sub/../in.ppm")).parts[0].material.texture);
 }
 
+TEST_CASE("a Windows absolute texture path is looked for by its file name beside the model, with a warning",
+          "[textures][scene]") {
+    fs::path d = dir("windows-path");
+    write_ppm(d / "skin.ppm");
+    Mesh m = load_mesh(obj_quad(d, "D:\\projects\\art\\skin.ppm"));
+    REQUIRE(m.parts[0].material.texture);
+    CHECK(m.parts[0].material.texture->source == (d / "skin.ppm").string());
+    REQUIRE(m.warnings.size() == 1);
+    CHECK(has_warning(m.warnings, {"\"skin\"", "Windows absolute path", "\"skin.ppm\" in the model's folder"}));
+}
+
 TEST_CASE("a texture on a mesh without texture coordinates is a warning", "[textures][scene]") {
     fs::path d = dir("no-uvs");
     write_ppm(d / "tex.ppm");

@@ -116,15 +116,22 @@ Material file_material(const aiScene* scene, unsigned index, bool ply,
         }
         return m;
     }
-    // Classic colours (OBJ/MTL, 3DS, FBX, Collada, ...): Ka, Kd, Ks, Ke, Ns, d.
+    // Classic colours (OBJ/MTL, 3DS, FBX, Collada, ...): Ka, Kd, Ks, Ke, Ns, d; the
+    // specular colour times the shininess strength.
     rgb(AI_MATKEY_COLOR_AMBIENT, m.ambient);
     rgb(AI_MATKEY_COLOR_DIFFUSE, m.diffuse);
     rgb(AI_MATKEY_COLOR_SPECULAR, m.specular);
     rgb(AI_MATKEY_COLOR_EMISSIVE, m.emission);
+    const float strength = factor(AI_MATKEY_SHININESS_STRENGTH, 1.0f, 0.0f, 1e6f);
+    m.specular = glm::vec4(glm::vec3(m.specular) * strength, m.specular.a);
     float shininess = 0.0f, opacity = 1.0f;
     if (a->Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess)) {
         m.shininess = glm::clamp(shininess, 0.0f, 128.0f);
     }
+    // No exponent above 0 (none given, as for LightWave's surface without glossiness):
+    // no highlight, as the formats' tools show it, rather than OpenGL's exponent 0, a
+    // highlight over the whole lit side.
+    if (!(m.shininess > 0.0f)) m.specular = glm::vec4(0, 0, 0, m.specular.a);
     if (a->Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS && std::isfinite(opacity)) {
         m.diffuse.a = glm::clamp(opacity, 0.0f, 1.0f);
     }
@@ -154,6 +161,8 @@ TextureRef texture_ref(const aiScene* scene, const aiMaterial* a, std::initializ
         return r;
     }
     r.path = std::string(path.C_Str(), std::min<size_t>(path.length, 4096));
+    // assimp's MD2 reader names this placeholder where the file has no skin.
+    if (r.path == "$texture_dummy.bmp") return TextureRef{};
     int u = aiTextureMapMode_Wrap, v = aiTextureMapMode_Wrap;
     a->Get(AI_MATKEY_MAPPINGMODE_U(type, 0), u);
     a->Get(AI_MATKEY_MAPPINGMODE_V(type, 0), v);
@@ -345,6 +354,12 @@ ImportedMesh import_mesh(const std::string& path, const fs::path& root, const Me
     if (!io->refused().empty()) {
         throw InputError("refers to " + io->refused() + ", which is outside the model's folder " + root.string() +
                          "; a model may only refer to files inside its own folder");
+    }
+    // A file of lights and cameras only: assimp marks it incomplete and says nothing.
+    if (scene && (scene->mNumMeshes == 0 || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) &&
+        std::string(importer.GetErrorString()).empty()) {
+        throw InputError("has no geometry to render (" + std::to_string(scene->mNumLights) + " light(s), " +
+                         std::to_string(scene->mNumCameras) + " camera(s) and no complete mesh)");
     }
     if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
         std::string why = importer.GetErrorString();

@@ -135,6 +135,11 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
     std::vector<size_t> image(uses, SIZE_MAX);
     std::vector<std::string> shown(uses);  // per use: its image's name in messages
     std::string blend;                     // the materials with alpha mode BLEND
+    // Each warning once, however many parts share the material.
+    std::set<std::string> said;
+    auto warn = [&](const std::string& w) {
+        if (said.insert(w).second) mesh.warnings.push_back(w);
+    };
     for (size_t k = 0; k < uses; ++k) {
         const PartTextures& part = im.textures[k / kTextureSlots];
         const TextureRef& r = part.slot[k % kTextureSlots];
@@ -164,6 +169,16 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
             std::string spelt = r.path;
             std::replace(spelt.begin(), spelt.end(), '\\', '/');
             if (spelt.compare(0, 7, "file://") == 0) spelt = spelt.substr(7);
+            // Blender's "//": relative to the .blend file.
+            if (lower_extension(model) == ".blend" && spelt.compare(0, 2, "//") == 0) spelt = spelt.substr(2);
+            // A Windows absolute path (a drive letter) is another machine's: its file
+            // name is looked for in the model's folder.
+            if (spelt.size() > 2 && std::isalpha((unsigned char)spelt[0]) && spelt[1] == ':' && spelt[2] == '/') {
+                const std::string name = fs::path(spelt).filename().string();
+                warn(model + ": " + material + ": its " + its + " " + quote_path(r.path) +
+                     " is a Windows absolute path; looked for as " + quote_path(name) + " in the model's folder");
+                spelt = name;
+            }
             const bool relative = fs::path(spelt).is_relative();
             if (!confined(relative ? root / spelt : fs::path(spelt), root, file) || !relative) {
                 found[k] = model + ": " + material + ": its " + its + " " + quote_path(r.path) + " (" + file +
@@ -197,14 +212,9 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
     }
     std::vector<DecodedTexture> decoded = decode_textures(sources);
 
-    // One texture (and one warning) per image and sampler state, in the parts' order;
-    // a warning said once however many parts share the material.
+    // One texture (and one warning) per image and sampler state, in the parts' order.
     std::map<std::tuple<size_t, int, int>, std::shared_ptr<const Texture>> textures;
     std::vector<bool> told(sources.size()), claimed(sources.size());
-    std::set<std::string> said;
-    auto warn = [&](const std::string& w) {
-        if (said.insert(w).second) mesh.warnings.push_back(w);
-    };
     for (size_t k = 0; k < uses; ++k) {
         if (!found[k].empty()) warn(found[k]);
         if (image[k] == SIZE_MAX) continue;
