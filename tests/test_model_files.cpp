@@ -243,3 +243,18 @@ TEST_CASE("a file of lights without geometry says so", "[scene][bad-input]") {
 TEST_CASE("MD2's placeholder texture name is no warning", "[scene][textures]") {
     CHECK(load_mesh(kModels + "/MD2/faerie.md2").warnings.empty());
 }
+
+TEST_CASE("Z-up formats are turned upright by their convention: the SMD grail stands, the HMP terrain lies",
+          "[scene][framing]") {
+    auto extent = [](const Mesh& m) {
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (const glm::vec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        return hi - lo;
+    };
+    const glm::vec3 grail = extent(load_mesh(kModels + "/SMD/holy_grailref.smd"));
+    INFO("grail " << grail.x << " x " << grail.y << " x " << grail.z);
+    CHECK(grail.y > 1.2f * std::max(grail.x, grail.z));
+    const glm::vec3 terrain = extent(load_mesh(kModels + "/HMP/terrain.hmp"));
+    INFO("terrain " << terrain.x << " x " << terrain.y << " x " << terrain.z);
+    CHECK(terrain.y < 0.5f * std::min(terrain.x, terrain.z));
+}

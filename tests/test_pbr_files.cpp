@@ -132,3 +132,21 @@ TEST_CASE("a textured glTF PBR model renders the same on the kernels as on the r
     // A model file whose materials are PBR writes sRGB: the 8-bit colour is the encoded float.
     CHECK(got.colour8.pixels == to_8bit(got.colour, true).pixels);
 }
+
+TEST_CASE("a model file's sides: glTF doubleSided lights both sides, single-sided culls back faces",
+          "[scene][materials]") {
+    const Scene both = model_scene(quad_gltf("double_sided", R"({"doubleSided": true, "pbrMetallicRoughness": {}})"));
+    CHECK(both.light_model.two_side);
+    CHECK(both.cull == Cull::None);
+    const Scene front = model_scene(quad_gltf("single_sided", R"({"pbrMetallicRoughness": {}})"));
+    CHECK(!front.light_model.two_side);
+    CHECK(front.cull == Cull::Back);
+    // assimp's two-sided flag (OFF files): both sides lit; the file says nothing of culling.
+    const Scene wuson = model_scene(kModels + "/OFF/Wuson.off");
+    CHECK(wuson.light_model.two_side);
+    CHECK(wuson.cull == Cull::None);
+    // A format without either: the defaults.
+    const Scene duck = model_scene(kModels + "/Collada/duck.dae");
+    CHECK(!duck.light_model.two_side);
+    CHECK(duck.cull == Cull::None);
+}

@@ -51,7 +51,9 @@ glm::mat4 up_to_y(UpAxis up) {
 }
 
 // The file's own up axis: what the importer reports (FBX's UpAxis; assimp's Collada
-// reader turns Z_UP files itself), +Z for Blender files, else +Y.
+// reader turns Z_UP files itself), else its format's convention: +Z for Blender,
+// Source's SMD, trueSpace's COB, 3D GameStudio's HMP terrains and Quick3D's Q3D (the
+// tools those formats come from are Z-up), else +Y.
 UpAxis file_up_axis(const aiScene* scene, const std::string& path) {
     int axis = -1, sign = 1;
     if (scene->mMetaData && scene->mMetaData->Get("UpAxis", axis)) {
@@ -60,7 +62,10 @@ UpAxis file_up_axis(const aiScene* scene, const std::string& path) {
                      neg[3] = {UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ};
         if (axis >= 0 && axis < 3) return sign < 0 ? neg[axis] : pos[axis];
     }
-    return lower_extension(path) == ".blend" ? UpAxis::PosZ : UpAxis::PosY;
+    const std::string ext = lower_extension(path);
+    for (const char* z_up : {".blend", ".smd", ".cob", ".hmp", ".q3o", ".q3s"})
+        if (ext == z_up) return UpAxis::PosZ;
+    return UpAxis::PosY;
 }
 
 // The file's material in OpenGL's terms (docs/scene-format.md, "Materials from the
@@ -87,12 +92,15 @@ Material file_material(const aiScene* scene, unsigned index, bool ply,
         if (a->Get(key, type, idx, v) != AI_SUCCESS || !std::isfinite(v)) return fallback;
         return glm::clamp(v, lo, hi);
     };
+    int two_sided = 0;
+    if (a->Get(AI_MATKEY_TWOSIDED, two_sided) == AI_SUCCESS && two_sided) m.sides = Sides::Both;
     float metallic = 0.0f;
     if (a->Get(AI_MATKEY_METALLIC_FACTOR, metallic) == AI_SUCCESS) {
         // Metallic-roughness (glTF 2.0): a PBR material, factors as the file gives them
         // (glTF's defaults where it does not), the emissive factor times
         // KHR_materials_emissive_strength.
         m.model = MaterialModel::Pbr;
+        if (m.sides != Sides::Both) m.sides = Sides::Front;  // glTF: single-sided unless doubleSided
         aiColor4D base(1, 1, 1, 1);
         a->Get(AI_MATKEY_BASE_COLOR, base);
         m.base_colour = glm::vec4(base.r, base.g, base.b, base.a);

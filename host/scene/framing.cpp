@@ -1,5 +1,6 @@
 // framing.cpp: what it takes to render a model file with no scene file: the scene's
 // bounding box, a camera framed on it, the default light rig and the default scene.
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -112,6 +113,16 @@ Scene model_scene(const std::string& path, const MeshOptions& options) {
         throw InputError(path + ": the model has no drawable triangle (every one is degenerate or not finite)");
     }
     add_mesh_warnings(*mesh, path, s.warnings);
+    // The file's sides: two-sided lighting and no culling where some material is seen
+    // from both sides; back faces culled where every one is front-only.
+    const auto& parts = mesh->parts;
+    auto all_sides = [&](Sides sides) {
+        return !parts.empty() &&
+               std::all_of(parts.begin(), parts.end(), [&](const MeshPart& p) { return p.material.sides == sides; });
+    };
+    s.light_model.two_side =
+        std::any_of(parts.begin(), parts.end(), [](const MeshPart& p) { return p.material.sides == Sides::Both; });
+    if (all_sides(Sides::Front)) s.cull = Cull::Back;
     o.mesh = std::move(mesh);
     o.file_materials = true;
     s.objects.push_back(o);

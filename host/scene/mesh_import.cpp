@@ -35,7 +35,7 @@ struct SlotRecord {
 };
 struct PartRecord {
     uint32_t first_vertex, vertex_count;
-    uint32_t model;
+    uint32_t model, sides;
     float emission[4], ambient[4], diffuse[4], specular[4], shininess;
     float base_colour[4], metallic, roughness, occlusion_strength;
     uint32_t vertex_colours;
@@ -50,6 +50,7 @@ struct PartRecord {
         r.first_vertex = p.first_vertex;
         r.vertex_count = p.vertex_count;
         r.model = uint32_t(m.model);
+        r.sides = uint32_t(m.sides);
         for (int c = 0; c < 4; ++c) {
             r.emission[c] = m.emission[c];
             r.ambient[c] = m.ambient[c];
@@ -79,10 +80,11 @@ struct PartRecord {
     }
     // The part, or nothing if a field is out of its range.
     std::optional<MeshPart> part() const {
-        if (model > uint32_t(MaterialModel::Pbr)) return std::nullopt;
+        if (model > uint32_t(MaterialModel::Pbr) || sides > uint32_t(Sides::Front)) return std::nullopt;
         MeshPart p{first_vertex, vertex_count, {}};
         Material& m = p.material;
         m.model = MaterialModel(model);
+        m.sides = Sides(sides);
         auto v4 = [](const float(&c)[4]) { return glm::vec4(c[0], c[1], c[2], c[3]); };
         m.emission = v4(emission);
         m.ambient = v4(ambient);

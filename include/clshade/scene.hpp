@@ -132,6 +132,10 @@ struct Texture {
 // A material's shading model: OpenGL 2.1's fixed-function Blinn-Phong (the default), or
 // glTF 2.0's metallic-roughness BRDF (docs/scene-format.md, "PBR materials").
 enum class MaterialModel { BlinnPhong, Pbr };
+// Which sides of a file's material are meant to be seen: both (glTF's doubleSided,
+// assimp's two-sided flag), the front only (a glTF material without doubleSided), or
+// the file does not say. A model file's default scene follows it (model_scene).
+enum class Sides { Unspecified, Both, Front };
 
 // A material, front and back: OpenGL's glMaterial, or (model Pbr) glTF's
 // metallic-roughness material. Textures are used only on meshes with texture
@@ -153,6 +157,7 @@ struct Material {
     // Alpha test: fragments whose alpha is below it are discarded before the depth test
     // (glTF's MASK); negative: no alpha test.
     float alpha_cutoff = -1.0f;
+    Sides sides = Sides::Unspecified;  // the file's (read by model_scene, not by rendering)
 };
 
 // A run of a mesh's vertices (and so of the triangles that use them) with a material
