@@ -119,8 +119,12 @@ void bind_scene(py::module_& m) {
                         ")";
              })
         .def_static(
-            "load", [](const std::string& path) { return warned(load_scene(path)); }, py::arg("path"),
-            "Load a scene file (docs/scene-format.md); its warnings go to Python's warnings (clshade.Warning).")
+            "load",
+            [](const std::string& path, const std::string& asset_root) { return warned(load_scene(path, asset_root)); },
+            py::arg("path"), py::arg("asset_root") = "",
+            "Load a scene file (docs/scene-format.md); its warnings go to Python's warnings (clshade.Warning). "
+            "asset_root: the folder its models may read from (default: the file's \"asset_root\", else each "
+            "model's own folder).")
         .def_property(
             "width", [](const Scene& s) { return s.image.width; },
             [](Scene& s, int v) { s.image.width = image_side(v, "width"); }, "Image width in pixels (image.width).")
@@ -174,13 +178,15 @@ void bind_scene(py::module_& m) {
             [](Scene& s, bool v) { s.light_model.two_side = v; }, "GL_LIGHT_MODEL_TWO_SIDE.")
         .def_static(
             "model",
-            [](const std::string& path, const std::string& up, const std::string& normals) {
+            [](const std::string& path, const std::string& up, const std::string& normals,
+               const std::string& asset_root) {
                 MeshOptions o;
                 if (!up.empty()) o.up = parse_up_axis(up);
                 if (!normals.empty()) o.normals = parse_normals(normals);
+                o.asset_root = asset_root;
                 return warned(model_scene(path, o));
             },
-            py::arg("path"), py::arg("up") = "", py::arg("normals") = "",
+            py::arg("path"), py::arg("up") = "", py::arg("normals") = "", py::arg("asset_root") = "",
             "The default scene of a model file: framed camera, eye-space key/fill/rim lights (docs/scene-format.md).")
         .def(
             "bounds",

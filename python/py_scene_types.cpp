@@ -170,30 +170,57 @@ void bind_light(py::module_& m) {
     });
 }
 
+MaterialModel material_model(const std::string& s) {
+    if (s == "blinn-phong") return MaterialModel::BlinnPhong;
+    if (s == "pbr") return MaterialModel::Pbr;
+    throw InputError("model: \"" + s + "\" is not a material model; allowed: blinn-phong, pbr");
+}
+const char* model_name(MaterialModel m) { return m == MaterialModel::Pbr ? "pbr" : "blinn-phong"; }
+
 void bind_material(py::module_& m) {
-    py::class_<Material> c(m, "Material", "An OpenGL material (glMaterial), front and back.");
+    py::class_<Material> c(m, "Material",
+                           "A material, front and back: OpenGL's glMaterial (model \"blinn-phong\") or glTF's "
+                           "metallic-roughness (model \"pbr\": base_colour, metallic, roughness, emission).");
     const Material d;
-    c.def(py::init([](CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_PARAM) std::optional<float> alpha) {
+    c.def(py::init([](CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_PARAM) CLSHADE_PBR_FIELDS(CLSHADE_PY_FIELD_PARAM)
+                          std::optional<float>
+                              alpha,
+                      const std::string& model) {
               Material to;
               CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_SET)
-              if (alpha) to.diffuse.a = *alpha;
+              CLSHADE_PBR_FIELDS(CLSHADE_PY_FIELD_SET)
+              to.model = material_model(model);
+              if (alpha) (to.model == MaterialModel::Pbr ? to.base_colour : to.diffuse).a = *alpha;
               check_material(to);
               return to;
           }),
-          CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_ARG) py::arg("alpha") = py::none(),
-          "Colours are RGB or RGBA; alpha (if given) sets the diffuse alpha, which is the output alpha.");
+          CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_ARG) CLSHADE_PBR_FIELDS(CLSHADE_PY_FIELD_ARG) py::arg("alpha") =
+              py::none(),
+          py::arg("model") = "blinn-phong",
+          "Colours are RGB or RGBA; alpha (if given) sets the diffuse alpha (PBR: the base colour's), which is the "
+          "output alpha. docs/scene-format.md has every field's range and the PBR contract.");
 #define CLSHADE_PY_FIELD_PROPERTY(name, kind, init, what) \
     field_property(c, #name, &Material::name, check_material, what);
     CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_PROPERTY)
+    CLSHADE_PBR_FIELDS(CLSHADE_PY_FIELD_PROPERTY)
 #undef CLSHADE_PY_FIELD_PROPERTY
+    c.def_property(
+        "model", [](const Material& k) { return model_name(k.model); },
+        [](Material& k, const std::string& v) { k.model = material_model(v); }, "\"blinn-phong\" or \"pbr\".");
     c.def("__repr__", [](const Material& k) {
         std::ostringstream s;
-        s << "Material(";
+        s << "Material(model='" << model_name(k.model) << "', ";
         const char* sep = "";
 #define CLSHADE_PY_FIELD_REPR(name, ...)      \
     s << sep << #name "=" << repr_of(k.name); \
     sep = ", ";
-        CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_REPR)
+        if (k.model == MaterialModel::Pbr) {
+            s << "emission=" << repr_of(k.emission);
+            sep = ", ";
+            CLSHADE_PBR_FIELDS(CLSHADE_PY_FIELD_REPR)
+        } else {
+            CLSHADE_MATERIAL_FIELDS(CLSHADE_PY_FIELD_REPR)
+        }
 #undef CLSHADE_PY_FIELD_REPR
         s << ")";
         return s.str();

@@ -13,6 +13,7 @@ add_executable(clshade_tests
   test_shade.cpp
   test_pbr.cpp
   test_pbr_files.cpp
+  test_asset_root.cpp
   test_end_to_end.cpp
   test_scene.cpp
   test_render_async.cpp

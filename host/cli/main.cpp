@@ -77,7 +77,7 @@ int cmd_devices() {
 }
 
 struct RenderArgs {
-    std::string scene, output, depth, coverage, device, shading, up, normals;
+    std::string scene, output, depth, coverage, device, shading, up, normals, asset_root;
     std::optional<float> azimuth, elevation, fovy;
     std::optional<std::vector<float>> eye, target;
     int width = 0, height = 0, samples = 0, frames = 0, orbit = 0;
@@ -185,7 +185,8 @@ clshade::Scene load_input(const RenderArgs& a) {
     clshade::MeshOptions mesh;
     if (!a.up.empty()) mesh.up = clshade::parse_up_axis(a.up);
     if (!a.normals.empty()) mesh.normals = clshade::parse_normals(a.normals);
-    clshade::Scene scene = model ? clshade::model_scene(a.scene, mesh) : clshade::load_scene(a.scene);
+    mesh.asset_root = a.asset_root;
+    clshade::Scene scene = model ? clshade::model_scene(a.scene, mesh) : clshade::load_scene(a.scene, a.asset_root);
     if (a.width) scene.image.width = a.width;
     if (a.height) scene.image.height = a.height;
     if (a.samples) scene.image.samples = a.samples;
@@ -306,6 +307,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"+x", "-x", "+y", "-y", "+z", "-z"}));
     render->add_option("--normals", ra.normals, "model files: auto (the file's, else smooth), file, smooth or flat")
         ->check(CLI::IsMember({"auto", "file", "smooth", "flat"}));
+    render->add_option("--asset-root", ra.asset_root,
+                       "a folder holding the model(s) inside which they may read their files (default: each "
+                       "model's own folder; over a scene file's \"asset_root\")");
     render->add_option("--azimuth", ra.azimuth,
                        "frame the camera from this azimuth, degrees about +Y from +Z towards "
                        "+X (default 35)");

@@ -353,15 +353,17 @@ bool confined(const fs::path& file, const fs::path& root, std::string& resolved)
 }
 
 // The import proper (in the child): the file -> a flattened Mesh.
-ImportedMesh import_mesh(const std::string& path, const fs::path& root, const MeshOptions& options) {
+ImportedMesh import_mesh(const std::string& path, const fs::path& root, const std::string& folder,
+                         const MeshOptions& options) {
     Assimp::Importer importer;
     auto* io = new ConfinedIOSystem(root);  // the importer owns it
     importer.SetIOHandler(io);
     // Keep degenerate and NaN triangles as they are: they are culled and counted.
     const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
     if (!io->refused().empty()) {
-        throw InputError("refers to " + io->refused() + ", which is outside the model's folder " + root.string() +
-                         "; a model may only refer to files inside its own folder");
+        throw InputError("refers to " + io->refused() + ", which is outside " + folder +
+                         "; a model may only refer to files inside its own folder, or inside the asset root it is "
+                         "given");
     }
     // A file of lights and cameras only: assimp marks it incomplete and says nothing.
     if (scene && (scene->mNumMeshes == 0 || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) &&

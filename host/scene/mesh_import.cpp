@@ -129,10 +129,11 @@ struct EmbeddedRecord {
 constexpr uint64_t kMaxEmbeddedBytes = uint64_t(1) << 30;
 
 // The child: the import, its answer on `fd`; the exit status.
-int child_main(int fd, const std::string& path, const fs::path& root, const MeshOptions& options) {
+int child_main(int fd, const std::string& path, const fs::path& root, const std::string& folder,
+               const MeshOptions& options) {
     int code = 0;
     try {
-        ImportedMesh im = import_mesh(path, root, options);
+        ImportedMesh im = import_mesh(path, root, folder, options);
         const Mesh& m = im.mesh;
         std::vector<PartRecord> parts;
         std::string text;
@@ -202,13 +203,25 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
         throw InputError(path + ": mesh file has " + std::to_string(bytes) + " bytes; at most " +
                          std::to_string(kMaxMeshFileBytes) + " are read");
     }
-    fs::path root = fs::canonical(path, ec).parent_path();
+    const fs::path model = fs::canonical(path, ec);
     if (ec) throw InputError(path + ": cannot open mesh file: " + ec.message());
+    // The folder the model may read from: its own, or the asset root that holds it.
+    fs::path root = model.parent_path();
+    if (!options.asset_root.empty()) {
+        root = fs::canonical(options.asset_root, ec);
+        if (ec || !fs::is_directory(root))
+            throw InputError("asset root \"" + options.asset_root + "\": not a folder" +
+                             (ec ? " (" + ec.message() + ")" : ""));
+        std::string resolved;
+        if (!confined(model, root, resolved))
+            throw InputError(path + ": the model is outside its asset root " + root.string());
+    }
+    const std::string folder = (options.asset_root.empty() ? "the model's folder " : "the asset root ") + root.string();
     with_prefix(path, [&] { precheck(path); });
 
     const double seconds = import_seconds(bytes);
     ChildProcess in(path + ": the mesh importer", import_memory(), seconds,
-                    [&](int fd) { return child_main(fd, path, root, options); });
+                    [&](int fd) { return child_main(fd, path, root, folder, options); });
     // Read the answer, then reap the child (killed first if it overran).
     Header h{};
     ImportedMesh imported;
@@ -266,7 +279,7 @@ Mesh load_mesh(const std::string& path, const MeshOptions& options) {
     mesh.source = path;
     if (mesh.triangles.empty())
         throw InputError(path + ": mesh has no triangles (it is empty or holds only points or lines)");
-    attach_textures(imported, path, root);
+    attach_textures(imported, path, root, folder);
     return std::move(imported.mesh);
 }
 

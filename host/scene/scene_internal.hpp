@@ -118,8 +118,11 @@ struct GltfMaterialExtensions {
 std::vector<GltfMaterialExtensions> gltf_material_extensions(const std::string& path);
 
 // The import proper, in the mesh importer's child process (assimp_import.cpp): the file
-// -> a flattened Mesh, its files confined to folder `root`. load_mesh runs it isolated.
-ImportedMesh import_mesh(const std::string& path, const std::filesystem::path& root, const MeshOptions& options);
+// -> a flattened Mesh, its files confined to folder `root` (canonical; `folder` names
+// it in messages: "the model's folder ...", "the asset root ..."). load_mesh runs it
+// isolated.
+ImportedMesh import_mesh(const std::string& path, const std::filesystem::path& root, const std::string& folder,
+                         const MeshOptions& options);
 
 // The folder rule for files a model refers to: does `file` (relative to the working
 // directory, or absolute) resolve, symlinks followed, inside folder `root` (canonical)?
@@ -127,9 +130,10 @@ ImportedMesh import_mesh(const std::string& path, const std::filesystem::path& r
 bool confined(const std::filesystem::path& file, const std::filesystem::path& root, std::string& resolved);
 
 // The textures of an imported mesh read into its parts' materials (texture.cpp); what
-// cannot be read, or that lies outside the folder `root` (the model's, canonical), is
-// not read and is a warning in mesh.warnings. `model` is the model file.
-void attach_textures(ImportedMesh& imported, const std::string& model, const std::filesystem::path& root);
+// cannot be read, or that lies outside the folder `root` (canonical; `folder` names it),
+// is not read and is a warning in mesh.warnings. `model` is the model file.
+void attach_textures(ImportedMesh& imported, const std::string& model, const std::filesystem::path& root,
+                     const std::string& folder);
 
 // mesh_warning (prefixed with `path`) and Mesh::warnings (which name the file), appended to `out`.
 void add_mesh_warnings(const Mesh& mesh, const std::string& path, std::vector<std::string>& out);

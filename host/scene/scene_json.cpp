@@ -107,11 +107,18 @@ void parse_camera_json(const json& j, const std::string& file, const std::string
     parse_camera(Node(j, path, file), camera);
 }
 
-Scene parse_scene(const std::string& text, const std::string& name, const std::string& base_dir) {
+Scene parse_scene(const std::string& text, const std::string& name, const std::string& base_dir,
+                  const std::string& asset_root) {
     json doc = parse_json(text, name);
     Scene s;
     Node root(doc, "", name);
-    root.expect_object({"image", "camera", "shading", "cull", "light_model", "lights", "objects"});
+    root.expect_object({"image", "camera", "shading", "cull", "light_model", "lights", "objects", "asset_root"});
+    // The models' asset root: the caller's, else the file's (relative to the scene file).
+    std::string assets = asset_root;
+    if (assets.empty() && root.has("asset_root")) {
+        std::filesystem::path p(root["asset_root"].string());
+        assets = (p.is_relative() ? std::filesystem::path(base_dir) / p : p).string();
+    }
     if (root.has("image")) parse_image(root["image"], s.image);
     std::optional<Framing> framing;
     if (root.has("camera")) parse_camera(root["camera"], s.camera, &framing);
@@ -163,7 +170,7 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
                 }
             }
             if (o.has("shading")) obj.shading = shading_value(o["shading"]);
-            obj.mesh = parse_mesh(o, base_dir, s.warnings, name);
+            obj.mesh = parse_mesh(o, base_dir, assets, s.warnings, name);
             s.objects.push_back(std::move(obj));
         }
     }
@@ -177,11 +184,15 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
 
 bool is_scene_file(const std::string& path) { return lower_extension(path) == ".json"; }
 
-Scene load_scene(const std::string& path) {
-    if (!is_scene_file(path)) return model_scene(path);
+Scene load_scene(const std::string& path, const std::string& asset_root) {
+    if (!is_scene_file(path)) {
+        MeshOptions options;
+        options.asset_root = asset_root;
+        return model_scene(path, options);
+    }
     std::string text = read_text_file(path, "scene file");
     std::string base = std::filesystem::path(path).parent_path().string();
-    return parse_scene(text, path, base.empty() ? "." : base);
+    return parse_scene(text, path, base.empty() ? "." : base, asset_root);
 }
 
 }  // namespace clshade

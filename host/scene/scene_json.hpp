@@ -115,9 +115,9 @@ auto named(const Node& n, F parse) -> decltype(parse(std::string())) {
 glm::mat4 parse_transform(const Node& n);
 
 // An object's mesh: a primitive, or a file read with the object's "up", "normals" and
-// "crease_angle" (which only mesh files take); a file's warning goes to `warnings`
-// (scene_objects.cpp).
-std::shared_ptr<const Mesh> parse_mesh(const Node& o, const std::string& base_dir, std::vector<std::string>& warnings,
-                                       const std::string& file);
+// "crease_angle" (which only mesh files take) and the scene's asset root ("": none); a
+// file's warning goes to `warnings` (scene_objects.cpp).
+std::shared_ptr<const Mesh> parse_mesh(const Node& o, const std::string& base_dir, const std::string& asset_root,
+                                       std::vector<std::string>& warnings, const std::string& file);
 
 }  // namespace clshade

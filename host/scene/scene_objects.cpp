@@ -99,8 +99,8 @@ glm::mat4 parse_transform(const Node& n) {
 
 // An object's mesh: a primitive, or a file read with the object's "up", "normals" and
 // "crease_angle" (which only mesh files take).
-std::shared_ptr<const Mesh> parse_mesh(const Node& o, const std::string& base_dir, std::vector<std::string>& warnings,
-                                       const std::string& file) {
+std::shared_ptr<const Mesh> parse_mesh(const Node& o, const std::string& base_dir, const std::string& asset_root,
+                                       std::vector<std::string>& warnings, const std::string& file) {
     const Node n = o["mesh"];
     if (n.raw().is_object()) {
         for (const char* key : {"up", "normals", "crease_angle"})
@@ -108,6 +108,7 @@ std::shared_ptr<const Mesh> parse_mesh(const Node& o, const std::string& base_di
         return parse_primitive(n);
     }
     MeshOptions options;
+    options.asset_root = asset_root;
     if (o.has("up")) options.up = named(o["up"], parse_up_axis);
     if (o.has("normals")) options.normals = named(o["normals"], parse_normals);
     if (o.has("crease_angle")) {

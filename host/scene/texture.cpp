@@ -123,9 +123,11 @@ std::shared_ptr<const Texture>& slot_texture(Material& m, int slot) {
     }
 }
 
-void attach_textures(ImportedMesh& im, const std::string& model, const fs::path& root) {
+void attach_textures(ImportedMesh& im, const std::string& model, const fs::path& root, const std::string& folder) {
     Mesh& mesh = im.mesh;
     const size_t parts = std::min(mesh.parts.size(), im.textures.size()), uses = parts * kTextureSlots;
+    std::error_code ec;
+    const fs::path model_dir = fs::weakly_canonical(fs::absolute(model, ec), ec).parent_path();
     // Each use (a part's slot, k = part * kTextureSlots + slot): an image to decode (one
     // per file or embedded image), or a warning why there is none; then the images
     // decoded together.
@@ -179,12 +181,14 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
                      " is a Windows absolute path; looked for as " + quote_path(name) + " in the model's folder");
                 spelt = name;
             }
+            // Relative to the model's folder; an absolute path only inside an asset root.
             const bool relative = fs::path(spelt).is_relative();
-            if (!confined(relative ? root / spelt : fs::path(spelt), root, file) || !relative) {
+            if (!confined(relative ? model_dir / spelt : fs::path(spelt), root, file) ||
+                (!relative && root == model_dir)) {
                 found[k] = model + ": " + material + ": its " + its + " " + quote_path(r.path) + " (" + file +
-                           ") is outside the model's folder " + root.string() +
-                           " and is not read (a model may only refer to files inside its own folder); "
-                           "it renders " +
+                           ") is outside " + folder +
+                           " and is not read (a model may only refer to files inside its own folder, or inside "
+                           "the asset root it is given); it renders " +
                            without;
                 continue;
             }

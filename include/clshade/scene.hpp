@@ -215,11 +215,14 @@ struct Scene {
 // Load a scene file (.json; mesh paths are relative to the file), or a model file (any
 // other extension): model_scene(path). Throws InputError naming the file and the JSON
 // path of anything wrong.
-Scene load_scene(const std::string& path);
+// `asset_root`, if given, is every model's (MeshOptions::asset_root), over the scene
+// file's "asset_root".
+Scene load_scene(const std::string& path, const std::string& asset_root = "");
 // Is `path` a scene file (.json, any case) rather than a model file?
 bool is_scene_file(const std::string& path);
 // Parse scene JSON text; `name` is used in messages, `base_dir` resolves mesh paths.
-Scene parse_scene(const std::string& text, const std::string& name, const std::string& base_dir);
+Scene parse_scene(const std::string& text, const std::string& name, const std::string& base_dir,
+                  const std::string& asset_root = "");
 // Check every value against the scene format's ranges (throws InputError). Renderers
 // call it before uploading, so scenes built in code are held to the same rules.
 void validate_scene(const Scene& scene);
@@ -242,9 +245,12 @@ enum class UpAxis { PosX, NegX, PosY, NegY, PosZ, NegZ };
 enum class Normals { Auto, File, Smooth, Flat };
 
 struct MeshOptions {
-    std::optional<UpAxis> up;  // empty: the file's own (FBX, Collada), +Z for .blend, else +Y
+    std::optional<UpAxis> up;  // empty: the file's own, else its format's convention (docs/scene-format.md)
     Normals normals = Normals::Auto;
     float crease_angle = 60.0f;  // degrees, [0, 180], for generated normals
+    // The folder the model may read its files (buffers, material libraries, textures)
+    // from, which must hold the model: "" for the model's own folder.
+    std::string asset_root;
 };
 
 // The largest mesh file load_mesh reads.

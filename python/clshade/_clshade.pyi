@@ -44,8 +44,14 @@ class Material:
     diffuse: Vec4
     specular: Vec4
     shininess: float
+    base_colour: Vec4
+    metallic: float
+    roughness: float
+    occlusion_strength: float
+    model: str
     def __init__(self, emission: Colour = ..., ambient: Colour = ..., diffuse: Colour = ..., specular: Colour = ...,
-                 shininess: float = ..., alpha: Optional[float] = ...) -> None: ...
+                 shininess: float = ..., base_colour: Colour = ..., metallic: float = ..., roughness: float = ...,
+                 occlusion_strength: float = ..., alpha: Optional[float] = ..., model: str = ...) -> None: ...
 
 class Scene:
     width: int
@@ -60,9 +66,9 @@ class Scene:
     two_side: bool
     def __init__(self) -> None: ...
     @staticmethod
-    def load(path: str) -> Scene: ...
+    def load(path: str, asset_root: str = ...) -> Scene: ...
     @staticmethod
-    def model(path: str, up: str = ..., normals: str = ...) -> Scene: ...
+    def model(path: str, up: str = ..., normals: str = ..., asset_root: str = ...) -> Scene: ...
     @property
     def lights(self) -> List[Light]: ...
     @overload
