@@ -129,6 +129,23 @@ int main(int argc, char** argv) {
             }
         }
     }
+    // PBR: the engine and the textured milk truck with every material PBR, against
+    // their Blinn-Phong phong rows above (llvmpipe's fixed function has no PBR).
+    rows.push_back({"engine PBR 1080p", [&] { return bench::pbr_scene(bench::engine_scene(W, H)); }, Shading::Phong,
+                    false, false});
+    rows.push_back({"engine PBR 1080p 4x",
+                    [&] {
+                        clshade::Scene s = bench::pbr_scene(bench::engine_scene(W, H));
+                        s.image.samples = 4;
+                        return s;
+                    },
+                    Shading::Phong, false, false});
+    rows.push_back({"CesiumMilkTruck textured PBR 1080p",
+                    [models] {
+                        return bench::pbr_scene(
+                            bench::model_scene(models + "glTF/CesiumMilkTruck/CesiumMilkTruck.gltf", 1920, 1080, true));
+                    },
+                    Shading::Phong, false, false});
     if (!quick) {
         rows.push_back(
             {"sphere 10M 1080p", [&] { return bench::sphere_scene(W, H, 10000000); }, Shading::Phong, true, false});

@@ -108,4 +108,21 @@ clshade::Scene model_scene(const std::string& path, int width, int height, bool 
     return s;
 }
 
+clshade::Scene pbr_scene(clshade::Scene s) {
+    auto to_pbr = [](clshade::Material& m) {
+        m.model = clshade::MaterialModel::Pbr;
+        m.base_colour = m.diffuse;
+        m.metallic = 0.5f;
+        m.roughness = 0.4f;
+        m.metallic_roughness_texture = m.texture;
+    };
+    for (clshade::Object& o : s.objects) {
+        to_pbr(o.material);
+        auto mesh = std::make_shared<clshade::Mesh>(*o.mesh);
+        for (clshade::MeshPart& p : mesh->parts) to_pbr(p.material);
+        o.mesh = mesh;
+    }
+    return s;
+}
+
 }  // namespace bench

@@ -17,5 +17,9 @@ clshade::Scene lights_scene(int width, int height, int num_lights);        // di
 // rig) at width x height; textured = false keeps the file's materials but drops their
 // textures.
 clshade::Scene model_scene(const std::string& path, int width, int height, bool textured);
+// The same scene with every material PBR (the PBR rows against the Blinn-Phong ones):
+// base colour = the diffuse colour and texture, metallic 0.5, roughness 0.4, the base
+// colour texture also as the metallic-roughness texture (a second, linear, texture).
+clshade::Scene pbr_scene(clshade::Scene s);
 
 }  // namespace bench

@@ -29,10 +29,12 @@ typedef struct ClsPbrLanes {
 
 /* The texels of texture slot `which` of each lane's material (its texture index at
  * word `which` of ClsMaterial's int32 view, ClsMaterial.texture being word 17), each
- * texture at its own level of detail, into T; returns the lanes that have one. */
+ * texture at its own level of detail, into T; returns the lanes that have one. `same`:
+ * every lane's material is `first` (which then tells at once when none has one). */
 CLS_ALWAYS_INLINE intN cls_pbr_texels(const ClsPbrLanes* in, __global const ClsMaterial* materials,
                                       __global const ClsTexture* textures, __global const uint* texels, int which,
-                                      floatN* T) {
+                                      int same, int first, floatN* T) {
+    if (same && ((__global const int*)&materials[first])[which] < 0) return (intN)(0);
     int index[CLS_LANES];
     float size[2][CLS_LANES];
     int some = 0;
@@ -59,34 +61,48 @@ CLS_ALWAYS_INLINE intN cls_pbr_texels(const ClsPbrLanes* in, __global const ClsM
 CLS_NOINLINE void cls_pbr_n(const ClsPbrLanes* in, __global const ClsMaterial* materials,
                             __global const ClsLight* lights, ClsView view, __global const ClsTexture* textures,
                             __global const uint* texels, floatN* out) {
-    /* The factors, lane by lane (a lane without a material takes the first one's). */
-    float f[10][CLS_LANES];
-    int first = 0;
-    for (int l = CLS_LANES - 1; l >= 0; --l)
-        if (in->material[l] >= 0) first = in->material[l];
+    /* The factors: one material's on every lane (the usual case), else lane by lane (a
+     * lane without a material takes the first one's). */
+    int first = -1, same = 1;
     for (int l = 0; l < CLS_LANES; ++l) {
-        __global const ClsMaterial* m = &materials[in->material[l] >= 0 ? in->material[l] : first];
-        f[0][l] = m->diffuse.x, f[1][l] = m->diffuse.y, f[2][l] = m->diffuse.z, f[3][l] = m->diffuse.w;
-        f[4][l] = m->metallic, f[5][l] = m->roughness, f[6][l] = m->occlusion_strength;
-        f[7][l] = m->emission.x, f[8][l] = m->emission.y, f[9][l] = m->emission.z;
+        if (in->material[l] < 0) continue;
+        if (first < 0) first = in->material[l];
+        same &= in->material[l] == first;
     }
-    floatN br = vloadN(0, f[0]), bg = vloadN(0, f[1]), bb = vloadN(0, f[2]), ba = vloadN(0, f[3]);
-    floatN metallic = vloadN(0, f[4]), roughness = vloadN(0, f[5]), occlusion = (floatN)(1.0f);
-    floatN er = vloadN(0, f[7]), eg = vloadN(0, f[8]), eb = vloadN(0, f[9]);
+    first = max(first, 0);
+    floatN br, bg, bb, ba, metallic, roughness, strength, er, eg, eb, occlusion = (floatN)(1.0f);
+    if (same) {
+        __global const ClsMaterial* m = &materials[first];
+        br = (floatN)(m->diffuse.x), bg = (floatN)(m->diffuse.y), bb = (floatN)(m->diffuse.z);
+        ba = (floatN)(m->diffuse.w), metallic = (floatN)(m->metallic), roughness = (floatN)(m->roughness);
+        strength = (floatN)(m->occlusion_strength);
+        er = (floatN)(m->emission.x), eg = (floatN)(m->emission.y), eb = (floatN)(m->emission.z);
+    } else {
+        float f[10][CLS_LANES];
+        for (int l = 0; l < CLS_LANES; ++l) {
+            __global const ClsMaterial* m = &materials[in->material[l] >= 0 ? in->material[l] : first];
+            f[0][l] = m->diffuse.x, f[1][l] = m->diffuse.y, f[2][l] = m->diffuse.z, f[3][l] = m->diffuse.w;
+            f[4][l] = m->metallic, f[5][l] = m->roughness, f[6][l] = m->occlusion_strength;
+            f[7][l] = m->emission.x, f[8][l] = m->emission.y, f[9][l] = m->emission.z;
+        }
+        br = vloadN(0, f[0]), bg = vloadN(0, f[1]), bb = vloadN(0, f[2]), ba = vloadN(0, f[3]);
+        metallic = vloadN(0, f[4]), roughness = vloadN(0, f[5]), strength = vloadN(0, f[6]);
+        er = vloadN(0, f[7]), eg = vloadN(0, f[8]), eb = vloadN(0, f[9]);
+    }
     /* Base colour x COLOR_0 x texture; metallic (B) and roughness (G); emissive;
      * occlusion 1 + strength (R - 1). */
     br = select(br, br * in->vr, in->coloured), bg = select(bg, bg * in->vg, in->coloured);
     bb = select(bb, bb * in->vb, in->coloured), ba = select(ba, ba * in->va, in->coloured);
     floatN T[4];
-    intN has = cls_pbr_texels(in, materials, textures, texels, CLS_SLOT_BASE_COLOUR, T);
+    intN has = cls_pbr_texels(in, materials, textures, texels, CLS_SLOT_BASE_COLOUR, same, first, T);
     br = select(br, br * T[0], has), bg = select(bg, bg * T[1], has);
     bb = select(bb, bb * T[2], has), ba = select(ba, ba * T[3], has);
-    has = cls_pbr_texels(in, materials, textures, texels, CLS_SLOT_METALLIC_ROUGHNESS, T);
+    has = cls_pbr_texels(in, materials, textures, texels, CLS_SLOT_METALLIC_ROUGHNESS, same, first, T);
     metallic = select(metallic, metallic * T[2], has), roughness = select(roughness, roughness * T[1], has);
-    has = cls_pbr_texels(in, materials, textures, texels, CLS_SLOT_EMISSIVE, T);
+    has = cls_pbr_texels(in, materials, textures, texels, CLS_SLOT_EMISSIVE, same, first, T);
     er = select(er, er * T[0], has), eg = select(eg, eg * T[1], has), eb = select(eb, eb * T[2], has);
-    has = cls_pbr_texels(in, materials, textures, texels, CLS_SLOT_OCCLUSION, T);
-    occlusion = select(occlusion, 1.0f + vloadN(0, f[6]) * (T[0] - 1.0f), has);
+    has = cls_pbr_texels(in, materials, textures, texels, CLS_SLOT_OCCLUSION, same, first, T);
+    occlusion = select(occlusion, 1.0f + strength * (T[0] - 1.0f), has);
     metallic = clamp(metallic, 0.0f, 1.0f), roughness = clamp(roughness, 0.0f, 1.0f);
 
     const floatN dr = br * (1.0f - metallic), dg = bg * (1.0f - metallic), db = bb * (1.0f - metallic);
