@@ -133,7 +133,11 @@ CLS_NOINLINE void cls_pbr_n(const ClsPbrLanes* in, __global const ClsMaterial* m
         const floatN k = 1.0f - vdoth, k2 = k * k, schlick = k2 * k2 * k;
         const floatN fr = f0r + (1.0f - f0r) * schlick, fg = f0g + (1.0f - f0g) * schlick,
                      fb = f0b + (1.0f - f0b) * schlick;
-        const floatN q = ndoth * ndoth * (a2 - 1.0f) + 1.0f;
+        /* (N.H)^2 (a^2 - 1) + 1 = |N x H|^2 + (N.H)^2 a^2 for unit N and H: the cross
+         * product keeps the precision 1 - (N.H)^2 loses in float where N.H is near 1,
+         * which is where a smooth surface's D peaks. */
+        const floatN cx = ny * hz - nz * hy, cy = nz * hx - nx * hz, cz = nx * hy - ny * hx;
+        const floatN q = select((floatN)(1.0f), cx * cx + cy * cy + cz * cz + ndoth * ndoth * a2, ndoth > 0.0f);
         const floatN d = select((floatN)(0.0f), a2 / (CLS_PI * q * q), a2 > 0.0f);
         const floatN den = ndotl * gv + ndotv * sqrt(ndotl * ndotl * (1.0f - a2) + a2);
         const floatN vis = select((floatN)(0.0f), 0.5f / den, den > 0.0f);

@@ -147,6 +147,14 @@ inline constexpr float kColourTolerance = 0.1f / 255.0f;
 //   480 0.134, the duck 0.043, the textured box 0.014), from the kernels' float texture
 //   coordinates, level of detail and bilinear weights against the reference's double.
 inline constexpr float kTexturedColourTolerance = 0.22f / 255.0f;
+// - PBR colour: measured 0.128/255 (test_pbr.cpp's sphere grid at one sample; textured
+//   0.010/255; examples/metal_roughness.json below it), 2026-12-25 on the AMD EPYC:
+//   the kernels' float BRDF, exp2/log2 pow and sRGB decoding against the reference's
+//   double.
+inline constexpr float kPbrColourTolerance = 0.15f / 255.0f;
+// - PBR at a silhouette's sliver triangles: measured 2.17/255 on 12 pixels of
+//   examples/metal_roughness.json (test_end_to_end.cpp says why).
+inline constexpr float kPbrSliverTolerance = 2.4f / 255.0f;
 inline constexpr float kDepthTolerance = 0.0f;
 inline constexpr double kEyeDistanceTolerance = 2e-5, kNormalTolerance = 1e-4, kBarycentricTolerance = 4e-4;
 

@@ -106,12 +106,7 @@ TEST_CASE("PBR reference: roughness 0 has no punctual highlight, the ambient is 
 
 namespace {
 
-// Kernels against the reference for PBR: measured 0.128/255 (the sphere grid at one
-// sample; textured 0.010/255), 2026-12-25, PoCL 3.1 on the 2-vCPU AMD EPYC: the kernels'
-// float BRDF, exp2/log2 pow and sRGB decoding against the reference's double.
-constexpr float kPbrTolerance = 0.15f / 255.0f;
-
-void check_kernels_match_reference(const Scene& s, float tolerance = kPbrTolerance) {
+void check_kernels_match_reference(const Scene& s, float tolerance = test::kPbrColourTolerance) {
     const auto frames = render_both(s);
     if (frames.size() < 2) return;
     const test::Diff d = test::compare(frames[1].second, frames[0].second, tolerance);
