@@ -28,6 +28,16 @@ bool by_parts(const Object& o) { return o.file_materials && !o.mesh->parts.empty
 // The 32-bit words a texel of a texture of `format` (CLS_TEXELS_*) takes.
 uint64_t words_per_texel(uint32_t format) { return format == CLS_TEXELS_RGBA8 ? 1 : 4; }
 
+// glTF's KHR_texture_transform (uv' = T R S uv, v down) as the affine map of this
+// (s, t) = (u, 1 - v) space's coordinates (ClsMaterial.uv_transform's rows), in double:
+// s' = cos sx s - sin sy t + sin sy + ox, t' = sin sx s + cos sy t + 1 - cos sy - oy.
+void store_uv_transform(cls_float4 (&rows)[2], const TextureTransform& t) {
+    const double c = std::cos(double(t.rotation)), s = std::sin(double(t.rotation));
+    const double sx = t.scale.x, sy = t.scale.y, ox = t.offset.x, oy = t.offset.y;
+    rows[0] = f4(glm::dvec4(c * sx, -s * sy, s * sy + ox, 0.0));
+    rows[1] = f4(glm::dvec4(s * sx, c * sy, 1.0 - c * sy - oy, 0.0));
+}
+
 // A texture's mip chain appended to the texel array (as 32-bit words, its format's),
 // and its table entry.
 ClsTexture add_texture(const TextureEntry& entry, std::vector<uint32_t>& words) {
@@ -198,6 +208,8 @@ std::vector<ClsMaterial> flatten_materials(const Scene& scene, std::vector<uint3
         };
         ClsMaterial c{};
         c.alpha_cutoff = m.alpha_cutoff;
+        for (int k = 0; k < 4; ++k)
+            store_uv_transform(c.uv_transform[k], m.model == MaterialModel::Pbr ? m.transforms[k] : TextureTransform{});
         c.metallic_roughness_texture = c.emissive_texture = c.occlusion_texture = -1;
         c.emission = f4(m.emission);
         if (m.model == MaterialModel::Pbr) {

@@ -27,35 +27,54 @@ typedef struct ClsPbrLanes {
     int material[CLS_LANES]; /* -1: not a PBR lane */
 } ClsPbrLanes;
 
-/* The texels of texture slot `which` of each lane's material (its texture index at
- * word `which` of ClsMaterial's int32 view, ClsMaterial.texture being word 17), each
- * texture at its own level of detail, into T; returns the lanes that have one. `same`:
- * every lane's material is `first` (which then tells at once when none has one). */
+/* The texture of slot `slot` (CLS_SLOT_*) of material m, -1 for none. */
+CLS_ALWAYS_INLINE int cls_slot_texture(__global const ClsMaterial* m, int slot) {
+    return slot == CLS_SLOT_BASE_COLOUR          ? m->texture
+           : slot == CLS_SLOT_METALLIC_ROUGHNESS ? m->metallic_roughness_texture
+           : slot == CLS_SLOT_EMISSIVE           ? m->emissive_texture
+                                                 : m->occlusion_texture;
+}
+
+/* The texels of texture slot `slot` of each lane's material, at the coordinates its
+ * transform (ClsMaterial.uv_transform) makes, each texture at its own level of detail
+ * (the derivatives transformed alike), into T; returns the lanes that have one.
+ * `same`: every lane's material is `first` (which then tells at once when none has one,
+ * and gives the transform to every lane). */
 CLS_ALWAYS_INLINE intN cls_pbr_texels(const ClsPbrLanes* in, __global const ClsMaterial* materials,
-                                      __global const ClsTexture* textures, __global const uint* texels, int which,
+                                      __global const ClsTexture* textures, __global const uint* texels, int slot,
                                       int same, int first, floatN* T) {
-    if (same && ((__global const int*)&materials[first])[which] < 0) return (intN)(0);
+    if (same && cls_slot_texture(&materials[first], slot) < 0) return (intN)(0);
     int index[CLS_LANES];
-    float size[2][CLS_LANES];
+    float size[2][CLS_LANES], row[6][CLS_LANES];
     int some = 0;
     for (int l = 0; l < CLS_LANES; ++l) {
-        index[l] = in->material[l] < 0 ? -1 : ((__global const int*)&materials[in->material[l]])[which];
+        __global const ClsMaterial* m = &materials[in->material[l] < 0 ? first : in->material[l]];
+        index[l] = in->material[l] < 0 ? -1 : cls_slot_texture(m, slot);
         __global const ClsTexture* tx = &textures[index[l] >= 0 ? index[l] : 0];
         size[0][l] = index[l] >= 0 ? (float)tx->width : 1.0f, size[1][l] = index[l] >= 0 ? (float)tx->height : 1.0f;
         some |= index[l] >= 0;
+        if (same) continue;
+        float4 r0 = m->uv_transform[slot][0], r1 = m->uv_transform[slot][1];
+        row[0][l] = r0.x, row[1][l] = r0.y, row[2][l] = r0.z, row[3][l] = r1.x, row[4][l] = r1.y, row[5][l] = r1.z;
     }
     if (!some) return (intN)(0);
+    floatN a, b, c, d, e, f;
+    if (same) {
+        float4 r0 = materials[first].uv_transform[slot][0], r1 = materials[first].uv_transform[slot][1];
+        a = (floatN)(r0.x), b = (floatN)(r0.y), c = (floatN)(r0.z), d = (floatN)(r1.x), e = (floatN)(r1.y);
+        f = (floatN)(r1.z);
+    } else {
+        a = vloadN(0, row[0]), b = vloadN(0, row[1]), c = vloadN(0, row[2]), d = vloadN(0, row[3]);
+        e = vloadN(0, row[4]), f = vloadN(0, row[5]);
+    }
+    const floatN s = a * in->s + b * in->t + c, t = d * in->s + e * in->t + f;
+    floatN deriv[4] = {a * in->d[0] + b * in->d[2], a * in->d[1] + b * in->d[3], d * in->d[0] + e * in->d[2],
+                       d * in->d[1] + e * in->d[3]};
     float out[4][CLS_LANES];
-    cls_sample_lanes(textures, texels, index, in->s, in->t, cls_lod_n(in->d, vloadN(0, size[0]), vloadN(0, size[1])),
-                     out);
+    cls_sample_lanes(textures, texels, index, s, t, cls_lod_n(deriv, vloadN(0, size[0]), vloadN(0, size[1])), out);
     for (int ch = 0; ch < 4; ++ch) T[ch] = vloadN(0, out[ch]);
     return vloadN(0, index) >= 0;
 }
-/* The int32 words of ClsMaterial's texture indices (types.h). */
-#define CLS_SLOT_BASE_COLOUR 17
-#define CLS_SLOT_METALLIC_ROUGHNESS 24
-#define CLS_SLOT_EMISSIVE 25
-#define CLS_SLOT_OCCLUSION 26
 
 /* The PBR colour (out[0..3]: RGBA, clamped to [0, 1]) of the lanes with a material. */
 CLS_NOINLINE void cls_pbr_n(const ClsPbrLanes* in, __global const ClsMaterial* materials,

@@ -1,25 +1,32 @@
 // test_pbr_files.cpp [scene][pbr]: glTF files' metallic-roughness materials as the
 // importer reads them (factors, every texture, KHR_materials_emissive_strength) and as
 // they render: the kernels against the reference, and sRGB output for model files.
+#include <array>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
 #include "helpers.hpp"
 #include "model_files.hpp"
 #include "scenes.hpp"
+#include "textured_quads.hpp"
 
 using namespace clshade;
 using namespace test::model_files;
 
 namespace {
 
-// A unit quad in z = 0 facing +z with texture coordinates 0..1, its material `material`
+// The quad's corners' glTF texture coordinates (v runs down the image): 0..1.
+using QuadUvs = std::array<glm::vec2, 4>;
+const QuadUvs kQuadUvs = {glm::vec2(0, 1), glm::vec2(1, 1), glm::vec2(1, 0), glm::vec2(0, 0)};
+
+// A unit quad in z = 0 facing +z with texture coordinates `uv`, its material `material`
 // (JSON), with the images `images` (JSON) and textures `textures` (JSON).
 std::string quad_gltf(const std::string& name, const std::string& material, const std::string& images = "[]",
-                      const std::string& textures = "[]") {
+                      const std::string& textures = "[]", const QuadUvs& uv = kQuadUvs) {
     const float positions[12] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
     const float normals[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
-    const float uvs[8] = {0, 1, 1, 1, 1, 0, 0, 0};  // glTF's v runs down the image
+    const float uvs[8] = {uv[0].x, uv[0].y, uv[1].x, uv[1].y, uv[2].x, uv[2].y, uv[3].x, uv[3].y};
     const uint16_t indices[6] = {0, 1, 2, 0, 2, 3};
     std::string bin(140, '\0');
     std::memcpy(&bin[0], positions, 48);
@@ -149,4 +156,56 @@ TEST_CASE("a model file's sides: glTF doubleSided lights both sides, single-side
     const Scene duck = model_scene(kModels + "/Collada/duck.dae");
     CHECK(!duck.light_model.two_side);
     CHECK(duck.cull == Cull::None);
+}
+
+TEST_CASE("KHR_texture_transform: a transformed texture renders as its coordinates transformed in the file",
+          "[cl][ref][pbr]") {
+    png("tt_base.png", 8, 8, [](int i, int j) { return glm::vec4(0.1f * i, 0.12f * j, 0.9f - 0.1f * (i ^ j), 1); });
+    const float ox = 0.2f, oy = -0.1f, sx = 1.5f, sy = 0.75f, r = 0.4f;
+    const std::string transform = R"(, "extensions": {"KHR_texture_transform": {"offset": [0.2, -0.1],
+        "rotation": 0.4, "scale": [1.5, 0.75]}})";
+    auto material = [](const std::string& info) {
+        return R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0)" + info +
+               R"(}, "metallicFactor": 0, "roughnessFactor": 0.8}})";
+    };
+    const std::string images = R"([{"uri": "tt_base.png"}])", textures = R"([{"source": 0, "sampler": 0}])";
+    // The same map applied to the file's coordinates: uv' = T R S uv.
+    QuadUvs mapped = kQuadUvs;
+    for (glm::vec2& uv : mapped) {
+        const glm::vec2 s(sx * uv.x, sy * uv.y);
+        uv = glm::vec2(std::cos(r) * s.x + std::sin(r) * s.y + ox, -std::sin(r) * s.x + std::cos(r) * s.y + oy);
+    }
+    Mesh a = load_mesh(quad_gltf("tt_transformed", material(transform), images, textures));
+    Mesh b = load_mesh(quad_gltf("tt_mapped", material(""), images, textures, mapped));
+    CHECK(a.parts[0].material.transforms[0] == TextureTransform{{ox, oy}, {sx, sy}, r});
+    CHECK(b.parts[0].material.transforms[0] == TextureTransform{});
+    std::vector<Frame> frames;
+    for (const Mesh& m : {a, b}) {
+        Scene s;
+        s.image.width = s.image.height = 48;
+        s.camera.eye = {0.3f, 0.2f, 3};
+        s.lights = {Light{}};
+        s.objects.push_back(test::object(m));
+        s.objects.back().file_materials = true;
+        for (const auto& [device, f] : test::textures::render_both(s)) frames.push_back(f);
+    }
+    REQUIRE(frames.size() == 4);  // a on the reference and the kernels, then b
+    for (int k = 0; k < 2; ++k) {
+        INFO((k ? "kernels" : "reference"));
+        const test::Diff d = test::compare(frames[size_t(k)], frames[size_t(2 + k)], test::kTexturedColourTolerance);
+        INFO(d.describe());
+        CHECK(d.ok());
+    }
+    const test::Diff d = test::compare(frames[1], frames[0], test::kTexturedColourTolerance);
+    INFO("kernels against the reference: " << d.describe());
+    CHECK(d.ok());
+}
+
+TEST_CASE("a texture that reads another texture coordinate set says so", "[scene][pbr]") {
+    png("tc_base.png", 2, 2, [](int, int) { return glm::vec4(1); });
+    Mesh m = load_mesh(quad_gltf("tex_coord_1", R"({"name": "second", "pbrMetallicRoughness": {
+        "baseColorTexture": {"index": 0, "texCoord": 1}}})",
+                                 R"([{"uri": "tc_base.png"}])", R"([{"source": 0}])"));
+    REQUIRE(m.warnings.size() == 1);
+    CHECK(m.warnings[0].find("material \"second\": its texture reads texture coordinate set 1") != std::string::npos);
 }

@@ -49,25 +49,34 @@ glm::vec4 pbr_fragment_ref(const PreparedView& prepared, const SceneBuffers& b, 
     }
     if (glm::length(n) > 0.0) n = glm::normalize(n);
     if (view.two_side && s.triangles[id].back) n = -n;
-    auto texel = [&](int32_t index) {
+    // Slot k's texel: its transform applied to the coordinates (and to the vertices'
+    // for the level of detail: an affine map commutes with the interpolation).
+    auto texel = [&](int32_t index, int k) {
         const ClsTexture& tex = b.textures[size_t(index)];
-        return glm::dvec4(sample_ref(
-            b, tex, st, lod_ref(prepared.clip_from_eye, view, x + 0.5, y + 0.5, eye, uv, tex.width, tex.height)));
+        auto map = [&](const glm::dvec2& q) {
+            const cls_float4 &r0 = m.uv_transform[k][0], &r1 = m.uv_transform[k][1];
+            return glm::dvec2(r0.x * q.x + r0.y * q.y + r0.z, r1.x * q.x + r1.y * q.y + r1.z);
+        };
+        const glm::dvec2 mapped[3] = {map(uv[0]), map(uv[1]), map(uv[2])};
+        return glm::dvec4(
+            sample_ref(b, tex, map(st),
+                       lod_ref(prepared.clip_from_eye, view, x + 0.5, y + 0.5, eye, mapped, tex.width, tex.height)));
     };
     PbrInputs in;
     in.base = glm::dvec4(m.diffuse.x, m.diffuse.y, m.diffuse.z, m.diffuse.w);
     if (object.colour_material) in.base *= colour;
-    if (m.texture >= 0) in.base *= texel(m.texture);
+    if (m.texture >= 0) in.base *= texel(m.texture, CLS_SLOT_BASE_COLOUR);
     in.metallic = m.metallic;
     in.roughness = m.roughness;
     if (m.metallic_roughness_texture >= 0) {
-        const glm::dvec4 mr = texel(m.metallic_roughness_texture);
+        const glm::dvec4 mr = texel(m.metallic_roughness_texture, CLS_SLOT_METALLIC_ROUGHNESS);
         in.metallic *= mr.b;
         in.roughness *= mr.g;
     }
     in.emissive = glm::dvec3(m.emission.x, m.emission.y, m.emission.z);
-    if (m.emissive_texture >= 0) in.emissive *= glm::dvec3(texel(m.emissive_texture));
-    if (m.occlusion_texture >= 0) in.occlusion = 1.0 + m.occlusion_strength * (texel(m.occlusion_texture).r - 1.0);
+    if (m.emissive_texture >= 0) in.emissive *= glm::dvec3(texel(m.emissive_texture, CLS_SLOT_EMISSIVE));
+    if (m.occlusion_texture >= 0)
+        in.occlusion = 1.0 + m.occlusion_strength * (texel(m.occlusion_texture, CLS_SLOT_OCCLUSION).r - 1.0);
     return pbr_ref(p, n, in, prepared.lights, view);
 }
 

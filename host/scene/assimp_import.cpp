@@ -114,6 +114,7 @@ Material file_material(const aiScene* scene, unsigned index, bool ply,
         const float strength = factor(AI_MATKEY_EMISSIVE_INTENSITY,
                                       index < gltf.size() ? gltf[index].emissive_strength : 1.0f, 0.0f, 1e6f);
         m.emission = glm::vec4(glm::vec3(m.emission) * strength, 1.0f);
+        for (int k = 0; k < kTextureSlots && index < gltf.size(); ++k) m.transforms[k] = gltf[index].transforms[k];
         for (int c = 0; c < 3; ++c)
             if (!std::isfinite(m.emission[c])) m.emission[c] = 0.0f;
         aiString mode;
@@ -291,6 +292,8 @@ struct Flattener {
                                    file_material(scene, am->mMaterialIndex, ply, gltf), colours});
         const bool pbr = m.parts.back().material.model == MaterialModel::Pbr;
         out.textures.push_back(part_textures(scene, am->mMaterialIndex, pbr, out.embedded, seen));
+        for (int k = 0; k < kTextureSlots && am->mMaterialIndex < gltf.size(); ++k)
+            out.textures.back().slot[k].tex_coord = gltf[am->mMaterialIndex].tex_coord[k];
         out.textures.back().has_uvs = uvs;
         m.positions.insert(m.positions.end(), part.positions.begin(), part.positions.end());
         m.normals.insert(m.normals.end(), part.normals.begin(), part.normals.end());

@@ -32,6 +32,8 @@ struct Header {
 struct SlotRecord {
     int32_t embedded;
     uint32_t wrap_s, wrap_t, path_bytes;
+    int32_t tex_coord;
+    float transform[5];  // offset, scale, rotation
 };
 struct PartRecord {
     uint32_t first_vertex, vertex_count;
@@ -66,7 +68,11 @@ struct PartRecord {
         r.alpha_cutoff = m.alpha_cutoff;
         for (int k = 0; k < kTextureSlots; ++k) {
             const TextureRef& ref = t.slot[k];
-            r.slot[k] = SlotRecord{ref.embedded, uint32_t(ref.wrap_s), uint32_t(ref.wrap_t), uint32_t(ref.path.size())};
+            const TextureTransform& tt = m.transforms[k];
+            r.slot[k] =
+                SlotRecord{ref.embedded,         uint32_t(ref.wrap_s),
+                           uint32_t(ref.wrap_t), uint32_t(ref.path.size()),
+                           ref.tex_coord,        {tt.offset.x, tt.offset.y, tt.scale.x, tt.scale.y, tt.rotation}};
         }
         r.blend = t.blend;
         r.has_uvs = t.has_uvs;
@@ -96,6 +102,10 @@ struct PartRecord {
         m.roughness = roughness;
         m.occlusion_strength = occlusion_strength;
         m.alpha_cutoff = alpha_cutoff;
+        for (int k = 0; k < kTextureSlots; ++k) {
+            const float* t = slot[k].transform;
+            m.transforms[k] = TextureTransform{{t[0], t[1]}, {t[2], t[3]}, t[4]};
+        }
         p.vertex_colours = vertex_colours != 0;
         return p;
     }
@@ -107,7 +117,8 @@ struct PartRecord {
             if (r.path_bytes > 4096 || text.size() - at < r.path_bytes || r.wrap_s > 2 || r.wrap_t > 2 ||
                 r.embedded < kEmbeddedEmpty || r.embedded >= int64_t(embedded))
                 return false;
-            t.slot[k] = TextureRef{text.substr(at, r.path_bytes), r.embedded, Wrap(r.wrap_s), Wrap(r.wrap_t)};
+            t.slot[k] =
+                TextureRef{text.substr(at, r.path_bytes), r.embedded, Wrap(r.wrap_s), Wrap(r.wrap_t), r.tex_coord};
             at += r.path_bytes;
         }
         if (name_bytes > 256 || text.size() - at < name_bytes) return false;

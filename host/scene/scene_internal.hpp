@@ -88,6 +88,7 @@ struct TextureRef {
     std::string path;       // as the file spells it; "" for none
     int32_t embedded = -1;  // an image in ImportedMesh::embedded, -1 a file, kEmbeddedTooLarge, kEmbeddedEmpty
     Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+    int32_t tex_coord = 0;  // the texture coordinate set the file says it reads (only set 0 is read)
 };
 // A part's textures, slot by slot, and what their messages need.
 struct PartTextures {
@@ -112,6 +113,10 @@ struct ImportedMesh {
 // KHR_materials_emissive_strength (1 where the file gives none).
 struct GltfMaterialExtensions {
     float emissive_strength = 1.0f;
+    // Per texture slot (TextureSlot order): its KHR_texture_transform and the texture
+    // coordinate set it reads (textureInfo's texCoord, or the transform's).
+    TextureTransform transforms[kTextureSlots];
+    int tex_coord[kTextureSlots] = {0, 0, 0, 0};
 };
 // Per material of the glTF file `path` (in the file's order, which is assimp's), or
 // none for another format or a file that cannot be read.

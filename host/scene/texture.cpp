@@ -155,6 +155,10 @@ void attach_textures(ImportedMesh& im, const std::string& model, const fs::path&
             continue;
         }
         if (r.path.empty()) continue;
+        if (r.tex_coord != 0) {
+            warn(model + ": " + material + ": its " + its + " reads texture coordinate set " +
+                 std::to_string(r.tex_coord) + ", which clshade does not read yet; set 0 is used");
+        }
         if (!part.has_uvs) {
             found[k] = model + ": " + material + " has the " + its + " " + quote_path(r.path) +
                        " but its mesh has no texture coordinates; it renders " + without;

@@ -129,6 +129,16 @@ struct Texture {
     glm::vec4 texel(size_t i) const { return is_8bit() ? glm::vec4(rgba8[i]) * (1.0f / 255.0f) : texels[i]; }
 };
 
+// glTF's KHR_texture_transform of a texture, in glTF's UV space (origin at the image's
+// top left, v down): uv' = translate(offset) * rotate(rotation) * scale(scale) * uv.
+struct TextureTransform {
+    glm::vec2 offset{0.0f, 0.0f}, scale{1.0f, 1.0f};
+    float rotation = 0.0f;  // radians, counter-clockwise in UV space
+    bool operator==(const TextureTransform& o) const {
+        return offset == o.offset && scale == o.scale && rotation == o.rotation;
+    }
+};
+
 // A material's shading model: OpenGL 2.1's fixed-function Blinn-Phong (the default), or
 // glTF 2.0's metallic-roughness BRDF (docs/scene-format.md, "PBR materials").
 enum class MaterialModel { BlinnPhong, Pbr };
@@ -154,6 +164,9 @@ struct Material {
     // PBR only: metallic in B and roughness in G (linear), the emissive colour (sRGB),
     // ambient occlusion in R (linear).
     std::shared_ptr<const Texture> metallic_roughness_texture, emissive_texture, occlusion_texture;
+    // PBR only: each texture's transform, in the order base colour, metallic-roughness,
+    // emissive, occlusion (identity: none).
+    TextureTransform transforms[4];
     // Alpha test: fragments whose alpha is below it are discarded before the depth test
     // (glTF's MASK); negative: no alpha test.
     float alpha_cutoff = -1.0f;

@@ -113,7 +113,15 @@ typedef struct ClsMaterial {
     float pad;
     int32_t metallic_roughness_texture, emissive_texture, occlusion_texture; /* PBR only */
     int32_t pad2;
+    /* PBR: each texture's coordinates (base colour, metallic-roughness, emissive,
+     * occlusion: CLS_SLOT_*), s' = row0.xyz . (s, t, 1), t' = row1.xyz . (s, t, 1) (glTF's
+     * KHR_texture_transform in this (s, t) space; the identity where there is none). */
+    cls_float4 uv_transform[4][2];
 } ClsMaterial;
+#define CLS_SLOT_BASE_COLOUR 0
+#define CLS_SLOT_METALLIC_ROUGHNESS 1
+#define CLS_SLOT_EMISSIVE 2
+#define CLS_SLOT_OCCLUSION 3
 #define CLS_MODEL_BLINN_PHONG 0u
 #define CLS_MODEL_PBR 1u
 
@@ -241,13 +249,13 @@ CLS_STATIC_ASSERT(CLS_MAX_SUBTRIS <= CLS_OUTCOME_COUNT_MASK, "piece counts fit t
  * that follow padding or a change of type. */
 /* clang-format off */
 #define CLS_LAYOUT_SIZES(X)                                                                             \
-    X(ClsVertexIn, 32) X(ClsVertexAttr, 32) X(ClsTriangleIn, 16) X(ClsObject, 208) X(ClsMaterial, 112) \
+    X(ClsVertexIn, 32) X(ClsVertexAttr, 32) X(ClsTriangleIn, 16) X(ClsObject, 208) X(ClsMaterial, 240) \
     X(ClsTexture, 96) X(ClsLight, 112) X(ClsView, 112) X(ClsVertexOut, 32) X(ClsTriShade, 208)       \
     X(ClsSetupTri, 48) X(ClsStats, 48)
 #define CLS_LAYOUT_OFFSETS(X)                                                                       \
     X(ClsVertexAttr, u, 16) X(ClsObject, material, 192) X(ClsObject, scene_object, 200)           \
     X(ClsMaterial, texture, 68) X(ClsMaterial, alpha_cutoff, 72) X(ClsMaterial, metallic, 80)           \
-    X(ClsMaterial, metallic_roughness_texture, 96) X(ClsTexture, offset, 32)        \
+    X(ClsMaterial, metallic_roughness_texture, 96) X(ClsMaterial, uv_transform, 112) X(ClsTexture, offset, 32)        \
     X(ClsLight, k0, 80) X(ClsView, half_w, 48) X(ClsView, global_ambient, 64)                     \
     X(ClsTriShade, tag, 12) X(ClsTriShade, a, 16) X(ClsSetupTri, z0, 24) X(ClsSetupTri, min_x, 40)
 /* clang-format on */
