@@ -33,4 +33,21 @@ export ASAN_OPTIONS="detect_leaks=1:fast_unwind_on_malloc=0:check_initialization
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
 cd build-asan
-ctest --output-on-failure -j2 -E '^subdirectory_consumer$' "$@"
+# LeakSanitizer's own tracer sometimes crashes at a test's exit while PoCL's threads wind
+# down ("LeakSanitizer has encountered a fatal error", after every assertion passed; seen
+# once in 2026-12-25's CI on a test that passes alone). Such a test, and only such, runs
+# once more: when every failure is that crash, the failed tests are rerun and must pass;
+# a leak report, any other sanitizer report or a failed assertion fails at once.
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+if ctest --output-on-failure -j2 -E '^subdirectory_consumer$' "$@" 2>&1 | tee "$log"; [ "${PIPESTATUS[0]}" -eq 0 ]; then
+    exit 0
+fi
+failed=$(wc -l < Testing/Temporary/LastTestsFailed.log)
+crashes=$(grep -c "LeakSanitizer has encountered a fatal error" "$log" || true)
+if [ "$failed" -gt 0 ] && [ "$crashes" -eq "$failed" ]; then
+    echo "test-sanitize.sh: $failed failure(s), each LeakSanitizer's tracer crashing: rerunning them once"
+    ctest --output-on-failure --rerun-failed
+else
+    exit 1
+fi

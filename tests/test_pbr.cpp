@@ -262,3 +262,18 @@ TEST_CASE("scenes without PBR materials keep linear 8-bit colour and colour_spac
         }
     }
 }
+
+TEST_CASE("a PBR material built in code is held to its ranges", "[scene][pbr][bad-input]") {
+    Scene s = test::textures::scene_of(test::ScreenPlane{});
+    s.objects.push_back(test::object(make_cube(1.0f)));
+    Material& m = s.objects[0].material;
+    m.model = MaterialModel::Pbr;
+    m.roughness = 1.5f;
+    CHECK_THROWS_WITH(validate_scene(s),
+                      Catch::Matchers::StartsWith("objects[0].material.roughness: 1.5 is out of range"));
+    m.roughness = 0.5f;
+    m.transforms[2].rotation = std::nanf("");
+    CHECK_THROWS_WITH(validate_scene(s), "objects[0].material.transforms[2].rotation: is not a finite number");
+    m.transforms[2].rotation = 0.0f;
+    CHECK_NOTHROW(validate_scene(s));
+}

@@ -210,6 +210,12 @@ void validate_material(const Material& m, const std::string& path) {
 #undef CLSHADE_FIELD_FINITE
     range(m.shininess, 0, 128, p + "shininess");
     if (m.model != MaterialModel::BlinnPhong && m.model != MaterialModel::Pbr) bad(p + "model", "bad material model");
+    for (int k = 0; k < 4; ++k) {
+        const TextureTransform& t = m.transforms[k];
+        const std::string at = p + "transforms[" + std::to_string(k) + "]";
+        finite(glm::vec4(t.offset, t.scale), at);
+        if (!std::isfinite(t.rotation)) bad(at + ".rotation", "is not a finite number");
+    }
     range(m.metallic, 0, 1, p + "metallic");
     range(m.roughness, 0, 1, p + "roughness");
     range(m.occlusion_strength, 0, 1, p + "occlusion_strength");
