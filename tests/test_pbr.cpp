@@ -277,3 +277,24 @@ TEST_CASE("a PBR material built in code is held to its ranges", "[scene][pbr][ba
     m.transforms[2].rotation = 0.0f;
     CHECK_NOTHROW(validate_scene(s));
 }
+
+TEST_CASE("PBR: the base colour texture is sRGB-decoded before it lights", "[cl][ref][pbr]") {
+    // A white rough dielectric head-on under a light of diffuse 1 (no specular, no
+    // ambient), its base colour texture 128/255 everywhere: (1 - 0.04) x decode(128/255).
+    test::ScreenPlane sp;
+    Scene s = scene_of(sp);
+    Light l = head_on_light();
+    l.specular = glm::vec4(0, 0, 0, 1);
+    s.lights = {l};
+    Material m;
+    m.model = MaterialModel::Pbr;
+    m.metallic = 0.0f;
+    m.roughness = 1.0f;
+    m.texture = texture(2, 2, [](int, int) { return glm::u8vec4(128, 128, 128, 255); });
+    s.objects.push_back(test::object(quad(sp, 0, 0, 64, 64, {0, 0}, {1, 1}), m));
+    const double c = 128.0 / 255.0, expected = 0.96 * std::pow((c + 0.055) / 1.055, 2.4);
+    for (const auto& [device, f] : render_both(s)) {
+        INFO(device);
+        CHECK(f.colour.at(32, 32, 0) == Approx(expected).margin(1e-4));
+    }
+}
